@@ -1,0 +1,38 @@
+// Input errors: every problem found in a run's files, reported at once.
+//
+// A problem names the file it is in and a JSON Pointer (RFC 6901) inside that file, the
+// offending value and the rule it broke, e.g.
+//   studies/vehicles/m151.json: /axles/1/suspension/spring_rate_N_per_m: value -3: must be > 0
+// The library throws InputError; only a program's main() turns it into a message and an
+// exit code.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace egress::io {
+
+/// One broken rule of the input.
+struct InputProblem {
+  std::string file;       ///< file the value is in ("--set" for a command-line override)
+  std::string json_path;  ///< JSON Pointer inside that file ("" = the whole document)
+  std::string value;      ///< the offending value as JSON text ("" when there is none)
+  std::string rule;       ///< the rule broken, e.g. "must be > 0"
+};
+
+/// "FILE: PATH: value VALUE: RULE"; the PATH and "value VALUE" parts are left out when empty.
+std::string format_problem(const InputProblem& problem);
+
+/// All problems of one input; what() lists them, one per line, in the order found.
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(std::vector<InputProblem> problems);
+
+  const std::vector<InputProblem>& problems() const noexcept { return problems_; }
+
+ private:
+  std::vector<InputProblem> problems_;
+};
+
+}  // namespace egress::io

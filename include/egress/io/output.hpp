@@ -1,0 +1,44 @@
+// Run outputs: summary.json, history.csv, bank.csv and inputs.json of one run.
+//
+// Files use people's coordinates (elevation up, degrees, rpm); the engine's (z' down,
+// radians, rad/s) are converted here. Numbers are the shortest round-trip text
+// (io/number.hpp), integers as integers.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "egress/model/params.hpp"
+#include "egress/sim/result.hpp"
+
+namespace egress::io {
+
+/// Summary, keys in this order: name, outcome, reason, egress_time_s (null unless egressed),
+/// end_time_s, final_x_m, max_pitch_deg, min_pitch_deg, max_slip, max_sinkage_m,
+/// max_engine_rpm, gear_changes, steps, rejected_steps, derivative_evaluations, goal_x_m,
+/// first_contact_time_s (null if none), wall_time_s. Non-finite numbers are written as null.
+nlohmann::ordered_json summary_json(const RunResult& result, const RunInputs& inputs);
+
+/// One row per history sample. Columns: t_s, x_m, elevation_m (CG, water_level - z'),
+/// pitch_deg, surge_speed_m_s, heave_speed_m_s (vehicle z, down positive, as in the engine),
+/// pitch_rate_deg_s, wheel_speed_rad_s, wheel_rim_speed_m_s (wheel speed x radius of axle 1),
+/// gear, engine_rpm, wheel_torque_N_m, body_buoyancy_N, then per axle i = 1..n: axle<i>_x_m,
+/// axle<i>_elevation_m (wheel centre), axle<i>_suspension_m (z_i, wheel-centre drop below the
+/// CG), axle<i>_sinkage_m, axle<i>_slip, axle<i>_normal_force_N, axle<i>_thrust_N,
+/// axle<i>_spin_drag_N_m, axle<i>_buoyancy_N.
+void write_history_csv(std::ostream& out, const RunResult& result, const RunInputs& inputs);
+
+/// The final bank: x_m, original_elevation_m, current_elevation_m (elevation = water_level - z').
+void write_bank_csv(std::ostream& out, const RunResult& result, const RunInputs& inputs);
+
+/// Creates `dir` and writes summary.json (2-space indent), history.csv and bank.csv.
+/// Throws std::runtime_error if a file cannot be written.
+void write_run_outputs(const std::filesystem::path& dir, const RunResult& result,
+                       const RunInputs& inputs);
+
+/// As above, and inputs.json: the resolved run document (ResolvedRun::doc), for provenance.
+void write_run_outputs(const std::filesystem::path& dir, const RunResult& result,
+                       const RunInputs& inputs, const nlohmann::json& resolved_doc);
+
+}  // namespace egress::io

@@ -1,0 +1,129 @@
+// Equations of motion of the vehicle (report eqs. 39-64) and the state layout.
+//
+// State y (size 7 + 2 n_A), the report's storage scheme in Y:
+//   index        name        meaning                                            unit  frame
+//   0            u           surge velocity of the sprung CG                    m/s   vehicle x
+//   1            w           heave velocity of the sprung CG (down positive)    m/s   vehicle z
+//   2            Q           pitch rate, nose up positive                       rad/s
+//   3            q_w         wheel spin rate, forward rolling positive          rad/s
+//   4            x'_CG       CG position                                        m     bank x'
+//   5            z'_CG       CG depth below the water surface                   m     bank z'
+//   6            theta       pitch angle, nose up positive                      rad
+//   7 + i        z_i         wheel-centre offset of axle i below the CG         m     vehicle z
+//   7 + n_A + i  zdot_i      its rate                                           m/s   vehicle z
+//
+// Derivation (free-body diagrams, MODEL-NOTES 2.3, 2.19, 2.20). Bodies: the sprung body
+// (M_s, I_ys about its CG), axles as point masses M_ui sliding along the vehicle z axis at
+// x_i, and the wheel-spin rotor (all wheels and the drivetrain, one degree of freedom).
+// Axle acceleration in the vehicle frame (a = dv/dt + Omega x v, Etkin):
+//   a_xi = udot + w Q + 2 Q zdot_i - x_i Q^2 + z_i Qdot                       (eq. 40)
+//   a_zi = wdot - u Q - x_i Qdot + zddot_i - z_i Q^2      (eq. 48 lacks these; 2.19)
+// Surge of the whole vehicle: M_s (udot + w Q) + sum M_ui a_xi = sum of external x forces.
+// Heave of the body alone:    M_s (wdot - u Q) = body external z force - sum D_i (eq. 43).
+// Pitch about the sprung CG of body + axles, with M_ui a_zi = F_zi + D_i substituted:
+//   I_ys Qdot + sum M_ui z_i a_xi = sum D_i x_i + sum z_i F_xi + body-box buoyancy moments
+//                                   + T_w                                     (eq. 45)
+// where F_xi, F_zi are the external forces on axle i (soil at the wheel centre, wheel
+// buoyancy, its weight). The drivetrain twists the wheels forward and the body nose-up
+// (+T_w, as eq. 46 has it; eq. 45's -T_w is the misprint). The soil shear moment T_tau and
+// the spin drag D_w act on the rotor only (eq. 47): they reach the body through the rotor's
+// reaction T_w and the forces at the wheel centres, so they are NOT added to the pitch
+// equation again (eqs. 45-46 count them twice; 2.20). The moment of a force (F_x, F_z) at
+// (x, z) about the y axis (nose up positive) is z F_x - x F_z.
+// Neglected, as in the report: the gyroscopic coupling of wheel spin with pitch (I_w Qdot)
+// and the engine's (its crankshaft lies along x, so it has none in pitch).
+#pragma once
+
+#include <vector>
+
+#include "egress/model/bank.hpp"
+#include "egress/model/params.hpp"
+#include "egress/model/soil_wheel.hpp"
+
+namespace egress {
+
+/// Named access to the state vector (see the table above).
+struct StateLayout {
+  int n_axles = 0;
+  static constexpr int u = 0, w = 1, q = 2, qw = 3, x = 4, z = 5, theta = 6;
+  int size() const { return 7 + 2 * n_axles; }
+  int zi(int i) const { return 7 + i; }
+  int zdi(int i) const { return 7 + n_axles + i; }
+};
+
+/// What changes only between accepted steps (MODEL-NOTES 2.10, 2.12).
+struct DiscreteState {
+  int gear = 1;
+  double time_in_gear = 0.0;
+  /// Per axle: the loading direction held for speeds below loading_arc_speed [rad]
+  /// (soil_wheel.hpp). kRestDirection (NaN): the wheel is at rest, the whole rim loads.
+  std::vector<double> held_direction;
+};
+
+/// Per-axle quantities of one derivative evaluation (for outputs and outcome tests).
+struct AxleForces {
+  double x = 0.0, z = 0.0;       ///< wheel centre, bank frame [m]
+  double vx = 0.0, vz = 0.0;     ///< wheel-centre velocity, bank frame [m/s]
+  double direction = 0.0;        ///< loading direction used [rad]
+  WheelSoil soil;                ///< one wheel
+  double buoyancy = 0.0;         ///< all wheels of the axle [N]
+  double spin_drag = 0.0;        ///< all wheels of the axle, signed with q_w [N m]
+  double suspension = 0.0;       ///< D_i (eq. 27) [N]
+};
+
+struct Diagnostics {
+  std::vector<AxleForces> axles;
+  double engine_speed = 0.0;   ///< [rad/s]
+  double wheel_torque = 0.0;   ///< T_w [N m]
+  double body_buoyancy = 0.0;  ///< [N]
+};
+
+class VehicleModel {
+ public:
+  /// Keeps a reference to `inputs`, which must outlive the model.
+  explicit VehicleModel(const RunInputs& inputs);
+
+  const StateLayout& layout() const { return layout_; }
+  const RunInputs& inputs() const { return in_; }
+
+  /// dy/dt at (y, bank, discrete). Pure: allocates nothing, changes nothing.
+  /// `diag` may be null; when given it must have one entry per axle.
+  void derivatives(const BankProfile& bank, const DiscreteState& discrete, const double* y,
+                   double* dy, Diagnostics* diag) const;
+
+  /// Static residuals for the equilibrium search: body heave, pitch, each axle's heave [N,
+  /// N m], at the pose (z'_CG, theta, z_i) with x'_CG given and all velocities zero.
+  void static_residuals(const BankProfile& bank, const double* y, double* residual) const;
+
+  /// Heave balance of axle i alone at rest (F_zi + D_i of eq. 48, velocities zero) with the
+  /// body pose in y [N]; decreasing in z_i. For the equilibrium search.
+  double axle_static_residual(const BankProfile& bank, const double* y, int i) const;
+
+  /// Full-immersion buoyancy of the body boxes [N] (for scaling the hull drag).
+  double full_body_buoyancy() const { return full_body_buoyancy_; }
+  const GaussRule& gauss() const { return gauss_; }
+  SoilWheelSettings soil_settings() const { return soil_settings_; }
+
+ private:
+  AxleForces axle_forces(const BankProfile& bank, const DiscreteState& discrete, int i,
+                         const double* y, double s, double c, double& fxi, double& fzi) const;
+  void evaluate(const BankProfile& bank, const DiscreteState& discrete, const double* y,
+                double* dy, double* residual, Diagnostics* diag) const;
+
+  const RunInputs& in_;
+  StateLayout layout_;
+  GaussRule gauss_;
+  SoilWheelSettings soil_settings_;
+  DiscreteState rest_;  ///< at rest: the whole rim loads, no torque (static residuals)
+  double total_mass_ = 0.0;
+  double rho_g_ = 0.0;
+  double full_body_buoyancy_ = 0.0;
+};
+
+/// Suspension spring force S_p at wheel-centre offset z (eq. 25): k_u and k_l replace k
+/// beyond the stops. Positive separates wheel and body.
+double spring_force(const Suspension& s, double z);
+/// Damper force S_d at wheel-centre rate zdot (eq. 26), with blow-off.
+double damper_force(const Suspension& s, double zdot);
+
+}  // namespace egress

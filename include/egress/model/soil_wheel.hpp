@@ -1,0 +1,102 @@
+// Rigid wheel on Bekker/Janosi soil: contact angles, pre-compaction, normal and shear
+// stress, forces and the shear moment (report eqs. 1-19, "Soil-Wheel Interactions").
+//
+// Angles beta are measured at the wheel centre from the downward vertical, positive toward
+// the front (+x'): the rim point at beta is c + r (sin beta, cos beta) in the bank frame
+// (z' down). The report's gamma (from the horizontal) is pi/2 - beta up to its orientation;
+// the formulas below are the report's, rewritten for beta.
+//
+// Contact (MODEL-NOTES 2.17): the soil is loaded only on the part of the rim moving into it,
+// the loading arc {beta : n(beta) . d > 0}, d the direction of the wheel-centre velocity v.
+// Below `loading_arc_speed` v0 the direction blends, continuously in v, into the one held
+// from the last accepted step at which the wheel moved faster (a discrete state, changed
+// between steps only): d = v / v0 + (1 - |v| / v0) d_held. Widening the
+// arc at low speed instead, as MODEL-NOTES suggests, brings the rutted soil behind a
+// stalling wheel into the patch, where it touches the rim tangentially: the patch then
+// flickers and the step size collapses (seen: 10^6 steps for 1 s of a stalled climb). Contact runs are where the current bank is above
+// the rim, their ends found exactly on the piecewise-linear profile; the envelope of the runs
+// clipped to the loading arc is the patch [beta_2, beta_1] (eqs. 8-12 integrate over it);
+// the original bank gives [beta_20, beta_10], the ground chord (theta_G, eq. 4) and, with
+// the patch, the stress shape interval (eqs. 1-2: from the current exit to the original
+// entry, pre-compaction, fig. 6).
+#pragma once
+
+#include <limits>
+#include <vector>
+
+#include "egress/model/bank.hpp"
+#include "egress/model/params.hpp"
+
+namespace egress {
+
+/// Gauss-Legendre rule on [-1, 1].
+struct GaussRule {
+  explicit GaussRule(int points);
+  std::vector<double> nodes;
+  std::vector<double> weights;
+};
+
+/// Up to two beta-intervals inside the lower half [-pi/2, pi/2] of the rim.
+struct ArcSet {
+  int count = 0;
+  double lo[2] = {0.0, 0.0};
+  double hi[2] = {0.0, 0.0};
+};
+
+/// Direction that sets the loading arc: atan2(vz, vx) when |v| >= phase_speed, else the
+/// direction of v / v0 + (1 - |v| / v0) (cos held, sin held); NaN held gives NaN (rest).
+double loading_direction(double vx, double vz, double phase_speed, double held);
+
+/// The loading arc for a loading direction psi (angle of v in the bank frame, atan2(vz, vx)),
+/// intersected with the lower half of the rim: the half of the rim facing the direction.
+/// NaN psi: the whole lower half (a wheel at rest, for the static equilibrium).
+ArcSet loading_arc(double psi);
+
+/// Loading direction of a wheel at rest: every rim point may be loaded.
+inline constexpr double kRestDirection = std::numeric_limits<double>::quiet_NaN();
+
+/// Result for ONE wheel.
+struct WheelSoil {
+  bool contact = false;
+  double fx = 0.0;            ///< soil force on the wheel, bank x' [N]
+  double fz = 0.0;            ///< soil force on the wheel, bank z' (down) [N]
+  double shear_moment = 0.0;  ///< T_tau = b r^2 int tau (eq. 12), opposing forward spin [N m]
+  double slip = 0.0;          ///< regularised slip (MODEL-NOTES 2.4) [-]
+  double sinkage = 0.0;       ///< deepest rim point below the original ground chord [m]
+  double ground_slope = 0.0;  ///< theta_G, uphill positive [rad]
+  double normal_force = 0.0;  ///< force component along the ground normal (up) [N]
+  double thrust = 0.0;        ///< force component along the ground, forward [N]
+  double beta_exit = 0.0;     ///< patch [beta_2, beta_1] (valid with contact) [rad]
+  double beta_entry = 0.0;
+};
+
+struct SoilWheelSettings {
+  double slip_speed_floor = 0.05;   ///< [m/s]
+};
+
+/// Contact runs of a circle of radius r centred at (xc, zc) with a profile on the bank grid,
+/// as x-offsets X = x - xc of the run ends (lower semicircle only). Returns the number of
+/// runs (at most max_runs; further runs are merged into the last). `which` selects the
+/// current (true) or original (false) profile.
+int contact_runs(const BankProfile& bank, bool current, double xc, double zc, double r,
+                 double* run_lo, double* run_hi, int max_runs);
+
+/// Soil forces on one wheel whose centre is at (xc, zc) moving with (vx, vz), spinning at
+/// q_w (positive forward), loading direction psi (see loading_direction). Pure: reads the
+/// bank as it stands.
+WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, double zc,
+                     double vx, double vz, double q_w, double psi, const GaussRule& rule,
+                     const SoilWheelSettings& settings);
+
+/// Regularised longitudinal slip (eq. 7 and MODEL-NOTES 2.4) for rim speed v_rim = r q_w and
+/// ground-parallel centre speed u_g, both for forward rolling: driving (v_rim >= u_g)
+/// s = (v_rim - u_g) / max(v_rim, floor); skidding s = (v_rim - u_g) / max(u_g, floor).
+double regularised_slip(double v_rim, double u_g, double floor);
+
+/// After an accepted step: lowers the current profile to the rim wherever the rim is below
+/// it outside the loading arc (soil the wheel has left), with elastic recovery `recovery`
+/// (fraction of the rut depth below the original). Returns true if anything changed.
+bool rut_bank(BankProfile& bank, const Wheel& wheel, double xc, double zc, double psi,
+              double recovery);
+
+}  // namespace egress

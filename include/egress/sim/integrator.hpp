@@ -1,0 +1,63 @@
+// Dormand-Prince 5(4) explicit Runge-Kutta pair with FSAL and a PI step-size controller.
+//
+// E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary Differential Equations I",
+// 2nd ed., Springer 1993: the tableau of Table 5.2 (p. 178), the error norm of eq. (4.11)
+// (p. 168) and the PI controller of section IV.2 (beta = 0.04, as in DOPRI5). Written here
+// rather than taken from boost.odeint because the egress loop must act between accepted
+// steps (rut the bank, change gear, decide the outcome) and reuse the last stage's
+// diagnostics, and because the engine avoids a Boost dependency; the tests check its order
+// and its error control against closed forms.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+namespace egress {
+
+struct StepControl {
+  double rel_tol = 1e-6;
+  double abs_tol = 1e-8;
+  double min_step = 1e-9;
+  double max_step = 0.01;
+};
+
+class Dopri5 {
+ public:
+  /// f(y, dydt, last): derivative at y; `last` is true for the stage evaluated at the
+  /// candidate end point (stage 7, reused as stage 1 of the next step when accepted).
+  using Rhs = std::function<void(const double* y, double* dydt, bool last)>;
+
+  Dopri5(int n, StepControl control);
+
+  /// Initialises at y0 (evaluates f once).
+  void start(const Rhs& f, const double* y0);
+  /// Tries one step of size h from the current point. On acceptance advances y, the FSAL
+  /// derivative and returns true; otherwise leaves the point unchanged. `error` gets the
+  /// scaled error norm (<= 1 accepted; non-finite if f returned non-finite values).
+  bool try_step(const Rhs& f, double h, double& error);
+  /// Step size proposed for the next attempt after the last try_step.
+  double proposed_step() const { return h_next_; }
+  /// Restarts the FSAL derivative after a discrete change (gear shift): evaluates f at y.
+  void refresh(const Rhs& f);
+
+  const std::vector<double>& y() const { return y_; }
+  const std::vector<double>& dydt() const { return k1_; }
+  /// State and derivative at the start of the last accepted step (for dense output).
+  const std::vector<double>& y_previous() const { return y_prev_; }
+  const std::vector<double>& dydt_previous() const { return k1_prev_; }
+  /// Cubic Hermite interpolation inside the last accepted step of length h, at fraction
+  /// theta in [0, 1] (third order; used for output rows only, never for the solution).
+  void interpolate(double h, double theta, double* out) const;
+
+  long evaluations() const { return evaluations_; }
+
+ private:
+  int n_;
+  StepControl ctl_;
+  std::vector<double> y_, y_prev_, k1_, k1_prev_, k2_, k3_, k4_, k5_, k6_, k7_, ytmp_, ynew_;
+  double h_next_ = 0.0;
+  double err_prev_ = 1e-4;
+  long evaluations_ = 0;
+};
+
+}  // namespace egress

@@ -1,0 +1,155 @@
+// --set PATH=VALUE on a resolved run (docs/input-spec.md, "--set PATH=VALUE").
+#include <algorithm>
+#include <optional>
+
+#include "egress/io/load.hpp"
+
+namespace egress::io {
+
+using nlohmann::json;
+
+namespace {
+
+[[noreturn]] void fail(const std::string& pointer, std::string rule) {
+  throw InputError({{kOverrideOrigin, pointer, "", std::move(rule)}});
+}
+
+/// RFC 6901 reference tokens of a pointer ("/a/b~1c" -> {"a", "b/c"}).
+std::vector<std::string> split_pointer(const std::string& pointer) {
+  if (pointer.empty() || pointer.front() != '/') {
+    fail(pointer, R"(must be a JSON Pointer starting with "/")");
+  }
+  std::vector<std::string> tokens;
+  std::string token;
+  for (std::size_t i = 1; i <= pointer.size(); ++i) {
+    if (i == pointer.size() || pointer[i] == '/') {
+      tokens.push_back(std::move(token));
+      token.clear();
+    } else if (pointer[i] == '~') {
+      const char next = i + 1 < pointer.size() ? pointer[i + 1] : '\0';
+      if (next != '0' && next != '1') {
+        fail(pointer, R"(bad escape: "~" must be followed by 0 or 1)");
+      }
+      token += next == '0' ? '~' : '/';
+      ++i;
+    } else {
+      token += pointer[i];
+    }
+  }
+  return tokens;
+}
+
+/// Array index token: "0" or digits without a leading zero; nullopt otherwise.
+std::optional<std::size_t> parse_index(const std::string& token) {
+  if (token.empty() || token.size() > 9 || (token.size() > 1 && token[0] == '0')) {
+    return std::nullopt;
+  }
+  if (!std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  return std::stoul(token);
+}
+
+std::string suggestion(const json& object, const std::string& key) {
+  std::vector<std::string> keys;
+  for (auto it = object.begin(); it != object.end(); ++it) keys.push_back(it.key());
+  const std::string best = nearest(key, keys);
+  // Only a near miss is worth suggesting here (a typo, not a different key).
+  const std::size_t near = std::max<std::size_t>(2, key.size() / 3);
+  if (best.empty() || edit_distance(key, best) > near) return "";
+  return "; did you mean \"" + best + "\"?";
+}
+
+/// The node at `tokens[0..n-1)`: the parent of the target. Every step must exist.
+json& parent_of(json& doc, const std::vector<std::string>& tokens, const std::string& pointer) {
+  json* node = &doc;
+  std::string here;
+  for (std::size_t i = 0; i + 1 < tokens.size(); ++i) {
+    const std::string& t = tokens[i];
+    const std::string next = child_pointer(here, t);
+    if (node->is_object()) {
+      const auto it = node->find(t);
+      if (it == node->end()) {
+        fail(pointer, "parent " + next + " does not exist" + suggestion(*node, t));
+      }
+      node = &*it;
+    } else if (node->is_array()) {
+      const std::optional<std::size_t> index = parse_index(t);
+      if (!index || *index >= node->size()) {
+        fail(pointer, "parent " + next + " does not exist (" + (here.empty() ? "/" : here) +
+                          " is an array of " + std::to_string(node->size()) + " elements)");
+      }
+      node = &(*node)[*index];
+    } else {
+      fail(pointer, "parent " + next + " does not exist (" + (here.empty() ? "/" : here) +
+                        " is a " + node->type_name() + ")");
+    }
+    here = next;
+  }
+  if (!node->is_object() && !node->is_array()) {
+    fail(pointer, (here.empty() ? std::string("/") : here) + " is a " + node->type_name() +
+                      ", not an object or array");
+  }
+  return *node;
+}
+
+}  // namespace
+
+void apply_override(ResolvedRun& run, const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos) {
+    throw InputError({{kOverrideOrigin, "", value_text(json(assignment)), "must be PATH=VALUE"}});
+  }
+  const std::string pointer = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  const std::vector<std::string> tokens = split_pointer(pointer);
+
+  json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (value.is_discarded()) value = text;
+
+  json& parent = parent_of(run.doc, tokens, pointer);
+  const std::string& last = tokens.back();
+
+  // Set, remembering the old value so that a failed file reference leaves the run unchanged.
+  std::optional<json> old;
+  std::string target = pointer;
+  if (parent.is_object()) {
+    const auto it = parent.find(last);
+    if (it != parent.end()) old = std::move(*it);
+    parent[last] = std::move(value);
+  } else if (last == "-") {
+    target = child_pointer(pointer.substr(0, pointer.size() - 2), parent.size());
+    parent.push_back(std::move(value));
+  } else {
+    const std::optional<std::size_t> index = parse_index(last);
+    if (!index || *index >= parent.size()) {
+      fail(pointer, "array index " + last + " out of range (the array has " +
+                        std::to_string(parent.size()) + R"( elements; "-" appends))");
+    }
+    old = std::move(parent[*index]);
+    parent[*index] = std::move(value);
+  }
+
+  const auto saved_origins = run.origins;
+  std::erase_if(run.origins, [&](const auto& o) { return pointer_has_prefix(o.first, target); });
+  run.origins.emplace_back(target, kOverrideOrigin);
+  try {
+    resolve_references(run, target, std::filesystem::path());
+  } catch (const InputError&) {
+    run.origins = saved_origins;
+    if (parent.is_object()) {
+      if (old) {
+        parent[last] = std::move(*old);
+      } else {
+        parent.erase(last);
+      }
+    } else if (old) {
+      parent[*parse_index(last)] = std::move(*old);
+    } else {
+      parent.erase(parent.size() - 1);
+    }
+    throw;
+  }
+}
+
+}  // namespace egress::io

@@ -1,0 +1,147 @@
+// Driver file and run file readers (docs/input-spec.md, "driver file", "run file").
+#include <limits>
+#include <optional>
+
+#include "egress/io/number.hpp"
+#include "egress/io/readers.hpp"
+#include "egress/io/units.hpp"
+
+namespace egress::io {
+
+using nlohmann::json;
+
+Driver read_driver(const json& node, const std::string& pointer, Problems& problems,
+                   std::optional<std::size_t> vehicle_gear_count) {
+  Driver d;
+  ObjectReader r(node, pointer, problems);
+  if (!r.is_object()) return d;
+  d.name = r.string("name").value_or("");
+
+  // Gears: lowest <= start <= highest <= number of gears of the vehicle (cross-file).
+  std::optional<long long> lowest = 1;
+  if (r.find("lowest_gear") != nullptr) lowest = r.integer("lowest_gear", IntRange::ge(1));
+  const std::optional<long long> highest = r.integer("highest_gear");
+  if (highest && lowest && *highest < *lowest) {
+    r.problem("highest_gear", "must be >= lowest_gear (" + std::to_string(*lowest) + ")");
+  } else if (highest && vehicle_gear_count &&
+             *highest > static_cast<long long>(*vehicle_gear_count)) {
+    r.problem("highest_gear", "must be <= the number of gears of the vehicle (" +
+                                  std::to_string(*vehicle_gear_count) + ")");
+  }
+  d.lowest_gear = static_cast<int>(lowest.value_or(1));
+  d.highest_gear = static_cast<int>(highest.value_or(d.lowest_gear));
+  d.start_gear = d.lowest_gear;
+  if (r.find("start_gear") != nullptr) {
+    if (const std::optional<long long> start = r.integer("start_gear")) {
+      if (lowest && highest && (*start < *lowest || *start > *highest)) {
+        r.problem("start_gear", "must be in [lowest_gear, highest_gear] = [" +
+                                    std::to_string(*lowest) + ", " + std::to_string(*highest) +
+                                    "]");
+      }
+      d.start_gear = static_cast<int>(*start);
+    }
+  }
+
+  const std::optional<double> up = r.number("upshift_rpm", Range::gt(0));
+  const std::optional<double> down = r.number("downshift_rpm", Range::ge(0));
+  if (up && down && !(*down < *up)) {
+    r.problem("downshift_rpm", "must be < upshift_rpm (" + format_double(*up) + ")");
+  }
+  d.upshift_speed = rpm_to_rad_per_s(up.value_or(0.0));
+  d.downshift_speed = rpm_to_rad_per_s(down.value_or(0.0));
+  d.min_time_in_gear = r.number_or("min_time_in_gear_s", 0.0, Range::ge(0));
+  const std::string logic = r.choice_or("logic", "hysteresis", {"hysteresis", "report_rule"});
+  d.logic = logic == "report_rule" ? ShiftLogic::report_rule : ShiftLogic::hysteresis;
+  return d;
+}
+
+InitialState read_initial(const json& node, const std::string& pointer, Problems& problems,
+                          double water_level) {
+  InitialState s;
+  ObjectReader r(node, pointer, problems);
+  if (!r.is_object()) return s;
+  s.x = r.number_or("x_m", -8.0);
+  s.speed = r.number_or("speed_m_s", 1.0, Range::ge(0));
+  s.settle = r.boolean_or("settle", true);
+  if (s.settle) {
+    // Allowed (e.g. left over from an unsettled variant) but not used.
+    r.allow("elevation_m");
+    r.allow("pitch_deg");
+  } else {
+    if (const std::optional<double> e = r.number("elevation_m")) s.z_cg = water_level - *e;
+    s.pitch = degrees_to_radians(r.number("pitch_deg").value_or(0.0));
+  }
+  return s;
+}
+
+Numerics read_numerics(const json& node, const std::string& pointer, Problems& problems) {
+  Numerics n;
+  ObjectReader r(node, pointer, problems);
+  if (!r.is_object()) return n;
+  const Range positive = Range::gt(0);
+  n.time_limit = r.number_or("time_limit_s", 60.0, positive);
+  n.output_interval = r.number_or("output_interval_s", 0.05, positive);
+  n.rel_tol = r.number_or("rel_tol", 1e-6, positive);
+  n.abs_tol = r.number_or("abs_tol", 1e-8, positive);
+  n.min_step = r.number_or("min_step_s", 1e-9, positive);
+  n.max_step = r.number_or("max_step_s", 0.01, positive);
+  if (n.max_step < n.min_step) {  // compared with the given or the default value
+    if (r.find("max_step_s") != nullptr) {
+      r.problem("max_step_s", "must be >= min_step_s (" + format_double(n.min_step) + ")");
+    } else {
+      r.problem("min_step_s", "must be <= max_step_s (default " + format_double(n.max_step) + ")");
+    }
+  }
+  n.max_steps = static_cast<long>(
+      r.integer_or("max_steps", 2000000, IntRange{1, std::numeric_limits<long long>::max()}));
+  n.bank_grid_spacing = r.number_or("bank_grid_spacing_m", 0.01, positive);
+  n.soil_quadrature_points =
+      static_cast<int>(r.integer_or("soil_quadrature_points", 12, IntRange::closed(2, 64)));
+  n.slip_speed_floor = r.number_or("slip_speed_floor_m_s", 0.05, positive);
+  n.loading_arc_speed = r.number_or("loading_arc_speed_m_s", 0.02, positive);
+  n.rut_recovery = r.number_or("rut_recovery_fraction", 0.0, Range::closed(0, 0.5));
+  n.gravity = r.number_or("gravity_m_s2", 9.80665, positive);
+  n.water_density = r.number_or("water_density_kg_m3", 1000.0, positive);
+  return n;
+}
+
+OutcomeRules read_outcome_rules(const json& node, const std::string& pointer, Problems& problems) {
+  OutcomeRules o;
+  ObjectReader r(node, pointer, problems);
+  if (!r.is_object()) return o;
+  o.goal_x = r.number_or("goal_x_m", o.goal_x);  // NaN: the engine uses the bank's crest
+  o.stuck_speed = r.number_or("stuck_speed_m_s", 0.05, Range::gt(0));
+  o.stuck_window = r.number_or("stuck_window_s", 3.0, Range::gt(0));
+  o.slide_back_distance = r.number_or("slide_back_distance_m", 0.5, Range::gt(0));
+  o.pitch_limit =
+      degrees_to_radians(r.number_or("pitch_limit_deg", 60.0, Range::open_closed(0, 90)));
+  o.body_clearance = r.number_or("body_clearance_m", 0.02, Range::ge(0));
+  return o;
+}
+
+RunInputs read_run(const json& doc, Problems& problems) {
+  static const json kEmpty = json::object();
+  RunInputs run;
+  ObjectReader r(doc, "", problems);
+  if (!r.is_object()) return run;
+  run.name = r.string("name").value_or("");
+  if (const json* v = r.require("vehicle")) run.vehicle = read_vehicle(*v, "/vehicle", problems);
+  if (const json* b = r.require("bank")) run.bank = read_bank(*b, "/bank", problems);
+  if (const json* d = r.require("driver")) {
+    std::optional<std::size_t> gears;
+    if (!run.vehicle.drivetrain.gear_ratios.empty()) {
+      gears = run.vehicle.drivetrain.gear_ratios.size();
+    }
+    run.driver = read_driver(*d, "/driver", problems, gears);
+  }
+  const json* initial = r.find("initial");
+  run.initial =
+      read_initial(initial ? *initial : kEmpty, "/initial", problems, run.bank.water_level);
+  const json* simulation = r.find("simulation");
+  run.numerics = read_numerics(simulation ? *simulation : kEmpty, "/simulation", problems);
+  const json* outcome = r.find("outcome");
+  run.outcome = read_outcome_rules(outcome ? *outcome : kEmpty, "/outcome", problems);
+  return run;
+}
+
+}  // namespace egress::io

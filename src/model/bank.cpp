@@ -1,0 +1,108 @@
+#include "egress/model/bank.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace egress {
+
+double smooth_profile_elevation(const std::vector<double>& px, const std::vector<double>& pz,
+                                double x) {
+  const int n = static_cast<int>(px.size());
+  if (n < 4) throw std::invalid_argument("bank profile needs at least 4 points");
+  x = std::clamp(x, px.front(), px.back());
+  // Segment k with px[k] <= x <= px[k+1].
+  int k = static_cast<int>(std::upper_bound(px.begin(), px.end(), x) - px.begin()) - 1;
+  k = std::clamp(k, 0, n - 2);
+  // Four straddling points P_{k-1}..P_{k+2}, shifted inward at the ends (report, BNKPRO).
+  const int first = std::clamp(k - 1, 0, n - 4);
+  double value = 0.0;
+  for (int a = first; a < first + 4; ++a) {  // Lagrange form of the cubic
+    double basis = 1.0;
+    for (int b = first; b < first + 4; ++b)
+      if (b != a) basis *= (x - px[b]) / (px[a] - px[b]);
+    value += basis * pz[a];
+  }
+  return value;
+}
+
+void parametric_extent(const ParametricBank& s, double& x_min, double& x_max) {
+  const double t = std::tan(s.slope);
+  x_min = -s.bed_depth / t - s.approach_length;
+  x_max = s.bank_height / t + s.top_length;
+}
+
+double parametric_elevation(const ParametricBank& s, double x) {
+  const double t = std::tan(s.slope);
+  const double x_toe = -s.bed_depth / t;
+  const double x_top = s.bank_height / t;
+  if (s.crest_radius > 0.0) {
+    // Circular fillet tangent to the ramp and the top: tangent length R tan(slope/2).
+    const double tangent = s.crest_radius * std::tan(0.5 * s.slope);
+    const double xc = x_top + tangent;
+    const double x_start = xc - s.crest_radius * std::sin(s.slope);
+    if (x >= x_start && x <= xc) {
+      const double dxc = x - xc;
+      return s.bank_height - s.crest_radius +
+             std::sqrt(std::max(0.0, s.crest_radius * s.crest_radius - dxc * dxc));
+    }
+  }
+  if (x <= x_toe) return -s.bed_depth;
+  if (x >= x_top) return s.bank_height;
+  return x * t;
+}
+
+BankProfile::BankProfile(const Bank& bank, double grid_spacing) : dx_(grid_spacing), zones_(bank.zones) {
+  if (!(grid_spacing > 0.0)) throw std::invalid_argument("bank grid spacing must be > 0");
+  if (zones_.empty()) throw std::invalid_argument("bank needs at least one soil zone");
+  double x_min = 0.0, x_max = 0.0;
+  if (bank.parametric) {
+    parametric_extent(bank.shape, x_min, x_max);
+  } else {
+    if (bank.points_x.size() < 4 || bank.points_x.size() != bank.points_elevation.size())
+      throw std::invalid_argument("bank profile needs at least 4 (x, elevation) points");
+    x_min = bank.points_x.front();
+    x_max = bank.points_x.back();
+  }
+  const int n = static_cast<int>(std::ceil((x_max - x_min) / dx_ - 1e-9)) + 1;
+  x0_ = x_min;
+  original_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const double x = x_at(k);
+    const double elevation = bank.parametric
+                                 ? parametric_elevation(bank.shape, x)
+                                 : smooth_profile_elevation(bank.points_x, bank.points_elevation, x);
+    original_[k] = bank.water_level - elevation;  // z' down from the water surface
+  }
+  current_ = original_;
+}
+
+double BankProfile::interp(const std::vector<double>& z, double x) const {
+  const double s = (x - x0_) / dx_;
+  const int last = static_cast<int>(z.size()) - 1;
+  if (s <= 0.0) return z.front();
+  if (s >= last) return z.back();
+  const int k = static_cast<int>(s);
+  const double f = s - k;
+  return z[k] + f * (z[k + 1] - z[k]);
+}
+
+void BankProfile::index_range(double xa, double xb, int& lo, int& hi) const {
+  lo = std::max(0, static_cast<int>(std::ceil((xa - x0_) / dx_)));
+  hi = std::min(size() - 1, static_cast<int>(std::floor((xb - x0_) / dx_)));
+}
+
+int BankProfile::zone_at(double x) const {
+  const int n = static_cast<int>(zones_.size());
+  for (int i = 0; i < n - 1; ++i)
+    if (x < zones_[i].end_x) return i;
+  return n - 1;
+}
+
+double BankProfile::crest_x() const {
+  const auto it = std::min_element(original_.begin(), original_.end());
+  return x_at(static_cast<int>(it - original_.begin()));
+}
+
+}  // namespace egress

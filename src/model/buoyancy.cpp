@@ -1,0 +1,66 @@
+#include "egress/model/buoyancy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace egress {
+
+BoxBuoyancy clip_box(const BodyBox& box, double z_cg, double theta) {
+  const double s = std::sin(theta), c = std::cos(theta);
+  // Corners counter-clockwise in the (x, z) plane; eq. 29 gives their depth below water.
+  const double px[4] = {box.x_front, box.x_rear, box.x_rear, box.x_front};
+  const double pz[4] = {box.z_bottom, box.z_bottom, box.z_top, box.z_top};
+  double depth[4];
+  for (int j = 0; j < 4; ++j) depth[j] = z_cg - px[j] * s + pz[j] * c;  // eq. 29
+
+  // Sutherland-Hodgman clip against depth >= 0 (at most 5 vertices remain).
+  double qx[8], qz[8];
+  int m = 0;
+  for (int j = 0; j < 4; ++j) {
+    const int k = (j + 1) % 4;
+    const bool in_j = depth[j] >= 0.0, in_k = depth[k] >= 0.0;
+    if (in_j) { qx[m] = px[j]; qz[m] = pz[j]; ++m; }
+    if (in_j != in_k) {
+      const double f = depth[j] / (depth[j] - depth[k]);
+      qx[m] = px[j] + f * (px[k] - px[j]);
+      qz[m] = pz[j] + f * (pz[k] - pz[j]);
+      ++m;
+    }
+  }
+  BoxBuoyancy out;
+  if (m < 3) return out;
+  // Shoelace area and centroid.
+  double a2 = 0.0, cx = 0.0, cz = 0.0;
+  for (int j = 0; j < m; ++j) {
+    const int k = (j + 1) % m;
+    const double cross = qx[j] * qz[k] - qx[k] * qz[j];
+    a2 += cross;
+    cx += (qx[j] + qx[k]) * cross;
+    cz += (qz[j] + qz[k]) * cross;
+  }
+  if (std::abs(a2) < 1e-300) return out;
+  out.area = std::abs(0.5 * a2);
+  out.xc = cx / (3.0 * a2);
+  out.zc = cz / (3.0 * a2);
+  return out;
+}
+
+double submerged_disc_area(double r, double d) {
+  if (r <= 0.0 || d <= -r) return 0.0;
+  if (d >= r) return std::numbers::pi * r * r;
+  return r * r * std::acos(-d / r) + d * std::sqrt(r * r - d * d);  // eq. 20
+}
+
+double wheel_buoyancy(const Wheel& wheel, double depth, double rho_g) {
+  return rho_g * wheel.width *
+         (submerged_disc_area(wheel.radius, depth) - submerged_disc_area(wheel.rim_radius, depth));  // eq. 21
+}
+
+double submerged_circumference_fraction(double r, double depth) {
+  if (depth <= -r) return 0.0;
+  if (depth >= r) return 1.0;
+  return std::acos(-depth / r) / std::numbers::pi;
+}
+
+}  // namespace egress

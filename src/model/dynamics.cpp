@@ -1,0 +1,201 @@
+#include "egress/model/dynamics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "egress/model/buoyancy.hpp"
+#include "egress/model/drivetrain.hpp"
+
+namespace egress {
+
+double spring_force(const Suspension& s, double z) {
+  if (z < s.bump_stop_position)  // beyond the upper bump stop (eq. 25)
+    return (s.free_position - s.bump_stop_position) * s.spring_rate +
+           (s.bump_stop_position - z) * s.bump_stop_rate;
+  if (z > s.rebound_stop_position)  // beyond the lower (rebound) stop
+    return (s.free_position - s.rebound_stop_position) * s.spring_rate -
+           (z - s.rebound_stop_position) * s.rebound_stop_rate;
+  return (s.free_position - z) * s.spring_rate;
+}
+
+double damper_force(const Suspension& s, double zdot) {
+  if (zdot < 0.0) return std::max(s.damping_compression * zdot, -s.blowoff_compression);  // eq. 26
+  return std::min(s.damping_rebound * zdot, s.blowoff_rebound);
+}
+
+VehicleModel::VehicleModel(const RunInputs& inputs)
+    : in_(inputs), gauss_(inputs.numerics.soil_quadrature_points) {
+  layout_.n_axles = static_cast<int>(in_.vehicle.axles.size());
+  if (layout_.n_axles < 1) throw std::invalid_argument("vehicle needs at least one axle");
+  soil_settings_.slip_speed_floor = in_.numerics.slip_speed_floor;
+  rest_.gear = in_.driver.start_gear;
+  rest_.held_direction.assign(layout_.n_axles, kRestDirection);
+  total_mass_ = in_.vehicle.body_mass;
+  for (const Axle& a : in_.vehicle.axles) total_mass_ += a.unsprung_mass;
+  rho_g_ = in_.numerics.water_density * in_.numerics.gravity;
+  for (const BodyBox& b : in_.vehicle.boxes)
+    full_body_buoyancy_ += rho_g_ * (b.x_front - b.x_rear) * (b.z_bottom - b.z_top) * b.width;
+}
+
+void VehicleModel::derivatives(const BankProfile& bank, const DiscreteState& discrete,
+                               const double* y, double* dy, Diagnostics* diag) const {
+  evaluate(bank, discrete, y, dy, nullptr, diag);
+}
+
+void VehicleModel::static_residuals(const BankProfile& bank, const double* y,
+                                    double* residual) const {
+  evaluate(bank, rest_, y, nullptr, residual, nullptr);
+}
+
+AxleForces VehicleModel::axle_forces(const BankProfile& bank, const DiscreteState& discrete, int i,
+                                     const double* y, double s, double c, double& fxi,
+                                     double& fzi) const {
+  const Axle& ax = in_.vehicle.axles[i];
+  const double g = in_.numerics.gravity;
+  const double u = y[StateLayout::u], w = y[StateLayout::w], Q = y[StateLayout::q];
+  const double qw = y[StateLayout::qw];
+  const double xi = ax.x, zi = y[layout_.zi(i)], zdi = y[layout_.zdi(i)];
+  const double n = ax.wheel.count;
+  AxleForces af;
+  // Wheel centre in the bank frame (eq. 29) and its velocity (eqs. 49-50).
+  af.x = y[StateLayout::x] + xi * c + zi * s;
+  af.z = y[StateLayout::z] - xi * s + zi * c;
+  const double vbx = u + Q * zi, vbz = w - Q * xi + zdi;
+  af.vx = vbx * c + vbz * s;
+  af.vz = -vbx * s + vbz * c;
+  af.direction = loading_direction(af.vx, af.vz, in_.numerics.loading_arc_speed,
+                                   discrete.held_direction[i]);
+  af.soil = soil_wheel(bank, ax.wheel, af.x, af.z, af.vx, af.vz, qw, af.direction, gauss_,
+                       soil_settings_);
+  af.buoyancy = n * wheel_buoyancy(ax.wheel, af.z, rho_g_);  // eqs. 20-21, up
+  const double frac = submerged_circumference_fraction(ax.wheel.radius, af.z);
+  af.spin_drag = n * frac * ax.wheel.spin_drag_coefficient *
+                 std::copysign(std::pow(std::abs(qw), ax.wheel.spin_drag_exponent), qw);  // eq. 22
+  // External forces on the axle in the vehicle frame: soil (bank -> vehicle rotation),
+  // wheel buoyancy (F s, -F c), weight (-M g s, M g c).
+  const double fsx = n * (af.soil.fx * c - af.soil.fz * s);
+  const double fsz = n * (af.soil.fx * s + af.soil.fz * c);
+  fxi = fsx + af.buoyancy * s - ax.unsprung_mass * g * s;
+  fzi = fsz - af.buoyancy * c + ax.unsprung_mass * g * c;
+  af.suspension = spring_force(ax.suspension, zi) - damper_force(ax.suspension, zdi);  // eq. 27
+  return af;
+}
+
+double VehicleModel::axle_static_residual(const BankProfile& bank, const double* y, int i) const {
+  const double th = y[StateLayout::theta];
+  double fxi = 0.0, fzi = 0.0;
+  const AxleForces af = axle_forces(bank, rest_, i, y, std::sin(th), std::cos(th), fxi, fzi);
+  return fzi + af.suspension;
+}
+
+void VehicleModel::evaluate(const BankProfile& bank, const DiscreteState& discrete,
+                            const double* y, double* dy, double* residual,
+                            Diagnostics* diag) const {
+  const Vehicle& veh = in_.vehicle;
+  const int na = layout_.n_axles;
+  const double g = in_.numerics.gravity;
+  const double u = y[StateLayout::u], w = y[StateLayout::w], Q = y[StateLayout::q];
+  const double qw = y[StateLayout::qw];
+  const double zcg = y[StateLayout::z], th = y[StateLayout::theta];
+  const double s = std::sin(th), c = std::cos(th);
+  const bool statics = residual != nullptr;
+
+  // Drivetrain (eqs. 23-24); at rest (statics) no torque is applied.
+  const int gear = discrete.gear;
+  const double t_w = statics ? 0.0 : wheel_torque(veh.drivetrain, gear, qw);
+
+  // Body buoyancy, boxes (eqs. 28-38): force rho g A w upward (bank -z'), i.e. (F s, -F c)
+  // in the vehicle frame, at the centroid (x_FB, z_FB).
+  double fb_total = 0.0, fb_moment = 0.0;
+  for (const BodyBox& box : veh.boxes) {
+    const BoxBuoyancy bb = clip_box(box, zcg, th);
+    const double f = rho_g_ * bb.area * box.width;
+    fb_total += f;
+    fb_moment += f * (bb.zc * s + bb.xc * c);  // z F_x - x F_z with F = (f s, -f c)
+  }
+  double fx_body = veh.body_mass * (-g * s) + fb_total * s;
+  const double fz_body = veh.body_mass * g * c - fb_total * c;
+  if (veh.hull_drag.drag_coefficient > 0.0 && full_body_buoyancy_ > 0.0) {
+    // Optional hull drag (MODEL-NOTES 2.14), scaled by the immersed fraction of the boxes.
+    const double immersed = fb_total / full_body_buoyancy_;
+    fx_body -= 0.5 * in_.numerics.water_density * veh.hull_drag.drag_coefficient *
+               veh.hull_drag.frontal_area * u * std::abs(u) * immersed;
+  }
+
+  // Per-axle forces.
+  double sum_fx = 0.0;        // external x forces on the axles
+  double sum_d = 0.0;         // sum D_i
+  double sum_dx = 0.0;        // sum D_i x_i
+  double sum_zfx = 0.0;       // sum z_i F_xi
+  double sum_mz = 0.0;        // Mbar_u = sum M_ui z_i
+  double sum_mzz = 0.0;       // sum M_ui z_i^2
+  double sum_inert_x = 0.0;   // sum M_ui (w Q + 2 Q zdot_i - x_i Q^2)
+  double sum_inert_q = 0.0;   // sum M_ui z_i (w Q + 2 Q zdot_i - x_i Q^2)
+  double spin_resist = 0.0;   // sum over wheels of (T_tau + D_w)
+  for (int i = 0; i < na; ++i) {
+    const Axle& ax = veh.axles[i];
+    const double xi = ax.x, zi = y[layout_.zi(i)], zdi = y[layout_.zdi(i)];
+    double fxi = 0.0, fzi = 0.0;
+    const AxleForces af = axle_forces(bank, discrete, i, y, s, c, fxi, fzi);
+    const double d = af.suspension;
+    sum_fx += fxi;
+    sum_d += d;
+    sum_dx += d * xi;
+    sum_zfx += zi * fxi;
+    const double m = ax.unsprung_mass;
+    sum_mz += m * zi;
+    sum_mzz += m * zi * zi;
+    const double inert = w * Q + 2.0 * Q * zdi - xi * Q * Q;  // a_xi without udot, Qdot (eq. 40)
+    sum_inert_x += m * inert;
+    sum_inert_q += m * zi * inert;
+    spin_resist += ax.wheel.count * af.soil.shear_moment + af.spin_drag;
+
+    if (statics) residual[2 + i] = fzi + d;  // axle heave balance (eq. 48 at rest)
+    if (dy) dy[layout_.zdi(i)] = fzi + d;    // completed below (needs wdot, Qdot)
+    if (diag) diag->axles[i] = af;
+  }
+  if (diag) {
+    diag->engine_speed = engine_speed(veh.drivetrain, gear, qw);
+    diag->wheel_torque = t_w;
+    diag->body_buoyancy = fb_total;
+  }
+
+  const double fz_heave = fz_body - sum_d;                 // eq. 44 right side less M_s u Q
+  const double g_y = sum_dx + sum_zfx + fb_moment + t_w;  // applied pitch moment (eq. 45)
+  if (statics) {
+    residual[0] = fz_heave;
+    residual[1] = g_y;
+    return;
+  }
+  if (!dy) return;  // diagnostics only
+
+  const double ms = veh.body_mass;
+  const double mtot = total_mass_;
+  // Surge (eqs. 41-42) and pitch (eq. 46, with the sign of its 2 Q M_ui z_i zdot_i term as in
+  // eq. 51) as a 2x2 system in (udot, Qdot); heave decouples (eqs. 44, 61).
+  const double r_x = fx_body + sum_fx - ms * w * Q - sum_inert_x;
+  const double r_q = g_y - sum_inert_q;
+  const double i_y = veh.body_pitch_inertia + sum_mzz;
+  const double det = mtot * i_y - sum_mz * sum_mz;          // Mbar (eq. 58)
+  const double udot = (i_y * r_x - sum_mz * r_q) / det;      // eq. 60
+  const double qdot = (mtot * r_q - sum_mz * r_x) / det;     // eq. 62
+  const double wdot = fz_heave / ms + u * Q;                 // eq. 61
+
+  dy[StateLayout::u] = udot;
+  dy[StateLayout::w] = wdot;
+  dy[StateLayout::q] = qdot;
+  dy[StateLayout::qw] = (t_w - spin_resist) / spin_inertia(veh, gear);  // eq. 47
+  dy[StateLayout::x] = u * c + w * s;                                   // eq. 49
+  dy[StateLayout::z] = -u * s + w * c;                                  // eq. 50
+  dy[StateLayout::theta] = Q;
+  for (int i = 0; i < na; ++i) {
+    const Axle& ax = veh.axles[i];
+    const double zi = y[layout_.zi(i)];
+    dy[layout_.zi(i)] = y[layout_.zdi(i)];  // eq. 63
+    // eq. 64 with the body's acceleration terms (MODEL-NOTES 2.19).
+    dy[layout_.zdi(i)] = dy[layout_.zdi(i)] / ax.unsprung_mass - wdot + ax.x * qdot + Q * u + Q * Q * zi;
+  }
+}
+
+}  // namespace egress
