@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   app.add_option("run", run_file, "run file (JSON)")->required();
   app.add_option("--out", out_dir, "output folder (default results/<run name>/)");
   app.add_option("--set", overrides, "PATH=VALUE: JSON Pointer into the resolved run, e.g. /bank/parametric/slope_deg=25")
-      ->take_all();
+      ->allow_extra_args(false);  // one PATH=VALUE per --set, so options may precede the run file
   app.set_version_flag("--version", std::string("egress-sim ") + egress::kVersion + " (" + egress::kGitCommit + ")");
   try {
     app.parse(argc, argv);

@@ -98,7 +98,7 @@ Numerics read_numerics(const json& node, const std::string& pointer, Problems& p
   n.soil_quadrature_points =
       static_cast<int>(r.integer_or("soil_quadrature_points", 12, IntRange::closed(2, 64)));
   n.slip_speed_floor = r.number_or("slip_speed_floor_m_s", 0.05, positive);
-  n.loading_arc_speed = r.number_or("loading_arc_speed_m_s", 0.02, positive);
+  n.loading_arc_speed = r.number_or("loading_arc_speed_m_s", 0.2, positive);
   n.rut_recovery = r.number_or("rut_recovery_fraction", 0.0, Range::closed(0, 0.5));
   n.gravity = r.number_or("gravity_m_s2", 9.80665, positive);
   n.water_density = r.number_or("water_density_kg_m3", 1000.0, positive);

@@ -78,19 +78,35 @@ BankProfile::BankProfile(const Bank& bank, double grid_spacing) : dx_(grid_spaci
   current_ = original_;
 }
 
-double BankProfile::interp(const std::vector<double>& z, double x) const {
+double BankProfile::interp(const std::vector<double>& z, double x, double* slope) const {
   const double s = (x - x0_) / dx_;
   const int last = static_cast<int>(z.size()) - 1;
-  if (s <= 0.0) return z.front();
-  if (s >= last) return z.back();
-  const int k = static_cast<int>(s);
+  if (s <= 0.0 || s >= last) {  // level beyond the ends
+    if (slope) *slope = 0.0;
+    return s <= 0.0 ? z.front() : z.back();
+  }
+  const int k = std::min(static_cast<int>(s), last - 1);
   const double f = s - k;
-  return z[k] + f * (z[k + 1] - z[k]);
+  // Central-difference node slopes (one-sided at the ends), per grid spacing.
+  const double m0 = k > 0 ? 0.5 * (z[k + 1] - z[k - 1]) : z[k + 1] - z[k];
+  const double m1 = k + 1 < last ? 0.5 * (z[k + 2] - z[k]) : z[k + 1] - z[k];
+  const double f2 = f * f, f3 = f2 * f;
+  if (slope) {
+    *slope = ((6 * f2 - 6 * f) * z[k] + (3 * f2 - 4 * f + 1) * m0 + (-6 * f2 + 6 * f) * z[k + 1] +
+              (3 * f2 - 2 * f) * m1) / dx_;
+  }
+  return (2 * f3 - 3 * f2 + 1) * z[k] + (f3 - 2 * f2 + f) * m0 + (-2 * f3 + 3 * f2) * z[k + 1] +
+         (f3 - f2) * m1;
 }
 
 void BankProfile::index_range(double xa, double xb, int& lo, int& hi) const {
   lo = std::max(0, static_cast<int>(std::ceil((xa - x0_) / dx_)));
   hi = std::min(size() - 1, static_cast<int>(std::floor((xb - x0_) / dx_)));
+  // (x - x0) / dx is not exactly k at grid points: correct the guesses against x_at itself.
+  while (lo > 0 && x_at(lo - 1) >= xa) --lo;
+  while (lo < size() && x_at(lo) < xa) ++lo;
+  while (hi < size() - 1 && x_at(hi + 1) <= xb) ++hi;
+  while (hi >= 0 && x_at(hi) > xb) --hi;
 }
 
 int BankProfile::zone_at(double x) const {

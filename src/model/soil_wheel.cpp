@@ -15,25 +15,28 @@ struct Interval {
   double lo, hi;
 };
 
-// Root X in [xa, xb] of sqrt(r^2 - X^2) = a + m X (rim meets the straight bank piece
-// through (xa, za), (xb, zb); z measured from the wheel centre, down positive).
-double rim_bank_crossing(double xa, double ga, double za, double xb, double gb, double zb,
-                         double r) {
-  const double width = xb - xa;
-  const double linear = xa + ga * width / (ga - gb);  // fallback: linear in the gap
-  if (width <= 0.0) return xa;
-  const double m = (zb - za) / width;
-  const double a = za - m * xa;
-  const double p = 1.0 + m * m;
-  const double disc = r * r * p - a * a;
-  if (disc < 0.0) return linear;
-  const double sq = std::sqrt(disc);
-  const double tol = 1e-12 * (r + std::abs(xa) + std::abs(xb));
-  for (const double root : {(-a * m + sq) / p, (-a * m - sq) / p}) {
-    if (root >= xa - tol && root <= xb + tol && a + m * root >= -tol)
-      return std::clamp(root, xa, xb);
+// Root X in [xa, xb] of g(X) = sqrt(r^2 - X^2) - (z(xc + X) - zc), the rim meeting the
+// profile, given g(xa) = ga and g(xb) = gb of opposite signs. Safeguarded Newton on the C1
+// profile, started from the secant root; ends within 1e-12 m.
+double rim_bank_crossing(const BankProfile& bank, bool current, double xc, double zc, double r,
+                         double xa, double ga, double xb, double gb) {
+  if (xb <= xa) return xa;
+  double lo = xa, hi = xb, glo = ga;
+  double x = xa + ga * (xb - xa) / (ga - gb);
+  for (int it = 0; it < 30; ++it) {
+    double slope = 0.0;
+    const double root = std::sqrt(std::max(0.0, r * r - x * x));
+    const double g = root - (bank.z_and_slope(current, xc + x, slope) - zc);
+    if (g == 0.0) return x;
+    if ((g > 0.0) == (glo > 0.0)) { lo = x; glo = g; } else { hi = x; }
+    if (hi - lo < 1e-12) break;
+    const double dg = (root > 1e-12 ? -x / root : 0.0) - slope;
+    double next = dg != 0.0 ? x - g / dg : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - x) < 1e-13) { x = next; break; }
+    x = next;
   }
-  return linear;
+  return x;
 }
 
 }  // namespace
@@ -103,15 +106,14 @@ int contact_runs(const BankProfile& bank, bool current, double xc, double zc, do
   int runs = 0;
   // Samples: the left edge of the rim's span, the grid points inside it, the right edge.
   double x_prev = -r;
-  double z_prev = (current ? bank.current_z(xc - r) : bank.original_z(xc - r)) - zc;
-  double g_prev = -z_prev;  // sqrt(r^2 - r^2) = 0 at the edge
+  double g_prev = zc - (current ? bank.current_z(xc - r) : bank.original_z(xc - r));  // rim at X = -r is at zc
   bool in_run = g_prev > 0.0;
   if (in_run) run_lo[runs] = -r;
   auto visit = [&](double x, double zrel) {
     const double g = std::sqrt(std::max(0.0, r2 - x * x)) - zrel;  // > 0: bank above the rim
     const bool inside = g > 0.0;
     if (inside != in_run) {
-      const double cross = rim_bank_crossing(x_prev, g_prev, z_prev, x, g, zrel, r);
+      const double cross = rim_bank_crossing(bank, current, xc, zc, r, x_prev, g_prev, x, g);
       if (inside) {
         if (runs < max_runs) run_lo[runs] = cross;
       } else {
@@ -125,7 +127,6 @@ int contact_runs(const BankProfile& bank, bool current, double xc, double zc, do
       in_run = inside;
     }
     x_prev = x;
-    z_prev = zrel;
     g_prev = g;
   };
   const double x0 = bank.x0(), dx = bank.dx();
@@ -170,120 +171,161 @@ WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, dou
   }
   if (n_cur == 0 || n_org == 0) return out;
 
-  // Patch: envelope of the current runs clipped to the loading arc (beta = asin(X / r)).
   const ArcSet arc = loading_arc(psi);
-  auto clipped_envelope = [&](const double* lo, const double* hi, int n, Interval& env) {
-    bool any = false;
-    for (int i = 0; i < n; ++i) {
-      const double b_lo = std::asin(std::clamp(lo[i] / r, -1.0, 1.0));
-      const double b_hi = std::asin(std::clamp(hi[i] / r, -1.0, 1.0));
-      for (int a = 0; a < arc.count; ++a) {
-        const double c_lo = std::max(b_lo, arc.lo[a]);
-        const double c_hi = std::min(b_hi, arc.hi[a]);
-        if (c_hi > c_lo) {
-          env.lo = any ? std::min(env.lo, c_lo) : c_lo;
-          env.hi = any ? std::max(env.hi, c_hi) : c_hi;
-          any = true;
-        }
+  const bool at_rest = std::isnan(psi);
+  auto to_beta = [r](double x) { return std::asin(std::clamp(x / r, -1.0, 1.0)); };
+
+  // Original runs: the ground chord of each (theta_G, eq. 4, fig. 8) and its part inside the
+  // loading arc (for the pre-compaction shape, fig. 6).
+  struct Chord {
+    double lo, hi;          // beta interval of the original run
+    double arc_lo, arc_hi;  // hull of its parts inside the loading arc (arc_hi < arc_lo: none)
+    double theta_g, px, pz; // chord slope and its entry point
+  };
+  Chord chords[kMaxRuns];
+  for (int m = 0; m < n_org; ++m) {
+    Chord& ch = chords[m];
+    ch.lo = to_beta(org_lo[m]);
+    ch.hi = to_beta(org_hi[m]);
+    ch.arc_lo = 1.0;
+    ch.arc_hi = -1.0;
+    for (int a = 0; a < arc.count; ++a) {
+      const double lo = std::max(ch.lo, arc.lo[a]), hi = std::min(ch.hi, arc.hi[a]);
+      if (hi > lo) {
+        ch.arc_lo = ch.arc_hi < ch.arc_lo ? lo : std::min(ch.arc_lo, lo);
+        ch.arc_hi = std::max(ch.arc_hi, hi);
       }
     }
-    return any;
-  };
-  Interval patch{0.0, 0.0};
-  if (!clipped_envelope(cur_lo, cur_hi, n_cur, patch)) return out;
-  Interval shape = patch;  // stress shape: hull of the patch and the original contact (fig. 6)
-  Interval org_arc{0.0, 0.0};
-  if (clipped_envelope(org_lo, org_hi, n_org, org_arc)) {
-    shape.lo = std::min(shape.lo, org_arc.lo);
-    shape.hi = std::max(shape.hi, org_arc.hi);
-  }
-
-  // Ground chord through the original bank's exit and entry points: theta_G (eq. 4, fig. 8).
-  const double b20 = std::asin(std::clamp(org_lo[0] / r, -1.0, 1.0));
-  const double b10 = std::asin(std::clamp(org_hi[n_org - 1] / r, -1.0, 1.0));
-  const double p20x = xc + r * std::sin(b20), p20z = zc + r * std::cos(b20);
-  const double p10x = xc + r * std::sin(b10), p10z = zc + r * std::cos(b10);
-  double theta_g = 0.0;
-  if (p10x - p20x > 1e-9 * r) {
-    theta_g = std::atan2(-(p10z - p20z), p10x - p20x);
-  } else {
-    const double h = bank.dx();
-    theta_g = std::atan2(-(bank.original_z(xc + h) - bank.original_z(xc - h)), 2.0 * h);
-  }
-  const double ngx = std::sin(theta_g), ngz = std::cos(theta_g);  // ground normal, into soil
-  const double tgx = std::cos(theta_g), tgz = -std::sin(theta_g); // ground tangent, forward
-
-  // Sinkage at the middle of the stress shape, normal to the chord (eq. 4).
-  const double beta_m = 0.5 * (shape.lo + shape.hi);
-  const double z_m = std::max(
-      0.0, (xc + r * std::sin(beta_m) - p10x) * ngx + (zc + r * std::cos(beta_m) - p10z) * ngz);
-
-  // Rolling direction: reverse rolling is the mirror image (x' -> -x', beta -> -beta).
-  const double u_g = vx * tgx + vz * tgz;
-  const double dir = (q_w > 0.0 || (q_w == 0.0 && u_g >= 0.0)) ? 1.0 : -1.0;
-  const double v_rim = dir * r * q_w;
-  // Slip saturates at +-1 (full spin, full skid): MODEL-NOTES 2.4 regularisation.
-  const double slip = std::clamp(regularised_slip(v_rim, dir * u_g, settings.slip_speed_floor), -1.0, 1.0);
-  const double theta_gm = dir * theta_g;
-  const double s_lo = dir > 0 ? shape.lo : -shape.hi, s_hi = dir > 0 ? shape.hi : -shape.lo;
-  const double p_lo = dir > 0 ? patch.lo : -patch.hi, p_hi = dir > 0 ? patch.hi : -patch.lo;
-  const double entry = p_hi;  // points enter the patch at its leading end (eq. 6: gamma_1)
-  const double shape_w = s_hi - s_lo;
-  const double shape_k = shape_w > 0.0 ? 4.0 / (shape_w * shape_w) : 0.0;  // eq. 2
-  const double sin_entry = std::sin(entry - theta_gm);
-
-  // Split the patch where it crosses soil-zone boundaries (MODEL-NOTES 2.7): each part is
-  // integrated with its own soil, so forces stay continuous as a boundary passes.
-  double cuts[16];
-  int n_cuts = 0;
-  cuts[n_cuts++] = p_lo;
-  const auto& zones = bank.zones();
-  for (std::size_t i = 0; i + 1 < zones.size() && n_cuts < 15; ++i) {
-    const double xr = (zones[i].end_x - xc) / r;
-    if (xr > -1.0 && xr < 1.0) {
-      const double b = dir * std::asin(xr);
-      if (b > p_lo && b < p_hi) cuts[n_cuts++] = b;
+    const double p2x = xc + r * std::sin(ch.lo), p2z = zc + r * std::cos(ch.lo);
+    ch.px = xc + r * std::sin(ch.hi);
+    ch.pz = zc + r * std::cos(ch.hi);
+    if (ch.px - p2x > 1e-9 * r) {
+      ch.theta_g = std::atan2(-(ch.pz - p2z), ch.px - p2x);
+    } else {  // a run of zero length: the slope of the original profile there
+      const double h = bank.dx(), xm = 0.5 * (ch.px + p2x);
+      ch.theta_g = std::atan2(-(bank.original_z(xm + h) - bank.original_z(xm - h)), 2.0 * h);
     }
   }
-  for (int i = 2; i < n_cuts; ++i)  // insertion sort of the few interior cuts
-    for (int k = i; k > 1 && cuts[k - 1] > cuts[k]; --k) std::swap(cuts[k - 1], cuts[k]);
-  cuts[n_cuts++] = p_hi;
 
-  double fx = 0.0, fz = 0.0, moment = 0.0;
+  // Each current run inside the loading arc is a contact patch [beta_2, beta_1] (eqs. 8-12).
+  // The report takes one patch from the first to the last interference point; with ruts and
+  // toes that envelope jumps whenever a second contact appears (the rim re-touching its rut,
+  // the front wheel reaching the ramp) and the force jumps with it. Patches integrated one by
+  // one carry zero force when they are born with zero width: the force stays continuous.
+  const auto& zones = bank.zones();
   const double bw = wheel.width;
   const int npts = static_cast<int>(rule.nodes.size());
-  for (int part = 0; part + 1 < n_cuts; ++part) {
-    const double a = cuts[part], b = cuts[part + 1];
-    const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
-    const Soil& soil = zones[bank.zone_at(xc + dir * r * std::sin(mid))].soil;
-    const double sigma_max = (soil.kc / bw + soil.kphi) * std::pow(z_m, soil.n);  // eq. 3
-    const double tan_phi = std::tan(soil.friction_angle);
-    const double inv_k = 1.0 / soil.shear_modulus_k;
-    for (int q = 0; q < npts; ++q) {
-      const double beta = mid + half * rule.nodes[q];
-      const double w = half * rule.weights[q];
-      const double sigma = std::max(0.0, sigma_max * shape_k * (beta - s_lo) * (s_hi - beta));  // eq. 1
-      const double j = r * ((entry - beta) - (1.0 - slip) * (sin_entry - std::sin(beta - theta_gm)));  // eq. 6
-      const double tau = (soil.cohesion + sigma * tan_phi) *
-                         std::copysign(1.0 - std::exp(-std::abs(j) * inv_k), j);  // eq. 5
-      const double sb = std::sin(beta), cb = std::cos(beta);
-      // Normal stress pushes the rim inward (-n), shear drives it along t = (cos, -sin).
-      fx += w * (-sigma * sb + tau * cb);  // eqs. 8, 10
-      fz += w * (-sigma * cb - tau * sb);  // eqs. 9, 11
-      moment += w * tau;                   // eq. 12
+  double fx_sum = 0.0, fz_sum = 0.0, moment_sum = 0.0, best_normal = -1.0;
+  for (int k = 0; k < n_cur; ++k) {
+    const double c_lo = to_beta(cur_lo[k]), c_hi = to_beta(cur_hi[k]);
+    for (int a = 0; a < arc.count; ++a) {
+      const double p_lo0 = std::max(c_lo, arc.lo[a]), p_hi0 = std::min(c_hi, arc.hi[a]);
+      if (!(p_hi0 > p_lo0)) continue;
+      // The original run holding this patch (the current bank lies below the original).
+      const double mid0 = 0.5 * (p_lo0 + p_hi0);
+      int m = 0;
+      for (int q = 0; q < n_org; ++q) {
+        const double dist = std::max(chords[q].lo - mid0, mid0 - chords[q].hi);
+        const double best = std::max(chords[m].lo - mid0, mid0 - chords[m].hi);
+        if (dist < best) m = q;
+      }
+      const Chord& ch = chords[m];
+      // Stress shape: from the patch exit to the original entry inside the arc (fig. 6).
+      double sh_lo = p_lo0, sh_hi = p_hi0;
+      if (ch.arc_hi > ch.arc_lo) {
+        sh_lo = std::min(sh_lo, ch.arc_lo);
+        sh_hi = std::max(sh_hi, ch.arc_hi);
+      }
+      const double theta_g = ch.theta_g;
+      const double ngx = std::sin(theta_g), ngz = std::cos(theta_g);   // ground normal, into soil
+      const double tgx = std::cos(theta_g), tgz = -std::sin(theta_g);  // ground tangent, forward
+      // Sinkage at the middle of the stress shape, normal to the chord (eq. 4).
+      const double beta_m = 0.5 * (sh_lo + sh_hi);
+      const double z_m = std::max(0.0, (xc + r * std::sin(beta_m) - ch.px) * ngx +
+                                           (zc + r * std::cos(beta_m) - ch.pz) * ngz);
+
+      // Rolling direction: reverse rolling is the mirror image (x' -> -x', beta -> -beta).
+      const double u_g = vx * tgx + vz * tgz;
+      const double dir = (q_w > 0.0 || (q_w == 0.0 && u_g >= 0.0)) ? 1.0 : -1.0;
+      // Slip saturates at +-1 (full spin, full skid): MODEL-NOTES 2.4 regularisation.
+      const double slip = std::clamp(
+          regularised_slip(dir * r * q_w, dir * u_g, settings.slip_speed_floor), -1.0, 1.0);
+      const double theta_gm = dir * theta_g;
+      const double s_lo = dir > 0 ? sh_lo : -sh_hi, s_hi = dir > 0 ? sh_hi : -sh_lo;
+      const double p_lo = dir > 0 ? p_lo0 : -p_hi0, p_hi = dir > 0 ? p_hi0 : -p_lo0;
+      const double entry = p_hi;  // points enter the patch at its leading end (eq. 6: gamma_1)
+      const double shape_w = s_hi - s_lo;
+      const double shape_k = shape_w > 0.0 ? 4.0 / (shape_w * shape_w) : 0.0;  // eq. 2
+      const double sin_entry = std::sin(entry - theta_gm);
+
+      // Split where the patch crosses soil-zone boundaries (MODEL-NOTES 2.7): each part is
+      // integrated with its own soil, so the forces stay continuous as a boundary passes.
+      double cuts[16];
+      int n_cuts = 0;
+      cuts[n_cuts++] = p_lo;
+      for (std::size_t i = 0; i + 1 < zones.size() && n_cuts < 15; ++i) {
+        const double xr = (zones[i].end_x - xc) / r;
+        if (xr > -1.0 && xr < 1.0) {
+          const double b = dir * std::asin(xr);
+          if (b > p_lo && b < p_hi) cuts[n_cuts++] = b;
+        }
+      }
+      for (int i = 2; i < n_cuts; ++i)  // insertion sort of the few interior cuts
+        for (int q = i; q > 1 && cuts[q - 1] > cuts[q]; --q) std::swap(cuts[q - 1], cuts[q]);
+      cuts[n_cuts++] = p_hi;
+
+      double fx = 0.0, fz = 0.0, moment = 0.0;
+      for (int part = 0; part + 1 < n_cuts; ++part) {
+        const double lo = cuts[part], hi = cuts[part + 1];
+        const double half = 0.5 * (hi - lo), mid = 0.5 * (lo + hi);
+        const Soil& soil = zones[bank.zone_at(xc + dir * r * std::sin(mid))].soil;
+        const double sigma_max = (soil.kc / bw + soil.kphi) * std::pow(z_m, soil.n);  // eq. 3
+        const double tan_phi = std::tan(soil.friction_angle);
+        const double inv_k = 1.0 / soil.shear_modulus_k;
+        const double cos_g = std::cos(theta_gm), sin_g = std::sin(theta_gm);
+        for (int q = 0; q < npts; ++q) {
+          const double beta = mid + half * rule.nodes[q];
+          const double w = half * rule.weights[q];
+          const double sb = std::sin(beta), cb = std::cos(beta);
+          const double sigma = std::max(0.0, sigma_max * shape_k * (beta - s_lo) * (s_hi - beta));  // eq. 1
+          const double sin_rel = sb * cos_g - cb * sin_g;  // sin(beta - theta_G)
+          const double j = r * ((entry - beta) - (1.0 - slip) * (sin_entry - sin_rel));  // eq. 6
+          // At rest (static equilibrium) nothing has moved: no shear displacement, no shear.
+          const double tau = at_rest ? 0.0
+                                     : (soil.cohesion + sigma * tan_phi) *
+                                           std::copysign(1.0 - std::exp(-std::abs(j) * inv_k), j);  // eq. 5
+          // Normal stress pushes the rim inward (-n), shear drives it along t = (cos, -sin).
+          fx += w * (-sigma * sb + tau * cb);  // eqs. 8, 10
+          fz += w * (-sigma * cb - tau * sb);  // eqs. 9, 11
+          moment += w * tau;                   // eq. 12
+        }
+      }
+      fx *= dir * bw * r;
+      fz *= bw * r;
+      fx_sum += fx;
+      fz_sum += fz;
+      moment_sum += dir * bw * r * r * moment;
+      // Outputs describe the patch carrying the largest normal force.
+      const double normal = -(fx * ngx + fz * ngz);
+      if (normal > best_normal) {
+        best_normal = normal;
+        out.slip = dir * slip;
+        out.ground_slope = theta_g;
+        out.sinkage = std::max(0.0, (xc - ch.px) * ngx + (zc - ch.pz) * ngz + r);
+        out.beta_exit = p_lo0;
+        out.beta_entry = p_hi0;
+        out.normal_force = 0.0;  // summed below over all patches
+      }
+      out.contact = true;
     }
   }
-  out.contact = true;
-  out.fx = dir * bw * r * fx;
-  out.fz = bw * r * fz;
-  out.shear_moment = dir * bw * r * r * moment;
-  out.slip = dir * slip;
-  out.ground_slope = theta_g;
-  out.sinkage = std::max(0.0, (xc - p10x) * ngx + (zc - p10z) * ngz + r);
+  if (!out.contact) return out;
+  out.fx = fx_sum;
+  out.fz = fz_sum;
+  out.shear_moment = moment_sum;
+  const double ngx = std::sin(out.ground_slope), ngz = std::cos(out.ground_slope);
   out.normal_force = -(out.fx * ngx + out.fz * ngz);
-  out.thrust = out.fx * tgx + out.fz * tgz;
-  out.beta_exit = patch.lo;
-  out.beta_entry = patch.hi;
+  out.thrust = out.fx * ngz - out.fz * ngx;
   return out;
 }
 
@@ -293,23 +335,35 @@ bool rut_bank(BankProfile& bank, const Wheel& wheel, double xc, double zc, doubl
   const ArcSet arc = loading_arc(psi);
   int lo = 0, hi = -1;
   bank.index_range(xc - r, xc + r, lo, hi);
+  // The profile between two grid points depends on the four points around them (C1 cubic):
+  // leave the points within 2.5 spacings of an arc edge untouched until they are clear of it
+  // (MODEL-NOTES 2.18), so that the patch, clipped at the edge, is exactly what it was.
+  double edges[4];
+  int n_edges = 0;
+  for (int a = 0; a < arc.count; ++a) {
+    edges[n_edges++] = xc + r * std::sin(arc.lo[a]);
+    edges[n_edges++] = xc + r * std::sin(arc.hi[a]);
+  }
+  const double guard = 2.5 * bank.dx();
   std::vector<double>& cur = bank.current_mutable();
   const std::vector<double>& org = bank.original();
   bool changed = false;
   for (int k = lo; k <= hi; ++k) {
-    const double x = bank.x_at(k) - xc;
+    const double xk = bank.x_at(k);
+    const double x = xk - xc;
     const double z_rim = zc + std::sqrt(std::max(0.0, r * r - x * x));
     if (cur[k] >= z_rim) continue;  // bank already at or below the rim
     const double beta = std::asin(std::clamp(x / r, -1.0, 1.0));
-    bool loading = false;
-    for (int a = 0; a < arc.count; ++a) loading |= beta >= arc.lo[a] && beta <= arc.hi[a];
-    if (loading) continue;  // soil still under load: rutting it would make the force jump
+    bool keep = false;
+    for (int a = 0; a < arc.count; ++a) keep |= beta >= arc.lo[a] && beta <= arc.hi[a];
+    for (int e = 0; e < n_edges; ++e) keep |= std::abs(xk - edges[e]) <= guard;
+    if (keep) continue;  // soil under load, or next to it: rutting it would move the force
     const double target = z_rim - recovery * (z_rim - org[k]);
     if (target > cur[k]) {
       cur[k] = target;
       changed = true;
-      bank.rut_lo = std::min(bank.rut_lo, bank.x_at(k));
-      bank.rut_hi = std::max(bank.rut_hi, bank.x_at(k));
+      bank.rut_lo = std::min(bank.rut_lo, xk);
+      bank.rut_hi = std::max(bank.rut_hi, xk);
     }
   }
   return changed;

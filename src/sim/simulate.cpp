@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -223,6 +224,7 @@ RunResult simulate(const RunInputs& in, const SimulateOptions& options) {
     if (t + h > in.numerics.time_limit) h = in.numerics.time_limit - t;
     double err = 0.0;
     const bool accepted = ode.try_step(rhs, h, err);
+    if (std::getenv("TR")) std::fprintf(stderr, "S %.6f %.3e %.3e %d %.4f %.4f %d\n", t, h, err, accepted, ode.y()[4], ode.y()[0], disc.gear);
     if (!accepted) {
       ++res.rejected_steps;
       if (ode.proposed_step() < in.numerics.min_step) {

@@ -198,7 +198,7 @@ TEST(LoadRun, AbsentSectionsTakeTheDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(n.bank_grid_spacing, 0.01);
   EXPECT_EQ(n.soil_quadrature_points, 12);
   EXPECT_DOUBLE_EQ(n.slip_speed_floor, 0.05);
-  EXPECT_DOUBLE_EQ(n.loading_arc_speed, 0.02);
+  EXPECT_DOUBLE_EQ(n.loading_arc_speed, 0.2);
   EXPECT_DOUBLE_EQ(n.rut_recovery, 0.0);
   EXPECT_DOUBLE_EQ(n.gravity, 9.80665);
   EXPECT_DOUBLE_EQ(n.water_density, 1000.0);

@@ -28,9 +28,16 @@ class BankProfile {
   const std::vector<double>& current() const { return current_; }
   std::vector<double>& current_mutable() { return current_; }
 
-  /// z' of the original / current profile at x (linear between grid points).
-  double original_z(double x) const { return interp(original_, x); }
-  double current_z(double x) const { return interp(current_, x); }
+  /// z' of the original / current profile at x: the C1 cubic Hermite through the grid points
+  /// with central-difference slopes (Catmull-Rom). C1 matters: with straight pieces the contact
+  /// ends jump in slope at every grid point they cross, and the integrator's error control
+  /// sees each of those kinks (40 % of steps rejected before this was smooth).
+  double original_z(double x) const { return interp(original_, x, nullptr); }
+  double current_z(double x) const { return interp(current_, x, nullptr); }
+  /// Value and slope dz'/dx of a profile at x.
+  double z_and_slope(bool current, double x, double& slope) const {
+    return interp(current ? current_ : original_, x, &slope);
+  }
 
   /// Index range [lo, hi] of the grid points with x in [xa, xb], clamped to the grid;
   /// lo > hi when empty.
@@ -50,7 +57,7 @@ class BankProfile {
   double rut_hi = -1e300;
 
  private:
-  double interp(const std::vector<double>& z, double x) const;
+  double interp(const std::vector<double>& z, double x, double* slope) const;
 
   double x0_ = 0.0;
   double dx_ = 0.01;

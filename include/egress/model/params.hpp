@@ -158,7 +158,7 @@ struct Numerics {
   double bank_grid_spacing = 0.01;  ///< [m]
   int soil_quadrature_points = 12;  ///< Gauss-Legendre points per contact arc (per zone part)
   double slip_speed_floor = 0.05;   ///< denominator floor of the regularised slip [m/s]
-  double loading_arc_speed = 0.02;  ///< below this wheel speed the loading direction is held [m/s]
+  double loading_arc_speed = 0.2;   ///< below this wheel speed the loading direction is held [m/s]
   double rut_recovery = 0.0;        ///< elastic recovery, fraction of rut depth [-]
   double gravity = 9.80665;         ///< [m/s^2]
   double water_density = 1000.0;    ///< [kg/m^3]

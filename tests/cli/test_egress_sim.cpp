@@ -1,0 +1,480 @@
+// egress-sim, the program: its files, its stdout, its exit codes and its messages.
+//
+// Contract: egress-sim RUN.json [--out DIR] [--set PATH=VALUE]... writes DIR/summary.json,
+// DIR/history.csv, DIR/bank.csv and DIR/inputs.json and prints the summary on stdout; exit 0
+// when the run completed (whatever its outcome), 2 for invalid input or arguments (stderr
+// names the file and the JSON path), 1 for internal errors; --help and --version exit 0.
+//
+// Each test runs the built executable (EGRESS_SIM_EXE) through the shell in its own temporary
+// folder, with stdout and stderr captured to files. Runs are kept short (2 s of simulated
+// time: tests/cli/data/run_short.json, or --set /simulation/time_limit_s=2); only the
+// determinism test runs the full default run (studies/run.json, well under a second).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path kSource = fs::path(EGRESS_SOURCE_DIR);
+const fs::path kData = kSource / "tests/cli/data";
+const fs::path kDefaultRun = kSource / "studies/run.json";
+
+/// A path as the loader labels it in messages.
+std::string label(const fs::path& p) { return p.lexically_normal().generic_string(); }
+
+/// Single-quoted for the shell.
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+std::string quote(const fs::path& p) { return quote(p.string()); }
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+json read_json(const fs::path& p) { return json::parse(read_text(p)); }
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, sep)) out.push_back(cell);
+  if (!line.empty() && line.back() == sep) out.emplace_back();
+  return out;
+}
+
+Csv read_csv(const fs::path& p) {
+  Csv csv;
+  std::istringstream in(read_text(p));
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    if (first) {
+      csv.header = split(line, ',');
+      first = false;
+    } else {
+      csv.rows.push_back(split(line, ','));
+    }
+  }
+  return csv;
+}
+
+struct Exit {
+  int code = -1;  ///< exit status; -1 if the program did not exit normally
+  std::string out, err;
+};
+
+/// Each test in its own temporary folder, removed afterwards unless the test failed.
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("egress_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (HasFailure()) {
+      std::cerr << "test folder kept: " << dir_ << "\n";
+    } else {
+      std::error_code ec;
+      fs::remove_all(dir_, ec);
+    }
+  }
+
+  /// Runs `egress-sim ARGS` (ARGS already shell-quoted) with the working directory `cwd`
+  /// (default: the test folder).
+  Exit run(const std::string& args, const fs::path& cwd = {}) {
+    const fs::path wd = cwd.empty() ? dir_ : cwd;
+    const std::string n = std::to_string(++calls_);
+    const fs::path out = dir_ / ("stdout" + n + ".txt"), err = dir_ / ("stderr" + n + ".txt");
+    const std::string cmd = "cd " + quote(wd) + " && " + quote(std::string(EGRESS_SIM_EXE)) + " " +
+                            args + " >" + quote(out) + " 2>" + quote(err) + " </dev/null";
+    const int status = std::system(cmd.c_str());
+    Exit e;
+    e.code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+    e.out = read_text(out);
+    e.err = read_text(err);
+    return e;
+  }
+
+  /// A run that must complete: exit 0 and the four files in `out`.
+  Exit run_ok(const std::string& args, const fs::path& out) {
+    Exit e = run(args);
+    EXPECT_EQ(e.code, 0) << "egress-sim " << args << "\nstderr:\n" << e.err;
+    for (const char* f : {"summary.json", "history.csv", "bank.csv", "inputs.json"}) {
+      EXPECT_TRUE(fs::is_regular_file(out / f)) << (out / f);
+    }
+    return e;
+  }
+
+  /// A run that must be refused as invalid: exit 2, nothing on stdout, no output folder.
+  Exit run_invalid(const std::string& args) {
+    const fs::path out = dir_ / "out";
+    Exit e = run(args + " --out " + quote(out));
+    EXPECT_EQ(e.code, 2) << "egress-sim " << args << "\nstderr:\n" << e.err;
+    EXPECT_EQ(e.out, "") << "stdout of a refused run";
+    EXPECT_FALSE(fs::exists(out)) << "a refused run wrote its output folder";
+    EXPECT_NE(e.err, "") << "a refused run must say why on stderr";
+    return e;
+  }
+
+  fs::path dir_;
+  int calls_ = 0;
+};
+
+const std::vector<std::string> kSummaryKeys = {
+    "outcome",       "egress_time_s",  "end_time_s",     "final_x_m",
+    "max_pitch_deg", "min_pitch_deg",  "max_slip",       "max_sinkage_m",
+    "max_engine_rpm", "gear_changes",  "steps",          "derivative_evaluations",
+    "wall_time_s",   "reason"};
+
+const std::set<std::string> kOutcomes = {"egressed", "stuck",        "slid_back",        "capsized",
+                                         "high_centred", "timeout", "numerical_failure"};
+
+/// True if `needles` appear in `hay` in this order (other items may come between).
+bool in_order(const std::vector<std::string>& hay, const std::vector<std::string>& needles,
+              std::string& missing) {
+  std::size_t k = 0;
+  for (const std::string& h : hay) {
+    if (k < needles.size() && h == needles[k]) ++k;
+  }
+  if (k < needles.size()) missing = needles[k];
+  return k == needles.size();
+}
+
+// ---------------------------------------------------------------------------------------------
+// A valid run: the four files, their contents and stdout.
+
+TEST_F(Cli, ShortRunWritesTheFourFilesAndPrintsTheSummary) {
+  const fs::path out = dir_ / "out";
+  const Exit e = run_ok(quote(kData / "run_short.json") + " --out " + quote(out), out);
+  ASSERT_EQ(e.code, 0);
+
+  // summary.json: every key of the contract, types, and stdout is the same JSON.
+  const json summary = read_json(out / "summary.json");
+  ASSERT_TRUE(summary.is_object());
+  for (const std::string& k : kSummaryKeys) EXPECT_TRUE(summary.contains(k)) << "summary lacks " << k;
+  ASSERT_TRUE(summary["outcome"].is_string());
+  EXPECT_TRUE(kOutcomes.count(summary["outcome"].get<std::string>())) << summary["outcome"];
+  EXPECT_TRUE(summary["reason"].is_string());
+  EXPECT_NE(summary["reason"].get<std::string>(), "");
+  if (summary["outcome"] == "egressed") {
+    EXPECT_TRUE(summary["egress_time_s"].is_number());
+  } else {
+    EXPECT_TRUE(summary["egress_time_s"].is_null()) << summary["egress_time_s"];
+  }
+  for (const char* k : {"end_time_s", "final_x_m", "max_pitch_deg", "min_pitch_deg", "max_slip",
+                        "max_sinkage_m", "max_engine_rpm", "wall_time_s"}) {
+    EXPECT_TRUE(summary[k].is_number()) << k << " = " << summary[k];
+  }
+  for (const char* k : {"gear_changes", "steps", "derivative_evaluations"}) {
+    EXPECT_TRUE(summary[k].is_number_integer()) << k << " = " << summary[k];
+  }
+  EXPECT_LE(summary["end_time_s"].get<double>(), 2.0 + 1e-12);
+  EXPECT_GT(summary["steps"].get<long>(), 0);
+  EXPECT_GT(summary["derivative_evaluations"].get<long>(), summary["steps"].get<long>());
+  EXPECT_LE(summary["min_pitch_deg"].get<double>(), summary["max_pitch_deg"].get<double>());
+
+  json printed;
+  ASSERT_NO_THROW(printed = json::parse(e.out)) << "stdout is not JSON:\n" << e.out;
+  EXPECT_EQ(printed, summary) << "stdout and summary.json differ";
+
+  // inputs.json: the resolved run (file references inlined).
+  const json inputs = read_json(out / "inputs.json");
+  ASSERT_TRUE(inputs.is_object());
+  EXPECT_EQ(inputs["name"], "cli_short");
+  ASSERT_TRUE(inputs["vehicle"].is_object());
+  ASSERT_TRUE(inputs["bank"].is_object());
+  ASSERT_TRUE(inputs["driver"].is_object());
+  EXPECT_TRUE(inputs["bank"]["soil_zones"][0]["soil"].is_object());
+  ASSERT_TRUE(inputs["vehicle"]["axles"].is_array());
+  const std::size_t n_axles = inputs["vehicle"]["axles"].size();
+  ASSERT_EQ(n_axles, 2u);
+
+  // history.csv: header, one row per 0.05 s, every row as wide as the header.
+  const Csv h = read_csv(out / "history.csv");
+  std::vector<std::string> wanted = {"t_s",          "x_m",        "elevation_m",
+                                     "pitch_deg",    "surge_speed_m_s", "wheel_speed_rad_s",
+                                     "gear",         "engine_rpm", "wheel_torque_N_m",
+                                     "body_buoyancy_N"};
+  for (std::size_t i = 1; i <= n_axles; ++i) {
+    const std::string a = "axle" + std::to_string(i) + "_";
+    for (const char* c : {"sinkage_m", "slip", "normal_force_N", "thrust_N"}) wanted.push_back(a + c);
+  }
+  std::string missing;
+  EXPECT_TRUE(in_order(h.header, wanted, missing)) << "history.csv header lacks (or misorders) " << missing;
+  ASSERT_FALSE(h.header.empty());
+  EXPECT_EQ(h.header[0], "t_s");
+  const std::set<std::string> unique(h.header.begin(), h.header.end());
+  EXPECT_EQ(unique.size(), h.header.size()) << "duplicate column names";
+
+  // Rows at 0, 0.05, ... up to the end time, and the final state if it falls between.
+  ASSERT_GE(h.rows.size(), 3u);
+  std::vector<double> t;
+  for (std::size_t r = 0; r < h.rows.size(); ++r) {
+    ASSERT_EQ(h.rows[r].size(), h.header.size()) << "row " << r + 1 << " of history.csv";
+    for (std::size_t c = 0; c < h.rows[r].size(); ++c) {
+      EXPECT_NE(h.rows[r][c], "") << "empty cell, row " << r + 1 << " column " << h.header[c];
+    }
+    t.push_back(std::stod(h.rows[r][0]));
+  }
+  EXPECT_EQ(t.front(), 0.0);
+  for (std::size_t r = 1; r + 1 < t.size(); ++r) {
+    EXPECT_NEAR(t[r] - t[r - 1], 0.05, 1e-9) << "rows " << r << " and " << r + 1;
+  }
+  EXPECT_GT(t.back(), t[t.size() - 2]);
+  EXPECT_LE(t.back() - t[t.size() - 2], 0.05 + 1e-9) << "rows missing before the final state";
+  EXPECT_NEAR(t.back(), summary["end_time_s"].get<double>(), 1e-12) << "the last row is the final state";
+  if (summary["outcome"] == "timeout") {
+    EXPECT_NEAR(t.back(), 2.0, 1e-9);
+    EXPECT_EQ(h.rows.size(), 41u) << "0, 0.05, ..., 2 s";
+  }
+
+  // bank.csv: the final bank.
+  const Csv b = read_csv(out / "bank.csv");
+  EXPECT_EQ(b.header, (std::vector<std::string>{"x_m", "original_elevation_m", "current_elevation_m"}));
+  ASSERT_GT(b.rows.size(), 100u);
+  for (std::size_t r = 0; r < b.rows.size(); ++r) ASSERT_EQ(b.rows[r].size(), 3u) << "row " << r + 1;
+
+  // stderr: a one-line note with the outcome.
+  EXPECT_NE(e.err.find(summary["outcome"].get<std::string>()), std::string::npos) << e.err;
+}
+
+TEST_F(Cli, InlineRunIsValid) {
+  // run_inline.json, the base of the bad/*.json fixtures (each breaks one rule of it), must
+  // itself be valid; it is a copy of the presets as they were when it was written, so it is
+  // not compared with them.
+  const fs::path out = dir_ / "out";
+  run_ok(quote(kData / "run_inline.json") + " --out " + quote(out), out);
+  EXPECT_EQ(read_json(out / "inputs.json")["name"], "cli_inline");
+}
+
+TEST_F(Cli, OutFolderIsCreatedWithItsParents) {
+  const fs::path out = dir_ / "deep" / "er" / "out";
+  run_ok(quote(kData / "run_short.json") + " --out " + quote(out), out);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Determinism (issue test 9).
+
+TEST_F(Cli, SameRunTwiceGivesIdenticalFiles) {
+  // The full default run (about 0.6 s in Release when written).
+  const fs::path a = dir_ / "a", b = dir_ / "b";
+  run_ok(quote(kDefaultRun) + " --out " + quote(a), a);
+  run_ok(quote(kDefaultRun) + " --out " + quote(b), b);
+  EXPECT_TRUE(read_text(a / "history.csv") == read_text(b / "history.csv")) << "history.csv differs";
+  EXPECT_TRUE(read_text(a / "bank.csv") == read_text(b / "bank.csv")) << "bank.csv differs";
+  EXPECT_EQ(read_text(a / "inputs.json"), read_text(b / "inputs.json"));
+  json sa = read_json(a / "summary.json"), sb = read_json(b / "summary.json");
+  ASSERT_TRUE(sa.contains("wall_time_s"));
+  sa.erase("wall_time_s");
+  sb.erase("wall_time_s");
+  EXPECT_EQ(sa, sb);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Default output folder.
+
+TEST_F(Cli, DefaultOutputFolderIsResultsRunName) {
+  const Exit e = run(quote(kDefaultRun) + " --set /simulation/time_limit_s=2");
+  ASSERT_EQ(e.code, 0) << e.err;
+  const std::string name = read_json(kDefaultRun)["name"].get<std::string>();
+  const fs::path out = dir_ / "results" / name;
+  for (const char* f : {"summary.json", "history.csv", "bank.csv", "inputs.json"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << (out / f);
+  }
+  EXPECT_EQ(read_json(out / "summary.json"), json::parse(e.out));
+}
+
+// ---------------------------------------------------------------------------------------------
+// --set.
+
+TEST_F(Cli, SetChangesTheRunAndIsRecordedInInputs) {
+  const fs::path base = dir_ / "base", steep = dir_ / "steep";
+  run_ok(quote(kData / "run_short.json") + " --out " + quote(base), base);
+  run_ok(quote(kData / "run_short.json") + " --set /bank/parametric/slope_deg=25 --out " + quote(steep),
+         steep);
+  const json inputs = read_json(steep / "inputs.json");
+  EXPECT_EQ(inputs["bank"]["parametric"]["slope_deg"], 25);
+  EXPECT_EQ(read_json(base / "inputs.json")["bank"]["parametric"]["slope_deg"], 15);
+  EXPECT_NE(read_text(base / "bank.csv"), read_text(steep / "bank.csv")) << "the bank did not change";
+  EXPECT_NE(read_text(base / "history.csv"), read_text(steep / "history.csv")) << "the run did not change";
+}
+
+TEST_F(Cli, RepeatedSetAppliesEveryAssignment) {
+  const fs::path out = dir_ / "out";
+  run_ok(quote(kData / "run_short.json") + " --set /simulation/time_limit_s=1" +
+             " --set /bank/parametric/slope_deg=25 --out " + quote(out),
+         out);
+  const json inputs = read_json(out / "inputs.json");
+  EXPECT_EQ(inputs["simulation"]["time_limit_s"], 1);
+  EXPECT_EQ(inputs["bank"]["parametric"]["slope_deg"], 25);
+  EXPECT_LE(read_json(out / "summary.json")["end_time_s"].get<double>(), 1.0 + 1e-12);
+}
+
+TEST_F(Cli, SetBeforeTheRunFileIsAccepted) {
+  // `egress-sim --help` shows "Usage: egress-sim [OPTIONS] run": options may come first.
+  const fs::path out = dir_ / "out";
+  run_ok("--set /simulation/time_limit_s=1 " + quote(kData / "run_short.json") + " --out " + quote(out), out);
+  if (fs::exists(out / "inputs.json")) {
+    EXPECT_EQ(read_json(out / "inputs.json")["simulation"]["time_limit_s"], 1);
+  }
+}
+
+TEST_F(Cli, SetWithABadPointerExits2NamingThePointer) {
+  {
+    const Exit e = run_invalid(quote(kData / "run_short.json") + " --set /bank/parametrik/slope_deg=25");
+    EXPECT_NE(e.err.find("/bank/parametrik/slope_deg"), std::string::npos) << e.err;
+    EXPECT_NE(e.err.find("--set"), std::string::npos) << e.err;
+    EXPECT_NE(e.err.find("parametric"), std::string::npos) << "no suggestion: " << e.err;
+  }
+  {
+    const Exit e = run_invalid(quote(kData / "run_short.json") + " --set bank/parametric/slope_deg=25");
+    EXPECT_NE(e.err.find("bank/parametric/slope_deg"), std::string::npos) << e.err;
+  }
+  {
+    // A value that breaks a rule of the resolved run.
+    const Exit e = run_invalid(quote(kData / "run_short.json") + " --set /bank/parametric/slope_deg=95");
+    EXPECT_NE(e.err.find("/bank/parametric/slope_deg"), std::string::npos) << e.err;
+    EXPECT_NE(e.err.find("95"), std::string::npos) << e.err;
+  }
+  {
+    const Exit e = run_invalid(quote(kData / "run_short.json") + " --set /bank/parametric/slope_deg");
+    EXPECT_NE(e.err.find("PATH=VALUE"), std::string::npos) << e.err;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input (issue test 10): exit 2, stderr names the file and the JSON path.
+
+class CliBadInput : public Cli {
+ protected:
+  void refused(const std::string& fixture, const std::vector<std::string>& fragments,
+               const std::string& problem_file = "") {
+    const fs::path run_file = kData / "bad" / fixture;
+    const Exit e = run_invalid(quote(run_file));
+    const std::string file = label(problem_file.empty() ? run_file : kData / "bad" / problem_file);
+    EXPECT_NE(e.err.find(file), std::string::npos) << "file " << file << " not named:\n" << e.err;
+    for (const std::string& f : fragments) {
+      EXPECT_NE(e.err.find(f), std::string::npos) << "\"" << f << "\" not in:\n" << e.err;
+    }
+  }
+};
+
+TEST_F(CliBadInput, MissingRunFile) {
+  const fs::path missing = dir_ / "no_such_run.json";
+  const Exit e = run_invalid(quote(missing));
+  EXPECT_NE(e.err.find(label(missing)), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("not found"), std::string::npos) << e.err;
+}
+
+TEST_F(CliBadInput, MalformedJsonNamesTheFileAndLine) {
+  // No comma after "name" on line 3; the parser stops at the next string, line 4.
+  refused("malformed.json", {"malformed JSON", "line 4"});
+}
+
+TEST_F(CliBadInput, WrongType) {
+  refused("mass_string.json", {"/vehicle/body/mass_kg", "\"939\"", "must be a number"});
+}
+
+TEST_F(CliBadInput, NegativeMass) {
+  refused("mass_negative.json", {"/vehicle/body/mass_kg", "-939", "> 0"});
+}
+
+TEST_F(CliBadInput, SoilExponentOutsideZeroTwo) {
+  refused("soil_n.json", {"/bank/soil_zones/0/soil/n", "2.5", "(0, 2)"});
+}
+
+TEST_F(CliBadInput, SoilExponentInAReferencedFileNamesThatFile) {
+  // The problem is reported against the soil file, at the pointer inside it.
+  refused("soil_file.json", {"soil_n_2_5.json: /n:", "2.5", "(0, 2)"}, "soil_n_2_5.json");
+}
+
+TEST_F(CliBadInput, EmptyGearRatios) {
+  refused("empty_gears.json", {"/vehicle/drivetrain/gear_ratios", "at least 1"});
+}
+
+TEST_F(CliBadInput, DownshiftNotBelowUpshift) {
+  refused("downshift.json", {"/driver/downshift_rpm", "3800", "upshift_rpm"});
+}
+
+TEST_F(CliBadInput, UnknownKeyNamesItAndSuggestsTheNearest) {
+  refused("mass_typo.json", {"/vehicle/body/mass_kgg", "unknown key", "did you mean \"mass_kg\""});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Command line.
+
+TEST_F(Cli, UnknownOptionExits2) {
+  const Exit e = run_invalid(quote(kData / "run_short.json") + " --frobnicate");
+  EXPECT_NE(e.err.find("--frobnicate"), std::string::npos) << e.err;
+}
+
+TEST_F(Cli, MissingRunArgumentExits2) {
+  const Exit e = run("");
+  EXPECT_EQ(e.code, 2) << e.err;
+  EXPECT_NE(e.err, "");
+}
+
+TEST_F(Cli, TwoRunFilesExit2) {
+  const Exit e = run_invalid(quote(kData / "run_short.json") + " " + quote(kData / "run_short.json"));
+  (void)e;
+}
+
+TEST_F(Cli, HelpExits0) {
+  const Exit e = run("--help");
+  EXPECT_EQ(e.code, 0) << e.err;
+  EXPECT_NE(e.out.find("egress"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("--set"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("--out"), std::string::npos) << e.out;
+  EXPECT_FALSE(fs::exists(dir_ / "results"));
+}
+
+TEST_F(Cli, VersionExits0) {
+  const Exit e = run("--version");
+  EXPECT_EQ(e.code, 0) << e.err;
+  EXPECT_NE(e.out.find("egress"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("0."), std::string::npos) << "no version number: " << e.out;
+  EXPECT_FALSE(fs::exists(dir_ / "results"));
+}
+
+TEST_F(Cli, UnwritableOutputFolderIsAnErrorNotASuccess) {
+  // --out under a regular file cannot be created: the run must not report success.
+  std::ofstream(dir_ / "a_file") << "x";
+  const Exit e = run(quote(kData / "run_short.json") + " --out " + quote(dir_ / "a_file" / "out"));
+  EXPECT_TRUE(e.code == 1 || e.code == 2) << "exit " << e.code << "\n" << e.err;
+  EXPECT_NE(e.err.find("a_file"), std::string::npos) << e.err;
+}
+
+}  // namespace
