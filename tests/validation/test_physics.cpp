@@ -31,6 +31,20 @@ std::vector<std::string> flat_dry(const std::string& soil) {
           "/bank/soil_zones/0/soil=" + kStudies + "soils/" + soil + ".json", "/initial/x_m=-30"};
 }
 
+// The state vector of a history row (the rows carry every state component).
+std::vector<double> state_from_row(const HistoryRow& r, const StateLayout& L) {
+  std::vector<double> y(L.size(), 0.0);
+  y[StateLayout::u] = r.u;
+  y[StateLayout::w] = r.w;
+  y[StateLayout::q] = r.pitch_rate;
+  y[StateLayout::qw] = r.wheel_speed;
+  y[StateLayout::x] = r.x;
+  y[StateLayout::z] = r.z;
+  y[StateLayout::theta] = r.pitch;
+  for (int i = 0; i < L.n_axles; ++i) y[L.zi(i)] = r.axles[i].suspension_z;  // zdot_i: 0
+  return y;
+}
+
 // ---- Test 3: static equilibrium on firm flat ground ------------------------------------
 TEST(Physics, StaticDeflectionIsAxleLoadOverSpringRate) {
   RunInputs in = load(flat_dry("firm_ground"));
@@ -177,12 +191,7 @@ TEST(Physics, DrivingOffSquatsNoseUpWithPositiveBoundedSlip) {
   BankProfile bank(in.bank, in.numerics.bank_grid_spacing);
   VehicleModel model(in);
   const HistoryRow& r = res.history[res.history.size() / 2];
-  std::vector<double> y(model.layout().size());
-  const StateLayout& L = model.layout();
-  y[StateLayout::u] = r.u; y[StateLayout::w] = r.w; y[StateLayout::q] = r.pitch_rate;
-  y[StateLayout::qw] = r.wheel_speed; y[StateLayout::x] = r.x; y[StateLayout::z] = r.z;
-  y[StateLayout::theta] = r.pitch;
-  for (int i = 0; i < 2; ++i) y[L.zi(i)] = r.axles[i].suspension_z;
+  std::vector<double> y = state_from_row(r, model.layout());
   DiscreteState d;
   d.gear = 1;
   d.held_direction.assign(2, 0.0);
@@ -256,11 +265,7 @@ TEST(Physics, RuttingAfterAStepDoesNotChangeTheForces) {
   int compared = 0;
   for (std::size_t k = 2; k < res.history.size(); k += 5) {
     const HistoryRow& r = res.history[k];
-    std::vector<double> y(L.size()), before(L.size()), after(L.size());
-    y[StateLayout::u] = r.u; y[StateLayout::w] = r.w; y[StateLayout::q] = r.pitch_rate;
-    y[StateLayout::qw] = r.wheel_speed; y[StateLayout::x] = r.x; y[StateLayout::z] = r.z;
-    y[StateLayout::theta] = r.pitch;
-    for (int i = 0; i < 2; ++i) y[L.zi(i)] = r.axles[i].suspension_z;
+    std::vector<double> y = state_from_row(r, L), before(L.size()), after(L.size());
     d.gear = r.gear;
     model.derivatives(bank, d, y.data(), before.data(), &diag);
     bool changed = false;
