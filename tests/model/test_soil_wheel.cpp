@@ -1,0 +1,117 @@
+// Soil-wheel integrals: quadrature convergence (MODEL-NOTES 2.6), soil zones across a patch
+// (2.7), shear sign and the loading arc.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "egress/model/bank.hpp"
+#include "egress/model/soil_wheel.hpp"
+
+namespace egress {
+namespace {
+
+Soil loam() {  // sandy loam LLL 15 % (Wong), SI
+  return Soil{"loam", 0.7, 5270.0, 1515040.0, 1720.0, 29.0 * M_PI / 180.0, 0.025};
+}
+Soil clay() {  // clayey soil Thailand 38 % (Wong), SI
+  return Soil{"clay", 0.5, 13190.0, 692150.0, 4140.0, 13.0 * M_PI / 180.0, 0.025};
+}
+
+// Flat bank at z' = 1 from x = -5 to 5; one zone or two split at `boundary`.
+BankProfile flat(double boundary, double dx = 0.005) {
+  Bank b;
+  b.points_x = {-5.0, -2.0, 2.0, 5.0};
+  b.points_elevation = {-1.0, -1.0, -1.0, -1.0};
+  if (std::isfinite(boundary)) b.zones = {SoilZone{boundary, loam()}, SoilZone{1e300, clay()}};
+  else b.zones = {SoilZone{1e300, loam()}};
+  return BankProfile(b, dx);
+}
+
+Wheel tyre() {
+  Wheel w;
+  w.radius = 0.375;
+  w.width = 0.178;
+  return w;
+}
+
+// A driven wheel 4 cm into the soil, rolling forward at 1 m/s with 30 % slip.
+WheelSoil driven(const BankProfile& bank, double xc, int points) {
+  const Wheel w = tyre();
+  const double zc = 1.0 - w.radius + 0.04;
+  const double q = 1.0 / (0.7 * w.radius);
+  return soil_wheel(bank, w, xc, zc, 1.0, 0.0, q, 0.0, GaussRule(points), SoilWheelSettings{});
+}
+
+TEST(SoilWheel, QuadratureConvergesAsPointsAreAdded) {
+  const BankProfile bank = flat(NAN);
+  const WheelSoil ref = driven(bank, 0.0, 64);
+  ASSERT_TRUE(ref.contact);
+  double previous = 1e300;
+  for (int n : {2, 4, 8, 16}) {
+    const WheelSoil s = driven(bank, 0.0, n);
+    const double err = std::abs(s.fx - ref.fx) + std::abs(s.fz - ref.fz) +
+                       std::abs(s.shear_moment - ref.shear_moment) / tyre().radius;
+    EXPECT_LT(err, previous) << n;  // monotone convergence of Gauss-Legendre on smooth integrands
+    previous = err;
+  }
+  // The default 12 points: within 1e-6 of the 64-point value, relative to the vertical force
+  // (Gauss on an analytic integrand converges geometrically; 1e-6 is far below any input's
+  // accuracy).
+  const WheelSoil d = driven(bank, 0.0, 12);
+  EXPECT_NEAR(d.fz, ref.fz, 1e-6 * std::abs(ref.fz));
+  EXPECT_NEAR(d.fx, ref.fx, 1e-6 * std::abs(ref.fz));
+  EXPECT_NEAR(d.shear_moment, ref.shear_moment, 1e-6 * std::abs(ref.fz) * tyre().radius);
+}
+
+TEST(SoilWheel, ZoneBoundaryAcrossThePatchKeepsForcesContinuous) {
+  // Move the wheel across a loam -> clay boundary at x = 0 in 1 mm steps: far from it the
+  // forces are those of the pure soils; across it they change without jumps.
+  const BankProfile two = flat(0.0), all_loam = flat(NAN);
+  const WheelSoil left = driven(two, -1.0, 12), pure = driven(all_loam, -1.0, 12);
+  EXPECT_DOUBLE_EQ(left.fz, pure.fz);
+  double max_step = 0.0, range = 0.0, first = 0.0;
+  WheelSoil prev = driven(two, -0.5, 12);
+  first = prev.fx;
+  for (int k = 1; k <= 1000; ++k) {
+    const WheelSoil s = driven(two, -0.5 + 0.001 * k, 12);
+    max_step = std::max(max_step, std::abs(s.fx - prev.fx));
+    range = std::max(range, std::abs(s.fx - first));
+    prev = s;
+  }
+  ASSERT_GT(range, 100.0);  // the soils differ: the thrust changes by > 100 N across
+  // Continuous: no 1 mm step moves the force by more than 2 % of the whole change (a jump
+  // would move it by a large part of the change in one step, as choosing the soil per
+  // quadrature point would whenever the boundary crossed a point).
+  EXPECT_LT(max_step, 0.02 * range);
+}
+
+TEST(SoilWheel, ShearResistsADrivenWheelAndThrustsForward) {
+  const WheelSoil s = driven(flat(NAN), 0.0, 12);
+  EXPECT_GT(s.slip, 0.0);
+  EXPECT_GT(s.shear_moment, 0.0);  // opposes forward spin (eq. 47)
+  EXPECT_LT(s.fz, 0.0);            // soil pushes the wheel up (z' down)
+  EXPECT_GT(s.normal_force, 0.0);
+}
+
+TEST(SoilWheel, LoadingArcIsTheHalfFacingTheMotion) {
+  const ArcSet fwd = loading_arc(0.0);  // moving along +x'
+  ASSERT_EQ(fwd.count, 1);
+  EXPECT_NEAR(fwd.lo[0], 0.0, 1e-15);
+  EXPECT_NEAR(fwd.hi[0], M_PI / 2, 1e-15);
+  const ArcSet back = loading_arc(M_PI);
+  ASSERT_EQ(back.count, 1);
+  EXPECT_NEAR(back.lo[0], -M_PI / 2, 1e-15);
+  EXPECT_NEAR(back.hi[0], 0.0, 1e-15);
+  const ArcSet climb = loading_arc(-0.3);  // climbing at 0.3 rad: exit at beta = 0.3
+  EXPECT_NEAR(climb.lo[0], 0.3, 1e-15);
+  const ArcSet rest = loading_arc(kRestDirection);
+  EXPECT_NEAR(rest.lo[0], -M_PI / 2, 1e-15);
+  EXPECT_NEAR(rest.hi[0], M_PI / 2, 1e-15);
+  // Below the phase speed the direction blends continuously into the held one.
+  EXPECT_DOUBLE_EQ(loading_direction(0.0, 0.0, 0.2, 0.7), 0.7);
+  EXPECT_NEAR(loading_direction(0.2, 0.0, 0.2, 1.0), 0.0, 1e-15);
+  EXPECT_NEAR(loading_direction(0.2 * (1 - 1e-9), 0.0, 0.2, 1.0), 0.0, 1e-8);
+}
+
+}  // namespace
+}  // namespace egress
