@@ -296,3 +296,23 @@ TEST(Physics, SameInputsGiveTheSameBits) {
 
 }  // namespace
 }  // namespace egress
+
+namespace egress {
+namespace {
+
+// ---- Body-bank interference (MODEL-NOTES 2.9) ------------------------------------------------
+// The M151 preset's static approach angle is 49 deg (the ramp line tangent to the front tyre
+// through the belly box's front lower corner, 0.6 m ahead of the axle and 0.495 m up). A 60 deg
+// ramp must meet the body before the wheels climb it. Driving into the toe compresses the front
+// suspension and dips the nose (42 deg already touches by 2 cm), so the clear case is 30 deg.
+TEST(Physics, RampSteeperThanTheApproachAngleHighCentresTheBody) {
+  const RunResult steep = simulate(load({"/bank/parametric/slope_deg=60", "/bank/parametric/crest_radius_m=0"}),
+                                   SimulateOptions{false, false});
+  EXPECT_EQ(steep.outcome, Outcome::high_centred) << steep.reason;
+  const RunResult gentle = simulate(load({"/bank/parametric/slope_deg=30", "/bank/parametric/crest_radius_m=0"}),
+                                    SimulateOptions{false, false});
+  EXPECT_NE(gentle.outcome, Outcome::high_centred) << gentle.reason;
+}
+
+}  // namespace
+}  // namespace egress
