@@ -53,11 +53,7 @@ std::optional<std::size_t> parse_index(const std::string& token) {
 std::string suggestion(const json& object, const std::string& key) {
   std::vector<std::string> keys;
   for (auto it = object.begin(); it != object.end(); ++it) keys.push_back(it.key());
-  const std::string best = nearest(key, keys);
-  // Only a near miss is worth suggesting here (a typo, not a different key).
-  const std::size_t near = std::max<std::size_t>(2, key.size() / 3);
-  if (best.empty() || edit_distance(key, best) > near) return "";
-  return "; did you mean \"" + best + "\"?";
+  return did_you_mean(key, keys);
 }
 
 /// The node at `tokens[0..n-1)`: the parent of the target. Every step must exist.

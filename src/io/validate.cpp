@@ -112,6 +112,16 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
   return best;
 }
 
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates) {
+  const std::string best = nearest(word, candidates);
+  if (best.empty()) return "";
+  if (edit_distance(word, best) <= std::max<std::size_t>(2, word.size() / 3))
+    return "; did you mean \"" + best + "\"?";
+  std::string all = "; valid keys: ";
+  for (std::size_t i = 0; i < candidates.size(); ++i) all += (i ? ", " : "") + candidates[i];
+  return all;
+}
+
 // ---------------------------------------------------------------- ranges
 
 bool Range::contains(double x) const {
@@ -337,7 +347,7 @@ void ObjectReader::finish() {
   for (auto it = object_->begin(); it != object_->end(); ++it) {
     if (std::find(known_.begin(), known_.end(), it.key()) != known_.end()) continue;
     problems_->add(pointer_to(it.key()), &it.value(),
-                   "unknown key; did you mean \"" + nearest(it.key(), known_) + "\"?");
+                   "unknown key" + did_you_mean(it.key(), known_));
   }
 }
 

@@ -34,6 +34,8 @@ VehicleModel::VehicleModel(const RunInputs& inputs)
   total_mass_ = in_.vehicle.body_mass;
   for (const Axle& a : in_.vehicle.axles) total_mass_ += a.unsprung_mass;
   rho_g_ = in_.numerics.water_density * in_.numerics.gravity;
+  for (int g = 1; g <= static_cast<int>(in_.vehicle.drivetrain.gear_ratios.size()); ++g)
+    spin_inertia_.push_back(spin_inertia(in_.vehicle, g));
   for (const BodyBox& b : in_.vehicle.boxes)
     full_body_buoyancy_ += rho_g_ * (b.x_front - b.x_rear) * (b.z_bottom - b.z_top) * b.width;
 }
@@ -185,7 +187,7 @@ void VehicleModel::evaluate(const BankProfile& bank, const DiscreteState& discre
   dy[StateLayout::u] = udot;
   dy[StateLayout::w] = wdot;
   dy[StateLayout::q] = qdot;
-  dy[StateLayout::qw] = (t_w - spin_resist) / spin_inertia(veh, gear);  // eq. 47
+  dy[StateLayout::qw] = (t_w - spin_resist) / spin_inertia_[gear - 1];  // eq. 47
   dy[StateLayout::x] = u * c + w * s;                                   // eq. 49
   dy[StateLayout::z] = -u * s + w * c;                                  // eq. 50
   dy[StateLayout::theta] = Q;

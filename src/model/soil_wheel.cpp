@@ -158,8 +158,9 @@ WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, dou
   double org_lo[kMaxRuns], org_hi[kMaxRuns];
 
   // Where the bank under the wheel is untouched, the current runs are the original runs.
-  // (one grid spacing of margin: the span ends are interpolated from neighbouring points)
-  const bool untouched = xc + r + bank.dx() < bank.rut_lo || xc - r - bank.dx() > bank.rut_hi;
+  // (margin: the C1 profile between two grid points reads the two points on either side)
+  const double margin = 2.0 * bank.dx();
+  const bool untouched = xc + r + margin < bank.rut_lo || xc - r - margin > bank.rut_hi;
   const int n_org = contact_runs(bank, false, xc, zc, r, org_lo, org_hi, kMaxRuns);
   int n_cur = 0;
   if (untouched) {

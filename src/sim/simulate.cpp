@@ -35,6 +35,9 @@ const char* to_string(Outcome o) {
 namespace {
 
 constexpr double kRadToDeg = 57.29577951308232;
+// "First bank contact": the first wheel contact whose ground chord is steeper than this, i.e.
+// on the bank rather than the stream bed [rad] (2 deg).
+constexpr double kBankContactSlope = 0.035;
 
 std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
   char buf[256];
@@ -267,7 +270,7 @@ RunResult simulate(const RunInputs& in, const SimulateOptions& options) {
       if (!s.contact) continue;
       res.max_slip = std::max(res.max_slip, std::abs(s.slip));
       res.max_sinkage = std::max(res.max_sinkage, s.sinkage);
-      if (res.first_contact_time < 0.0 && s.ground_slope > 0.035) res.first_contact_time = t;
+      if (res.first_contact_time < 0.0 && s.ground_slope > kBankContactSlope) res.first_contact_time = t;
     }
     const double x = yn[StateLayout::x];
     max_x = std::max(max_x, x);

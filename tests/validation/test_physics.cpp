@@ -142,7 +142,7 @@ TEST(Physics, SubmergedWheelSpeedBalancesEngineTorqueAgainstSpinDrag) {
   const double table1_rpm[4] = {208, 232, 232, 174};  // report Table 1, "4 wheel" rows
   for (int gear = 1; gear <= 4; ++gear) {
     std::vector<std::string> o = flat_dry("frictionless");
-    o[1] = "/bank/water_level_m=3";  // 4 m of water over the bed: everything submerged
+    o.push_back("/bank/water_level_m=3");  // later --set wins: 4 m of water over the bed
     const std::string g = std::to_string(gear);
     o.insert(o.end(), {"/driver/lowest_gear=" + g, "/driver/highest_gear=" + g, "/driver/start_gear=" + g,
                        "/initial/speed_m_s=0", "/simulation/time_limit_s=6", "/outcome={\"stuck_window_s\": 100}"});

@@ -75,6 +75,10 @@ std::size_t edit_distance(std::string_view a, std::string_view b);
 /// The candidate nearest to `word` by edit distance (first one on ties); "" if none.
 std::string nearest(std::string_view word, const std::vector<std::string>& candidates);
 
+/// The hint after an unknown name: `; did you mean "x"?` when the nearest candidate is a near
+/// miss (edit distance <= max(2, |word| / 3)), else `; valid keys: a, b, ...` (every candidate).
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
+
 /// A closed, open or half-open interval of allowed numbers, with its rule text.
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();

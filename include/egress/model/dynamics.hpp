@@ -115,6 +115,7 @@ class VehicleModel {
   GaussRule gauss_;
   SoilWheelSettings soil_settings_;
   DiscreteState rest_;  ///< at rest: the whole rim loads, no torque (static residuals)
+  std::vector<double> spin_inertia_;  ///< per gear, eq. 47's I_w (drivetrain.hpp) [kg m^2]
   double total_mass_ = 0.0;
   double rho_g_ = 0.0;
   double full_body_buoyancy_ = 0.0;

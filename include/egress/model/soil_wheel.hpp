@@ -76,7 +76,7 @@ struct SoilWheelSettings {
 
 /// Contact runs of a circle of radius r centred at (xc, zc) with a profile on the bank grid,
 /// as x-offsets X = x - xc of the run ends (lower semicircle only). Returns the number of
-/// runs (at most max_runs; further runs are merged into the last). `which` selects the
+/// runs (at most max_runs; further runs are merged into the last). `current` selects the
 /// current (true) or original (false) profile.
 int contact_runs(const BankProfile& bank, bool current, double xc, double zc, double r,
                  double* run_lo, double* run_hi, int max_runs);
