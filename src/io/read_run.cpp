@@ -81,8 +81,8 @@ Numerics read_numerics(const json& node, const std::string& pointer, Problems& p
   const Range positive = Range::gt(0);
   n.time_limit = r.number_or("time_limit_s", 60.0, positive);
   n.output_interval = r.number_or("output_interval_s", 0.05, positive);
-  n.rel_tol = r.number_or("rel_tol", 1e-6, positive);
-  n.abs_tol = r.number_or("abs_tol", 1e-8, positive);
+  n.rel_tol = r.number_or("rel_tol", 1e-4, positive);
+  n.abs_tol = r.number_or("abs_tol", 1e-6, positive);
   n.min_step = r.number_or("min_step_s", 1e-9, positive);
   n.max_step = r.number_or("max_step_s", 0.01, positive);
   if (n.max_step < n.min_step) {  // compared with the given or the default value

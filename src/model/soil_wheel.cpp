@@ -23,6 +23,7 @@ double rim_bank_crossing(const BankProfile& bank, bool current, double xc, doubl
   if (xb <= xa) return xa;
   double lo = xa, hi = xb, glo = ga;
   double x = xa + ga * (xb - xa) / (ga - gb);
+  if (!(x > xa && x < xb)) x = 0.5 * (xa + xb);  // signs equal by round-off at a tangency
   for (int it = 0; it < 30; ++it) {
     double slope = 0.0;
     const double root = std::sqrt(std::max(0.0, r * r - x * x));
@@ -104,30 +105,31 @@ int contact_runs(const BankProfile& bank, bool current, double xc, double zc, do
   bank.index_range(xc - r, xc + r, lo, hi);
   const double r2 = r * r;
   int runs = 0;
-  // Samples: the left edge of the rim's span, the grid points inside it, the right edge.
+  // Samples: the left edge of the rim's span, the grid points inside it, the right edge. The
+  // bank is above the lower rim (g = sqrt(r^2 - X^2) - zrel > 0) iff it is above the centre
+  // (zrel < 0) or inside the circle: no square root except at the few transitions.
+  auto inside_of = [r2](double x, double zrel) { return zrel < 0.0 || x * x + zrel * zrel < r2; };
+  auto g_of = [r2](double x, double zrel) { return std::sqrt(std::max(0.0, r2 - x * x)) - zrel; };
   double x_prev = -r;
-  double g_prev = zc - (current ? bank.current_z(xc - r) : bank.original_z(xc - r));  // rim at X = -r is at zc
-  bool in_run = g_prev > 0.0;
+  double z_prev = (current ? bank.current_z(xc - r) : bank.original_z(xc - r)) - zc;
+  bool in_run = inside_of(x_prev, z_prev);
   if (in_run) run_lo[runs] = -r;
   auto visit = [&](double x, double zrel) {
-    const double g = std::sqrt(std::max(0.0, r2 - x * x)) - zrel;  // > 0: bank above the rim
-    const bool inside = g > 0.0;
+    const bool inside = inside_of(x, zrel);
     if (inside != in_run) {
-      const double cross = rim_bank_crossing(bank, current, xc, zc, r, x_prev, g_prev, x, g);
+      const double cross =
+          rim_bank_crossing(bank, current, xc, zc, r, x_prev, g_of(x_prev, z_prev), x, g_of(x, zrel));
       if (inside) {
         if (runs < max_runs) run_lo[runs] = cross;
+      } else if (runs < max_runs) {
+        run_hi[runs++] = cross;
       } else {
-        if (runs < max_runs) {
-          run_hi[runs] = cross;
-          ++runs;
-        } else {
-          run_hi[max_runs - 1] = cross;  // merge extra runs into the last
-        }
+        run_hi[max_runs - 1] = cross;  // merge extra runs into the last
       }
       in_run = inside;
     }
     x_prev = x;
-    g_prev = g;
+    z_prev = zrel;
   };
   const double x0 = bank.x0(), dx = bank.dx();
   for (int k = lo; k <= hi; ++k) visit(x0 + dx * k - xc, z[k] - zc);
@@ -338,27 +340,26 @@ bool rut_bank(BankProfile& bank, const Wheel& wheel, double xc, double zc, doubl
   bank.index_range(xc - r, xc + r, lo, hi);
   // The profile between two grid points depends on the four points around them (C1 cubic):
   // leave the points within 2.5 spacings of an arc edge untouched until they are clear of it
-  // (MODEL-NOTES 2.18), so that the patch, clipped at the edge, is exactly what it was.
-  double edges[4];
-  int n_edges = 0;
-  for (int a = 0; a < arc.count; ++a) {
-    edges[n_edges++] = xc + r * std::sin(arc.lo[a]);
-    edges[n_edges++] = xc + r * std::sin(arc.hi[a]);
-  }
+  // (MODEL-NOTES 2.18), so that the patch, clipped at the edge, is exactly what it was. On the
+  // lower half of the rim x = xc + r sin(beta) is monotone: the arc pieces, widened by the
+  // guard, are x intervals.
   const double guard = 2.5 * bank.dx();
+  double keep_lo[2], keep_hi[2];
+  for (int a = 0; a < arc.count; ++a) {
+    keep_lo[a] = xc + r * std::sin(arc.lo[a]) - guard;
+    keep_hi[a] = xc + r * std::sin(arc.hi[a]) + guard;
+  }
   std::vector<double>& cur = bank.current_mutable();
   const std::vector<double>& org = bank.original();
   bool changed = false;
   for (int k = lo; k <= hi; ++k) {
     const double xk = bank.x_at(k);
+    bool keep = false;
+    for (int a = 0; a < arc.count; ++a) keep |= xk >= keep_lo[a] && xk <= keep_hi[a];
+    if (keep) continue;  // soil under load, or next to it: rutting it would move the force
     const double x = xk - xc;
     const double z_rim = zc + std::sqrt(std::max(0.0, r * r - x * x));
     if (cur[k] >= z_rim) continue;  // bank already at or below the rim
-    const double beta = std::asin(std::clamp(x / r, -1.0, 1.0));
-    bool keep = false;
-    for (int a = 0; a < arc.count; ++a) keep |= beta >= arc.lo[a] && beta <= arc.hi[a];
-    for (int e = 0; e < n_edges; ++e) keep |= std::abs(xk - edges[e]) <= guard;
-    if (keep) continue;  // soil under load, or next to it: rutting it would move the force
     const double target = z_rim - recovery * (z_rim - org[k]);
     if (target > cur[k]) {
       cur[k] = target;

@@ -65,7 +65,7 @@ double body_penetration(const Vehicle& v, const BankProfile& bank, const double*
   for (std::size_t b = 0; b < v.boxes.size(); ++b) {
     double cx[4], cz[4];
     box_corners(v.boxes[b], y[StateLayout::x], y[StateLayout::z], y[StateLayout::theta], cx, cz);
-    auto probe = [&](double x) {
+    auto probe = [&](double x, double bank_z) {
       double low = -1e300;  // lowest box point (largest z') on the vertical through x
       for (int j = 0; j < 4; ++j) {
         const int k = (j + 1) % 4;
@@ -76,14 +76,14 @@ double body_penetration(const Vehicle& v, const BankProfile& bank, const double*
         low = std::max(low, zz);
       }
       if (low < -1e299) return;
-      const double pen = low - bank.current_z(x);
+      const double pen = low - bank_z;
       if (pen > worst) { worst = pen; at_x = x; box_index = static_cast<int>(b); }
     };
-    for (int j = 0; j < 4; ++j) probe(cx[j]);
+    for (int j = 0; j < 4; ++j) probe(cx[j], bank.current_z(cx[j]));
     const double xa = *std::min_element(cx, cx + 4), xb = *std::max_element(cx, cx + 4);
     int lo = 0, hi = -1;
     bank.index_range(xa, xb, lo, hi);
-    for (int k = lo; k <= hi; k += stride) probe(bank.x_at(k));
+    for (int k = lo; k <= hi; k += stride) probe(bank.x_at(k), bank.current()[k]);
   }
   return worst;
 }

@@ -190,8 +190,8 @@ TEST(LoadRun, AbsentSectionsTakeTheDocumentedDefaults) {
   const Numerics n = in.numerics;
   EXPECT_DOUBLE_EQ(n.time_limit, 60.0);
   EXPECT_DOUBLE_EQ(n.output_interval, 0.05);
-  EXPECT_DOUBLE_EQ(n.rel_tol, 1e-6);
-  EXPECT_DOUBLE_EQ(n.abs_tol, 1e-8);
+  EXPECT_DOUBLE_EQ(n.rel_tol, 1e-4);
+  EXPECT_DOUBLE_EQ(n.abs_tol, 1e-6);
   EXPECT_DOUBLE_EQ(n.min_step, 1e-9);
   EXPECT_DOUBLE_EQ(n.max_step, 0.01);
   EXPECT_EQ(n.max_steps, 2000000);

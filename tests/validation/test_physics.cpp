@@ -227,7 +227,8 @@ TEST(Physics, CohesionlessSoilNeverClimbsSteeperThanPhi) {
 TEST(Physics, DefaultRunEgressTimeConvergesWithTolerance) {
   const RunResult base = simulate(load({}), SimulateOptions{false, false});
   ASSERT_EQ(base.outcome, Outcome::egressed) << base.reason;
-  const RunInputs tight_in = load({"/simulation/rel_tol=1e-8", "/simulation/abs_tol=1e-10"});
+  // 100x tighter than the defaults (rel_tol 1e-4, abs_tol 1e-6).
+  const RunInputs tight_in = load({"/simulation/rel_tol=1e-6", "/simulation/abs_tol=1e-8"});
   const RunResult tight = simulate(tight_in, SimulateOptions{false, false});
   ASSERT_EQ(tight.outcome, Outcome::egressed) << tight.reason;
   // 0.5 % (issue): the default tolerance is converged to this.

@@ -150,8 +150,8 @@ struct InitialState {
 struct Numerics {
   double time_limit = 60.0;         ///< [s]
   double output_interval = 0.05;    ///< history row spacing [s]
-  double rel_tol = 1e-6;
-  double abs_tol = 1e-8;
+  double rel_tol = 1e-4;  // converged: 100x tighter moves the default egress time 0.09 %
+  double abs_tol = 1e-6;  // state units (m, rad, m/s, rad/s)
   double min_step = 1e-9;           ///< [s]
   double max_step = 0.01;           ///< [s]
   long max_steps = 2000000;
