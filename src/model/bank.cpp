@@ -76,6 +76,7 @@ BankProfile::BankProfile(const Bank& bank, double grid_spacing) : dx_(grid_spaci
     original_[k] = bank.water_level - elevation;  // z' down from the water surface
   }
   current_ = original_;
+  trace_.assign(original_.size(), -std::numeric_limits<double>::infinity());
 }
 
 double BankProfile::interp(const std::vector<double>& z, double x, double* slope) const {

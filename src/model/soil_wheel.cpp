@@ -332,6 +332,17 @@ WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, dou
   return out;
 }
 
+void trace_wheel(BankProfile& bank, const Wheel& wheel, double x0, double z0, double x1, double z1) {
+  int lo = 0, hi = -1;
+  bank.index_range(std::min(x0, x1), std::max(x0, x1), lo, hi);
+  std::vector<double>& trace = bank.trace_mutable();
+  const double span = x1 - x0;
+  for (int k = lo; k <= hi; ++k) {
+    const double f = span != 0.0 ? (bank.x_at(k) - x0) / span : 1.0;
+    trace[k] = std::max(trace[k], z0 + f * (z1 - z0) + wheel.radius);
+  }
+}
+
 bool rut_bank(BankProfile& bank, const Wheel& wheel, double xc, double zc, double psi,
               double recovery) {
   const double r = wheel.radius;
@@ -351,6 +362,7 @@ bool rut_bank(BankProfile& bank, const Wheel& wheel, double xc, double zc, doubl
   }
   std::vector<double>& cur = bank.current_mutable();
   const std::vector<double>& org = bank.original();
+  const std::vector<double>& trace = bank.trace();
   bool changed = false;
   for (int k = lo; k <= hi; ++k) {
     const double xk = bank.x_at(k);
@@ -358,8 +370,8 @@ bool rut_bank(BankProfile& bank, const Wheel& wheel, double xc, double zc, doubl
     for (int a = 0; a < arc.count; ++a) keep |= xk >= keep_lo[a] && xk <= keep_hi[a];
     if (keep) continue;  // soil under load, or next to it: rutting it would move the force
     const double x = xk - xc;
-    const double z_rim = zc + std::sqrt(std::max(0.0, r * r - x * x));
-    if (cur[k] >= z_rim) continue;  // bank already at or below the rim
+    const double z_rim = std::max(zc + std::sqrt(std::max(0.0, r * r - x * x)), trace[k]);
+    if (cur[k] >= z_rim) continue;  // bank already at or below the rim and its trace
     const double target = z_rim - recovery * (z_rim - org[k]);
     if (target > cur[k]) {
       cur[k] = target;

@@ -187,6 +187,8 @@ RunResult simulate(const RunInputs& in, const SimulateOptions& options) {
   StepControl ctl{in.numerics.rel_tol, in.numerics.abs_tol, in.numerics.min_step, in.numerics.max_step};
   Dopri5 ode(n, ctl);
   ode.start(rhs, y.data());
+  std::vector<double> centre_x(na), centre_z(na);  // wheel centres at the last accepted point
+  for (int i = 0; i < na; ++i) { centre_x[i] = diag_last.axles[i].x; centre_z[i] = diag_last.axles[i].z; }
 
   const double dt_out = in.numerics.output_interval;
   long next_row = 0;
@@ -308,6 +310,9 @@ RunResult simulate(const RunInputs& in, const SimulateOptions& options) {
     // Between steps: rut the bank (soil the wheels have left), then the driver's gear.
     for (int i = 0; i < na; ++i) {
       const AxleForces& a = diag_last.axles[i];
+      trace_wheel(bank, veh.axles[i].wheel, centre_x[i], centre_z[i], a.x, a.z);
+      centre_x[i] = a.x;
+      centre_z[i] = a.z;
       rut_bank(bank, veh.axles[i].wheel, a.x, a.z, a.direction, in.numerics.rut_recovery);
       disc.held_direction[i] = loading_direction(a.vx, a.vz, arc_speed, disc.held_direction[i]);
     }

@@ -25,6 +25,10 @@ class BankProfile {
   double x_at(int k) const { return x0_ + dx_ * k; }
 
   const std::vector<double>& original() const { return original_; }
+  /// Per grid point: z' of the lowest rim point that has passed over it (the envelope of the
+  /// wheels' paths; -inf where none has). Rutting lowers the current profile to it.
+  const std::vector<double>& trace() const { return trace_; }
+  std::vector<double>& trace_mutable() { return trace_; }
   const std::vector<double>& current() const { return current_; }
   std::vector<double>& current_mutable() { return current_; }
 
@@ -63,6 +67,7 @@ class BankProfile {
   double dx_ = 0.01;
   std::vector<double> original_;
   std::vector<double> current_;
+  std::vector<double> trace_;
   std::vector<SoilZone> zones_;
 };
 

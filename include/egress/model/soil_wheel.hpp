@@ -93,8 +93,15 @@ WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, dou
 /// s = (v_rim - u_g) / max(v_rim, floor); skidding s = (v_rim - u_g) / max(u_g, floor).
 double regularised_slip(double v_rim, double u_g, double floor);
 
+/// After an accepted step: records the rim's lowest point along the wheel centre's path over
+/// the step, from (x0, z0) to (x1, z1) (linear in between), in the bank's trace: for each grid
+/// point the centre passed over, trace = max(trace, z_c + r) (z' down). The rut is then the
+/// envelope of the wheel's path (MODEL-NOTES 2.18), smooth along x, rather than the rim's
+/// height at the grid points at the step ends, which jitters with the step pattern.
+void trace_wheel(BankProfile& bank, const Wheel& wheel, double x0, double z0, double x1, double z1);
+
 /// After an accepted step: lowers the current profile to the rim wherever the rim is below
-/// it outside the loading arc (soil the wheel has left), with elastic recovery `recovery`
+/// it outside the loading arc (soil the wheel has left), to the deeper of the rim and the trace, with elastic recovery `recovery`
 /// (fraction of the rut depth below the original). Returns true if anything changed.
 bool rut_bank(BankProfile& bank, const Wheel& wheel, double xc, double zc, double psi,
               double recovery);
