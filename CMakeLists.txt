@@ -48,8 +48,17 @@ add_library(egress_io STATIC ${EGRESS_IO_SOURCES})
 target_include_directories(egress_io PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(egress_io PUBLIC egress_sim nlohmann_json::nlohmann_json)
 
+file(GLOB EGRESS_STUDY_SOURCES CONFIGURE_DEPENDS src/study/*.cpp)
+add_library(egress_study STATIC ${EGRESS_STUDY_SOURCES})
+target_link_libraries(egress_study PUBLIC egress_io OpenMP::OpenMP_CXX)
+
 add_executable(egress-sim src/apps/egress_sim.cpp)
 target_link_libraries(egress-sim PRIVATE egress_io CLI11::CLI11)
+
+if(EXISTS ${CMAKE_SOURCE_DIR}/src/apps/egress_study.cpp)
+  add_executable(egress-study src/apps/egress_study.cpp)
+  target_link_libraries(egress-study PRIVATE egress_study CLI11::CLI11)
+endif()
 
 if(EGRESS_BUILD_TESTS)
   enable_testing()

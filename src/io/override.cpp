@@ -1,4 +1,4 @@
-// --set PATH=VALUE on a resolved run (docs/input-spec.md, "--set PATH=VALUE").
+// --set PATH=VALUE and apply_value on a resolved run (docs/input-spec.md, "--set PATH=VALUE").
 #include <algorithm>
 #include <optional>
 
@@ -91,18 +91,9 @@ json& parent_of(json& doc, const std::vector<std::string>& tokens, const std::st
 
 }  // namespace
 
-void apply_override(ResolvedRun& run, const std::string& assignment) {
-  const std::size_t eq = assignment.find('=');
-  if (eq == std::string::npos) {
-    throw InputError({{kOverrideOrigin, "", value_text(json(assignment)), "must be PATH=VALUE"}});
-  }
-  const std::string pointer = assignment.substr(0, eq);
-  const std::string text = assignment.substr(eq + 1);
+void apply_value(ResolvedRun& run, const std::string& pointer, const json& value,
+                 const std::filesystem::path& base_dir) {
   const std::vector<std::string> tokens = split_pointer(pointer);
-
-  json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (value.is_discarded()) value = text;
-
   json& parent = parent_of(run.doc, tokens, pointer);
   const std::string& last = tokens.back();
 
@@ -112,10 +103,10 @@ void apply_override(ResolvedRun& run, const std::string& assignment) {
   if (parent.is_object()) {
     const auto it = parent.find(last);
     if (it != parent.end()) old = std::move(*it);
-    parent[last] = std::move(value);
+    parent[last] = value;
   } else if (last == "-") {
     target = child_pointer(pointer.substr(0, pointer.size() - 2), parent.size());
-    parent.push_back(std::move(value));
+    parent.push_back(value);
   } else {
     const std::optional<std::size_t> index = parse_index(last);
     if (!index || *index >= parent.size()) {
@@ -123,14 +114,14 @@ void apply_override(ResolvedRun& run, const std::string& assignment) {
                         std::to_string(parent.size()) + R"( elements; "-" appends))");
     }
     old = std::move(parent[*index]);
-    parent[*index] = std::move(value);
+    parent[*index] = value;
   }
 
   const auto saved_origins = run.origins;
   std::erase_if(run.origins, [&](const auto& o) { return pointer_has_prefix(o.first, target); });
   run.origins.emplace_back(target, kOverrideOrigin);
   try {
-    resolve_references(run, target, std::filesystem::path());
+    resolve_references(run, target, base_dir);
   } catch (const InputError&) {
     run.origins = saved_origins;
     if (parent.is_object()) {
@@ -146,6 +137,20 @@ void apply_override(ResolvedRun& run, const std::string& assignment) {
     }
     throw;
   }
+}
+
+void apply_override(ResolvedRun& run, const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos) {
+    throw InputError({{kOverrideOrigin, "", value_text(json(assignment)), "must be PATH=VALUE"}});
+  }
+  const std::string pointer = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+
+  json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (value.is_discarded()) value = text;
+  // File references in an override are relative to the current directory.
+  apply_value(run, pointer, value, std::filesystem::path());
 }
 
 }  // namespace egress::io

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -229,7 +228,6 @@ RunResult simulate(const RunInputs& in, const SimulateOptions& options) {
     if (t + h > in.numerics.time_limit) h = in.numerics.time_limit - t;
     double err = 0.0;
     const bool accepted = ode.try_step(rhs, h, err);
-    if (std::getenv("TR")) std::fprintf(stderr, "S %.6f %.3e %.3e %d %.4f %.4f %d\n", t, h, err, accepted, ode.y()[4], ode.y()[0], disc.gear);
     if (!accepted) {
       ++res.rejected_steps;
       if (ode.proposed_step() < in.numerics.min_step) {
@@ -330,7 +328,9 @@ RunResult simulate(const RunInputs& in, const SimulateOptions& options) {
   const double* yf = ode.y().data();
   res.final_x = yf[StateLayout::x];
   if (options.record_history && (res.history.empty() || res.history.back().t < t)) record(t, yf);
-  res.derivative_evaluations = ode.evaluations() + static_cast<long>(res.history.size());
+  // The integration's own evaluations: the same whether or not history rows are recorded
+  // (each row's diagnostics cost one more evaluation, not counted here).
+  res.derivative_evaluations = ode.evaluations();
   if (options.record_bank) {
     res.bank.x0 = bank.x0();
     res.bank.dx = bank.dx();

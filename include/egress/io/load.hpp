@@ -58,6 +58,16 @@ void resolve_references(ResolvedRun& run, const std::string& pointer,
 /// InputError against "--set" naming the pointer; the run is then left unchanged.
 void apply_override(ResolvedRun& run, const std::string& assignment);
 
+/// Sets `value` at `pointer` in the resolved run, by the rules of apply_override (the parent
+/// must exist; a missing last key of an object is added; "-" appends to an array; a string
+/// put where a vehicle, bank, driver or soil object is expected is a file path, here relative
+/// to base_dir, inlined with its own references and origins). The value's origin is "--set"
+/// (problems in it are reported with the pointer into the resolved run). Errors: InputError
+/// against "--set" naming the pointer; the run is then left unchanged. apply_override is
+/// apply_value with VALUE parsed and base_dir the current directory.
+void apply_value(ResolvedRun& run, const std::string& pointer, const nlohmann::json& value,
+                 const std::filesystem::path& base_dir);
+
 /// Validates the whole resolved run (every rule of docs/input-spec.md, cross-file rules
 /// included) and converts it to the engine's structs; InputError listing every problem.
 RunInputs parse_run(const ResolvedRun& run);

@@ -1,0 +1,70 @@
+// A design of experiments: a base run and factors, expanded run by run on demand.
+//
+// File format: docs/study.md and docs/schemas/design.schema.json. Expansion is a pure function
+// of (design, run_id): the study never holds the expanded design in memory, and any shard or
+// resumed study computes the same runs.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "egress/io/load.hpp"
+
+namespace egress::study {
+
+/// One factor: a parameter of the resolved run (JSON Pointer, RFC 6901) and its levels.
+struct Factor {
+  std::string pointer;                  ///< e.g. "/bank/parametric/slope_deg"
+  std::string column;                   ///< summary.csv column (default: the pointer)
+  std::vector<nlohmann::json> levels;   ///< explicit levels (values, range, linspace; objects
+                                        ///< and file references already inlined)
+  bool continuous = false;              ///< lhs / sobol: sampled uniformly in [lower, upper]
+  double lower = 0.0, upper = 0.0;
+};
+
+enum class DesignKind { full_factorial, list, lhs, sobol };
+
+struct Design {
+  std::string name;                         ///< default output folder results/<name>/
+  std::filesystem::path file;               ///< the design file
+  io::ResolvedRun base;                     ///< the base run, references resolved
+  std::vector<Factor> factors;
+  /// Factors that vary together level by level (indices into factors); every factor not in a
+  /// group is a group of its own. Full factorial: the product over groups, the LAST group
+  /// varying fastest.
+  std::vector<std::vector<int>> groups;
+  DesignKind kind = DesignKind::full_factorial;
+  std::vector<std::vector<nlohmann::json>> rows;  ///< list design: one value per factor per row
+  long samples = 0;                         ///< lhs / sobol: number of runs
+  std::uint64_t seed = 0;                   ///< lhs / sobol
+  std::vector<std::pair<int, int>> maps;    ///< go/no-go map pairs (factor indices)
+  std::string design_hash;                  ///< FNV-1a 64 of the design file bytes, hex
+};
+
+/// Reads and validates a design file: the base run (path relative to the design file, or
+/// inline), the factors (every factor path must exist in the resolved base run; a level may
+/// be a whole object or a file reference, resolved relative to the design file), zip groups,
+/// the design kind, maps. Every problem at once: io::InputError (file, JSON path, value, rule).
+Design load_design(const std::filesystem::path& file);
+
+/// Number of runs of the design.
+long run_count(const Design& d);
+
+/// The factor values of run `run_id` in [0, run_count): one JSON value per factor.
+std::vector<nlohmann::json> run_levels(const Design& d, long run_id);
+
+/// The resolved run of run `run_id`: the base with every factor's value set at its pointer
+/// (io::apply_value). Its name is "<design name>/<run_id>".
+io::ResolvedRun expand_run(const Design& d, long run_id);
+
+/// Hash of the expanded design (FNV-1a 64 over every run's factor values in order), hex.
+/// Same design, same hash; any change of a level or of the order changes it.
+std::string expanded_hash(const Design& d);
+
+/// FNV-1a 64 of a byte string, as 16 lowercase hex digits.
+std::string fnv1a_hex(std::string_view bytes);
+
+}  // namespace egress::study

@@ -1,0 +1,76 @@
+// Running a design: runs in parallel (OpenMP, dynamic schedule), rows in run_id order,
+// journal for resume, manifest, go/no-go maps, shards and merge.
+//
+// Output folder DIR (docs/study.md, "Running"):
+//   summary.csv     one row per run in run_id order: run_id, the factor columns, the fields of
+//                   egress-sim's summary (kResultColumns), error. No timings: byte-identical
+//                   whatever the thread count, the order of completion, resumes and shards.
+//   timings.csv     run_id, wall_time_s.
+//   journal.csv     finished runs as they complete (egress/study/journal.hpp); --resume reads it.
+//   manifest.json   version, commit, hashes, threads, shard, times, counts by outcome.
+//   maps/           go/no-go maps (egress/study/maps.hpp) of the design's map pairs.
+//   runs/<run_id>/  per-run outputs of egress-sim (--histories).
+// An interrupted study writes summary.partial.csv (and timings.partial.csv) instead.
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "egress/study/design.hpp"
+
+namespace egress::study {
+
+/// Per-run outputs: none, all runs, or the runs that did not egress ("failed": every outcome
+/// but egressed; runs that threw have no result and no outputs).
+enum class Histories { none, failed, all };
+
+struct StudyOptions {
+  int threads = 0;                     ///< 0: all cores (omp_get_max_threads(), OMP_NUM_THREADS)
+  std::filesystem::path out;           ///< empty: results/<design name>/ (a shard:
+                                       ///< results/<design name>/shard_K_of_N/)
+  bool resume = false;
+  bool force = false;                  ///< allow more than max_runs
+  bool quiet = false;
+  Histories histories = Histories::none;
+  int shard_index = 1, shard_count = 1;  ///< --shard K/N (1-based K)
+  long max_runs = 1000000;             ///< limit on the design's number of runs without force
+  /// Testing hook: after this many runs finished in this session, stop as SIGINT does
+  /// (runs not yet started are skipped, exit 130). 0: never.
+  long stop_after = 0;
+};
+
+/// Exit codes of egress-study (documented in docs/study.md).
+inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2, kExitInterrupted = 130;
+
+/// Columns after the factor columns, before "error": egress-sim's summary names, in order.
+extern const std::vector<std::string> kResultColumns;
+
+/// The summary.csv header: run_id, the factors' column names, kResultColumns, error.
+std::vector<std::string> summary_header(const Design& design);
+
+/// The summary.csv text of a value: numbers shortest round-trip (integers as integers),
+/// strings as they are, booleans true/false, null empty, objects their "name" if it is a
+/// string, else (and arrays) compact JSON.
+std::string format_value(const nlohmann::json& value);
+
+/// Parses "K/N" (1 <= K <= N); false if malformed.
+bool parse_shard(const std::string& text, int& index, int& count);
+
+/// Validates every expanded run (all invalid ones reported with their run ids), runs the
+/// study and writes DIR/summary.csv, timings.csv, manifest.json, maps/*.csv, journal.csv.
+/// Progress and messages go to `log`; its last line names the output folder. Installs
+/// SIGINT/SIGTERM handlers for its duration (a signal stops scheduling: exit 130).
+/// Returns an exit code: 0 complete, 2 invalid design/options or refused resume, 130
+/// interrupted, 1 internal error (an output could not be written).
+int run_study(const Design& design, const StudyOptions& options, std::ostream& log);
+
+/// Merges complete shard output folders into `out` (summary.csv byte-identical to the
+/// unsharded run, timings.csv, manifest.json, maps). Refuses (2) shards of different designs,
+/// incomplete shards, or shards that do not cover every run id exactly once.
+int merge_shards(const std::vector<std::filesystem::path>& shards, const std::filesystem::path& out,
+                 std::ostream& log);
+
+}  // namespace egress::study

@@ -1,0 +1,102 @@
+// egress-study DESIGN.json [--out DIR] [-j N] [--resume] [--force] [--quiet]
+//              [--histories all|failed|none] [--shard K/N]
+// egress-study merge SHARD_DIR... --out DIR
+// Exit codes (docs/study.md): 0 complete, 2 invalid design, arguments or refused resume/merge,
+// 130 interrupted (SIGINT/SIGTERM; --resume continues), 1 internal error.
+#include <CLI/CLI.hpp>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "egress/io/errors.hpp"
+#include "egress/study/design.hpp"
+#include "egress/study/runner.hpp"
+#include "egress/version.hpp"
+
+namespace {
+
+const std::string kVersionText =
+    std::string("egress-study ") + egress::kVersion + " (" + egress::kGitCommit + ")";
+
+int parse_or_exit(CLI::App& app, int argc, char** argv, bool& done) {
+  done = false;
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    done = true;
+    return app.exit(e) == 0 ? 0 : egress::study::kExitInvalid;
+  }
+  return 0;
+}
+
+int merge_main(int argc, char** argv) {
+  CLI::App app{"egress-study merge: merge shard output folders into one study output", "egress-study merge"};
+  std::vector<std::string> dirs;
+  std::string out;
+  app.add_option("SHARD_DIR", dirs, "shard output folders (egress-study --shard K/N)")->required();
+  app.add_option("--out", out, "merged output folder")->required();
+  app.set_version_flag("--version", kVersionText);
+  bool done = false;
+  const int code = parse_or_exit(app, argc, argv, done);
+  if (done) return code;
+  std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
+  try {
+    return egress::study::merge_shards(paths, out, std::cerr);
+  } catch (const std::exception& e) {
+    std::cerr << "egress-study merge: internal error: " << e.what() << "\n";
+    return egress::study::kExitInternal;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "merge") == 0) return merge_main(argc - 1, argv + 1);
+
+  CLI::App app{"egress-study: runs a design of egress runs in parallel (summary.csv, manifest, "
+               "go/no-go maps)",
+               "egress-study"};
+  app.footer("Merge shards: egress-study merge SHARD_DIR... --out DIR\n"
+             "Exit codes: 0 complete, 2 invalid design or arguments, 130 interrupted "
+             "(continue with --resume), 1 internal error. See docs/study.md.");
+  std::string design_file, out, shard = "1/1", histories = "none";
+  egress::study::StudyOptions options;
+  app.add_option("DESIGN", design_file, "design file (JSON, docs/study.md)")->required();
+  app.add_option("--out", out, "output folder (default results/<design name>/, a shard results/<design name>/shard_K_of_N/)");
+  app.add_option("-j,--threads", options.threads, "threads (default: all cores, or OMP_NUM_THREADS)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--resume", options.resume, "continue from DIR/journal.csv");
+  app.add_flag("--force", options.force, "run more than 1000000 runs");
+  app.add_flag("--quiet", options.quiet, "no progress on stderr");
+  app.add_option("--histories", histories, "per-run outputs under DIR/runs/<run_id>/ (failed: runs that did not egress)")
+      ->check(CLI::IsMember({"all", "failed", "none"}));
+  app.add_option("--shard", shard, "run the K-th of N deterministic slices (run_id % N == K-1)");
+  app.set_version_flag("--version", kVersionText);
+  bool done = false;
+  const int code = parse_or_exit(app, argc, argv, done);
+  if (done) return code;
+  if (!egress::study::parse_shard(shard, options.shard_index, options.shard_count)) {
+    std::cerr << "egress-study: --shard " << shard << ": must be K/N with 1 <= K <= N\n";
+    return egress::study::kExitInvalid;
+  }
+  const std::map<std::string, egress::study::Histories> kHistories = {
+      {"all", egress::study::Histories::all},
+      {"failed", egress::study::Histories::failed},
+      {"none", egress::study::Histories::none}};
+  options.histories = kHistories.at(histories);
+  options.out = out;
+  try {
+    const egress::study::Design design = egress::study::load_design(design_file);
+    return egress::study::run_study(design, options, std::cerr);
+  } catch (const egress::io::InputError& e) {
+    std::cerr << "egress-study: invalid design:\n" << e.what() << "\n";
+    return egress::study::kExitInvalid;
+  } catch (const std::exception& e) {
+    std::cerr << "egress-study: internal error: " << e.what() << "\n";
+    return egress::study::kExitInternal;
+  }
+}

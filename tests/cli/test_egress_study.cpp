@@ -1,0 +1,177 @@
+// egress-study, the program: exit codes, messages, --help, merge, and SIGINT.
+//
+// Contract (docs/study.md, "Running"): exit 0 when the study is complete, 2 for an invalid
+// design file or arguments (stderr names the file), 130 when interrupted by SIGINT/SIGTERM
+// (finished runs kept in DIR/journal.csv), 1 for internal errors; the last line on stderr
+// names the output folder. Each test runs the built executable (EGRESS_STUDY_EXE) in its own
+// temporary folder; designs are those of tests/study/runner_data (runs of ~20 ms).
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = fs::path(EGRESS_SOURCE_DIR);
+const fs::path kStudyData = kSource / "tests/study/runner_data";
+const std::string kExe = EGRESS_STUDY_EXE;
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+long count_lines(const fs::path& p) {
+  const std::string t = read_text(p);
+  return static_cast<long>(std::count(t.begin(), t.end(), '\n'));
+}
+
+std::string last_line(const std::string& text) {
+  std::string t = text;
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  const std::size_t nl = t.rfind('\n');
+  return nl == std::string::npos ? t : t.substr(nl + 1);
+}
+
+class EgressStudyCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    tmp_ = fs::temp_directory_path() / ("egress_study_cli_" + std::string(info->name()));
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(tmp_);
+  }
+
+  /// Runs egress-study with `args` (already shell-quoted); returns the exit code.
+  int run(const std::string& args) {
+    const std::string cmd = quote(kExe) + " " + args + " >" + quote((tmp_ / "out.txt").string()) +
+                            " 2>" + quote((tmp_ / "err.txt").string());
+    const int status = std::system(cmd.c_str());
+    out_ = read_text(tmp_ / "out.txt");
+    err_ = read_text(tmp_ / "err.txt");
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  fs::path tmp_;
+  std::string out_, err_;
+};
+
+TEST_F(EgressStudyCli, HelpAndVersion) {
+  EXPECT_EQ(run("--help"), 0);
+  for (const char* s : {"DESIGN", "--out", "--threads", "--resume", "--force", "--quiet",
+                        "--histories", "--shard", "merge"}) {
+    EXPECT_NE(out_.find(s), std::string::npos) << s << "\n" << out_;
+  }
+  EXPECT_EQ(run("merge --help"), 0);
+  EXPECT_NE(out_.find("--out"), std::string::npos) << out_;
+  EXPECT_EQ(run("--version"), 0);
+  EXPECT_NE(out_.find("egress-study "), std::string::npos) << out_;
+}
+
+TEST_F(EgressStudyCli, CompleteStudyExitsZeroAndNamesTheResults) {
+  const fs::path out = tmp_ / "study";
+  ASSERT_EQ(run(quote((kStudyData / "design.json").string()) + " --out " + quote(out.string()) +
+                " -j 2"),
+            0)
+      << err_;
+  EXPECT_TRUE(fs::exists(out / "summary.csv"));
+  EXPECT_EQ(count_lines(out / "summary.csv"), 17);
+  EXPECT_TRUE(fs::exists(out / "manifest.json"));
+  EXPECT_NE(err_.find("16 runs"), std::string::npos) << err_;
+  EXPECT_NE(last_line(err_).find(out.generic_string() + "/"), std::string::npos) << err_;
+}
+
+TEST_F(EgressStudyCli, BadDesignFilesExitTwoNamingThePath) {
+  const fs::path missing = tmp_ / "no_such_design.json";
+  EXPECT_EQ(run(quote(missing.string())), 2);
+  EXPECT_NE(err_.find(missing.lexically_normal().generic_string()), std::string::npos) << err_;
+
+  const fs::path bad = kStudyData / "design_bad.json";  // a factor path that does not exist
+  EXPECT_EQ(run(quote(bad.string()) + " --out " + quote((tmp_ / "bad").string())), 2);
+  EXPECT_NE(err_.find(bad.lexically_normal().generic_string()), std::string::npos) << err_;
+  EXPECT_NE(err_.find("no_such_key_deg"), std::string::npos) << err_;
+  EXPECT_FALSE(fs::exists(tmp_ / "bad/journal.csv"));
+}
+
+TEST_F(EgressStudyCli, BadArgumentsExitTwo) {
+  const std::string design = quote((kStudyData / "design.json").string());
+  EXPECT_EQ(run(design + " --shard 3/2"), 2);
+  EXPECT_NE(err_.find("--shard"), std::string::npos) << err_;
+  EXPECT_EQ(run(design + " --histories some"), 2);
+  EXPECT_EQ(run(""), 2);
+  EXPECT_EQ(run("merge " + quote(tmp_.string())), 2);  // --out is required
+}
+
+TEST_F(EgressStudyCli, ShardsAndMerge) {
+  const std::string design = quote((kStudyData / "design.json").string());
+  const std::string s1 = quote((tmp_ / "s1").string()), s2 = quote((tmp_ / "s2").string());
+  ASSERT_EQ(run(design + " --quiet --shard 1/2 --out " + s1), 0) << err_;
+  ASSERT_EQ(run(design + " --quiet --shard 2/2 --out " + s2), 0) << err_;
+  ASSERT_EQ(run("merge " + s1 + " " + s2 + " --out " + quote((tmp_ / "merged").string())), 0)
+      << err_;
+  EXPECT_NE(last_line(err_).find((tmp_ / "merged").generic_string() + "/"), std::string::npos)
+      << err_;
+  ASSERT_EQ(run(design + " --quiet -j 1 --out " + quote((tmp_ / "whole").string())), 0) << err_;
+  EXPECT_EQ(read_text(tmp_ / "merged/summary.csv"), read_text(tmp_ / "whole/summary.csv"));
+  EXPECT_EQ(run("merge " + s1 + " --out " + quote((tmp_ / "m1").string())), 2);
+  EXPECT_NE(err_.find("missing"), std::string::npos) << err_;
+}
+
+TEST_F(EgressStudyCli, SigintStopsWithExit130AndKeepsTheJournal) {
+  const fs::path out = tmp_ / "slow";
+  const fs::path journal = out / "journal.csv";
+  const std::string design = (kStudyData / "design_slow.json").string();  // 400 runs, ~6 s
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = open((tmp_ / "err.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 2);
+    dup2(fd, 1);
+    execl(kExe.c_str(), kExe.c_str(), design.c_str(), "--out", out.c_str(), "-j", "1",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for a few finished runs in the journal (key line + header + 3 rows), then interrupt.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline &&
+         (!fs::exists(journal) || count_lines(journal) < 5)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  err_ = read_text(tmp_ / "err.txt");
+  ASSERT_TRUE(WIFEXITED(status)) << err_;
+  EXPECT_EQ(WEXITSTATUS(status), 130) << err_;
+  const long rows = count_lines(journal) - 2;
+  EXPECT_GE(rows, 3);
+  EXPECT_LT(rows, 400);
+  EXPECT_FALSE(fs::exists(out / "summary.csv"));
+  EXPECT_EQ(count_lines(out / "summary.partial.csv"), rows + 1);
+  EXPECT_NE(err_.find("--resume"), std::string::npos) << err_;
+  EXPECT_NE(last_line(err_).find(out.generic_string() + "/"), std::string::npos) << err_;
+}
+
+}  // namespace
