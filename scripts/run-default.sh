@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the main job on the bundled data: the default study (the M151 over
-# bank slopes, soils, water levels, gear ranges and upshift points); says where the results are.
+# bank slopes, soils, water levels, gear ranges and upshift points); egress-study says where
+# the results are (results/m151_grid/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
 ./build/egress-study studies/grid.json
-echo "Results: $(pwd)/results/m151_grid/ (summary.csv, maps/, manifest.json)"
