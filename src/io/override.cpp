@@ -14,40 +14,11 @@ namespace {
   throw InputError({{kOverrideOrigin, pointer, "", std::move(rule)}});
 }
 
-/// RFC 6901 reference tokens of a pointer ("/a/b~1c" -> {"a", "b/c"}).
 std::vector<std::string> split_pointer(const std::string& pointer) {
-  if (pointer.empty() || pointer.front() != '/') {
-    fail(pointer, R"(must be a JSON Pointer starting with "/")");
-  }
-  std::vector<std::string> tokens;
-  std::string token;
-  for (std::size_t i = 1; i <= pointer.size(); ++i) {
-    if (i == pointer.size() || pointer[i] == '/') {
-      tokens.push_back(std::move(token));
-      token.clear();
-    } else if (pointer[i] == '~') {
-      const char next = i + 1 < pointer.size() ? pointer[i + 1] : '\0';
-      if (next != '0' && next != '1') {
-        fail(pointer, R"(bad escape: "~" must be followed by 0 or 1)");
-      }
-      token += next == '0' ? '~' : '/';
-      ++i;
-    } else {
-      token += pointer[i];
-    }
-  }
-  return tokens;
-}
-
-/// Array index token: "0" or digits without a leading zero; nullopt otherwise.
-std::optional<std::size_t> parse_index(const std::string& token) {
-  if (token.empty() || token.size() > 9 || (token.size() > 1 && token[0] == '0')) {
-    return std::nullopt;
-  }
-  if (!std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    return std::nullopt;
-  }
-  return std::stoul(token);
+  std::string error;
+  std::optional<std::vector<std::string>> tokens = pointer_tokens(pointer, error);
+  if (!tokens) fail(pointer, error);
+  return std::move(*tokens);
 }
 
 std::string suggestion(const json& object, const std::string& key) {
@@ -70,7 +41,7 @@ json& parent_of(json& doc, const std::vector<std::string>& tokens, const std::st
       }
       node = &*it;
     } else if (node->is_array()) {
-      const std::optional<std::size_t> index = parse_index(t);
+      const std::optional<std::size_t> index = array_index(t);
       if (!index || *index >= node->size()) {
         fail(pointer, "parent " + next + " does not exist (" + (here.empty() ? "/" : here) +
                           " is an array of " + std::to_string(node->size()) + " elements)");
@@ -108,7 +79,7 @@ void apply_value(ResolvedRun& run, const std::string& pointer, const json& value
     target = child_pointer(pointer.substr(0, pointer.size() - 2), parent.size());
     parent.push_back(value);
   } else {
-    const std::optional<std::size_t> index = parse_index(last);
+    const std::optional<std::size_t> index = array_index(last);
     if (!index || *index >= parent.size()) {
       fail(pointer, "array index " + last + " out of range (the array has " +
                         std::to_string(parent.size()) + R"( elements; "-" appends))");
@@ -131,7 +102,7 @@ void apply_value(ResolvedRun& run, const std::string& pointer, const json& value
         parent.erase(last);
       }
     } else if (old) {
-      parent[*parse_index(last)] = std::move(*old);
+      parent[*array_index(last)] = std::move(*old);
     } else {
       parent.erase(parent.size() - 1);
     }

@@ -112,6 +112,43 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
   return best;
 }
 
+/// RFC 6901 tokens of a pointer; nullopt (with `error`) if malformed.
+std::optional<std::vector<std::string>> pointer_tokens(const std::string& pointer, std::string& error) {
+  if (pointer.empty() || pointer.front() != '/') {
+    error = R"(must be a JSON Pointer starting with "/")";
+    return std::nullopt;
+  }
+  std::vector<std::string> tokens;
+  std::string token;
+  for (std::size_t i = 1; i <= pointer.size(); ++i) {
+    if (i == pointer.size() || pointer[i] == '/') {
+      tokens.push_back(std::move(token));
+      token.clear();
+    } else if (pointer[i] == '~') {
+      const char next = i + 1 < pointer.size() ? pointer[i + 1] : '\0';
+      if (next != '0' && next != '1') {
+        error = R"(bad escape in JSON Pointer: "~" must be followed by 0 or 1)";
+        return std::nullopt;
+      }
+      token += next == '0' ? '~' : '/';
+      ++i;
+    } else {
+      token += pointer[i];
+    }
+  }
+  return tokens;
+}
+
+std::optional<std::size_t> array_index(const std::string& token) {
+  if (token.empty() || token.size() > 9 || (token.size() > 1 && token[0] == '0')) {
+    return std::nullopt;
+  }
+  if (!std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  return std::stoul(token);
+}
+
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates) {
   const std::string best = nearest(word, candidates);
   if (best.empty()) return "";

@@ -41,34 +41,6 @@ std::string read_bytes(const fs::path& path) {
 
 // ---------------------------------------------------------------- pointers
 
-/// RFC 6901 tokens of a pointer; nullopt (with `error`) if malformed.
-std::optional<std::vector<std::string>> pointer_tokens(const std::string& pointer,
-                                                       std::string& error) {
-  if (pointer.empty() || pointer.front() != '/') {
-    error = R"(must be a JSON Pointer starting with "/")";
-    return std::nullopt;
-  }
-  std::vector<std::string> tokens;
-  std::string token;
-  for (std::size_t i = 1; i <= pointer.size(); ++i) {
-    if (i == pointer.size() || pointer[i] == '/') {
-      tokens.push_back(std::move(token));
-      token.clear();
-    } else if (pointer[i] == '~') {
-      const char next = i + 1 < pointer.size() ? pointer[i + 1] : '\0';
-      if (next != '0' && next != '1') {
-        error = R"(bad escape in JSON Pointer: "~" must be followed by 0 or 1)";
-        return std::nullopt;
-      }
-      token += next == '0' ? '~' : '/';
-      ++i;
-    } else {
-      token += pointer[i];
-    }
-  }
-  return tokens;
-}
-
 /// A factor path: a JSON Pointer, or the dotted form "bank.parametric.slope_deg".
 std::optional<std::string> to_pointer(const std::string& path, std::string& error) {
   if (path.empty()) {
@@ -76,7 +48,7 @@ std::optional<std::string> to_pointer(const std::string& path, std::string& erro
     return std::nullopt;
   }
   if (path.front() == '/') {
-    if (!pointer_tokens(path, error)) return std::nullopt;
+    if (!io::pointer_tokens(path, error)) return std::nullopt;
     return path;
   }
   std::string pointer;
@@ -93,16 +65,6 @@ std::optional<std::string> to_pointer(const std::string& path, std::string& erro
     start = dot + 1;
   }
   return pointer;
-}
-
-std::optional<std::size_t> array_index(const std::string& token) {
-  if (token.empty() || token.size() > 9 || (token.size() > 1 && token[0] == '0')) {
-    return std::nullopt;
-  }
-  if (!std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    return std::nullopt;
-  }
-  return std::stoul(token);
 }
 
 std::vector<std::string> keys_of(const json& object) {
@@ -135,7 +97,7 @@ std::string check_path(const json& doc, const std::vector<std::string>& tokens, 
       }
       node = &*it;
     } else if (node->is_array()) {
-      const std::optional<std::size_t> index = array_index(t);
+      const std::optional<std::size_t> index = io::array_index(t);
       if (!index || *index >= node->size()) {
         return next + " does not exist in the resolved base run (" + where + " is an array of " +
                std::to_string(node->size()) + " elements)";
@@ -408,7 +370,7 @@ class Loader {
       std::string error;
       if (std::optional<std::string> pointer = to_pointer(*path, error)) {
         f.pointer = *pointer;
-        draft.tokens = pointer_tokens(f.pointer, error);
+        draft.tokens = io::pointer_tokens(f.pointer, error);
       } else {
         r.problem("path", error);
       }
@@ -590,7 +552,7 @@ class Loader {
                     io::Problems& problems) {
     if (!path_ok_ || !(value.is_string() || value.is_structured())) return value;
     std::string error;
-    const std::optional<std::vector<std::string>> tokens = pointer_tokens(pointer, error);
+    const std::optional<std::vector<std::string>> tokens = io::pointer_tokens(pointer, error);
     if (!tokens || !may_hold_reference(*tokens)) return value;
     const std::string key = pointer + '\n' + value.dump();
     if (const auto it = inlined_.find(key); it != inlined_.end()) return it->second;
@@ -916,7 +878,7 @@ class Loader {
       const Factor& f = design_.factors[j];
       bool key_missing = false;
       std::string error;
-      const std::optional<std::vector<std::string>> tokens = pointer_tokens(f.pointer, error);
+      const std::optional<std::vector<std::string>> tokens = io::pointer_tokens(f.pointer, error);
       if (!tokens || !check_path(design_.base.doc, *tokens, key_missing).empty() || !key_missing) {
         continue;
       }
