@@ -33,7 +33,7 @@ if(NOT EGRESS_GIT_COMMIT)
 endif()
 configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/egress/version.hpp @ONLY)
 
-# Layer libraries: model <- sim <- io <- apps. The physics core (model, sim) links only Eigen.
+# Layer libraries: model <- sim <- io <- study <- opt <- apps (NLopt only in opt). The physics core (model, sim) links only Eigen.
 file(GLOB EGRESS_MODEL_SOURCES CONFIGURE_DEPENDS src/model/*.cpp)
 add_library(egress_model STATIC ${EGRESS_MODEL_SOURCES})
 target_include_directories(egress_model PUBLIC include)
@@ -52,6 +52,10 @@ file(GLOB EGRESS_STUDY_SOURCES CONFIGURE_DEPENDS src/study/*.cpp)
 add_library(egress_study STATIC ${EGRESS_STUDY_SOURCES})
 target_link_libraries(egress_study PUBLIC egress_io OpenMP::OpenMP_CXX)
 
+file(GLOB EGRESS_OPT_SOURCES CONFIGURE_DEPENDS src/opt/*.cpp)
+add_library(egress_opt STATIC ${EGRESS_OPT_SOURCES})
+target_link_libraries(egress_opt PUBLIC egress_study PRIVATE NLopt::nlopt)
+
 add_executable(egress-sim src/apps/egress_sim.cpp)
 target_link_libraries(egress-sim PRIVATE egress_io CLI11::CLI11)
 
@@ -59,6 +63,9 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/src/apps/egress_study.cpp)
   add_executable(egress-study src/apps/egress_study.cpp)
   target_link_libraries(egress-study PRIVATE egress_study CLI11::CLI11)
 endif()
+
+add_executable(egress-optimize src/apps/egress_optimize.cpp)
+target_link_libraries(egress-optimize PRIVATE egress_opt CLI11::CLI11)
 
 if(EGRESS_BUILD_TESTS)
   enable_testing()

@@ -222,8 +222,13 @@ class Loader {
 
   Design load() {
     const json doc = io::read_json_file(file_, label_);
+    return load(doc, fnv1a_hex(read_bytes(file_)), "");
+  }
+
+  /// `doc` is the design; its problems are reported against file_ at prefix + their pointer.
+  Design load(const json& doc, std::string hash, const std::string& prefix) {
     design_.file = file_;
-    design_.design_hash = fnv1a_hex(read_bytes(file_));
+    design_.design_hash = std::move(hash);
     {
       io::ObjectReader top(doc, "", problems_);
       if (top.is_object()) read_top(top);
@@ -232,6 +237,11 @@ class Loader {
     if (!problems_.empty() || !external_.empty()) {
       std::vector<io::InputProblem> all = io::to_input_error(problems_, {{"", label_}}).problems();
       all.insert(all.end(), external_.begin(), external_.end());
+      if (!prefix.empty()) {
+        for (io::InputProblem& p : all) {
+          if (p.file == label_) p.json_path = prefix + p.json_path;
+        }
+      }
       throw io::InputError(std::move(all));
     }
     return std::move(design_);
@@ -949,6 +959,10 @@ struct Fnv1a {
 }  // namespace
 
 Design load_design(const fs::path& file) { return Loader(file).load(); }
+
+Design load_design(const json& doc, const fs::path& file, const std::string& pointer_prefix) {
+  return Loader(file).load(doc, fnv1a_hex(doc.dump()), pointer_prefix);
+}
 
 long run_count(const Design& d) {
   switch (d.kind) {

@@ -35,6 +35,7 @@
 #include "egress/study/journal.hpp"
 #include "egress/study/maps.hpp"
 #include "egress/study/progress.hpp"
+#include "egress/study/support.hpp"
 #include "egress/version.hpp"
 
 namespace egress::study {
@@ -53,68 +54,7 @@ using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 // ---------------------------------------------------------------------------------------------
-// Signals: the handler only sets a lock-free flag; the run loop checks it before each run.
-
-std::atomic<bool> g_stop{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
-
-/// Installs SIGINT/SIGTERM handlers for its lifetime. SA_RESETHAND: a second signal takes the
-/// default action (the journal keeps every finished run).
-class SignalGuard {
- public:
-  SignalGuard() {
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESTART | SA_RESETHAND;
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~SignalGuard() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  SignalGuard(const SignalGuard&) = delete;
-  SignalGuard& operator=(const SignalGuard&) = delete;
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
-};
-
-// ---------------------------------------------------------------------------------------------
 // Values and rows.
-
-template <typename Json>
-std::string value_text(const Json& v) {
-  if (v.is_null()) return "";
-  if (v.is_string()) return v.template get<std::string>();
-  if (v.is_boolean()) return v.template get<bool>() ? "true" : "false";
-  if (v.is_number_integer()) {
-    std::string s;
-    if (v.is_number_unsigned()) {
-      s = std::to_string(v.template get<unsigned long long>());
-    } else {
-      io::append_integer(s, v.template get<long long>());
-    }
-    return s;
-  }
-  if (v.is_number_float()) return io::format_double(v.template get<double>());
-  if (v.is_object() && v.contains("name") && v["name"].is_string()) {
-    return v["name"].template get<std::string>();
-  }
-  return v.dump(-1, ' ', false, Json::error_handler_t::replace);
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -220,19 +160,6 @@ Row execute_run(const Design& design, long run_id, Histories histories, const fs
 
 // ---------------------------------------------------------------------------------------------
 // Output files.
-
-/// Writes `text` to path atomically (path.tmp, then rename).
-void write_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error("cannot open " + tmp.string() + " for writing");
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
-}
 
 /// A file written through path.tmp and renamed on commit (removed if never committed).
 class AtomicFile {
@@ -468,8 +395,7 @@ bool parse_shard(const std::string& text, int& index, int& count) {
 int run_study(const Design& design, const StudyOptions& options, std::ostream& log) {
   const Clock::time_point t0 = Clock::now();
   const std::string start_time = utc_now();
-  g_stop.store(false);
-  SignalGuard signals;
+  StopSignalGuard signals;
 
   const int K = options.shard_index, N = options.shard_count;
   if (N < 1 || K < 1 || K > N) {
@@ -496,7 +422,7 @@ int run_study(const Design& design, const StudyOptions& options, std::ostream& l
 
   // 1. Validate every run of the shard before running any.
   if (!validate_runs(design, slice, threads, log)) return kExitInvalid;
-  if (g_stop.load()) {
+  if (stop_requested()) {
     log << "egress-study: interrupted before the first run\n";
     return kExitInterrupted;
   }
@@ -592,7 +518,7 @@ int run_study(const Design& design, const StudyOptions& options, std::ostream& l
   long history_failures = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (long i = 0; i < slice.size; ++i) {
-    if (g_stop.load(std::memory_order_relaxed) || done[static_cast<std::size_t>(i)]) continue;
+    if (stop_requested() || done[static_cast<std::size_t>(i)]) continue;
     Row row = execute_run(design, slice.id(i), options.histories, dir);
     row.fields.push_back(wall_text(row.wall_time_s));
 #pragma omp critical(egress_study_journal)
@@ -604,10 +530,10 @@ int run_study(const Design& design, const StudyOptions& options, std::ostream& l
         if (k >= 0) ++counts[static_cast<std::size_t>(k)];
         progress.update(counts);
         ++session_done;
-        if (options.stop_after > 0 && session_done >= options.stop_after) g_stop.store(true);
+        if (options.stop_after > 0 && session_done >= options.stop_after) request_stop();
       } catch (const std::exception& e) {
         if (journal_error.empty()) journal_error = e.what();
-        g_stop.store(true);
+        request_stop();
       }
       if (!row.history_error.empty()) {
         if (history_failures++ == 0) {

@@ -19,6 +19,13 @@ void append_field(std::string& out, std::string_view field);
 /// Appends the fields separated by commas and a final "\n".
 void append_record(std::string& out, const std::vector<std::string>& fields);
 
+/// One record as a string (append_record to an empty string).
+inline std::string csv_line(const std::vector<std::string>& fields) {
+  std::string out;
+  append_record(out, fields);
+  return out;
+}
+
 /// Reads RFC 4180 records one at a time from a stream, keeping the byte offset of the end of
 /// the last complete record (what a torn journal is truncated to).
 class CsvReader {

@@ -50,6 +50,12 @@ struct Design {
 /// the design kind, maps. Every problem at once: io::InputError (file, JSON path, value, rule).
 Design load_design(const std::filesystem::path& file);
 
+/// As load_design for a design held in memory, e.g. the `scenarios` of an egress-optimize
+/// file: paths are relative to `file`'s folder, problems are reported against `file` at
+/// pointer_prefix + their pointer, and design_hash is the FNV-1a of doc.dump().
+Design load_design(const nlohmann::json& doc, const std::filesystem::path& file,
+                   const std::string& pointer_prefix);
+
 /// Number of runs of the design.
 long run_count(const Design& d);
 

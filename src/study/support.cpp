@@ -1,0 +1,91 @@
+// Stop flag, atomic writes, timestamps, value text (see egress/study/support.hpp).
+#include "egress/study/support.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <ctime>
+#include <fstream>
+#include <stdexcept>
+
+#include "egress/io/number.hpp"
+
+namespace egress::study {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+template <typename Json>
+std::string text_of(const Json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.template get<std::string>();
+  if (v.is_boolean()) return v.template get<bool>() ? "true" : "false";
+  if (v.is_number_integer()) {
+    std::string s;
+    if (v.is_number_unsigned()) {
+      s = std::to_string(v.template get<unsigned long long>());
+    } else {
+      io::append_integer(s, v.template get<long long>());
+    }
+    return s;
+  }
+  if (v.is_number_float()) return io::format_double(v.template get<double>());
+  if (v.is_object() && v.contains("name") && v["name"].is_string()) {
+    return v["name"].template get<std::string>();
+  }
+  return v.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+}  // namespace
+
+struct StopSignalGuard::Saved {
+  struct sigaction old_int {}, old_term {};
+};
+
+StopSignalGuard::StopSignalGuard() : saved_(new Saved) {
+  g_stop.store(false);
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART | SA_RESETHAND;
+  sigaction(SIGINT, &sa, &saved_->old_int);
+  sigaction(SIGTERM, &sa, &saved_->old_term);
+}
+
+StopSignalGuard::~StopSignalGuard() {
+  sigaction(SIGINT, &saved_->old_int, nullptr);
+  sigaction(SIGTERM, &saved_->old_term, nullptr);
+  delete saved_;
+}
+
+bool stop_requested() { return g_stop.load(std::memory_order_relaxed); }
+void request_stop() { g_stop.store(true); }
+
+void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw std::runtime_error("cannot open " + tmp.string() + " for writing");
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string value_text(const nlohmann::json& v) { return text_of(v); }
+std::string value_text(const nlohmann::ordered_json& v) { return text_of(v); }
+
+}  // namespace egress::study
