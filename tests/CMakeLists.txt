@@ -10,7 +10,8 @@ function(egress_test_dir dir lib)
     target_compile_definitions(test_${dir} PRIVATE
       EGRESS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       EGRESS_SIM_EXE="$<TARGET_FILE:egress-sim>"
-      EGRESS_STUDY_EXE="${CMAKE_BINARY_DIR}/egress-study")
+      EGRESS_STUDY_EXE="${CMAKE_BINARY_DIR}/egress-study"
+      EGRESS_OPTIMIZE_EXE="${CMAKE_BINARY_DIR}/egress-optimize")
     gtest_discover_tests(test_${dir} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
       DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
@@ -22,3 +23,4 @@ egress_test_dir(io egress_io)
 egress_test_dir(validation egress_io)
 egress_test_dir(cli egress_io)
 egress_test_dir(study egress_study)
+egress_test_dir(opt egress_opt)

@@ -7,7 +7,6 @@
 #include <fstream>
 #include <iterator>
 #include <optional>
-#include <sstream>
 
 #include "egress/io/errors.hpp"
 #include "egress/io/load.hpp"
@@ -119,10 +118,8 @@ class Loader {
       external_.insert(external_.end(), e.problems().begin(), e.problems().end());
       return;
     }
+    // Any design kind: a sampled (lhs, sobol) scenario set is still a fixed set of runs.
     const study::Design& d = problem_.scenario_design;
-    if (d.kind == study::DesignKind::lhs || d.kind == study::DesignKind::sobol) {
-      // Allowed: a sampled scenario set is still a fixed set of runs.
-    }
     const long n = study::run_count(d);
     if (n > kMaxScenarios) {
       problems_.add("/scenarios", std::to_string(n) + " runs",
@@ -193,14 +190,12 @@ class Loader {
       problems_.add("/baseline", &b, "must be a driver file path or a driver object");
       return;
     }
-    {
-      io::Problems dp;
-      (void)io::read_driver(block, pointer, *into, static_cast<std::size_t>(min_gears_));
-      if (into == &file_problems && !file_problems.empty()) {
-        const auto e = io::to_input_error(file_problems, {{"", problem_.baseline_label}});
-        external_.insert(external_.end(), e.problems().begin(), e.problems().end());
-        return;
-      }
+    // A valid driver for the vehicle with the fewest gears (so for every scenario).
+    (void)io::read_driver(block, pointer, *into, static_cast<std::size_t>(min_gears_));
+    if (into == &file_problems && !file_problems.empty()) {
+      const auto e = io::to_input_error(file_problems, {{"", problem_.baseline_label}});
+      external_.insert(external_.end(), e.problems().begin(), e.problems().end());
+      return;
     }
     problem_.baseline = block;
   }
@@ -263,7 +258,6 @@ class Loader {
     const json* v = vars.find(key);
     const std::string at = vars.pointer_to(key);
     const io::IntRange gears = io::IntRange::closed(1, min_gears_);
-    const std::string gear_rule = "a gear of every scenario vehicle, in [1, " + std::to_string(min_gears_) + "]";
     if (v == nullptr) {
       if (!fallback) return std::nullopt;
       return IntegerVariable{*fallback, *fallback};
@@ -282,7 +276,6 @@ class Loader {
       return IntegerVariable{static_cast<int>(*lo), static_cast<int>(*hi)};
     }
     const std::optional<long long> x = io::read_integer(*v, at, problems_, gears);
-    (void)gear_rule;
     if (!x) return std::nullopt;
     return IntegerVariable{static_cast<int>(*x), static_cast<int>(*x)};
   }

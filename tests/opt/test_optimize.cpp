@@ -1,0 +1,342 @@
+// egress-optimize, in-process: the optimiser against a brute-force grid and the baseline,
+// determinism across thread counts, constraints (infeasible points never simulated),
+// contradictory bounds, the objective's two terms at the extremes, interruption, and the
+// outputs' contracts (best_driver.json drops into a run and reproduces comparison.csv).
+//
+// Scenarios are the default run (studies/run.json) on short banks; each run takes 20-40 ms.
+// Every test writes into its own temporary folder.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "egress/io/errors.hpp"
+#include "egress/io/load.hpp"
+#include "egress/io/number.hpp"
+#include "egress/opt/problem.hpp"
+#include "egress/opt/search.hpp"
+#include "egress/sim/simulate.hpp"
+#include "egress/study/csv.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace egress::opt;
+using nlohmann::json;
+
+const fs::path kStudies = fs::path(EGRESS_SOURCE_DIR) / "studies";
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  egress::study::CsvReader reader(in);
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> f;
+  while (reader.next(f)) rows.push_back(f);
+  EXPECT_FALSE(reader.torn()) << p;
+  return rows;
+}
+
+/// Column index by name in a CSV header.
+std::size_t column(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  EXPECT_NE(it, header.end()) << name;
+  return static_cast<std::size_t>(it - header.begin());
+}
+
+/// Scenarios: the default run on Michigan sandy loam at these slopes, water at the toe.
+json scenarios(const std::vector<double>& slopes) {
+  return {{"base", (kStudies / "run.json").string()},
+          {"factors",
+           {{{"name", "slope_deg"}, {"path", "/bank/parametric/slope_deg"}, {"values", slopes}}}}};
+}
+
+/// A driver-search file: one gear combination (1-4), upshift and downshift searched,
+/// dwell fixed at 0, baseline the default run's driver.
+json search_file(const std::vector<double>& slopes, long budget) {
+  return {{"name", "t"},
+          {"scenarios", scenarios(slopes)},
+          {"baseline", (kStudies / "drivers/hysteresis.json").string()},
+          {"variables",
+           {{"lowest_gear", 1},
+            {"highest_gear", 4},
+            {"upshift_rpm", {{"min", 3000}, {"max", 5000}}},
+            {"downshift_rpm", {{"min", 1000}, {"max", 2200}}},
+            {"min_time_in_gear_s", 0}}},
+          {"constraints", {{"min_shift_gap_rpm", 300}, {"no_hunting", true}}},
+          {"algorithm", {{"max_evaluations", budget}}}};
+}
+
+class OptimizeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("egress_opt_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  fs::path write_file(const json& doc, const std::string& name = "driver.json") {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << doc.dump(2);
+    return p;
+  }
+
+  /// Runs the optimiser quietly; returns the exit code.
+  int run(const Problem& p, const fs::path& out, int threads = 2, long stop_after = 0) {
+    OptimizeOptions o;
+    o.out = out;
+    o.threads = threads;
+    o.quiet = true;
+    o.stop_after = stop_after;
+    std::ostringstream log;
+    const int code = optimize(p, o, log);
+    log_ = log.str();
+    return code;
+  }
+
+  fs::path dir_;
+  std::string log_;
+};
+
+Strategy strategy(double up, double down, double dwell = 0.0) { return {{1, 4, 1}, {up, down, dwell}}; }
+
+json block(const Problem& p, const Strategy& s) { return json::parse(driver_block(p, s).dump()); }
+
+// ---------------------------------------------------------------------------------------------
+
+// The optimiser's best is at least as good as every point of a 5 x 5 grid over the same box
+// (the grid's infeasible points skipped), and never worse than the baseline. Scenarios: 28 and
+// 30 deg, where the baseline climbs only the first.
+TEST_F(OptimizeTest, BestBeatsBruteForceGridAndBaseline) {
+  const Problem p = load_problem(write_file(search_file({28, 30}, 30)));
+  ASSERT_EQ(run(p, dir_ / "out"), kExitOk) << log_;
+  const json best = json::parse(read_text(dir_ / "out/best.json"));
+
+  double grid_best = -1.0;
+  long grid_successes = -1;
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      const Strategy s = strategy(3000 + 500 * i, 1000 + 300 * j);
+      if (!infeasibility(p, s).empty()) continue;
+      const Evaluation e = evaluate(p, block(p, s), 2);
+      if (e.objective > grid_best) {
+        grid_best = e.objective;
+        grid_successes = e.successes;
+      }
+    }
+  }
+  ASSERT_GT(grid_best, 0.0);
+  EXPECT_GE(best["objective"].get<double>(), grid_best);
+  EXPECT_GE(best["successes"].get<long>(), grid_successes);
+  EXPECT_GE(best["objective"].get<double>(), best["baseline"]["objective"].get<double>());
+  // Strategy matters here: the search climbs the 30 deg bank the baseline does not.
+  EXPECT_EQ(best["baseline"]["successes"].get<long>(), 1);
+  EXPECT_EQ(best["successes"].get<long>(), 2);
+  EXPECT_EQ(best["gained_successes"].get<long>(), 1);
+}
+
+// Same file: the same best.json and evaluations.csv bytes with 1 and 2 threads.
+TEST_F(OptimizeTest, SameBytesWithOneAndTwoThreads) {
+  const Problem p = load_problem(write_file(search_file({28, 30}, 12)));
+  ASSERT_EQ(run(p, dir_ / "j1", 1), kExitOk) << log_;
+  ASSERT_EQ(run(p, dir_ / "j2", 2), kExitOk) << log_;
+  for (const char* f : {"best.json", "best_driver.json", "evaluations.csv", "comparison.csv"}) {
+    const std::string a = read_text(dir_ / "j1" / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, read_text(dir_ / "j2" / f)) << f;
+  }
+}
+
+// Infeasible points are never simulated: the constraint recomputed here from the M151's gear
+// ratios holds for every simulated row and fails for every infeasible one; only simulated
+// rows (and the baseline) carry results, and the scenario runs counted in the manifest are
+// exactly (simulated + baseline) x scenarios.
+TEST_F(OptimizeTest, InfeasiblePointsAreNeverSimulated) {
+  json doc = search_file({28}, 40);
+  // A box of which a large corner breaks the no-hunting rule (downshift above ~0.536 x upshift).
+  doc["variables"]["upshift_rpm"] = {{"min", 2500}, {"max", 4500}};
+  doc["variables"]["downshift_rpm"] = {{"min", 900}, {"max", 2400}};
+  doc["constraints"] = {{"min_shift_gap_rpm", 300}, {"no_hunting", true}, {"hunting_margin_rpm", 50}};
+  const Problem p = load_problem(write_file(doc));
+  ASSERT_EQ(run(p, dir_ / "out"), kExitOk) << log_;
+
+  const json vehicle = json::parse(read_text(kStudies / "vehicles/m151.json"));
+  const std::vector<double> g = vehicle["drivetrain"]["gear_ratios"].get<std::vector<double>>();
+  double step = 1.0;  // smallest ratio step G_{i+1} / G_i (the final drive cancels)
+  for (std::size_t i = 0; i + 1 < g.size(); ++i) step = std::min(step, g[i + 1] / g[i]);
+
+  const auto rows = read_csv(dir_ / "out/evaluations.csv");
+  ASSERT_GT(rows.size(), 2u);
+  const auto& h = rows[0];
+  long simulated = 0, infeasible = 0;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const auto& f = rows[r];
+    const std::string status = f[column(h, "status")];
+    if (f[column(h, "phase")] == "baseline") continue;
+    const double up = std::stod(f[column(h, "upshift_rpm")]);
+    const double down = std::stod(f[column(h, "downshift_rpm")]);
+    const bool ok = down + 300 <= up && down + 50 <= up * step;
+    if (status == "simulated") {
+      ++simulated;
+      EXPECT_TRUE(ok) << "simulated an infeasible point: row " << r;
+      EXPECT_FALSE(f[column(h, "successes")].empty());
+    } else if (status == "infeasible") {
+      ++infeasible;
+      EXPECT_FALSE(ok) << "row " << r << " called infeasible";
+      EXPECT_TRUE(f[column(h, "successes")].empty());
+      EXPECT_LT(std::stod(f[column(h, "objective")]), 0.0);  // below every feasible J >= 0
+      EXPECT_FALSE(f[column(h, "constraint")].empty());
+    }
+  }
+  EXPECT_GT(infeasible, 0);
+  EXPECT_GT(simulated, 0);
+  const json m = json::parse(read_text(dir_ / "out/manifest.json"));
+  EXPECT_EQ(m["evaluations"]["simulated"].get<long>(), simulated);
+  EXPECT_EQ(m["evaluations"]["infeasible"].get<long>(), infeasible);
+  EXPECT_EQ(m["scenario_runs"].get<long>(), (simulated + 1) * static_cast<long>(p.scenarios.size()));
+}
+
+// Contradictory bounds and an empty feasible set: InputError naming the JSON path.
+TEST_F(OptimizeTest, ContradictoryBoundsNameTheJsonPath) {
+  const auto problems_of = [&](const json& doc) {
+    try {
+      (void)load_problem(write_file(doc));
+    } catch (const egress::io::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  json a = search_file({28}, 10);
+  a["variables"]["upshift_rpm"] = {{"min", 4000}, {"max", 3000}};
+  EXPECT_NE(problems_of(a).find("/variables/upshift_rpm: value {\"max\":3000,\"min\":4000}: contradictory bounds"),
+            std::string::npos)
+      << problems_of(a);
+  json b = search_file({28}, 10);
+  b["variables"]["downshift_rpm"] = {{"min", 5000}, {"max", 6000}};
+  EXPECT_NE(problems_of(b).find("/variables/downshift_rpm"), std::string::npos) << problems_of(b);
+  json c = search_file({28}, 10);
+  c["variables"]["lowest_gear"] = {{"min", 3}, {"max", 4}};
+  c["variables"]["highest_gear"] = {{"min", 1}, {"max", 2}};
+  EXPECT_NE(problems_of(c).find("/variables/highest_gear"), std::string::npos) << problems_of(c);
+  json d = search_file({28}, 10);
+  d["variables"]["highest_gear"] = 7;
+  EXPECT_NE(problems_of(d).find("/variables/highest_gear: value 7"), std::string::npos) << problems_of(d);
+  // Each range alone is fine, but no point keeps 1000 rpm above the downshift after an upshift.
+  json e = search_file({28}, 10);
+  e["constraints"]["hunting_margin_rpm"] = 3000;
+  EXPECT_NE(problems_of(e).find("/constraints"), std::string::npos) << problems_of(e);
+  json f = search_file({28}, 10);
+  f["variables"]["upshfit_rpm"] = 3000;
+  EXPECT_NE(problems_of(f).find("/variables/upshfit_rpm: value 3000: unknown key; did you mean \"upshift_rpm\"?"),
+            std::string::npos)
+      << problems_of(f);
+}
+
+// Every scenario egresses: success 1.0 for the best and the baseline.
+TEST_F(OptimizeTest, AllScenariosEgress) {
+  const Problem p = load_problem(write_file(search_file({10, 14}, 6)));
+  ASSERT_EQ(run(p, dir_ / "out"), kExitOk) << log_;
+  const json best = json::parse(read_text(dir_ / "out/best.json"));
+  EXPECT_EQ(best["success_fraction"].get<double>(), 1.0);
+  EXPECT_EQ(best["baseline"]["success_fraction"].get<double>(), 1.0);
+  // Then J = 1 + epsilon S with S in [0.5, 1] (every s_i of a success is in [0.5, 1]).
+  const double eps = p.objective.secondary_weight;
+  EXPECT_GE(best["objective"].get<double>(), 1.0 + 0.5 * eps);
+  EXPECT_LE(best["objective"].get<double>(), 1.0 + eps);
+}
+
+// No scenario egresses (36 and 38 deg: stuck part-way up): success 0, and J = epsilon x 0.5 x mean progress, so the
+// objective orders strategies by how far up the bank they got.
+TEST_F(OptimizeTest, NoneEgressOrdersByProgress) {
+  const Problem p = load_problem(write_file(search_file({36, 38}, 6)));
+  const double eps = p.objective.secondary_weight;
+  std::vector<std::pair<double, double>> j_and_progress;
+  for (const Strategy& s : {strategy(3200, 1200), strategy(4800, 1500), strategy(4000, 1900)}) {
+    const Evaluation e = evaluate(p, block(p, s), 2);
+    EXPECT_EQ(e.success_fraction, 0.0);
+    double progress = 0.0;
+    for (const ScenarioResult& r : e.scenarios) {
+      EXPECT_NE(r.outcome, egress::Outcome::egressed);
+      progress += r.progress / static_cast<double>(e.scenarios.size());
+    }
+    EXPECT_GT(progress, 0.0);
+    EXPECT_NEAR(e.objective, eps * 0.5 * progress, 1e-15);  // rounding of a 2-term sum
+    j_and_progress.emplace_back(e.objective, progress);
+  }
+  std::sort(j_and_progress.begin(), j_and_progress.end());
+  // The strategies differ in progress, or the ordering below would say nothing.
+  EXPECT_LT(j_and_progress.front().second, j_and_progress.back().second);
+  for (std::size_t i = 1; i < j_and_progress.size(); ++i) {
+    EXPECT_LE(j_and_progress[i - 1].second, j_and_progress[i].second);
+  }
+}
+
+// The secondary score: any success above any failure; faster and further score higher.
+TEST(SecondaryScore, SuccessesAboveFailuresAndMonotone) {
+  ScenarioResult ok;
+  ok.outcome = egress::Outcome::egressed;
+  ScenarioResult fail;
+  fail.outcome = egress::Outcome::stuck;
+  ok.egress_time_s = 59.9;
+  fail.progress = 1.0;
+  EXPECT_GT(secondary_score(ok, 60.0), secondary_score(fail, 60.0));
+  ScenarioResult fast = ok;
+  fast.egress_time_s = 5.0;
+  EXPECT_GT(secondary_score(fast, 60.0), secondary_score(ok, 60.0));
+  ScenarioResult less = fail;
+  less.progress = 0.4;
+  EXPECT_GT(secondary_score(fail, 60.0), secondary_score(less, 60.0));
+  EXPECT_EQ(secondary_score(less, 60.0), 0.2);
+}
+
+// An interrupted search (as SIGINT) writes the best so far and returns 130.
+TEST_F(OptimizeTest, InterruptedWritesBestSoFar) {
+  const Problem p = load_problem(write_file(search_file({28}, 40)));
+  ASSERT_EQ(run(p, dir_ / "out", 2, 4), kExitInterrupted) << log_;
+  const json best = json::parse(read_text(dir_ / "out/best.json"));
+  EXPECT_FALSE(best["complete"].get<bool>());
+  const auto rows = read_csv(dir_ / "out/evaluations.csv");
+  EXPECT_LE(rows.size(), 1u + 1u + 4u);  // header, baseline, at most 4 calls
+  EXPECT_TRUE(fs::exists(dir_ / "out/manifest.json"));
+}
+
+// best_driver.json drops into a run file: the scenario run with it gives the outcome and egress
+// time that comparison.csv reports for the best.
+TEST_F(OptimizeTest, BestDriverReproducesComparison) {
+  const Problem p = load_problem(write_file(search_file({28, 30}, 10)));
+  ASSERT_EQ(run(p, dir_ / "out"), kExitOk) << log_;
+  const auto rows = read_csv(dir_ / "out/comparison.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  const auto& h = rows[0];
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const std::string slope = rows[r][column(h, "slope_deg")];
+    const egress::RunInputs in = egress::io::load_run(
+        kStudies / "run.json",
+        {"/bank/parametric/slope_deg=" + slope, "/driver=" + (dir_ / "out/best_driver.json").string()});
+    const egress::RunResult res = egress::simulate(in);
+    EXPECT_EQ(egress::to_string(res.outcome), rows[r][column(h, "best_outcome")]) << slope;
+    if (res.egressed) {
+      EXPECT_EQ(egress::io::format_double(res.egress_time), rows[r][column(h, "best_egress_time_s")]);
+    }
+  }
+}
+
+}  // namespace
