@@ -56,6 +56,13 @@ file(GLOB EGRESS_OPT_SOURCES CONFIGURE_DEPENDS src/opt/*.cpp)
 add_library(egress_opt STATIC ${EGRESS_OPT_SOURCES})
 target_link_libraries(egress_opt PUBLIC egress_study PRIVATE NLopt::nlopt)
 
+# Reports: PLplot (svg and pngcairo drivers) from Debian's libplplot-dev, plplot-driver-cairo.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+file(GLOB EGRESS_REPORT_SOURCES CONFIGURE_DEPENDS src/report/*.cpp)
+add_library(egress_report STATIC ${EGRESS_REPORT_SOURCES})
+target_link_libraries(egress_report PUBLIC egress_study PRIVATE PkgConfig::PLPLOT)
+
 add_executable(egress-sim src/apps/egress_sim.cpp)
 target_link_libraries(egress-sim PRIVATE egress_io CLI11::CLI11)
 
@@ -66,6 +73,9 @@ endif()
 
 add_executable(egress-optimize src/apps/egress_optimize.cpp)
 target_link_libraries(egress-optimize PRIVATE egress_opt CLI11::CLI11)
+
+add_executable(egress-report src/apps/egress_report.cpp)
+target_link_libraries(egress-report PRIVATE egress_report CLI11::CLI11)
 
 if(EGRESS_BUILD_TESTS)
   enable_testing()

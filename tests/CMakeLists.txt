@@ -24,3 +24,5 @@ egress_test_dir(validation egress_io)
 egress_test_dir(cli egress_io)
 egress_test_dir(study egress_study)
 egress_test_dir(opt egress_opt)
+find_package(PNG REQUIRED)  # decoding the browser screenshot
+egress_test_dir(report "egress_report;PNG::PNG")

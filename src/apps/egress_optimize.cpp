@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
   app.add_option("-j,--threads", options.threads, "threads (default: all cores, or OMP_NUM_THREADS)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet", options.quiet, "no progress on stderr");
+  app.add_option("--max-evaluations", options.max_evaluations,
+                 "evaluation budget, replacing the file's algorithm.max_evaluations")
+      ->check(CLI::PositiveNumber);
   app.set_version_flag("--version", std::string("egress-optimize ") + egress::kVersion + " (" +
                                         egress::kGitCommit + ")");
   try {

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
     egress::io::write_run_outputs(dir, result, inputs, resolved.doc);
     std::cout << egress::io::summary_json(result, inputs).dump(2) << "\n";
     std::cerr << "egress-sim: " << egress::to_string(result.outcome) << "; outputs in " << dir.string() << "/\n";
+    std::cerr << "Report: egress-report " << dir.string() << "/\n";
     return 0;
   } catch (const egress::io::InputError& e) {
     std::cerr << "egress-sim: invalid input:\n" << e.what() << "\n";

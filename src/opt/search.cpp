@@ -592,7 +592,7 @@ int optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log
     n_single += single[i];
   }
   const long n_search = static_cast<long>(combos.size()) - n_single;
-  const long budget = p.algorithm.max_evaluations;
+  const long budget = options.max_evaluations > 0 ? options.max_evaluations : p.algorithm.max_evaluations;
   if (budget < n_single + 2 * n_search) {
     log << "egress-optimize: " << p.file.generic_string() << ": /algorithm/max_evaluations: value "
         << budget << ": must be >= " << n_single + 2 * n_search << " (1 per one-gear combination, 2 per searched one; "
@@ -660,9 +660,9 @@ int optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log
     }
     study::write_atomically(dir / "comparison.csv", comparison_csv(p, base, best));
     ordered_json m;
-    m["program"] = "egress-optimize";
+    m["tool"] = "egress-optimize";
     m["version"] = kVersion;
-    m["commit"] = kGitCommit;
+    m["git_commit"] = kGitCommit;
     m["driver_file"] = p.file.lexically_normal().generic_string();
     m["driver_file_hash"] = p.file_hash;
     m["scenario_design_hash"] = p.scenario_design.design_hash;
@@ -714,6 +714,7 @@ int optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log
   if (!complete) log << "egress-optimize: interrupted; best so far written\n";
   log << "Results: " << dir.generic_string() << "/ (best.json, best_driver.json, evaluations.csv, "
       << "comparison.csv, manifest.json)\n";
+  log << "Report: egress-report " << dir.generic_string() << "/\n";
   return code;
 }
 

@@ -633,6 +633,7 @@ int run_study(const Design& design, const StudyOptions& options, std::ostream& l
   log << "egress-study: " << done_count << " runs: " << format_counts(row_counts) << "\n";
   log << "Results: " << dir_text(dir) << " (summary.csv, manifest.json"
       << (map_files.empty() ? "" : ", maps/") << ")\n";
+  log << "Report: egress-report " << dir_text(dir) << "\n";
   return history_failures > 0 ? kExitInternal : kExitOk;
 }
 
@@ -813,6 +814,7 @@ int merge_shards(const std::vector<fs::path>& shards, const fs::path& out, std::
         << " runs: " << format_counts(counts) << "\n";
     log << "Results: " << dir_text(out) << " (summary.csv, manifest.json"
         << (map_files.empty() ? "" : ", maps/") << ")\n";
+    log << "Report: egress-report " << dir_text(out) << "\n";
     return kExitOk;
   } catch (const std::exception& e) {
     log << "egress-study merge: " << e.what() << "\n";

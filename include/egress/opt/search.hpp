@@ -75,6 +75,8 @@ struct OptimizeOptions {
   int threads = 0;
   std::filesystem::path out;  ///< empty: results/<problem name>/
   bool quiet = false;
+  /// --max-evaluations: replaces the file's algorithm.max_evaluations when > 0.
+  long max_evaluations = 0;
   /// Testing hook: after this many objective calls, stop as SIGINT does. 0: never.
   long stop_after = 0;
 };

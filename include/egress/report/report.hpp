@@ -1,0 +1,65 @@
+// egress-report: pictures and a self-contained page from an output folder of egress-sim,
+// egress-study or egress-optimize (docs/report.md).
+//
+// The report reads files only (summary.json, history.csv, bank.csv, inputs.json; summary.csv,
+// manifest.json; best.json, evaluations.csv, comparison.csv) and writes DIR/report.html and
+// DIR/figures/<name>.svg and .png. Figures are drawn with PLplot (svg driver for the vector
+// figure inlined in the page, pngcairo for the bitmap). Same folder, same SVG bytes.
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace egress::report {
+
+enum class FolderKind { run, study, optimisation, unknown };
+
+/// Recognises an output folder by its files: best.json or evaluations.csv -> optimisation;
+/// summary.csv, summary.partial.csv or journal.csv -> study; summary.json or history.csv -> run.
+FolderKind detect(const std::filesystem::path& dir);
+
+/// Exit codes of egress-report (docs/report.md).
+inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2;
+
+/// Writes the report of `dir`. Missing or partial inputs give a report of what is there with
+/// a note of what is missing (exit 0), or, when nothing usable is there, a message naming the
+/// missing files (exit 2). Log lines on `log`; the last names report.html.
+int make_report(const std::filesystem::path& dir, std::ostream& log);
+
+// ---- The vehicle-on-bank scene (exposed for tests: geometry is checked numerically).
+
+struct Point {
+  double x = 0.0, y = 0.0;  ///< x [m], elevation [m]
+};
+
+/// One snapshot of the vehicle: wheel centres, radii and body outline at time t.
+struct VehicleSnapshot {
+  double t = 0.0;
+  std::string label;                      ///< "t = 1.35 s (first contact)"
+  std::vector<Point> wheel_centres;       ///< per axle
+  std::vector<double> wheel_radii;        ///< per axle [m]
+  std::vector<std::vector<Point>> boxes;  ///< body boxes, 4 corners each (closed polygon)
+  std::vector<std::pair<Point, Point>> struts;  ///< body attachment -> wheel centre, per axle
+};
+
+struct Scene {
+  std::vector<Point> original;  ///< bank profile before the run
+  std::vector<Point> current;   ///< rutted profile at the end
+  double water_level = 0.0;
+  std::vector<double> zone_ends;  ///< x where soil zones end (all but the last)
+  std::vector<VehicleSnapshot> snapshots;
+  /// World window [m] and the page (points) and viewport (fraction of the page) it is drawn
+  /// in: a world point (x, y) lands at page x = W (vx0 + (x - x0) / (x1 - x0) (vx1 - vx0)),
+  /// y measured up from the bottom of the page likewise.
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  double page_w = 1000, page_h = 520;
+  double vx0 = 0.07, vx1 = 0.98, vy0 = 0.17, vy1 = 0.95;
+};
+
+/// The scene of a run folder (bank.csv, history.csv, inputs.json, summary.json); throws
+/// std::runtime_error naming a missing or malformed file.
+Scene vehicle_scene(const std::filesystem::path& run_dir);
+
+}  // namespace egress::report

@@ -1,0 +1,316 @@
+// CSV tables, the PLplot figure wrapper and HTML helpers of egress-report.
+//
+// Why PLplot: a plotting library from Debian's packages with axes, ticks, labels, text, fills and
+// contours (the 50 % edge of a map), a plain SVG driver that writes real <text> elements
+// (selectable, legible in print, no embedded fonts) and the same bytes for the same calls, and a
+// cairo PNG driver for the bitmaps; its C API has no global state that outlives plend().
+#include "common.hpp"
+
+#include <plplot/plplot.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "egress/io/number.hpp"
+#include "egress/study/csv.hpp"
+#include "egress/study/support.hpp"
+
+namespace egress::report {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+int Table::col(const std::string& name) const {
+  const auto it = std::find(header.begin(), header.end(), name);
+  return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+}
+
+const std::string& Table::cell(std::size_t r, int c) const {
+  static const std::string empty;
+  if (c < 0 || r >= rows.size() || static_cast<std::size_t>(c) >= rows[r].size()) return empty;
+  return rows[r][static_cast<std::size_t>(c)];
+}
+
+double Table::num(std::size_t r, int c) const {
+  const std::string& s = cell(r, c);
+  if (s.empty()) return std::numeric_limits<double>::quiet_NaN();
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  return end != nullptr && *end == '\0' ? v : std::numeric_limits<double>::quiet_NaN();
+}
+
+Table read_table(const fs::path& path, int skip) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.generic_string());
+  for (int i = 0; i < skip; ++i) {
+    std::string ignored;
+    std::getline(in, ignored);
+  }
+  study::CsvReader reader(in);
+  Table t;
+  std::vector<std::string> f;
+  if (reader.next(f)) t.header = f;
+  while (reader.next(f)) t.rows.push_back(f);
+  t.torn = reader.torn();
+  return t;
+}
+
+json read_json(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.generic_string());
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error(path.generic_string() + ": malformed JSON: " + e.what());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+struct Rgb {
+  int r, g, b;
+};
+
+// cmap0: see the Colour enum.
+const Rgb kPalette[] = {
+    {255, 255, 255}, {0, 0, 0},       {230, 159, 0},   {86, 180, 233}, {0, 158, 115},
+    {240, 228, 66},  {0, 114, 178},   {213, 94, 0},    {204, 121, 167}, {153, 153, 153},
+    {207, 232, 247}, {232, 220, 196}, {217, 199, 163}, {221, 221, 221}, {85, 85, 85},
+    {140, 81, 10}};
+
+// A cividis-like sequential map (dark blue -> grey -> yellow), readable with every common
+// colour-vision deficiency and in grey print.
+const Rgb kSequential[] = {{0, 32, 77},     {49, 68, 107},  {87, 92, 109},  {124, 123, 120},
+                           {166, 157, 117}, {210, 193, 97}, {253, 231, 55}};
+
+}  // namespace
+
+int series_colour(std::size_t i) {
+  static const int order[] = {kBlue, kOrange, kGreen, kVermillion, kPurple, kSky, kDarkGrey, kYellow};
+  return order[i % 8];
+}
+
+void fraction_rgb(double f, int& r, int& g, int& b) {
+  f = std::clamp(std::isfinite(f) ? f : 0.0, 0.0, 1.0);
+  const double s = f * 6.0;
+  const int i = std::min(5, static_cast<int>(s));
+  const double u = s - i;
+  const Rgb& a = kSequential[i];
+  const Rgb& c = kSequential[i + 1];
+  r = static_cast<int>(std::lround(a.r + u * (c.r - a.r)));
+  g = static_cast<int>(std::lround(a.g + u * (c.g - a.g)));
+  b = static_cast<int>(std::lround(a.b + u * (c.b - a.b)));
+}
+
+FigureFiles render(const fs::path& figures_dir, const std::string& name, const std::string& title,
+                   double w, double h, const std::function<void()>& draw) {
+  fs::create_directories(figures_dir);
+  FigureFiles out{name, title, ""};
+  for (const char* dev : {"svg", "pngcairo"}) {
+    const bool svg = std::string(dev) == "svg";
+    const fs::path file = figures_dir / (name + (svg ? ".svg" : ".png"));
+    const fs::path tmp = file.string() + ".tmp";
+    plsdev(dev);
+    plsfnam(tmp.c_str());
+    plspage(0, 0, static_cast<PLINT>(w), static_cast<PLINT>(h), 0, 0);
+    const int n = static_cast<int>(std::size(kPalette));
+    PLINT r[16], g[16], b[16];
+    for (int i = 0; i < n; ++i) {
+      r[i] = kPalette[i].r;
+      g[i] = kPalette[i].g;
+      b[i] = kPalette[i].b;
+    }
+    plscmap0(r, g, b, n);
+    plsfam(0, 0, 0);
+    plinit();
+    pladv(0);
+    plschr(0, 0.9);
+    draw();
+    plend();
+    fs::rename(tmp, file);
+    if (svg) {
+      std::ifstream in(file, std::ios::binary);
+      out.svg.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+  }
+  return out;
+}
+
+void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1, double y0, double y1,
+           const std::string& xlabel, const std::string& ylabel, const std::string& title, bool x_numbers) {
+  plvpor(vx0, vx1, vy0, vy1);
+  plwind(x0, x1, y0, y1);
+  plcol0(kLightGrey);
+  plwidth(0.5);
+  plbox("g", 0, 0, "g", 0, 0);
+  plcol0(kBlack);
+  plwidth(1.0);
+  plbox(x_numbers ? "bcnst" : "bcst", 0, 0, "bcnstv", 0, 0);
+  if (!xlabel.empty()) plmtex("b", 2.6, 0.5, 0.5, xlabel.c_str());
+  if (!ylabel.empty()) plmtex("l", 3.6, 0.5, 0.5, ylabel.c_str());
+  if (!title.empty()) plmtex("t", 0.8, 0.0, 0.0, title.c_str());
+}
+
+void line(const std::vector<double>& x, const std::vector<double>& y, int colour, double width, int style) {
+  plcol0(colour);
+  plwidth(width);
+  pllsty(style);
+  // Break the line at NaN values.
+  std::vector<PLFLT> xs, ys;
+  const auto flush = [&] {
+    if (xs.size() >= 2) plline(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
+    xs.clear();
+    ys.clear();
+  };
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (std::isfinite(x[i]) && std::isfinite(y[i])) {
+      xs.push_back(x[i]);
+      ys.push_back(y[i]);
+    } else {
+      flush();
+    }
+  }
+  flush();
+  pllsty(1);
+  plwidth(1.0);
+  plcol0(kBlack);
+}
+
+void fill_area(const std::vector<double>& x, const std::vector<double>& y, int colour) {
+  if (x.size() < 3) return;
+  plcol0(colour);
+  std::vector<PLFLT> xs(x.begin(), x.end()), ys(y.begin(), y.end());
+  plfill(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
+  plcol0(kBlack);
+}
+
+void text(double x, double y, const std::string& s, double just, int colour, double scale) {
+  plcol0(colour);
+  plschr(0, scale);
+  plptex(x, y, 1, 0, just, s.c_str());
+  plschr(0, 0.9);
+  plcol0(kBlack);
+}
+
+void legend(int k, const std::string& s, int colour, int style) {
+  PLFLT x0, x1, y0, y1;
+  plgvpw(&x0, &x1, &y0, &y1);
+  const double dx = x1 - x0, dy = y1 - y0;
+  const double y = y1 - dy * (0.12 + 0.13 * k);
+  const double xa = x0 + 0.015 * dx, xb = x0 + 0.06 * dx;
+  line({xa, xb}, {y, y}, colour, 2.0, style);
+  plschr(0, 0.75);
+  plcol0(kBlack);
+  plptex(xb + 0.01 * dx, y, 1, 0, 0, s.c_str());
+  plschr(0, 0.9);
+}
+
+std::pair<double, double> range_of(const std::vector<double>& v) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double x : v) {
+    if (!std::isfinite(x)) continue;
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  if (lo > hi) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  return {lo, hi};
+}
+
+std::pair<double, double> padded(std::pair<double, double> r, double frac) {
+  if (!std::isfinite(r.first)) return {0.0, 1.0};
+  if (r.second - r.first <= 1e-12 * std::max(1.0, std::abs(r.first))) {
+    const double d = r.first == 0.0 ? 0.5 : 0.05 * std::abs(r.first);
+    return {r.first - d, r.second + d};
+  }
+  const double d = frac * (r.second - r.first);
+  return {r.first - d, r.second + d};
+}
+
+// ---------------------------------------------------------------------------------------------
+
+std::string escape(const std::string& s) {
+  std::string o;
+  o.reserve(s.size());
+  for (const char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::string inline_svg(const std::string& svg_text) {
+  const std::size_t p = svg_text.find("<svg");
+  return p == std::string::npos ? std::string() : svg_text.substr(p);
+}
+
+std::string figure_html(const FigureFiles& f, const std::string& id) {
+  return "<figure id=\"" + escape(id) + "\">\n" + inline_svg(f.svg) + "<figcaption>" + escape(f.title) +
+         " <span class=\"files\">(figures/" + escape(f.name) + ".svg, .png)</span></figcaption>\n</figure>\n";
+}
+
+std::string kv_table(const std::vector<std::pair<std::string, std::string>>& rows) {
+  std::string o = "<table class=\"kv\">\n";
+  for (const auto& [k, v] : rows) o += "<tr><th>" + escape(k) + "</th><td>" + escape(v) + "</td></tr>\n";
+  return o + "</table>\n";
+}
+
+std::string table_html(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+  std::string o = "<table>\n<thead><tr>";
+  for (const std::string& h : header) o += "<th>" + escape(h) + "</th>";
+  o += "</tr></thead>\n<tbody>\n";
+  for (const auto& r : rows) {
+    o += "<tr>";
+    for (const std::string& c : r) o += "<td>" + escape(c) + "</td>";
+    o += "</tr>\n";
+  }
+  return o + "</tbody>\n</table>\n";
+}
+
+std::string page(const std::string& title, const std::string& subtitle, const std::vector<std::string>& notes,
+                 const std::string& body) {
+  std::string o =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + escape(title) +
+      "</title>\n<style>\n"
+      "body{font-family:'DejaVu Sans',Arial,Helvetica,sans-serif;font-size:11pt;color:#111;margin:0 auto;"
+      "max-width:1000px;padding:0 12px;background:#fff}\n"
+      "header{height:96px;overflow:hidden;border-bottom:2px solid #0072B2;margin-bottom:12px}\n"
+      "h1{font-size:18pt;margin:14px 0 4px}h2{font-size:14pt;margin:22px 0 6px;color:#0072B2}\n"
+      ".sub{color:#444;margin:0}figure{margin:8px 0 18px}figure svg{width:100%;height:auto;display:block}\n"
+      "figcaption{font-size:10pt;color:#333}.files{color:#777}\n"
+      "table{border-collapse:collapse;font-size:9.5pt;margin:6px 0 14px}th,td{border:1px solid #bbb;"
+      "padding:2px 6px;text-align:left;vertical-align:top}th{background:#eef3f8}\n"
+      ".notes{background:#fff4e0;border:1px solid #E69F00;padding:6px 12px}\n"
+      "@media print{body{max-width:none}figure,table{page-break-inside:avoid}h2{page-break-after:avoid}}\n"
+      "</style>\n</head>\n<body>\n<header><h1>" +
+      escape(title) + "</h1><p class=\"sub\">" + escape(subtitle) + "</p></header>\n";
+  if (!notes.empty()) {
+    o += "<div class=\"notes\"><p><b>Incomplete folder.</b> This report shows what is there:</p><ul>\n";
+    for (const std::string& n : notes) o += "<li>" + escape(n) + "</li>\n";
+    o += "</ul></div>\n";
+  }
+  return o + body + "</body>\n</html>\n";
+}
+
+std::string value_text(const json& v) { return study::value_text(v); }
+
+std::string fmt(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+}  // namespace egress::report

@@ -1,0 +1,421 @@
+// The report of one run (egress-sim's folder, or a study's runs/<id>/): the vehicle on the
+// bank at regular times and at the events, the rut depth, time histories, summary and inputs.
+#include <plplot/plplot.h>
+
+#include <algorithm>
+#include <limits>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "common.hpp"
+#include "egress/report/report.hpp"
+
+namespace egress::report {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+double deg(double d) { return d * std::numbers::pi / 180.0; }
+
+/// Body point (forward of the CG, above the CG) to the world, pitch nose-up positive.
+Point to_world(double xcg, double ecg, double pitch, double bx, double bz) {
+  const double c = std::cos(pitch), s = std::sin(pitch);
+  return {xcg + bx * c - bz * s, ecg + bx * s + bz * c};
+}
+
+std::vector<double> column(const Table& t, const std::string& name) {
+  const int c = t.col(name);
+  std::vector<double> v(t.rows.size(), std::numeric_limits<double>::quiet_NaN());
+  if (c < 0) return v;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) v[r] = t.num(r, c);
+  return v;
+}
+
+int axle_count(const Table& h) {
+  int n = 0;
+  while (h.col("axle" + std::to_string(n + 1) + "_x_m") >= 0) ++n;
+  return n;
+}
+
+}  // namespace
+
+Scene vehicle_scene(const fs::path& dir) {
+  const Table bank = read_table(dir / "bank.csv");
+  const Table hist = read_table(dir / "history.csv");
+  const json inputs = read_json(dir / "inputs.json");
+  const json summary = fs::exists(dir / "summary.json") ? read_json(dir / "summary.json") : json::object();
+  if (hist.rows.empty()) throw std::runtime_error((dir / "history.csv").generic_string() + " has no rows");
+  Scene s;
+  const std::vector<double> bx = column(bank, "x_m"), bo = column(bank, "original_elevation_m"),
+                            bc = column(bank, "current_elevation_m");
+  const json& bankj = inputs.at("bank");
+  s.water_level = bankj.value("water_level_m", 0.0);
+  if (bankj.contains("soil_zones")) {
+    for (const json& z : bankj["soil_zones"]) {
+      if (z.contains("end_x_m")) s.zone_ends.push_back(z["end_x_m"].get<double>());
+    }
+  }
+  const json& veh = inputs.at("vehicle");
+  std::vector<double> radii, axle_x;
+  for (const json& a : veh.at("axles")) {
+    radii.push_back(a.at("wheel").at("radius_m").get<double>());
+    axle_x.push_back(a.at("x_m").get<double>());
+  }
+  const std::vector<double> t = column(hist, "t_s"), x = column(hist, "x_m"), e = column(hist, "elevation_m"),
+                            p = column(hist, "pitch_deg");
+  const int na = axle_count(hist);
+
+  // Snapshot times: 6 regular ones over the run, plus first contact, maximum pitch and the end.
+  const double t_end = t.back();
+  std::vector<std::pair<double, std::string>> times;
+  for (int k = 0; k < 5; ++k) times.emplace_back(t_end * k / 5.0, "");
+  const double t_contact = summary.value("first_contact_time_s", -1.0);
+  if (t_contact >= 0) times.emplace_back(t_contact, "first contact");
+  std::size_t imax = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p[i] > p[imax]) imax = i;
+  }
+  times.emplace_back(t[imax], "max pitch");
+  times.emplace_back(t_end, summary.value("outcome", std::string("end")));
+  std::sort(times.begin(), times.end());
+  // Nearest history row per time; drop regular times that fall within 0.4 s of an event.
+  std::vector<std::pair<std::size_t, std::string>> picks;
+  for (const auto& [tt, label] : times) {
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (std::abs(t[i] - tt) < std::abs(t[best] - tt)) best = i;
+    }
+    if (label.empty()) {
+      bool near_event = false;
+      for (const auto& [t2, l2] : times) near_event = near_event || (!l2.empty() && std::abs(t2 - tt) < 0.4);
+      if (near_event) continue;
+    }
+    if (!picks.empty() && picks.back().first == best) {
+      if (!label.empty()) picks.back().second += (picks.back().second.empty() ? "" : ", ") + label;
+      continue;
+    }
+    picks.emplace_back(best, label);
+  }
+  for (const auto& [i, label] : picks) {
+    VehicleSnapshot v;
+    v.t = t[i];
+    v.label = "t = " + fmt(t[i], 3) + " s" + (label.empty() ? "" : " (" + label + ")");
+    const double pitch = deg(p[i]);
+    for (int a = 0; a < na; ++a) {
+      const std::string k = "axle" + std::to_string(a + 1);
+      const Point c{hist.num(i, hist.col(k + "_x_m")), hist.num(i, hist.col(k + "_elevation_m"))};
+      v.wheel_centres.push_back(c);
+      v.wheel_radii.push_back(a < static_cast<int>(radii.size()) ? radii[static_cast<std::size_t>(a)] : 0.3);
+      const double ax = a < static_cast<int>(axle_x.size()) ? axle_x[static_cast<std::size_t>(a)] : 0.0;
+      v.struts.emplace_back(to_world(x[i], e[i], pitch, ax, 0.0), c);
+    }
+    for (const json& b : veh.at("body").at("boxes")) {
+      const double xf = b.at("x_front_m"), xr = b.at("x_rear_m"), zt = b.at("top_m"), zb = b.at("bottom_m");
+      v.boxes.push_back({to_world(x[i], e[i], pitch, xr, zb), to_world(x[i], e[i], pitch, xf, zb),
+                         to_world(x[i], e[i], pitch, xf, zt), to_world(x[i], e[i], pitch, xr, zt)});
+    }
+    s.snapshots.push_back(std::move(v));
+  }
+
+  // Window: the snapshots with 2 m either side, the bank below, 1 m above the highest roof.
+  double xmin = 1e300, xmax = -1e300, ymax = s.water_level, ymin = 1e300;
+  for (const VehicleSnapshot& v : s.snapshots) {
+    for (const auto& box : v.boxes) {
+      for (const Point& q : box) {
+        xmin = std::min(xmin, q.x);
+        xmax = std::max(xmax, q.x);
+        ymax = std::max(ymax, q.y);
+      }
+    }
+    for (std::size_t a = 0; a < v.wheel_centres.size(); ++a) {
+      xmin = std::min(xmin, v.wheel_centres[a].x - v.wheel_radii[a]);
+      xmax = std::max(xmax, v.wheel_centres[a].x + v.wheel_radii[a]);
+      ymin = std::min(ymin, v.wheel_centres[a].y - v.wheel_radii[a]);
+    }
+  }
+  s.x0 = xmin - 2.0;
+  s.x1 = xmax + 2.0;
+  for (std::size_t i = 0; i < bx.size(); ++i) {
+    if (bx[i] < s.x0 || bx[i] > s.x1) continue;
+    s.original.push_back({bx[i], bo[i]});
+    s.current.push_back({bx[i], bc[i]});
+    ymin = std::min({ymin, bo[i], bc[i]});
+    ymax = std::max(ymax, bo[i]);
+  }
+  s.y0 = ymin - 0.4;
+  s.y1 = ymax + 1.2;
+  // To scale: one metre is as long across as up. Page height follows; if it would exceed
+  // 900 points, the x window widens instead.
+  const double scale = s.page_w * (s.vx1 - s.vx0) / (s.x1 - s.x0);  // points per metre
+  double h = (s.y1 - s.y0) * scale / (s.vy1 - s.vy0);
+  if (h < 340) {
+    const double extra = (340 * (s.vy1 - s.vy0) / scale - (s.y1 - s.y0)) / 2;
+    s.y0 -= extra;
+    s.y1 += extra;
+    h = 340;
+  }
+  if (h > 900) {
+    h = 900;
+    const double width_m = (s.y1 - s.y0) * s.page_w * (s.vx1 - s.vx0) / (h * (s.vy1 - s.vy0));
+    const double mid = 0.5 * (s.x0 + s.x1);
+    s.x0 = mid - width_m / 2;
+    s.x1 = mid + width_m / 2;
+  }
+  s.page_h = std::round(h);
+  // The rounding of the page height changes the scale slightly: recompute y1 so the aspect
+  // is exact.
+  s.y1 = s.y0 + (s.x1 - s.x0) * s.page_h * (s.vy1 - s.vy0) / (s.page_w * (s.vx1 - s.vx0));
+  return s;
+}
+
+namespace {
+
+void draw_scene(const Scene& s) {
+  panel(s.vx0, s.vx1, s.vy0, s.vy1, s.x0, s.x1, s.y0, s.y1, "x [m] (bank coordinate)", "elevation [m]",
+        "");
+  // Water (under the surface), ground by soil zone, then the profiles.
+  fill_area({s.x0, s.x1, s.x1, s.x0}, {s.y0, s.y0, s.water_level, s.water_level}, kWater);
+  std::vector<double> cuts = {s.x0};
+  for (double z : s.zone_ends) {
+    if (z > s.x0 && z < s.x1) cuts.push_back(z);
+  }
+  cuts.push_back(s.x1);
+  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+    std::vector<double> fx, fy;
+    for (const Point& q : s.current) {
+      if (q.x < cuts[k] || q.x > cuts[k + 1]) continue;
+      fx.push_back(q.x);
+      fy.push_back(q.y);
+    }
+    if (fx.size() < 2) continue;
+    fx.push_back(fx.back());
+    fy.push_back(s.y0);
+    fx.push_back(fx.front());
+    fy.push_back(s.y0);
+    fill_area(fx, fy, k % 2 == 0 ? kSoil1 : kSoil2);
+  }
+  std::vector<double> ox, oy, cx, cy;
+  for (const Point& q : s.original) {
+    ox.push_back(q.x);
+    oy.push_back(q.y);
+  }
+  for (const Point& q : s.current) {
+    cx.push_back(q.x);
+    cy.push_back(q.y);
+  }
+  line({s.x0, s.x1}, {s.water_level, s.water_level}, kBlue, 1.2, 1);
+  line(ox, oy, kDarkGrey, 1.0, 2);
+  line(cx, cy, kRut, 1.6, 1);
+  for (double z : s.zone_ends) {
+    if (z > s.x0 && z < s.x1) line({z, z}, {s.y0, s.y1}, kGrey, 0.8, 3);
+  }
+  for (std::size_t k = 0; k < s.snapshots.size(); ++k) {
+    const VehicleSnapshot& v = s.snapshots[k];
+    const int c = series_colour(k);
+    double top = -1e300, mid = 0.0;
+    for (const auto& box : v.boxes) {
+      std::vector<double> bx, by;
+      for (const Point& q : box) {
+        bx.push_back(q.x);
+        by.push_back(q.y);
+        top = std::max(top, q.y);
+      }
+      bx.push_back(box.front().x);
+      by.push_back(box.front().y);
+      line(bx, by, c, 1.4);
+    }
+    for (std::size_t a = 0; a < v.wheel_centres.size(); ++a) {
+      std::vector<double> wx, wy;
+      for (int j = 0; j <= 48; ++j) {
+        const double th = 2 * std::numbers::pi * j / 48;
+        wx.push_back(v.wheel_centres[a].x + v.wheel_radii[a] * std::cos(th));
+        wy.push_back(v.wheel_centres[a].y + v.wheel_radii[a] * std::sin(th));
+      }
+      line(wx, wy, c, 1.4);
+      line({v.struts[a].first.x, v.struts[a].second.x}, {v.struts[a].first.y, v.struts[a].second.y}, c, 0.8);
+      mid += v.wheel_centres[a].x / static_cast<double>(v.wheel_centres.size());
+    }
+    // Labels staggered in height so that neighbours do not overlap.
+    text(mid, top + 0.15 + 0.28 * static_cast<double>(k % 3), v.label, 0.5, c, 0.7);
+  }
+  legend(0, "original bank", kDarkGrey, 2);
+  legend(1, "bank after the run (ruts)", kRut, 1);
+  legend(2, "water surface", kBlue, 1);
+}
+
+}  // namespace
+
+std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<std::string>& notes) {
+  std::string body;
+  json summary;
+  if (fs::exists(dir / "summary.json")) {
+    summary = read_json(dir / "summary.json");
+  } else {
+    notes.push_back("summary.json is missing (the run did not finish writing its outputs)");
+  }
+  json inputs;
+  if (fs::exists(dir / "inputs.json")) {
+    inputs = read_json(dir / "inputs.json");
+  } else {
+    notes.push_back("inputs.json is missing: no vehicle drawing and no inputs table");
+  }
+
+  // Summary table.
+  if (summary.is_object()) {
+    std::vector<std::pair<std::string, std::string>> rows;
+    for (const auto& [k, v] : summary.items()) {
+      if (k == "wall_time_s") continue;
+      rows.emplace_back(k, v.is_number_float() ? fmt(v.get<double>(), 6) : value_text(v));
+    }
+    body += "<h2 id=\"summary\">Summary</h2>\n" + kv_table(rows);
+  }
+
+  const bool have_hist = fs::exists(dir / "history.csv");
+  if (!have_hist) notes.push_back("history.csv is missing: no time histories and no vehicle drawing");
+  if (have_hist && fs::exists(dir / "bank.csv") && inputs.is_object()) {
+    const Scene s = vehicle_scene(dir);
+    const FigureFiles f = render(figs, "vehicle_on_bank",
+                                 "The vehicle on the bank, to scale: original (dashed) and rutted profile, water "
+                                 "surface, soil zones shaded, the vehicle at regular times and at the events.",
+                                 s.page_w, s.page_h, [&] { draw_scene(s); });
+    body += "<h2 id=\"vehicle-on-bank\">Vehicle on the bank</h2>\n" + figure_html(f, "fig-vehicle-on-bank");
+
+    // Rut depth along the bank.
+    const Table bank = read_table(dir / "bank.csv");
+    std::vector<double> bx, depth;
+    for (std::size_t r = 0; r < bank.rows.size(); ++r) {
+      const double x = bank.num(r, bank.col("x_m"));
+      if (x < s.x0 || x > s.x1) continue;
+      bx.push_back(x);
+      depth.push_back(1000.0 * (bank.num(r, bank.col("original_elevation_m")) -
+                                bank.num(r, bank.col("current_elevation_m"))));
+    }
+    auto dr = range_of(depth);
+    dr.first = 0.0;
+    dr = padded(dr, 0.1);
+    const FigureFiles rut = render(figs, "rut_depth", "Rut depth: original minus rutted bank elevation.", 1000, 260,
+                                   [&] {
+                                     panel(0.08, 0.98, 0.22, 0.88, s.x0, s.x1, dr.first, dr.second,
+                                           "x [m] (bank coordinate)", "rut depth [mm]", "");
+                                     line(bx, depth, kRut, 1.6);
+                                   });
+    body += figure_html(rut, "fig-rut-depth");
+  }
+
+  if (have_hist) {
+    const Table h = read_table(dir / "history.csv");
+    const int na = axle_count(h);
+    const std::vector<double> t = column(h, "t_s");
+    const auto tr = range_of(t);
+    const double t_contact = summary.is_object() ? summary.value("first_contact_time_s", -1.0) : -1.0;
+    const auto events = [&](double y0, double y1) {
+      if (t_contact >= 0) line({t_contact, t_contact}, {y0, y1}, kGrey, 0.8, 2);
+    };
+    struct Series {
+      std::string label;
+      std::vector<double> v;
+    };
+    struct Panel {
+      std::string ylabel;
+      std::vector<Series> series;
+    };
+    std::vector<Panel> panels;
+    panels.push_back({"speed [m/s]", {{"surge speed", column(h, "surge_speed_m_s")},
+                                       {"wheel rim speed", column(h, "wheel_rim_speed_m_s")}}});
+    Panel slip{"slip [-]", {}}, sink{"sinkage [mm]", {}}, force{"force [kN]", {}};
+    for (int a = 1; a <= na; ++a) {
+      const std::string k = "axle" + std::to_string(a);
+      slip.series.push_back({"axle " + std::to_string(a), column(h, k + "_slip")});
+      std::vector<double> z = column(h, k + "_sinkage_m");
+      for (double& v : z) v *= 1000.0;
+      sink.series.push_back({"axle " + std::to_string(a), z});
+      std::vector<double> n = column(h, k + "_normal_force_N");
+      for (double& v : n) v /= 1000.0;
+      force.series.push_back({"normal force, axle " + std::to_string(a), n});
+    }
+    std::vector<double> buoy = column(h, "body_buoyancy_N");
+    for (double& v : buoy) v /= 1000.0;
+    force.series.push_back({"body buoyancy", buoy});
+    panels.push_back(slip);
+    panels.push_back({"pitch [deg]", {{"pitch (nose up +)", column(h, "pitch_deg")}}});
+    panels.push_back(sink);
+    panels.push_back({"engine [rpm]", {{"engine speed", column(h, "engine_rpm")}}});
+    panels.push_back(force);
+    const std::vector<double> gear = column(h, "gear");
+    const FigureFiles f = render(
+        figs, "time_histories",
+        "Time histories on aligned axes (dashed grey: first bank contact); gear on the right axis of the engine panel.",
+        1000, 1240, [&] {
+          const double top = 0.97, bottom = 0.05, gap = 0.018;
+          const double hgt = (top - bottom - gap * (panels.size() - 1)) / static_cast<double>(panels.size());
+          for (std::size_t k = 0; k < panels.size(); ++k) {
+            const double y1 = top - k * (hgt + gap), y0 = y1 - hgt;
+            std::vector<double> all;
+            for (const Series& s : panels[k].series) all.insert(all.end(), s.v.begin(), s.v.end());
+            const auto yr = padded(range_of(all), 0.08);
+            const bool last = k + 1 == panels.size();
+            panel(0.11, 0.91, y0, y1, tr.first, tr.second, yr.first, yr.second, last ? "time t [s]" : "",
+                  panels[k].ylabel, "", last);
+            events(yr.first, yr.second);
+            for (std::size_t j = 0; j < panels[k].series.size(); ++j) {
+              line(t, panels[k].series[j].v, series_colour(j), 1.5, 1 + static_cast<int>(j % 4));
+              legend(static_cast<int>(j), panels[k].series[j].label, series_colour(j), 1 + static_cast<int>(j % 4));
+            }
+            if (panels[k].ylabel == "engine [rpm]") {
+              const auto gr = range_of(gear);
+              const double g1 = std::isfinite(gr.second) ? gr.second + 0.5 : 1.5;
+              plwind(tr.first, tr.second, 0.5, g1);
+              plcol0(kBlack);
+              plbox("", 0, 0, "cmstv", 1, 0);
+              plmtex("r", 3.0, 0.5, 0.5, "gear");
+              line(t, gear, kVermillion, 1.2, 1);
+              plwind(tr.first, tr.second, yr.first, yr.second);
+              legend(1, "gear (right axis)", kVermillion, 1);
+            }
+          }
+        });
+    body += "<h2 id=\"time-histories\">Time histories</h2>\n" + figure_html(f, "fig-time-histories");
+  }
+
+  if (inputs.is_object()) {
+    std::vector<std::pair<std::string, std::string>> rows;
+    const auto name_of = [&](const char* key) {
+      return inputs.contains(key) && inputs[key].is_object() ? inputs[key].value("name", std::string("-"))
+                                                              : std::string("-");
+    };
+    rows.emplace_back("run", inputs.value("name", std::string("-")));
+    rows.emplace_back("vehicle", name_of("vehicle"));
+    rows.emplace_back("bank", name_of("bank"));
+    rows.emplace_back("driver", name_of("driver"));
+    if (inputs.contains("bank") && inputs["bank"].contains("soil_zones")) {
+      for (const json& z : inputs["bank"]["soil_zones"]) {
+        std::string soil = z.contains("soil") && z["soil"].is_object() ? z["soil"].value("name", std::string("-")) : "-";
+        rows.emplace_back("soil zone" + (z.contains("end_x_m") ? " to x = " + value_text(z["end_x_m"]) + " m" : std::string(" (last)")), soil);
+      }
+    }
+    if (inputs.contains("bank") && inputs["bank"].contains("parametric")) {
+      for (const auto& [k, v] : inputs["bank"]["parametric"].items()) rows.emplace_back("bank " + k, value_text(v));
+    }
+    rows.emplace_back("water level [m]", value_text(inputs["bank"].value("water_level_m", json(0))));
+    if (inputs.contains("driver")) {
+      for (const auto& [k, v] : inputs["driver"].items()) {
+        if (k != "description" && k != "name") rows.emplace_back("driver " + k, value_text(v));
+      }
+    }
+    if (inputs.contains("initial")) {
+      for (const auto& [k, v] : inputs["initial"].items()) rows.emplace_back("initial " + k, value_text(v));
+    }
+    body += "<h2 id=\"inputs\">Inputs</h2>\n" + kv_table(rows) +
+            "<p>The complete resolved inputs are in inputs.json.</p>\n";
+  }
+  if (body.empty()) throw std::runtime_error("no run outputs (summary.json, history.csv, bank.csv, inputs.json)");
+  return page("Run report: " + (summary.is_object() ? summary.value("name", std::string("run")) : std::string("run")),
+              summary.is_object() ? summary.value("outcome", std::string("")) + ": " + summary.value("reason", std::string(""))
+                                  : dir.generic_string(),
+              notes, body);
+}
+
+}  // namespace egress::report

@@ -1,0 +1,411 @@
+// egress-report: reports of the default run, the default study and the default optimisation
+// (the last with a smaller budget), HTML that references nothing external with the expected
+// sections and figures, geometry checked numerically in the SVG (wheels where the history puts
+// them, the rut where the bank was lowered), same bytes twice, bad and partial folders, and a
+// real browser (headless Chromium) screenshot that is not blank and shows the map below the header.
+#include <gtest/gtest.h>
+#include <png.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "egress/report/report.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using egress::report::make_report;
+
+const fs::path kSource = fs::path(EGRESS_SOURCE_DIR);
+const fs::path kBuild = fs::path(EGRESS_SIM_EXE).parent_path();
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+int sh(const std::string& cmd) {
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::size_t count(const std::string& hay, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t p = hay.find(needle); p != std::string::npos; p = hay.find(needle, p + 1)) ++n;
+  return n;
+}
+
+/// The page is self-contained and well formed enough for any browser: every element of the
+/// structural kinds is closed, nothing is loaded from elsewhere.
+void expect_self_contained(const std::string& html) {
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  for (const char* tag : {"html", "head", "body", "figure", "table", "svg", "style", "h2"}) {
+    EXPECT_EQ(count(html, std::string("<") + tag + ">") + count(html, std::string("<") + tag + " ") +
+                  count(html, std::string("<") + tag + "\n"),
+              count(html, std::string("</") + tag + ">"))
+        << tag;
+  }
+  for (const char* bad : {"<script", "<link", "<img", "<iframe", "src=", "href=\"http", "@import", "<object"}) {
+    EXPECT_EQ(html.find(bad), std::string::npos) << bad;
+  }
+  // url(...) only to elements of the page itself (the SVG clip paths).
+  for (std::size_t p = html.find("url("); p != std::string::npos; p = html.find("url(", p + 1)) {
+    EXPECT_EQ(html[p + 4], '#') << html.substr(p, 40);
+  }
+}
+
+class ReportTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("egress_report_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  int report(const fs::path& d) {
+    std::ostringstream log;
+    const int code = make_report(d, log);
+    log_ = log.str();
+    return code;
+  }
+  /// The default run (studies/run.json) into dir_/run.
+  fs::path default_run() {
+    const fs::path out = dir_ / "run";
+    EXPECT_EQ(sh(quote(EGRESS_SIM_EXE) + " " + quote((kSource / "studies/run.json").string()) + " --out " +
+                 quote(out.string()) + " >/dev/null 2>&1"),
+              0);
+    return out;
+  }
+  fs::path dir_;
+  std::string log_;
+};
+
+/// SVG text with PLplot's character references (&#xNN;) decoded (ASCII only).
+std::string decoded(const std::string& svg) {
+  std::string o;
+  for (std::size_t i = 0; i < svg.size(); ++i) {
+    if (svg.compare(i, 3, "&#x") == 0) {
+      const std::size_t e = svg.find(';', i);
+      const long c = std::strtol(svg.substr(i + 3, e - i - 3).c_str(), nullptr, 16);
+      if (c > 0 && c < 128) {
+        o += static_cast<char>(c);
+        i = e;
+        continue;
+      }
+    }
+    o += svg[i];
+  }
+  return o;
+}
+
+/// The text of an SVG's <tspan> elements, concatenated and decoded.
+std::string svg_text(const std::string& svg) {
+  std::string out;
+  for (std::size_t p = svg.find("<tspan"); p != std::string::npos; p = svg.find("<tspan", p + 1)) {
+    const std::size_t s0 = svg.find('>', p) + 1, s1 = svg.find("</tspan>", s0);
+    out += decoded(svg.substr(s0, s1 - s0));
+  }
+  return out;
+}
+
+/// Value of attribute `name` inside element text `el`, or "".
+std::string attribute(const std::string& el, const std::string& name) {
+  const std::size_t p = el.find(name + "=\"");
+  if (p == std::string::npos) return "";
+  const std::size_t s0 = p + name.size() + 2;
+  return el.substr(s0, el.find('"', s0) - s0);
+}
+
+/// Polylines of an SVG: stroke colour and points (page points, y up: PLplot draws in a
+/// y-flipped group).
+struct Polyline {
+  std::string stroke;
+  std::vector<std::pair<double, double>> pts;
+};
+
+std::vector<Polyline> polylines(const std::string& svg) {
+  std::vector<Polyline> out;
+  for (std::size_t p = svg.find("<polyline"); p != std::string::npos; p = svg.find("<polyline", p + 1)) {
+    const std::string el = svg.substr(p, svg.find("/>", p) - p);
+    Polyline line;
+    line.stroke = attribute(el, "stroke");
+    std::istringstream in(attribute(el, "points"));
+    std::string tok;
+    while (in >> tok) {
+      const auto c = tok.find(',');
+      line.pts.emplace_back(std::stod(tok.substr(0, c)), std::stod(tok.substr(c + 1)));
+    }
+    out.push_back(std::move(line));
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+TEST_F(ReportTest, DefaultRunReport) {
+  const fs::path run = default_run();
+  ASSERT_EQ(egress::report::detect(run), egress::report::FolderKind::run);
+  ASSERT_EQ(report(run), 0) << log_;
+  const std::string html = read_text(run / "report.html");
+  expect_self_contained(html);
+  for (const char* id : {"id=\"summary\"", "id=\"vehicle-on-bank\"", "id=\"time-histories\"", "id=\"inputs\"",
+                         "egressed", "m151_default"}) {
+    EXPECT_NE(html.find(id), std::string::npos) << id;
+  }
+  EXPECT_EQ(count(html, "<svg"), 3u);  // vehicle on bank, rut depth, time histories
+  for (const char* f : {"vehicle_on_bank", "rut_depth", "time_histories"}) {
+    EXPECT_GT(fs::file_size(run / "figures" / (std::string(f) + ".svg")), 1000u) << f;
+    EXPECT_GT(fs::file_size(run / "figures" / (std::string(f) + ".png")), 1000u) << f;
+  }
+  // Units on every axis of the histories.
+  for (const char* unit : {"[m/s]", "[deg]", "[mm]", "[rpm]", "[kN]", "time t [s]"}) {
+    EXPECT_NE(svg_text(read_text(run / "figures/time_histories.svg")).find(unit), std::string::npos) << unit;
+  }
+  EXPECT_NE(log_.find("Report: " + (run / "report.html").generic_string()), std::string::npos) << log_;
+}
+
+// The scene matches the files, and the SVG draws it there: each wheel outline is a circle
+// centred (to 1.5 pt, PLplot's device rounding) on the history's wheel centre at the snapshot's
+// time, and the rut line passes through the deepest rut of bank.csv.
+TEST_F(ReportTest, VehicleDrawingGeometryMatchesHistoryAndBank) {
+  const fs::path run = default_run();
+  ASSERT_EQ(report(run), 0) << log_;
+  const egress::report::Scene s = egress::report::vehicle_scene(run);
+  ASSERT_GE(s.snapshots.size(), 4u);
+  const auto page = [&](double x, double y) {
+    return std::pair<double, double>{s.page_w * (s.vx0 + (x - s.x0) / (s.x1 - s.x0) * (s.vx1 - s.vx0)),
+                                     s.page_h * (s.vy0 + (y - s.y0) / (s.y1 - s.y0) * (s.vy1 - s.vy0))};
+  };
+  // To scale: a metre is the same length across and up.
+  EXPECT_NEAR((s.vx1 - s.vx0) * s.page_w / (s.x1 - s.x0), (s.vy1 - s.vy0) * s.page_h / (s.y1 - s.y0), 1e-9);
+
+  // History rows at the snapshot times.
+  std::ifstream hin(run / "history.csv");
+  std::string header;
+  std::getline(hin, header);
+  std::vector<std::vector<double>> rows;
+  for (std::string l; std::getline(hin, l);) {
+    std::vector<double> r;
+    std::stringstream ss(l);
+    for (std::string c; std::getline(ss, c, ',');) r.push_back(std::stod(c));
+    rows.push_back(r);
+  }
+  std::vector<std::string> cols;
+  {
+    std::stringstream ss(header);
+    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+  }
+  const auto ci = [&](const std::string& n) { return std::find(cols.begin(), cols.end(), n) - cols.begin(); };
+  const std::vector<Polyline> lines = polylines(read_text(run / "figures/vehicle_on_bank.svg"));
+  std::vector<std::pair<double, double>> circle_centres;
+  for (const Polyline& p : lines) {
+    if (p.pts.size() != 49) continue;  // wheel outlines: 48 segments
+    double cx = 0, cy = 0;
+    for (std::size_t i = 0; i < 48; ++i) {
+      cx += p.pts[i].first / 48;
+      cy += p.pts[i].second / 48;
+    }
+    circle_centres.emplace_back(cx, cy);
+  }
+  std::size_t checked = 0;
+  for (const auto& v : s.snapshots) {
+    const auto row = std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r[0] == v.t; });
+    ASSERT_NE(row, rows.end()) << v.t;
+    for (std::size_t a = 0; a < v.wheel_centres.size(); ++a) {
+      const std::string k = "axle" + std::to_string(a + 1);
+      EXPECT_EQ(v.wheel_centres[a].x, (*row)[static_cast<std::size_t>(ci(k + "_x_m"))]);
+      EXPECT_EQ(v.wheel_centres[a].y, (*row)[static_cast<std::size_t>(ci(k + "_elevation_m"))]);
+      const auto expect = page(v.wheel_centres[a].x, v.wheel_centres[a].y);
+      double best = 1e300;
+      for (const auto& c : circle_centres) best = std::min(best, std::hypot(c.first - expect.first, c.second - expect.second));
+      EXPECT_LT(best, 1.5) << v.label << " axle " << a + 1;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(circle_centres.size(), checked);
+
+  // The deepest rut in the window.
+  std::ifstream bin(run / "bank.csv");
+  std::getline(bin, header);
+  double bx = 0, by = 0, depth = -1;
+  for (std::string l; std::getline(bin, l);) {
+    double x, o, c;
+    char comma;
+    std::stringstream ss(l);
+    ss >> x >> comma >> o >> comma >> c;
+    if (x >= s.x0 && x <= s.x1 && o - c > depth) {
+      depth = o - c;
+      bx = x;
+      by = c;
+    }
+  }
+  ASSERT_GT(depth, 0.005);  // the default run leaves a rut of centimetres
+  const auto expect = page(bx, by);
+  double best = 1e300;
+  for (const Polyline& p : lines) {
+    if (p.stroke != "#8C510A") continue;  // kRut
+    for (const auto& q : p.pts) best = std::min(best, std::hypot(q.first - expect.first, q.second - expect.second));
+  }
+  EXPECT_LT(best, 1.5);
+}
+
+TEST_F(ReportTest, SameInputSameSvgBytes) {
+  const fs::path run = default_run();
+  ASSERT_EQ(report(run), 0) << log_;
+  const std::string a = read_text(run / "figures/vehicle_on_bank.svg") + read_text(run / "figures/time_histories.svg");
+  const std::string page1 = read_text(run / "report.html");
+  ASSERT_EQ(report(run), 0) << log_;
+  EXPECT_EQ(a, read_text(run / "figures/vehicle_on_bank.svg") + read_text(run / "figures/time_histories.svg"));
+  EXPECT_EQ(page1, read_text(run / "report.html"));
+}
+
+// The default study (studies/grid.json, 288 runs) and its report; then a real browser.
+TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
+  const fs::path out = dir_ / "grid";
+  ASSERT_EQ(sh(quote((kBuild / "egress-study").string()) + " " + quote((kSource / "studies/grid.json").string()) +
+               " --quiet --out " + quote(out.string()) + " >/dev/null 2>&1"),
+            0);
+  ASSERT_EQ(report(out), 0) << log_;
+  const std::string html = read_text(out / "report.html");
+  expect_self_contained(html);
+  for (const char* id : {"id=\"maps\"", "id=\"outcomes\"", "id=\"egress-times\"", "id=\"provenance\"",
+                         "fig-map-1", "fig-map-2", "expanded_hash"}) {
+    EXPECT_NE(html.find(id), std::string::npos) << id;
+  }
+  // The map annotates each cell: the 35 deg LETE sand cell egresses half of its runs.
+  EXPECT_NE(svg_text(read_text(out / "figures/map_1.svg")).find("0.5"), std::string::npos);
+
+  // Headless Chromium renders the page (CI installs Debian's chromium).
+  const fs::path shot = dir_ / "shot.png";
+  const std::string cmd = "chromium --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions "
+                          "--disable-background-networking --disable-sync --hide-scrollbars "
+                          "--user-data-dir=" + quote((dir_ / "chrome").string()) +
+                          " --window-size=1024,1400 --screenshot=" + quote(shot.string()) + " " +
+                          quote("file://" + (out / "report.html").string()) + " >" +
+                          quote((dir_ / "chrome.log").string()) + " 2>&1";
+  ASSERT_EQ(sh(cmd), 0) << read_text(dir_ / "chrome.log");
+  ASSERT_TRUE(fs::exists(shot)) << read_text(dir_ / "chrome.log");
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_file(&img, shot.c_str()));
+  img.format = PNG_FORMAT_RGB;
+  std::vector<unsigned char> px(PNG_IMAGE_SIZE(img));
+  ASSERT_TRUE(png_image_finish_read(&img, nullptr, px.data(), 0, nullptr));
+  const auto W = static_cast<int>(img.width), H = static_cast<int>(img.height);
+  ASSERT_GE(H, 1000);
+  long non_white = 0, map_above = 0, map_below = 0;
+  int map_top = H, map_bottom = 0;
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      const unsigned char* p = &px[3 * (static_cast<std::size_t>(y) * W + x)];
+      if (p[0] < 245 || p[1] < 245 || p[2] < 245) ++non_white;
+      // The map's end colours: navy (0, 32, 77) for 0, yellow (253, 231, 55) for 1.
+      const bool navy = std::abs(p[0] - 0) < 20 && std::abs(p[1] - 32) < 20 && std::abs(p[2] - 77) < 20;
+      const bool yellow = std::abs(p[0] - 253) < 20 && std::abs(p[1] - 231) < 20 && std::abs(p[2] - 55) < 25;
+      if (navy || yellow) {
+        (y < 110 ? map_above : map_below)++;
+        map_top = std::min(map_top, y);
+        map_bottom = std::max(map_bottom, y);
+      }
+    }
+  }
+  EXPECT_GT(non_white, static_cast<long>(W) * H / 20) << "blank screenshot";
+  // The first map sits right under the 96 px header, within the first screen.
+  EXPECT_EQ(map_above, 0);
+  EXPECT_GT(map_below, 20000);
+  EXPECT_GT(map_top, 110);
+  EXPECT_LT(map_top, 400);
+  EXPECT_LT(map_bottom - map_top, 900);
+  png_image_free(&img);
+}
+
+// The default optimisation (studies/driver.json) with a budget of 12 evaluations.
+TEST_F(ReportTest, DefaultOptimisationReport) {
+  const fs::path out = dir_ / "opt";
+  ASSERT_EQ(sh(quote((kBuild / "egress-optimize").string()) + " " + quote((kSource / "studies/driver.json").string()) +
+               " --quiet --max-evaluations 12 --out " + quote(out.string()) + " >/dev/null 2>&1"),
+            0);
+  ASSERT_EQ(egress::report::detect(out), egress::report::FolderKind::optimisation);
+  ASSERT_EQ(report(out), 0) << log_;
+  const std::string html = read_text(out / "report.html");
+  expect_self_contained(html);
+  for (const char* id : {"id=\"summary\"", "id=\"objective\"", "id=\"scenarios\"", "id=\"provenance\"",
+                         "baseline_outcome"}) {
+    EXPECT_NE(html.find(id), std::string::npos) << id;
+  }
+  EXPECT_EQ(count(html, "<svg"), 2u);
+}
+
+// Bad and partial folders: a clear message (exit 2) or a report of what is there.
+TEST_F(ReportTest, BadAndPartialFolders) {
+  EXPECT_EQ(report(dir_ / "missing"), 2);
+  EXPECT_NE(log_.find("not a folder"), std::string::npos) << log_;
+  fs::create_directories(dir_ / "empty");
+  EXPECT_EQ(report(dir_ / "empty"), 2);
+  EXPECT_NE(log_.find("not an output folder"), std::string::npos) << log_;
+
+  // A run folder without its bank and inputs: the histories and a note.
+  const fs::path run = default_run();
+  fs::remove(run / "bank.csv");
+  fs::remove(run / "inputs.json");
+  ASSERT_EQ(report(run), 0) << log_;
+  EXPECT_NE(read_text(run / "report.html").find("inputs.json is missing"), std::string::npos);
+  EXPECT_NE(read_text(run / "report.html").find("id=\"time-histories\""), std::string::npos);
+
+  // Malformed JSON: a message naming the file, no crash.
+  const fs::path bad = dir_ / "bad";
+  fs::create_directories(bad);
+  std::ofstream(bad / "summary.json") << "{ not json";
+  EXPECT_EQ(report(bad), 2);
+  EXPECT_NE(log_.find("summary.json"), std::string::npos) << log_;
+
+  // An interrupted study: summary.partial.csv, reported with a note.
+  const fs::path st = dir_ / "partial";
+  const std::string design = (kSource / "tests/study/runner_data/design_slow.json").string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl((kBuild / "egress-study").c_str(), "egress-study", design.c_str(), "--out", st.c_str(), "-j", "1",
+          "--quiet", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int i = 0; i < 3000 && !(fs::exists(st / "journal.csv") && fs::file_size(st / "journal.csv") > 2000); ++i) {
+    usleep(10000);
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(fs::exists(st / "summary.partial.csv"));
+  ASSERT_EQ(report(st), 0) << log_;
+  EXPECT_NE(read_text(st / "report.html").find("interrupted"), std::string::npos);
+
+  // A study still running (journal only, torn last line).
+  fs::remove(st / "summary.partial.csv");
+  fs::remove(st / "manifest.json");
+  std::ofstream(st / "journal.csv", std::ios::app) << "999,1";
+  ASSERT_EQ(report(st), 0) << log_;
+  EXPECT_NE(read_text(st / "report.html").find("still running"), std::string::npos);
+}
+
+}  // namespace
