@@ -256,7 +256,14 @@ std::string inline_svg(const std::string& svg_text) {
 }
 
 std::string figure_html(const FigureFiles& f, const std::string& id) {
-  return "<figure id=\"" + escape(id) + "\">\n" + inline_svg(f.svg) + "<figcaption>" + escape(f.title) +
+  // PLplot names its clip paths text-clipping0, 1, ... in every file: inlined side by side they
+  // would clash (a later figure's text clipped by an earlier figure's path), so prefix them.
+  std::string svg = inline_svg(f.svg);
+  const std::string from = "text-clipping", to = id + "-text-clipping";
+  for (std::size_t p = svg.find(from); p != std::string::npos; p = svg.find(from, p + to.size())) {
+    svg.replace(p, from.size(), to);
+  }
+  return "<figure id=\"" + escape(id) + "\">\n" + svg + "<figcaption>" + escape(f.title) +
          " <span class=\"files\">(figures/" + escape(f.name) + ".svg, .png)</span></figcaption>\n</figure>\n";
 }
 
