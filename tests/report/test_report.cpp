@@ -299,7 +299,7 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
   // Headless Chromium renders the page (CI installs Debian's chromium).
   const fs::path shot = dir_ / "shot.png";
   const std::string cmd = "chromium --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions "
-                          "--disable-background-networking --disable-sync --hide-scrollbars "
+                          "--disable-background-networking --disable-sync --disable-dev-shm-usage --hide-scrollbars "
                           "--user-data-dir=" + quote((dir_ / "chrome").string()) +
                           " --window-size=1024,1400 --screenshot=" + quote(shot.string()) + " " +
                           quote("file://" + (out / "report.html").string()) + " >" +
