@@ -154,7 +154,7 @@ void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1,
   plwidth(1.0);
   plbox(x_numbers ? "bcnst" : "bcst", 0, 0, "bcnstv", 0, 0);
   if (!xlabel.empty()) plmtex("b", 2.6, 0.5, 0.5, xlabel.c_str());
-  if (!ylabel.empty()) plmtex("l", 3.6, 0.5, 0.5, ylabel.c_str());
+  if (!ylabel.empty()) plmtex("l", 4.4, 0.5, 0.5, ylabel.c_str());
   if (!title.empty()) plmtex("t", 0.8, 0.0, 0.0, title.c_str());
 }
 

@@ -298,7 +298,7 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
     dr = padded(dr, 0.1);
     const FigureFiles rut = render(figs, "rut_depth", "Rut depth: original minus rutted bank elevation.", 1000, 260,
                                    [&] {
-                                     panel(0.08, 0.98, 0.22, 0.88, s.x0, s.x1, dr.first, dr.second,
+                                     panel(0.1, 0.98, 0.22, 0.88, s.x0, s.x1, dr.first, dr.second,
                                            "x [m] (bank coordinate)", "rut depth [mm]", "");
                                      line(bx, depth, kRut, 1.6);
                                    });
@@ -342,14 +342,14 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
     panels.push_back(slip);
     panels.push_back({"pitch [deg]", {{"pitch (nose up +)", column(h, "pitch_deg")}}});
     panels.push_back(sink);
-    panels.push_back({"engine [rpm]", {{"engine speed", column(h, "engine_rpm")}}});
+    panels.push_back({"engine speed [rpm]", {{"engine speed", column(h, "engine_rpm")}}});
     panels.push_back(force);
     const std::vector<double> gear = column(h, "gear");
     const FigureFiles f = render(
         figs, "time_histories",
         "Time histories on aligned axes (dashed grey: first bank contact); gear on the right axis of the engine panel.",
         1000, 1240, [&] {
-          const double top = 0.97, bottom = 0.05, gap = 0.018;
+          const double top = 0.97, bottom = 0.065, gap = 0.018;
           const double hgt = (top - bottom - gap * (panels.size() - 1)) / static_cast<double>(panels.size());
           for (std::size_t k = 0; k < panels.size(); ++k) {
             const double y1 = top - k * (hgt + gap), y0 = y1 - hgt;
@@ -357,14 +357,14 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
             for (const Series& s : panels[k].series) all.insert(all.end(), s.v.begin(), s.v.end());
             const auto yr = padded(range_of(all), 0.08);
             const bool last = k + 1 == panels.size();
-            panel(0.11, 0.91, y0, y1, tr.first, tr.second, yr.first, yr.second, last ? "time t [s]" : "",
+            panel(0.12, 0.91, y0, y1, tr.first, tr.second, yr.first, yr.second, last ? "time t [s]" : "",
                   panels[k].ylabel, "", last);
             events(yr.first, yr.second);
             for (std::size_t j = 0; j < panels[k].series.size(); ++j) {
               line(t, panels[k].series[j].v, series_colour(j), 1.5, 1 + static_cast<int>(j % 4));
               legend(static_cast<int>(j), panels[k].series[j].label, series_colour(j), 1 + static_cast<int>(j % 4));
             }
-            if (panels[k].ylabel == "engine [rpm]") {
+            if (panels[k].ylabel == "engine speed [rpm]") {
               const auto gr = range_of(gear);
               const double g1 = std::isfinite(gr.second) ? gr.second + 0.5 : 1.5;
               plwind(tr.first, tr.second, 0.5, g1);

@@ -256,7 +256,7 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
             }
             const double top = 1.0 - 30.0 / (200.0 * nf + 60) - static_cast<double>(k) / static_cast<double>(nf) * (1.0 - 60.0 / (200.0 * nf + 60));
             const double hgt = (1.0 - 60.0 / (200.0 * nf + 60)) / static_cast<double>(nf);
-            panel(0.08, 0.80, top - hgt + 0.35 * hgt, top - 0.08 * hgt, -0.5, static_cast<double>(names.size()) - 0.5,
+            panel(0.1, 0.80, top - hgt + 0.35 * hgt, top - 0.08 * hgt, -0.5, static_cast<double>(names.size()) - 0.5,
                   0, static_cast<double>(maxn) * 1.1, "", "runs", factors[k], false);
             for (std::size_t i = 0; i < names.size(); ++i) {
               double y = 0;
@@ -305,7 +305,7 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
                                  "Distribution of egress times of the runs that egressed (" +
                                      std::to_string(et.size()) + " runs; median " + fmt(median(et), 4) + " s).",
                                  1000, 340, [&] {
-                                   panel(0.08, 0.98, 0.17, 0.92, rg.first, rg.second, 0, static_cast<double>(hmax) * 1.1,
+                                   panel(0.1, 0.98, 0.17, 0.92, rg.first, rg.second, 0, static_cast<double>(hmax) * 1.1,
                                          "egress time [s]", "runs", "");
                                    for (int k = 0; k < nbins; ++k) {
                                      const double x0 = rg.first + k * bw;

@@ -55,7 +55,7 @@ struct Scene {
   /// y measured up from the bottom of the page likewise.
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   double page_w = 1000, page_h = 520;
-  double vx0 = 0.07, vx1 = 0.98, vy0 = 0.17, vy1 = 0.95;
+  double vx0 = 0.09, vx1 = 0.98, vy0 = 0.17, vy1 = 0.95;
 };
 
 /// The scene of a run folder (bank.csv, history.csv, inputs.json, summary.json); throws
