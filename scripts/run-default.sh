@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the main job on the bundled data: the default study (the M151 over
-# bank slopes, soils, water levels, gear ranges and upshift points); egress-study says where
-# the results are (results/m151_grid/).
+# bank slopes, soils, water levels, gear ranges and upshift points), then its report; the last
+# lines say where the results and the report are (results/m151_grid/, .../report.html).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
 ./build/egress-study studies/grid.json
+./build/egress-report results/m151_grid
