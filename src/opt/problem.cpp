@@ -120,6 +120,14 @@ class Loader {
     }
     // Any design kind: a sampled (lhs, sobol) scenario set is still a fixed set of runs.
     const study::Design& d = problem_.scenario_design;
+    for (std::size_t i = 0; i < d.factors.size(); ++i) {
+      if (d.factors[i].pointer == "/driver" || d.factors[i].pointer.rfind("/driver/", 0) == 0) {
+        problems_.add("/scenarios", d.factors[i].pointer,
+                      "a scenario factor may not vary the driver: the driver is what egress-optimize "
+                      "searches (and the baseline replaces it)");
+      }
+    }
+    if (!problems_.empty()) return;
     const long n = study::run_count(d);
     if (n > kMaxScenarios) {
       problems_.add("/scenarios", std::to_string(n) + " runs",
@@ -203,6 +211,14 @@ class Loader {
   /// The report's rule over every gear: upshift at the map's speed of maximum power, downshift
   /// at the highest speed of maximum torque (the end of the torque plateau).
   void default_baseline() {
+    // Needs a valid engine map; otherwise the scenarios' own problems are reported (and the
+    // baseline is never used).
+    if (maps_.empty() || maps_.front().map_speed.empty() ||
+        maps_.front().map_speed.size() != maps_.front().map_torque.size()) {
+      problem_.baseline = json::object();
+      problem_.baseline_label = "default (no valid engine map in the scenarios)";
+      return;
+    }
     const Drivetrain& dt = maps_.front();
     std::size_t ip = 0, it = 0;
     for (std::size_t i = 0; i < dt.map_speed.size(); ++i) {
@@ -421,6 +437,11 @@ class Loader {
   /// Some gear combination must hold a feasible point (downshift below upshift, no hunting).
   void check_feasible_set() {
     if (!problems_.empty() || !external_.empty()) return;
+    if (const long need = minimum_budget(problem_); problem_.algorithm.max_evaluations < need) {
+      problems_.add("/algorithm/max_evaluations", std::to_string(problem_.algorithm.max_evaluations),
+                    "must be >= " + std::to_string(need) +
+                        " (1 per one-gear combination, 2 per searched one)");
+    }
     if (gear_combinations(problem_).empty()) {
       problems_.add("/constraints", "",
                     "no gear combination of /variables has a point that satisfies the constraints "

@@ -193,6 +193,8 @@ class Search {
   double objective(const GearCombination& gears, const std::vector<int>& dims,
                    const std::vector<double>& x, const char* phase) {
     if (study::stop_requested()) throw nlopt::forced_stop();
+    if (combo_calls_ >= combo_cap_) throw nlopt::forced_stop();  // this phase's share is used
+    ++combo_calls_;
     ++calls_;
     if (o_.stop_after > 0 && calls_ >= o_.stop_after) study::request_stop();
     Strategy s{gears, corner_values(p_)};
@@ -256,6 +258,9 @@ class Search {
       if (p_.variables.continuous[static_cast<std::size_t>(k)].searched()) dims.push_back(k);
     }
     combo_best_ = -std::numeric_limits<double>::infinity();
+    combo_best_x_.clear();
+    combo_calls_ = 0;
+    combo_cap_ = budget;
     if (gears.lowest_gear == gears.highest_gear || dims.empty()) {
       // One gear: the shift points never act; no searched value: one point. One evaluation.
       std::vector<double> x;
@@ -277,6 +282,7 @@ class Search {
     }
     const long global_budget = std::max(1L, std::lround(static_cast<double>(budget) * p_.algorithm.global_fraction));
     const long local_budget = p_.algorithm.local == "none" ? 0 : budget - global_budget;
+    const long global_cap = p_.algorithm.local == "none" ? budget : global_budget;
     std::pair<std::string, std::string> codes{"none", "none"};
     Callback cb{this, gears, dims, "global"};
     nlopt::srand(p_.algorithm.seed);
@@ -285,7 +291,8 @@ class Search {
       g.set_lower_bounds(lo);
       g.set_upper_bounds(hi);
       g.set_max_objective(&Callback::call, &cb);
-      g.set_maxeval(static_cast<int>(global_budget));
+      g.set_maxeval(static_cast<int>(global_cap));
+      combo_cap_ = global_cap;  // DIRECT may ask for more than maxeval: the cap stops it
       if (p_.algorithm.global == "GN_ISRES" || p_.algorithm.global == "GN_ESCH" ||
           p_.algorithm.global == "GN_CRS2_LM") {
         g.set_population(0);
@@ -306,6 +313,7 @@ class Search {
       l.set_upper_bounds(hi);
       l.set_max_objective(&Callback::call, &cb);
       l.set_maxeval(static_cast<int>(local_budget));
+      combo_cap_ = budget;
       l.set_xtol_rel(p_.algorithm.xtol_rel);
       std::vector<double> step;
       for (std::size_t k = 0; k < n; ++k) step.push_back(0.1 * (hi[k] - lo[k]));
@@ -346,7 +354,8 @@ class Search {
     try {
       return result_name(o.optimize(x, f));
     } catch (const nlopt::forced_stop&) {
-      return "FORCED_STOP";
+      // Stopped by a signal, or by the cap on this phase's share of the budget.
+      return study::stop_requested() ? "FORCED_STOP" : "MAXEVAL_REACHED";
     } catch (const nlopt::roundoff_limited&) {
       return "ROUNDOFF_LIMITED";
     } catch (const std::exception& e) {
@@ -431,6 +440,7 @@ class Search {
   long calls_ = 0, simulated_ = 0, cached_ = 0, infeasible_ = 0, scenario_runs_ = 0, budget_ = 0;
   double time_in_runs_ = 0.0;
   double combo_best_ = 0.0;
+  long combo_calls_ = 0, combo_cap_ = 0;  ///< calls in this gear combination, and the limit
   std::vector<double> combo_best_x_;
   Clock::time_point start_ = Clock::now(), last_print_ = Clock::now() - std::chrono::hours(1);
 };
@@ -484,6 +494,14 @@ std::string comparison_csv(const Problem& p, const Evaluation* base, const Evalu
 }
 
 }  // namespace
+
+long minimum_budget(const Problem& p) {
+  bool any_searched = false;
+  for (const ContinuousVariable& v : p.variables.continuous) any_searched = any_searched || v.searched();
+  long n = 0;
+  for (const GearCombination& g : gear_combinations(p)) n += (g.lowest_gear == g.highest_gear || !any_searched) ? 1 : 2;
+  return n;
+}
 
 std::vector<GearCombination> gear_combinations(const Problem& p) {
   std::vector<GearCombination> out;
@@ -593,10 +611,9 @@ int optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log
   }
   const long n_search = static_cast<long>(combos.size()) - n_single;
   const long budget = options.max_evaluations > 0 ? options.max_evaluations : p.algorithm.max_evaluations;
-  if (budget < n_single + 2 * n_search) {
-    log << "egress-optimize: " << p.file.generic_string() << ": /algorithm/max_evaluations: value "
-        << budget << ": must be >= " << n_single + 2 * n_search << " (1 per one-gear combination, 2 per searched one; "
-        << combos.size() << " gear combinations)\n";
+  if (budget < minimum_budget(p)) {  // the file's own value is checked by load_problem
+    log << "egress-optimize: --max-evaluations " << budget << ": must be >= " << minimum_budget(p)
+        << " (1 per one-gear combination, 2 per searched one; " << combos.size() << " gear combinations)\n";
     return kExitInvalid;
   }
   const int threads = thread_count(options.threads);
@@ -606,6 +623,10 @@ int optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log
       << threads << " threads; outputs in " << dir.generic_string() << "/\n";
 
   study::StopSignalGuard signals;
+  // Outputs of an earlier search in the same folder must not sit next to this one's.
+  for (const char* f : {"best.json", "best_driver.json", "comparison.csv", "manifest.json"}) {
+    fs::remove(dir / f, ec);
+  }
   std::ofstream csv(dir / "evaluations.csv", std::ios::binary | std::ios::trunc);
   if (!csv) {
     log << "egress-optimize: cannot write " << (dir / "evaluations.csv").string() << "\n";
@@ -635,6 +656,10 @@ int optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log
     }
   }
   csv.close();
+  if (!csv) {
+    log << "egress-optimize: cannot write " << (dir / "evaluations.csv").generic_string() << "\n";
+    return kExitInternal;
+  }
   const bool complete = !study::stop_requested();
   const double wall = seconds_since(t0);
   if (!options.quiet && isatty(STDERR_FILENO) != 0 && &log == &std::cerr) log << "\n";

@@ -312,6 +312,12 @@ std::string page(const std::string& title, const std::string& subtitle, const st
 
 std::string value_text(const json& v) { return study::value_text(v); }
 
+std::string folder_name(const fs::path& dir) {
+  fs::path p = dir.lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
+}
+
 std::string fmt(double v, int digits) {
   if (!std::isfinite(v)) return "-";
   std::ostringstream s;

@@ -86,6 +86,8 @@ std::string page(const std::string& title, const std::string& subtitle, const st
                  const std::string& body);
 /// Text of a JSON value for a table (numbers shortest round-trip, strings as they are).
 std::string value_text(const nlohmann::json& v);
+/// The folder's name, also for "DIR/" (whose filename() is empty).
+std::string folder_name(const std::filesystem::path& dir);
 /// Number with `digits` significant figures.
 std::string fmt(double v, int digits = 4);
 

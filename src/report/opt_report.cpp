@@ -154,7 +154,7 @@ std::string optimisation_report(const fs::path& dir, const fs::path& figs, std::
                                     " scenarios egress with the best strategy (baseline " +
                                     value_text(best.contains("baseline") ? best["baseline"].value("successes", json()) : json()) + ")"
                               : dir.generic_string();
-  return page("Optimisation report: " + dir.filename().string(), sub, notes, body);
+  return page("Optimisation report: " + folder_name(dir), sub, notes, body);
 }
 
 }  // namespace egress::report

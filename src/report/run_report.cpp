@@ -34,6 +34,13 @@ std::vector<double> column(const Table& t, const std::string& name) {
   return v;
 }
 
+/// First bank contact time, or -1 (null in summary.json when the wheels never touched the bank).
+double first_contact(const json& summary) {
+  if (!summary.is_object() || !summary.contains("first_contact_time_s")) return -1.0;
+  const json& v = summary["first_contact_time_s"];
+  return v.is_number() ? v.get<double>() : -1.0;
+}
+
 int axle_count(const Table& h) {
   int n = 0;
   while (h.col("axle" + std::to_string(n + 1) + "_x_m") >= 0) ++n;
@@ -72,7 +79,7 @@ Scene vehicle_scene(const fs::path& dir) {
   const double t_end = t.back();
   std::vector<std::pair<double, std::string>> times;
   for (int k = 0; k < 5; ++k) times.emplace_back(t_end * k / 5.0, "");
-  const double t_contact = summary.value("first_contact_time_s", -1.0);
+  const double t_contact = first_contact(summary);
   if (t_contact >= 0) times.emplace_back(t_contact, "first contact");
   std::size_t imax = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -140,8 +147,6 @@ Scene vehicle_scene(const fs::path& dir) {
   s.x1 = xmax + 2.0;
   for (std::size_t i = 0; i < bx.size(); ++i) {
     if (bx[i] < s.x0 || bx[i] > s.x1) continue;
-    s.original.push_back({bx[i], bo[i]});
-    s.current.push_back({bx[i], bc[i]});
     ymin = std::min({ymin, bo[i], bc[i]});
     ymax = std::max(ymax, bo[i]);
   }
@@ -165,6 +170,12 @@ Scene vehicle_scene(const fs::path& dir) {
     s.x1 = mid + width_m / 2;
   }
   s.page_h = std::round(h);
+  // The profile over the final window.
+  for (std::size_t i = 0; i < bx.size(); ++i) {
+    if (bx[i] < s.x0 || bx[i] > s.x1) continue;
+    s.original.push_back({bx[i], bo[i]});
+    s.current.push_back({bx[i], bc[i]});
+  }
   // The rounding of the page height changes the scale slightly: recompute y1 so the aspect
   // is exact.
   s.y1 = s.y0 + (s.x1 - s.x0) * s.page_h * (s.vy1 - s.vy0) / (s.page_w * (s.vx1 - s.vx0));
@@ -275,7 +286,9 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
 
   const bool have_hist = fs::exists(dir / "history.csv");
   if (!have_hist) notes.push_back("history.csv is missing: no time histories and no vehicle drawing");
-  if (have_hist && fs::exists(dir / "bank.csv") && inputs.is_object()) {
+  const bool hist_rows = have_hist && !read_table(dir / "history.csv").rows.empty();
+  if (have_hist && !hist_rows) notes.push_back("history.csv has no rows (the run ended before its first output)");
+  if (hist_rows && fs::exists(dir / "bank.csv") && inputs.is_object()) {
     const Scene s = vehicle_scene(dir);
     const FigureFiles f = render(figs, "vehicle_on_bank",
                                  "The vehicle on the bank, to scale: original (dashed) and rutted profile, water "
@@ -305,12 +318,12 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
     body += figure_html(rut, "fig-rut-depth");
   }
 
-  if (have_hist) {
+  if (hist_rows) {
     const Table h = read_table(dir / "history.csv");
     const int na = axle_count(h);
     const std::vector<double> t = column(h, "t_s");
     const auto tr = range_of(t);
-    const double t_contact = summary.is_object() ? summary.value("first_contact_time_s", -1.0) : -1.0;
+    const double t_contact = first_contact(summary);
     const auto events = [&](double y0, double y1) {
       if (t_contact >= 0) line({t_contact, t_contact}, {y0, y1}, kGrey, 0.8, 2);
     };

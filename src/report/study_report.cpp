@@ -67,8 +67,12 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
                     " finished runs, in completion order");
     // Journal rows are in completion order: sort by run id for the level order.
     const int id = t.col("run_id");
+    if (id < 0) throw std::runtime_error("journal.csv has no run_id column");
     std::stable_sort(t.rows.begin(), t.rows.end(), [&](const auto& a, const auto& b) {
-      return std::atol(a[static_cast<std::size_t>(id)].c_str()) < std::atol(b[static_cast<std::size_t>(id)].c_str());
+      const auto key = [&](const std::vector<std::string>& r) {
+        return static_cast<std::size_t>(id) < r.size() ? std::atol(r[static_cast<std::size_t>(id)].c_str()) : -1L;
+      };
+      return key(a) < key(b);
     });
   } else {
     throw std::runtime_error("no summary.csv, summary.partial.csv or journal.csv");
@@ -160,7 +164,11 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
           }
           plscol0(kYellow, 240, 228, 66);
           // The 50 % edge: contour of the cell-centre grid.
-          if (na >= 2 && nb >= 2) {
+          bool full = true;
+          for (const auto& row : frac) {
+            for (double v : row) full = full && std::isfinite(v);
+          }
+          if (na >= 2 && nb >= 2 && full) {  // a cell without runs has no fraction to contour
             std::vector<PLFLT> xg(nb), yg(na);
             for (std::size_t j = 0; j < nb; ++j) xg[j] = static_cast<double>(j);
             for (std::size_t i = 0; i < na; ++i) yg[i] = static_cast<double>(i);
@@ -332,8 +340,8 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
     }
     body += "<h2 id=\"provenance\">Provenance (manifest.json)</h2>\n" + kv_table(rows);
   }
-  const std::string name = manifest.is_object() ? manifest.value("design_name", dir.filename().string())
-                                                : dir.filename().string();
+  const std::string name = manifest.is_object() ? manifest.value("design_name", folder_name(dir))
+                                                : folder_name(dir);
   long eg = counts[0];
   return page("Study report: " + name,
               std::to_string(t.rows.size()) + " runs: " + std::to_string(eg) + " egressed (" +

@@ -63,6 +63,7 @@ StopSignalGuard::~StopSignalGuard() {
 
 bool stop_requested() { return g_stop.load(std::memory_order_relaxed); }
 void request_stop() { g_stop.store(true); }
+void clear_stop_request() { g_stop.store(false); }
 
 void write_atomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path tmp = path.string() + ".tmp";

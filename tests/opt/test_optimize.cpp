@@ -26,6 +26,7 @@
 #include "egress/opt/search.hpp"
 #include "egress/sim/simulate.hpp"
 #include "egress/study/csv.hpp"
+#include "egress/study/support.hpp"
 
 namespace {
 
@@ -88,6 +89,7 @@ class OptimizeTest : public ::testing::Test {
            ("egress_opt_" + std::string(info->name()) + "_" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
+    egress::study::clear_stop_request();  // a stopped search earlier in this process
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
@@ -137,6 +139,7 @@ TEST_F(OptimizeTest, BestBeatsBruteForceGridAndBaseline) {
       const Strategy s = strategy(3000 + 500 * i, 1000 + 300 * j);
       if (!infeasibility(p, s).empty()) continue;
       const Evaluation e = evaluate(p, block(p, s), 2);
+      ASSERT_TRUE(e.complete);
       if (e.objective > grid_best) {
         grid_best = e.objective;
         grid_successes = e.successes;
@@ -214,6 +217,49 @@ TEST_F(OptimizeTest, InfeasiblePointsAreNeverSimulated) {
   EXPECT_EQ(m["scenario_runs"].get<long>(), (simulated + 1) * static_cast<long>(p.scenarios.size()));
 }
 
+// Several gear combinations: one-gear ones are evaluated once, the others share the rest of the
+// budget; no combination takes more than its share (DIRECT asks for more than maxeval), the total
+// stays within the budget, and each local phase starts from its own combination's best point.
+TEST_F(OptimizeTest, GearCombinationsShareTheBudget) {
+  json doc = search_file({28}, 14);
+  doc["variables"]["lowest_gear"] = {{"min", 1}, {"max", 2}};
+  doc["variables"]["highest_gear"] = {{"min", 1}, {"max", 3}};
+  const Problem p = load_problem(write_file(doc));
+  const auto combos = gear_combinations(p);
+  ASSERT_EQ(combos.size(), 5u);  // 1-1, 1-2, 1-3, 2-2, 2-3
+  EXPECT_EQ(minimum_budget(p), 2 * 1 + 3 * 2);
+  ASSERT_EQ(run(p, dir_ / "out"), kExitOk) << log_;
+  const auto rows = read_csv(dir_ / "out/evaluations.csv");
+  const auto& h = rows[0];
+  std::map<std::string, long> calls;
+  std::map<std::string, std::pair<double, std::vector<std::string>>> best_global;
+  std::map<std::string, std::vector<std::string>> first_local;
+  long total = 0;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const auto& f = rows[r];
+    if (f[column(h, "phase")] == "baseline") continue;
+    const std::string g = f[column(h, "lowest_gear")] + "-" + f[column(h, "highest_gear")];
+    ++calls[g];
+    ++total;
+    const std::vector<std::string> x = {f[column(h, "upshift_rpm")], f[column(h, "downshift_rpm")]};
+    if (f[column(h, "phase")] == "global" && f[column(h, "status")] == "simulated") {
+      const double obj = std::stod(f[column(h, "objective")]);
+      if (!best_global.count(g) || obj > best_global[g].first) best_global[g] = {obj, x};
+    }
+    if (f[column(h, "phase")] == "local" && !first_local.count(g)) first_local[g] = x;
+  }
+  EXPECT_LE(total, 14);
+  EXPECT_EQ(calls["1-1"], 1);
+  EXPECT_EQ(calls["2-2"], 1);
+  // 14 - 2 single = 12 for three searched combinations: 4 each.
+  for (const char* g : {"1-2", "1-3", "2-3"}) {
+    EXPECT_LE(calls[g], 4) << g;
+    EXPECT_GE(calls[g], 2) << g;
+    ASSERT_TRUE(first_local.count(g) && best_global.count(g)) << g;
+    EXPECT_EQ(first_local[g], best_global[g].second) << g;
+  }
+}
+
 // Contradictory bounds and an empty feasible set: InputError naming the JSON path.
 TEST_F(OptimizeTest, ContradictoryBoundsNameTheJsonPath) {
   const auto problems_of = [&](const json& doc) {
@@ -243,6 +289,12 @@ TEST_F(OptimizeTest, ContradictoryBoundsNameTheJsonPath) {
   json e = search_file({28}, 10);
   e["constraints"]["hunting_margin_rpm"] = 3000;
   EXPECT_NE(problems_of(e).find("/constraints"), std::string::npos) << problems_of(e);
+  json g = search_file({28}, 10);
+  g["scenarios"]["factors"].push_back({{"name", "up"}, {"path", "/driver/upshift_rpm"}, {"values", {3000, 3500}}});
+  EXPECT_NE(problems_of(g).find("may not vary the driver"), std::string::npos) << problems_of(g);
+  json b2 = search_file({28}, 1);
+  EXPECT_NE(problems_of(b2).find("/algorithm/max_evaluations: value 1: must be >= 2"), std::string::npos)
+      << problems_of(b2);
   json f = search_file({28}, 10);
   f["variables"]["upshfit_rpm"] = 3000;
   EXPECT_NE(problems_of(f).find("/variables/upshfit_rpm: value 3000: unknown key; did you mean \"upshift_rpm\"?"),
@@ -271,6 +323,7 @@ TEST_F(OptimizeTest, NoneEgressOrdersByProgress) {
   std::vector<std::pair<double, double>> j_and_progress;
   for (const Strategy& s : {strategy(3200, 1200), strategy(4800, 1500), strategy(4000, 1900)}) {
     const Evaluation e = evaluate(p, block(p, s), 2);
+    ASSERT_TRUE(e.complete);
     EXPECT_EQ(e.success_fraction, 0.0);
     double progress = 0.0;
     for (const ScenarioResult& r : e.scenarios) {

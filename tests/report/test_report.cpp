@@ -373,6 +373,21 @@ TEST_F(ReportTest, BadAndPartialFolders) {
   EXPECT_NE(read_text(run / "report.html").find("inputs.json is missing"), std::string::npos);
   EXPECT_NE(read_text(run / "report.html").find("id=\"time-histories\""), std::string::npos);
 
+  // A run that never reaches the bank (first_contact_time_s is null): reported.
+  const fs::path shortrun = dir_ / "short";
+  ASSERT_EQ(sh(quote(EGRESS_SIM_EXE) + " " + quote((kSource / "studies/run.json").string()) +
+               " --set /simulation/time_limit_s=0.5 --out " + quote(shortrun.string()) + " >/dev/null 2>&1"),
+            0);
+  ASSERT_TRUE(json::parse(read_text(shortrun / "summary.json"))["first_contact_time_s"].is_null());
+  EXPECT_EQ(report(shortrun), 0) << log_;
+
+  // A journal without a run_id column: a message, no crash.
+  const fs::path badj = dir_ / "badjournal";
+  fs::create_directories(badj);
+  std::ofstream(badj / "journal.csv") << "# egress-study journal v1\na,b\n1,2\n";
+  EXPECT_EQ(report(badj), 2);
+  EXPECT_NE(log_.find("run_id"), std::string::npos) << log_;
+
   // Malformed JSON: a message naming the file, no crash.
   const fs::path bad = dir_ / "bad";
   fs::create_directories(bad);

@@ -38,6 +38,10 @@ struct Strategy {
 /// lexicographic order (lowest, highest, start).
 std::vector<GearCombination> gear_combinations(const Problem& problem);
 
+/// The smallest evaluation budget: 1 per one-gear combination (or per combination when no
+/// continuous variable is searched), 2 per searched one.
+long minimum_budget(const Problem& problem);
+
 /// "" if the strategy satisfies every constraint, else the first rule it breaks.
 std::string infeasibility(const Problem& problem, const Strategy& s);
 

@@ -16,7 +16,7 @@ namespace egress::report {
 
 enum class FolderKind { run, study, optimisation, unknown };
 
-/// Recognises an output folder by its files: best.json or evaluations.csv -> optimisation;
+/// Recognises an output folder by its files: best.json, evaluations.csv or comparison.csv -> optimisation;
 /// summary.csv, summary.partial.csv or journal.csv -> study; summary.json or history.csv -> run.
 FolderKind detect(const std::filesystem::path& dir);
 

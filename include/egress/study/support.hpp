@@ -26,6 +26,8 @@ class StopSignalGuard {
 bool stop_requested();
 /// Sets the stop flag (testing hooks: "stop after N" behaves exactly as a signal).
 void request_stop();
+/// Clears the stop flag (as installing a StopSignalGuard does).
+void clear_stop_request();
 
 /// Writes `text` to path atomically (path.tmp, then rename); std::runtime_error on failure.
 void write_atomically(const std::filesystem::path& path, const std::string& text);
