@@ -3,6 +3,7 @@
 #include <plplot/plplot.h>
 
 #include <algorithm>
+#include <fstream>
 #include <limits>
 #include <cmath>
 #include <numbers>
@@ -277,7 +278,9 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
   // Summary table.
   if (summary.is_object()) {
     std::vector<std::pair<std::string, std::string>> rows;
-    for (const auto& [k, v] : summary.items()) {
+    std::ifstream in(dir / "summary.json", std::ios::binary);
+    const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(in);  // in the file's order
+    for (const auto& [k, v] : ordered.items()) {
       if (k == "wall_time_s") continue;
       rows.emplace_back(k, v.is_number_float() ? fmt(v.get<double>(), 6) : value_text(v));
     }
