@@ -355,10 +355,16 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
     std::vector<double> buoy = column(h, "body_buoyancy_N");
     for (double& v : buoy) v /= 1000.0;
     force.series.push_back({"body buoyancy", buoy});
+    std::vector<double> wheel_buoy(t.size(), 0.0);
+    for (int a = 1; a <= na; ++a) {
+      const std::vector<double> b = column(h, "axle" + std::to_string(a) + "_buoyancy_N");
+      for (std::size_t i = 0; i < b.size(); ++i) wheel_buoy[i] += b[i] / 1000.0;
+    }
+    force.series.push_back({"wheel buoyancy, all wheels", wheel_buoy});
     panels.push_back(slip);
     panels.push_back({"pitch [deg]", {{"pitch (nose up +)", column(h, "pitch_deg")}}});
     panels.push_back(sink);
-    panels.push_back({"engine speed [rpm]", {{"engine speed", column(h, "engine_rpm")}}});
+    panels.push_back({"engine [rpm]", {{"engine speed", column(h, "engine_rpm")}}});
     panels.push_back(force);
     const std::vector<double> gear = column(h, "gear");
     const FigureFiles f = render(
@@ -380,7 +386,7 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
               line(t, panels[k].series[j].v, series_colour(j), 1.5, 1 + static_cast<int>(j % 4));
               legend(static_cast<int>(j), panels[k].series[j].label, series_colour(j), 1 + static_cast<int>(j % 4));
             }
-            if (panels[k].ylabel == "engine speed [rpm]") {
+            if (panels[k].ylabel == "engine [rpm]") {
               const auto gr = range_of(gear);
               const double g1 = std::isfinite(gr.second) ? gr.second + 0.5 : 1.5;
               plwind(tr.first, tr.second, 0.5, g1);
