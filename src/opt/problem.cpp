@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <optional>
 
 #include "egress/io/errors.hpp"
@@ -15,6 +13,7 @@
 #include "egress/io/units.hpp"
 #include "egress/io/validate.hpp"
 #include "egress/opt/search.hpp"
+#include "egress/study/support.hpp"
 
 namespace egress::opt {
 
@@ -30,21 +29,14 @@ const std::vector<std::string> kLocalMethods = {"LN_SBPLX", "LN_NELDERMEAD", "LN
 /// More scenarios than this are refused: every evaluation runs them all.
 constexpr long kMaxScenarios = 100000;
 
-std::string label_of(const fs::path& path) { return path.lexically_normal().generic_string(); }
-
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 class Loader {
  public:
-  explicit Loader(const fs::path& file) : file_(file), label_(label_of(file)), dir_(file.parent_path()) {}
+  explicit Loader(const fs::path& file) : file_(file), label_(study::file_label(file)), dir_(file.parent_path()) {}
 
   Problem load() {
     const json doc = io::read_json_file(file_, label_);
     problem_.file = file_;
-    problem_.file_hash = study::fnv1a_hex(read_bytes(file_));
+    problem_.file_hash = study::fnv1a_hex(study::read_file_bytes(file_));
     {
       io::ObjectReader top(doc, "", problems_);
       if (top.is_object()) read_top(top);
@@ -64,10 +56,7 @@ class Loader {
 
   void read_top(io::ObjectReader& top) {
     if (std::optional<std::string> name = top.string("name")) {
-      if (name->empty() || *name == "." || *name == ".." ||
-          name->find_first_of("/\\") != std::string::npos) {
-        top.problem("name", "must be a non-empty name without \"/\" (it names the output folder)");
-      }
+      if (const std::string rule = study::output_name_rule(*name); !rule.empty()) top.problem("name", rule);
       problem_.name = *name;
     }
     const std::string logic = top.choice_or("logic", "hysteresis", {"hysteresis", "report_rule"});
@@ -183,12 +172,12 @@ class Loader {
     if (b.is_string()) {
       const fs::path path = dir_ / b.get<std::string>();
       try {
-        block = io::read_json_file(path, label_of(path));
+        block = io::read_json_file(path, study::file_label(path));
       } catch (const io::InputError& e) {
         external_.insert(external_.end(), e.problems().begin(), e.problems().end());
         return;
       }
-      problem_.baseline_label = label_of(path);
+      problem_.baseline_label = study::file_label(path);
       pointer = "";
       into = &file_problems;
     } else if (b.is_object()) {

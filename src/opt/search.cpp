@@ -41,10 +41,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using study::seconds_since;
 
 int thread_count(int requested) { return requested > 0 ? requested : omp_get_max_threads(); }
 
@@ -88,16 +85,11 @@ double violation(const Problem& p, const Strategy& s, std::string* rule) {
   return worst;
 }
 
-ScenarioResult run_scenario(const Scenario& s, const json& driver) {
+ScenarioResult run_scenario(const Scenario& s, const Driver& driver) {
   ScenarioResult r;
   try {
-    io::Problems problems;
     RunInputs in = s.inputs;
-    in.driver = io::read_driver(driver, "/driver", problems, in.vehicle.drivetrain.gear_ratios.size());
-    if (!problems.empty()) {
-      r.error = "driver: " + problems.items().front().pointer + ": " + problems.items().front().rule;
-      return r;
-    }
+    in.driver = driver;
     const RunResult res = simulate(in, SimulateOptions{false, false});
     r.outcome = res.outcome;
     r.egress_time_s = res.egress_time;
@@ -560,12 +552,25 @@ Evaluation evaluate(const Problem& p, const json& driver, int threads) {
   std::vector<char> done(n, 0);
   const Clock::time_point t0 = Clock::now();
   const long count = static_cast<long>(n);
+  // One driver for every scenario: load_problem checked that its gears exist on every vehicle
+  // (the fewest gears is the tightest limit).
+  std::size_t gears = std::numeric_limits<std::size_t>::max();
+  for (const std::vector<double>& r : p.overall_ratios) gears = std::min(gears, r.size());
+  io::Problems problems;
+  const Driver d = io::read_driver(driver, "/driver", problems, gears);
+  if (!problems.empty()) {  // never for a feasible strategy; a failure of every scenario
+    for (ScenarioResult& r : e.scenarios) {
+      r.error = "driver: " + problems.items().front().pointer + ": " + problems.items().front().rule;
+    }
+    std::fill(done.begin(), done.end(), 1);
+  } else {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(thread_count(threads))
-  for (long i = 0; i < count; ++i) {
-    if (study::stop_requested()) continue;
-    const auto k = static_cast<std::size_t>(i);
-    e.scenarios[k] = run_scenario(p.scenarios[k], driver);
-    done[k] = 1;
+    for (long i = 0; i < count; ++i) {
+      if (study::stop_requested()) continue;
+      const auto k = static_cast<std::size_t>(i);
+      e.scenarios[k] = run_scenario(p.scenarios[k], d);
+      done[k] = 1;
+    }
   }
   e.wall_time_s = seconds_since(t0);
   double wsum = 0.0, f = 0.0, s = 0.0, tsum = 0.0;

@@ -60,12 +60,12 @@ Table read_table(const fs::path& path, int skip) {
   return t;
 }
 
-json read_json(const fs::path& path) {
+nlohmann::ordered_json read_json(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path.generic_string());
   try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
+    return nlohmann::ordered_json::parse(in);
+  } catch (const nlohmann::ordered_json::parse_error& e) {
     throw std::runtime_error(path.generic_string() + ": malformed JSON: " + e.what());
   }
 }
@@ -309,8 +309,6 @@ std::string page(const std::string& title, const std::string& subtitle, const st
   }
   return o + body + "</body>\n</html>\n";
 }
-
-std::string value_text(const json& v) { return study::value_text(v); }
 
 std::string folder_name(const fs::path& dir) {
   fs::path p = dir.lexically_normal();

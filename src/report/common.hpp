@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "egress/study/support.hpp"
+
 namespace egress::report {
 
 // ---- CSV tables
@@ -28,7 +30,8 @@ struct Table {
 /// std::runtime_error if it cannot be opened.
 Table read_table(const std::filesystem::path& path, int skip = 0);
 
-nlohmann::json read_json(const std::filesystem::path& path);
+/// A JSON file, keys in the file's order (tables list them as written).
+nlohmann::ordered_json read_json(const std::filesystem::path& path);
 
 // ---- Figures (PLplot)
 
@@ -84,8 +87,8 @@ std::string table_html(const std::vector<std::string>& header, const std::vector
 /// The whole page: title, subtitle, a note list (problems found), sections.
 std::string page(const std::string& title, const std::string& subtitle, const std::vector<std::string>& notes,
                  const std::string& body);
-/// Text of a JSON value for a table (numbers shortest round-trip, strings as they are).
-std::string value_text(const nlohmann::json& v);
+/// Text of a JSON value for a table: study::value_text (numbers shortest round-trip).
+using study::value_text;
 /// The folder's name, also for "DIR/" (whose filename() is empty).
 std::string folder_name(const std::filesystem::path& dir);
 /// Number with `digits` significant figures.

@@ -13,7 +13,7 @@
 namespace egress::report {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+using json = nlohmann::ordered_json;  // keys in the files' order
 
 std::string optimisation_report(const fs::path& dir, const fs::path& figs, std::vector<std::string>& notes) {
   std::string body;

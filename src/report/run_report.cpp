@@ -3,7 +3,6 @@
 #include <plplot/plplot.h>
 
 #include <algorithm>
-#include <fstream>
 #include <limits>
 #include <cmath>
 #include <numbers>
@@ -15,7 +14,7 @@
 namespace egress::report {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+using json = nlohmann::ordered_json;  // keys in the files' order
 
 namespace {
 
@@ -36,7 +35,7 @@ std::vector<double> column(const Table& t, const std::string& name) {
 }
 
 /// First bank contact time, or -1 (null in summary.json when the wheels never touched the bank).
-double first_contact(const json& summary) {
+double first_contact(const nlohmann::ordered_json& summary) {
   if (!summary.is_object() || !summary.contains("first_contact_time_s")) return -1.0;
   const json& v = summary["first_contact_time_s"];
   return v.is_number() ? v.get<double>() : -1.0;
@@ -50,12 +49,13 @@ int axle_count(const Table& h) {
 
 }  // namespace
 
-Scene vehicle_scene(const fs::path& dir) {
-  const Table bank = read_table(dir / "bank.csv");
-  const Table hist = read_table(dir / "history.csv");
-  const json inputs = read_json(dir / "inputs.json");
-  const json summary = fs::exists(dir / "summary.json") ? read_json(dir / "summary.json") : json::object();
-  if (hist.rows.empty()) throw std::runtime_error((dir / "history.csv").generic_string() + " has no rows");
+namespace {
+
+/// The scene from the run's files, read once by the caller. t_contact: first bank contact
+/// (-1: none); outcome: the label of the last snapshot.
+Scene build_scene(const Table& bank, const Table& hist, const json& inputs, double t_contact,
+                  const std::string& outcome) {
+  if (hist.rows.empty()) throw std::runtime_error("history.csv has no rows");
   Scene s;
   const std::vector<double> bx = column(bank, "x_m"), bo = column(bank, "original_elevation_m"),
                             bc = column(bank, "current_elevation_m");
@@ -80,14 +80,13 @@ Scene vehicle_scene(const fs::path& dir) {
   const double t_end = t.back();
   std::vector<std::pair<double, std::string>> times;
   for (int k = 0; k < 5; ++k) times.emplace_back(t_end * k / 5.0, "");
-  const double t_contact = first_contact(summary);
   if (t_contact >= 0) times.emplace_back(t_contact, "first contact");
   std::size_t imax = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p[i] > p[imax]) imax = i;
   }
   times.emplace_back(t[imax], "max pitch");
-  times.emplace_back(t_end, summary.value("outcome", std::string("end")));
+  times.emplace_back(t_end, outcome);
   std::sort(times.begin(), times.end());
   // Nearest history row per time; drop regular times that fall within 0.4 s of an event.
   std::vector<std::pair<std::size_t, std::string>> picks;
@@ -183,6 +182,15 @@ Scene vehicle_scene(const fs::path& dir) {
   return s;
 }
 
+}  // namespace
+
+Scene vehicle_scene(const fs::path& dir) {
+  const nlohmann::ordered_json summary =
+      fs::exists(dir / "summary.json") ? read_json(dir / "summary.json") : nlohmann::ordered_json::object();
+  return build_scene(read_table(dir / "bank.csv"), read_table(dir / "history.csv"), read_json(dir / "inputs.json"),
+                     first_contact(summary), summary.value("outcome", std::string("end")));
+}
+
 namespace {
 
 void draw_scene(const Scene& s) {
@@ -262,7 +270,7 @@ void draw_scene(const Scene& s) {
 
 std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<std::string>& notes) {
   std::string body;
-  json summary;
+  nlohmann::ordered_json summary;  // in the file's order, for the table
   if (fs::exists(dir / "summary.json")) {
     summary = read_json(dir / "summary.json");
   } else {
@@ -278,9 +286,7 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
   // Summary table.
   if (summary.is_object()) {
     std::vector<std::pair<std::string, std::string>> rows;
-    std::ifstream in(dir / "summary.json", std::ios::binary);
-    const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(in);  // in the file's order
-    for (const auto& [k, v] : ordered.items()) {
+    for (const auto& [k, v] : summary.items()) {
       if (k == "wall_time_s") continue;
       rows.emplace_back(k, v.is_number_float() ? fmt(v.get<double>(), 6) : value_text(v));
     }
@@ -289,10 +295,13 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
 
   const bool have_hist = fs::exists(dir / "history.csv");
   if (!have_hist) notes.push_back("history.csv is missing: no time histories and no vehicle drawing");
-  const bool hist_rows = have_hist && !read_table(dir / "history.csv").rows.empty();
+  const Table h = have_hist ? read_table(dir / "history.csv") : Table{};
+  const bool hist_rows = !h.rows.empty();
   if (have_hist && !hist_rows) notes.push_back("history.csv has no rows (the run ended before its first output)");
   if (hist_rows && fs::exists(dir / "bank.csv") && inputs.is_object()) {
-    const Scene s = vehicle_scene(dir);
+    const Table bank = read_table(dir / "bank.csv");
+    const Scene s = build_scene(bank, h, inputs, first_contact(summary),
+                                summary.is_object() ? summary.value("outcome", std::string("end")) : "end");
     const FigureFiles f = render(figs, "vehicle_on_bank",
                                  "The vehicle on the bank, to scale: original (dashed) and rutted profile, water "
                                  "surface, soil zones shaded, the vehicle at regular times and at the events.",
@@ -300,7 +309,6 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
     body += "<h2 id=\"vehicle-on-bank\">Vehicle on the bank</h2>\n" + figure_html(f, "fig-vehicle-on-bank");
 
     // Rut depth along the bank.
-    const Table bank = read_table(dir / "bank.csv");
     std::vector<double> bx, depth;
     for (std::size_t r = 0; r < bank.rows.size(); ++r) {
       const double x = bank.num(r, bank.col("x_m"));
@@ -322,7 +330,6 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
   }
 
   if (hist_rows) {
-    const Table h = read_table(dir / "history.csv");
     const int na = axle_count(h);
     const std::vector<double> t = column(h, "t_s");
     const auto tr = range_of(t);

@@ -16,7 +16,7 @@
 namespace egress::report {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+using json = nlohmann::ordered_json;  // keys in the files' order
 
 namespace {
 

@@ -13,6 +13,7 @@
 
 #include "egress/io/number.hpp"
 #include "egress/study/sampling.hpp"
+#include "egress/study/support.hpp"
 
 namespace egress::study {
 
@@ -31,13 +32,6 @@ constexpr long long kMaxLevels = 1000000;
 constexpr double kRangeTolerance = 1e-9;
 
 const std::vector<std::string> kKinds = {"full_factorial", "list", "lhs", "sobol"};
-
-std::string label_of(const fs::path& path) { return path.lexically_normal().generic_string(); }
-
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 // ---------------------------------------------------------------- pointers
 
@@ -218,11 +212,11 @@ struct FactorDraft {
 class Loader {
  public:
   explicit Loader(const fs::path& file)
-      : file_(file), label_(label_of(file)), dir_(file.parent_path()) {}
+      : file_(file), label_(file_label(file)), dir_(file.parent_path()) {}
 
   Design load() {
     const json doc = io::read_json_file(file_, label_);
-    return load(doc, fnv1a_hex(read_bytes(file_)), "");
+    return load(doc, fnv1a_hex(read_file_bytes(file_)), "");
   }
 
   /// `doc` is the design; its problems are reported against file_ at prefix + their pointer.
@@ -250,10 +244,7 @@ class Loader {
  private:
   void read_top(io::ObjectReader& top) {
     if (std::optional<std::string> name = top.string("name")) {
-      if (name->empty() || *name == "." || *name == ".." ||
-          name->find_first_of("/\\") != std::string::npos) {
-        top.problem("name", "must be a non-empty name without \"/\" (it names the output folder)");
-      }
+      if (const std::string rule = output_name_rule(*name); !rule.empty()) top.problem("name", rule);
       design_.name = *name;
     }
     if (const json* base = top.require("base")) read_base(*base);
@@ -628,14 +619,14 @@ class Loader {
   }
 
   void read_csv(const fs::path& path) {
-    const std::string label = label_of(path);
+    const std::string label = file_label(path);
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) {
       problems_.add("/design/csv", value_text_of(path), "file not found: " + label);
       return;
     }
     std::vector<CsvRecord> records;
-    const std::string error = parse_csv(read_bytes(path), records);
+    const std::string error = parse_csv(read_file_bytes(path), records);
     bool ok = true;
     auto fail = [&](std::string rule) {
       external_.push_back({label, "", "", std::move(rule)});

@@ -56,10 +56,6 @@ using Clock = std::chrono::steady_clock;
 // ---------------------------------------------------------------------------------------------
 // Values and rows.
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 /// Wall time text: microseconds are plenty, and keep timings.csv readable.
 std::string wall_text(double seconds) {
   return io::format_double(std::round(seconds * 1e6) / 1e6);
@@ -379,7 +375,6 @@ std::vector<std::string> summary_header(const Design& design) {
   return h;
 }
 
-std::string format_value(const json& value) { return value_text(value); }
 
 bool parse_shard(const std::string& text, int& index, int& count) {
   const std::size_t slash = text.find('/');

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <ctime>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include "egress/io/number.hpp"
@@ -75,6 +76,24 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
   }
   std::filesystem::rename(tmp, path);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string file_label(const std::filesystem::path& path) { return path.lexically_normal().generic_string(); }
+
+std::string read_file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string output_name_rule(const std::string& name) {
+  if (name.empty() || name == "." || name == ".." || name.find_first_of("/\\") != std::string::npos) {
+    return "must be a non-empty name without \"/\" (it names the output folder)";
+  }
+  return "";
 }
 
 std::string utc_now() {

@@ -26,6 +26,7 @@
 #include "egress/study/csv.hpp"
 #include "egress/study/design.hpp"
 #include "egress/study/runner.hpp"
+#include "egress/study/support.hpp"
 
 namespace {
 
@@ -140,15 +141,15 @@ TEST(RunnerCsv, TornLastRecordIsNotReturned) {
 }
 
 TEST(RunnerFormatValue, NumbersStringsObjects) {
-  EXPECT_EQ(format_value(json(0.1)), "0.1");
-  EXPECT_EQ(format_value(json(20)), "20");
-  EXPECT_EQ(format_value(json(20.0)), "20");
-  EXPECT_EQ(format_value(json(1.0 / 3.0)), egress::io::format_double(1.0 / 3.0));
-  EXPECT_EQ(format_value(json("dry_sand")), "dry_sand");
-  EXPECT_EQ(format_value(json(nullptr)), "");
-  EXPECT_EQ(format_value(json(true)), "true");
-  EXPECT_EQ(format_value(json{{"name", "Dry sand"}, {"n", 1.1}}), "Dry sand");
-  EXPECT_EQ(format_value(json{{"n", 1.1}}), "{\"n\":1.1}");
+  EXPECT_EQ(value_text(json(0.1)), "0.1");
+  EXPECT_EQ(value_text(json(20)), "20");
+  EXPECT_EQ(value_text(json(20.0)), "20");
+  EXPECT_EQ(value_text(json(1.0 / 3.0)), egress::io::format_double(1.0 / 3.0));
+  EXPECT_EQ(value_text(json("dry_sand")), "dry_sand");
+  EXPECT_EQ(value_text(json(nullptr)), "");
+  EXPECT_EQ(value_text(json(true)), "true");
+  EXPECT_EQ(value_text(json{{"name", "Dry sand"}, {"n", 1.1}}), "Dry sand");
+  EXPECT_EQ(value_text(json{{"n", 1.1}}), "{\"n\":1.1}");
 }
 
 TEST(RunnerParseShard, AcceptsKOverN) {

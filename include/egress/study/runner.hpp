@@ -51,10 +51,7 @@ extern const std::vector<std::string> kResultColumns;
 /// The summary.csv header: run_id, the factors' column names, kResultColumns, error.
 std::vector<std::string> summary_header(const Design& design);
 
-/// The summary.csv text of a value: numbers shortest round-trip (integers as integers),
-/// strings as they are, booleans true/false, null empty, objects their "name" if it is a
-/// string, else (and arrays) compact JSON.
-std::string format_value(const nlohmann::json& value);
+/// (A cell's text: study::value_text, egress/study/support.hpp.)
 
 /// Parses "K/N" (1 <= K <= N); false if malformed.
 bool parse_shard(const std::string& text, int& index, int& count);

@@ -2,6 +2,7 @@
 // set by SIGINT/SIGTERM, atomic file writes, UTC timestamps, the text of a value in a CSV.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -31,6 +32,19 @@ void clear_stop_request();
 
 /// Writes `text` to path atomically (path.tmp, then rename); std::runtime_error on failure.
 void write_atomically(const std::filesystem::path& path, const std::string& text);
+
+/// Wall time since t0 [s].
+double seconds_since(std::chrono::steady_clock::time_point t0);
+
+/// A file as named in problems and manifests: the path, normalised, with '/' separators.
+std::string file_label(const std::filesystem::path& path);
+
+/// The bytes of a file ("" if it cannot be read; callers that must tell report it first).
+std::string read_file_bytes(const std::filesystem::path& path);
+
+/// The rule for a `name` that names an output folder results/<name>/: "" if valid, else the
+/// rule broken.
+std::string output_name_rule(const std::string& name);
 
 /// Current time, "YYYY-MM-DDTHH:MM:SSZ".
 std::string utc_now();
