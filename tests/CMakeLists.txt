@@ -7,6 +7,7 @@ function(egress_test_dir dir lib)
   if(srcs)
     add_executable(test_${dir} ${srcs})
     target_link_libraries(test_${dir} PRIVATE ${lib} GTest::gtest_main)
+    target_include_directories(test_${dir} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     target_compile_definitions(test_${dir} PRIVATE
       EGRESS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       EGRESS_SIM_EXE="$<TARGET_FILE:egress-sim>"

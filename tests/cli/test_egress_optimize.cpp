@@ -19,32 +19,16 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using namespace egress::test;  // tests/support/test_support.hpp
 using nlohmann::json;
 
 const fs::path kStudies = fs::path(EGRESS_SOURCE_DIR) / "studies";
 const std::string kExe = EGRESS_OPTIMIZE_EXE;
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string last_line(const std::string& text) {
-  std::string t = text;
-  while (!t.empty() && t.back() == '\n') t.pop_back();
-  const std::size_t nl = t.rfind('\n');
-  return nl == std::string::npos ? t : t.substr(nl + 1);
-}
 
 /// Two scenarios (28 and 30 deg), gears 1-4, upshift and downshift searched.
 json driver_file(long budget) {
@@ -62,11 +46,7 @@ json driver_file(long budget) {
 class EgressOptimizeCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    tmp_ = fs::temp_directory_path() / ("egress_opt_cli_" + std::string(info->name()) + "_" +
-                                        std::to_string(getpid()));
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
+    tmp_ = egress::test::fresh_test_dir("egress_opt_cli_");
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(tmp_);

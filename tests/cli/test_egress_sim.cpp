@@ -24,10 +24,13 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using namespace egress::test;  // tests/support/test_support.hpp (its read_csv is shadowed below)
+
 using nlohmann::json;
 
 const fs::path kSource = fs::path(EGRESS_SOURCE_DIR);
@@ -38,24 +41,6 @@ const fs::path kDefaultRun = kSource / "studies/run.json";
 std::string label(const fs::path& p) { return p.lexically_normal().generic_string(); }
 
 /// Single-quoted for the shell.
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) {
-    if (c == '\'') {
-      q += "'\\''";
-    } else {
-      q += c;
-    }
-  }
-  return q + "'";
-}
-std::string quote(const fs::path& p) { return quote(p.string()); }
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 json read_json(const fs::path& p) { return json::parse(read_text(p)); }
 
 struct Csv {

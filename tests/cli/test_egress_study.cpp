@@ -20,45 +20,21 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using namespace egress::test;  // tests/support/test_support.hpp
 
 const fs::path kSource = fs::path(EGRESS_SOURCE_DIR);
 const fs::path kStudyData = kSource / "tests/study/runner_data";
 const std::string kExe = EGRESS_STUDY_EXE;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-long count_lines(const fs::path& p) {
-  const std::string t = read_text(p);
-  return static_cast<long>(std::count(t.begin(), t.end(), '\n'));
-}
-
-std::string last_line(const std::string& text) {
-  std::string t = text;
-  while (!t.empty() && t.back() == '\n') t.pop_back();
-  const std::size_t nl = t.rfind('\n');
-  return nl == std::string::npos ? t : t.substr(nl + 1);
-}
-
 class EgressStudyCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    tmp_ = fs::temp_directory_path() / ("egress_study_cli_" + std::string(info->name()));
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
+    tmp_ = egress::test::fresh_test_dir("egress_study_cli_");
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(tmp_);

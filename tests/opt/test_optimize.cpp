@@ -27,29 +27,16 @@
 #include "egress/sim/simulate.hpp"
 #include "egress/study/csv.hpp"
 #include "egress/study/support.hpp"
+#include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using namespace egress::test;  // tests/support/test_support.hpp
 using namespace egress::opt;
 using nlohmann::json;
 
 const fs::path kStudies = fs::path(EGRESS_SOURCE_DIR) / "studies";
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  egress::study::CsvReader reader(in);
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> f;
-  while (reader.next(f)) rows.push_back(f);
-  EXPECT_FALSE(reader.torn()) << p;
-  return rows;
-}
 
 /// Column index by name in a CSV header.
 std::size_t column(const std::vector<std::string>& header, const std::string& name) {
@@ -84,11 +71,7 @@ json search_file(const std::vector<double>& slopes, long budget) {
 class OptimizeTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("egress_opt_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = egress::test::fresh_test_dir("egress_opt_");
     egress::study::clear_stop_request();  // a stopped search earlier in this process
   }
   void TearDown() override {

@@ -21,26 +21,17 @@
 #include <vector>
 
 #include "egress/report/report.hpp"
+#include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using namespace egress::test;  // tests/support/test_support.hpp
 using nlohmann::json;
 using egress::report::make_report;
 
 const fs::path kSource = fs::path(EGRESS_SOURCE_DIR);
 const fs::path kBuild = fs::path(EGRESS_SIM_EXE).parent_path();
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 int sh(const std::string& cmd) {
   const int status = std::system(cmd.c_str());
@@ -75,10 +66,7 @@ void expect_self_contained(const std::string& html) {
 class ReportTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("egress_report_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = egress::test::fresh_test_dir("egress_report_");
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
@@ -330,8 +318,12 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
       }
     }
   }
-  EXPECT_GT(non_white, static_cast<long>(W) * H / 20) << "blank screenshot";
-  // The first map sits right under the 96 px header, within the first screen.
+  EXPECT_GT(non_white, static_cast<long>(W) * H / 20) << "blank screenshot";  // a page of figures: >> 5 %
+  // The first map sits right under the 96 px header, within the first screen. Bounds: the
+  // header ends at 96 px (+ margin: 110); the first map's cells start below the "Go/no-go maps"
+  // heading, about 170 px down, so 400 leaves room for font differences; its navy and yellow
+  // cells cover about 150 000 px at this width, so 20 000 only rules out a stray icon or text;
+  // the two maps together span about 700 px (900: room, and not the whole page).
   EXPECT_EQ(map_above, 0);
   EXPECT_GT(map_below, 20000);
   EXPECT_GT(map_top, 110);

@@ -27,43 +27,22 @@
 #include "egress/study/design.hpp"
 #include "egress/study/runner.hpp"
 #include "egress/study/support.hpp"
+#include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using namespace egress::test;  // tests/support/test_support.hpp
 using namespace egress::study;
 using nlohmann::json;
 
 const fs::path kData = fs::path(EGRESS_SOURCE_DIR) / "tests/study/runner_data";
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write_text(const fs::path& p, const std::string& s) {
-  std::ofstream out(p, std::ios::binary);
-  out << s;
-}
-
-std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  CsvReader reader(in);
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> f;
-  while (reader.next(f)) rows.push_back(f);
-  EXPECT_FALSE(reader.torn()) << p;
-  return rows;
-}
-
 /// A fresh temporary folder per test.
 class RunnerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    tmp_ = fs::temp_directory_path() / ("egress_runner_" + std::string(info->name()));
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
+    tmp_ = egress::test::fresh_test_dir("egress_runner_");
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(tmp_);
