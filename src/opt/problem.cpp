@@ -143,7 +143,7 @@ class Loader {
   void read_ratios() {
     min_gears_ = 1 << 30;
     for (const io::ResolvedRun& r : resolved_) {
-      io::Problems vp;
+      io::Problems vp;  // a bad vehicle is reported by parse_scenarios, with the scenario id
       const json* v = r.doc.contains("vehicle") ? &r.doc["vehicle"] : nullptr;
       if (v == nullptr) continue;  // reported by parse_scenarios
       const Vehicle vehicle = io::read_vehicle(*v, "/vehicle", vp);

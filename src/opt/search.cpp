@@ -189,9 +189,9 @@ class Search {
     ++combo_calls_;
     ++calls_;
     if (o_.stop_after > 0 && calls_ >= o_.stop_after) study::request_stop();
-    Strategy s{gears, corner_values(p_)};
     // Fixed coordinates keep their value (lo == hi); searched ones come from NLopt.
-    for (std::size_t k = 0; k < 3; ++k) s.values[k] = p_.variables.continuous[k].lo;
+    Strategy s{gears, {}};
+    for (const ContinuousVariable& v : p_.variables.continuous) s.values.push_back(v.lo);
     for (std::size_t k = 0; k < dims.size(); ++k) s.values[static_cast<std::size_t>(dims[k])] = x[k];
     EvalRecord rec;
     rec.id = calls_;
