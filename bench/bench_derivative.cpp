@@ -32,7 +32,7 @@ enum class Place { bed, ramp, no_contact };
 /// Everything one derivative evaluation needs, set up once per benchmark.
 struct Setup {
   egress::RunInputs inputs;
-  std::unique_ptr<egress::BankProfile> bank;
+  std::unique_ptr<egress::BankState> bank;
   std::unique_ptr<egress::VehicleModel> model;
   egress::DiscreteState discrete;
   std::vector<double> y, dy;
@@ -46,8 +46,8 @@ std::unique_ptr<Setup> prepare(Place place) {
   s->inputs = egress::io::load_run(run);
   if (place == Place::ramp) s->inputs.initial.x = 1.0;  // settle reads initial.x
 
-  s->bank = std::make_unique<egress::BankProfile>(s->inputs.bank, s->inputs.numerics.bank_grid_spacing);
   s->model = std::make_unique<egress::VehicleModel>(s->inputs);
+  s->bank = std::make_unique<egress::BankState>(s->model->bank());
   const egress::StateLayout& L = s->model->layout();
   const int na = L.n_axles;
   s->y.assign(L.size(), 0.0);
@@ -56,7 +56,8 @@ std::unique_ptr<Setup> prepare(Place place) {
   s->discrete.gear = s->inputs.driver.start_gear;
   s->discrete.held_direction.assign(na, 0.0);  // moving forward along the ground
 
-  const egress::EquilibriumResult eq = egress::settle(*s->model, *s->bank, s->y);
+  s->y[egress::StateLayout::x] = s->inputs.initial.x;
+  const egress::EquilibriumResult eq = egress::settle(*s->model, *s->bank, s->discrete, s->y);
   if (!eq.converged) {
     s->error = "settle failed: " + eq.message;
     return s;

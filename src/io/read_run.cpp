@@ -100,6 +100,8 @@ Numerics read_numerics(const json& node, const std::string& pointer, Problems& p
   n.slip_speed_floor = r.number_or("slip_speed_floor_m_s", 0.05, positive);
   n.loading_arc_speed = r.number_or("loading_arc_speed_m_s", 0.2, positive);
   n.rut_recovery = r.number_or("rut_recovery_fraction", 0.0, Range::closed(0, 0.5));
+  n.rest_speed = r.number_or("rest_speed_m_s", 0.02, positive);
+  n.rest_max_step = r.number_or("rest_max_step_s", 0.1, positive);
   n.gravity = r.number_or("gravity_m_s2", 9.80665, positive);
   n.water_density = r.number_or("water_density_kg_m3", 1000.0, positive);
   return n;

@@ -53,7 +53,7 @@ double parametric_elevation(const ParametricBank& s, double x) {
   return x * t;
 }
 
-BankProfile::BankProfile(const Bank& bank, double grid_spacing) : dx_(grid_spacing), zones_(bank.zones) {
+BankModel::BankModel(const Bank& bank, double grid_spacing) : dx_(grid_spacing), zones_(bank.zones) {
   if (!(grid_spacing > 0.0)) throw std::invalid_argument("bank grid spacing must be > 0");
   if (zones_.empty()) throw std::invalid_argument("bank needs at least one soil zone");
   double x_min = 0.0, x_max = 0.0;
@@ -75,11 +75,22 @@ BankProfile::BankProfile(const Bank& bank, double grid_spacing) : dx_(grid_spaci
                                  : smooth_profile_elevation(bank.points_x, bank.points_elevation, x);
     original_[k] = bank.water_level - elevation;  // z' down from the water surface
   }
-  current_ = original_;
-  trace_.assign(original_.size(), -std::numeric_limits<double>::infinity());
+  const auto it = std::min_element(original_.begin(), original_.end());
+  crest_x_ = x_at(static_cast<int>(it - original_.begin()));
+  for (const SoilZone& z : zones_) {
+    ZoneSoil d;
+    d.soil = z.soil;
+    d.tan_phi = std::tan(z.soil.friction_angle);
+    d.inv_shear_k = 1.0 / z.soil.shear_modulus_k;
+    zone_soil_.push_back(d);
+  }
 }
 
-double BankProfile::interp(const std::vector<double>& z, double x, double* slope) const {
+BankState::BankState(const BankModel& model)
+    : current(model.original()),
+      envelope(model.original().size(), -std::numeric_limits<double>::infinity()) {}
+
+double BankModel::profile_z(const std::vector<double>& z, double x, double* slope) const {
   const double s = (x - x0_) / dx_;
   const int last = static_cast<int>(z.size()) - 1;
   if (s <= 0.0 || s >= last) {  // level beyond the ends
@@ -100,7 +111,7 @@ double BankProfile::interp(const std::vector<double>& z, double x, double* slope
          (f3 - f2) * m1;
 }
 
-void BankProfile::index_range(double xa, double xb, int& lo, int& hi) const {
+void BankModel::index_range(double xa, double xb, int& lo, int& hi) const {
   lo = std::max(0, static_cast<int>(std::ceil((xa - x0_) / dx_)));
   hi = std::min(size() - 1, static_cast<int>(std::floor((xb - x0_) / dx_)));
   // (x - x0) / dx is not exactly k at grid points: correct the guesses against x_at itself.
@@ -110,16 +121,11 @@ void BankProfile::index_range(double xa, double xb, int& lo, int& hi) const {
   while (hi >= 0 && x_at(hi) > xb) --hi;
 }
 
-int BankProfile::zone_at(double x) const {
+int BankModel::zone_at(double x) const {
   const int n = static_cast<int>(zones_.size());
   for (int i = 0; i < n - 1; ++i)
     if (x < zones_[i].end_x) return i;
   return n - 1;
-}
-
-double BankProfile::crest_x() const {
-  const auto it = std::min_element(original_.begin(), original_.end());
-  return x_at(static_cast<int>(it - original_.begin()));
 }
 
 }  // namespace egress

@@ -25,12 +25,11 @@ double damper_force(const Suspension& s, double zdot) {
 }
 
 VehicleModel::VehicleModel(const RunInputs& inputs)
-    : in_(inputs), gauss_(inputs.numerics.soil_quadrature_points) {
+    : in_(inputs), bank_(inputs.bank, inputs.numerics.bank_grid_spacing),
+      gauss_(inputs.numerics.soil_quadrature_points) {
   layout_.n_axles = static_cast<int>(in_.vehicle.axles.size());
   if (layout_.n_axles < 1) throw std::invalid_argument("vehicle needs at least one axle");
   soil_settings_.slip_speed_floor = in_.numerics.slip_speed_floor;
-  rest_.gear = in_.driver.start_gear;
-  rest_.held_direction.assign(layout_.n_axles, kRestDirection);
   total_mass_ = in_.vehicle.body_mass;
   for (const Axle& a : in_.vehicle.axles) total_mass_ += a.unsprung_mass;
   rho_g_ = in_.numerics.water_density * in_.numerics.gravity;
@@ -40,17 +39,17 @@ VehicleModel::VehicleModel(const RunInputs& inputs)
     full_body_buoyancy_ += rho_g_ * (b.x_front - b.x_rear) * (b.z_bottom - b.z_top) * b.width;
 }
 
-void VehicleModel::derivatives(const BankProfile& bank, const DiscreteState& discrete,
+void VehicleModel::derivatives(const BankState& bank, const DiscreteState& discrete,
                                const double* y, double* dy, Diagnostics* diag) const {
   evaluate(bank, discrete, y, dy, nullptr, diag);
 }
 
-void VehicleModel::static_residuals(const BankProfile& bank, const double* y,
-                                    double* residual) const {
-  evaluate(bank, rest_, y, nullptr, residual, nullptr);
+void VehicleModel::static_residuals(const BankState& bank, const DiscreteState& discrete,
+                                    const double* y, double* residual) const {
+  evaluate(bank, discrete, y, nullptr, residual, nullptr);
 }
 
-AxleForces VehicleModel::axle_forces(const BankProfile& bank, const DiscreteState& discrete, int i,
+AxleForces VehicleModel::axle_forces(const BankState& bank, const DiscreteState& discrete, int i,
                                      const double* y, double s, double c, double& fxi,
                                      double& fzi) const {
   const Axle& ax = in_.vehicle.axles[i];
@@ -68,7 +67,7 @@ AxleForces VehicleModel::axle_forces(const BankProfile& bank, const DiscreteStat
   af.vz = -vbx * s + vbz * c;
   af.direction = loading_direction(af.vx, af.vz, in_.numerics.loading_arc_speed,
                                    discrete.held_direction[i]);
-  af.soil = soil_wheel(bank, ax.wheel, af.x, af.z, af.vx, af.vz, qw, af.direction, gauss_,
+  af.soil = soil_wheel(bank_, bank, ax.wheel, af.x, af.z, af.vx, af.vz, qw, af.direction, gauss_,
                        soil_settings_);
   af.buoyancy = n * wheel_buoyancy(ax.wheel, af.z, rho_g_);  // eqs. 20-21, up
   const double frac = submerged_circumference_fraction(ax.wheel.radius, af.z);
@@ -84,14 +83,15 @@ AxleForces VehicleModel::axle_forces(const BankProfile& bank, const DiscreteStat
   return af;
 }
 
-double VehicleModel::axle_static_residual(const BankProfile& bank, const double* y, int i) const {
+double VehicleModel::axle_static_residual(const BankState& bank, const DiscreteState& discrete,
+                                          const double* y, int i) const {
   const double th = y[StateLayout::theta];
   double fxi = 0.0, fzi = 0.0;
-  const AxleForces af = axle_forces(bank, rest_, i, y, std::sin(th), std::cos(th), fxi, fzi);
+  const AxleForces af = axle_forces(bank, discrete, i, y, std::sin(th), std::cos(th), fxi, fzi);
   return fzi + af.suspension;
 }
 
-void VehicleModel::evaluate(const BankProfile& bank, const DiscreteState& discrete,
+void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete,
                             const double* y, double* dy, double* residual,
                             Diagnostics* diag) const {
   const Vehicle& veh = in_.vehicle;
@@ -103,7 +103,8 @@ void VehicleModel::evaluate(const BankProfile& bank, const DiscreteState& discre
   const double s = std::sin(th), c = std::cos(th);
   const bool statics = residual != nullptr;
 
-  // Drivetrain (eqs. 23-24); at rest (statics) no torque is applied.
+  // Drivetrain (eqs. 23-24). The static balance (settling) carries no drive torque: the
+  // settled start is the vehicle standing on its wheels before the throttle opens.
   const int gear = discrete.gear;
   const double t_w = statics ? 0.0 : wheel_torque(veh.drivetrain, gear, qw);
 
@@ -184,6 +185,14 @@ void VehicleModel::evaluate(const BankProfile& bank, const DiscreteState& discre
   const double qdot = (mtot * r_q - sum_mz * r_x) / det;     // eq. 62
   const double wdot = fz_heave / ms + u * Q;                 // eq. 61
 
+  if (diag) diag->free_surge_acceleration = udot;
+  if (discrete.resting) {
+    // Held by the soil (MODEL-NOTES 2.23): the body and axles keep their state; the wheels
+    // spin against the shear moment and spin drag at the pose (eq. 47).
+    std::fill(dy, dy + layout_.size(), 0.0);
+    dy[StateLayout::qw] = (t_w - spin_resist) / spin_inertia_[gear - 1];
+    return;
+  }
   dy[StateLayout::u] = udot;
   dy[StateLayout::w] = wdot;
   dy[StateLayout::q] = qdot;

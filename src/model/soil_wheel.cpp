@@ -18,7 +18,7 @@ struct Interval {
 // Root X in [xa, xb] of g(X) = sqrt(r^2 - X^2) - (z(xc + X) - zc), the rim meeting the
 // profile, given g(xa) = ga and g(xb) = gb of opposite signs. Safeguarded Newton on the C1
 // profile, started from the secant root; ends within 1e-12 m.
-double rim_bank_crossing(const BankProfile& bank, bool current, double xc, double zc, double r,
+double rim_bank_crossing(const BankModel& model, const std::vector<double>& prof, double xc, double zc, double r,
                          double xa, double ga, double xb, double gb) {
   if (xb <= xa) return xa;
   double lo = xa, hi = xb, glo = ga;
@@ -27,7 +27,7 @@ double rim_bank_crossing(const BankProfile& bank, bool current, double xc, doubl
   for (int it = 0; it < 30; ++it) {
     double slope = 0.0;
     const double root = std::sqrt(std::max(0.0, r * r - x * x));
-    const double g = root - (bank.z_and_slope(current, xc + x, slope) - zc);
+    const double g = root - (model.profile_z(prof, xc + x, &slope) - zc);
     if (g == 0.0) return x;
     if ((g > 0.0) == (glo > 0.0)) { lo = x; glo = g; } else { hi = x; }
     if (hi - lo < 1e-12) break;
@@ -98,11 +98,10 @@ ArcSet loading_arc(double psi) {
   return set;
 }
 
-int contact_runs(const BankProfile& bank, bool current, double xc, double zc, double r,
-                 double* run_lo, double* run_hi, int max_runs) {
-  const std::vector<double>& z = current ? bank.current() : bank.original();
+int contact_runs(const BankModel& model, const std::vector<double>& z, double xc, double zc,
+                 double r, double* run_lo, double* run_hi, int max_runs) {
   int lo = 0, hi = -1;
-  bank.index_range(xc - r, xc + r, lo, hi);
+  model.index_range(xc - r, xc + r, lo, hi);
   const double r2 = r * r;
   int runs = 0;
   // Samples: the left edge of the rim's span, the grid points inside it, the right edge. The
@@ -111,14 +110,14 @@ int contact_runs(const BankProfile& bank, bool current, double xc, double zc, do
   auto inside_of = [r2](double x, double zrel) { return zrel < 0.0 || x * x + zrel * zrel < r2; };
   auto g_of = [r2](double x, double zrel) { return std::sqrt(std::max(0.0, r2 - x * x)) - zrel; };
   double x_prev = -r;
-  double z_prev = (current ? bank.current_z(xc - r) : bank.original_z(xc - r)) - zc;
+  double z_prev = model.profile_z(z, xc - r, nullptr) - zc;
   bool in_run = inside_of(x_prev, z_prev);
   if (in_run) run_lo[runs] = -r;
   auto visit = [&](double x, double zrel) {
     const bool inside = inside_of(x, zrel);
     if (inside != in_run) {
       const double cross =
-          rim_bank_crossing(bank, current, xc, zc, r, x_prev, g_of(x_prev, z_prev), x, g_of(x, zrel));
+          rim_bank_crossing(model, z, xc, zc, r, x_prev, g_of(x_prev, z_prev), x, g_of(x, zrel));
       if (inside) {
         if (runs < max_runs) run_lo[runs] = cross;
       } else if (runs < max_runs) {
@@ -131,9 +130,9 @@ int contact_runs(const BankProfile& bank, bool current, double xc, double zc, do
     x_prev = x;
     z_prev = zrel;
   };
-  const double x0 = bank.x0(), dx = bank.dx();
+  const double x0 = model.x0(), dx = model.dx();
   for (int k = lo; k <= hi; ++k) visit(x0 + dx * k - xc, z[k] - zc);
-  visit(r, (current ? bank.current_z(xc + r) : bank.original_z(xc + r)) - zc);
+  visit(r, model.profile_z(z, xc + r, nullptr) - zc);
   if (in_run) {
     if (runs < max_runs) {
       run_hi[runs] = r;
@@ -150,7 +149,7 @@ double regularised_slip(double v_rim, double u_g, double floor) {
   return (v_rim - u_g) / std::max(u_g, floor);                      // skidding
 }
 
-WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, double zc,
+WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel, double xc, double zc,
                      double vx, double vz, double q_w, double psi, const GaussRule& rule,
                      const SoilWheelSettings& settings) {
   WheelSoil out;
@@ -162,15 +161,15 @@ WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, dou
   // Where the bank under the wheel is untouched, the current runs are the original runs.
   // (margin: the C1 profile between two grid points reads the two points on either side)
   const double margin = 2.0 * bank.dx();
-  const bool untouched = xc + r + margin < bank.rut_lo || xc - r - margin > bank.rut_hi;
-  const int n_org = contact_runs(bank, false, xc, zc, r, org_lo, org_hi, kMaxRuns);
+  const bool untouched = xc + r + margin < state.rut_lo || xc - r - margin > state.rut_hi;
+  const int n_org = contact_runs(bank, bank.original(), xc, zc, r, org_lo, org_hi, kMaxRuns);
   int n_cur = 0;
   if (untouched) {
     n_cur = n_org;
     std::copy(org_lo, org_lo + n_org, cur_lo);
     std::copy(org_hi, org_hi + n_org, cur_hi);
   } else {
-    n_cur = contact_runs(bank, true, xc, zc, r, cur_lo, cur_hi, kMaxRuns);
+    n_cur = contact_runs(bank, state.current, xc, zc, r, cur_lo, cur_hi, kMaxRuns);
   }
   if (n_cur == 0 || n_org == 0) return out;
 
@@ -219,6 +218,7 @@ WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, dou
   const double bw = wheel.width;
   const int npts = static_cast<int>(rule.nodes.size());
   double fx_sum = 0.0, fz_sum = 0.0, moment_sum = 0.0, best_normal = -1.0;
+  double cap_sum = 0.0, shear_sum = 0.0;
   for (int k = 0; k < n_cur; ++k) {
     const double c_lo = to_beta(cur_lo[k]), c_hi = to_beta(cur_hi[k]);
     for (int a = 0; a < arc.count; ++a) {
@@ -277,32 +277,45 @@ WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, dou
         for (int q = i; q > 1 && cuts[q - 1] > cuts[q]; --q) std::swap(cuts[q - 1], cuts[q]);
       cuts[n_cuts++] = p_hi;
 
-      double fx = 0.0, fz = 0.0, moment = 0.0;
+      double fx = 0.0, fz = 0.0, moment = 0.0, tx = 0.0, tz = 0.0, cap = 0.0;
+      const double cos_g = std::cos(theta_gm), sin_g = std::sin(theta_gm);
       for (int part = 0; part + 1 < n_cuts; ++part) {
         const double lo = cuts[part], hi = cuts[part + 1];
         const double half = 0.5 * (hi - lo), mid = 0.5 * (lo + hi);
-        const Soil& soil = zones[bank.zone_at(xc + dir * r * std::sin(mid))].soil;
+        const ZoneSoil& zs = bank.zone_soil(bank.zone_at(xc + dir * r * std::sin(mid)));
+        const Soil& soil = zs.soil;
         const double sigma_max = (soil.kc / bw + soil.kphi) * std::pow(z_m, soil.n);  // eq. 3
-        const double tan_phi = std::tan(soil.friction_angle);
-        const double inv_k = 1.0 / soil.shear_modulus_k;
-        const double cos_g = std::cos(theta_gm), sin_g = std::sin(theta_gm);
+        const double shape_c = sigma_max * shape_k;
+        const double tan_phi = zs.tan_phi;
+        const double inv_k = zs.inv_shear_k;
+        double part_cap = 0.0;
         for (int q = 0; q < npts; ++q) {
           const double beta = mid + half * rule.nodes[q];
           const double w = half * rule.weights[q];
           const double sb = std::sin(beta), cb = std::cos(beta);
-          const double sigma = std::max(0.0, sigma_max * shape_k * (beta - s_lo) * (s_hi - beta));  // eq. 1
+          const double sigma = std::max(0.0, shape_c * (beta - s_lo) * (s_hi - beta));  // eq. 1
+          const double limit = soil.cohesion + sigma * tan_phi;  // Mohr-Coulomb (eq. 5, j -> inf)
+          part_cap += w * limit;
+          if (at_rest) {  // static equilibrium: nothing has moved, no shear displacement, no shear
+            fx -= w * sigma * sb;
+            fz -= w * sigma * cb;
+            continue;
+          }
           const double sin_rel = sb * cos_g - cb * sin_g;  // sin(beta - theta_G)
           const double j = r * ((entry - beta) - (1.0 - slip) * (sin_entry - sin_rel));  // eq. 6
-          // At rest (static equilibrium) nothing has moved: no shear displacement, no shear.
-          const double tau = at_rest ? 0.0
-                                     : (soil.cohesion + sigma * tan_phi) *
-                                           std::copysign(1.0 - std::exp(-std::abs(j) * inv_k), j);  // eq. 5
+          const double tau = limit * std::copysign(1.0 - std::exp(-std::abs(j) * inv_k), j);  // eq. 5
           // Normal stress pushes the rim inward (-n), shear drives it along t = (cos, -sin).
           fx += w * (-sigma * sb + tau * cb);  // eqs. 8, 10
           fz += w * (-sigma * cb - tau * sb);  // eqs. 9, 11
+          tx += w * tau * cb;
+          tz -= w * tau * sb;
           moment += w * tau;                   // eq. 12
         }
+        cap += part_cap;
       }
+      const double shear_thrust = bw * r * (dir * tx * tgx + tz * tgz);
+      cap_sum += bw * r * cap;
+      shear_sum += shear_thrust;
       fx *= dir * bw * r;
       fz *= bw * r;
       fx_sum += fx;
@@ -325,62 +338,13 @@ WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, dou
   if (!out.contact) return out;
   out.fx = fx_sum;
   out.fz = fz_sum;
+  out.shear_capacity = cap_sum;
+  out.shear_thrust = shear_sum;
   out.shear_moment = moment_sum;
   const double ngx = std::sin(out.ground_slope), ngz = std::cos(out.ground_slope);
   out.normal_force = -(out.fx * ngx + out.fz * ngz);
   out.thrust = out.fx * ngz - out.fz * ngx;
   return out;
-}
-
-void trace_wheel(BankProfile& bank, const Wheel& wheel, double x0, double z0, double x1, double z1) {
-  int lo = 0, hi = -1;
-  bank.index_range(std::min(x0, x1), std::max(x0, x1), lo, hi);
-  std::vector<double>& trace = bank.trace_mutable();
-  const double span = x1 - x0;
-  for (int k = lo; k <= hi; ++k) {
-    const double f = span != 0.0 ? (bank.x_at(k) - x0) / span : 1.0;
-    trace[k] = std::max(trace[k], z0 + f * (z1 - z0) + wheel.radius);
-  }
-}
-
-bool rut_bank(BankProfile& bank, const Wheel& wheel, double xc, double zc, double psi,
-              double recovery) {
-  const double r = wheel.radius;
-  const ArcSet arc = loading_arc(psi);
-  int lo = 0, hi = -1;
-  bank.index_range(xc - r, xc + r, lo, hi);
-  // The profile between two grid points depends on the four points around them (C1 cubic):
-  // leave the points within 2.5 spacings of an arc edge untouched until they are clear of it
-  // (MODEL-NOTES 2.18), so that the patch, clipped at the edge, is exactly what it was. On the
-  // lower half of the rim x = xc + r sin(beta) is monotone: the arc pieces, widened by the
-  // guard, are x intervals.
-  const double guard = 2.5 * bank.dx();
-  double keep_lo[2], keep_hi[2];
-  for (int a = 0; a < arc.count; ++a) {
-    keep_lo[a] = xc + r * std::sin(arc.lo[a]) - guard;
-    keep_hi[a] = xc + r * std::sin(arc.hi[a]) + guard;
-  }
-  std::vector<double>& cur = bank.current_mutable();
-  const std::vector<double>& org = bank.original();
-  const std::vector<double>& trace = bank.trace();
-  bool changed = false;
-  for (int k = lo; k <= hi; ++k) {
-    const double xk = bank.x_at(k);
-    bool keep = false;
-    for (int a = 0; a < arc.count; ++a) keep |= xk >= keep_lo[a] && xk <= keep_hi[a];
-    if (keep) continue;  // soil under load, or next to it: rutting it would move the force
-    const double x = xk - xc;
-    const double z_rim = std::max(zc + std::sqrt(std::max(0.0, r * r - x * x)), trace[k]);
-    if (cur[k] >= z_rim) continue;  // bank already at or below the rim and its trace
-    const double target = z_rim - recovery * (z_rim - org[k]);
-    if (target > cur[k]) {
-      cur[k] = target;
-      changed = true;
-      bank.rut_lo = std::min(bank.rut_lo, xk);
-      bank.rut_hi = std::max(bank.rut_hi, xk);
-    }
-  }
-  return changed;
 }
 
 }  // namespace egress

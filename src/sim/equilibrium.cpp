@@ -1,5 +1,6 @@
 #include "egress/sim/equilibrium.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -9,20 +10,30 @@
 namespace egress {
 namespace {
 
-// Root of a decreasing function on [lo, hi] by the Illinois variant of regula falsi,
-// widening the bracket first. Returns the end value if no sign change can be found.
-double decreasing_root(const std::function<double(double)>& f, double lo, double hi, double tol) {
+// Root of a decreasing function f on a bracket grown from [lo, hi] geometrically (the step
+// doubles) until f(lo) > 0 > f(hi), at most `grow` times on each side; then the Illinois
+// variant of regula falsi to |hi - lo| <= tol. Returns the nearer end if no sign change is
+// found (the function has no root in reach: e.g. an axle hanging on its stop).
+double decreasing_root(const std::function<double(double)>& f, double lo, double hi, double tol,
+                       int grow = 40) {
   double flo = f(lo), fhi = f(hi);
-  for (int k = 0; k < 20 && flo < 0.0; ++k) { hi = lo; fhi = flo; lo -= (hi - lo) + 0.05; flo = f(lo); }
-  for (int k = 0; k < 20 && fhi > 0.0; ++k) { lo = hi; flo = fhi; hi += (hi - lo) + 0.05; fhi = f(hi); }
+  double step = std::max(hi - lo, 0.05);
+  for (int k = 0; k < grow && flo < 0.0; ++k) {
+    hi = lo; fhi = flo; lo -= step; step *= 2.0; flo = f(lo);
+  }
+  step = std::max(hi - lo, 0.05);
+  for (int k = 0; k < grow && fhi > 0.0; ++k) {
+    lo = hi; flo = fhi; hi += step; step *= 2.0; fhi = f(hi);
+  }
   if (flo < 0.0) return lo;
   if (fhi > 0.0) return hi;
   int side = 0;
   double x = 0.5 * (lo + hi);
-  for (int it = 0; it < 100 && hi - lo > tol; ++it) {
+  for (int it = 0; it < 200 && hi - lo > tol; ++it) {
     x = (lo * fhi - hi * flo) / (fhi - flo);
     if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
     const double fx = f(x);
+    if (fx == 0.0) return x;
     if (fx > 0.0) {
       lo = x; flo = fx;
       if (side == -1) fhi *= 0.5;
@@ -32,103 +43,186 @@ double decreasing_root(const std::function<double(double)>& f, double lo, double
       if (side == 1) flo *= 0.5;
       side = 1;
     }
-    if (fx == 0.0) break;
   }
-  return x;
+  return 0.5 * (lo + hi);
 }
+
+class Settler {
+ public:
+  Settler(const VehicleModel& model, const BankState& bank, const DiscreteState& start,
+          std::vector<double>& y)
+      : model_(model), bank_(bank), start_(start), y_(y), L_(model.layout()),
+        full_(2 + model.layout().n_axles) {
+    const Vehicle& veh = model.inputs().vehicle;
+    double mass = veh.body_mass;
+    for (const Axle& a : veh.axles) {
+      mass += a.unsprung_mass;
+      span_ = std::max(span_, std::abs(a.x));
+      reach_ = std::max(reach_, std::hypot(std::abs(a.x) + a.wheel.radius,
+                                           std::max(std::abs(a.suspension.bump_stop_position),
+                                                    std::abs(a.suspension.rebound_stop_position)) +
+                                               a.wheel.radius));
+    }
+    for (const BodyBox& b : veh.boxes)
+      for (double bx : {b.x_front, b.x_rear})
+        for (double bz : {b.z_top, b.z_bottom}) reach_ = std::max(reach_, std::hypot(bx, bz));
+    weight_ = mass * model.inputs().numerics.gravity;
+    // Heave bracket: clear of the water and of the bank under the vehicle's reach; the deep
+    // end starts at the lowest bank point there and grows until the soil carries the weight.
+    const BankModel& m = model.bank();
+    const double x = y_[StateLayout::x];
+    int lo = 0, hi = -1;
+    m.index_range(x - reach_, x + reach_, lo, hi);
+    double top = std::min(0.0, m.original_z(x)), bottom = m.original_z(x);
+    for (int k = lo; k <= hi; ++k) {
+      top = std::min(top, bank.current[k]);
+      bottom = std::max(bottom, bank.current[k]);
+    }
+    z_clear_ = top - reach_ - 0.05;
+    z_deep_ = bottom + 0.5;
+  }
+
+  // Each axle settles alone for the body pose in y_: its residual decreases with z_i.
+  void settle_axles(double tol) {
+    const Vehicle& veh = model_.inputs().vehicle;
+    for (int i = 0; i < L_.n_axles; ++i) {
+      const Suspension& s = veh.axles[i].suspension;
+      double& zi = y_[L_.zi(i)];
+      zi = decreasing_root(
+          [&](double z) { zi = z; return model_.axle_static_residual(bank_, start_, y_.data(), i); },
+          s.bump_stop_position - 0.05, s.rebound_stop_position + 0.05, tol);
+    }
+  }
+
+  // Scaled residuals of all unknowns at the pose in y_.
+  void residuals(double* r) {
+    model_.static_residuals(bank_, start_, y_.data(), full_.data());
+    r[0] = full_[0] / weight_;
+    r[1] = full_[1] / (weight_ * span_);
+    for (int i = 0; i < L_.n_axles; ++i) r[2 + i] = full_[2 + i] / weight_;
+  }
+  double body_heave(double z, double th, double tol) {
+    y_[StateLayout::z] = z;
+    y_[StateLayout::theta] = th;
+    settle_axles(tol);
+    model_.static_residuals(bank_, start_, y_.data(), full_.data());
+    return full_[0];
+  }
+  double heave_root(double th, double tol) {
+    return decreasing_root([&](double z) { return body_heave(z, th, axle_tol(tol)); }, z_clear_,
+                           z_deep_, tol);
+  }
+  // Pitch moment with heave and axles settled at pitch th (decreasing in th).
+  double pitch_moment(double th, double tol) {
+    const double z = heave_root(th, tol);
+    body_heave(z, th, axle_tol(tol));
+    return full_[1];
+  }
+
+  double norm() {
+    Eigen::VectorXd r(2 + L_.n_axles);
+    residuals(r.data());
+    return r.norm();
+  }
+
+  // Newton on (z, theta, z_i) from the pose in y_. Returns the final scaled norm.
+  double newton(int& iterations, double tol) {
+    const int n = 2 + L_.n_axles;
+    auto index = [&](int k) { return k == 0 ? StateLayout::z : k == 1 ? StateLayout::theta : L_.zi(k - 2); };
+    Eigen::VectorXd r(n), r2(n), v(n), dv(n);
+    Eigen::MatrixXd J(n, n);
+    residuals(r.data());
+    double nrm = r.norm();
+    for (int it = 0; it < 40 && nrm > tol; ++it) {
+      iterations = it + 1;
+      for (int k = 0; k < n; ++k) v[k] = y_[index(k)];
+      for (int k = 0; k < n; ++k) {  // forward differences, step 1e-7 m or rad
+        const double h = 1e-7;
+        y_[index(k)] = v[k] + h;
+        residuals(r2.data());
+        J.col(k) = (r2 - r) / h;
+        y_[index(k)] = v[k];
+      }
+      dv = J.colPivHouseholderQr().solve(-r);
+      if (!dv.allFinite()) return nrm;
+      // At most 5 cm or 0.05 rad a step, and inside the heave bracket.
+      const double big = dv.cwiseAbs().maxCoeff();
+      if (big > 0.05) dv *= 0.05 / big;
+      bool improved = false;
+      for (int ls = 0; ls < 30; ++ls) {
+        for (int k = 0; k < n; ++k) y_[index(k)] = v[k] + dv[k];
+        y_[StateLayout::z] = std::clamp(y_[StateLayout::z], z_clear_, z_deep_ + 10.0);
+        residuals(r2.data());
+        const double n2 = r2.norm();
+        if (std::isfinite(n2) && n2 < nrm) {
+          r = r2;
+          nrm = n2;
+          improved = true;
+          break;
+        }
+        dv *= 0.5;
+      }
+      if (!improved) {
+        for (int k = 0; k < n; ++k) y_[index(k)] = v[k];
+        return nrm;
+      }
+    }
+    return nrm;
+  }
+
+  // Nested bracketed solve: pitch, then heave, then axles, each a 1-D bracketed root.
+  void nested(double th0, double tol) {
+    const double th = decreasing_root([&](double t) { return pitch_moment(t, tol); }, th0 - 0.05,
+                                      th0 + 0.05, 1e-3 * tol, 8);
+    const double z = heave_root(th, tol);
+    body_heave(z, th, axle_tol(tol));
+  }
+
+  static double axle_tol(double tol) { return std::max(1e-12, 1e-3 * tol); }
+
+ private:
+  const VehicleModel& model_;
+  const BankState& bank_;
+  const DiscreteState& start_;
+  std::vector<double>& y_;
+  const StateLayout& L_;
+  std::vector<double> full_;
+  double span_ = 1.0, reach_ = 0.0, weight_ = 1.0;
+  double z_clear_ = 0.0, z_deep_ = 0.0;
+};
 
 }  // namespace
 
-EquilibriumResult settle(const VehicleModel& model, const BankProfile& bank, std::vector<double>& y) {
-  const RunInputs& in = model.inputs();
-  const Vehicle& veh = in.vehicle;
-  const StateLayout& L = model.layout();
-  const int na = L.n_axles;
-  const double g = in.numerics.gravity;
-  double mass = veh.body_mass, span = 1.0, r_max = 0.0;
-  for (const Axle& a : veh.axles) {
-    mass += a.unsprung_mass;
-    span = std::max(span, std::abs(a.x));
-    r_max = std::max(r_max, a.wheel.radius);
-  }
-  const double weight = mass * g;
-  constexpr double kPosTol = 1e-10;  // [m] inner solves: far below any sinkage of interest
-
-  std::fill(y.begin(), y.end(), 0.0);
-  const double x_cg = in.initial.x;
-  y[StateLayout::x] = x_cg;
-
-  // Each axle settles alone for a given body pose: its heave residual decreases with z_i.
-  auto settle_axles = [&]() {
-    for (int i = 0; i < na; ++i) {
-      const Suspension& s = veh.axles[i].suspension;
-      double& zi = y[L.zi(i)];
-      zi = decreasing_root([&](double z) { zi = z; return model.axle_static_residual(bank, y.data(), i); },
-                           s.bump_stop_position - 0.1, s.rebound_stop_position + 0.1, kPosTol);
-    }
-  };
-  // Body residuals (heave [N], pitch / span [N]) with the axles settled.
-  std::vector<double> full(2 + na);
-  auto body = [&](double z, double th, double& rh, double& rp) {
-    y[StateLayout::z] = z;
-    y[StateLayout::theta] = th;
-    settle_axles();
-    model.static_residuals(bank, y.data(), full.data());
-    rh = full[0];
-    rp = full[1] / span;
-  };
-
-  // Start: pitch along the bank under the axles; heave by bracketing at that pitch (the
-  // heave residual decreases as the vehicle is lowered).
+EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
+                         const DiscreteState& start, std::vector<double>& y) {
+  const Vehicle& veh = model.inputs().vehicle;
+  Settler s(model, bank, start, y);
+  // Start: pitch along the bank under the axles, heave bracketed at that pitch.
+  const double x_cg = y[StateLayout::x];
   double xa = x_cg, xb = x_cg;
   for (const Axle& a : veh.axles) { xa = std::min(xa, x_cg + a.x); xb = std::max(xb, x_cg + a.x); }
-  double th = xb > xa ? std::atan2(-(bank.original_z(xb) - bank.original_z(xa)), xb - xa) : 0.0;
-  const double z_bank = bank.original_z(x_cg);
-  double rh = 0.0, rp = 0.0;
-  double z = decreasing_root([&](double zz) { body(zz, th, rh, rp); return rh; },
-                             z_bank - 3.0 * r_max - 1.0, z_bank + r_max, kPosTol);
+  const BankModel& m = model.bank();
+  const double th0 = xb > xa ? std::atan2(-(bank.current_z(m, xb) - bank.current_z(m, xa)), xb - xa) : 0.0;
+  const double z0 = s.heave_root(th0, 1e-6);
+  s.body_heave(z0, th0, 1e-9);
 
-  // 2-D Newton on (z'_CG, theta) with a finite-difference Jacobian and backtracking.
+  constexpr double kNewtonTol = 1e-10;  // of the weight: about 1 mN for the M151
+  constexpr double kAccept = 1e-6;      // accepted: 1e-6 of the weight (and of weight x span)
   EquilibriumResult out;
-  body(z, th, rh, rp);
-  double norm = std::hypot(rh, rp) / weight;
-  constexpr double kTol = 1e-9;  // of the weight: about 10 mN for the M151
-  for (int it = 0; it < 60 && norm > kTol; ++it) {
-    out.iterations = it + 1;
-    const double hz = 1e-6, ht = 1e-6;
-    double rh_z, rp_z, rh_t, rp_t;
-    body(z + hz, th, rh_z, rp_z);
-    body(z, th + ht, rh_t, rp_t);
-    const double j11 = (rh_z - rh) / hz, j12 = (rh_t - rh) / ht;
-    const double j21 = (rp_z - rp) / hz, j22 = (rp_t - rp) / ht;
-    const double det = j11 * j22 - j12 * j21;
-    if (!(std::abs(det) > 0.0)) break;
-    double dz = (-rh * j22 + rp * j12) / det;
-    double dt = (-rp * j11 + rh * j21) / det;
-    const double limit = std::min({1.0, 0.05 / std::max(std::abs(dz), 1e-300), 0.05 / std::max(std::abs(dt), 1e-300)});
-    dz *= limit;
-    dt *= limit;
-    bool improved = false;
-    for (int ls = 0; ls < 40; ++ls) {
-      double rh2, rp2;
-      body(z + dz, th + dt, rh2, rp2);
-      const double n2 = std::hypot(rh2, rp2) / weight;
-      if (std::isfinite(n2) && n2 < norm) {
-        z += dz; th += dt; rh = rh2; rp = rp2; norm = n2;
-        improved = true;
-        break;
-      }
-      dz *= 0.5;
-      dt *= 0.5;
-    }
-    if (!improved) break;
+  out.residual = s.newton(out.iterations, kNewtonTol);
+  if (!(out.residual <= kAccept)) {
+    out.bracketed = true;
+    s.nested(y[StateLayout::theta], 1e-10);
+    int more = 0;
+    s.newton(more, kNewtonTol);  // polish (keeps the pose unless the norm falls)
+    out.residual = s.norm();
+    out.iterations += more;
   }
-  body(z, th, rh, rp);  // leave y at the final pose
-  out.residual = norm;
-  out.converged = norm <= 1e-6;  // accepted: 1e-6 of the weight
+  out.converged = out.residual <= kAccept;
   if (!out.converged)
-    out.message = "static equilibrium not found (residual " + std::to_string(norm) +
-                  " of the weight after " + std::to_string(out.iterations) + " Newton iterations)";
+    out.message = "static equilibrium not found (residual " + std::to_string(out.residual) +
+                  " of the weight after " + std::to_string(out.iterations) +
+                  " Newton iterations and the bracketed solve)";
   return out;
 }
 

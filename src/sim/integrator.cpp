@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace egress {
 namespace {
@@ -18,6 +19,10 @@ constexpr double b1 = 35.0 / 384.0, b3 = 500.0 / 1113.0, b4 = 125.0 / 192.0,
 // Error coefficients b - b_hat.
 constexpr double e1 = 71.0 / 57600.0, e3 = -71.0 / 16695.0, e4 = 71.0 / 1920.0,
                  e5 = -17253.0 / 339200.0, e6 = 22.0 / 525.0, e7 = -1.0 / 40.0;
+// Dense output (DOPRI5's CONTD5 coefficients, Hairer, Norsett, Wanner II.6).
+constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
+                 d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
+                 d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
 // PI controller (Hairer II.4 / DOPRI5): alpha = 1/5 - 0.75 beta, beta = 0.04.
 constexpr double kBeta = 0.04, kAlpha = 0.2 - 0.75 * kBeta, kSafety = 0.9;
 constexpr double kMinFactor = 0.2, kMaxFactor = 10.0;
@@ -25,7 +30,9 @@ constexpr double kMinFactor = 0.2, kMaxFactor = 10.0;
 
 Dopri5::Dopri5(int n, StepControl control)
     : n_(n), ctl_(control), y_(n), y_prev_(n), k1_(n), k1_prev_(n), k2_(n), k3_(n), k4_(n),
-      k5_(n), k6_(n), k7_(n), ytmp_(n), ynew_(n) {
+      k5_(n), k6_(n), k7_(n), ytmp_(n), ynew_(n), scale_(control.abs_scale) {
+  if (!scale_.empty() && static_cast<int>(scale_.size()) != n)
+    throw std::invalid_argument("Dopri5: abs_scale must have one entry per component");
   h_next_ = std::min(ctl_.max_step, 1e-4);
 }
 
@@ -40,6 +47,18 @@ void Dopri5::start(const Rhs& f, const double* y0) {
 void Dopri5::refresh(const Rhs& f) {
   f(y_.data(), k1_.data(), true);
   ++evaluations_;
+}
+
+void Dopri5::reset(const Rhs& f, const double* y) {
+  std::copy(y, y + n_, y_.begin());
+  refresh(f);
+  y_prev_ = y_;
+  k1_prev_ = k1_;
+}
+
+void Dopri5::set_max_step(double h_max) {
+  ctl_.max_step = h_max;
+  h_next_ = std::min(h_next_, h_max);
 }
 
 bool Dopri5::try_step(const Rhs& f, double h, double& error) {
@@ -69,7 +88,8 @@ bool Dopri5::try_step(const Rhs& f, double h, double& error) {
   for (int i = 0; i < n; ++i) {
     const double e = h * (e1 * k1_[i] + e3 * k3_[i] + e4 * k4_[i] + e5 * k5_[i] + e6 * k6_[i] +
                           e7 * k7_[i]);
-    const double scale = ctl_.abs_tol + ctl_.rel_tol * std::max(std::abs(y[i]), std::abs(yn[i]));
+    const double atol = scale_.empty() ? ctl_.abs_tol : ctl_.abs_tol * scale_[i];
+    const double scale = atol + ctl_.rel_tol * std::max(std::abs(y[i]), std::abs(yn[i]));
     sum += (e / scale) * (e / scale);
   }
   error = std::sqrt(sum / n);
@@ -86,7 +106,8 @@ bool Dopri5::try_step(const Rhs& f, double h, double& error) {
     y_prev_.swap(y_);
     k1_prev_.swap(k1_);
     y_.swap(ynew_);
-    k1_.swap(k7_);
+    k1_.swap(k7_);  // k1_prev_: the step's k1; k1_: its k7 (FSAL); k7_: scratch
+    h_last_ = h;
     return true;
   }
   const double factor = std::max(kMinFactor, kSafety * std::pow(error, -kAlpha));
@@ -94,12 +115,25 @@ bool Dopri5::try_step(const Rhs& f, double h, double& error) {
   return false;
 }
 
+double Dopri5::interpolate_component(double h, double theta, int i) const {
+  // y(t0 + theta h) = r1 + theta (r2 + (1 - theta) (r3 + theta (r4 + (1 - theta) r5))) with
+  // r1 = y0, r2 = y1 - y0, r3 = h k1 - r2, r4 = r2 - h k7 - r3, r5 = h sum d_j k_j.
+  // After acceptance k1_prev_ is the step's k1, k1_ its k7 (FSAL), k3_..k6_ its stages.
+  const double r1 = y_prev_[i], r2 = y_[i] - y_prev_[i];
+  const double r3 = h * k1_prev_[i] - r2;
+  const double r4 = r2 - h * k1_[i] - r3;
+  const double r5 = h * (d1 * k1_prev_[i] + d3 * k3_[i] + d4 * k4_[i] + d5 * k5_[i] +
+                         d6 * k6_[i] + d7 * k1_[i]);
+  const double u = 1.0 - theta;
+  return r1 + theta * (r2 + u * (r3 + theta * (r4 + u * r5)));
+}
+
 void Dopri5::interpolate(double h, double theta, double* out) const {
-  const double t2 = theta * theta, t3 = t2 * theta;
-  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + theta;
-  const double h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
-  for (int i = 0; i < n_; ++i)
-    out[i] = h00 * y_prev_[i] + h10 * h * k1_prev_[i] + h01 * y_[i] + h11 * h * k1_[i];
+  if (theta == 1.0) {  // exactly the step's end (the polynomial gives it only to round-off)
+    std::copy(y_.begin(), y_.end(), out);
+    return;
+  }
+  for (int i = 0; i < n_; ++i) out[i] = interpolate_component(h, theta, i);
 }
 
 }  // namespace egress

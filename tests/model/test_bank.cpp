@@ -150,7 +150,7 @@ Bank make_parametric_bank(double crest_radius, double water_level) {
 TEST(BankGrid, HeightsAreWaterLevelMinusElevation) {
   const Bank b = make_parametric_bank(2.0, 0.25);
   const double dx = 0.013;  // not a divisor of the extent: the last point overshoots
-  const BankProfile p(b, dx);
+  const BankModel p(b, dx);
   double x_min = 0.0, x_max = 0.0;
   parametric_extent(b.shape, x_min, x_max);
   EXPECT_DOUBLE_EQ(p.x0(), x_min);
@@ -161,7 +161,7 @@ TEST(BankGrid, HeightsAreWaterLevelMinusElevation) {
     const double want = b.water_level - parametric_elevation(b.shape, p.x_at(k));
     // Same arithmetic as the library's; 1e-12 m allows for a different evaluation order.
     ASSERT_NEAR(p.original()[k], want, 1e-12) << k;
-    ASSERT_EQ(p.current()[k], p.original()[k]) << k;
+    ASSERT_EQ(BankState(p).current[k], p.original()[k]) << k;
   }
   // original_z passes through the grid values (round-off of the interpolation weights, 1e-12 m)
   // and is exact on the straight ramp, where any consistent interpolation (linear or a cubic
@@ -183,7 +183,7 @@ TEST(BankGrid, ExplicitProfileUsesTheSmoothing) {
   for (double x : kPx) b.points_elevation.push_back(std::sin(1.3 * x) + 0.1 * x);
   b.water_level = -0.4;
   b.zones.resize(1);
-  const BankProfile p(b, 0.05);
+  const BankModel p(b, 0.05);
   EXPECT_DOUBLE_EQ(p.x0(), kPx.front());
   for (int k = 0; k < p.size(); ++k)
     ASSERT_NEAR(p.original()[k],
@@ -197,7 +197,7 @@ TEST(BankGrid, IndexRangeHoldsExactlyThePointsInside) {
   b.points_x = {0.0, 3.0, 7.0, 10.0};
   b.points_elevation = {0.0, 1.0, 2.0, 3.0};
   b.zones.resize(1);
-  const BankProfile p(b, 0.5);  // grid 0, 0.5, ..., 10 (exact in binary)
+  const BankModel p(b, 0.5);  // grid 0, 0.5, ..., 10 (exact in binary)
   ASSERT_EQ(p.size(), 21);
   const double cases[][2] = {{1.2, 3.7}, {1.0, 2.0}, {-5.0, 100.0}, {1.1, 1.2}, {-3.0, -1.0},
                              {11.0, 12.0}, {9.99, 10.0}, {0.0, 0.0}, {4.0, 3.0}};
@@ -224,7 +224,7 @@ TEST(BankGrid, IndexRangeIncludesGridPointsAtItsEnds) {
   b.points_x = {-3.1, 0.0, 3.0, 7.3};
   b.points_elevation = {0.0, 1.0, 2.0, 3.0};
   b.zones.resize(1);
-  const BankProfile p(b, 0.01);
+  const BankModel p(b, 0.01);
   int missing = 0;
   for (int k = 0; k < p.size(); ++k) {
     int lo = 0, hi = -1;
@@ -243,7 +243,7 @@ TEST(BankGrid, ZoneAppliesBelowItsEndAndTheLastToInfinity) {
   b.zones[0].end_x = -2.0;
   b.zones[1].end_x = 4.0;
   b.zones[2].end_x = 6.0;  // the last zone's end is ignored: it extends to +inf
-  const BankProfile p(b, 0.1);
+  const BankModel p(b, 0.1);
   EXPECT_EQ(p.zone_at(-1e6), 0);
   EXPECT_EQ(p.zone_at(-2.0000001), 0);
   EXPECT_EQ(p.zone_at(-2.0), 1);  // a zone applies below its end_x only
@@ -259,7 +259,7 @@ TEST(BankGrid, CrestIsTheFirstHighestPoint) {
   {
     const Bank b = make_parametric_bank(0.0, 0.0);
     const double dx = 0.01;
-    const BankProfile p(b, dx);
+    const BankModel p(b, dx);
     const double x_top = b.shape.bank_height / std::tan(b.shape.slope);
     EXPECT_GE(p.crest_x(), x_top);
     EXPECT_LT(p.crest_x(), x_top + dx);
@@ -269,7 +269,7 @@ TEST(BankGrid, CrestIsTheFirstHighestPoint) {
     const double R = 2.0;
     const Bank b = make_parametric_bank(R, 0.0);
     const double dx = 0.01;
-    const BankProfile p(b, dx);
+    const BankModel p(b, dx);
     const double x_flat = b.shape.bank_height / std::tan(b.shape.slope) + R * std::tan(0.5 * b.shape.slope);
     EXPECT_GE(p.crest_x(), x_flat - 1e-6);  // sqrt(R^2 - d^2) rounds to R for d < ~1e-8 m
     EXPECT_LT(p.crest_x(), x_flat + dx);
@@ -280,7 +280,7 @@ TEST(BankGrid, CrestIsTheFirstHighestPoint) {
     b.points_x = {-3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0};
     for (double x : b.points_x) b.points_elevation.push_back(1.0 - x * x / 9.0);
     b.zones.resize(1);
-    const BankProfile p(b, 0.01);
+    const BankModel p(b, 0.01);
     EXPECT_NEAR(p.crest_x(), 0.0, 1e-9);  // grid point 300 is x = 0 up to round-off
   }
 }

@@ -6,9 +6,12 @@
 
 #include "egress/model/bank.hpp"
 #include "egress/model/soil_wheel.hpp"
+#include "bank_fixture.hpp"
 
 namespace egress {
 namespace {
+
+using test::BankFixture;
 
 Soil loam() {  // sandy loam LLL 15 % (Wong), SI
   return Soil{"loam", 0.7, 5270.0, 1515040.0, 1720.0, 29.0 * M_PI / 180.0, 0.025};
@@ -18,13 +21,13 @@ Soil clay() {  // clayey soil Thailand 38 % (Wong), SI
 }
 
 // Flat bank at z' = 1 from x = -5 to 5; one zone or two split at `boundary`.
-BankProfile flat(double boundary, double dx = 0.005) {
+BankFixture flat(double boundary, double dx = 0.005) {
   Bank b;
   b.points_x = {-5.0, -2.0, 2.0, 5.0};
   b.points_elevation = {-1.0, -1.0, -1.0, -1.0};
   if (std::isfinite(boundary)) b.zones = {SoilZone{boundary, loam()}, SoilZone{1e300, clay()}};
   else b.zones = {SoilZone{1e300, loam()}};
-  return BankProfile(b, dx);
+  return BankFixture(b, dx);
 }
 
 Wheel tyre() {
@@ -35,15 +38,15 @@ Wheel tyre() {
 }
 
 // A driven wheel 4 cm into the soil, rolling forward at 1 m/s with 30 % slip.
-WheelSoil driven(const BankProfile& bank, double xc, int points) {
+WheelSoil driven(const BankFixture& bank, double xc, int points) {
   const Wheel w = tyre();
   const double zc = 1.0 - w.radius + 0.04;
   const double q = 1.0 / (0.7 * w.radius);
-  return soil_wheel(bank, w, xc, zc, 1.0, 0.0, q, 0.0, GaussRule(points), SoilWheelSettings{});
+  return soil_wheel(bank.model, bank.state, w, xc, zc, 1.0, 0.0, q, 0.0, GaussRule(points), SoilWheelSettings{});
 }
 
 TEST(SoilWheel, QuadratureConvergesAsPointsAreAdded) {
-  const BankProfile bank = flat(NAN);
+  const BankFixture bank = flat(NAN);
   const WheelSoil ref = driven(bank, 0.0, 64);
   ASSERT_TRUE(ref.contact);
   double previous = 1e300;
@@ -66,7 +69,7 @@ TEST(SoilWheel, QuadratureConvergesAsPointsAreAdded) {
 TEST(SoilWheel, ZoneBoundaryAcrossThePatchKeepsForcesContinuous) {
   // Move the wheel across a loam -> clay boundary at x = 0 in 1 mm steps: far from it the
   // forces are those of the pure soils; across it they change without jumps.
-  const BankProfile two = flat(0.0), all_loam = flat(NAN);
+  const BankFixture two = flat(0.0), all_loam = flat(NAN);
   const WheelSoil left = driven(two, -1.0, 12), pure = driven(all_loam, -1.0, 12);
   EXPECT_DOUBLE_EQ(left.fz, pure.fz);
   double max_step = 0.0, range = 0.0, first = 0.0;

@@ -175,7 +175,7 @@ TEST(Dopri5, FixedStepIsFifthOrder) {
 
 // A cubic y(t) = t^3 - t^2 + t + 2 as the solution of an autonomous system (y_0 = t). The
 // 5th-order pair integrates polynomial right-hand sides of degree <= 4 exactly, so the step's
-// end values and derivatives are exact and the cubic Hermite interpolant must reproduce the
+// end values and derivatives are exact and the fourth-order dense output must reproduce the
 // cubic exactly (round-off: values O(4), 1e-13).
 TEST(Dopri5, InterpolantReproducesACubic) {
   const Dopri5::Rhs rhs = [](const double* y, double* dy, bool) {
@@ -201,10 +201,10 @@ TEST(Dopri5, InterpolantReproducesACubic) {
   }
 }
 
-// Third-order dense output: the Hermite interpolant's error inside a step is O(h^4) (at the
-// midpoint h^4 |y''''| / 384), so halving h divides it by 16; accepted 2^3.7..2^4.3 = 13..19.7
-// (order 4 +- 0.3). The step's own end-point error is O(h^6) and does not disturb this.
-TEST(Dopri5, InterpolantIsThirdOrder) {
+// Fourth-order dense output (Dormand-Prince's continuous extension): the error inside a step is
+// O(h^5), so halving h divides it by 32; accepted 2^4.7..2^5.3 = 26..39.4 (order 5 +- 0.3).
+// The step's own end-point error is O(h^6) and does not disturb this.
+TEST(Dopri5, InterpolantIsFourthOrder) {
   const Problem p = decay();
   StepControl loose;
   loose.rel_tol = 1e30;
@@ -232,8 +232,8 @@ TEST(Dopri5, InterpolantIsThirdOrder) {
   }
   for (std::size_t k = 1; k < errors.size(); ++k) {
     const double ratio = errors[k - 1] / errors[k];
-    EXPECT_GT(ratio, 13.0) << k;
-    EXPECT_LT(ratio, 19.7) << k;
+    EXPECT_GT(ratio, 26.0) << k;
+    EXPECT_LT(ratio, 39.4) << k;
   }
 }
 

@@ -10,6 +10,7 @@
 
 #include "egress/io/load.hpp"
 #include "egress/model/bank.hpp"
+#include "egress/model/rut.hpp"
 #include "egress/model/drivetrain.hpp"
 #include "egress/model/dynamics.hpp"
 #include "egress/model/soil_wheel.hpp"
@@ -48,10 +49,13 @@ std::vector<double> state_from_row(const HistoryRow& r, const StateLayout& L) {
 // ---- Test 3: static equilibrium on firm flat ground ------------------------------------
 TEST(Physics, StaticDeflectionIsAxleLoadOverSpringRate) {
   RunInputs in = load(flat_dry("firm_ground"));
-  BankProfile bank(in.bank, in.numerics.bank_grid_spacing);
   VehicleModel model(in);
+  BankState bank(model.bank());
   std::vector<double> y(model.layout().size());
-  const EquilibriumResult eq = settle(model, bank, y);
+  y[StateLayout::x] = in.initial.x;
+  DiscreteState rest;  // a wheel at rest: the whole rim loads, no shear (the static contact)
+  rest.held_direction.assign(2, kRestDirection);
+  const EquilibriumResult eq = settle(model, bank, rest, y);
   ASSERT_TRUE(eq.converged) << eq.message;
 
   // Lever rule for the sprung weight on two axles (pitch ~0 on flat ground).
@@ -62,8 +66,6 @@ TEST(Physics, StaticDeflectionIsAxleLoadOverSpringRate) {
   const double load[2] = {w_s * (-xr) / (xf - xr), w_s * xf / (xf - xr)};
   const StateLayout& L = model.layout();
   double sinkage[2];
-  DiscreteState rest;
-  rest.held_direction.assign(2, kRestDirection);
   std::vector<double> dy(y.size());
   Diagnostics diag;
   diag.axles.resize(2);
@@ -83,7 +85,7 @@ TEST(Physics, StaticDeflectionIsAxleLoadOverSpringRate) {
   // Pitch as the CG position dictates: the wheel centres sit at ground + sinkage - r, and
   // z'_i = z'_cg - x_i sin(theta) + z_i cos(theta) for both; solve for theta.
   const double r = v.axles[0].wheel.radius;
-  const double ground = bank.original_z(in.initial.x);
+  const double ground = model.bank().original_z(in.initial.x);
   const double zw[2] = {ground - r + sinkage[0], ground - r + sinkage[1]};
   // zw_f - zw_r = -(xf - xr) sin th + (z_f - z_r) cos th; small th: sin th ~ th, cos th ~ 1.
   const double th_expected = ((y[L.zi(0)] - y[L.zi(1)]) - (zw[0] - zw[1])) / (xf - xr);
@@ -103,7 +105,8 @@ double static_sinkage(const Soil& soil, double load, double r, double b) {
   bank.points_elevation = {0.0, 0.0, 0.0, 0.0};
   bank.water_level = 10.0;  // z' = 10 everywhere
   bank.zones = {SoilZone{1e300, soil}};
-  BankProfile profile(bank, 0.0005);
+  const BankModel profile(bank, 0.0005);
+  const BankState state(profile);
   Wheel wheel;
   wheel.radius = r;
   wheel.width = b;
@@ -113,7 +116,7 @@ double static_sinkage(const Soil& soil, double load, double r, double b) {
   double lo = 10.0 - r, hi = 10.0 - r + 0.5 * r;
   for (int it = 0; it < 100; ++it) {
     const double zc = 0.5 * (lo + hi);
-    const WheelSoil s = soil_wheel(profile, wheel, 0.0, zc, 0.0, 0.0, 0.0, kRestDirection, rule, settings);
+    const WheelSoil s = soil_wheel(profile, state, wheel, 0.0, zc, 0.0, 0.0, 0.0, kRestDirection, rule, settings);
     if (-s.fz < load) lo = zc; else hi = zc;
   }
   return 0.5 * (lo + hi) - (10.0 - r);
@@ -188,8 +191,8 @@ TEST(Physics, DrivingOffSquatsNoseUpWithPositiveBoundedSlip) {
   }
   EXPECT_TRUE(squat);
   // Soil shear resists the driven wheel: T_tau > 0 opposes forward spin (eq. 47).
-  BankProfile bank(in.bank, in.numerics.bank_grid_spacing);
   VehicleModel model(in);
+  const BankState bank(model.bank());
   const HistoryRow& r = res.history[res.history.size() / 2];
   std::vector<double> y = state_from_row(r, model.layout());
   DiscreteState d;
@@ -256,8 +259,8 @@ TEST(Physics, RuttingAfterAStepDoesNotChangeTheForces) {
   // after the rut update: soil is rutted only outside the loading arc, where it carries no load.
   const RunInputs in = load({"/simulation/time_limit_s=3"});
   const RunResult res = simulate(in);
-  BankProfile bank(in.bank, in.numerics.bank_grid_spacing);
   VehicleModel model(in);
+  BankState bank(model.bank());
   const StateLayout& L = model.layout();
   DiscreteState d;
   d.held_direction.assign(2, 0.0);
@@ -270,9 +273,11 @@ TEST(Physics, RuttingAfterAStepDoesNotChangeTheForces) {
     d.gear = r.gear;
     model.derivatives(bank, d, y.data(), before.data(), &diag);
     bool changed = false;
-    for (int i = 0; i < 2; ++i)
-      changed |= rut_bank(bank, in.vehicle.axles[i].wheel, diag.axles[i].x, diag.axles[i].z,
-                          diag.axles[i].direction, 0.0);
+    for (int i = 0; i < 2; ++i) {
+      const double r = in.vehicle.axles[i].wheel.radius;
+      sweep_rim(model.bank(), bank, r, diag.axles[i].x, diag.axles[i].z);
+      changed |= rut_bank(model.bank(), bank, r, diag.axles[i].x, diag.axles[i].direction, 0.0);
+    }
     model.derivatives(bank, d, y.data(), after.data(), nullptr);
     if (!changed) continue;
     ++compared;

@@ -1,4 +1,6 @@
-// The bank: original and current (rutted) profile on a uniform grid, soil zones, water.
+// The bank: a const description (grid, original profile, soil zones) and the per-run state
+// that rutting changes (current profile, wheel-path envelope, rut extent), split as MuJoCo
+// splits mjModel from mjData: one BankModel serves any number of runs, each with its BankState.
 //
 // Report, section II "The Bank" and IV "OUTPUT": the profile is given by points P_i and
 // smoothed by a cubic through four consecutive straddling points; soil zones are bounded by
@@ -14,10 +16,17 @@
 
 namespace egress {
 
-class BankProfile {
+/// Soil constants derived once per zone for the soil-wheel integrals.
+struct ZoneSoil {
+  Soil soil;
+  double tan_phi = 0.0;      ///< tan(friction angle)
+  double inv_shear_k = 0.0;  ///< 1 / K [1/m]
+};
+
+class BankModel {
  public:
   /// Builds the grid from the parameters (explicit points or parametric shape).
-  BankProfile(const Bank& bank, double grid_spacing);
+  BankModel(const Bank& bank, double grid_spacing);
 
   double x0() const { return x0_; }
   double dx() const { return dx_; }
@@ -25,23 +34,14 @@ class BankProfile {
   double x_at(int k) const { return x0_ + dx_ * k; }
 
   const std::vector<double>& original() const { return original_; }
-  /// Per grid point: z' of the lowest rim point that has passed over it (the envelope of the
-  /// wheels' paths; -inf where none has). Rutting lowers the current profile to it.
-  const std::vector<double>& trace() const { return trace_; }
-  std::vector<double>& trace_mutable() { return trace_; }
-  const std::vector<double>& current() const { return current_; }
-  std::vector<double>& current_mutable() { return current_; }
+  /// z' of the original profile at x (C1 cubic Hermite, see profile_z).
+  double original_z(double x) const { return profile_z(original_, x, nullptr); }
 
-  /// z' of the original / current profile at x: the C1 cubic Hermite through the grid points
-  /// with central-difference slopes (Catmull-Rom). C1 matters: with straight pieces the contact
-  /// ends jump in slope at every grid point they cross, and the integrator's error control
-  /// sees each of those kinks (40 % of steps rejected before this was smooth).
-  double original_z(double x) const { return interp(original_, x, nullptr); }
-  double current_z(double x) const { return interp(current_, x, nullptr); }
-  /// Value and slope dz'/dx of a profile at x.
-  double z_and_slope(bool current, double x, double& slope) const {
-    return interp(current ? current_ : original_, x, &slope);
-  }
+  /// z' at x of a profile sampled on this grid: the C1 cubic Hermite through the grid points
+  /// with central-difference slopes (Catmull-Rom); `slope` (may be null) gets dz'/dx. C1
+  /// matters: with straight pieces the contact ends jump in slope at every grid point they
+  /// cross, and the integrator's error control sees each of those kinks.
+  double profile_z(const std::vector<double>& z, double x, double* slope) const;
 
   /// Index range [lo, hi] of the grid points with x in [xa, xb], clamped to the grid;
   /// lo > hi when empty.
@@ -50,25 +50,38 @@ class BankProfile {
   /// Soil zone index that applies at x' (zones apply below their end_x).
   int zone_at(double x) const;
   const std::vector<SoilZone>& zones() const { return zones_; }
+  const ZoneSoil& zone_soil(int i) const { return zone_soil_[i]; }
 
   /// x' of the crest: the first grid point of maximum elevation (minimum z').
-  double crest_x() const;
+  double crest_x() const { return crest_x_; }
 
-  /// Lowest x' of the grid at which the current profile differs from the original
-  /// (+inf if none) and the highest (-inf if none); kept by the rutting code so that
-  /// contact can skip the current-profile search where the bank is untouched.
+ private:
+  double x0_ = 0.0;
+  double dx_ = 0.01;
+  double crest_x_ = 0.0;
+  std::vector<double> original_;
+  std::vector<SoilZone> zones_;
+  std::vector<ZoneSoil> zone_soil_;
+};
+
+/// What one run changes in the bank (changed between accepted steps only, MODEL-NOTES 2.12).
+struct BankState {
+  explicit BankState(const BankModel& model);
+
+  /// Current (rutted) profile z' per grid point.
+  std::vector<double> current;
+  /// Per grid point: z' of the lowest rim point that has passed over it, the lower envelope of
+  /// the wheels' swept rims (MODEL-NOTES 2.22); -inf where none has.
+  std::vector<double> envelope;
+  /// Lowest and highest x' at which the current profile differs from the original (+inf and
+  /// -inf while untouched): contact skips the current-profile search where the bank is intact.
   double rut_lo = 1e300;
   double rut_hi = -1e300;
 
- private:
-  double interp(const std::vector<double>& z, double x, double* slope) const;
-
-  double x0_ = 0.0;
-  double dx_ = 0.01;
-  std::vector<double> original_;
-  std::vector<double> current_;
-  std::vector<double> trace_;
-  std::vector<SoilZone> zones_;
+  /// z' of the current profile at x (and its slope if `slope` is not null).
+  double current_z(const BankModel& model, double x, double* slope = nullptr) const {
+    return model.profile_z(current, x, slope);
+  }
 };
 
 /// The report's profile smoothing (BNKPRO): on [x_k, x_k+1] the cubic through the four

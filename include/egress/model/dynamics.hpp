@@ -55,6 +55,9 @@ struct StateLayout {
 struct DiscreteState {
   int gear = 1;
   double time_in_gear = 0.0;
+  /// The vehicle is at rest, held by the soil (MODEL-NOTES 2.23; simulate.cpp decides when):
+  /// the body and axle states do not change, only the wheels spin.
+  bool resting = false;
   /// Per axle: the loading direction held for speeds below loading_arc_speed [rad]
   /// (soil_wheel.hpp). kRestDirection (NaN): the wheel is at rest, the whole rim loads.
   std::vector<double> held_direction;
@@ -76,28 +79,38 @@ struct Diagnostics {
   double engine_speed = 0.0;   ///< [rad/s]
   double wheel_torque = 0.0;   ///< T_w [N m]
   double body_buoyancy = 0.0;  ///< [N]
+  /// Surge acceleration the forces give, also while resting (then the soil holds it) [m/s^2]
+  double free_surge_acceleration = 0.0;
 };
 
+/// The const description of one run (MuJoCo's mjModel): the vehicle, its inputs and the bank
+/// model. What a run changes (bank state, discrete state) is passed to each call.
 class VehicleModel {
  public:
-  /// Keeps a reference to `inputs`, which must outlive the model.
+  /// Keeps a reference to `inputs`, which must outlive the model; builds the bank model.
   explicit VehicleModel(const RunInputs& inputs);
 
   const StateLayout& layout() const { return layout_; }
   const RunInputs& inputs() const { return in_; }
+  const BankModel& bank() const { return bank_; }
 
-  /// dy/dt at (y, bank, discrete). Pure: allocates nothing, changes nothing.
+  /// dy/dt at (y, bank state, discrete). Pure: allocates nothing, changes nothing.
   /// `diag` may be null; when given it must have one entry per axle.
-  void derivatives(const BankProfile& bank, const DiscreteState& discrete, const double* y,
+  void derivatives(const BankState& bank, const DiscreteState& discrete, const double* y,
                    double* dy, Diagnostics* diag) const;
 
-  /// Static residuals for the equilibrium search: body heave, pitch, each axle's heave [N,
-  /// N m], at the pose (z'_CG, theta, z_i) with x'_CG given and all velocities zero.
-  void static_residuals(const BankProfile& bank, const double* y, double* residual) const;
+  /// Residuals of the vertical balance for the equilibrium search: body heave, pitch, each
+  /// axle's heave [N, N m] at the pose (z'_CG, theta, z_i) in y, with y's velocities and the
+  /// contact of `discrete` (the run's start: its loading direction and wheel speed, so that the
+  /// settled start is in vertical balance under the soil forces the run starts with), without
+  /// the drive torque.
+  void static_residuals(const BankState& bank, const DiscreteState& discrete, const double* y,
+                        double* residual) const;
 
-  /// Heave balance of axle i alone at rest (F_zi + D_i of eq. 48, velocities zero) with the
-  /// body pose in y [N]; decreasing in z_i. For the equilibrium search.
-  double axle_static_residual(const BankProfile& bank, const double* y, int i) const;
+  /// Heave balance of axle i alone (F_zi + D_i of eq. 48) with the body pose in y [N];
+  /// decreasing in z_i. For the equilibrium search.
+  double axle_static_residual(const BankState& bank, const DiscreteState& discrete,
+                              const double* y, int i) const;
 
   /// Full-immersion buoyancy of the body boxes [N] (for scaling the hull drag).
   double full_body_buoyancy() const { return full_body_buoyancy_; }
@@ -105,16 +118,16 @@ class VehicleModel {
   SoilWheelSettings soil_settings() const { return soil_settings_; }
 
  private:
-  AxleForces axle_forces(const BankProfile& bank, const DiscreteState& discrete, int i,
+  AxleForces axle_forces(const BankState& bank, const DiscreteState& discrete, int i,
                          const double* y, double s, double c, double& fxi, double& fzi) const;
-  void evaluate(const BankProfile& bank, const DiscreteState& discrete, const double* y,
+  void evaluate(const BankState& bank, const DiscreteState& discrete, const double* y,
                 double* dy, double* residual, Diagnostics* diag) const;
 
   const RunInputs& in_;
+  BankModel bank_;
   StateLayout layout_;
   GaussRule gauss_;
   SoilWheelSettings soil_settings_;
-  DiscreteState rest_;  ///< at rest: the whole rim loads, no torque (static residuals)
   std::vector<double> spin_inertia_;  ///< per gear, eq. 47's I_w (drivetrain.hpp) [kg m^2]
   double total_mass_ = 0.0;
   double rho_g_ = 0.0;

@@ -68,6 +68,10 @@ struct WheelSoil {
   double thrust = 0.0;        ///< force component along the ground, forward [N]
   double beta_exit = 0.0;     ///< patch [beta_2, beta_1] (valid with contact) [rad]
   double beta_entry = 0.0;
+  double shear_thrust = 0.0;  ///< the shear stresses' part of `thrust` [N]
+  /// Mohr-Coulomb limit of the ground-tangential reaction over the patches,
+  /// b r int (c + sigma tan phi) d beta (MODEL-NOTES 2.23: what the soil can hold at rest) [N]
+  double shear_capacity = 0.0;
 };
 
 struct SoilWheelSettings {
@@ -76,15 +80,15 @@ struct SoilWheelSettings {
 
 /// Contact runs of a circle of radius r centred at (xc, zc) with a profile on the bank grid,
 /// as x-offsets X = x - xc of the run ends (lower semicircle only). Returns the number of
-/// runs (at most max_runs; further runs are merged into the last). `current` selects the
-/// current (true) or original (false) profile.
-int contact_runs(const BankProfile& bank, bool current, double xc, double zc, double r,
-                 double* run_lo, double* run_hi, int max_runs);
+/// runs (at most max_runs; further runs are merged into the last). `profile` is the original
+/// or a current profile on the model's grid.
+int contact_runs(const BankModel& model, const std::vector<double>& profile, double xc, double zc,
+                 double r, double* run_lo, double* run_hi, int max_runs);
 
 /// Soil forces on one wheel whose centre is at (xc, zc) moving with (vx, vz), spinning at
 /// q_w (positive forward), loading direction psi (see loading_direction). Pure: reads the
 /// bank as it stands.
-WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, double zc,
+WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel, double xc, double zc,
                      double vx, double vz, double q_w, double psi, const GaussRule& rule,
                      const SoilWheelSettings& settings);
 
@@ -92,18 +96,5 @@ WheelSoil soil_wheel(const BankProfile& bank, const Wheel& wheel, double xc, dou
 /// ground-parallel centre speed u_g, both for forward rolling: driving (v_rim >= u_g)
 /// s = (v_rim - u_g) / max(v_rim, floor); skidding s = (v_rim - u_g) / max(u_g, floor).
 double regularised_slip(double v_rim, double u_g, double floor);
-
-/// After an accepted step: records the rim's lowest point along the wheel centre's path over
-/// the step, from (x0, z0) to (x1, z1) (linear in between), in the bank's trace: for each grid
-/// point the centre passed over, trace = max(trace, z_c + r) (z' down). The rut is then the
-/// envelope of the wheel's path (MODEL-NOTES 2.18), smooth along x, rather than the rim's
-/// height at the grid points at the step ends, which jitters with the step pattern.
-void trace_wheel(BankProfile& bank, const Wheel& wheel, double x0, double z0, double x1, double z1);
-
-/// After an accepted step: lowers the current profile to the rim wherever the rim is below
-/// it outside the loading arc (soil the wheel has left), to the deeper of the rim and the trace, with elastic recovery `recovery`
-/// (fraction of the rut depth below the original). Returns true if anything changed.
-bool rut_bank(BankProfile& bank, const Wheel& wheel, double xc, double zc, double psi,
-              double recovery);
 
 }  // namespace egress

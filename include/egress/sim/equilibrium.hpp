@@ -1,4 +1,4 @@
-// Initial state: the vehicle settled into static equilibrium at a given x'.
+// Initial state: the vehicle settled into static equilibrium at a given x' (MODEL-NOTES 2.24).
 #pragma once
 
 #include <string>
@@ -11,16 +11,28 @@ namespace egress {
 
 struct EquilibriumResult {
   bool converged = false;
-  int iterations = 0;
+  int iterations = 0;     ///< Newton iterations (after the bracketing start)
+  bool bracketed = false; ///< the nested bracketing solve was needed (Newton alone stalled)
   double residual = 0.0;  ///< scaled residual norm at the end [-]
   std::string message;
 };
 
 /// Finds (z'_CG, theta, z_i) with the CG at x'_CG = y[x] such that body heave, pitch and every
-/// axle's heave balance with all velocities zero: wheels on the bed (or afloat), suspension
-/// loaded, buoyancy included. Damped Newton with a finite-difference Jacobian, started with
-/// the lowest wheel touching the bank and the springs at an equal share of the weight.
-/// `y` (size layout().size()) holds x'_CG on entry; on return the pose, velocities zero.
-EquilibriumResult settle(const VehicleModel& model, const BankProfile& bank, std::vector<double>& y);
+/// axle's heave balance under the forces the run starts with (the velocities in y and the
+/// contact of `start`): wheels on the bed or afloat, suspension loaded, buoyancy included.
+///
+/// The vertical balance has regions where its Jacobian vanishes (body fully submerged or clear
+/// of the water, wheels clear of the ground), so a Newton step from the wrong side can stay in
+/// them. Hence: (1) each axle's heave is a bracketed root (decreasing in z_i); (2) at the
+/// bank's pitch the body heave is bracketed between "clear above the water and the bank" (the
+/// whole weight unbalanced) and "lowered into the bed" (the soil carries more than the weight),
+/// the bracket grown geometrically, and solved by the Illinois method; (3) Newton on all
+/// 2 + n_A unknowns with a finite-difference Jacobian solved by Eigen (column-pivoting QR),
+/// steps limited to the bracket and backtracked on the residual norm; (4) if Newton stalls
+/// (non-smooth soil terms near zero sinkage), the nested bracketed solve: pitch bracketed, and
+/// for each pitch the heave bracketed, each axle bracketed, to the acceptance tolerance.
+/// `y` (size layout().size()) holds x'_CG and the velocities on entry; on return also the pose.
+EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
+                         const DiscreteState& start, std::vector<double>& y);
 
 }  // namespace egress

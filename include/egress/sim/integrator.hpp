@@ -19,6 +19,10 @@ struct StepControl {
   double abs_tol = 1e-8;
   double min_step = 1e-9;
   double max_step = 0.01;
+  /// Per-component multipliers of abs_tol (empty: 1 for every component). The error of
+  /// component i is measured against abs_tol * abs_scale[i] + rel_tol * |y_i|, so that
+  /// components in different units (m and m/s) can be held to comparable accuracy.
+  std::vector<double> abs_scale;
 };
 
 class Dopri5 {
@@ -35,19 +39,31 @@ class Dopri5 {
   /// derivative and returns true; otherwise leaves the point unchanged. `error` gets the
   /// scaled error norm (<= 1 accepted; non-finite if f returned non-finite values).
   bool try_step(const Rhs& f, double h, double& error);
+  /// Size of the last accepted step.
+  double last_step() const { return h_last_; }
   /// Step size proposed for the next attempt after the last try_step.
   double proposed_step() const { return h_next_; }
   /// Restarts the FSAL derivative after a discrete change (gear shift): evaluates f at y.
   void refresh(const Rhs& f);
+  /// Replaces the current state after a discrete change of the state itself (a vehicle
+  /// coming to rest) and restarts FSAL at it. The last step's dense output is lost.
+  void reset(const Rhs& f, const double* y);
+  /// Caps the step size from now on (the proposal is clipped at once).
+  void set_max_step(double h_max);
+  double max_step() const { return ctl_.max_step; }
 
   const std::vector<double>& y() const { return y_; }
   const std::vector<double>& dydt() const { return k1_; }
   /// State and derivative at the start of the last accepted step (for dense output).
   const std::vector<double>& y_previous() const { return y_prev_; }
   const std::vector<double>& dydt_previous() const { return k1_prev_; }
-  /// Cubic Hermite interpolation inside the last accepted step of length h, at fraction
-  /// theta in [0, 1] (third order; used for output rows only, never for the solution).
+  /// Dense output inside the last accepted step of length h at fraction theta in [0, 1]:
+  /// the continuous extension of Dormand-Prince of order 4 (Hairer, Norsett, Wanner, II.6,
+  /// p. 192, coefficients of DOPRI5's CONTD5). Exact at both ends. Valid until the next
+  /// try_step, refresh or reset.
   void interpolate(double h, double theta, double* out) const;
+  /// Component i of the dense output only (for event location: egress instant, rut path).
+  double interpolate_component(double h, double theta, int i) const;
 
   long evaluations() const { return evaluations_; }
 
@@ -55,7 +71,9 @@ class Dopri5 {
   int n_;
   StepControl ctl_;
   std::vector<double> y_, y_prev_, k1_, k1_prev_, k2_, k3_, k4_, k5_, k6_, k7_, ytmp_, ynew_;
+  std::vector<double> scale_;  ///< per-component abs_tol multipliers (may be empty)
   double h_next_ = 0.0;
+  double h_last_ = 0.0;
   double err_prev_ = 1e-4;
   long evaluations_ = 0;
 };

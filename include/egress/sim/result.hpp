@@ -72,6 +72,7 @@ struct RunResult {
   double first_contact_time = -1.0;  ///< first bank contact after leaving the bed; -1 none [s]
   double goal_x = 0.0;        ///< the goal used [m]
   int gear_changes = 0;
+  int rests = 0;              ///< times the stalled vehicle came to rest (MODEL-NOTES 2.23)
   long steps = 0;             ///< accepted steps
   long rejected_steps = 0;
   long derivative_evaluations = 0;

@@ -1,0 +1,38 @@
+// Rutting (report IV, OUTPUT; MODEL-NOTES 2.12, 2.17, 2.18, 2.22): between accepted steps
+// only, the wheels' swept rims are recorded and the soil they have left is lowered to them.
+//
+// The rut is a property of the path the wheel took, not of where the integrator stopped.
+// After each accepted step the wheel centre's path inside the step is sampled from the
+// integrator's dense output at a fixed spatial resolution (at most a quarter of the grid
+// spacing between samples, in x and in z), and every sample's rim updates the envelope:
+// envelope[k] = max over samples of z'_c + sqrt(r^2 - (x_k - x_c)^2) (z' down). Between two
+// samples d apart the envelope of the true path lies at most d^2 / (8 r) below the sampled
+// one (3e-6 m for d = 2.5 mm, r = 0.37 m), and the samples do not depend on the step pattern
+// beyond that, so the rut converges with the grid whatever the tolerance.
+//
+// The current profile is then lowered to the envelope only outside the wheel's loading arc
+// and a guard band of 2.5 grid spacings around it: the C1 profile between two grid points
+// reads the points on either side, so the loaded patch, clipped at the arc edge, is exactly
+// what it was and the derivative at the step's end does not change by rutting (2.18).
+#pragma once
+
+#include "egress/model/bank.hpp"
+#include "egress/model/params.hpp"
+
+namespace egress {
+
+/// Records one rim position (centre (xc, zc), radius r) in the envelope, wherever the rim is
+/// below the current profile (elsewhere it can never cut: the current profile only deepens).
+void sweep_rim(const BankModel& model, BankState& state, double r, double xc, double zc);
+
+/// Number of path samples for a wheel centre that moved by (dx, dz) over a step: spacing at
+/// most grid_spacing / 4 in x and in z, at least one sample, at most 256.
+int path_samples(double dx, double dz, double grid_spacing);
+
+/// Lowers the current profile to the envelope (less `recovery` times the rut depth below the
+/// original) outside the loading arc for direction psi (soil_wheel.hpp) and its guard band.
+/// Returns true if anything changed.
+bool rut_bank(const BankModel& model, BankState& state, double r, double xc, double psi,
+              double recovery);
+
+}  // namespace egress

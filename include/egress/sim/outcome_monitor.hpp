@@ -1,0 +1,47 @@
+// The outcome rules of a run (MODEL-NOTES 3, "Outcomes"), tested after each accepted step in
+// order of precedence: capsized, egressed, high_centred, slid_back, stuck, timeout.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "egress/model/bank.hpp"
+#include "egress/model/dynamics.hpp"
+#include "egress/sim/result.hpp"
+
+namespace egress {
+
+/// x' of the rearmost vehicle point (wheels and body boxes) for the state y.
+double rearmost_x(const Vehicle& vehicle, const StateLayout& layout, const double* y);
+
+/// Deepest penetration of the body boxes into the current bank [m] (MODEL-NOTES 2.9: the
+/// report ignores body-bank contact; here it is detected), sampled every ~5 cm and at the
+/// corners; `at_x` and `box_index` tell where.
+double body_penetration(const Vehicle& vehicle, const BankModel& model, const BankState& bank,
+                        const double* y, double& at_x, int& box_index);
+
+class OutcomeMonitor {
+ public:
+  OutcomeMonitor(const RunInputs& inputs, const StateLayout& layout, double goal_x, double x0);
+
+  struct Verdict {
+    bool done = false;
+    Outcome outcome = Outcome::timeout;
+    std::string reason;
+  };
+
+  /// Tests the rules at the end of an accepted step (time t, state y, bank as it stood).
+  Verdict check(double t, const double* y, const BankModel& model, const BankState& bank);
+
+  double goal_x() const { return goal_x_; }
+
+ private:
+  const RunInputs& in_;
+  const StateLayout& layout_;
+  double goal_x_;
+  double max_x_;
+  double sample_dt_;
+  std::vector<double> x_samples_;  ///< x' every stuck_window / kStuckSamples
+};
+
+}  // namespace egress

@@ -1,0 +1,67 @@
+#include "egress/model/rut.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "egress/model/soil_wheel.hpp"
+
+namespace egress {
+
+void sweep_rim(const BankModel& model, BankState& state, double r, double xc, double zc) {
+  int lo = 0, hi = -1;
+  model.index_range(xc - r, xc + r, lo, hi);
+  const double r2 = r * r;
+  double* env = state.envelope.data();
+  const double* cur = state.current.data();
+  for (int k = lo; k <= hi; ++k) {
+    const double x = model.x_at(k) - xc;
+    const double above = cur[k] - zc;  // current bank below the centre by this much
+    // The rim (depth zc + sqrt(r^2 - x^2)) is below the bank iff the bank point is above the
+    // centre or inside the circle: a square root only where the rim is in the soil.
+    if (above >= 0.0 && above * above >= r2 - x * x) continue;
+    const double rim = zc + std::sqrt(std::max(0.0, r2 - x * x));
+    if (rim > env[k]) env[k] = rim;
+  }
+}
+
+int path_samples(double dx, double dz, double grid_spacing) {
+  const double spacing = 0.25 * grid_spacing;
+  const double m = std::ceil(std::max(std::abs(dx), std::abs(dz)) / spacing);
+  return static_cast<int>(std::clamp(m, 1.0, 256.0));
+}
+
+bool rut_bank(const BankModel& model, BankState& state, double r, double xc, double psi,
+              double recovery) {
+  const ArcSet arc = loading_arc(psi);
+  int lo = 0, hi = -1;
+  model.index_range(xc - r, xc + r, lo, hi);
+  // On the lower half of the rim x = xc + r sin(beta) is monotone: the arc pieces, widened by
+  // the guard, are x intervals.
+  const double guard = 2.5 * model.dx();
+  double keep_lo[2], keep_hi[2];
+  for (int a = 0; a < arc.count; ++a) {
+    keep_lo[a] = xc + r * std::sin(arc.lo[a]) - guard;
+    keep_hi[a] = xc + r * std::sin(arc.hi[a]) + guard;
+  }
+  std::vector<double>& cur = state.current;
+  const std::vector<double>& org = model.original();
+  const std::vector<double>& env = state.envelope;
+  bool changed = false;
+  for (int k = lo; k <= hi; ++k) {
+    if (!(env[k] > cur[k])) continue;  // bank already at or below every rim that passed
+    const double xk = model.x_at(k);
+    bool keep = false;
+    for (int a = 0; a < arc.count; ++a) keep |= xk >= keep_lo[a] && xk <= keep_hi[a];
+    if (keep) continue;  // soil under load, or next to it: rutting it would move the force
+    const double target = env[k] - recovery * (env[k] - org[k]);
+    if (target > cur[k]) {
+      cur[k] = target;
+      changed = true;
+      state.rut_lo = std::min(state.rut_lo, xk);
+      state.rut_hi = std::max(state.rut_hi, xk);
+    }
+  }
+  return changed;
+}
+
+}  // namespace egress

@@ -1,0 +1,125 @@
+#include "egress/sim/outcome_monitor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "format.hpp"
+
+namespace egress {
+namespace {
+
+constexpr double kRadToDeg = 57.29577951308232;
+constexpr int kStuckSamples = 32;  // stuck test resolution: window / 32
+
+// Bank-frame corners of a body box (eq. 29).
+void box_corners(const BodyBox& b, double xcg, double zcg, double th, double* cx, double* cz) {
+  const double s = std::sin(th), c = std::cos(th);
+  const double px[4] = {b.x_front, b.x_rear, b.x_rear, b.x_front};
+  const double pz[4] = {b.z_bottom, b.z_bottom, b.z_top, b.z_top};
+  for (int j = 0; j < 4; ++j) {
+    cx[j] = xcg + px[j] * c + pz[j] * s;
+    cz[j] = zcg - px[j] * s + pz[j] * c;
+  }
+}
+
+}  // namespace
+
+double rearmost_x(const Vehicle& v, const StateLayout& L, const double* y) {
+  const double th = y[StateLayout::theta];
+  const double s = std::sin(th), c = std::cos(th);
+  double x = 1e300;
+  for (std::size_t i = 0; i < v.axles.size(); ++i) {
+    const double xc = y[StateLayout::x] + v.axles[i].x * c + y[L.zi(static_cast<int>(i))] * s;  // eq. 29
+    x = std::min(x, xc - v.axles[i].wheel.radius);
+  }
+  for (const BodyBox& b : v.boxes) {
+    double cx[4], cz[4];
+    box_corners(b, y[StateLayout::x], y[StateLayout::z], th, cx, cz);
+    x = std::min(x, *std::min_element(cx, cx + 4));
+  }
+  return x;
+}
+
+double body_penetration(const Vehicle& v, const BankModel& model, const BankState& bank,
+                        const double* y, double& at_x, int& box_index) {
+  double worst = -1e300;
+  const int stride = std::max(1, static_cast<int>(std::lround(0.05 / model.dx())));
+  for (std::size_t b = 0; b < v.boxes.size(); ++b) {
+    double cx[4], cz[4];
+    box_corners(v.boxes[b], y[StateLayout::x], y[StateLayout::z], y[StateLayout::theta], cx, cz);
+    auto probe = [&](double x, double bank_z) {
+      double low = -1e300;  // lowest box point (largest z') on the vertical through x
+      for (int j = 0; j < 4; ++j) {
+        const int k = (j + 1) % 4;
+        const double x0 = std::min(cx[j], cx[k]), x1 = std::max(cx[j], cx[k]);
+        if (x < x0 || x > x1) continue;
+        const double zz = x1 > x0 ? cz[j] + (cz[k] - cz[j]) * (x - cx[j]) / (cx[k] - cx[j])
+                                  : std::max(cz[j], cz[k]);
+        low = std::max(low, zz);
+      }
+      if (low < -1e299) return;
+      const double pen = low - bank_z;
+      if (pen > worst) { worst = pen; at_x = x; box_index = static_cast<int>(b); }
+    };
+    for (int j = 0; j < 4; ++j) probe(cx[j], bank.current_z(model, cx[j]));
+    const double xa = *std::min_element(cx, cx + 4), xb = *std::max_element(cx, cx + 4);
+    int lo = 0, hi = -1;
+    model.index_range(xa, xb, lo, hi);
+    for (int k = lo; k <= hi; k += stride) probe(model.x_at(k), bank.current[k]);
+  }
+  return worst;
+}
+
+OutcomeMonitor::OutcomeMonitor(const RunInputs& inputs, const StateLayout& layout, double goal_x,
+                               double x0)
+    : in_(inputs), layout_(layout), goal_x_(goal_x), max_x_(x0),
+      sample_dt_(inputs.outcome.stuck_window / kStuckSamples) {
+  x_samples_.reserve(static_cast<std::size_t>(inputs.numerics.time_limit / sample_dt_) + 2);
+  x_samples_.push_back(x0);
+}
+
+OutcomeMonitor::Verdict OutcomeMonitor::check(double t, const double* y, const BankModel& model,
+                                              const BankState& bank) {
+  const Vehicle& veh = in_.vehicle;
+  const OutcomeRules& rules = in_.outcome;
+  Verdict v;
+  auto finish = [&](Outcome o, std::string why) {
+    v.done = true;
+    v.outcome = o;
+    v.reason = std::move(why);
+  };
+  const double th = y[StateLayout::theta];
+  const double x = y[StateLayout::x];
+  max_x_ = std::max(max_x_, x);
+  double pen_x = 0.0;
+  int pen_box = 0;
+  if (std::abs(th) > rules.pitch_limit) {
+    finish(Outcome::capsized, fmt("pitch %.1f deg beyond the %.0f deg limit at t = %.2f s",
+                                  th * kRadToDeg, rules.pitch_limit * kRadToDeg, t));
+  } else if (rearmost_x(veh, layout_, y) > goal_x_) {
+    finish(Outcome::egressed, fmt("the whole vehicle passed the goal x = %.2f m at t = %.2f s", goal_x_, t));
+  } else if (const double pen = body_penetration(veh, model, bank, y, pen_x, pen_box);
+             pen > rules.body_clearance) {
+    finish(Outcome::high_centred, fmt("body box %.0f is %.3f m into the bank at x = %.2f m",
+                                      pen_box + 1.0, pen, pen_x) + fmt(" at t = %.2f s", t));
+  } else if (max_x_ - x > rules.slide_back_distance) {
+    finish(Outcome::slid_back, fmt("slid back %.2f m from the farthest x = %.2f m at t = %.2f s",
+                                   max_x_ - x, max_x_, t));
+  } else {
+    while (static_cast<double>(x_samples_.size()) * sample_dt_ <= t) x_samples_.push_back(x);
+    const std::size_t k = x_samples_.size();
+    if (k > static_cast<std::size_t>(kStuckSamples)) {
+      const double progress = x_samples_[k - 1] - x_samples_[k - 1 - kStuckSamples];
+      if (progress < rules.stuck_speed * rules.stuck_window)
+        finish(Outcome::stuck, fmt("moved %.3f m in the last %.1f s (stuck below %.3f m/s)", progress,
+                                   rules.stuck_window, rules.stuck_speed) +
+                                   fmt(" at x = %.2f m, t = %.2f s", x, t));
+    }
+    if (!v.done && t >= in_.numerics.time_limit * (1.0 - 1e-12))
+      finish(Outcome::timeout, fmt("time limit %.1f s reached at x = %.2f m", in_.numerics.time_limit, x));
+  }
+  return v;
+}
+
+}  // namespace egress

@@ -1,0 +1,34 @@
+#include "egress/sim/run_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace egress {
+
+RunMetrics::RunMetrics(const double* y0)
+    : max_pitch_(y0[StateLayout::theta]), min_pitch_(y0[StateLayout::theta]) {}
+
+void RunMetrics::update(double t, const double* y, const Diagnostics& diag) {
+  const double th = y[StateLayout::theta];
+  max_pitch_ = std::max(max_pitch_, th);
+  min_pitch_ = std::min(min_pitch_, th);
+  max_engine_speed_ = std::max(max_engine_speed_, diag.engine_speed);
+  for (const AxleForces& a : diag.axles) {
+    const WheelSoil& s = a.soil;
+    if (!s.contact) continue;
+    max_slip_ = std::max(max_slip_, std::abs(s.slip));
+    max_sinkage_ = std::max(max_sinkage_, s.sinkage);
+    if (first_contact_time_ < 0.0 && s.ground_slope > kBankContactSlope) first_contact_time_ = t;
+  }
+}
+
+void RunMetrics::write(RunResult& r) const {
+  r.max_pitch = max_pitch_;
+  r.min_pitch = min_pitch_;
+  r.max_slip = max_slip_;
+  r.max_sinkage = max_sinkage_;
+  r.max_engine_speed = max_engine_speed_;
+  r.first_contact_time = first_contact_time_;
+}
+
+}  // namespace egress
