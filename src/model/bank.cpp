@@ -75,6 +75,7 @@ BankModel::BankModel(const Bank& bank, double grid_spacing) : dx_(grid_spacing),
                                  : smooth_profile_elevation(bank.points_x, bank.points_elevation, x);
     original_[k] = bank.water_level - elevation;  // z' down from the water surface
   }
+  update_blocks(original_, block_min_, block_max_);
   const auto it = std::min_element(original_.begin(), original_.end());
   crest_x_ = x_at(static_cast<int>(it - original_.begin()));
   for (const SoilZone& z : zones_) {
@@ -88,14 +89,39 @@ BankModel::BankModel(const Bank& bank, double grid_spacing) : dx_(grid_spacing),
 
 BankState::BankState(const BankModel& model)
     : current(model.original()),
-      envelope(model.original().size(), -std::numeric_limits<double>::infinity()) {}
+      envelope(model.original().size(), -std::numeric_limits<double>::infinity()) {
+  update_blocks(current, current_block_min, current_block_max);
+}
 
-double BankModel::profile_z(const std::vector<double>& z, double x, double* slope) const {
+void update_blocks(const std::vector<double>& z, std::vector<double>& bmin,
+                   std::vector<double>& bmax, int block) {
+  constexpr int B = ProfileRef::kBlock;
+  const int n = static_cast<int>(z.size());
+  const int blocks = (n + B - 1) / B;
+  if (static_cast<int>(bmin.size()) != blocks) {
+    bmin.assign(blocks, 0.0);
+    bmax.assign(blocks, 0.0);
+    block = -1;
+  }
+  const int first = block < 0 ? 0 : block, last = block < 0 ? blocks - 1 : block;
+  for (int b = first; b <= last; ++b) {
+    const int k1 = std::min(n, (b + 1) * B);
+    double lo = z[b * B], hi = z[b * B];
+    for (int k = b * B + 1; k < k1; ++k) {
+      lo = std::min(lo, z[k]);
+      hi = std::max(hi, z[k]);
+    }
+    bmin[b] = lo;
+    bmax[b] = hi;
+  }
+}
+
+double BankModel::profile_z(const double* z, double x, double* slope) const {
   const double s = (x - x0_) / dx_;
-  const int last = static_cast<int>(z.size()) - 1;
+  const int last = size() - 1;
   if (s <= 0.0 || s >= last) {  // level beyond the ends
     if (slope) *slope = 0.0;
-    return s <= 0.0 ? z.front() : z.back();
+    return s <= 0.0 ? z[0] : z[last];
   }
   const int k = std::min(static_cast<int>(s), last - 1);
   const double f = s - k;

@@ -171,7 +171,7 @@ void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete
     residual[1] = g_y;
     return;
   }
-  if (!dy) return;  // diagnostics only
+  if (!dy && !diag) return;
 
   const double ms = veh.body_mass;
   const double mtot = total_mass_;
@@ -186,6 +186,7 @@ void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete
   const double wdot = fz_heave / ms + u * Q;                 // eq. 61
 
   if (diag) diag->free_surge_acceleration = udot;
+  if (!dy) return;  // diagnostics only
   if (discrete.resting) {
     // Held by the soil (MODEL-NOTES 2.23): the body and axles keep their state; the wheels
     // spin against the shear moment and spin drag at the pose (eq. 47).

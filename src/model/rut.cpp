@@ -13,7 +13,17 @@ void sweep_rim(const BankModel& model, BankState& state, double r, double xc, do
   const double r2 = r * r;
   double* env = state.envelope.data();
   const double* cur = state.current.data();
+  constexpr int B = ProfileRef::kBlock;
   for (int k = lo; k <= hi; ++k) {
+    if (k % B == 0 && k + B - 1 <= hi) {  // a whole block clear below the rim: skip it
+      const double xa = model.x_at(k) - xc, xb = model.x_at(k + B - 1) - xc;
+      const double near2 = (xa <= 0.0 && xb >= 0.0) ? 0.0 : std::min(xa * xa, xb * xb);
+      const double zlo = state.current_block_min[k / B] - zc;
+      if (zlo >= 0.0 && zlo * zlo >= r2 - near2) {
+        k += B - 1;
+        continue;
+      }
+    }
     const double x = model.x_at(k) - xc;
     const double above = cur[k] - zc;  // current bank below the centre by this much
     // The rim (depth zc + sqrt(r^2 - x^2)) is below the bank iff the bank point is above the
@@ -47,6 +57,7 @@ bool rut_bank(const BankModel& model, BankState& state, double r, double xc, dou
   const std::vector<double>& org = model.original();
   const std::vector<double>& env = state.envelope;
   bool changed = false;
+  int changed_lo = hi + 1, changed_hi = lo - 1;
   for (int k = lo; k <= hi; ++k) {
     if (!(env[k] > cur[k])) continue;  // bank already at or below every rim that passed
     const double xk = model.x_at(k);
@@ -57,10 +68,14 @@ bool rut_bank(const BankModel& model, BankState& state, double r, double xc, dou
     if (target > cur[k]) {
       cur[k] = target;
       changed = true;
+      changed_lo = std::min(changed_lo, k);
+      changed_hi = std::max(changed_hi, k);
       state.rut_lo = std::min(state.rut_lo, xk);
       state.rut_hi = std::max(state.rut_hi, xk);
     }
   }
+  for (int b = changed_lo / ProfileRef::kBlock; changed && b <= changed_hi / ProfileRef::kBlock; ++b)
+    update_blocks(cur, state.current_block_min, state.current_block_max, b);
   return changed;
 }
 

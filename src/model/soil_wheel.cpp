@@ -18,7 +18,7 @@ struct Interval {
 // Root X in [xa, xb] of g(X) = sqrt(r^2 - X^2) - (z(xc + X) - zc), the rim meeting the
 // profile, given g(xa) = ga and g(xb) = gb of opposite signs. Safeguarded Newton on the C1
 // profile, started from the secant root; ends within 1e-12 m.
-double rim_bank_crossing(const BankModel& model, const std::vector<double>& prof, double xc, double zc, double r,
+double rim_bank_crossing(const BankModel& model, const double* prof, double xc, double zc, double r,
                          double xa, double ga, double xb, double gb) {
   if (xb <= xa) return xa;
   double lo = xa, hi = xb, glo = ga;
@@ -67,11 +67,13 @@ GaussRule::GaussRule(int points) : nodes(points), weights(points) {
 
 double loading_direction(double vx, double vz, double phase_speed, double held) {
   if (std::isnan(held)) return held;  // at rest: the whole rim
-  const double speed = std::hypot(vx, vz);
-  if (speed >= phase_speed) return std::atan2(vz, vx);
-  // Below the phase speed: v / v0 + (1 - |v| / v0) d_held, continuous in v (equal to the
-  // velocity's direction at |v| = v0, to the held one at rest).
-  const double f = 1.0 - speed / phase_speed;
+  const double s2 = (vx * vx + vz * vz) / (phase_speed * phase_speed);
+  if (s2 >= 1.0) return std::atan2(vz, vx);
+  // Below the phase speed: v / v0 + (1 - |v|^2 / v0^2) d_held, continuous in v (equal to the
+  // velocity's direction at |v| = v0, to the held one at rest) and smooth where v passes
+  // through zero (a weight 1 - |v| / v0 has a cone there: the force's derivative jumped every
+  // time a rocking wheel reversed, and the steps fell to 0.3 ms).
+  const double f = 1.0 - s2;
   return std::atan2(vz / phase_speed + f * std::sin(held), vx / phase_speed + f * std::cos(held));
 }
 
@@ -98,8 +100,9 @@ ArcSet loading_arc(double psi) {
   return set;
 }
 
-int contact_runs(const BankModel& model, const std::vector<double>& z, double xc, double zc,
-                 double r, double* run_lo, double* run_hi, int max_runs) {
+int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double zc, double r,
+                 double* run_lo, double* run_hi, int max_runs) {
+  const double* z = p.z;
   int lo = 0, hi = -1;
   model.index_range(xc - r, xc + r, lo, hi);
   const double r2 = r * r;
@@ -131,7 +134,29 @@ int contact_runs(const BankModel& model, const std::vector<double>& z, double xc
     z_prev = zrel;
   };
   const double x0 = model.x0(), dx = model.dx();
-  for (int k = lo; k <= hi; ++k) visit(x0 + dx * k - xc, z[k] - zc);
+  constexpr int B = ProfileRef::kBlock;
+  for (int k = lo; k <= hi;) {
+    // A block whose points are all on one side of the rim (from its z' range and the rim's
+    // extent over its x range) is visited at its ends only: no run can start or end inside.
+    const int b = k / B, k_end = std::min(hi, (b + 1) * B - 1);
+    if (k_end - k >= 2) {
+      const double xa = x0 + dx * k - xc, xb = x0 + dx * k_end - xc;
+      const double near2 = (xa <= 0.0 && xb >= 0.0) ? 0.0 : std::min(xa * xa, xb * xb);
+      const double far2 = std::max(xa * xa, xb * xb);
+      const double zlo = p.block_min[b] - zc, zhi = p.block_max[b] - zc;
+      const bool all_out = zlo >= 0.0 && zlo * zlo >= r2 - near2;
+      const bool all_in = zhi < 0.0 || zhi * zhi < r2 - far2;
+      if (all_out || all_in) {
+        visit(xa, z[k] - zc);
+        x_prev = xb;  // same side throughout: the block's last point continues the scan
+        z_prev = z[k_end] - zc;
+        k = k_end + 1;
+        continue;
+      }
+    }
+    visit(x0 + dx * k - xc, z[k] - zc);
+    ++k;
+  }
   visit(r, model.profile_z(z, xc + r, nullptr) - zc);
   if (in_run) {
     if (runs < max_runs) {
@@ -162,14 +187,14 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   // (margin: the C1 profile between two grid points reads the two points on either side)
   const double margin = 2.0 * bank.dx();
   const bool untouched = xc + r + margin < state.rut_lo || xc - r - margin > state.rut_hi;
-  const int n_org = contact_runs(bank, bank.original(), xc, zc, r, org_lo, org_hi, kMaxRuns);
+  const int n_org = contact_runs(bank, bank.original_ref(), xc, zc, r, org_lo, org_hi, kMaxRuns);
   int n_cur = 0;
   if (untouched) {
     n_cur = n_org;
     std::copy(org_lo, org_lo + n_org, cur_lo);
     std::copy(org_hi, org_hi + n_org, cur_hi);
   } else {
-    n_cur = contact_runs(bank, state.current, xc, zc, r, cur_lo, cur_hi, kMaxRuns);
+    n_cur = contact_runs(bank, state.current_ref(), xc, zc, r, cur_lo, cur_hi, kMaxRuns);
   }
   if (n_cur == 0 || n_org == 0) return out;
 

@@ -101,16 +101,27 @@ class Settler {
     r[1] = full_[1] / (weight_ * span_);
     for (int i = 0; i < L_.n_axles; ++i) r[2 + i] = full_[2 + i] / weight_;
   }
+  // Body heave residual at (z, th) with the axles settled (tol > 0) or as they are (tol <= 0).
   double body_heave(double z, double th, double tol) {
     y_[StateLayout::z] = z;
     y_[StateLayout::theta] = th;
-    settle_axles(tol);
+    if (tol > 0.0) settle_axles(tol);
     model_.static_residuals(bank_, start_, y_.data(), full_.data());
     return full_[0];
   }
-  double heave_root(double th, double tol) {
-    return decreasing_root([&](double z) { return body_heave(z, th, axle_tol(tol)); }, z_clear_,
-                           z_deep_, tol);
+  double heave_root(double th, double tol, bool axles_settled = true) {
+    const double at = axles_settled ? axle_tol(tol) : 0.0;
+    return decreasing_root([&](double z) { return body_heave(z, th, at); }, z_clear_, z_deep_, tol);
+  }
+  // Axles at their static spring deflection under an equal share of the sprung weight.
+  void axles_at_static_deflection() {
+    const Vehicle& veh = model_.inputs().vehicle;
+    for (int i = 0; i < L_.n_axles; ++i) {
+      const Suspension& s = veh.axles[i].suspension;
+      const double zi = s.free_position -
+                        veh.body_mass * model_.inputs().numerics.gravity / L_.n_axles / s.spring_rate;
+      y_[L_.zi(i)] = std::clamp(zi, s.bump_stop_position, s.rebound_stop_position);
+    }
   }
   // Pitch moment with heave and axles settled at pitch th (decreasing in th).
   double pitch_moment(double th, double tol) {
@@ -136,8 +147,12 @@ class Settler {
     for (int it = 0; it < 40 && nrm > tol; ++it) {
       iterations = it + 1;
       for (int k = 0; k < n; ++k) v[k] = y_[index(k)];
-      for (int k = 0; k < n; ++k) {  // forward differences, step 1e-7 m or rad
-        const double h = 1e-7;
+      // Forward differences over 1 mm (or 1 mrad): a secant slope wide enough to see across the
+      // kink where a lightly loaded wheel's contact begins (the soil force starts from zero with
+      // a finite stiffness); with 1e-7 steps Newton stalled at 1e-2 of the weight on the
+      // default run's start, whose rear wheels carry 1 % of the weight in the water.
+      for (int k = 0; k < n; ++k) {
+        const double h = 1e-3;
         y_[index(k)] = v[k] + h;
         residuals(r2.data());
         J.col(k) = (r2 - r) / h;
@@ -178,7 +193,7 @@ class Settler {
     body_heave(z, th, axle_tol(tol));
   }
 
-  static double axle_tol(double tol) { return std::max(1e-12, 1e-3 * tol); }
+  static double axle_tol(double tol) { return std::max(1e-12, 0.1 * tol); }
 
  private:
   const VehicleModel& model_;
@@ -197,14 +212,16 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
                          const DiscreteState& start, std::vector<double>& y) {
   const Vehicle& veh = model.inputs().vehicle;
   Settler s(model, bank, start, y);
-  // Start: pitch along the bank under the axles, heave bracketed at that pitch.
+  // Start: pitch along the bank under the axles, the axles at their static deflection, the
+  // heave bracketed at that pitch (the whole vehicle moves as one), then each axle settled.
   const double x_cg = y[StateLayout::x];
   double xa = x_cg, xb = x_cg;
   for (const Axle& a : veh.axles) { xa = std::min(xa, x_cg + a.x); xb = std::max(xb, x_cg + a.x); }
   const BankModel& m = model.bank();
   const double th0 = xb > xa ? std::atan2(-(bank.current_z(m, xb) - bank.current_z(m, xa)), xb - xa) : 0.0;
-  const double z0 = s.heave_root(th0, 1e-6);
-  s.body_heave(z0, th0, 1e-9);
+  s.axles_at_static_deflection();
+  const double z0 = s.heave_root(th0, 1e-4);
+  s.body_heave(z0, th0, 1e-7);
 
   constexpr double kNewtonTol = 1e-10;  // of the weight: about 1 mN for the M151
   constexpr double kAccept = 1e-6;      // accepted: 1e-6 of the weight (and of weight x span)

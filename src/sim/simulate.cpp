@@ -4,6 +4,7 @@
 #include "egress/sim/simulate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -74,9 +75,11 @@ class Run {
         monitor_(in, L_, std::isnan(in.outcome.goal_x) ? model_.bank().crest_x() : in.outcome.goal_x,
                  in.initial.x),
         recorder_(model_, in.numerics.output_interval, in.numerics.time_limit, res.history) {
+    y_end_.assign(L_.size(), 0.0);
     disc_.gear = in.driver.start_gear;
     disc_.held_direction.assign(L_.n_axles, 0.0);  // the vehicle starts forward along the bed
     diag_.axles.resize(L_.n_axles);
+    probe_rest_.axles.resize(L_.n_axles);
     rhs_ = [this](const double* yy, double* dy, bool last) {
       model_.derivatives(bank_state_, disc_, yy, dy, last ? &diag_ : nullptr);
     };
@@ -112,6 +115,7 @@ class Run {
                               fmt("started high-centred: at the settled start body box %.0f is %.3f m "
                                   "into the bank at x = %.2f m", box + 1.0, pen, pen_x));
     ode_.start(rhs_, y_.data());
+    y_end_ = y_;
     for (int i = 0; i < L_.n_axles; ++i) {  // the start position's rims are part of the ruts
       double xc, zc;
       wheel_centre(veh, L_, y_.data(), i, xc, zc);
@@ -144,17 +148,29 @@ class Run {
         continue;
       }
       const double t0 = t_;
-      t_ += h;
       ++res_.steps;
-      const double* yn = ode_.y().data();
-      if (opt_.record_history)
-        recorder_.step(t0, t_, disc_, [this, h](double th, double* out) { ode_.interpolate(h, th, out); }, probe_);
       for (int i = 0; i < L_.size(); ++i) {
-        if (!std::isfinite(yn[i])) {
+        if (!std::isfinite(ode_.y()[i])) {
+          t_ = t0 + h;
           finish(Outcome::numerical_failure, fmt("non-finite state at t = %.4f s", t_));
           return;
         }
       }
+      // A gear shift ends the step at the instant the driver's rule first calls for it, found on
+      // the dense output: the shift time does not depend on where the step happened to end.
+      theta_end_ = shift_fraction(h);
+      if (theta_end_ < 1.0) {
+        ode_.interpolate(h, theta_end_, y_end_.data());
+        probe_(y_end_.data(), diag_);
+      } else {
+        y_end_ = ode_.y();
+      }
+      t_ = t0 + theta_end_ * h;
+      const double* yn = y_end_.data();
+      if (opt_.record_history)
+        recorder_.step(t0, t_, disc_, [this, h](double th, double* out) {
+          ode_.interpolate(h, th * theta_end_, out);
+        }, probe_);
       metrics_->update(t_, yn, diag_);
       const OutcomeMonitor::Verdict v = monitor_.check(t_, yn, bank_, bank_state_);
       if (v.done) {
@@ -172,10 +188,34 @@ class Run {
     }
   }
 
+  // Fraction of the accepted step h at which the driver's rule first changes the gear (1 if it
+  // does not within the step), by bisection on the dense output of the wheel speed to 1e-12.
+  // For the hysteresis driver only: the report's memoryless rule chatters at its shift points
+  // (MODEL-NOTES 2.10), and cutting steps at each of its shifts would follow that chatter with
+  // ever shorter steps; it shifts at step ends, as in the report.
+  double shift_fraction(double h) const {
+    if (in_.driver.logic != ShiftLogic::hysteresis) return 1.0;
+    auto shifts = [&](double th) {
+      const double qw = th == 1.0 ? ode_.y()[StateLayout::qw] : ode_.interpolate_component(h, th, StateLayout::qw);
+      return choose_gear(in_.driver, in_.vehicle.drivetrain, disc_.gear,
+                         disc_.time_in_gear + th * h, qw) != disc_.gear;
+    };
+    if (!shifts(1.0)) return 1.0;
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 40 && hi - lo > 1e-12; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (shifts(mid) ? hi : lo) = mid;
+    }
+    // At least kMinShiftInterval between shifts, should a driver file's shift points make the
+    // gears hunt (an upshift landing below the downshift speed): time must advance.
+    return std::max(hi, std::min(1.0, kMinShiftInterval / h));
+  }
+  static constexpr double kMinShiftInterval = 1e-4;  // [s]
+
   void wrap_up() {
     if (metrics_) {  // the run started
       res_.end_time = t_;
-      const double* yf = ode_.y().data();
+      const double* yf = y_end_.data();
       res_.final_x = yf[StateLayout::x];
       metrics_->write(res_);
       if (opt_.record_history) recorder_.finish(t_, yf, disc_, probe_);
@@ -212,7 +252,7 @@ class Run {
       ode_.interpolate(h, th, scratch_.data());
       return rearmost_x(in_.vehicle, L_, scratch_.data()) - monitor_.goal_x();
     };
-    double lo = 0.0, hi = 1.0, flo = f(lo), fhi = f(hi);
+    double lo = 0.0, hi = theta_end_, flo = f(lo), fhi = f(hi);
     if (!(flo <= 0.0 && fhi > 0.0)) return t0 + h;
     int side = 0;
     for (int it = 0; it < 100 && (hi - lo) * h > 1e-9; ++it) {
@@ -235,48 +275,57 @@ class Run {
   // Every change of the discrete state and of the bank, in one place, between accepted steps.
   void between_steps(double h) {
     const Vehicle& veh = in_.vehicle;
+    const bool truncated = theta_end_ < 1.0;
     if (!disc_.resting) rut(h);
+    // The held loading direction becomes the one used at this step's end (soil_wheel.hpp):
+    // below the loading-arc speed it follows the velocity's direction step by step.
     for (int i = 0; i < L_.n_axles; ++i) {
       const AxleForces& a = diag_.axles[i];
       disc_.held_direction[i] = loading_direction(a.vx, a.vz, in_.numerics.loading_arc_speed,
                                                   disc_.held_direction[i]);
     }
     bool restart = false;
+    track_stall();
     if (disc_.resting) {
-      if (!soil_holds(veh, diag_, mass())) {  // breaks away: rolls on from rest
+      rest_forces();
+      if (!stays_at_rest(probe_rest_, a_stuck_)) {  // breaks away: rolls on from rest
         disc_.resting = false;
         ode_.set_max_step(in_.numerics.max_step);
         released_at_ = t_;
         restart = true;
       }
-    } else if (t_ - released_at_ >= RestRules::kRestHoldoff &&
-               body_speed(veh, L_, ode_.y().data()) < in_.numerics.rest_speed &&
-               soil_holds(veh, diag_, mass())) {
-      disc_.resting = true;  // sticks: the body's velocities vanish, the wheels spin on
-      scratch_ = ode_.y();
-      for (int k : {StateLayout::u, StateLayout::w, StateLayout::q}) scratch_[k] = 0.0;
-      for (int i = 0; i < L_.n_axles; ++i) scratch_[L_.zdi(i)] = 0.0;
-      ode_.set_max_step(in_.numerics.rest_max_step);
-      ode_.reset(rhs_, scratch_.data());
-      ++res_.rests;
+    } else if (t_ - released_at_ >= RestRules::kStallWindow && stalled() &&
+               std::abs(y_end_[StateLayout::u]) < in_.numerics.rest_speed) {
+      rest_forces();
+      if (may_stick(probe_rest_)) {
+        disc_.resting = true;  // sticks: the body's velocities vanish, the wheels spin on
+        a_stuck_ = probe_rest_.free_surge_acceleration;
+        for (int k : {StateLayout::u, StateLayout::w, StateLayout::q}) y_end_[k] = 0.0;
+        for (int i = 0; i < L_.n_axles; ++i) y_end_[L_.zdi(i)] = 0.0;
+        ode_.set_max_step(in_.numerics.rest_max_step);
+        ++res_.rests;
+        restart = true;
+      }
     }
-    disc_.time_in_gear += h;
+    disc_.time_in_gear += theta_end_ * h;
     const int gear = choose_gear(in_.driver, veh.drivetrain, disc_.gear, disc_.time_in_gear,
-                                 ode_.y()[StateLayout::qw]);
+                                 y_end_[StateLayout::qw]);
     if (gear != disc_.gear) {
       disc_.gear = gear;
       disc_.time_in_gear = 0.0;
       ++res_.gear_changes;
       restart = true;
     }
-    if (restart) ode_.refresh(rhs_);  // the derivative jumps: restart FSAL
+    // The derivative jumps (or the step was cut at a shift, or the state changed): restart
+    // the integrator at the step's effective end.
+    if (truncated || restart) ode_.reset(rhs_, y_end_.data());
   }
 
   // Ruts: each wheel's path over the step sampled from the dense output (rut.hpp), then the
   // soil the wheels have left lowered to the envelope.
   void rut(double h) {
     const Vehicle& veh = in_.vehicle;
-    const double* y1 = ode_.y().data();
+    const double* y1 = y_end_.data();
     const double* y0 = ode_.y_previous().data();
     for (int i = 0; i < L_.n_axles; ++i) {
       const double r = veh.axles[i].wheel.radius;
@@ -285,7 +334,7 @@ class Run {
       wheel_centre(veh, L_, y1, i, x1, z1);
       const int m = path_samples(x1 - x0, z1 - z0, bank_.dx());
       for (int j = 1; j < m; ++j) {
-        const double th = static_cast<double>(j) / m;
+        const double th = theta_end_ * j / m;
         for (int k : {StateLayout::x, StateLayout::z, StateLayout::theta, L_.zi(i)})
           scratch_[k] = ode_.interpolate_component(h, th, k);
         double xc, zc;
@@ -297,10 +346,31 @@ class Run {
     }
   }
 
-  double mass() const {
-    double m = in_.vehicle.body_mass;
-    for (const Axle& a : in_.vehicle.axles) m += a.unsprung_mass;
-    return m;
+  // The forces at the pose y_end_ with zero velocities, the wheels spinning as they are
+  // (rest.hpp), into probe_rest_.
+  void rest_forces() {
+    scratch_ = y_end_;
+    for (int k : {StateLayout::u, StateLayout::w, StateLayout::q}) scratch_[k] = 0.0;
+    for (int i = 0; i < L_.n_axles; ++i) scratch_[L_.zdi(i)] = 0.0;
+    DiscreteState rolling = disc_;
+    rolling.resting = false;
+    model_.derivatives(bank_state_, rolling, scratch_.data(), nullptr, &probe_rest_);
+  }
+
+  // CG x' every kStallWindow / 10, for the stall test.
+  void track_stall() {
+    constexpr int kSamples = 10;
+    const double dt = RestRules::kStallWindow / kSamples;
+    while (stall_next_ * dt <= t_) {
+      stall_x_[stall_next_ % (kSamples + 1)] = y_end_[StateLayout::x];
+      ++stall_next_;
+    }
+  }
+  bool stalled() const {
+    const long n = static_cast<long>(stall_x_.size());
+    if (stall_next_ < n) return false;
+    const double newest = stall_x_[(stall_next_ - 1) % n], oldest = stall_x_[stall_next_ % n];
+    return std::abs(newest - oldest) < 0.5 * in_.outcome.stuck_speed * RestRules::kStallWindow;
   }
 
   const RunInputs& in_;
@@ -311,7 +381,7 @@ class Run {
   const BankModel& bank_;
   BankState bank_state_{model_.bank()};
   DiscreteState disc_;
-  Diagnostics diag_;
+  Diagnostics diag_, probe_rest_;
   std::vector<double> y_, scratch_;
   Dopri5 ode_;
   Dopri5::Rhs rhs_;
@@ -321,6 +391,11 @@ class Run {
   std::optional<RunMetrics> metrics_;
   double t_ = 0.0;
   double released_at_ = -1e300;
+  double a_stuck_ = 0.0;            ///< surge acceleration at rest when the vehicle stuck
+  std::array<double, 11> stall_x_{};  ///< CG x' over the last stall window (ring)
+  long stall_next_ = 0;
+  double theta_end_ = 1.0;          ///< fraction of the last accepted step actually taken
+  std::vector<double> y_end_;       ///< state at the effective end of the last step
 };
 
 }  // namespace

@@ -16,6 +16,20 @@
 
 namespace egress {
 
+/// A profile on the bank grid with the range of its values per block of kBlock grid points,
+/// so that a contact search can pass over blocks the rim cannot touch (soil_wheel.cpp).
+struct ProfileRef {
+  static constexpr int kBlock = 8;
+  const double* z;          ///< z' per grid point
+  const double* block_min;  ///< per block b: min z' over points [b kBlock, (b + 1) kBlock)
+  const double* block_max;  ///< per block: max z'
+  int size;                 ///< grid points
+};
+
+/// Block minima and maxima of z (ProfileRef); `block` < 0 recomputes every block.
+void update_blocks(const std::vector<double>& z, std::vector<double>& block_min,
+                   std::vector<double>& block_max, int block = -1);
+
 /// Soil constants derived once per zone for the soil-wheel integrals.
 struct ZoneSoil {
   Soil soil;
@@ -34,6 +48,9 @@ class BankModel {
   double x_at(int k) const { return x0_ + dx_ * k; }
 
   const std::vector<double>& original() const { return original_; }
+  ProfileRef original_ref() const {
+    return {original_.data(), block_min_.data(), block_max_.data(), size()};
+  }
   /// z' of the original profile at x (C1 cubic Hermite, see profile_z).
   double original_z(double x) const { return profile_z(original_, x, nullptr); }
 
@@ -41,7 +58,11 @@ class BankModel {
   /// with central-difference slopes (Catmull-Rom); `slope` (may be null) gets dz'/dx. C1
   /// matters: with straight pieces the contact ends jump in slope at every grid point they
   /// cross, and the integrator's error control sees each of those kinks.
-  double profile_z(const std::vector<double>& z, double x, double* slope) const;
+  double profile_z(const std::vector<double>& z, double x, double* slope) const {
+    return profile_z(z.data(), x, slope);
+  }
+  /// The same for a profile given by its first element (size() points).
+  double profile_z(const double* z, double x, double* slope) const;
 
   /// Index range [lo, hi] of the grid points with x in [xa, xb], clamped to the grid;
   /// lo > hi when empty.
@@ -60,6 +81,7 @@ class BankModel {
   double dx_ = 0.01;
   double crest_x_ = 0.0;
   std::vector<double> original_;
+  std::vector<double> block_min_, block_max_;
   std::vector<SoilZone> zones_;
   std::vector<ZoneSoil> zone_soil_;
 };
@@ -68,8 +90,14 @@ class BankModel {
 struct BankState {
   explicit BankState(const BankModel& model);
 
-  /// Current (rutted) profile z' per grid point.
+  /// Current (rutted) profile z' per grid point. Whoever changes it calls update_blocks for
+  /// the blocks changed (rut.cpp does).
   std::vector<double> current;
+  std::vector<double> current_block_min, current_block_max;
+  ProfileRef current_ref() const {
+    return {current.data(), current_block_min.data(), current_block_max.data(),
+            static_cast<int>(current.size())};
+  }
   /// Per grid point: z' of the lowest rim point that has passed over it, the lower envelope of
   /// the wheels' swept rims (MODEL-NOTES 2.22); -inf where none has.
   std::vector<double> envelope;

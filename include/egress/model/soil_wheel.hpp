@@ -10,7 +10,7 @@
 // the loading arc {beta : n(beta) . d > 0}, d the direction of the wheel-centre velocity v.
 // Below `loading_arc_speed` v0 the direction blends, continuously in v, into the one held
 // from the last accepted step at which the wheel moved faster (a discrete state, changed
-// between steps only): d = v / v0 + (1 - |v| / v0) d_held. Widening the
+// between steps only): d = v / v0 + (1 - |v|^2 / v0^2) d_held. Widening the
 // arc at low speed instead, as MODEL-NOTES suggests, brings the rutted soil behind a
 // stalling wheel into the patch, where it touches the rim tangentially: the patch then
 // flickers and the step size collapses (seen: 10^6 steps for 1 s of a stalled climb). Contact runs are where the current bank is above
@@ -44,7 +44,7 @@ struct ArcSet {
 };
 
 /// Direction that sets the loading arc: atan2(vz, vx) when |v| >= phase_speed, else the
-/// direction of v / v0 + (1 - |v| / v0) (cos held, sin held); NaN held gives NaN (rest).
+/// direction of v / v0 + (1 - |v|^2 / v0^2) (cos held, sin held); NaN held gives NaN (rest).
 double loading_direction(double vx, double vz, double phase_speed, double held);
 
 /// The loading arc for a loading direction psi (angle of v in the bank frame, atan2(vz, vx)),
@@ -82,7 +82,7 @@ struct SoilWheelSettings {
 /// as x-offsets X = x - xc of the run ends (lower semicircle only). Returns the number of
 /// runs (at most max_runs; further runs are merged into the last). `profile` is the original
 /// or a current profile on the model's grid.
-int contact_runs(const BankModel& model, const std::vector<double>& profile, double xc, double zc,
+int contact_runs(const BankModel& model, const ProfileRef& profile, double xc, double zc,
                  double r, double* run_lo, double* run_hi, int max_runs);
 
 /// Soil forces on one wheel whose centre is at (xc, zc) moving with (vx, vz), spinning at
