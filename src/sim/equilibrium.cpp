@@ -144,7 +144,7 @@ class Settler {
     Eigen::MatrixXd J(n, n);
     residuals(r.data());
     double nrm = r.norm();
-    for (int it = 0; it < 40 && nrm > tol; ++it) {
+    for (int it = 0; it < 100 && nrm > tol; ++it) {
       iterations = it + 1;
       for (int k = 0; k < n; ++k) v[k] = y_[index(k)];
       // Forward differences over 1 mm (or 1 mrad): a secant slope wide enough to see across the
@@ -158,24 +158,39 @@ class Settler {
         J.col(k) = (r2 - r) / h;
         y_[index(k)] = v[k];
       }
-      dv = J.colPivHouseholderQr().solve(-r);
-      if (!dv.allFinite()) return nrm;
-      // At most 5 cm or 0.05 rad a step, and inside the heave bracket.
-      const double big = dv.cwiseAbs().maxCoeff();
-      if (big > 0.05) dv *= 0.05 / big;
+      // The Newton step first; if no step along it lowers the residual (a nearly singular
+      // Jacobian: a wheel that barely touches carries a load that hardly changes with the
+      // pose), Levenberg-Marquardt steps (J'J + lambda diag(J'J)) dv = -J'r with growing lambda.
+      const Eigen::MatrixXd JtJ = J.transpose() * J;
+      const Eigen::VectorXd Jtr = J.transpose() * r;
       bool improved = false;
-      for (int ls = 0; ls < 30; ++ls) {
-        for (int k = 0; k < n; ++k) y_[index(k)] = v[k] + dv[k];
-        y_[StateLayout::z] = std::clamp(y_[StateLayout::z], z_clear_, z_deep_ + 10.0);
-        residuals(r2.data());
-        const double n2 = r2.norm();
-        if (std::isfinite(n2) && n2 < nrm) {
-          r = r2;
-          nrm = n2;
-          improved = true;
-          break;
+      for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+        if (attempt == 0) {
+          dv = J.colPivHouseholderQr().solve(-r);
+        } else {
+          Eigen::MatrixXd A = JtJ;
+          const double lambda = std::pow(10.0, attempt - 5);  // 1e-4 .. 1e2
+          for (int k = 0; k < n; ++k) A(k, k) += lambda * std::max(JtJ(k, k), 1e-300);
+          dv = A.ldlt().solve(-Jtr);
         }
-        dv *= 0.5;
+        if (!dv.allFinite()) continue;
+        // At most 5 cm or 0.05 rad a step, and inside the brackets.
+        const double big = dv.cwiseAbs().maxCoeff();
+        if (big > 0.05) dv *= 0.05 / big;
+        for (int ls = 0; ls < (attempt == 0 ? 30 : 4); ++ls) {
+          for (int k = 0; k < n; ++k) y_[index(k)] = v[k] + dv[k];
+          y_[StateLayout::z] = std::clamp(y_[StateLayout::z], z_clear_, z_deep_ + 10.0);
+          y_[StateLayout::theta] = std::clamp(y_[StateLayout::theta], th0_ - kPitchRange, th0_ + kPitchRange);
+          residuals(r2.data());
+          const double n2 = r2.norm();
+          if (std::isfinite(n2) && n2 < nrm) {
+            r = r2;
+            nrm = n2;
+            improved = true;
+            break;
+          }
+          dv *= 0.5;
+        }
       }
       if (!improved) {
         for (int k = 0; k < n; ++k) y_[index(k)] = v[k];
@@ -187,13 +202,20 @@ class Settler {
 
   // Nested bracketed solve: pitch, then heave, then axles, each a 1-D bracketed root.
   void nested(double th0, double tol) {
-    const double th = decreasing_root([&](double t) { return pitch_moment(t, tol); }, th0 - 0.05,
-                                      th0 + 0.05, 1e-3 * tol, 8);
+    auto moment = [&](double t) {
+      return pitch_moment(std::clamp(t, th0_ - kPitchRange, th0_ + kPitchRange), tol);
+    };
+    const double th = std::clamp(decreasing_root(moment, th0 - 0.05, th0 + 0.05, 1e-3 * tol, 4),
+                                 th0_ - kPitchRange, th0_ + kPitchRange);
     const double z = heave_root(th, tol);
     body_heave(z, th, axle_tol(tol));
   }
 
   static double axle_tol(double tol) { return std::max(1e-12, 0.1 * tol); }
+  // The pitch searched: within kPitchRange of the bank's slope under the axles (a start standing
+  // on its nose or tail is not a start; such a pose leaves a residual and is reported).
+  static constexpr double kPitchRange = 0.5;  // [rad]
+  void set_bank_pitch(double th0) { th0_ = th0; }
 
  private:
   const VehicleModel& model_;
@@ -204,6 +226,7 @@ class Settler {
   std::vector<double> full_;
   double span_ = 1.0, reach_ = 0.0, weight_ = 1.0;
   double z_clear_ = 0.0, z_deep_ = 0.0;
+  double th0_ = 0.0;
 };
 
 }  // namespace
@@ -219,6 +242,7 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
   for (const Axle& a : veh.axles) { xa = std::min(xa, x_cg + a.x); xb = std::max(xb, x_cg + a.x); }
   const BankModel& m = model.bank();
   const double th0 = xb > xa ? std::atan2(-(bank.current_z(m, xb) - bank.current_z(m, xa)), xb - xa) : 0.0;
+  s.set_bank_pitch(th0);
   s.axles_at_static_deflection();
   const double z0 = s.heave_root(th0, 1e-4);
   s.body_heave(z0, th0, 1e-7);

@@ -97,7 +97,33 @@ class Run {
     y_[StateLayout::qw] = in_.initial.speed / veh.axles[0].wheel.radius;
     if (in_.initial.settle) {
       const EquilibriumResult eq = settle(model_, bank_state_, disc_, y_);
-      if (!eq.converged) return end_before_start(Outcome::numerical_failure, eq.message);
+      if (!eq.converged) {
+        // No equilibrium on the wheels. If the body has reached the bank on the way (a vehicle
+        // sinking to its belly, or tipping onto its nose under water), it rests on its body:
+        // high-centred from the start. Otherwise a numerical failure.
+        double pen_x = 0.0;
+        int box = 0;
+        const double pen = body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box);
+        if (pen > -kBodyReach)
+          return end_before_start(Outcome::high_centred,
+                                  fmt("started high-centred: no static equilibrium on the wheels "
+                                      "(residual %.2g of the weight); body box %.0f reaches the bank "
+                                      "at x = %.2f m", eq.residual, box + 1.0, pen_x));
+        // An axle that carries (almost) nothing at the best pose found: the vehicle pivots on
+        // the other and tips until its body meets the bank (e.g. a buoyant tail under water).
+        probe_(y_.data(), diag_);
+        double mass = veh.body_mass;
+        for (const Axle& a : veh.axles) mass += a.unsprung_mass;
+        for (int i = 0; i < L_.n_axles; ++i) {
+          const double n = veh.axles[i].wheel.count * diag_.axles[i].soil.normal_force;
+          if (n < 1e-3 * mass * in_.numerics.gravity)
+            return end_before_start(Outcome::high_centred,
+                                    fmt("started high-centred: no static equilibrium on the wheels "
+                                        "(residual %.2g of the weight): axle %.0f carries %.2g N, "
+                                        "the vehicle tips onto its body", eq.residual, i + 1.0, n));
+        }
+        return end_before_start(Outcome::numerical_failure, eq.message);
+      }
     } else {
       y_[StateLayout::z] = in_.initial.z_cg;
       y_[StateLayout::theta] = in_.initial.pitch;
@@ -107,22 +133,23 @@ class Run {
         y_[L_.zi(i)] = std::clamp(zi, s.bump_stop_position, s.rebound_stop_position);
       }
     }
+    ode_.start(rhs_, y_.data());
+    y_end_ = y_;
+    metrics_.emplace(y_.data());
+    if (opt_.record_history) recorder_.start(y_.data(), disc_, probe_);
     double pen_x = 0.0;
     int box = 0;
     const double pen = body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box);
-    if (pen > in_.outcome.body_clearance)
-      return end_before_start(Outcome::high_centred,
-                              fmt("started high-centred: at the settled start body box %.0f is %.3f m "
-                                  "into the bank at x = %.2f m", box + 1.0, pen, pen_x));
-    ode_.start(rhs_, y_.data());
-    y_end_ = y_;
+    if (pen > in_.outcome.body_clearance) {
+      finish(Outcome::high_centred, fmt("started high-centred: at the settled start body box %.0f "
+                                        "is %.3f m into the bank at x = %.2f m", box + 1.0, pen, pen_x));
+      return false;
+    }
     for (int i = 0; i < L_.n_axles; ++i) {  // the start position's rims are part of the ruts
       double xc, zc;
       wheel_centre(veh, L_, y_.data(), i, xc, zc);
       sweep_rim(bank_, bank_state_, veh.axles[i].wheel.radius, xc, zc);
     }
-    metrics_.emplace(y_.data());
-    if (opt_.record_history) recorder_.start(y_.data(), disc_, probe_);
     return true;
   }
 
@@ -137,6 +164,8 @@ class Run {
       double h = std::min(ode_.proposed_step(), ode_.max_step());
       if (t_ + h > num.time_limit) h = num.time_limit - t_;
       double err = 0.0;
+      const bool resting = disc_.resting;
+      if (resting) ++res_.rest_steps;
       if (!ode_.try_step(rhs_, h, err)) {
         ++res_.rejected_steps;
         if (ode_.proposed_step() < num.min_step) {
@@ -166,6 +195,7 @@ class Run {
         y_end_ = ode_.y();
       }
       t_ = t0 + theta_end_ * h;
+      if (resting) res_.rest_time += t_ - t0;
       const double* yn = y_end_.data();
       if (opt_.record_history)
         recorder_.step(t0, t_, disc_, [this, h](double th, double* out) {
@@ -211,6 +241,8 @@ class Run {
     return std::max(hi, std::min(1.0, kMinShiftInterval / h));
   }
   static constexpr double kMinShiftInterval = 1e-4;  // [s]
+  // A failed settle whose body comes within this of the bank is a body resting on it [m].
+  static constexpr double kBodyReach = 0.05;
 
   void wrap_up() {
     if (metrics_) {  // the run started
@@ -233,7 +265,9 @@ class Run {
  private:
   const BankState& bank_state() const { return bank_state_; }
 
+  // The run ends at t = 0 at the pose in y_ (recorded as the history's only row).
   bool end_before_start(Outcome o, std::string why) {
+    if (opt_.record_history) recorder_.start(y_.data(), disc_, probe_);
     res_.outcome = o;
     res_.reason = std::move(why);
     res_.final_x = in_.initial.x;

@@ -73,6 +73,8 @@ struct RunResult {
   double goal_x = 0.0;        ///< the goal used [m]
   int gear_changes = 0;
   int rests = 0;              ///< times the stalled vehicle came to rest (MODEL-NOTES 2.23)
+  double rest_time = 0.0;     ///< simulated time spent at rest [s]
+  long rest_steps = 0;        ///< steps (accepted and rejected) taken at rest
   long steps = 0;             ///< accepted steps
   long rejected_steps = 0;
   long derivative_evaluations = 0;

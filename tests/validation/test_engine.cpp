@@ -1,0 +1,196 @@
+// The engine's convergence and robustness contract: the rut and the egress instant do not
+// depend on the step pattern, a stalled vehicle comes to rest, the start is found in any water
+// on any soil and is in balance (MODEL-NOTES 2.22-2.24).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "egress/io/load.hpp"
+#include "egress/model/dynamics.hpp"
+#include "egress/sim/equilibrium.hpp"
+#include "egress/sim/simulate.hpp"
+
+namespace egress {
+namespace {
+
+const std::string kStudies = std::string(EGRESS_SOURCE_DIR) + "/studies/";
+
+RunResult run(const std::vector<std::string>& overrides, const std::string& file = "run.json") {
+  return simulate(io::load_run(kStudies + file, overrides));
+}
+
+double egress_time(const std::vector<std::string>& overrides) {
+  const RunResult r = run(overrides);
+  EXPECT_EQ(r.outcome, Outcome::egressed) << r.reason;
+  return r.egress_time;
+}
+
+// Tolerance convergence of the default run: between rel_tol 1e-6 / abs_tol 1e-8 and 100x
+// tighter the egress time moves < 0.02 % (the engine issue's figure; measured 3.1e-4 %). Before
+// the rut was traced from the dense path and the shifts and the egress were located inside the
+// step, it moved 0.16 %.
+TEST(Engine, EgressTimeConvergesWithTheTolerance) {
+  const double a = egress_time({"/simulation/rel_tol=1e-6", "/simulation/abs_tol=1e-8"});
+  const double b = egress_time({"/simulation/rel_tol=1e-8", "/simulation/abs_tol=1e-10"});
+  EXPECT_NEAR(a / b, 1.0, 2e-4) << a << " " << b;
+  // The default tolerance is converged: within 0.5 % of the 100x tighter run (measured 8e-5 %).
+  const double d = egress_time({});
+  EXPECT_NEAR(d / a, 1.0, 5e-3) << d << " " << a;
+}
+
+// Grid convergence: halving the bank grid to 5 mm moves the egress time < 0.3 % (issue figure;
+// measured 0.002 %), at the default tolerance and at a tight one.
+TEST(Engine, EgressTimeConvergesWithTheBankGrid) {
+  for (const std::string tol : {"1e-4", "1e-6"}) {
+    const std::vector<std::string> t = {"/simulation/rel_tol=" + tol};
+    std::vector<std::string> fine = t;
+    fine.push_back("/simulation/bank_grid_spacing_m=0.005");
+    const double a = egress_time(t), b = egress_time(fine);
+    EXPECT_NEAR(a / b, 1.0, 3e-3) << tol << ": " << a << " " << b;
+  }
+}
+
+// The default run is cheap: at most 3500 derivative evaluations (issue target; 6518 before).
+TEST(Engine, DefaultRunNeedsFewEvaluations) {
+  const RunResult r = run({});
+  ASSERT_EQ(r.outcome, Outcome::egressed);
+  EXPECT_LE(r.derivative_evaluations, 3500);
+}
+
+// A stalled vehicle rests: the M151 on a 10 deg dry-sand ramp cannot climb; with the stuck rule
+// held off (a 100 s window) it stalls with its wheels spinning. Within 1 s of the stall (the
+// first time its surge speed falls below 1 cm/s after reaching the ramp) its surge speed stays
+// below 1 mm/s, and at rest it takes at most 50 steps (accepted and rejected) per simulated
+// second (before: rocking at up to 68 mm/s, 1200 steps per second).
+TEST(Engine, StalledVehicleComesToRest) {
+  const RunResult r = run({"/bank/parametric/slope_deg=10",
+                           "/bank/soil_zones/0/soil=" + kStudies + "soils/dry_sand.json",
+                           R"(/outcome={"stuck_window_s": 100, "slide_back_distance_m": 100})",
+                           "/simulation/time_limit_s=30"});
+  ASSERT_EQ(r.outcome, Outcome::timeout) << r.reason;
+  double stall = -1.0;
+  for (const HistoryRow& h : r.history)
+    if (stall < 0.0 && h.x > 0.0 && h.u < 0.01) stall = h.t;
+  ASSERT_GT(stall, 0.0) << "no stall";
+  double worst = 0.0;
+  for (const HistoryRow& h : r.history)
+    if (h.t >= stall + 1.0) worst = std::max(worst, std::abs(h.u));
+  EXPECT_LT(worst, 1e-3) << "stall at t = " << stall;
+  ASSERT_GT(r.rests, 0);
+  EXPECT_GT(r.rest_time, 20.0);  // at rest for most of the 30 s
+  EXPECT_LE(static_cast<double>(r.rest_steps) / r.rest_time, 50.0);
+}
+
+// With the stuck rule on, the same vehicle is found stuck as soon as the rule allows: one stuck
+// window (3 s) after it came to rest.
+TEST(Engine, StalledVehicleIsStuckOneWindowAfterTheStall) {
+  const RunResult r = run({"/bank/parametric/slope_deg=10",
+                           "/bank/soil_zones/0/soil=" + kStudies + "soils/dry_sand.json"});
+  ASSERT_EQ(r.outcome, Outcome::stuck) << r.reason;
+  double stall = -1.0;
+  for (const HistoryRow& h : r.history)
+    if (stall < 0.0 && h.x > 0.0 && h.u < 0.01) stall = h.t;
+  ASSERT_GT(stall, 0.0);
+  EXPECT_LE(r.end_time, stall + 3.0 + 1.0) << r.reason;  // the window plus the 1 s to rest
+}
+
+// Settle at the start: bed depths from 0.3 to 20 m. The M151 (which does not float) stands on the
+// bed; the amphibian floats at its Archimedes draft with its wheels clear of the bed from 3.5 m
+// on, at the same pose whatever the depth below it. Before, no equilibrium was found below ~3.5 m.
+TEST(Engine, SettlesInAnyWaterDepth) {
+  for (double depth : {0.3, 3.5, 10.0, 20.0}) {
+    const std::string d = "/bank/parametric/bed_depth_m=" + std::to_string(depth);
+    const RunResult m = run({d, "/simulation/time_limit_s=0.2"});
+    EXPECT_NE(m.outcome, Outcome::numerical_failure) << depth << ": " << m.reason;
+    ASSERT_FALSE(m.history.empty());
+    double normal = 0.0;
+    for (const AxleSample& a : m.history[0].axles) normal += a.normal_force;
+    EXPECT_GT(normal, 0.0) << "the M151 stands on the bed at " << depth << " m";
+
+    const RunResult a = run({d, "/simulation/time_limit_s=0.2"}, "amphibian_run.json");
+    EXPECT_NE(a.outcome, Outcome::numerical_failure) << depth << ": " << a.reason;
+    ASSERT_FALSE(a.history.empty());
+    if (depth >= 3.5) {
+      const HistoryRow& h = a.history[0];
+      for (const AxleSample& s : h.axles) EXPECT_EQ(s.normal_force, 0.0) << "wheels clear at " << depth;
+      // Archimedes: buoyancy (body + wheels) = weight; 1e-6 is the settle's acceptance.
+      const RunInputs in = io::load_run(kStudies + "amphibian_run.json", {d});
+      double mass = in.vehicle.body_mass;
+      for (const Axle& x : in.vehicle.axles) mass += x.unsprung_mass;
+      double buoyancy = h.body_buoyancy;
+      for (const AxleSample& s : h.axles) buoyancy += s.buoyancy;
+      EXPECT_NEAR(buoyancy, mass * in.numerics.gravity, 1e-6 * mass * in.numerics.gravity) << depth;
+    }
+  }
+}
+
+// The t = 0 row is the state the run starts from: the vertical forces on the settled vehicle
+// (soil under every axle, body and wheel buoyancy) carry the weight within 1 % on every bundled
+// soil, in and out of the water (before: 37 % on some, the settle using the whole rim and the row
+// the loading arc). The residual part is the soil's tangential force's vertical share on a bed
+// of slope 0.
+//
+// Known exceptions, listed here so that a change in them shows: the two clays with n = 0.2
+// (lean clay 22 %, heavy clay 25 %) in 1 m of water (and lean clay under 4 m) end as
+// numerical_failure: at the best pose
+// the rear wheel's soil force jumps by ~3 % of the weight across a 1e-11 m change of its axle
+// offset (a discontinuity of the soil-wheel force at that sinkage, not yet found). A start
+// pitched by more than 5 deg (a vehicle on one axle, its buoyant tail lifted by the water) is
+// balanced along the vehicle's axes, not the vertical, and is not counted; under 4 m of water
+// the M151's buoyant tub tips most starts onto the front wheels or the body (its boxes are
+// assumed, studies/vehicles/m151.json). At least two water levels a soil are counted.
+TEST(Engine, StartIsInBalanceOnEverySoil) {
+  const std::set<std::string> known = {"lean_clay_wes_22.json 0", "lean_clay_wes_22.json 3",
+                                       "heavy_clay_wes_25.json 0"};
+  int soils = 0, balanced = 0;
+  std::set<std::string> failed;
+  for (const auto& e : std::filesystem::directory_iterator(kStudies + "soils")) {
+    ++soils;
+    for (const char* water : {"0", "-2", "3"}) {  // bed under 1 m, dry (water below), 4 m deep
+      const RunInputs in = io::load_run(kStudies + "run.json",
+                                        {"/bank/soil_zones/0/soil=" + e.path().string(),
+                                         std::string("/bank/water_level_m=") + water,
+                                         "/simulation/time_limit_s=0.05"});
+      const RunResult r = simulate(in);
+      const std::string key = e.path().filename().string() + " " + water;
+      if (r.outcome == Outcome::numerical_failure) {
+        failed.insert(key);
+        continue;
+      }
+      ASSERT_FALSE(r.history.empty()) << key;
+      if (r.end_time == 0.0) {  // a start resting on its body: no balance on the wheels
+        EXPECT_EQ(r.outcome, Outcome::high_centred) << key << ": " << r.reason;
+        continue;
+      }
+      const HistoryRow& h = r.history[0];
+      if (std::abs(h.pitch) > 5.0 * M_PI / 180.0) continue;
+      double mass = in.vehicle.body_mass;
+      for (const Axle& x : in.vehicle.axles) mass += x.unsprung_mass;
+      double up = h.body_buoyancy;
+      for (const AxleSample& s : h.axles) up += s.normal_force + s.buoyancy;
+      const double weight = mass * in.numerics.gravity;
+      EXPECT_NEAR(up / weight, 1.0, 0.01) << key;
+      ++balanced;
+    }
+  }
+  EXPECT_GE(soils, 20);
+  for (const std::string& f : failed) EXPECT_TRUE(known.count(f)) << "settle failed: " << f;
+  EXPECT_GE(balanced, 2 * soils);
+}
+
+// A settled pose with a body box in the soil ends at once as high_centred and says it started so:
+// the M151 on very soft ground (moduli a few per mille of the loam's) sinks to its belly.
+TEST(Engine, BelliedStartIsHighCentred) {
+  const RunResult r = run({"/bank/soil_zones/0/soil/kphi_N_per_m_n2=5000",
+                           "/bank/soil_zones/0/soil/kc_N_per_m_n1=10"});
+  EXPECT_EQ(r.outcome, Outcome::high_centred) << r.reason;
+  EXPECT_NE(r.reason.find("started high-centred"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.end_time, 0.0);
+}
+
+}  // namespace
+}  // namespace egress
