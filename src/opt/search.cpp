@@ -7,7 +7,6 @@
 // evaluations.csv and best.json are the same bytes whatever the thread count.
 #include "egress/opt/search.hpp"
 
-#include <omp.h>
 
 #include <nlopt.hpp>
 
@@ -29,6 +28,7 @@
 #include "egress/io/readers.hpp"
 #include "egress/io/validate.hpp"
 #include "egress/sim/simulate.hpp"
+#include "egress/study/batch.hpp"
 #include "egress/study/csv.hpp"
 #include "egress/study/support.hpp"
 #include "egress/version.hpp"
@@ -43,7 +43,7 @@ using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 using study::seconds_since;
 
-int thread_count(int requested) { return requested > 0 ? requested : omp_get_max_threads(); }
+int thread_count(int requested) { return study::batch_threads(requested); }
 
 /// The point with every variable at the end of its range most likely to be feasible: the
 /// highest upshift, the lowest downshift (widest hysteresis), the shortest dwell.
@@ -85,24 +85,18 @@ double violation(const Problem& p, const Strategy& s, std::string* rule) {
   return worst;
 }
 
+/// One scenario under a driver. It may throw: the batch runner turns the exception into the
+/// scenario's error (see evaluate).
 ScenarioResult run_scenario(const Scenario& s, const Driver& driver) {
   ScenarioResult r;
-  try {
-    RunInputs in = s.inputs;
-    in.driver = driver;
-    const RunResult res = simulate(in, SimulateOptions{false, false});
-    r.outcome = res.outcome;
-    r.egress_time_s = res.egress_time;
-    const double span = res.goal_x - in.initial.x;
-    const double p = span > 0.0 ? (res.final_x - in.initial.x) / span : 0.0;
-    r.progress = std::isfinite(p) ? std::clamp(p, 0.0, 1.0) : 0.0;
-  } catch (const std::exception& e) {
-    r = ScenarioResult{};
-    r.error = e.what();
-  } catch (...) {
-    r = ScenarioResult{};
-    r.error = "unknown exception";
-  }
+  RunInputs in = s.inputs;
+  in.driver = driver;
+  const RunResult res = simulate(in, SimulateOptions{false, false});
+  r.outcome = res.outcome;
+  r.egress_time_s = res.egress_time;
+  const double span = res.goal_x - in.initial.x;
+  const double p = span > 0.0 ? (res.final_x - in.initial.x) / span : 0.0;
+  r.progress = std::isfinite(p) ? std::clamp(p, 0.0, 1.0) : 0.0;
   return r;
 }
 
@@ -564,13 +558,19 @@ Evaluation evaluate(const Problem& p, const json& driver, int threads) {
     }
     std::fill(done.begin(), done.end(), 1);
   } else {
-#pragma omp parallel for schedule(dynamic, 1) num_threads(thread_count(threads))
-    for (long i = 0; i < count; ++i) {
-      if (study::stop_requested()) continue;
-      const auto k = static_cast<std::size_t>(i);
-      e.scenarios[k] = run_scenario(p.scenarios[k], d);
-      done[k] = 1;
-    }
+    study::run_batch<ScenarioResult>(
+        count, study::BatchOptions{thread_count(threads), 1},
+        [&](long i) { return run_scenario(p.scenarios[static_cast<std::size_t>(i)], d); },
+        [&](long i, ScenarioResult* r, const std::string* error) {
+          const auto k = static_cast<std::size_t>(i);
+          if (r != nullptr) {
+            e.scenarios[k] = std::move(*r);
+          } else {
+            e.scenarios[k] = ScenarioResult{};
+            e.scenarios[k].error = *error;
+          }
+          done[k] = 1;
+        });
   }
   e.wall_time_s = seconds_since(t0);
   double wsum = 0.0, f = 0.0, s = 0.0, tsum = 0.0;

@@ -2,14 +2,27 @@
 #include "egress/study/maps.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <limits>
+#include <stdexcept>
 
 #include "egress/io/number.hpp"
 #include "egress/study/csv.hpp"
 
 namespace egress::study {
 
+using nlohmann::ordered_json;
+
 namespace {
+
+/// A summary cell as a number (NaN if it is not one: such a row falls in no bin edge).
+double number_of(const std::string& text) {
+  double v = 0.0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  return r.ec == std::errc() ? v : std::numeric_limits<double>::quiet_NaN();
+}
 
 int level_index(const std::string& level, std::vector<std::string>& levels,
                 std::map<std::string, int>& index) {
@@ -42,11 +55,71 @@ std::string fit(const std::string& s, std::size_t width) {
   return out;
 }
 
+bool passes(const MapSpec& spec, const std::vector<std::string>& row) {
+  for (const MapSpec::Where& w : spec.where) {
+    const std::string& v = row.at(static_cast<std::size_t>(w.index));
+    if (std::find(w.levels.begin(), w.levels.end(), v) == w.levels.end()) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
+ordered_json MapSpec::to_json() const {
+  ordered_json j;
+  j["a"] = column_a;
+  j["b"] = column_b;
+  if (bins_a > 0) j["bins_a"] = bins_a;
+  if (bins_b > 0) j["bins_b"] = bins_b;
+  if (!facet_column.empty()) j["facet"] = facet_column;
+  if (!where.empty()) {
+    ordered_json w = ordered_json::object();
+    for (const Where& x : where) w[x.column] = x.levels;
+    j["where"] = w;
+  }
+  return j;
+}
+
+MapSpec MapSpec::from_json(const ordered_json& j, const std::vector<std::string>& header) {
+  const auto index = [&](const std::string& column) {
+    const auto it = std::find(header.begin(), header.end(), column);
+    if (it == header.end()) throw std::runtime_error("map column " + column + " not in summary.csv");
+    return static_cast<int>(it - header.begin());
+  };
+  MapSpec s;
+  s.column_a = j.at("a").get<std::string>();
+  s.column_b = j.at("b").get<std::string>();
+  s.index_a = index(s.column_a);
+  s.index_b = index(s.column_b);
+  s.bins_a = j.value("bins_a", 0);
+  s.bins_b = j.value("bins_b", 0);
+  if (j.contains("facet")) {
+    s.facet_column = j["facet"].get<std::string>();
+    s.facet_index = index(s.facet_column);
+  }
+  if (j.contains("where")) {
+    for (const auto& [column, levels] : j["where"].items()) {
+      s.where.push_back({column, index(column), levels.get<std::vector<std::string>>()});
+    }
+  }
+  return s;
+}
+
 void GoNoGoMap::add(const std::vector<std::string>& row, bool egressed, double egress_time_s) {
-  const int a = level_index(row.at(static_cast<std::size_t>(spec_.index_a)), levels_a_, index_a_);
-  const int b = level_index(row.at(static_cast<std::size_t>(spec_.index_b)), levels_b_, index_b_);
+  if (!passes(spec_, row)) return;
+  const std::string& a = row.at(static_cast<std::size_t>(spec_.index_a));
+  const std::string& b = row.at(static_cast<std::size_t>(spec_.index_b));
+  if (spec_.bins_a > 0 || spec_.bins_b > 0) {
+    pending_.push_back({a, b, egressed, egress_time_s});
+    return;
+  }
+  count(a, b, egressed, egress_time_s);
+}
+
+void GoNoGoMap::count(const std::string& a_text, const std::string& b_text, bool egressed,
+                      double egress_time_s) {
+  const int a = level_index(a_text, levels_a_, index_a_);
+  const int b = level_index(b_text, levels_b_, index_b_);
   Cell& cell = cells_[{a, b}];
   ++cell.runs;
   if (egressed) {
@@ -55,8 +128,36 @@ void GoNoGoMap::add(const std::vector<std::string>& row, bool egressed, double e
   }
 }
 
+void GoNoGoMap::finish() {
+  if (pending_.empty()) return;
+  // Per binned axis: its edges, and its labels registered in ascending order first.
+  const auto axis = [&](int bins, bool first, std::vector<std::string>& levels,
+                        std::map<std::string, int>& index) {
+    std::vector<double> edges;
+    if (bins <= 0) return edges;
+    std::vector<double> v;
+    for (const Pending& p : pending_) v.push_back(number_of(first ? p.a : p.b));
+    edges = quantile_edges(v, bins);
+    for (std::size_t k = 0; k + 1 < edges.size(); ++k) level_index(bin_label(edges, k), levels, index);
+    return edges;
+  };
+  const std::vector<double> ea = axis(spec_.bins_a, true, levels_a_, index_a_);
+  const std::vector<double> eb = axis(spec_.bins_b, false, levels_b_, index_b_);
+  const auto label = [](const std::vector<double>& edges, const std::string& text) {
+    if (edges.empty()) return text;
+    const double x = number_of(text);
+    std::size_t k = static_cast<std::size_t>(std::upper_bound(edges.begin() + 1, edges.end() - 1, x) -
+                                             (edges.begin() + 1));
+    return bin_label(edges, k);
+  };
+  for (const Pending& p : pending_) count(label(ea, p.a), label(eb, p.b), p.egressed, p.t);
+  pending_.clear();
+}
+
 std::string GoNoGoMap::file_stem() const {
-  return sanitize(spec_.column_a) + "__" + sanitize(spec_.column_b);
+  std::string stem = sanitize(spec_.column_a) + "__" + sanitize(spec_.column_b);
+  if (has_facet_) stem += "__" + sanitize(spec_.facet_column) + "_" + sanitize(facet_level_);
+  return stem;
 }
 
 std::string GoNoGoMap::cell_fraction(int a, int b) const {
@@ -119,7 +220,14 @@ std::string GoNoGoMap::text_table() const {
     out += spec_.column_a;
     out += " (rows) x ";
     out += spec_.column_b;
-    out += " (columns)\n";
+    out += " (columns)";
+    if (has_facet_) out += ", " + spec_.facet_column + " = " + facet_level_;
+    for (const MapSpec::Where& w : spec_.where) {
+      out += ", " + w.column + " in {";
+      for (std::size_t k = 0; k < w.levels.size(); ++k) out += (k > 0 ? ", " : "") + w.levels[k];
+      out += "}";
+    }
+    out += "\n";
     out += fit(spec_.column_a, first);
     for (std::size_t b = 0; b < levels_b_.size(); ++b) {
       out += ' ';
@@ -157,6 +265,72 @@ std::string GoNoGoMap::text_table() const {
     }
   }
   return out;
+}
+
+MapSet::MapSet(const std::vector<MapSpec>& specs) : specs_(specs) {
+  for (const MapSpec& s : specs) {
+    auto e = std::make_unique<Entry>();
+    e->spec = s;
+    if (s.facet_index < 0) e->single = std::make_unique<GoNoGoMap>(s);
+    entries_.push_back(std::move(e));
+  }
+}
+
+void MapSet::add(const std::vector<std::string>& row, bool egressed, double egress_time_s) {
+  for (auto& e : entries_) {
+    if (e->single) {
+      e->single->add(row, egressed, egress_time_s);
+      continue;
+    }
+    const std::string& level = row.at(static_cast<std::size_t>(e->spec.facet_index));
+    auto it = e->by_level.find(level);
+    if (it == e->by_level.end()) {
+      e->facet_levels.push_back(level);
+      it = e->by_level.emplace(level, std::make_unique<GoNoGoMap>(e->spec, level, true)).first;
+    }
+    it->second->add(row, egressed, egress_time_s);
+  }
+}
+
+void MapSet::finish() {
+  for (auto& e : entries_) {
+    if (e->single) e->single->finish();
+    for (auto& [level, m] : e->by_level) m->finish();
+  }
+}
+
+std::vector<const GoNoGoMap*> MapSet::maps() const {
+  std::vector<const GoNoGoMap*> out;
+  for (const auto& e : entries_) {
+    if (e->single) out.push_back(e->single.get());
+    for (const std::string& level : e->facet_levels) out.push_back(e->by_level.at(level).get());
+  }
+  return out;
+}
+
+std::vector<double> quantile_edges(std::vector<double>& values, int bins) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return std::isnan(x); }),
+               values.end());
+  std::sort(values.begin(), values.end());
+  std::vector<double> edges;
+  if (values.empty() || bins < 1) return edges;
+  const std::size_t n = values.size();
+  edges.push_back(values.front());
+  for (int k = 1; k < bins; ++k) {
+    const std::size_t rank = n * static_cast<std::size_t>(k) / static_cast<std::size_t>(bins);
+    const double e = values[std::min(rank, n - 1)];
+    if (e > edges.back()) edges.push_back(e);
+  }
+  if (values.back() > edges.back() || edges.size() == 1) edges.push_back(values.back());
+  return edges;
+}
+
+std::string bin_label(const std::vector<double>& edges, std::size_t bin) {
+  char buf[80];
+  const bool last = bin + 2 >= edges.size();
+  std::snprintf(buf, sizeof buf, "[%.4g, %.4g%c", edges[bin], edges[std::min(bin + 1, edges.size() - 1)],
+                last ? ']' : ')');
+  return buf;
 }
 
 }  // namespace egress::study

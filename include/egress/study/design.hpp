@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "egress/io/load.hpp"
+#include "egress/study/estimators.hpp"
 
 namespace egress::study {
 
@@ -21,11 +22,47 @@ struct Factor {
   std::string column;                   ///< summary.csv column (default: the pointer)
   std::vector<nlohmann::json> levels;   ///< explicit levels (values, range, linspace; objects
                                         ///< and file references already inlined)
-  bool continuous = false;              ///< lhs / sobol: sampled uniformly in [lower, upper]
+  bool continuous = false;              ///< sampled: uniformly in [lower, upper], or from
+                                        ///< `distribution` if uncertain
   double lower = 0.0, upper = 0.0;
+  bool uncertain = false;               ///< has a distribution (inverse CDF sampling)
+  Distribution distribution;
 };
 
-enum class DesignKind { full_factorial, list, lhs, sobol };
+enum class DesignKind { full_factorial, list, lhs, sobol, uncertain, sensitivity, limit };
+
+/// "full_factorial", "list", "lhs", "sobol", "uncertain", "sensitivity", "limit".
+const char* kind_name(DesignKind k);
+
+/// A limit search (docs/study.md, "Limit search"): the limit factor is the last of
+/// Design::factors; the others form a full factorial of combinations. Per combination the run
+/// ids are c * grid_points + q, q in [0, grid_points), the limit value from + (to - from) * q /
+/// (grid_points - 1); the scan is every q that is a multiple of 2^bisections.
+struct LimitSpec {
+  double from = 0.0, to = 0.0;
+  int scan_count = 0;          ///< coarse scan levels, both ends included
+  double tolerance = 0.0;      ///< largest final bracket width
+  int bisections = 0;          ///< per bracket: ceil(log2(scan spacing / tolerance))
+  long grid_points = 0;        ///< (scan_count - 1) * 2^bisections + 1
+  std::vector<std::string> success{"egressed"};  ///< outcomes that count as success
+  bool success_to_failure = true;  ///< the critical transition's direction, ascending
+};
+
+/// A sensitivity design: N base samples, N (k + 2) runs, run id j (k + 2) + m (m = 0: A,
+/// 1: B, 2 + i: AB_i), every factor uncertain or bounded.
+struct SensitivitySpec {
+  std::string output = "egressed";  ///< egressed, egress_time_s, final_x_m, max_slip
+  int bootstrap = 1000;
+  double confidence = 0.95;
+  double time_limit_s = 0.0;        ///< censoring of egress_time_s (the base run's limit)
+};
+
+/// Options of a map pair beyond its two axes (docs/study.md, "Maps").
+struct MapOptions {
+  int facet = -1;                                        ///< factor index, or -1
+  std::vector<std::pair<int, std::vector<std::string>>> where;  ///< factor, level texts kept
+  int bins = 0;                                          ///< quantile bins of sampled axes
+};
 
 struct Design {
   std::string name;                         ///< default output folder results/<name>/
@@ -38,9 +75,14 @@ struct Design {
   std::vector<std::vector<int>> groups;
   DesignKind kind = DesignKind::full_factorial;
   std::vector<std::vector<nlohmann::json>> rows;  ///< list design: one value per factor per row
-  long samples = 0;                         ///< lhs / sobol: number of runs
-  std::uint64_t seed = 0;                   ///< lhs / sobol
+  long samples = 0;                         ///< lhs / sobol: number of runs; sensitivity: N
+  std::uint64_t seed = 0;                   ///< lhs / sobol / uncertain / sensitivity
+  long replicates = 0;                      ///< uncertain: samples per combination
+  bool sample_lhs = false;                  ///< uncertain: lhs instead of sobol samples
+  LimitSpec limit;
+  SensitivitySpec sensitivity;
   std::vector<std::pair<int, int>> maps;    ///< go/no-go map pairs (factor indices)
+  std::vector<MapOptions> map_options;      ///< one per map pair
   std::string design_hash;                  ///< FNV-1a 64 of the design file bytes, hex
 };
 
@@ -56,8 +98,19 @@ Design load_design(const std::filesystem::path& file);
 Design load_design(const nlohmann::json& doc, const std::filesystem::path& file,
                    const std::string& pointer_prefix);
 
-/// Number of runs of the design.
+/// Number of runs of the design (of a limit search: the run id space, what a plain scan at
+/// the tolerance would run).
 long run_count(const Design& d);
+
+/// Combinations of the ordinary (level) factors: uncertain and limit designs (else 1).
+long combination_count(const Design& d);
+
+/// Whether factor j is sampled (a coordinate of the unit cube) rather than given by levels.
+bool is_sampled(const Design& d, std::size_t j);
+
+/// The spec of what the study computes from its rows (analysis.hpp): limit, probability or
+/// sensitivity; null for the other kinds.
+nlohmann::ordered_json analysis_spec(const Design& d);
 
 /// The factor values of run `run_id` in [0, run_count): one JSON value per factor.
 std::vector<nlohmann::json> run_levels(const Design& d, long run_id);

@@ -29,6 +29,9 @@ class Progress {
 
   /// One more run finished; counts are the totals so far (resumed ones included).
   void update(const OutcomeCounts& counts);
+  /// The total changed (a limit search learns its size round by round: done so far plus
+  /// the runs of this round plus an estimate of the rounds to come).
+  void set_total(long total) { total_ = total; }
   /// Final line (always, unless quiet).
   void finish(const OutcomeCounts& counts);
 

@@ -1,0 +1,406 @@
+// Limits, egress probability and Sobol' indices from summary rows (see egress/study/analysis.hpp).
+#include "egress/study/analysis.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "egress/io/number.hpp"
+#include "egress/study/csv.hpp"
+#include "egress/study/estimators.hpp"
+#include "egress/study/progress.hpp"
+
+namespace egress::study {
+
+using nlohmann::ordered_json;
+
+namespace {
+
+std::size_t column_index(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end()) throw std::runtime_error("column " + name + " is not in summary.csv");
+  return static_cast<std::size_t>(it - header.begin());
+}
+
+std::vector<std::size_t> column_indices(const std::vector<std::string>& header,
+                                        const ordered_json& names) {
+  std::vector<std::size_t> out;
+  for (const auto& n : names) out.push_back(column_index(header, n.get<std::string>()));
+  return out;
+}
+
+bool to_number(const std::string& s, double& v) {
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+long run_id_of(const std::vector<std::string>& row) {
+  long id = -1;
+  const auto r = std::from_chars(row.at(0).data(), row[0].data() + row[0].size(), id);
+  if (r.ec != std::errc()) throw std::runtime_error("run id '" + row[0] + "' is not an integer");
+  return id;
+}
+
+std::string num(double x) { return std::isnan(x) ? std::string() : io::format_double(x); }
+
+// ---------------------------------------------------------------- limit search
+
+class LimitAnalysis final : public Analysis {
+ public:
+  LimitAnalysis(const ordered_json& spec, const std::vector<std::string>& header)
+      : column_(spec.at("column").get<std::string>()),
+        limit_(column_index(header, column_)),
+        outcome_(column_index(header, "outcome")),
+        factors_(column_indices(header, spec.at("factor_columns"))),
+        factor_names_(spec.at("factor_columns").get<std::vector<std::string>>()),
+        success_(spec.at("success").get<std::vector<std::string>>()),
+        success_to_failure_(spec.at("direction").get<std::string>() == "success_to_failure"),
+        grid_points_(spec.at("grid_points").get<long>()),
+        tolerance_(spec.at("tolerance").get<double>()) {}
+
+  void add(const std::vector<std::string>& row) override {
+    const long id = run_id_of(row);
+    const long c = id / grid_points_;
+    if (combos_.empty() || combos_.back().index != c) {
+      Combo k;
+      k.index = c;
+      for (std::size_t f : factors_) k.levels.push_back(row.at(f));
+      combos_.push_back(std::move(k));
+    }
+    combos_.back().points.push_back({row.at(limit_), row.at(outcome_)});
+    ++runs_;
+  }
+
+  std::string file_name() const override { return "limits.csv"; }
+
+  std::string csv() const override {
+    std::string out;
+    std::vector<std::string> h = factor_names_;
+    for (const char* c : {"critical_lo", "critical_hi", "outcome_lo", "outcome_hi", "runs",
+                          "monotone", "status", "transitions"}) {
+      h.emplace_back(c);
+    }
+    append_record(out, h);
+    for (const Combo& k : combos_) append_record(out, combo_fields(k));
+    return out;
+  }
+
+  std::string log_text() const override {
+    long non_monotone = 0, none = 0;
+    for (const Combo& k : combos_) {
+      const Summary s = summarise(k);
+      non_monotone += s.transitions.size() > 1 ? 1 : 0;
+      none += s.transitions.empty() ? 1 : 0;
+    }
+    return "egress-study: limit search over " + column_ + ": " + std::to_string(combos_.size()) +
+           " combinations, " + std::to_string(runs_) + " runs (a plain scan at the tolerance " +
+           io::format_double(tolerance_) + " needs " + std::to_string(plain_runs()) + "); " +
+           std::to_string(non_monotone) + " non-monotone, " + std::to_string(none) +
+           " without a transition in range\n";
+  }
+  std::string manifest_key() const override { return "limit_search"; }
+  ordered_json manifest_figures() const override {
+    ordered_json j;
+    j["column"] = column_;
+    j["combinations"] = combos_.size();
+    j["runs"] = runs_;
+    j["plain_scan_runs"] = plain_runs();
+    j["runs_saved"] = plain_runs() - runs_;
+    j["tolerance"] = tolerance_;
+    return j;
+  }
+
+ private:
+  struct Point {
+    std::string value, outcome;
+  };
+  struct Combo {
+    long index = 0;
+    std::vector<std::string> levels;
+    std::vector<Point> points;  // ascending in the limit factor (run id order)
+  };
+  struct Transition {
+    std::size_t lo;  // index of the point below; the point above is lo + 1
+  };
+  struct Summary {
+    std::vector<Transition> transitions;
+  };
+
+  long plain_runs() const { return static_cast<long>(combos_.size()) * grid_points_; }
+
+  Summary summarise(const Combo& k) const {
+    Summary s;
+    for (std::size_t i = 0; i + 1 < k.points.size(); ++i) {
+      if (is_success(success_, k.points[i].outcome) != is_success(success_, k.points[i + 1].outcome)) {
+        s.transitions.push_back({i});
+      }
+    }
+    return s;
+  }
+
+  std::vector<std::string> combo_fields(const Combo& k) const {
+    const Summary s = summarise(k);
+    std::vector<std::string> f = k.levels;
+    const Transition* critical = nullptr;
+    std::string list;
+    for (const Transition& t : s.transitions) {
+      const bool from_success = is_success(success_, k.points[t.lo].outcome);
+      if (critical == nullptr && from_success == success_to_failure_) critical = &t;
+      if (!list.empty()) list += "; ";
+      list += k.points[t.lo].value + ".." + k.points[t.lo + 1].value + " " +
+              k.points[t.lo].outcome + ">" + k.points[t.lo + 1].outcome;
+    }
+    if (critical != nullptr) {
+      f.push_back(k.points[critical->lo].value);
+      f.push_back(k.points[critical->lo + 1].value);
+      f.push_back(k.points[critical->lo].outcome);
+      f.push_back(k.points[critical->lo + 1].outcome);
+    } else {
+      f.emplace_back();
+      f.emplace_back();
+      f.push_back(k.points.front().outcome);
+      f.push_back(k.points.back().outcome);
+    }
+    f.push_back(std::to_string(k.points.size()));
+    f.emplace_back(s.transitions.size() <= 1 ? "true" : "false");
+    f.emplace_back(s.transitions.empty()        ? "no transition in range"
+                   : s.transitions.size() > 1   ? "non-monotone"
+                   : critical == nullptr        ? "opposite direction"
+                                                : "ok");
+    f.push_back(list);
+    return f;
+  }
+
+  std::string column_;
+  std::size_t limit_, outcome_;
+  std::vector<std::size_t> factors_;
+  std::vector<std::string> factor_names_, success_;
+  bool success_to_failure_;
+  long grid_points_;
+  double tolerance_;
+  std::vector<Combo> combos_;
+  long runs_ = 0;
+};
+
+// ---------------------------------------------------------------- egress probability
+
+class ProbabilityAnalysis final : public Analysis {
+ public:
+  ProbabilityAnalysis(const ordered_json& spec, const std::vector<std::string>& header)
+      : replicates_(spec.at("replicates").get<long>()),
+        factors_(column_indices(header, spec.at("factor_columns"))),
+        factor_names_(spec.at("factor_columns").get<std::vector<std::string>>()),
+        outcome_(column_index(header, "outcome")),
+        time_(column_index(header, "egress_time_s")) {}
+
+  void add(const std::vector<std::string>& row) override {
+    const long c = run_id_of(row) / replicates_;
+    if (combos_.empty() || combos_.back().index != c) {
+      Combo k;
+      k.index = c;
+      for (std::size_t f : factors_) k.levels.push_back(row.at(f));
+      combos_.push_back(std::move(k));
+    }
+    Combo& k = combos_.back();
+    ++k.runs;
+    const int o = outcome_index(row.at(outcome_));
+    if (o >= 0) ++k.counts[static_cast<std::size_t>(o)];
+    double t = 0.0;
+    if (row[outcome_] == "egressed") {
+      ++k.egressed;
+      if (to_number(row.at(time_), t)) k.times.push_back(t);
+    }
+  }
+
+  std::string file_name() const override { return "probability.csv"; }
+
+  std::string csv() const override {
+    std::string out;
+    std::vector<std::string> h = factor_names_;
+    for (const char* c : {"runs", "egressed", "p_egress", "p_lo", "p_hi"}) h.emplace_back(c);
+    for (const std::string& o : outcome_names()) h.push_back("n_" + o);
+    for (const char* c : {"egress_time_s_q05", "egress_time_s_q50", "egress_time_s_q95"}) {
+      h.emplace_back(c);
+    }
+    append_record(out, h);
+    for (const Combo& k : combos_) {
+      std::vector<std::string> f = k.levels;
+      const Interval w = wilson_interval(k.egressed, k.runs);
+      f.push_back(std::to_string(k.runs));
+      f.push_back(std::to_string(k.egressed));
+      f.push_back(num(static_cast<double>(k.egressed) / static_cast<double>(k.runs)));
+      f.push_back(num(w.lower));
+      f.push_back(num(w.upper));
+      for (long n : k.counts) f.push_back(std::to_string(n));
+      std::vector<double> t = k.times;
+      std::sort(t.begin(), t.end());
+      for (double p : {0.05, 0.5, 0.95}) f.push_back(num(quantile_sorted(t, p)));
+      append_record(out, f);
+    }
+    return out;
+  }
+
+  std::string log_text() const override {
+    return "egress-study: egress probability of " + std::to_string(combos_.size()) +
+           " combinations, " + std::to_string(replicates_) +
+           " samples each, with 95 % Wilson intervals: probability.csv\n";
+  }
+  std::string manifest_key() const override { return "probability"; }
+  ordered_json manifest_figures() const override {
+    ordered_json j;
+    j["combinations"] = combos_.size();
+    j["replicates"] = replicates_;
+    j["interval"] = "Wilson score, 95 %";
+    return j;
+  }
+
+ private:
+  struct Combo {
+    long index = 0, runs = 0, egressed = 0;
+    std::vector<std::string> levels;
+    OutcomeCounts counts{};
+    std::vector<double> times;
+  };
+  long replicates_;
+  std::vector<std::size_t> factors_;
+  std::vector<std::string> factor_names_;
+  std::size_t outcome_, time_;
+  std::vector<Combo> combos_;
+};
+
+// ---------------------------------------------------------------- Sobol' indices
+
+class SensitivityAnalysis final : public Analysis {
+ public:
+  SensitivityAnalysis(const ordered_json& spec, const std::vector<std::string>& header)
+      : factor_names_(spec.at("factor_columns").get<std::vector<std::string>>()),
+        k_(static_cast<long>(factor_names_.size())),
+        n_(spec.at("n").get<long>()),
+        output_(spec.at("output").get<std::string>()),
+        time_limit_s_(spec.value("time_limit_s", 0.0)),
+        resamples_(spec.at("bootstrap").get<int>()),
+        confidence_(spec.at("confidence").get<double>()),
+        seed_(spec.at("seed").get<std::uint64_t>()),
+        outcome_(column_index(header, "outcome")),
+        value_(output_ == "egressed" ? outcome_ : column_index(header, output_)),
+        time_(column_index(header, "egress_time_s")),
+        values_(static_cast<std::size_t>(n_ * (k_ + 2)), std::nan("")) {}
+
+  void add(const std::vector<std::string>& row) override {
+    const long id = run_id_of(row);
+    if (id < 0 || id >= n_ * (k_ + 2)) throw std::runtime_error("run id outside the design");
+    values_[static_cast<std::size_t>(id)] = output_value(row);
+  }
+
+  std::string file_name() const override { return "sensitivity.csv"; }
+
+  std::string csv() const override {
+    const SobolResult r = result();
+    std::string out;
+    append_record(out, {"factor", "S1", "S1_lo", "S1_hi", "ST", "ST_lo", "ST_hi"});
+    for (std::size_t i = 0; i < r.indices.size(); ++i) {
+      const SobolIndex& x = r.indices[i];
+      append_record(out, {factor_names_[i], num(x.first), num(x.first_lo), num(x.first_hi),
+                          num(x.total), num(x.total_lo), num(x.total_hi)});
+    }
+    return out;
+  }
+
+  std::string log_text() const override {
+    const SobolResult r = result();
+    std::string s = "egress-study: Sobol' indices of " + output_ + " (N = " +
+                    std::to_string(r.samples) + " of " + std::to_string(n_) + " base samples):\n";
+    char buf[200];
+    for (std::size_t i = 0; i < r.indices.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "  %-28s S1 %6.3f [%6.3f, %6.3f]  ST %6.3f [%6.3f, %6.3f]\n",
+                    factor_names_[i].c_str(), r.indices[i].first, r.indices[i].first_lo,
+                    r.indices[i].first_hi, r.indices[i].total, r.indices[i].total_lo,
+                    r.indices[i].total_hi);
+      s += buf;
+    }
+    return s;
+  }
+  std::string manifest_key() const override { return "sensitivity"; }
+  ordered_json manifest_figures() const override {
+    const SobolResult r = result();
+    ordered_json j;
+    j["output"] = output_;
+    j["n"] = n_;
+    j["base_samples_used"] = r.samples;
+    j["base_samples_dropped"] = n_ - r.samples;
+    j["variance"] = r.variance;
+    j["bootstrap"] = resamples_;
+    j["confidence"] = confidence_;
+    return j;
+  }
+
+ private:
+  /// The output of a row: egress indicator, egress time censored at the time limit, or a
+  /// summary number (NaN if the run has none: its base sample is dropped).
+  double output_value(const std::vector<std::string>& row) const {
+    const bool egressed = row.at(outcome_) == "egressed";
+    if (output_ == "egressed") return egressed ? 1.0 : 0.0;
+    double v = std::nan("");
+    if (output_ == "egress_time_s") {
+      if (!egressed) return time_limit_s_;
+      return to_number(row.at(time_), v) ? v : std::nan("");
+    }
+    return to_number(row.at(value_), v) ? v : std::nan("");
+  }
+
+  SobolResult result() const {
+    std::vector<double> fa, fb;
+    std::vector<std::vector<double>> fab(static_cast<std::size_t>(k_));
+    for (long j = 0; j < n_; ++j) {
+      const auto at = [&](long m) { return values_[static_cast<std::size_t>(j * (k_ + 2) + m)]; };
+      bool ok = true;
+      for (long m = 0; m < k_ + 2; ++m) ok = ok && !std::isnan(at(m));
+      if (!ok) continue;
+      fa.push_back(at(0));
+      fb.push_back(at(1));
+      for (long i = 0; i < k_; ++i) fab[static_cast<std::size_t>(i)].push_back(at(2 + i));
+    }
+    if (fa.size() < 2) {
+      SobolResult r;
+      r.samples = static_cast<long>(fa.size());
+      r.indices.assign(static_cast<std::size_t>(k_), SobolIndex{std::nan(""), std::nan(""), std::nan(""),
+                                                              std::nan(""), std::nan(""), std::nan("")});
+      return r;
+    }
+    return sobol_indices(fa, fb, fab, resamples_, confidence_, seed_);
+  }
+
+  std::vector<std::string> factor_names_;
+  long k_, n_;
+  std::string output_;
+  double time_limit_s_;
+  int resamples_;
+  double confidence_;
+  std::uint64_t seed_;
+  std::size_t outcome_, value_, time_;
+  std::vector<double> values_;
+};
+
+}  // namespace
+
+bool is_success(const std::vector<std::string>& success, const std::string& outcome) {
+  return std::find(success.begin(), success.end(), outcome) != success.end();
+}
+
+std::unique_ptr<Analysis> make_analysis(const ordered_json& spec,
+                                        const std::vector<std::string>& header) {
+  if (spec.is_null()) return nullptr;
+  try {
+    const std::string type = spec.at("type").get<std::string>();
+    if (type == "limit") return std::make_unique<LimitAnalysis>(spec, header);
+    if (type == "probability") return std::make_unique<ProbabilityAnalysis>(spec, header);
+    if (type == "sensitivity") return std::make_unique<SensitivityAnalysis>(spec, header);
+    throw std::runtime_error("unknown analysis type " + type);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("malformed analysis spec: ") + e.what());
+  }
+}
+
+}  // namespace egress::study

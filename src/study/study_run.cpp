@@ -1,0 +1,364 @@
+// The steps of one egress-study invocation (study_state.hpp): checks, validation, the journal
+// (new or resumed), the runs, summary.csv and the other outputs from the journal, the manifest.
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <system_error>
+
+#include "egress/study/batch.hpp"
+#include "egress/study/support.hpp"
+#include "egress/version.hpp"
+#include "study_state.hpp"
+
+namespace egress::study::detail {
+
+using nlohmann::ordered_json;
+
+namespace {
+
+const char* histories_name(Histories h) {
+  switch (h) {
+    case Histories::none: return "none";
+    case Histories::failed: return "failed";
+    case Histories::all: return "all";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::vector<MapSpec> map_specs(const Design& design) {
+  std::vector<MapSpec> specs;
+  for (std::size_t m = 0; m < design.maps.size(); ++m) {
+    const auto [a, b] = design.maps[m];
+    const MapOptions o = m < design.map_options.size() ? design.map_options[m] : MapOptions{};
+    const auto factor = [&](int j) -> const Factor& { return design.factors.at(static_cast<std::size_t>(j)); };
+    MapSpec s;
+    s.column_a = factor(a).column;
+    s.column_b = factor(b).column;
+    s.index_a = 1 + a;
+    s.index_b = 1 + b;
+    const int bins = o.bins > 0 ? o.bins : 4;
+    if (factor(a).continuous) s.bins_a = bins;
+    if (factor(b).continuous) s.bins_b = bins;
+    if (o.facet >= 0) {
+      s.facet_column = factor(o.facet).column;
+      s.facet_index = 1 + o.facet;
+    }
+    for (const auto& [j, levels] : o.where) s.where.push_back({factor(j).column, 1 + j, levels});
+    specs.push_back(s);
+  }
+  return specs;
+}
+
+StudyState::StudyState(const Design& d, const StudyOptions& o, std::ostream& l)
+    : design(d), options(o), log(l), t0_(std::chrono::steady_clock::now()), start_time_(utc_now()) {}
+
+void StudyState::prepare() {
+  shard_index = options.shard_index;
+  shard_count = options.shard_count;
+  const int K = shard_index, N = shard_count;
+  if (N < 1 || K < 1 || K > N) {
+    log << "egress-study: invalid shard " << K << "/" << N << ": need 1 <= K <= N\n";
+    throw StudyExit{kExitInvalid};
+  }
+  total = run_count(design);
+  slice = Slice(total, K, N);
+  const bool limit = design.kind == DesignKind::limit;
+  log << "egress-study: design '" << design.name << "' (" << design.file.generic_string()
+      << "): ";
+  if (limit) {
+    log << "limit search over " << design.factors.back().column << ", "
+        << combination_count(design) << " combinations, at most " << total
+        << " runs (a plain scan at the tolerance)";
+  } else {
+    log << total << " runs (" << kind_name(design.kind) << ")";
+  }
+  if (N > 1) {
+    log << "; shard " << K << "/" << N;
+    if (!limit) log << ": " << slice.size << " runs";
+  }
+  log << "\n";
+  if (total > options.max_runs && !options.force) {
+    log << "egress-study: refusing " << total << " runs, more than the limit of "
+        << options.max_runs << "; add --force to run them\n";
+    throw StudyExit{kExitInvalid};
+  }
+  threads = batch_threads(options.threads);
+  dir = !options.out.empty() ? options.out
+        : N == 1             ? fs::path("results") / design.name
+                             : fs::path("results") / design.name /
+                       ("shard_" + std::to_string(K) + "_of_" + std::to_string(N));
+  key = JournalKey{design.design_hash, expanded_hash(design), K, N};
+  header = summary_header(design);
+  columns = header;
+  columns.emplace_back("wall_time_s");
+  outcome_column = 1 + design.factors.size();
+  done.assign(static_cast<std::size_t>(limit ? total : slice.size), 0);
+}
+
+void StudyState::resume_from(const fs::path& path) {
+  std::uint64_t keep = 0;
+  {
+    JournalReader reader(path);
+    const std::string expected = journal_key_line(key);
+    if (reader.key_line() != expected) {
+      log << "egress-study: refusing to resume from " << path.string()
+          << ": it belongs to another study or shard\n";
+      for (const char* name : {"design_hash", "expanded_hash", "shard"}) {
+        const std::string was = key_value(reader.key_line(), name);
+        const std::string now = key_value(expected, name);
+        if (was != now) log << "  " << name << ": journal " << was << ", now " << now << "\n";
+      }
+      throw StudyExit{kExitInvalid};
+    }
+    if (reader.columns() != columns) {
+      log << "egress-study: refusing to resume from " << path.string()
+          << ": its columns differ from this design's\n";
+      throw StudyExit{kExitInvalid};
+    }
+    std::vector<std::string> f;
+    while (reader.next(f)) {
+      long id = -1;
+      const long pos = parse_long(f[0], id) ? position(id) : -1;
+      if (pos < 0) {
+        log << "egress-study: refusing to resume: " << path.string() << " has run id '" << f[0]
+            << "', not one of this shard\n";
+        throw StudyExit{kExitInvalid};
+      }
+      if (done[static_cast<std::size_t>(pos)]) continue;
+      f.pop_back();  // wall time
+      record(f);
+      ++resumed;
+    }
+    if (reader.torn()) log << "egress-study: dropping a torn last record of the journal\n";
+    keep = reader.complete_end();
+  }
+  journal = std::make_unique<JournalWriter>(path, keep);
+  log << "egress-study: resuming: " << resumed << " runs already done\n";
+  // The previous invocations' record, for the manifest.
+  std::ifstream in(dir / "manifest.json", std::ios::binary);
+  if (in) {
+    try {
+      const ordered_json m = ordered_json::parse(in);
+      if (m.contains("invocations")) previous_invocations = m["invocations"];
+    } catch (const std::exception&) {
+      log << "egress-study: the previous manifest.json is unreadable; its invocations are lost\n";
+    }
+  }
+}
+
+void StudyState::open_journal() {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    log << "egress-study: cannot create " << dir.string() << ": " << ec.message() << "\n";
+    throw StudyExit{kExitInternal};
+  }
+  journal_path = dir / "journal.csv";
+  try {
+    if (options.resume && fs::exists(journal_path)) {
+      resume_from(journal_path);
+      return;
+    }
+    if (options.resume) {
+      log << "egress-study: no journal in " << dir_text(dir) << ": starting from the first run\n";
+    } else if (fs::exists(journal_path)) {
+      log << "egress-study: starting over in " << dir_text(dir)
+          << " (the previous journal is replaced; --resume continues it)\n";
+    }
+    for (const char* stale : {"summary.csv", "summary.partial.csv", "timings.csv",
+                              "timings.partial.csv", "manifest.json", "limits.csv",
+                              "probability.csv", "sensitivity.csv"}) {
+      remove_quietly(dir / stale);
+    }
+    journal = std::make_unique<JournalWriter>(journal_path, key, columns);
+  } catch (const StudyExit&) {
+    throw;
+  } catch (const std::exception& e) {
+    log << "egress-study: " << e.what() << "\n";
+    throw StudyExit{options.resume ? kExitInvalid : kExitInternal};
+  }
+}
+
+void StudyState::rows_from_journal(RowSink& sink) {
+  JournalReader reader(journal_path);
+  std::map<long, std::vector<std::string>> pending;  // out-of-order records, by position
+  long next = 0;                                     // position of the next row to write
+  const auto emit = [&](std::vector<std::string>& f) {
+    const std::string wall = f.back();
+    f.pop_back();
+    sink.add(f, wall);
+  };
+  std::vector<std::string> f;
+  while (reader.next(f)) {
+    long id = -1;
+    const long pos = parse_long(f[0], id) ? position(id) : -1;
+    if (pos < 0) throw std::runtime_error("journal run id '" + f[0] + "' not in this shard");
+    if (pos < next || pending.count(pos) > 0) continue;  // a run journalled twice
+    pending.emplace(pos, std::move(f));
+    f = {};
+    while (!pending.empty() && pending.begin()->first == next) {
+      emit(pending.begin()->second);
+      pending.erase(pending.begin());
+      ++next;
+    }
+  }
+  for (auto& [pos, fields] : pending) emit(fields);  // after a gap: in order
+}
+
+std::vector<std::string> StudyState::write_outputs(bool complete,
+                                                   std::vector<std::string>& analysis_files,
+                                                   ordered_json& figures) {
+  const bool sampled = design.kind == DesignKind::lhs || design.kind == DesignKind::sobol ||
+                       design.kind == DesignKind::sensitivity;
+  std::vector<MapSpec> specs = map_specs(design);
+  const bool final_outputs = complete && shard_count == 1;
+  std::vector<std::unique_ptr<Analysis>> analyses;
+  if (final_outputs) {
+    if (auto a = make_analysis(analysis_spec(design), header)) analyses.push_back(std::move(a));
+  }
+  std::vector<std::string> map_files;
+  RowSink sink(dir, header, final_outputs ? specs : std::vector<MapSpec>{}, complete,
+               std::move(analyses));
+  rows_from_journal(sink);
+  sink.commit();
+  row_counts = sink.counts();
+  row_total = sink.rows();
+  if (complete) {
+    remove_quietly(dir / "summary.partial.csv");
+    remove_quietly(dir / "timings.partial.csv");
+  } else {
+    remove_quietly(dir / "summary.csv");
+    remove_quietly(dir / "timings.csv");
+  }
+  if (final_outputs) {
+    map_files = write_maps(dir, sink.maps(), log);
+    analysis_files = write_analyses(dir, sink.analyses(), figures, log);
+  } else if (complete && (!specs.empty() || !analysis_spec(design).is_null())) {
+    log << "egress-study: go/no-go maps are written by egress-study merge for a sharded study\n";
+  }
+  (void)sampled;
+  return map_files;
+}
+
+void StudyState::write_manifest(bool complete, const std::vector<std::string>& map_files,
+                                const std::vector<std::string>& analysis_files,
+                                const ordered_json& figures) {
+  ordered_json m;
+  m["tool"] = "egress-study";
+  m["version"] = kVersion;
+  m["git_commit"] = kGitCommit;
+  m["design_name"] = design.name;
+  m["design_file"] = design.file.generic_string();
+  m["design_kind"] = kind_name(design.kind);
+  m["design_hash"] = key.design_hash;
+  m["expanded_hash"] = key.expanded_hash;
+  if (design.kind != DesignKind::full_factorial && design.kind != DesignKind::list &&
+      design.kind != DesignKind::limit) {
+    m["seed"] = design.seed;
+  }
+  m["design_runs"] = total;
+  m["shard"] = {{"index", shard_index}, {"count", shard_count}};
+  m["threads"] = threads;
+  m["histories"] = histories_name(options.histories);
+  m["start_time_utc"] = start_time_;
+  m["end_time_utc"] = utc_now();
+  m["wall_time_s"] = std::round(seconds_since(t0_) * 1e3) / 1e3;
+  m["runs_total"] = design.kind == DesignKind::limit ? row_total : slice.size;
+  m["runs_done"] = resumed + session_done;
+  m["runs_resumed"] = resumed;
+  m["complete"] = complete;
+  m["counts_by_outcome"] = counts_json(row_counts);
+  m["factor_columns"] = ordered_json::array();
+  for (std::size_t i = 0; i < design.factors.size(); ++i) m["factor_columns"].push_back(header[1 + i]);
+  m["maps"] = ordered_json::array();
+  for (const MapSpec& s : map_specs(design)) m["maps"].push_back(s.to_json());
+  m["map_files"] = map_files;
+  if (const ordered_json a = analysis_spec(design); !a.is_null()) m["analysis"] = a;
+  if (!analysis_files.empty()) m["analysis_files"] = analysis_files;
+  for (const auto& [k, v] : figures.items()) m[k] = v;
+  if (history_failures > 0) m["history_write_failures"] = history_failures;
+  ordered_json inv = previous_invocations;
+  inv.push_back({{"start_time_utc", start_time_},
+                 {"end_time_utc", m["end_time_utc"]},
+                 {"wall_time_s", m["wall_time_s"]},
+                 {"runs", session_done},
+                 {"threads", threads}});
+  m["invocations"] = inv;
+  double cost = 0.0;
+  for (const auto& i : inv) cost += i.value("wall_time_s", 0.0);
+  m["wall_time_s_all_invocations"] = std::round(cost * 1e3) / 1e3;
+  write_atomically(dir / "manifest.json", m.dump(2) + "\n");
+}
+
+int StudyState::run() {
+  prepare();
+  const bool limit = design.kind == DesignKind::limit;
+  // 1. Validate every run of the shard before running any (a limit search: its scan).
+  if (!validate(limit ? limit_round(true) : pending_ids())) return kExitInvalid;
+  if (stop_requested()) {
+    log << "egress-study: interrupted before the first run\n";
+    return kExitInterrupted;
+  }
+  // 2. The journal: continue it (--resume) or start a new one.
+  open_journal();
+  // 3. Run the remaining runs of the shard.
+  const Progress::Mode mode = options.quiet ? Progress::Mode::quiet
+                              : (&log == &std::cerr && isatty(2) == 1) ? Progress::Mode::live
+                                                                       : Progress::Mode::periodic;
+  bool complete = false;
+  if (limit) {
+    log << "egress-study: running the limit search on " << threads
+        << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
+    progress = std::make_unique<Progress>(log, mode, resumed, resumed);
+    complete = run_limit_search();
+  } else {
+    const std::vector<long> ids = pending_ids();
+    log << "egress-study: running " << ids.size() << " runs on " << threads
+        << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
+    progress = std::make_unique<Progress>(log, mode, slice.size, resumed);
+    run_ids(ids);
+    complete = resumed + session_done == slice.size;
+  }
+  journal.reset();
+  progress->finish(counts);
+  // 4. summary.csv (or summary.partial.csv), maps and analyses from the journal.
+  std::vector<std::string> map_files, analysis_files;
+  ordered_json figures = ordered_json::object();
+  try {
+    map_files = write_outputs(complete, analysis_files, figures);
+    write_manifest(complete, map_files, analysis_files, figures);
+  } catch (const std::exception& e) {
+    log << "egress-study: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  return finish(complete, map_files);
+}
+
+int StudyState::finish(bool complete, const std::vector<std::string>& map_files) {
+  if (!journal_error.empty()) {
+    log << "egress-study: the journal could not be written: " << journal_error << "\n";
+    return kExitInternal;
+  }
+  const long done_count = resumed + session_done;
+  if (!complete) {
+    log << "egress-study: interrupted: " << done_count << " runs done"
+        << (design.kind == DesignKind::limit ? "" : " of " + std::to_string(slice.size))
+        << " (kept in " << journal_path.generic_string() << "); continue with --resume\n";
+    log << "egress-study: partial results in " << dir_text(dir) << "summary.partial.csv\n";
+    return kExitInterrupted;
+  }
+  if (history_failures > 0) {
+    log << "egress-study: per-run outputs of " << history_failures << " runs could not be written\n";
+  }
+  log << "egress-study: " << row_total << " runs: " << format_counts(row_counts) << "\n";
+  log << "Results: " << dir_text(dir) << " (summary.csv, manifest.json"
+      << (map_files.empty() ? "" : ", maps/") << ")\n";
+  log << "Report: egress-report " << dir_text(dir) << "\n";
+  return history_failures > 0 ? kExitInternal : kExitOk;
+}
+
+}  // namespace egress::study::detail

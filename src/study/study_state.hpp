@@ -1,0 +1,98 @@
+// Internal to the study library: the state of one egress-study invocation, shared by the study
+// loop (runner.cpp, study_run.cpp) and the limit search's rounds (limit.cpp).
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "egress/study/design.hpp"
+#include "egress/study/journal.hpp"
+#include "egress/study/progress.hpp"
+#include "egress/study/runner.hpp"
+#include "rows.hpp"
+
+namespace egress::study::detail {
+
+/// One finished run: the summary.csv fields and the wall time.
+struct Row {
+  std::vector<std::string> fields;
+  double wall_time_s = 0.0;
+  std::string history_error;  ///< per-run outputs could not be written (the row stands)
+};
+
+/// Expands, validates and simulates one run: its summary.csv fields. Throws what the run
+/// throws (the batch runner turns it into error_row).
+Row execute_run(const Design& design, long run_id, Histories histories, const fs::path& dir);
+/// The row of a run that threw: outcome numerical_failure, empty results, the message.
+Row error_row(const Design& design, long run_id, const std::string& message);
+
+/// The design's map pairs as column specs (positions in a summary row; quantile bins on the
+/// axes of continuous sampled factors).
+std::vector<MapSpec> map_specs(const Design& design);
+
+/// run_study's early return with an exit code (after its message is logged).
+struct StudyExit {
+  int code;
+};
+
+class StudyState {
+ public:
+  StudyState(const Design& d, const StudyOptions& o, std::ostream& l);
+  int run();
+
+  // Used by the limit search.
+  bool validate(const std::vector<long>& ids);
+  void run_ids(const std::vector<long>& ids);
+  /// Runs the rounds of a limit search over the shard's combinations; true if it finished.
+  bool run_limit_search();
+
+ private:
+  void prepare();
+  void open_journal();
+  void resume_from(const fs::path& journal_path);
+  void record(const std::vector<std::string>& fields);
+  std::vector<long> pending_ids() const;
+  long position(long run_id) const;
+  void rows_from_journal(RowSink& sink);
+  std::vector<std::string> write_outputs(bool complete, std::vector<std::string>& analysis_files,
+                                         nlohmann::ordered_json& figures);
+  void write_manifest(bool complete, const std::vector<std::string>& map_files,
+                      const std::vector<std::string>& analysis_files,
+                      const nlohmann::ordered_json& figures);
+  std::vector<long> limit_round(bool first) const;
+  int finish(bool complete, const std::vector<std::string>& map_files);
+
+ public:
+  const Design& design;
+  const StudyOptions& options;
+  std::ostream& log;
+
+ private:
+  std::chrono::steady_clock::time_point t0_;
+  std::string start_time_;
+  int shard_index = 1, shard_count = 1;
+  long total = 0;
+  Slice slice{0, 1, 1};
+  int threads = 1;
+  fs::path dir, journal_path;
+  JournalKey key;
+  std::vector<std::string> header, columns;
+  std::size_t outcome_column = 0;
+  std::vector<char> done;          ///< by position (a limit search: by run id)
+  std::map<long, bool> success;    ///< a limit search: run id -> success
+  long resumed = 0, session_done = 0, history_failures = 0;
+  OutcomeCounts counts{}, row_counts{};
+  std::unique_ptr<JournalWriter> journal;
+  std::unique_ptr<Progress> progress;
+  std::string journal_error;
+  nlohmann::ordered_json previous_invocations = nlohmann::ordered_json::array();
+  long row_total = 0;
+};
+
+}  // namespace egress::study::detail
