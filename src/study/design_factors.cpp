@@ -95,7 +95,7 @@ void Loader::check_factor_path(io::ObjectReader& r, const Factor& f, std::size_t
 }
 
 void Loader::read_levels(io::ObjectReader& r, Factor& f, io::Problems& problems) {
-  const char* keys[] = {"values", "range", "linspace", "bounds"};
+  const char* keys[] = {"values", "range", "linspace", "bounds", "distribution"};
   std::vector<std::string> present;
   for (const char* k : keys) {
     if (r.find(k) != nullptr) present.emplace_back(k);
@@ -109,12 +109,17 @@ void Loader::read_levels(io::ObjectReader& r, Factor& f, io::Problems& problems)
     }
     return;
   }
-  const bool sampled = kind == DesignKind::lhs || kind == DesignKind::sobol;
-  const std::string choices = sampled ? R"("bounds", "values", "range" or "linspace")"
-                                      : R"("values", "range" or "linspace")";
+  const bool sampled = kind == DesignKind::lhs || kind == DesignKind::sobol ||
+                       kind == DesignKind::uncertain || kind == DesignKind::sensitivity;
+  const std::string choices =
+      kind == DesignKind::sensitivity ? R"("distribution" or "bounds")"
+      : sampled ? R"("values", "range", "linspace", "bounds" or "distribution")"
+                : R"("values", "range" or "linspace")";
   if (present.empty()) {
     r.problem_here("needs exactly one of " + choices +
-                   (sampled ? " (lhs and sobol factors need \"bounds\": [lower, upper])" : ""));
+                   (kind == DesignKind::lhs || kind == DesignKind::sobol
+                        ? " (lhs and sobol factors need \"bounds\": [lower, upper])"
+                        : ""));
     return;
   }
   if (present.size() > 1) {
@@ -125,12 +130,22 @@ void Loader::read_levels(io::ObjectReader& r, Factor& f, io::Problems& problems)
   const std::string& k = present[0];
   const json& v = *r.find(k);
   const std::string vp = r.pointer_to(k);
+  const bool uncertain_key = k == "bounds" || k == "distribution";
+  if (uncertain_key && !sampled) {
+    r.problem(k, k + " are for lhs, sobol, uncertain and sensitivity designs; use \"range\" or "
+                     "\"linspace\"" +
+                     (kind == DesignKind::limit ? " (the limit factor is /design/factor)" : ""));
+    return;
+  }
+  if (!uncertain_key && kind == DesignKind::sensitivity) {
+    r.problem(k, "a sensitivity design's factors are uncertain: give \"distribution\" or "
+                 "\"bounds\" instead of \"" + k + "\"");
+    return;
+  }
   if (k == "bounds") {
-    if (!sampled) {
-      r.problem(k, R"(bounds are for lhs and sobol designs; use "range" or "linspace")");
-      return;
-    }
     read_bounds(v, vp, f, problems);
+  } else if (k == "distribution") {
+    read_distribution(v, vp, f, problems);
   } else if (k == "values") {
     read_values(v, vp, f, problems);
   } else if (k == "range") {
@@ -138,6 +153,134 @@ void Loader::read_levels(io::ObjectReader& r, Factor& f, io::Problems& problems)
   } else {
     read_linspace(v, vp, f, problems);
   }
+}
+
+void Loader::read_distribution(const json& v, const std::string& vp, Factor& f,
+                               io::Problems& problems) {
+  io::ObjectReader r(v, vp, problems);
+  if (!r.is_object()) return;
+  Distribution d;
+  const std::optional<std::string> type = r.string("type");
+  if (!type) return;
+  if (*type == "uniform") {
+    d.type = Distribution::Type::uniform;
+    const std::optional<double> lo = r.number("lower"), hi = r.number("upper");
+    if (!lo || !hi) return;
+    d.lower = *lo;
+    d.upper = *hi;
+  } else if (*type == "normal" || *type == "lognormal") {
+    d.type = *type == "normal" ? Distribution::Type::normal : Distribution::Type::lognormal;
+    const std::optional<double> mean = r.number("mean");
+    if (!mean) return;
+    d.mean = *mean;
+    const bool has_sd = r.find("sd") != nullptr, has_cv = r.find("cv") != nullptr;
+    if (has_sd == has_cv) {
+      r.problem_here(R"(needs exactly one of "sd" (standard deviation) or "cv" (coefficient of variation, sd / |mean|))");
+      return;
+    }
+    if (has_sd) {
+      d.sd = r.number("sd", io::Range::gt(0.0)).value_or(0.0);
+    } else {
+      d.sd = r.number("cv", io::Range::gt(0.0)).value_or(0.0) * std::fabs(d.mean);
+    }
+    if (!(d.sd > 0.0)) {
+      if (has_cv && d.mean == 0.0) r.problem("cv", "a coefficient of variation needs mean != 0");
+      return;
+    }
+    if (const json* t = r.find("truncate")) {
+      const std::string tp = r.pointer_to("truncate");
+      if (!t->is_array() || t->size() != 2) {
+        problems.add(tp, t, "must be [lower, upper]");
+        return;
+      }
+      const std::optional<double> lo = io::read_number((*t)[0], io::child_pointer(tp, 0), problems);
+      const std::optional<double> hi = io::read_number((*t)[1], io::child_pointer(tp, 1), problems);
+      if (!lo || !hi) return;
+      d.truncated = true;
+      d.lower = *lo;
+      d.upper = *hi;
+    }
+  } else {
+    r.problem("type", R"(must be "uniform", "normal" or "lognormal")" +
+                          io::did_you_mean(*type, {"uniform", "normal", "lognormal"}));
+    return;
+  }
+  if (const std::string rule = d.check(); !rule.empty()) {
+    problems.add(vp, &v, "invalid " + std::string(Distribution::type_name(d.type)) +
+                             " distribution: " + rule);
+    return;
+  }
+  f.continuous = true;
+  f.uncertain = true;
+  f.distribution = d;
+  f.lower = d.quantile(0.0);
+  f.upper = d.quantile(1.0 - 1e-16);
+}
+
+void Loader::read_limit_factor(const json& node) {
+  io::Problems local;
+  Factor f;
+  io::ObjectReader r(node, "/design/factor", local);
+  if (r.is_object()) {
+    std::string path_text;
+    if (std::optional<std::string> path = r.string("path")) {
+      path_text = *path;
+      std::string error;
+      if (std::optional<std::string> pointer = to_pointer(*path, error)) {
+        f.pointer = *pointer;
+        if (std::optional<std::vector<std::string>> tokens = io::pointer_tokens(f.pointer, error)) {
+          for (std::size_t k = 0; k < design_.factors.size(); ++k) {
+            if (design_.factors[k].pointer == f.pointer) {
+              r.problem("path", "is also ordinary factor " + std::to_string(k) +
+                                    ": the limit factor varies on its own; remove it from \"factors\"");
+            }
+          }
+          bool key_missing = false;
+          if (base_ok_) {
+            if (const std::string reason = check_path(design_.base.doc, *tokens, key_missing); !reason.empty()) {
+              r.problem("path", reason);
+            }
+          }
+        }
+      } else {
+        r.problem("path", error);
+      }
+    }
+    f.column = r.string_or("name", f.pointer);
+    for (const Factor& o : design_.factors) {
+      if (o.column == f.column) r.problem("name", "same column \"" + f.column + "\" as an ordinary factor");
+    }
+    const std::optional<double> from = r.number("from"), to = r.number("to");
+    LimitSpec& l = design_.limit;
+    if (from && to) {
+      if (!(*from < *to)) {
+        r.problem("to", "must be > from (" + io::format_double(*from) + ")");
+      } else if (l.tolerance > 0.0) {
+        l.from = *from;
+        l.to = *to;
+        const double spacing = (*to - *from) / static_cast<double>(l.scan_count - 1);
+        l.bisections = std::max(0, static_cast<int>(std::ceil(std::log2(spacing / l.tolerance) - 1e-12)));
+        if (l.bisections > 40) {
+          problems_.add("/design/tolerance", "", "is below 2^-40 of the scan spacing: too fine");
+        } else {
+          l.grid_points = static_cast<long>(l.scan_count - 1) * (long{1} << l.bisections) + 1;
+        }
+        f.continuous = true;
+        f.lower = *from;
+        f.upper = *to;
+      }
+    }
+    r.finish();
+    (void)path_text;
+  }
+  const std::string who = "limit factor" + (f.pointer.empty() ? "" : " (" + f.pointer + ")");
+  for (const io::DocProblem& p : local.items()) problems_.add(p.pointer, p.value, who + ": " + p.rule);
+  if (!local.empty()) factors_ok_ = false;
+  design_.factors.push_back(std::move(f));
+  drafts_.emplace_back();
+  drafts_.back().path_ok = local.empty();
+  drafts_.back().ok = local.empty();
+  drafts_.back().path_text = design_.factors.back().pointer;
 }
 
 void Loader::read_bounds(const json& v, const std::string& vp, Factor& f, io::Problems& problems) {

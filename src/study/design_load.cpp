@@ -10,6 +10,7 @@
 
 #include "egress/io/number.hpp"
 #include "egress/study/csv.hpp"
+#include "egress/study/progress.hpp"
 #include "egress/study/sampling.hpp"
 
 namespace egress::study {
@@ -28,6 +29,86 @@ std::vector<std::string> keys_of(const json& object) {
 }
 
 }  // namespace
+
+/// Tracks the JSON Pointer of the value being parsed, to name the place of a number out of the
+/// range of a double (nlohmann reports it without a position).
+class PathSax : public nlohmann::json_sax<json> {
+ public:
+  std::string where;  ///< pointer of the offending value, after parse_error
+  std::string token;
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override {
+    push();
+    frames_.push_back({false, 0, ""});
+    return true;
+  }
+  bool key(string_t& k) override {
+    frames_.back().key = k;
+    return true;
+  }
+  bool end_object() override { return pop(); }
+  bool start_array(std::size_t) override {
+    push();
+    frames_.push_back({true, 0, ""});
+    return true;
+  }
+  bool end_array() override { return pop(); }
+  bool parse_error(std::size_t, const std::string& last, const nlohmann::detail::exception&) override {
+    where = path(true);
+    token = last;
+    return false;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t index;
+    std::string key;
+  };
+  std::string path(bool pending) const {
+    std::string p;
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const Frame& f = frames_[i];
+      const bool last = i + 1 == frames_.size();
+      if (f.array) {
+        const std::size_t index = last && pending ? f.index : (f.index == 0 ? 0 : f.index - 1);
+        p = io::child_pointer(p, index);
+      } else {
+        p = io::child_pointer(p, f.key);
+      }
+    }
+    return p;
+  }
+  bool value() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+  void push() { value(); }
+  bool pop() {
+    frames_.pop_back();
+    return true;
+  }
+  std::vector<Frame> frames_;
+};
+
+json read_design_json(const fs::path& file, const std::string& label) {
+  try {
+    return io::read_json_file(file, label);
+  } catch (const nlohmann::json::out_of_range&) {
+    const std::string text = read_file_bytes(file);
+    PathSax sax;
+    (void)json::sax_parse(text, &sax);
+    throw io::InputError({{label, sax.where, sax.token,
+                           "a number out of the range of a double (about 1.8e308)"}});
+  }
+}
 
 // ---------------------------------------------------------------- pointers
 
@@ -107,15 +188,6 @@ bool may_hold_reference(const std::vector<std::string>& t) {
   return t.size() <= 3 || (t.size() == 4 && t[3] == "soil");
 }
 
-/// A CSV cell: a JSON number if the whole cell is one, else the string.
-json csv_value(const std::string& cell) {
-  if (!cell.empty() && (cell.front() == '-' || (cell.front() >= '0' && cell.front() <= '9')) &&
-      !std::isspace(static_cast<unsigned char>(cell.back()))) {
-    json v = json::parse(cell, nullptr, /*allow_exceptions=*/false);
-    if (!v.is_discarded() && v.is_number()) return v;
-  }
-  return cell;
-}
 
 /// `doc` is the design; its problems are reported against file_ at prefix + their pointer.
 Design Loader::load(const json& doc, std::string hash, const std::string& prefix) {
@@ -147,6 +219,7 @@ void Loader::read_top(io::ObjectReader& top) {
   if (const json* base = top.require("base")) read_base(*base);
   if (const json* kind = top.find("design")) read_kind(*kind);
   if (const json* factors = top.array("factors", 1)) read_factors(*factors);
+  if (design_.kind == DesignKind::limit && !limit_node_.is_null()) read_limit_factor(limit_node_);
   // Rows, zip groups and maps name factors: read them whenever there are factors, so that
   // their problems are reported with the factors' own.
   const bool have_factors = !design_.factors.empty();
@@ -157,16 +230,26 @@ void Loader::read_top(io::ObjectReader& top) {
   const json* zip = top.find("zip");
   if (zip != nullptr && have_factors) read_zip(*zip);
   if (const json* maps = top.find("maps"); maps && have_factors) read_maps(*maps);
-  if (have_factors && factors_ok_ && problems_.empty() && external_.empty()) {
-    check_counts();
-    check_missing_keys();
-  }
+  if (have_factors && factors_ok_ && problems_.empty() && external_.empty()) check_counts();
+  // Every factor whose path is otherwise sound is checked, so that all bad paths show at once.
+  if (have_factors && base_ok_) check_missing_keys();
 }
 
 void Loader::read_base(const json& base) {
   try {
     if (base.is_string()) {
-      design_.base = io::resolve_run_file(dir_ / base.get<std::string>());
+      const fs::path path = dir_ / base.get<std::string>();
+      std::error_code ec;
+      if (!fs::exists(path, ec)) {
+        problems_.add("/base", &base,
+                      "file not found: " + file_label(path) + " (relative to the design file's folder)");
+        return;
+      }
+      if (fs::equivalent(path, file_, ec)) {
+        problems_.add("/base", &base, "names the design file itself (a circular reference)");
+        return;
+      }
+      design_.base = io::resolve_run_file(path);
     } else if (base.is_object()) {
       design_.base = io::resolve_run_document(base, file_);
     } else {
@@ -189,7 +272,7 @@ void Loader::read_kind(const json& kind) {
   if (kind.is_string()) {
     const std::string k = kind.get<std::string>();
     if (k == "full_factorial") return;
-    if (k == "list" || k == "lhs" || k == "sobol") {
+    if (k != "full_factorial" && std::find(kKinds.begin(), kKinds.end(), k) != kKinds.end()) {
       problems_.add("/design", &kind,
                     "a " + k + R"( design is an object: {"type": ")" + k + "\", ...}");
     } else {
@@ -225,289 +308,85 @@ void Loader::read_kind(const json& kind) {
         static_cast<long>(r.integer("n", io::IntRange::closed(1, max_n)).value_or(0));
     design_.seed = static_cast<std::uint64_t>(
         r.integer_or("seed", 0, io::IntRange::closed(0, std::numeric_limits<long long>::max())));
+  } else if (t == "uncertain") {
+    design_.kind = DesignKind::uncertain;
+    design_.replicates = static_cast<long>(
+        r.integer("replicates", io::IntRange::closed(1, kSobolMaxIndex - 1)).value_or(0));
+    const std::string sampling = r.string_or("sampling", "sobol");
+    if (sampling != "sobol" && sampling != "lhs") r.problem("sampling", R"(must be "sobol" or "lhs")");
+    design_.sample_lhs = sampling == "lhs";
+    design_.seed = static_cast<std::uint64_t>(
+        r.integer_or("seed", 1, io::IntRange::closed(0, std::numeric_limits<long long>::max())));
+  } else if (t == "sensitivity") {
+    read_sensitivity_kind(r);
+  } else if (t == "limit") {
+    read_limit_kind(r);
   } else {
-    std::string rule = R"(must be one of "full_factorial", "list", "lhs", "sobol")";
+    std::string rule =
+        R"(must be one of "full_factorial", "list", "lhs", "sobol", "uncertain", "sensitivity", "limit")";
     if (type->is_string()) rule += io::did_you_mean(t, kKinds);
     problems_.add("/design/type", type, rule);
     kind_ok_ = false;
   }
 }
 
-void Loader::read_list(const json& design) {
-  const json* rows = design.contains("rows") ? &design["rows"] : nullptr;
-  const json* csv = design.contains("csv") ? &design["csv"] : nullptr;
-  if ((rows == nullptr) == (csv == nullptr)) {
-    problems_.add("/design", "", R"(a list design needs exactly one of "rows" or "csv")");
-    return;
+void Loader::read_sensitivity_kind(io::ObjectReader& r) {
+  design_.kind = DesignKind::sensitivity;
+  design_.samples = static_cast<long>(r.integer("n", io::IntRange::closed(2, 1L << 31)).value_or(0));
+  design_.seed = static_cast<std::uint64_t>(
+      r.integer_or("seed", 1, io::IntRange::closed(0, std::numeric_limits<long long>::max())));
+  static const std::vector<std::string> outputs = {"egressed", "egress_time_s", "final_x_m", "max_slip"};
+  SensitivitySpec& s = design_.sensitivity;
+  s.output = r.string_or("output", "egressed");
+  if (std::find(outputs.begin(), outputs.end(), s.output) == outputs.end()) {
+    r.problem("output", R"(must be one of "egressed", "egress_time_s", "final_x_m", "max_slip")" +
+                            io::did_you_mean(s.output, outputs));
   }
-  if (rows != nullptr) {
-    read_rows(*rows);
-  } else if (!csv->is_string()) {
-    problems_.add("/design/csv", csv, "must be a CSV file path (relative to the design file)");
-  } else {
-    read_csv(dir_ / csv->get<std::string>());
-  }
+  s.bootstrap = static_cast<int>(r.integer_or("bootstrap", 1000, io::IntRange::closed(0, 100000)));
+  s.confidence = r.number_or("confidence", 0.95, io::Range::open(0.0, 1.0));
 }
 
-void Loader::read_rows(const json& rows) {
-  const std::size_t n = design_.factors.size();
-  if (!rows.is_array() || rows.empty()) {
-    problems_.add("/design/rows", &rows, "must be a non-empty array of rows");
-    return;
-  }
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    const std::string rp = io::child_pointer("/design/rows", r);
-    const json& row = rows[r];
-    if (!row.is_array() || row.size() != n) {
-      problems_.add(rp, &row,
-                    "must be an array of " + std::to_string(n) +
-                        " values, one per factor in the order of \"factors\"");
-      continue;
-    }
-    std::vector<json> values;
-    for (std::size_t j = 0; j < n; ++j) {
-      io::Problems local;
-      path_ok_ = drafts_[j].path_ok;
-      values.push_back(
-          inline_level(design_.factors[j].pointer, row[j], io::child_pointer(rp, j), local));
-      for (const io::DocProblem& p : local.items()) {
-        problems_.add(
-            p.pointer, p.value,
-            "factor " + std::to_string(j) + " (" + drafts_[j].path_text + "): " + p.rule);
-      }
-    }
-    design_.rows.push_back(std::move(values));
-  }
-}
-
-void Loader::read_csv(const fs::path& path) {
-  const std::string label = file_label(path);
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    problems_.add("/design/csv", value_text_of(path), "file not found: " + label);
-    return;
-  }
-  struct CsvRecord {
-    std::size_t line = 0;
-    std::vector<std::string> fields;
-  };
-  std::vector<CsvRecord> records;
-  std::string error;
-  {
-    std::istringstream in(read_file_bytes(path));
-    CsvReader reader(in, 0, CsvReader::Mode::strict);
-    try {
-      for (CsvRecord r; reader.next(r.fields); r = {}) {
-        r.line = reader.line();
-        records.push_back(std::move(r));
-      }
-    } catch (const CsvError& e) {
-      error = e.what();
-    }
-  }
-  bool ok = true;
-  auto fail = [&](std::string rule) {
-    external_.push_back({label, "", "", std::move(rule)});
-    ok = false;
-  };
-  if (!error.empty()) {
-    fail("malformed CSV at " + error);
-    return;
-  }
-  if (records.size() < 2) {
-    fail("needs a header row of factor names or paths and at least one row of values");
-    return;
-  }
-  // Header: each column names a factor (its name, its path or its pointer), each factor once.
-  const std::size_t n = design_.factors.size();
-  std::vector<int> factor_of(records[0].fields.size(), -1);
-  std::vector<int> column_of(n, -1);
-  for (std::size_t c = 0; c < records[0].fields.size(); ++c) {
-    const std::string& h = records[0].fields[c];
-    const int j = find_factor(h);
-    if (j < 0) {
-      fail("line 1, column " + std::to_string(c + 1) + ": \"" + h + "\" is not a factor" +
-           factor_hint(h));
-    } else if (column_of[j] >= 0) {
-      fail("line 1, column " + std::to_string(c + 1) + ": factor " + std::to_string(j) +
-           " is already column " + std::to_string(column_of[j] + 1));
+void Loader::read_limit_kind(io::ObjectReader& r) {
+  design_.kind = DesignKind::limit;
+  LimitSpec& l = design_.limit;
+  if (const json* f = r.require("factor")) limit_node_ = *f;
+  l.scan_count = static_cast<int>(r.integer_or("scan_count", 8, io::IntRange::closed(2, 10000)));
+  l.tolerance = r.number("tolerance", io::Range::gt(0.0)).value_or(0.0);
+  if (const json* success = r.find("success")) {
+    l.success.clear();
+    if (!success->is_array() || success->empty()) {
+      r.problem("success", "must be a non-empty array of outcome names");
     } else {
-      factor_of[c] = j;
-      column_of[j] = static_cast<int>(c);
-    }
-  }
-  for (std::size_t j = 0; j < n; ++j) {
-    if (column_of[j] < 0) {
-      fail("line 1: no column for factor " + std::to_string(j) + " (" +
-           design_.factors[j].column + ")");
-    }
-  }
-  if (!ok) return;
-  for (std::size_t r = 1; r < records.size(); ++r) {
-    const CsvRecord& rec = records[r];
-    const std::string at = "line " + std::to_string(rec.line);
-    if (rec.fields.size() != factor_of.size()) {
-      fail(at + ": " + std::to_string(rec.fields.size()) + " fields, the header has " +
-           std::to_string(factor_of.size()));
-      continue;
-    }
-    std::vector<json> values(n);
-    for (std::size_t j = 0; j < n; ++j) {
-      const std::string& cell = rec.fields[column_of[j]];
-      const std::string where = at + ", column " + std::to_string(column_of[j] + 1);
-      if (cell.empty()) {
-        fail(where + ": empty cell for factor " + std::to_string(j));
-        continue;
-      }
-      io::Problems local;
-      path_ok_ = drafts_[j].path_ok;
-      values[j] = inline_level(design_.factors[j].pointer, csv_value(cell), "", local);
-      for (const io::DocProblem& p : local.items()) fail(where + ": " + p.rule);
-    }
-    design_.rows.push_back(std::move(values));
-  }
-}
-
-std::string Loader::value_text_of(const fs::path& path) {
-  return io::value_text(json(path.generic_string()));
-}
-
-/// Index of the factor a reference names: its column name, its path as written, or its
-/// pointer (a dotted reference is converted); -1 if none.
-int Loader::find_factor(const std::string& ref) const {
-  if (ref.empty()) return -1;
-  for (std::size_t j = 0; j < design_.factors.size(); ++j) {
-    if (design_.factors[j].column == ref || drafts_[j].path_text == ref ||
-        design_.factors[j].pointer == ref) {
-      return static_cast<int>(j);
-    }
-  }
-  std::string error;
-  if (const std::optional<std::string> pointer = to_pointer(ref, error)) {
-    for (std::size_t j = 0; j < design_.factors.size(); ++j) {
-      if (design_.factors[j].pointer == *pointer) return static_cast<int>(j);
-    }
-  }
-  return -1;
-}
-
-/// `; did you mean "x"?` or `; factors: a, b, ...` after a reference that names no factor.
-std::string Loader::factor_hint(const std::string& ref) const {
-  std::string hint = io::did_you_mean(ref, factor_names());
-  const std::string list = "; valid keys: ";
-  if (hint.rfind(list, 0) == 0) hint = "; factors: " + hint.substr(list.size());
-  return hint;
-}
-
-std::vector<std::string> Loader::factor_names() const {
-  std::vector<std::string> names;
-  for (const Factor& f : design_.factors) names.push_back(f.column);
-  return names;
-}
-
-/// Reads a factor reference at `pointer`; -1 (with a problem) if it names no factor.
-int Loader::read_ref(const json& ref, const std::string& pointer) {
-  if (!ref.is_string()) {
-    problems_.add(pointer, &ref, "must be a factor name or path (a string)");
-    return -1;
-  }
-  const int j = find_factor(ref.get<std::string>());
-  if (j < 0) {
-    problems_.add(pointer, &ref,
-                  "is not a factor's name or path" + factor_hint(ref.get<std::string>()));
-  }
-  return j;
-}
-
-void Loader::read_zip(const json& zip) {
-  if (design_.kind != DesignKind::full_factorial) {
-    problems_.add("/zip", &zip, "zip groups are for full_factorial designs only");
-    return;
-  }
-  if (!zip.is_array()) {
-    problems_.add("/zip", &zip, "must be an array of groups (arrays of factor names or paths)");
-    return;
-  }
-  const std::size_t n = design_.factors.size();
-  std::vector<int> group_of(n, -1);
-  for (std::size_t g = 0; g < zip.size(); ++g) {
-    const std::string gp = io::child_pointer("/zip", g);
-    const json& group = zip[g];
-    if (!group.is_array() || group.size() < 2) {
-      problems_.add(gp, &group, "must be an array of at least 2 factor names or paths");
-      continue;
-    }
-    std::vector<int> members;
-    for (std::size_t k = 0; k < group.size(); ++k) {
-      const std::string mp = io::child_pointer(gp, k);
-      const int j = read_ref(group[k], mp);
-      if (j < 0) continue;
-      if (group_of[j] >= 0) {
-        problems_.add(mp, &group[k],
-                      "factor " + std::to_string(j) + " (" + design_.factors[j].column +
-                          ") is already in zip group " + std::to_string(group_of[j]));
-        continue;
-      }
-      group_of[j] = static_cast<int>(g);
-      members.push_back(j);
-    }
-    for (int j : members) {
-      if (!drafts_[j].ok || !drafts_[members[0]].ok) continue;  // levels not read
-      const Factor& first = design_.factors[members[0]];
-      const Factor& f = design_.factors[j];
-      if (f.levels.size() != first.levels.size()) {
-        problems_.add(gp, &group,
-                      "factors of a zip group need equal level counts: factor " +
-                          std::to_string(members[0]) + " (" + first.column + ") has " +
-                          std::to_string(first.levels.size()) + ", factor " + std::to_string(j) +
-                          " (" + f.column + ") has " + std::to_string(f.levels.size()));
-        break;
+      for (std::size_t k = 0; k < success->size(); ++k) {
+        const json& o = (*success)[k];
+        const std::string name = o.is_string() ? o.get<std::string>() : "";
+        const std::vector<std::string> all(outcome_names().begin(), outcome_names().end());
+        if (outcome_index(name) < 0) {
+          problems_.add(io::child_pointer("/design/success", k), &o,
+                        "is not an outcome" + io::did_you_mean(name, all));
+        } else {
+          l.success.push_back(name);
+        }
       }
     }
-    zip_groups_.push_back(std::move(members));
   }
-  // Groups in the order of their first factor; every other factor is a group of its own.
-  zip_group_of_ = group_of;
+  const std::string direction = r.string_or("direction", "success_to_failure");
+  if (direction != "success_to_failure" && direction != "failure_to_success") {
+    r.problem("direction", R"(must be "success_to_failure" or "failure_to_success")");
+  }
+  l.success_to_failure = direction != "failure_to_success";
 }
 
-void Loader::build_groups() {
-  const std::size_t n = design_.factors.size();
-  std::vector<bool> done(zip_groups_.size(), false);
-  for (std::size_t j = 0; j < n; ++j) {
-    const int g = zip_group_of_.empty() ? -1 : zip_group_of_[j];
-    if (g < 0) {
-      design_.groups.push_back({static_cast<int>(j)});
-    } else if (!done[g]) {
-      std::vector<int> members = zip_groups_[g];
-      std::sort(members.begin(), members.end());
-      design_.groups.push_back(std::move(members));
-      done[g] = true;
-    }
-  }
-}
 
-void Loader::read_maps(const json& maps) {
-  if (!maps.is_array()) {
-    problems_.add("/maps", &maps, "must be an array of [factor, factor] pairs");
-    return;
-  }
-  for (std::size_t m = 0; m < maps.size(); ++m) {
-    const std::string mp = io::child_pointer("/maps", m);
-    const json& pair = maps[m];
-    if (!pair.is_array() || pair.size() != 2) {
-      problems_.add(mp, &pair, "must be a pair [factor, factor] of names or paths");
-      continue;
-    }
-    const int a = read_ref(pair[0], io::child_pointer(mp, 0));
-    const int b = read_ref(pair[1], io::child_pointer(mp, 1));
-    if (a < 0 || b < 0) continue;
-    if (a == b) {
-      problems_.add(mp, &pair, "must name two different factors");
-      continue;
-    }
-    design_.maps.emplace_back(a, b);
-  }
-}
+
+
+
+
+
+
+
+
+
 
 void Loader::check_counts() {
   build_groups();
@@ -528,6 +407,11 @@ void Loader::check_counts() {
       break;
     case DesignKind::lhs:
       break;
+    case DesignKind::uncertain:
+    case DesignKind::sensitivity:
+    case DesignKind::limit:
+      check_counts_new_kinds();
+      break;
     case DesignKind::sobol:
       if (static_cast<int>(design_.factors.size()) > kSobolDimensions) {
         problems_.add("/factors", "",
@@ -538,6 +422,66 @@ void Loader::check_counts() {
         problems_.add("/design/n", "", "an unscrambled sobol design takes at most 2^32 - 2 runs");
       }
       break;
+  }
+}
+
+/// The uncertain, sensitivity and limit designs' own counts and limits.
+void Loader::check_counts_new_kinds() {
+  int sampled = 0;
+  for (const Factor& f : design_.factors) sampled += f.continuous ? 1 : 0;
+  const auto capped_product = [&](long a, long b, const char* what) {
+    if (b != 0 && a > kMaxRuns / b) {
+      problems_.add("/factors", "", std::string("the ") + what + " has more than 2^62 runs");
+      return false;
+    }
+    return true;
+  };
+  long combos = 1;
+  for (const std::vector<int>& group : design_.groups) {
+    const auto size = static_cast<long>(design_.factors[group[0]].levels.size());
+    if (!capped_product(combos, size, "design")) return;
+    combos *= size;
+  }
+  if (design_.kind == DesignKind::uncertain) {
+    if (sampled == 0) {
+      problems_.add("/factors", "",
+                    R"(an uncertain design needs at least one factor with "distribution" or "bounds")");
+    } else if (!design_.sample_lhs && sampled > kSobolDimensions) {
+      problems_.add("/factors", "", "sobol sampling takes at most " +
+                                        std::to_string(kSobolDimensions) +
+                                        " uncertain factors (has " + std::to_string(sampled) + ")");
+    }
+    capped_product(combos, design_.replicates, "uncertain design");
+  } else if (design_.kind == DesignKind::sensitivity) {
+    check_sensitivity();
+  } else if (design_.limit.grid_points > 0) {
+    capped_product(combos, design_.limit.grid_points, "limit search");
+  }
+}
+
+void Loader::check_sensitivity() {
+  const int k = static_cast<int>(design_.factors.size());
+  if (k < 2) {
+    problems_.add("/factors", "",
+                  "a sensitivity design needs at least 2 uncertain factors (has " +
+                      std::to_string(k) + (k == 1 ? ": " + design_.factors[0].column : "") + ")");
+  } else if (2 * k > kSobolDimensions) {
+    problems_.add("/factors", "", "a sensitivity design takes at most " +
+                                      std::to_string(kSobolDimensions / 2) + " factors (has " +
+                                      std::to_string(k) + ")");
+  }
+  if (design_.sensitivity.output != "egress_time_s") return;
+  for (const Factor& f : design_.factors) {
+    if (f.pointer == "/simulation/time_limit_s") {
+      problems_.add("/design/output", "",
+                    "egress_time_s is censored at the time limit: /simulation/time_limit_s "
+                    "cannot be a factor");
+    }
+  }
+  try {
+    design_.sensitivity.time_limit_s = io::parse_run(design_.base).numerics.time_limit;
+  } catch (const std::exception&) {
+    // the base's problems are reported with the runs'
   }
 }
 
@@ -553,7 +497,9 @@ void Loader::check_missing_keys() {
     if (!tokens || !check_path(design_.base.doc, *tokens, key_missing).empty() || !key_missing) {
       continue;
     }
-    json sample = f.continuous ? json(f.lower) : json(0);
+    json sample = f.uncertain    ? json(f.distribution.quantile(0.5))
+                  : f.continuous ? json(f.lower)
+                                 : json(0);
     if (!f.levels.empty()) sample = f.levels[0];
     if (!design_.rows.empty()) sample = design_.rows[0][j];
     io::ResolvedRun scratch = design_.base;
@@ -564,7 +510,9 @@ void Loader::check_missing_keys() {
       for (const io::InputProblem& p : e.problems()) {
         if (p.file == io::kOverrideOrigin && p.json_path == f.pointer &&
             p.rule.rfind("unknown key", 0) == 0) {
-          problems_.add(io::child_pointer("/factors", j) + "/path",
+          const bool limit = design_.kind == DesignKind::limit && j + 1 == design_.factors.size();
+          problems_.add(limit ? std::string("/design/factor/path")
+                              : io::child_pointer("/factors", j) + "/path",
                         io::value_text(json(drafts_[j].path_text)),
                         "factor " + std::to_string(j) + " (" + drafts_[j].path_text +
                             "): " + f.pointer +
@@ -576,6 +524,7 @@ void Loader::check_missing_keys() {
     }
   }
 }
+
 
 }  // namespace detail
 

@@ -56,7 +56,7 @@ class Loader {
       : file_(file), label_(file_label(file)), dir_(file.parent_path()) {}
 
   Design load() {
-    const json doc = io::read_json_file(file_, label_);
+    const json doc = read_design_json(file_, label_);
     return load(doc, fnv1a_hex(read_file_bytes(file_)), "");
   }
 
@@ -73,6 +73,15 @@ class Loader {
   // ---- design kind
 
   void read_kind(const json& kind);
+  void read_sensitivity_kind(io::ObjectReader& r);
+  void read_limit_kind(io::ObjectReader& r);
+  /// The limit factor (/design/factor): appended as the last factor.
+  void read_limit_factor(const json& node);
+  /// "distribution": {type, mean, sd | cv, lower, upper, truncate}.
+  void read_distribution(const json& v, const std::string& vp, Factor& f, io::Problems& problems);
+  /// A map entry in object form: {"axes": [a, b], "facet", "where", "bins"}.
+  void read_map_object(const json& entry, const std::string& mp);
+  bool read_map_where(const json& where, const std::string& wp, MapOptions& o);
 
   // ---- factors
 
@@ -135,6 +144,8 @@ class Loader {
   // ---- whole-design checks
 
   void check_counts();
+  void check_counts_new_kinds();
+  void check_sensitivity();
 
   /// A factor whose last key is absent from the base: the key must be one the run format
   /// knows (an optional key). Checked by setting a sample level and validating the base: an
@@ -155,6 +166,7 @@ class Loader {
   bool path_ok_ = false;  ///< the pointer of the factor being read (or of every factor) exists
   bool kind_ok_ = true;
   bool factors_ok_ = true;
+  json limit_node_;  ///< /design/factor of a limit search
 };
 
 }  // namespace egress::study::detail
