@@ -581,8 +581,11 @@ TEST(DesignErrors, BadBaseAndMissingLevelFile) {
       "factors": [{"path": "/driver/upshift_rpm", "values": [3000]}]})"));
   });
   ASSERT_FALSE(p.empty());
-  EXPECT_TRUE(contains(p[0].file, "nowhere.json"));
+  // The problem is the design's: its file and /base, naming the missing file.
+  EXPECT_TRUE(contains(p[0].file, "d.json")) << p[0].file;
+  EXPECT_EQ(p[0].json_path, "/base");
   EXPECT_TRUE(contains(p[0].rule, "file not found")) << p[0].rule;
+  EXPECT_TRUE(contains(p[0].rule, "nowhere.json")) << p[0].rule;
 
   const auto q = design_problems(
       dir,
