@@ -100,6 +100,10 @@ std::string run_report(const std::filesystem::path& dir, const std::filesystem::
                        std::vector<std::string>& notes);
 std::string study_report(const std::filesystem::path& dir, const std::filesystem::path& figures,
                          std::vector<std::string>& notes);
+/// Sections of a limit search, an uncertain or a sensitivity design (analysis_report.cpp):
+/// limit curves, probability map with intervals, Sobol' index bars; "" if none applies.
+std::string analysis_sections(const std::filesystem::path& dir, const std::filesystem::path& figures,
+                              std::vector<std::string>& notes);
 std::string optimisation_report(const std::filesystem::path& dir, const std::filesystem::path& figures,
                                 std::vector<std::string>& notes);
 

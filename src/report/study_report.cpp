@@ -329,6 +329,7 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
   if (!maps_html.empty()) body += "<h2 id=\"maps\">Go/no-go maps</h2>\n" + maps_html;
   body += "<h2 id=\"outcomes\">Outcomes</h2>\n" + counts_html + outcomes_html;
   if (!times_html.empty()) body += "<h2 id=\"egress-times\">Egress times</h2>\n" + times_html;
+  body += analysis_sections(dir, figs, notes);
   if (manifest.is_object()) {
     std::vector<std::pair<std::string, std::string>> rows;
     for (const auto& [k, v] : manifest.items()) {
