@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "egress/io/errors.hpp"
+#include "egress/io/load.hpp"
 #include "egress/study/batch.hpp"
 #include "egress/study/design.hpp"
 #include "egress/study/estimators.hpp"
@@ -496,6 +497,28 @@ TEST_F(AnalysisStudy, SensitivityDesignRunsNTimesKPlusTwoAndWritesOneRowPerFacto
   const auto m = nlohmann::json::parse(read_text(tmp_ / "s" / "manifest.json"));
   EXPECT_EQ(m["sensitivity"]["output"], "egress_time_s");
   EXPECT_EQ(m["analysis"]["time_limit_s"], 2.5);  // censored at the base run's time limit
+}
+
+}  // namespace
+
+namespace {
+
+// The bundled studies of the new kinds load and their first runs are valid runs (none is run
+// here: they are sized for the README, not for the test suite).
+TEST(BundledStudies, LimitProbabilityAndSensitivityStudiesLoad) {
+  const fs::path studies = fs::path(EGRESS_SOURCE_DIR) / "studies";
+  const Design limit = load_design(studies / "limit_slope.json");
+  EXPECT_EQ(limit.kind, DesignKind::limit);
+  EXPECT_EQ(combination_count(limit), 8);
+  EXPECT_LE((limit.limit.to - limit.limit.from) / (limit.limit.grid_points - 1), limit.limit.tolerance);
+  const Design prob = load_design(studies / "probability.json");
+  EXPECT_EQ(run_count(prob), 6 * prob.replicates);
+  const Design sens = load_design(studies / "sensitivity.json");
+  EXPECT_EQ(run_count(sens), sens.samples * static_cast<long>(sens.factors.size() + 2));
+  for (const Design* d : {&limit, &prob, &sens}) {
+    EXPECT_NO_THROW((void)egress::io::parse_run(expand_run(*d, 0))) << d->name;
+    EXPECT_NO_THROW((void)egress::io::parse_run(expand_run(*d, run_count(*d) - 1))) << d->name;
+  }
 }
 
 }  // namespace
