@@ -42,28 +42,43 @@ void error_bar(double x, double y0, double y1, double cap, int colour) {
   line({x - cap, x + cap}, {y1, y1}, colour, 1.5);
 }
 
-std::string limit_section(const fs::path& dir, const fs::path& figs, std::vector<std::string>& notes) {
-  const Table t = read_table(dir / "limits.csv");
-  const int c_lo = t.col("critical_lo"), c_hi = t.col("critical_hi"), c_status = t.col("status");
-  if (c_lo < 0 || c_hi < 0 || c_status < 0 || t.rows.empty()) return "";
-  std::vector<int> factors;
-  for (int c = 0; c < c_lo; ++c) factors.push_back(c);
-  // x: the first numeric factor (else the first factor, as categories); one curve per level of
-  // another factor.
-  int cx = factors.empty() ? -1 : factors[0];
+/// x: the first numeric factor (else the first factor, as categories); series: another factor.
+void limit_axes(const Table& t, const std::vector<int>& factors, int& cx, int& cs) {
+  cx = factors.empty() ? -1 : factors[0];
   for (int c : factors) {
     if (numeric_column(t, c)) {
       cx = c;
       break;
     }
   }
-  int cs = -1;
+  cs = -1;
   for (int c : factors) {
     if (c != cx) {
       cs = c;
       break;
     }
   }
+}
+
+/// The limit factor's name, from the manifest's analysis spec.
+std::string limit_label(const fs::path& dir) {
+  if (fs::exists(dir / "manifest.json")) {
+    const auto m = read_json(dir / "manifest.json");
+    if (m.contains("analysis") && m["analysis"].contains("column")) {
+      return "critical " + m["analysis"]["column"].get<std::string>();
+    }
+  }
+  return "critical value of the limit factor";
+}
+
+std::string limit_section(const fs::path& dir, const fs::path& figs, std::vector<std::string>& notes) {
+  const Table t = read_table(dir / "limits.csv");
+  const int c_lo = t.col("critical_lo"), c_hi = t.col("critical_hi"), c_status = t.col("status");
+  if (c_lo < 0 || c_hi < 0 || c_status < 0 || t.rows.empty()) return "";
+  std::vector<int> factors;
+  for (int c = 0; c < c_lo; ++c) factors.push_back(c);
+  int cx = -1, cs = -1;
+  limit_axes(t, factors, cx, cs);
   if (factors.size() > 2) notes.push_back("limit curves: factors beyond the first two are pooled in the table only");
   const bool numeric_x = cx >= 0 && numeric_column(t, cx);
   const std::vector<std::string> xl = cx >= 0 ? levels_of(t, cx) : std::vector<std::string>{""};
@@ -83,13 +98,7 @@ std::string limit_section(const fs::path& dir, const fs::path& figs, std::vector
   for (std::size_t r = 0; r < t.rows.size(); ++r) xs.push_back(x_of(r));
   const auto xr = padded(range_of(xs), 0.08);
   const std::string xlabel = cx >= 0 ? t.header[static_cast<std::size_t>(cx)] : "";
-  std::string ylabel = "critical value of the limit factor";
-  if (fs::exists(dir / "manifest.json")) {
-    const auto m = read_json(dir / "manifest.json");
-    if (m.contains("analysis") && m["analysis"].contains("column")) {
-      ylabel = "critical " + m["analysis"]["column"].get<std::string>();
-    }
-  }
+  const std::string ylabel = limit_label(dir);
   long flagged = 0;
   for (std::size_t r = 0; r < t.rows.size(); ++r) flagged += t.cell(r, c_status) == "ok" ? 0 : 1;
   const FigureFiles f = render(

@@ -64,6 +64,30 @@ void Loader::read_rows(const json& rows) {
   }
 }
 
+namespace {
+
+struct CsvRecord {
+  std::size_t line = 0;
+  std::vector<std::string> fields;
+};
+
+/// Every record of a user's CSV file (strict mode); "" or the error with its line.
+std::string read_csv_records(const fs::path& path, std::vector<CsvRecord>& records) {
+  std::istringstream in(read_file_bytes(path));
+  CsvReader reader(in, 0, CsvReader::Mode::strict);
+  try {
+    for (CsvRecord r; reader.next(r.fields); r = {}) {
+      r.line = reader.line();
+      records.push_back(std::move(r));
+    }
+  } catch (const CsvError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
 void Loader::read_csv(const fs::path& path) {
   const std::string label = file_label(path);
   std::error_code ec;
@@ -71,24 +95,8 @@ void Loader::read_csv(const fs::path& path) {
     problems_.add("/design/csv", value_text_of(path), "file not found: " + label);
     return;
   }
-  struct CsvRecord {
-    std::size_t line = 0;
-    std::vector<std::string> fields;
-  };
   std::vector<CsvRecord> records;
-  std::string error;
-  {
-    std::istringstream in(read_file_bytes(path));
-    CsvReader reader(in, 0, CsvReader::Mode::strict);
-    try {
-      for (CsvRecord r; reader.next(r.fields); r = {}) {
-        r.line = reader.line();
-        records.push_back(std::move(r));
-      }
-    } catch (const CsvError& e) {
-      error = e.what();
-    }
-  }
+  const std::string error = read_csv_records(path, records);
   bool ok = true;
   auto fail = [&](std::string rule) {
     external_.push_back({label, "", "", std::move(rule)});
