@@ -378,6 +378,9 @@ json Loader::inline_level(const std::string& pointer, const json& value, const s
   } catch (const io::InputError& e) {
     for (const io::InputProblem& p : e.problems()) problems.add(where, &value, p.rule);
     return value;
+  } catch (const nlohmann::json::out_of_range& e) {
+    problems.add(where, &value, std::string("the file holds a number out of the range of a double: ") + e.what());
+    return value;
   }
   json resolved = scratch.doc.at(json::json_pointer(pointer));
   inlined_.emplace(key, resolved);

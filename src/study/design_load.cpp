@@ -170,7 +170,8 @@ void Loader::read_base(const json& base) {
         problems_.add("/base", &base, "names the design file itself (a circular reference)");
         return;
       }
-      design_.base = io::resolve_run_file(path);
+      // Read here, so that a number out of the range of a double is named with its JSON path.
+      design_.base = io::resolve_run_document(read_design_json(path, file_label(path)), path);
     } else if (base.is_object()) {
       design_.base = io::resolve_run_document(base, file_);
     } else {
@@ -180,6 +181,8 @@ void Loader::read_base(const json& base) {
       return;
     }
     base_ok_ = true;
+  } catch (const nlohmann::json::out_of_range& e) {
+    problems_.add("/base", &base, std::string("a file the base run names holds a number out of the range of a double: ") + e.what());
   } catch (const io::InputError& e) {
     for (io::InputProblem p : e.problems()) {
       // An inline base: its pointers are inside the design file's /base.
