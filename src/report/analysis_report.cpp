@@ -5,6 +5,7 @@
 #include <plplot.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -183,7 +184,14 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
           fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5}, kYellow);
           const int tc = std::isfinite(p) && p < 0.55 ? kWhite : kBlack;
           text(x, y + 0.1, fmt(p, 3) + " (" + t.cell(r, c_runs) + " runs)", 0.5, tc, 0.75);
-          if (c_lo >= 0 && c_hi >= 0) text(x, y - 0.25, "[" + fmt(t.num(r, c_lo), 3) + ", " + fmt(t.num(r, c_hi), 3) + "]", 0.5, tc, 0.65);
+          if (c_lo >= 0 && c_hi >= 0) {
+            std::string interval(1, '[');
+            interval += fmt(t.num(r, c_lo), 3);
+            interval += ", ";
+            interval += fmt(t.num(r, c_hi), 3);
+            interval += ']';
+            text(x, y - 0.25, interval, 0.5, tc, 0.65);
+          }
         }
         plscol0(kYellow, 240, 228, 66);
         plcol0(kBlack);
@@ -196,7 +204,7 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
           plmtex("lv", 0.8, (static_cast<double>(i) + 0.5) / static_cast<double>(na), 1.0, la[i].substr(0, 16).c_str());
         }
         if (!bn.empty()) plmtex("b", 3.0, 0.5, 0.5, bn.c_str());
-        if (!an.empty()) plmtex("l", 7.0, 0.5, 0.5, an.c_str());
+        if (!an.empty()) plmtex("l", 11.5, 0.5, 0.5, an.c_str());
         plschr(0, 0.9);
       });
   std::vector<std::vector<std::string>> rows;
@@ -260,6 +268,91 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
          figure_html(f, "fig-sensitivity") + table_html(t.header, rows);
 }
 
+/// The map file name rule of the study (maps.cpp): characters other than A-Z a-z 0-9 . - _
+/// become '_', leading '_' dropped.
+std::string sanitize(const std::string& s) {
+  std::string out;
+  for (const char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_') ? c : '_';
+  const std::size_t first = out.find_first_not_of('_');
+  return first == std::string::npos ? std::string("factor") : out.substr(first);
+}
+
+/// One pivot CSV of the study (first header cell "a\b") as a heat map with its medians.
+FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::string& file, int k) {
+  const Table t = read_table(dir / file);
+  const std::string median_file = fs::path(file).replace_extension("").string() + ".median_egress_time_s.csv";
+  const Table m = fs::exists(dir / median_file) ? read_table(dir / median_file) : Table{};
+  const std::size_t na = t.rows.size(), nb = t.header.size() - 1;
+  const std::string corner = t.header.empty() ? "" : t.header[0];
+  const std::size_t slash = std::min(corner.find('\\'), corner.size());
+  const std::string an(corner.begin(), corner.begin() + static_cast<std::ptrdiff_t>(slash));
+  const std::string bn = slash < corner.size() ? std::string(corner.begin() + static_cast<std::ptrdiff_t>(slash) + 1, corner.end()) : "";
+  const std::string stem = fs::path(file).stem().string();
+  return render(
+      figs, "conditioned_map_" + std::to_string(k),
+      "Go/no-go map " + stem + " (maps/" + fs::path(file).filename().string() +
+          "): egress fraction per cell (colour, upper number) and median egress time of the runs "
+          "that egressed (lower number); bins of a sampled factor are its quantile bins.",
+      1000, std::max(300.0, 90.0 + 46.0 * static_cast<double>(na)), [&] {
+        plvpor(0.16, 0.96, 0.2, 0.93);
+        plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
+        for (std::size_t i = 0; i < na; ++i) {
+          for (std::size_t j = 0; j < nb; ++j) {
+            const double x = static_cast<double>(j), y = static_cast<double>(i);
+            const double f = t.num(i, static_cast<int>(j + 1));
+            int r = 221, g = 221, b = 221;
+            if (std::isfinite(f)) fraction_rgb(f, r, g, b);
+            plscol0(kYellow, r, g, b);
+            fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5}, kYellow);
+            const int tc = std::isfinite(f) && f < 0.55 ? kWhite : kBlack;
+            text(x, y + 0.08, std::isfinite(f) ? fmt(f, 2) : "no runs", 0.5, tc, 0.8);
+            const double med = i < m.rows.size() ? m.num(i, static_cast<int>(j + 1)) : kNaN;
+            if (std::isfinite(med)) text(x, y - 0.25, fmt(med, 3) + " s", 0.5, tc, 0.65);
+          }
+        }
+        plscol0(kYellow, 240, 228, 66);
+        plcol0(kBlack);
+        plbox("bc", 0, 0, "bc", 0, 0);
+        plschr(0, 0.7);
+        for (std::size_t j = 0; j < nb; ++j) {
+          plmtex("b", 1.2 + 1.1 * static_cast<double>(j % 2), (static_cast<double>(j) + 0.5) / static_cast<double>(nb), 0.5,
+                 t.header[j + 1].c_str());
+        }
+        for (std::size_t i = 0; i < na; ++i) {
+          plmtex("lv", 0.8, (static_cast<double>(i) + 0.5) / static_cast<double>(na), 1.0, t.cell(i, 0).substr(0, 18).c_str());
+        }
+        plmtex("b", 3.6, 0.5, 0.5, bn.c_str());
+        plmtex("l", 11.5, 0.5, 0.5, an.c_str());
+        plschr(0, 0.9);
+      });
+}
+
+/// The maps the study conditioned (facet, where) or binned (sampled factors), from their files.
+std::string conditioned_maps_section(const fs::path& dir, const fs::path& figs) {
+  if (!fs::exists(dir / "manifest.json")) return "";
+  const auto m = read_json(dir / "manifest.json");
+  if (!m.contains("maps") || !m.contains("map_files")) return "";
+  std::vector<std::string> prefixes;
+  for (const auto& spec : m["maps"]) {
+    if (spec.contains("facet") || spec.contains("where") || spec.contains("bins_a") || spec.contains("bins_b")) {
+      prefixes.push_back("maps/" + sanitize(spec.value("a", "")) + "__" + sanitize(spec.value("b", "")));
+    }
+  }
+  std::string html;
+  int k = 0;
+  for (const auto& f : m["map_files"]) {
+    const std::string file = f.get<std::string>();
+    if (file.find(".median_egress_time_s.") != std::string::npos) continue;
+    const bool conditioned = std::any_of(prefixes.begin(), prefixes.end(), [&](const std::string& p) {
+      return file.rfind(p, 0) == 0 && (file.size() == p.size() + 4 || file[p.size()] == '_' || file[p.size()] == '.');
+    });
+    if (!conditioned || !fs::exists(dir / file)) continue;
+    ++k;
+    html += figure_html(pivot_figure(dir, figs, file, k), "fig-cmap-" + std::to_string(k));
+  }
+  return html.empty() ? "" : "<h2 id=\"conditioned-maps\">Conditioned and binned maps</h2>\n" + html;
+}
+
 }  // namespace
 
 std::string analysis_sections(const fs::path& dir, const fs::path& figs, std::vector<std::string>& notes) {
@@ -267,6 +360,7 @@ std::string analysis_sections(const fs::path& dir, const fs::path& figs, std::ve
   if (fs::exists(dir / "limits.csv")) html += limit_section(dir, figs, notes);
   if (fs::exists(dir / "probability.csv")) html += probability_section(dir, figs);
   if (fs::exists(dir / "sensitivity.csv")) html += sensitivity_section(dir, figs);
+  html += conditioned_maps_section(dir, figs);
   return html;
 }
 

@@ -1,0 +1,99 @@
+// egress-report on the outputs of a limit search, an uncertain design and a sensitivity design
+// (written here by hand, in the formats of docs/study.md): each gets its figure, in SVG and
+// PNG, and its section in report.html; the numbers drawn are those of the files.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "egress/report/report.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace egress::test;
+
+/// A study folder with a summary, a manifest and the given extra files.
+fs::path study_folder(const std::string& manifest_extra) {
+  const fs::path d = fresh_test_dir("egress_analysis_report_");
+  write_text(d / "summary.csv",
+             "run_id,soil,water_level_m,outcome,egress_time_s\n0,a,0,egressed,5\n1,a,0.5,stuck,\n"
+             "2,b,0,egressed,6\n3,b,0.5,egressed,7\n");
+  write_text(d / "manifest.json", "{\"design_name\": \"t\", \"runs_total\": 4" + manifest_extra + "}\n");
+  return d;
+}
+
+/// The text of an SVG's <tspan> elements, PLplot's character references (&#xNN;) decoded.
+std::string svg_text(const std::string& svg) {
+  std::string out;
+  for (std::size_t p = svg.find("<tspan"); p != std::string::npos; p = svg.find("<tspan", p + 1)) {
+    const std::size_t s0 = svg.find('>', p) + 1, s1 = svg.find("</tspan>", s0);
+    const std::string t = svg.substr(s0, s1 - s0);
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t.compare(i, 3, "&#x") == 0) {
+        const std::size_t e = t.find(';', i);
+        out += static_cast<char>(std::strtol(t.substr(i + 3, e - i - 3).c_str(), nullptr, 16));
+        i = e;
+      } else {
+        out += t[i];
+      }
+    }
+  }
+  return out;
+}
+
+int report(const fs::path& d, std::string& log_text) {
+  std::ostringstream log;
+  const int code = egress::report::make_report(d, log);
+  log_text = log.str();
+  return code;
+}
+
+TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
+  const fs::path d = study_folder(R"(, "analysis": {"type": "limit", "column": "slope_deg"},
+    "maps": [{"a": "soil", "b": "water_level_m", "facet": "x"}], "map_files": ["maps/soil__water_level_m__x_1.csv"])");
+  write_text(d / "limits.csv",
+             "soil,water_level_m,critical_lo,critical_hi,outcome_lo,outcome_hi,runs,monotone,status,transitions\n"
+             "a,0,28.28125,28.4375,egressed,stuck,13,true,ok,28.28125..28.4375 egressed>stuck\n"
+             "a,0.5,34.84375,35,egressed,stuck,13,true,ok,34.84375..35 egressed>stuck\n"
+             "b,0,,,egressed,egressed,8,true,no transition in range,\n");
+  write_text(d / "probability.csv",
+             "slope_deg,water_level_m,runs,egressed,p_egress,p_lo,p_hi\n20,0,32,31,0.96875,0.8425573617998744,0.9944621398359969\n"
+             "30,0,32,10,0.3125,0.17952541633609737,0.48566678300955407\n");
+  write_text(d / "sensitivity.csv",
+             "factor,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi\nslope_deg,0.15,-0.07,0.39,0.43,0.32,0.57\nphi,0.22,-0.1,0.5,0.67,0.53,0.82\n");
+  fs::create_directories(d / "maps");
+  write_text(d / "maps/soil__water_level_m__x_1.csv", "soil\\water_level_m,0,0.5\na,1,0\nb,1,1\n");
+  std::string log;
+  ASSERT_EQ(report(d, log), 0) << log;
+  for (const char* f : {"limit_curves", "probability_map", "sensitivity_bars", "conditioned_map_1"}) {
+    EXPECT_TRUE(fs::exists(d / "figures" / (std::string(f) + ".svg"))) << f;
+    EXPECT_TRUE(fs::exists(d / "figures" / (std::string(f) + ".png"))) << f;
+  }
+  const std::string html = read_text(d / "report.html");
+  for (const char* id : {"id=\"limits\"", "id=\"probability\"", "id=\"sensitivity\"", "id=\"conditioned-maps\""}) {
+    EXPECT_NE(html.find(id), std::string::npos) << id;
+  }
+  // The limit's y axis names the limit factor; the flagged combination is counted in the caption.
+  const std::string svg = svg_text(read_text(d / "figures" / "limit_curves.svg"));
+  EXPECT_NE(svg.find("critical slope_deg"), std::string::npos);
+  EXPECT_NE(html.find("1 flagged in the table"), std::string::npos);
+  // The Wilson interval of a cell is printed with it (3 significant digits).
+  EXPECT_NE(svg_text(read_text(d / "figures" / "probability_map.svg")).find("[0.18, 0.486]"), std::string::npos);
+  fs::remove_all(d);
+}
+
+TEST(AnalysisReport, NoAnalysisFilesNoSections) {
+  const fs::path d = study_folder("");
+  std::string log;
+  ASSERT_EQ(report(d, log), 0) << log;
+  const std::string html = read_text(d / "report.html");
+  EXPECT_EQ(html.find("id=\"limits\""), std::string::npos);
+  EXPECT_EQ(html.find("id=\"sensitivity\""), std::string::npos);
+  fs::remove_all(d);
+}
+
+}  // namespace
