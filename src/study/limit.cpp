@@ -9,6 +9,7 @@
 // function of the outcomes so far only, so the runs (and run ids) are the same whatever the
 // thread count, the order runs finish in, and --resume.
 #include <algorithm>
+#include <iterator>
 
 #include "egress/study/support.hpp"
 #include "study_state.hpp"

@@ -212,8 +212,6 @@ void StudyState::rows_from_journal(RowSink& sink) {
 std::vector<std::string> StudyState::write_outputs(bool complete,
                                                    std::vector<std::string>& analysis_files,
                                                    ordered_json& figures) {
-  const bool sampled = design.kind == DesignKind::lhs || design.kind == DesignKind::sobol ||
-                       design.kind == DesignKind::sensitivity;
   std::vector<MapSpec> specs = map_specs(design);
   const bool final_outputs = complete && shard_count == 1;
   std::vector<std::unique_ptr<Analysis>> analyses;
@@ -240,7 +238,6 @@ std::vector<std::string> StudyState::write_outputs(bool complete,
   } else if (complete && (!specs.empty() || !analysis_spec(design).is_null())) {
     log << "egress-study: go/no-go maps are written by egress-study merge for a sharded study\n";
   }
-  (void)sampled;
   return map_files;
 }
 

@@ -44,6 +44,10 @@ struct StudyExit {
 class StudyState {
  public:
   StudyState(const Design& d, const StudyOptions& o, std::ostream& l);
+  const Design& design;
+  const StudyOptions& options;
+  std::ostream& log;
+
   int run();
 
   // Used by the limit search.
@@ -68,12 +72,6 @@ class StudyState {
   std::vector<long> limit_round(bool first) const;
   int finish(bool complete, const std::vector<std::string>& map_files);
 
- public:
-  const Design& design;
-  const StudyOptions& options;
-  std::ostream& log;
-
- private:
   std::chrono::steady_clock::time_point t0_;
   std::string start_time_;
   int shard_index = 1, shard_count = 1;
