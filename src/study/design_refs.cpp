@@ -55,8 +55,9 @@ int Loader::read_ref(const json& ref, const std::string& pointer) {
 }
 
 void Loader::read_zip(const json& zip) {
-  if (design_.kind != DesignKind::full_factorial) {
-    problems_.add("/zip", &zip, "zip groups are for full_factorial designs only");
+  const DesignKind kind = design_.kind;
+  if (kind != DesignKind::full_factorial && kind != DesignKind::uncertain && kind != DesignKind::limit) {
+    problems_.add("/zip", &zip, "zip groups are for full_factorial, uncertain and limit designs only");
     return;
   }
   if (!zip.is_array()) {
@@ -77,6 +78,12 @@ void Loader::read_zip(const json& zip) {
       const std::string mp = io::child_pointer(gp, k);
       const int j = read_ref(group[k], mp);
       if (j < 0) continue;
+      if (design_.factors[j].continuous) {
+        problems_.add(mp, &group[k],
+                      "factor " + std::to_string(j) + " (" + design_.factors[j].column +
+                          ") is sampled or the limit factor: only factors with levels can be zipped");
+        continue;
+      }
       if (group_of[j] >= 0) {
         problems_.add(mp, &group[k],
                       "factor " + std::to_string(j) + " (" + design_.factors[j].column +

@@ -326,6 +326,23 @@ TEST(DesignErrors, NewKindsAreCheckedBeforeAnythingRuns) {
   EXPECT_NE(p.find("a sensitivity design's factors are uncertain"), std::string::npos) << p;
 }
 
+TEST(DesignErrors, ZipInUncertainDesignsTakesLevelFactorsOnly) {
+  const std::string head = R"({"name": "x", "base": )" + base_path() + R"(, "factors": [
+    {"name": "s", "path": "/bank/parametric/slope_deg", "values": [10, 20, 30]},
+    {"name": "u", "path": "/driver/upshift_rpm", "values": [3000, 3400, 3800]},
+    {"name": "v", "path": "/initial/speed_m_s", "bounds": [1, 2]}],
+    "design": {"type": "uncertain", "replicates": 5}, "zip": )";
+  const fs::path dir = fresh_test_dir("egress_analysis_zip_");
+  write_text(dir / "d.json", head + R"([["s", "u"]]})");
+  const Design d = load_design(dir / "d.json");
+  EXPECT_EQ(run_count(d), 3 * 5);  // the zipped pair is one group of 3 combinations
+  EXPECT_EQ(run_levels(d, 5)[0], 20);
+  EXPECT_EQ(run_levels(d, 5)[1], 3400);
+  const std::string p = design_problems(head + R"([["s", "v"]]})");
+  EXPECT_NE(p.find("/zip/0/1"), std::string::npos) << p;
+  EXPECT_NE(p.find("only factors with levels can be zipped"), std::string::npos) << p;
+}
+
 TEST(DesignErrors, BaseMissingCircularOverflowAndAllBadPaths) {
   std::string p = design_problems(R"({"name": "x", "base": "nofile.json", "factors": [{"path": "/a", "values": [1]}]})");
   EXPECT_NE(p.find("d.json: /base: value \"nofile.json\": file not found"), std::string::npos) << p;
@@ -345,6 +362,15 @@ TEST(DesignErrors, BaseMissingCircularOverflowAndAllBadPaths) {
 }
 
 // ------------------------------------------------------------------ studies
+
+/// Study options with `threads` threads (and a stop or resume request).
+StudyOptions options(int threads, long stop_after = 0, bool resume = false) {
+  StudyOptions o;
+  o.threads = threads;
+  o.stop_after = stop_after;
+  o.resume = resume;
+  return o;
+}
 
 class AnalysisStudy : public ::testing::Test {
  protected:
@@ -371,8 +397,8 @@ TEST_F(AnalysisStudy, LimitSearchAgreesWithThePlainScanAtItsToleranceWithFewerRu
   const Design limit = load_design(kData / "limit.json");
   const Design scan = load_design(kData / "scan.json");
   ASSERT_EQ(limit.limit.grid_points, 9);  // 2 bisections of 15 deg: 3.75 deg <= tolerance
-  ASSERT_EQ(run(limit, tmp_ / "limit", StudyOptions{.threads = 2}), 0) << log_;
-  ASSERT_EQ(run(scan, tmp_ / "scan", StudyOptions{.threads = 2}), 0) << log_;
+  ASSERT_EQ(run(limit, tmp_ / "limit", options(2)), 0) << log_;
+  ASSERT_EQ(run(scan, tmp_ / "scan", options(2)), 0) << log_;
   const auto scan_rows = read_csv(tmp_ / "scan" / "summary.csv");
   const auto limit_rows = read_csv(tmp_ / "limit" / "summary.csv");
   const auto limits = read_csv(tmp_ / "limit" / "limits.csv");
@@ -418,16 +444,16 @@ TEST_F(AnalysisStudy, LimitSearchAgreesWithThePlainScanAtItsToleranceWithFewerRu
 
 TEST_F(AnalysisStudy, LimitSearchIsTheSameOnOneOrTwoThreadsResumedAndSharded) {
   const Design d = load_design(kData / "limit.json");
-  ASSERT_EQ(run(d, tmp_ / "one", StudyOptions{.threads = 1}), 0) << log_;
-  ASSERT_EQ(run(d, tmp_ / "two", StudyOptions{.threads = 2}), 0) << log_;
+  ASSERT_EQ(run(d, tmp_ / "one", options(1)), 0) << log_;
+  ASSERT_EQ(run(d, tmp_ / "two", options(2)), 0) << log_;
   const std::string summary = read_text(tmp_ / "one" / "summary.csv");
   const std::string limits = read_text(tmp_ / "one" / "limits.csv");
   EXPECT_EQ(read_text(tmp_ / "two" / "summary.csv"), summary);
   EXPECT_EQ(read_text(tmp_ / "two" / "limits.csv"), limits);
   // Interrupted after 3 runs, then resumed.
-  EXPECT_EQ(run(d, tmp_ / "resumed", StudyOptions{.threads = 2, .stop_after = 3}), kExitInterrupted);
+  EXPECT_EQ(run(d, tmp_ / "resumed", options(2, 3)), kExitInterrupted);
   clear_stop_request();
-  ASSERT_EQ(run(d, tmp_ / "resumed", StudyOptions{.threads = 2, .resume = true}), 0) << log_;
+  ASSERT_EQ(run(d, tmp_ / "resumed", options(2, 0, true)), 0) << log_;
   EXPECT_EQ(read_text(tmp_ / "resumed" / "summary.csv"), summary);
   EXPECT_EQ(read_text(tmp_ / "resumed" / "limits.csv"), limits);
   const auto m = nlohmann::json::parse(read_text(tmp_ / "resumed" / "manifest.json"));
@@ -436,7 +462,7 @@ TEST_F(AnalysisStudy, LimitSearchIsTheSameOnOneOrTwoThreadsResumedAndSharded) {
             static_cast<long>(count_lines(tmp_ / "one" / "summary.csv") - 1));
   // Two shards (by combination), merged.
   for (int k = 1; k <= 2; ++k) {
-    StudyOptions o{.threads = 1};
+    StudyOptions o = options(1);
     o.shard_index = k;
     o.shard_count = 2;
     ASSERT_EQ(run(d, tmp_ / ("shard" + std::to_string(k)), o), 0) << log_;
@@ -457,7 +483,7 @@ TEST_F(AnalysisStudy, ProbabilityIsARecountOfTheSummaryWithWilsonIntervals) {
   // Replicate r takes the same sample in every combination (common random numbers).
   EXPECT_EQ(run_levels(d, 1)[1], run_levels(d, 5)[1]);
   EXPECT_NE(run_levels(d, 1)[1], run_levels(d, 2)[1]);
-  ASSERT_EQ(run(d, tmp_ / "p", StudyOptions{.threads = 2}), 0) << log_;
+  ASSERT_EQ(run(d, tmp_ / "p", options(2)), 0) << log_;
   const auto rows = read_csv(tmp_ / "p" / "summary.csv");
   const auto prob = read_csv(tmp_ / "p" / "probability.csv");
   ASSERT_EQ(prob.size(), 3u);
@@ -489,7 +515,7 @@ TEST_F(AnalysisStudy, SensitivityDesignRunsNTimesKPlusTwoAndWritesOneRowPerFacto
     EXPECT_EQ(run_levels(d, j * 4 + 2), (std::vector<nlohmann::json>{b[0], a[1]}));
     EXPECT_EQ(run_levels(d, j * 4 + 3), (std::vector<nlohmann::json>{a[0], b[1]}));
   }
-  ASSERT_EQ(run(d, tmp_ / "s", StudyOptions{.threads = 2}), 0) << log_;
+  ASSERT_EQ(run(d, tmp_ / "s", options(2)), 0) << log_;
   const auto s = read_csv(tmp_ / "s" / "sensitivity.csv");
   ASSERT_EQ(s.size(), 3u);
   EXPECT_EQ(s[1][0], "slope_deg");
