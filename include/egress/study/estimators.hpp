@@ -17,8 +17,9 @@ struct Interval {
 };
 Interval wilson_interval(long successes, long trials, double z = 1.959963984540054);
 
-/// The standard normal quantile function (Acklam's rational approximation refined by one Halley
-/// step: relative error below 1e-15 in (0, 1)). p outside (0, 1): -inf / +inf.
+/// The standard normal quantile function (Acklam's rational approximation, relative error
+/// 1.15e-9, refined by one Halley step to close to double precision). p outside (0, 1): -inf
+/// / +inf.
 double normal_quantile(double p);
 /// The standard normal CDF (erfc).
 double normal_cdf(double x);
