@@ -559,7 +559,7 @@ Evaluation evaluate(const Problem& p, const json& driver, int threads) {
     std::fill(done.begin(), done.end(), 1);
   } else {
     study::run_batch<ScenarioResult>(
-        count, study::BatchOptions{thread_count(threads), 1},
+        count, study::BatchOptions{thread_count(threads), 1, nullptr},
         [&](long i) { return run_scenario(p.scenarios[static_cast<std::size_t>(i)], d); },
         [&](long i, ScenarioResult* r, const std::string* error) {
           const auto k = static_cast<std::size_t>(i);

@@ -38,6 +38,7 @@ BatchStats run_batch_any(long count, const BatchOptions& options,
       ++stats.finished;
       try {
         done(i, failed ? nullptr : &result, failed ? &error : nullptr);
+        if (options.progress) options.progress(stats.finished, count);
       } catch (...) {
         if (!done_error) done_error = std::current_exception();
         request_stop();

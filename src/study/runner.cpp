@@ -95,7 +95,7 @@ Row error_row(const Design& design, long run_id, const std::string& message) {
 bool StudyState::validate(const std::vector<long>& ids) {
   std::vector<std::pair<long, std::string>> invalid;
   run_batch<bool>(
-      static_cast<long>(ids.size()), BatchOptions{threads, 64},
+      static_cast<long>(ids.size()), BatchOptions{threads, 64, nullptr},
       [&](long i) {
         (void)io::parse_run(expand_run(design, ids[static_cast<std::size_t>(i)]));
         return true;
@@ -132,8 +132,9 @@ void StudyState::record(const std::vector<std::string>& fields) {
 }
 
 void StudyState::run_ids(const std::vector<long>& ids) {
+  BatchOptions batch{threads, 1, [this](long, long) { progress->update(counts); }};
   run_batch<Row>(
-      static_cast<long>(ids.size()), BatchOptions{threads, 1},
+      static_cast<long>(ids.size()), batch,
       [&](long i) { return execute_run(design, ids[static_cast<std::size_t>(i)], options.histories, dir); },
       [&](long i, Row* result, const std::string* error) {
         const long id = ids[static_cast<std::size_t>(i)];
@@ -143,7 +144,6 @@ void StudyState::run_ids(const std::vector<long>& ids) {
           journal->write(row.fields);
           row.fields.pop_back();
           record(row.fields);
-          progress->update(counts);
           ++session_done;
           if (options.stop_after > 0 && session_done >= options.stop_after) request_stop();
         } catch (const std::exception& e) {

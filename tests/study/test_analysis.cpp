@@ -247,8 +247,14 @@ TEST(BatchRunner, EveryItemOnceExceptionsAsErrorsStopSkipsTheRest) {
   clear_stop_request();
   std::vector<int> seen(1000, 0);
   long errors = 0;
+  long last_progress = 0;
+  BatchOptions two{2, 1, [&](long finished, long count) {
+                     EXPECT_EQ(finished, last_progress + 1);  // serialised, one per item
+                     EXPECT_EQ(count, 1000);
+                     last_progress = finished;
+                   }};
   const BatchStats s = run_batch<long>(
-      1000, BatchOptions{2, 1},
+      1000, two,
       [](long i) {
         if (i % 7 == 3) throw std::runtime_error("item " + std::to_string(i));
         return i * 2;
@@ -263,13 +269,14 @@ TEST(BatchRunner, EveryItemOnceExceptionsAsErrorsStopSkipsTheRest) {
         }
       });
   EXPECT_EQ(s.finished, 1000);
+  EXPECT_EQ(last_progress, 1000);
   EXPECT_FALSE(s.stopped);
   for (int c : seen) EXPECT_EQ(c, 1);
   EXPECT_EQ(errors, 1000 / 7 + (1000 % 7 > 3 ? 1 : 0));
   // The stop flag: once set, items not yet started are skipped.
   long done = 0;
   const BatchStats t = run_batch<int>(
-      1000, BatchOptions{1, 1}, [](long) { return 0; },
+      1000, BatchOptions{1, 1, nullptr}, [](long) { return 0; },
       [&](long, int*, const std::string*) {
         if (++done == 10) request_stop();
       });

@@ -22,6 +22,9 @@ namespace egress::study {
 struct BatchOptions {
   int threads = 0;  ///< 0: all cores (omp_get_max_threads(), so OMP_NUM_THREADS is honoured)
   int chunk = 1;    ///< items handed to a thread at a time (dynamic schedule)
+  /// Called after each done(), serialised, with the items finished so far and the count: where
+  /// a caller prints progress (study::Progress). It only reads; it never changes a result.
+  std::function<void(long finished, long count)> progress;
 };
 
 struct BatchStats {
