@@ -9,73 +9,96 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(EGRESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(EGRESS_WERROR "Treat compiler warnings as errors (on in CI: scripts/test.sh)" OFF)
 option(EGRESS_BUILD_TESTS "Build the tests" ON)
 option(EGRESS_BUILD_BENCH "Build the benchmarks" ON)
+
+include(GNUInstallDirs)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(CLI11 2.1 REQUIRED CONFIG)  # argument parsing: --help, repeated --set, typed errors
+# Reports: PLplot (svg and pngcairo drivers) from Debian's libplplot-dev, plplot-driver-cairo.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 add_compile_options(-Wall -Wextra)
+# EGRESS_WERROR: -Werror on every target defined below (CMake's COMPILE_WARNING_AS_ERROR;
+# `cmake --compile-no-warning-as-error` overrides it for one configure).
+set(CMAKE_COMPILE_WARNING_AS_ERROR ${EGRESS_WERROR})
 if(EGRESS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  set(EGRESS_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${EGRESS_SANITIZE_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 endif()
 
 # Version and commit, for --version and manifests.
 execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE EGRESS_GIT_COMMIT
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE EGRESS_GIT_COMMIT
   OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT EGRESS_GIT_COMMIT)
   set(EGRESS_GIT_COMMIT "unknown")
 endif()
-configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/egress/version.hpp @ONLY)
+configure_file(src/version.hpp.in ${PROJECT_BINARY_DIR}/generated/egress/version.hpp @ONLY)
 
-# Layer libraries: model <- sim <- io <- study <- opt <- apps (NLopt only in opt). The physics core (model, sim) links only Eigen.
-file(GLOB EGRESS_MODEL_SOURCES CONFIGURE_DEPENDS src/model/*.cpp)
-add_library(egress_model STATIC ${EGRESS_MODEL_SOURCES})
-target_include_directories(egress_model PUBLIC include)
-target_link_libraries(egress_model PUBLIC Eigen3::Eigen)
+# Layer libraries: model <- sim <- io <- study <- opt, study <- report; the programs on top.
+# Each layer is the static library egress_<layer> built from every src/<layer>/*.cpp, with the
+# alias egress::<layer> (the name it is exported under). Dependencies are PRIVATE unless a public
+# header of the layer includes them:
+#   model  std only
+#   sim    Eigen (private, header-only: not needed by users of the installed library)
+#   io     nlohmann-json (public: load.hpp, output.hpp, ... take and return nlohmann::json)
+#   study  OpenMP (private: the run loop)
+#   opt    NLopt, OpenMP (private)
+#   report PLplot (private)
+# tests/layering checks that no layer includes what it must not (docs/library.md).
+function(egress_add_layer layer)
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*.cpp)
+  add_library(egress_${layer} STATIC ${srcs})
+  add_library(egress::${layer} ALIAS egress_${layer})
+  set_target_properties(egress_${layer} PROPERTIES EXPORT_NAME ${layer})
+endfunction()
 
-file(GLOB EGRESS_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
-add_library(egress_sim STATIC ${EGRESS_SIM_SOURCES})
-target_link_libraries(egress_sim PUBLIC egress_model)
+egress_add_layer(model)
+target_include_directories(egress_model PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(egress_model PUBLIC cxx_std_20)
 
-file(GLOB EGRESS_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
-add_library(egress_io STATIC ${EGRESS_IO_SOURCES})
-target_include_directories(egress_io PUBLIC ${CMAKE_BINARY_DIR}/generated)
+egress_add_layer(sim)
+# $<BUILD_INTERFACE:...>: Eigen is header-only and private, so the installed egress::sim does not
+# ask its users for it.
+target_link_libraries(egress_sim PUBLIC egress_model PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
+
+egress_add_layer(io)
 target_link_libraries(egress_io PUBLIC egress_sim nlohmann_json::nlohmann_json)
 
-file(GLOB EGRESS_STUDY_SOURCES CONFIGURE_DEPENDS src/study/*.cpp)
-add_library(egress_study STATIC ${EGRESS_STUDY_SOURCES})
-target_link_libraries(egress_study PUBLIC egress_io OpenMP::OpenMP_CXX)
+egress_add_layer(study)
+target_link_libraries(egress_study PUBLIC egress_io PRIVATE OpenMP::OpenMP_CXX)
 
-file(GLOB EGRESS_OPT_SOURCES CONFIGURE_DEPENDS src/opt/*.cpp)
-add_library(egress_opt STATIC ${EGRESS_OPT_SOURCES})
-target_link_libraries(egress_opt PUBLIC egress_study PRIVATE NLopt::nlopt)
+egress_add_layer(opt)
+target_link_libraries(egress_opt PUBLIC egress_study PRIVATE NLopt::nlopt OpenMP::OpenMP_CXX)
 
-# Reports: PLplot (svg and pngcairo drivers) from Debian's libplplot-dev, plplot-driver-cairo.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
-file(GLOB EGRESS_REPORT_SOURCES CONFIGURE_DEPENDS src/report/*.cpp)
-add_library(egress_report STATIC ${EGRESS_REPORT_SOURCES})
+egress_add_layer(report)
 target_link_libraries(egress_report PUBLIC egress_study PRIVATE PkgConfig::PLPLOT)
 
 add_executable(egress-sim src/apps/egress_sim.cpp)
 target_link_libraries(egress-sim PRIVATE egress_io CLI11::CLI11)
 
-if(EXISTS ${CMAKE_SOURCE_DIR}/src/apps/egress_study.cpp)
-  add_executable(egress-study src/apps/egress_study.cpp)
-  target_link_libraries(egress-study PRIVATE egress_study CLI11::CLI11)
-endif()
+add_executable(egress-study src/apps/egress_study.cpp)
+target_link_libraries(egress-study PRIVATE egress_study CLI11::CLI11)
 
 add_executable(egress-optimize src/apps/egress_optimize.cpp)
 target_link_libraries(egress-optimize PRIVATE egress_opt CLI11::CLI11)
 
 add_executable(egress-report src/apps/egress_report.cpp)
 target_link_libraries(egress-report PRIVATE egress_report CLI11::CLI11)
+
+set(EGRESS_PROGRAMS egress-sim egress-study egress-optimize egress-report)
+include(cmake/EgressInstall.cmake)
 
 if(EGRESS_BUILD_TESTS)
   enable_testing()
