@@ -67,6 +67,10 @@ target_include_directories(egress_model PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(egress_model PUBLIC cxx_std_20)
+if(EGRESS_SANITIZE)
+  # Instrumented static libraries need the sanitizer runtimes in whatever links them.
+  target_link_options(egress_model INTERFACE -fsanitize=address,undefined)
+endif()
 
 egress_add_layer(sim)
 # $<BUILD_INTERFACE:...>: Eigen is header-only and private, so the installed egress::sim does not

@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # Sets up, builds (Release) and runs every test. Usage: scripts/test.sh [--sanitize]
+# Warnings are errors (EGRESS_WERROR=ON) unless the environment sets EGRESS_WERROR=OFF.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+werror="${EGRESS_WERROR:-ON}"
 if [ "${1:-}" = "--sanitize" ]; then
   dir=build-sanitize
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEGRESS_SANITIZE=ON -DEGRESS_BUILD_BENCH=OFF
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEGRESS_SANITIZE=ON -DEGRESS_BUILD_BENCH=OFF \
+    -DEGRESS_WERROR="$werror"
 else
   dir=build
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DEGRESS_WERROR="$werror"
 fi
 cmake --build "$dir" -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
