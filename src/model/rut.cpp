@@ -7,9 +7,10 @@
 
 namespace egress {
 
-void sweep_rim(const BankModel& model, BankState& state, double r, double xc, double zc) {
+void sweep_rim(const BankModel& model, BankState& state, double r, double xc, double zc,
+               double wa, double wb) {
   int lo = 0, hi = -1;
-  model.index_range(xc - r, xc + r, lo, hi);
+  model.index_range(xc + std::max(-r, wa), xc + std::min(r, wb), lo, hi);
   const double r2 = r * r;
   double* env = state.envelope.data();
   const double* cur = state.current.data();
@@ -32,6 +33,19 @@ void sweep_rim(const BankModel& model, BankState& state, double r, double xc, do
     const double rim = zc + std::sqrt(std::max(0.0, r2 - x * x));
     if (rim > env[k]) env[k] = rim;
   }
+}
+
+void cutting_window(double r, double psi, double grid_spacing, double& wa, double& wb) {
+  const ArcSet arc = loading_arc(psi);
+  wa = r;
+  wb = -r;
+  for (int a = 0; a < arc.count; ++a) {
+    wa = std::min(wa, r * std::sin(arc.lo[a]));
+    wb = std::max(wb, r * std::sin(arc.hi[a]));
+  }
+  const double guard = 2.5 * grid_spacing;
+  wa -= guard;
+  wb += guard;
 }
 
 int path_samples(double dx, double dz, double grid_spacing) {

@@ -11,9 +11,18 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
 
-struct Interval {
-  double lo, hi;
-};
+// sin and cos of |x| <= pi/2 by their Taylor series to degree 17 and 18 (truncation below
+// 2.2e-14 at pi/2, below 1e-17 for the quarter-circle patches that are the rule): the quadrature
+// nodes' angles are mid + half * node, whose sines and cosines follow from those of mid (one
+// library call per patch part) and of half * node (these polynomials), instead of one library
+// sincos per node.
+inline void sincos_small(double x, double& s, double& c) {
+  const double x2 = x * x;
+  s = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42 * (1 - x2 / 72 * (1 - x2 / 110 * (1 - x2 / 156 *
+      (1 - x2 / 210 * (1 - x2 / 272))))))));
+  c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56 * (1 - x2 / 90 * (1 - x2 / 132 *
+      (1 - x2 / 182 * (1 - x2 / 240 * (1 - x2 / 306))))))));
+}
 
 // Root X in [xa, xb] of g(X) = sqrt(r^2 - X^2) - (z(xc + X) - zc), the rim meeting the
 // profile, given g(xa) = ga and g(xb) = gb of opposite signs. Safeguarded Newton on the C1
@@ -102,9 +111,14 @@ ArcSet loading_arc(double psi) {
 
 int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double zc, double r,
                  double* run_lo, double* run_hi, int max_runs) {
+  return contact_runs(model, p, xc, zc, r, -r, r, run_lo, run_hi, max_runs);
+}
+
+int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double zc, double r,
+                 double wa, double wb, double* run_lo, double* run_hi, int max_runs) {
   const double* z = p.z;
   int lo = 0, hi = -1;
-  model.index_range(xc - r, xc + r, lo, hi);
+  model.index_range(xc + wa, xc + wb, lo, hi);
   const double r2 = r * r;
   int runs = 0;
   // Samples: the left edge of the rim's span, the grid points inside it, the right edge. The
@@ -112,10 +126,10 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
   // (zrel < 0) or inside the circle: no square root except at the few transitions.
   auto inside_of = [r2](double x, double zrel) { return zrel < 0.0 || x * x + zrel * zrel < r2; };
   auto g_of = [r2](double x, double zrel) { return std::sqrt(std::max(0.0, r2 - x * x)) - zrel; };
-  double x_prev = -r;
-  double z_prev = model.profile_z(z, xc - r, nullptr) - zc;
+  double x_prev = wa;
+  double z_prev = model.profile_z(z, xc + wa, nullptr) - zc;
   bool in_run = inside_of(x_prev, z_prev);
-  if (in_run) run_lo[runs] = -r;
+  if (in_run) run_lo[runs] = wa;
   auto visit = [&](double x, double zrel) {
     const bool inside = inside_of(x, zrel);
     if (inside != in_run) {
@@ -154,16 +168,15 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
         continue;
       }
     }
-    visit(x0 + dx * k - xc, z[k] - zc);
-    ++k;
+    for (; k <= k_end; ++k) visit(x0 + dx * k - xc, z[k] - zc);  // a mixed block, point by point
   }
-  visit(r, model.profile_z(z, xc + r, nullptr) - zc);
+  visit(wb, model.profile_z(z, xc + wb, nullptr) - zc);
   if (in_run) {
     if (runs < max_runs) {
-      run_hi[runs] = r;
+      run_hi[runs] = wb;
       ++runs;
     } else {
-      run_hi[max_runs - 1] = r;
+      run_hi[max_runs - 1] = wb;
     }
   }
   return runs;
@@ -193,12 +206,21 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
     n_cur = n_org;
     std::copy(org_lo, org_lo + n_org, cur_lo);
     std::copy(org_hi, org_hi + n_org, cur_hi);
-  } else {
-    n_cur = contact_runs(bank, state.current_ref(), xc, zc, r, cur_lo, cur_hi, kMaxRuns);
+  }
+  const ArcSet arc = loading_arc(psi);
+  if (!untouched) {
+    // The current runs are used clipped to the loading arc only: scan its x range (behind a
+    // rolling wheel the current bank is its own rut, tangent to the rim, whose scan was the
+    // costliest part of the search and whose runs the arc clips away).
+    double wa = r, wb = -r;
+    for (int a = 0; a < arc.count; ++a) {
+      wa = std::min(wa, r * std::sin(arc.lo[a]));
+      wb = std::max(wb, r * std::sin(arc.hi[a]));
+    }
+    n_cur = contact_runs(bank, state.current_ref(), xc, zc, r, wa, wb, cur_lo, cur_hi, kMaxRuns);
   }
   if (n_cur == 0 || n_org == 0) return out;
 
-  const ArcSet arc = loading_arc(psi);
   const bool at_rest = std::isnan(psi);
   auto to_beta = [r](double x) { return std::asin(std::clamp(x / r, -1.0, 1.0)); };
 
@@ -314,10 +336,14 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         const double tan_phi = zs.tan_phi;
         const double inv_k = zs.inv_shear_k;
         double part_cap = 0.0;
+        const double sm = std::sin(mid), cm = std::cos(mid);
         for (int q = 0; q < npts; ++q) {
-          const double beta = mid + half * rule.nodes[q];
+          const double d = half * rule.nodes[q];
+          const double beta = mid + d;
           const double w = half * rule.weights[q];
-          const double sb = std::sin(beta), cb = std::cos(beta);
+          double sd, cd;
+          sincos_small(d, sd, cd);
+          const double sb = sm * cd + cm * sd, cb = cm * cd - sm * sd;  // sin, cos of beta
           const double sigma = std::max(0.0, shape_c * (beta - s_lo) * (s_hi - beta));  // eq. 1
           const double limit = soil.cohesion + sigma * tan_phi;  // Mohr-Coulomb (eq. 5, j -> inf)
           part_cap += w * limit;

@@ -367,15 +367,17 @@ class Run {
       wheel_centre(veh, L_, y0, i, x0, z0);
       wheel_centre(veh, L_, y1, i, x1, z1);
       const int m = path_samples(x1 - x0, z1 - z0, bank_.dx());
+      double wa, wb;
+      cutting_window(r, diag_.axles[i].direction, bank_.dx(), wa, wb);
       for (int j = 1; j < m; ++j) {
         const double th = theta_end_ * j / m;
         for (int k : {StateLayout::x, StateLayout::z, StateLayout::theta, L_.zi(i)})
           scratch_[k] = ode_.interpolate_component(h, th, k);
         double xc, zc;
         wheel_centre(veh, L_, scratch_.data(), i, xc, zc);
-        sweep_rim(bank_, bank_state_, r, xc, zc);
+        sweep_rim(bank_, bank_state_, r, xc, zc, wa, wb);
       }
-      sweep_rim(bank_, bank_state_, r, x1, z1);
+      sweep_rim(bank_, bank_state_, r, x1, z1, wa, wb);
       rut_bank(bank_, bank_state_, r, x1, diag_.axles[i].direction, in_.numerics.rut_recovery);
     }
   }

@@ -22,8 +22,15 @@
 namespace egress {
 
 /// Records one rim position (centre (xc, zc), radius r) in the envelope, wherever the rim is
-/// below the current profile (elsewhere it can never cut: the current profile only deepens).
-void sweep_rim(const BankModel& model, BankState& state, double r, double xc, double zc);
+/// below the current profile (elsewhere it can never cut: the current profile only deepens),
+/// for the grid points with x - xc in [wa, wb] (default: the whole lower rim).
+void sweep_rim(const BankModel& model, BankState& state, double r, double xc, double zc,
+               double wa = -1e300, double wb = 1e300);
+
+/// The window [wa, wb] of x - xc in which a wheel rolling with loading direction psi
+/// (soil_wheel.hpp) can cut the soil: its loading arc, widened by the rut guard band (the rim
+/// moves into the soil only there; behind it the rim leaves its rut).
+void cutting_window(double r, double psi, double grid_spacing, double& wa, double& wb);
 
 /// Number of path samples for a wheel centre that moved by (dx, dz) over a step: spacing at
 /// most grid_spacing / 4 in x and in z, at least one sample, at most 256.

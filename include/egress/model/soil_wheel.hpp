@@ -84,6 +84,10 @@ struct SoilWheelSettings {
 /// or a current profile on the model's grid.
 int contact_runs(const BankModel& model, const ProfileRef& profile, double xc, double zc,
                  double r, double* run_lo, double* run_hi, int max_runs);
+/// The same inside the window X in [wa, wb] (-r <= wa < wb <= r): a run reaching an end of the
+/// window ends there.
+int contact_runs(const BankModel& model, const ProfileRef& profile, double xc, double zc,
+                 double r, double wa, double wb, double* run_lo, double* run_hi, int max_runs);
 
 /// Soil forces on one wheel whose centre is at (xc, zc) moving with (vx, vz), spinning at
 /// q_w (positive forward), loading direction psi (see loading_direction). Pure: reads the
