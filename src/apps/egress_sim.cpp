@@ -1,57 +1,84 @@
-// egress-sim RUN.json [--out DIR] [--set PATH=VALUE]...: one egress run.
-// Exit codes: 0 run completed (any outcome), 2 invalid input or arguments, 1 internal error.
-#include <CLI/CLI.hpp>
+// egress-sim RUN [--out DIR] [--set PATH=VALUE]... [--check] [--no-warnings]: one egress run.
+// Exit codes: 0 run completed (any outcome) or sheet printed, 2 invalid input or arguments,
+// 3 an output file cannot be written, 1 internal error.
 #include <exception>
 #include <filesystem>
 #include <iostream>
 
+#include "cli_common.hpp"
+#include "egress/io/errors.hpp"
 #include "egress/io/load.hpp"
 #include "egress/io/output.hpp"
+#include "egress/io/sheet.hpp"
 #include "egress/sim/simulate.hpp"
-#include "egress/version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"egress-sim: one wheeled-vehicle river egress (Jurkat 1974, EGRES3 model)"};
+  namespace io = egress::io;
+  CLI::App app{"egress-sim: one wheeled-vehicle river egress (Jurkat 1974, EGRES3 model)", "egress-sim"};
+  app.footer(egress::apps::footer(
+      "0 run completed (any outcome) or --check sheet printed, 2 invalid input or arguments, "
+      "3 an output file cannot be written, 1 internal error.",
+      "docs/formats.md, docs/input-spec.md"));
   std::string run_file, out_dir;
   std::vector<std::string> overrides;
-  app.add_option("run", run_file, "run file (JSON)")->required();
+  bool check = false, no_warnings = false;
+  app.add_option("RUN", run_file, "run file (JSON, docs/formats.md)")->required();
   app.add_option("--out", out_dir, "output folder (default results/<run name>/)");
-  app.add_option("--set", overrides, "PATH=VALUE: JSON Pointer into the resolved run, e.g. /bank/parametric/slope_deg=25")
+  app.add_option("--set", overrides,
+                 "PATH=VALUE: a value of the resolved run, PATH a JSON Pointer "
+                 "(/bank/parametric/slope_deg=25) or dotted (bank.parametric.slope_deg=25)")
       ->allow_extra_args(false);  // one PATH=VALUE per --set, so options may precede the run file
-  app.set_version_flag("--version", std::string("egress-sim ") + egress::kVersion + " (" + egress::kGitCommit + ")");
+  app.add_flag("--check", check,
+               "print the vehicle and scenario sheet (axle loads, angles, buoyancy, tractive effort) "
+               "and the warnings; simulate nothing, write nothing");
+  app.add_flag("--no-warnings", no_warnings, "do not print plausibility warnings");
+  app.set_version_flag("--version", egress::apps::version_text("egress-sim"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    return app.exit(e) == 0 ? io::kExitOk : io::kExitInvalidInput;
   }
+  std::filesystem::path dir;
   try {
-    const egress::io::ResolvedRun resolved = [&] {
-      egress::io::ResolvedRun r = egress::io::resolve_run_file(run_file);
-      std::vector<egress::io::InputProblem> problems;
+    const io::ResolvedRun resolved = [&] {
+      io::ResolvedRun r = io::resolve_run_file(run_file);
+      std::vector<io::InputProblem> problems;
       for (const std::string& s : overrides) {
         try {
-          egress::io::apply_override(r, s);
-        } catch (const egress::io::InputError& e) {
+          io::apply_override(r, s);
+        } catch (const io::InputError& e) {
           problems.insert(problems.end(), e.problems().begin(), e.problems().end());
         }
       }
-      if (!problems.empty()) throw egress::io::InputError(problems);
+      if (!problems.empty()) throw io::InputError(problems);
       return r;
     }();
-    const egress::RunInputs inputs = egress::io::parse_run(resolved);
+    const egress::RunInputs inputs = io::parse_run(resolved);
+    if (check) {
+      std::cout << io::sheet_text(resolved, inputs);
+      return io::kExitOk;
+    }
+    if (!no_warnings) {
+      for (const std::string& w : io::warning_lines(resolved, inputs)) std::cerr << "egress-sim: " << w << "\n";
+    }
     const egress::RunResult result = egress::simulate(inputs);
-    const std::filesystem::path dir = out_dir.empty() ? std::filesystem::path("results") / inputs.name : std::filesystem::path(out_dir);
-    egress::io::write_run_outputs(dir, result, inputs, resolved.doc);
-    std::cout << egress::io::summary_json(result, inputs).dump(2) << "\n";
+    dir = out_dir.empty() ? std::filesystem::path("results") / inputs.name : std::filesystem::path(out_dir);
+    io::write_run_outputs(dir, result, inputs, resolved.doc);
+    std::cout << io::summary_json(result, inputs).dump(2) << "\n";
     std::cerr << "egress-sim: " << egress::to_string(result.outcome) << "; outputs in " << dir.string() << "/\n";
     std::cerr << "Report: egress-report " << dir.string() << "/\n";
-    return 0;
-  } catch (const egress::io::InputError& e) {
+    return io::kExitOk;
+  } catch (const io::InputError& e) {
     std::cerr << "egress-sim: invalid input:\n" << e.what() << "\n";
-    return 2;
+    return io::kExitInvalidInput;
+  } catch (const io::OutputError& e) {
+    std::cerr << io::cannot_write_message("egress-sim", e.path(), e.what() + e.path().size() + 2) << "\n";
+    return io::kExitCannotWrite;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << io::cannot_write_message("egress-sim", e.path1().string(), e.code().message()) << "\n";
+    return io::kExitCannotWrite;
   } catch (const std::exception& e) {
     std::cerr << "egress-sim: internal error: " << e.what() << "\n";
-    return 1;
+    return io::kExitInternalError;
   }
 }

@@ -23,6 +23,12 @@ std::string format_all(const std::vector<InputProblem>& problems) {
 
 }  // namespace
 
+std::string cannot_write_message(const std::string& program, const std::string& path,
+                                 const std::string& reason) {
+  return program + ": cannot write " + path + ": " + reason +
+         "\n  (choose a folder you can write with --out DIR; exit code 3)";
+}
+
 InputError::InputError(std::vector<InputProblem> problems)
     : std::runtime_error(format_all(problems)), problems_(std::move(problems)) {}
 

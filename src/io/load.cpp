@@ -39,6 +39,104 @@ std::string parse_detail(const std::string& what) {
   return colon == std::string::npos ? what : what.substr(colon + 2);
 }
 
+/// Builds the document from nlohmann's SAX events (as its DOM parser does) and keeps the JSON
+/// Pointer of the value being read, so that a number out of double range or a nesting deeper
+/// than kMaxJsonDepth is reported at its place instead of as an exception without one.
+class CheckedDomBuilder {
+ public:
+  explicit CheckedDomBuilder(json& root) : root_(root) {}
+
+  bool null() { return value(nullptr); }
+  bool boolean(bool b) { return value(b); }
+  bool number_integer(json::number_integer_t i) { return value(i); }
+  bool number_unsigned(json::number_unsigned_t u) { return value(u); }
+  bool number_float(json::number_float_t f, const std::string&) { return value(f); }
+  bool string(std::string& s) { return value(std::move(s)); }
+  bool binary(json::binary_t& b) { return value(std::move(b)); }
+  bool start_object(std::size_t) { return open(json::object()); }
+  bool start_array(std::size_t) { return open(json::array()); }
+  bool key(std::string& k) {
+    frames_.back().token = k;
+    element_ = &(*frames_.back().node)[k];
+    return true;
+  }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool parse_error(std::size_t byte, const std::string& token, const nlohmann::detail::exception& e) {
+    error_byte_ = byte;
+    error_token_ = token;
+    error_id_ = e.id;
+    error_what_ = e.what();
+    return false;
+  }
+
+  /// Pointer of the value being read (the next element of an array, the current key's value).
+  std::string pointer() const {
+    std::string p;
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const Frame& f = frames_[i];
+      if (f.node->is_array()) {
+        // The top frame's next element; an outer frame's last (the one being read).
+        const std::size_t size = f.node->size();
+        p = child_pointer(p, i + 1 == frames_.size() || size == 0 ? size : size - 1);
+      } else {
+        p = child_pointer(p, f.token);
+      }
+    }
+    return p;
+  }
+
+  bool too_deep = false;
+  std::string too_deep_pointer;
+  std::size_t error_byte_ = 0;
+  std::string error_token_, error_what_;
+  int error_id_ = 0;
+
+ private:
+  struct Frame {
+    json* node;
+    std::string token;  ///< current key of an object
+  };
+
+  template <typename Value>
+  json* place(Value&& v) {
+    if (frames_.empty()) {
+      root_ = json(std::forward<Value>(v));
+      return &root_;
+    }
+    json& top = *frames_.back().node;
+    if (top.is_array()) {
+      top.emplace_back(std::forward<Value>(v));
+      return &top.back();
+    }
+    *element_ = json(std::forward<Value>(v));
+    return element_;
+  }
+  template <typename Value>
+  bool value(Value&& v) {
+    place(std::forward<Value>(v));
+    return true;
+  }
+  bool open(json&& container) {
+    if (frames_.size() >= kMaxJsonDepth) {
+      too_deep = true;
+      too_deep_pointer = pointer();
+      return false;
+    }
+    json* node = place(std::move(container));
+    frames_.push_back({node, {}});
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    return true;
+  }
+
+  json& root_;
+  json* element_ = nullptr;
+  std::vector<Frame> frames_;
+};
+
 /// Reads and parses a file. On failure appends a problem: against `reference` (the place that
 /// names the file) if given, else against the file itself.
 std::optional<json> parse_file(const fs::path& path, const std::string& label,
@@ -66,15 +164,7 @@ std::optional<json> parse_file(const fs::path& path, const std::string& label,
     return std::nullopt;
   }
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    const auto [line, column] = line_column(text, e.byte);
-    problems.push_back({label, "", "",
-                        "malformed JSON at line " + std::to_string(line) + ", column " +
-                            std::to_string(column) + ": " + parse_detail(e.what())});
-    return std::nullopt;
-  }
+  return parse_json_text(text, label, problems);
 }
 
 enum class SlotKind { vehicle, bank, driver, soil };
@@ -138,6 +228,30 @@ class Resolver {
 };
 
 }  // namespace
+
+std::optional<json> parse_json_text(const std::string& text, const std::string& label,
+                                    std::vector<InputProblem>& problems) {
+  json doc;
+  CheckedDomBuilder builder(doc);
+  if (json::sax_parse(text, &builder)) return doc;
+  if (builder.too_deep) {
+    problems.push_back({label, builder.too_deep_pointer, "",
+                        "nested deeper than " + std::to_string(kMaxJsonDepth) +
+                            " arrays or objects (no input format needs more than 10)"});
+    return std::nullopt;
+  }
+  const auto [line, column] = line_column(text, builder.error_byte_);
+  const std::string where = "line " + std::to_string(line) + ", column " + std::to_string(column);
+  if (builder.error_id_ == 406) {  // out_of_range: a number beyond the range of a double
+    problems.push_back({label, builder.pointer(), builder.error_token_,
+                        "number out of the range of a double (magnitude above 1.8e308) at " +
+                            where});
+    return std::nullopt;
+  }
+  problems.push_back(
+      {label, "", "", "malformed JSON at " + where + ": " + parse_detail(builder.error_what_)});
+  return std::nullopt;
+}
 
 json read_json_file(const fs::path& path, const std::string& label) {
   std::vector<InputProblem> problems;

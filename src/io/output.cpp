@@ -1,11 +1,14 @@
 // summary.json, history.csv, bank.csv, inputs.json (see egress/io/output.hpp).
 #include "egress/io/output.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 
+#include "egress/io/errors.hpp"
 #include "egress/io/number.hpp"
 #include "egress/io/units.hpp"
 
@@ -39,11 +42,29 @@ std::string pretty(const Json& j) {
 /// Writes `write(stream)` to dir/name, throwing if anything fails.
 template <typename Write>
 void write_file(const fs::path& path, Write write) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error("cannot open " + path.string() + " for writing");
+  // Through path.tmp, renamed when complete: a full disk leaves no truncated file behind.
+  const fs::path tmp = path.string() + ".tmp";
+  std::ofstream out(tmp, std::ios::binary);
+  if (!out) throw OutputError(path.string(), std::string("cannot create the file: ") + std::strerror(errno));
   write(out);
   out.close();
-  if (!out) throw std::runtime_error("cannot write " + path.string());
+  std::error_code ec;
+  if (!out) {
+    fs::remove(tmp, ec);
+    throw OutputError(path.string(), "write failed (disk full?)");
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw OutputError(path.string(), "cannot rename the finished file into place");
+  }
+}
+
+void make_folder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError(dir.string(), "cannot create the folder: " + ec.message());
+  if (!fs::is_directory(dir, ec)) throw OutputError(dir.string(), "exists and is not a folder");
 }
 
 }  // namespace
@@ -142,7 +163,7 @@ void write_bank_csv(std::ostream& out, const RunResult& result, const RunInputs&
 }
 
 void write_run_outputs(const fs::path& dir, const RunResult& result, const RunInputs& inputs) {
-  fs::create_directories(dir);
+  make_folder(dir);
   write_file(dir / "summary.json",
              [&](std::ostream& o) { o << pretty(summary_json(result, inputs)) << '\n'; });
   write_file(dir / "history.csv", [&](std::ostream& o) { write_history_csv(o, result, inputs); });

@@ -62,6 +62,27 @@ json& parent_of(json& doc, const std::vector<std::string>& tokens, const std::st
 
 }  // namespace
 
+std::string override_pointer(const std::string& path) {
+  if (!path.empty() && path.front() == '/') return path;
+  if (path.empty() || path.find('/') != std::string::npos) {
+    fail(path, R"(must be a JSON Pointer ("/bank/parametric/slope_deg") or a dotted path )"
+               R"(("bank.parametric.slope_deg"))");
+  }
+  std::string pointer;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    const std::string token = path.substr(start, dot == std::string::npos ? dot : dot - start);
+    if (token.empty()) {
+      fail(path, R"(dotted path has an empty part (use a JSON Pointer "/..." for keys with dots))");
+    }
+    pointer = child_pointer(pointer, token);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return pointer;
+}
+
 void apply_value(ResolvedRun& run, const std::string& pointer, const json& value,
                  const std::filesystem::path& base_dir) {
   const std::vector<std::string> tokens = split_pointer(pointer);
@@ -115,11 +136,21 @@ void apply_override(ResolvedRun& run, const std::string& assignment) {
   if (eq == std::string::npos) {
     throw InputError({{kOverrideOrigin, "", value_text(json(assignment)), "must be PATH=VALUE"}});
   }
-  const std::string pointer = assignment.substr(0, eq);
+  const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  const std::string pointer = override_pointer(path);
 
-  json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (value.is_discarded()) value = text;
+  // VALUE is JSON if it parses as JSON, else a string; a number out of double range or a
+  // nesting deeper than kMaxJsonDepth is an error, not a string.
+  json value;
+  std::vector<InputProblem> problems;
+  if (std::optional<json> parsed = parse_json_text(text, kOverrideOrigin, problems)) {
+    value = std::move(*parsed);
+  } else if (problems.front().rule.rfind("malformed JSON", 0) == 0) {
+    value = text;
+  } else {
+    throw InputError({{kOverrideOrigin, pointer, value_text(json(text)), problems.front().rule}});
+  }
   // File references in an override are relative to the current directory.
   apply_value(run, pointer, value, std::filesystem::path());
 }

@@ -1,10 +1,13 @@
 // Driver file and run file readers (docs/input-spec.md, "driver file", "run file").
+#include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
 #include "egress/io/number.hpp"
 #include "egress/io/readers.hpp"
 #include "egress/io/units.hpp"
+#include "egress/model/bank.hpp"
 
 namespace egress::io {
 
@@ -119,6 +122,65 @@ OutcomeRules read_outcome_rules(const json& node, const std::string& pointer, Pr
   return o;
 }
 
+namespace {
+
+/// 4 significant figures, for derived numbers in messages (a stated lower bound is first
+/// raised by 1e-4 so that the printed value satisfies it).
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+/// Validation-time bounds on what a run allocates (docs/input-spec.md, "simulation"): a grid
+/// spacing or an output interval typed a few orders of magnitude too small is reported with
+/// its key instead of exhausting memory.
+void check_sizes(const json& doc, const RunInputs& run, Problems& problems) {
+  const json* simulation = doc.contains("simulation") ? &doc["simulation"] : nullptr;
+  const auto value_of = [&](const char* key) -> std::string {
+    if (simulation != nullptr && simulation->is_object() && simulation->contains(key)) {
+      return value_text((*simulation)[key]);
+    }
+    return "";
+  };
+  const auto given_or_default = [&](const char* key) {
+    return value_of(key).empty() ? std::string(" (the default)") : std::string();
+  };
+  const Numerics& n = run.numerics;
+  if (n.output_interval > 0 && n.time_limit > 0) {
+    const double rows = std::floor(n.time_limit / n.output_interval) + 2.0;
+    if (rows > static_cast<double>(kMaxHistoryRows)) {
+      problems.add("/simulation/output_interval_s", value_of("output_interval_s"),
+                   "gives " + short_number(rows) + " history rows over time_limit_s " +
+                       short_number(n.time_limit) + given_or_default("output_interval_s") +
+                       "; at most " + std::to_string(kMaxHistoryRows) +
+                       " rows: must be >= time_limit_s / " + std::to_string(kMaxHistoryRows) +
+                       " = " + short_number(1.0001 * n.time_limit / static_cast<double>(kMaxHistoryRows)));
+    }
+  }
+  double x_min = 0.0, x_max = 0.0;
+  if (run.bank.parametric) {
+    parametric_extent(run.bank.shape, x_min, x_max);
+  } else if (run.bank.points_x.size() >= 2) {
+    x_min = run.bank.points_x.front();
+    x_max = run.bank.points_x.back();
+  }
+  const double length = x_max - x_min;
+  if (n.bank_grid_spacing > 0 && std::isfinite(length) && length > 0) {
+    const double points = std::floor(length / n.bank_grid_spacing) + 1.0;
+    if (points > static_cast<double>(kMaxBankGridPoints)) {
+      problems.add("/simulation/bank_grid_spacing_m", value_of("bank_grid_spacing_m"),
+                   "gives " + short_number(points) + " grid points over the bank's " +
+                       short_number(length) + " m" + given_or_default("bank_grid_spacing_m") +
+                       "; at most " + std::to_string(kMaxBankGridPoints) +
+                       " points: must be >= " +
+                       short_number(1.0001 * length / static_cast<double>(kMaxBankGridPoints - 1)) + " m");
+    }
+  }
+}
+
+}  // namespace
+
 RunInputs read_run(const json& doc, Problems& problems) {
   static const json kEmpty = json::object();
   RunInputs run;
@@ -141,6 +203,7 @@ RunInputs read_run(const json& doc, Problems& problems) {
   run.numerics = read_numerics(simulation ? *simulation : kEmpty, "/simulation", problems);
   const json* outcome = r.find("outcome");
   run.outcome = read_outcome_rules(outcome ? *outcome : kEmpty, "/outcome", problems);
+  check_sizes(doc, run, problems);
   return run;
 }
 

@@ -20,10 +20,50 @@ void Problems::add(std::string pointer, const json* value, std::string rule) {
   add(std::move(pointer), value ? value_text(*value) : std::string(), std::move(rule));
 }
 
+namespace {
+
+/// Appends the compact JSON text of v to out, stopping soon after out passes `limit`
+/// characters: a huge or deeply nested value costs no more than its first characters (each
+/// nesting level writes one, so the recursion is at most `limit` deep).
+void dump_prefix(const json& v, std::string& out, std::size_t limit) {
+  if (out.size() > limit) return;
+  if (v.is_array()) {
+    out += '[';
+    bool first = true;
+    for (const json& e : v) {
+      if (out.size() > limit) return;
+      if (!first) out += ',';
+      first = false;
+      dump_prefix(e, out, limit);
+    }
+    out += ']';
+  } else if (v.is_object()) {
+    out += '{';
+    bool first = true;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      if (out.size() > limit) return;
+      if (!first) out += ',';
+      first = false;
+      out += json(it.key()).dump(-1, ' ', false, json::error_handler_t::replace);
+      out += ':';
+      dump_prefix(it.value(), out, limit);
+    }
+    out += '}';
+  } else if (v.is_string() && v.get_ref<const std::string&>().size() > limit) {
+    out += json(v.get_ref<const std::string&>().substr(0, limit))
+               .dump(-1, ' ', false, json::error_handler_t::replace);
+  } else {
+    // Invalid UTF-8 (a command-line string) is replaced, not thrown on.
+    out += v.dump(-1, ' ', false, json::error_handler_t::replace);
+  }
+}
+
+}  // namespace
+
 std::string value_text(const json& value) {
   constexpr std::size_t kMax = 60;
-  // Invalid UTF-8 (a command-line string) is replaced, not thrown on.
-  std::string text = value.dump(-1, ' ', false, json::error_handler_t::replace);
+  std::string text;
+  dump_prefix(value, text, kMax);
   if (text.size() > kMax) {
     std::size_t cut = kMax - 3;
     while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // UTF-8

@@ -35,4 +35,28 @@ class InputError : public std::runtime_error {
   std::vector<InputProblem> problems_;
 };
 
+/// Exit codes shared by the four programs (docs/formats.md, "Exit codes").
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternalError = 1;
+inline constexpr int kExitInvalidInput = 2;
+/// An output file or folder could not be created or written (permission, full disk, a file
+/// where a folder should be): the message names the path and suggests --out.
+inline constexpr int kExitCannotWrite = 3;
+
+/// A file or folder the program could not create or write.
+class OutputError : public std::runtime_error {
+ public:
+  OutputError(std::string path, const std::string& reason)
+      : std::runtime_error(path + ": " + reason), path_(std::move(path)) {}
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  std::string path_;
+};
+
+/// The message of a cannot-write error: "PROGRAM: cannot write PATH: REASON" and the hint
+/// to choose a writable folder with --out.
+std::string cannot_write_message(const std::string& program, const std::string& path,
+                                 const std::string& reason);
+
 }  // namespace egress::io

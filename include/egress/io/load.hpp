@@ -8,7 +8,9 @@
 // never anything else for bad input.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -29,6 +31,16 @@ struct ResolvedRun {
   std::vector<std::pair<std::string, std::string>> origins;
   std::filesystem::path run_file;
 };
+
+/// Deepest nesting of arrays and objects accepted in an input file or a --set value.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
+/// Parses JSON text. On failure appends one problem against `label` and returns nullopt:
+/// malformed JSON (with line and column), a number beyond the range of a double (with its
+/// JSON Pointer, text, line and column) or a nesting deeper than kMaxJsonDepth (with the
+/// pointer where it passes the limit). Never throws for bad text.
+std::optional<nlohmann::json> parse_json_text(const std::string& text, const std::string& label,
+                                              std::vector<InputProblem>& problems);
 
 /// Reads and parses one JSON file. `label` names it in problems (normally its path).
 /// Missing or unreadable file, malformed JSON (with line and column): InputError.
@@ -57,6 +69,11 @@ void resolve_references(ResolvedRun& run, const std::string& pointer,
 /// inlined (with its own references). Errors (bad pointer, missing parent, missing file) are an
 /// InputError against "--set" naming the pointer; the run is then left unchanged.
 void apply_override(ResolvedRun& run, const std::string& assignment);
+
+/// PATH of a --set as a JSON Pointer: a pointer ("/bank/parametric/slope_deg") as it is, or the
+/// dotted form design factors accept ("bank.parametric.slope_deg"; keys with dots or slashes
+/// need the pointer form). Anything else: InputError against "--set".
+std::string override_pointer(const std::string& path);
 
 /// Sets `value` at `pointer` in the resolved run, by the rules of apply_override (the parent
 /// must exist; a missing last key of an object is added; "-" appends to an array; a string

@@ -33,7 +33,8 @@ void write_history_csv(std::ostream& out, const RunResult& result, const RunInpu
 void write_bank_csv(std::ostream& out, const RunResult& result, const RunInputs& inputs);
 
 /// Creates `dir` and writes summary.json (2-space indent), history.csv and bank.csv.
-/// Throws std::runtime_error if a file cannot be written.
+/// Each file is written as NAME.tmp and renamed when complete. Throws OutputError (path and
+/// reason) if the folder cannot be created or a file cannot be written.
 void write_run_outputs(const std::filesystem::path& dir, const RunResult& result,
                        const RunInputs& inputs);
 

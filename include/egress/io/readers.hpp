@@ -42,6 +42,12 @@ Numerics read_numerics(const nlohmann::json& node, const std::string& pointer, P
 OutcomeRules read_outcome_rules(const nlohmann::json& node, const std::string& pointer,
                                 Problems& problems);
 
+/// Upper bounds checked when a run is read (a problem naming the key, not an allocation
+/// failure): rows of history.csv (time_limit_s / output_interval_s + 2) and points of the bank
+/// grid (bank length / bank_grid_spacing_m + 1).
+inline constexpr long long kMaxHistoryRows = 1000000;
+inline constexpr long long kMaxBankGridPoints = 1000000;
+
 /// A whole resolved run document (vehicle, bank, driver as objects), with cross-file rules.
 RunInputs read_run(const nlohmann::json& doc, Problems& problems);
 
