@@ -1,35 +1,38 @@
-// egress-optimize DRIVER.json [--out DIR] [-j N] [--quiet]
+// egress-optimize DRIVER [--out DIR] [-j N] [--quiet] [--no-warnings] [--max-evaluations N]
 // Searches the gear range and shift points that maximise egress success over a scenario set
-// (docs/optimize.md). Exit codes: 0 done, 2 invalid file or arguments, 130 interrupted (best
-// so far written), 1 internal error.
-#include <CLI/CLI.hpp>
+// (docs/optimize.md). Exit codes: 0 done, 2 invalid file or arguments, 3 an output file cannot
+// be written, 130 interrupted (best so far written), 1 internal error.
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
+#include "cli_common.hpp"
+#include "design_warnings.hpp"
 #include "egress/io/errors.hpp"
 #include "egress/opt/problem.hpp"
 #include "egress/opt/search.hpp"
-#include "egress/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"egress-optimize: NLopt search for the driver strategy (gear range, shift points) "
                "that gets the vehicle out of the most scenarios",
                "egress-optimize"};
-  app.footer("Exit codes: 0 done, 2 invalid driver file or arguments, 130 interrupted (best so "
-             "far written), 1 internal error. See docs/optimize.md.");
+  app.footer(egress::apps::footer("0 done, 2 invalid driver-search file or arguments, 3 an output file cannot "
+                                  "be written, 130 interrupted (best so far written), 1 internal error.",
+                                  "docs/optimize.md"));
   std::string file, out;
   egress::opt::OptimizeOptions options;
   app.add_option("DRIVER", file, "driver-search file (JSON, docs/optimize.md)")->required();
   app.add_option("--out", out, "output folder (default results/<name>/)");
   app.add_option("-j,--threads", options.threads, "threads (default: all cores, or OMP_NUM_THREADS)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(egress::apps::thread_count());
   app.add_flag("--quiet", options.quiet, "no progress on stderr");
+  bool no_warnings = false;
+  app.add_flag("--no-warnings", no_warnings, "do not print plausibility warnings of the scenarios");
   app.add_option("--max-evaluations", options.max_evaluations,
                  "evaluation budget, replacing the file's algorithm.max_evaluations")
-      ->check(CLI::PositiveNumber);
-  app.set_version_flag("--version", std::string("egress-optimize ") + egress::kVersion + " (" +
-                                        egress::kGitCommit + ")");
+      ->check(egress::apps::positive_count());
+  app.set_version_flag("--version", egress::apps::version_text("egress-optimize"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -38,10 +41,17 @@ int main(int argc, char** argv) {
   options.out = out;
   try {
     const egress::opt::Problem problem = egress::opt::load_problem(file);
+    if (!no_warnings) egress::apps::print_design_warnings(problem.scenario_design, "egress-optimize", std::cerr);
     return egress::opt::optimize(problem, options, std::cerr);
   } catch (const egress::io::InputError& e) {
     std::cerr << "egress-optimize: invalid driver file:\n" << e.what() << "\n";
     return egress::opt::kExitInvalid;
+  } catch (const egress::io::OutputError& e) {
+    std::cerr << egress::io::cannot_write_message("egress-optimize", e.path(), e.what() + e.path().size() + 2) << "\n";
+    return egress::io::kExitCannotWrite;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << egress::io::cannot_write_message("egress-optimize", e.path1().string(), e.code().message()) << "\n";
+    return egress::io::kExitCannotWrite;
   } catch (const std::exception& e) {
     std::cerr << "egress-optimize: internal error: " << e.what() << "\n";
     return egress::opt::kExitInternal;

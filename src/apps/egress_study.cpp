@@ -1,8 +1,9 @@
-// egress-study DESIGN.json [--out DIR] [-j N] [--resume] [--force] [--quiet]
+// egress-study DESIGN [--out DIR] [-j N] [--resume] [--force] [--quiet] [--no-warnings]
 //              [--histories all|failed|none] [--shard K/N]
 // egress-study merge SHARD_DIR... --out DIR
 // Exit codes (docs/study.md): 0 complete, 2 invalid design, arguments or refused resume/merge,
-// 130 interrupted (SIGINT/SIGTERM; --resume continues), 1 internal error.
+// 3 an output file cannot be written, 130 interrupted (SIGINT/SIGTERM; --resume continues),
+// 1 internal error.
 #include <CLI/CLI.hpp>
 #include <cstring>
 #include <exception>
@@ -12,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "cli_common.hpp"
+#include "design_warnings.hpp"
 #include "egress/io/errors.hpp"
 #include "egress/study/design.hpp"
 #include "egress/study/runner.hpp"
@@ -19,8 +22,13 @@
 
 namespace {
 
-const std::string kVersionText =
-    std::string("egress-study ") + egress::kVersion + " (" + egress::kGitCommit + ")";
+const std::string kVersionText = egress::apps::version_text("egress-study");
+
+/// Errors writing the output folder: exit 3 with the path and the --out hint.
+int cannot_write(const std::string& program, const std::string& path, const std::string& reason) {
+  std::cerr << egress::io::cannot_write_message(program, path, reason) << "\n";
+  return egress::io::kExitCannotWrite;
+}
 
 int parse_or_exit(CLI::App& app, int argc, char** argv, bool& done) {
   done = false;
@@ -37,6 +45,9 @@ int merge_main(int argc, char** argv) {
   CLI::App app{"egress-study merge: merge shard output folders into one study output", "egress-study merge"};
   std::vector<std::string> dirs;
   std::string out;
+  app.footer(egress::apps::footer("0 merged, 2 invalid arguments or shards that do not belong together, "
+                                  "3 an output file cannot be written, 1 internal error.",
+                                  "docs/study.md"));
   app.add_option("SHARD_DIR", dirs, "shard output folders (egress-study --shard K/N)")->required();
   app.add_option("--out", out, "merged output folder")->required();
   app.set_version_flag("--version", kVersionText);
@@ -46,6 +57,10 @@ int merge_main(int argc, char** argv) {
   std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
   try {
     return egress::study::merge_shards(paths, out, std::cerr);
+  } catch (const egress::io::OutputError& e) {
+    return cannot_write("egress-study merge", e.path(), e.what() + e.path().size() + 2);
+  } catch (const std::filesystem::filesystem_error& e) {
+    return cannot_write("egress-study merge", e.path1().string(), e.code().message());
   } catch (const std::exception& e) {
     std::cerr << "egress-study merge: internal error: " << e.what() << "\n";
     return egress::study::kExitInternal;
@@ -60,18 +75,21 @@ int main(int argc, char** argv) {
   CLI::App app{"egress-study: runs a design of egress runs in parallel (summary.csv, manifest, "
                "go/no-go maps)",
                "egress-study"};
-  app.footer("Merge shards: egress-study merge SHARD_DIR... --out DIR\n"
-             "Exit codes: 0 complete, 2 invalid design or arguments, 130 interrupted "
-             "(continue with --resume), 1 internal error. See docs/study.md.");
+  app.footer("Merge shards: egress-study merge SHARD_DIR... --out DIR\n" +
+             egress::apps::footer("0 complete, 2 invalid design or arguments, 3 an output file cannot be "
+                                  "written, 130 interrupted (continue with --resume), 1 internal error.",
+                                  "docs/study.md"));
   std::string design_file, out, shard = "1/1", histories = "none";
   egress::study::StudyOptions options;
   app.add_option("DESIGN", design_file, "design file (JSON, docs/study.md)")->required();
   app.add_option("--out", out, "output folder (default results/<design name>/, a shard results/<design name>/shard_K_of_N/)");
   app.add_option("-j,--threads", options.threads, "threads (default: all cores, or OMP_NUM_THREADS)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(egress::apps::thread_count());
   app.add_flag("--resume", options.resume, "continue from DIR/journal.csv");
   app.add_flag("--force", options.force, "run more than 1000000 runs");
   app.add_flag("--quiet", options.quiet, "no progress on stderr");
+  bool no_warnings = false;
+  app.add_flag("--no-warnings", no_warnings, "do not print plausibility warnings of the runs");
   app.add_option("--histories", histories, "per-run outputs under DIR/runs/<run_id>/ (failed: runs that did not egress)")
       ->check(CLI::IsMember({"all", "failed", "none"}));
   app.add_option("--shard", shard, "run the K-th of N deterministic slices (run_id % N == K-1)");
@@ -91,10 +109,15 @@ int main(int argc, char** argv) {
   options.out = out;
   try {
     const egress::study::Design design = egress::study::load_design(design_file);
+    if (!no_warnings) egress::apps::print_design_warnings(design, "egress-study", std::cerr);
     return egress::study::run_study(design, options, std::cerr);
   } catch (const egress::io::InputError& e) {
     std::cerr << "egress-study: invalid design:\n" << e.what() << "\n";
     return egress::study::kExitInvalid;
+  } catch (const egress::io::OutputError& e) {
+    return cannot_write("egress-study", e.path(), e.what() + e.path().size() + 2);
+  } catch (const std::filesystem::filesystem_error& e) {
+    return cannot_write("egress-study", e.path1().string(), e.code().message());
   } catch (const std::exception& e) {
     std::cerr << "egress-study: internal error: " << e.what() << "\n";
     return egress::study::kExitInternal;

@@ -109,14 +109,43 @@ void fraction_rgb(double f, int& r, int& g, int& b) {
   b = static_cast<int>(std::lround(a.b + u * (c.b - a.b)));
 }
 
+namespace {
+
+/// The first message PLplot gave through plabort during the current figure.
+std::string g_plot_error;
+
+void on_plot_abort(PLCHAR_VECTOR message) {
+  if (g_plot_error.empty()) g_plot_error = message != nullptr ? message : "PLplot error";
+}
+
+/// plexit: PLplot cannot go on (it would call exit()). Unwind out of the library instead; the
+/// figure is abandoned and the report fails with the message.
+int on_plot_exit(PLCHAR_VECTOR message) {
+  throw PlotError(std::string("PLplot: ") + (message != nullptr ? message : "fatal error"));
+}
+
+}  // namespace
+
 FigureFiles render(const fs::path& figures_dir, const std::string& name, const std::string& title,
                    double w, double h, const std::function<void()>& draw) {
-  fs::create_directories(figures_dir);
+  {
+    std::error_code ec;
+    fs::create_directories(figures_dir, ec);
+    if (ec) throw FigureWriteError(figures_dir.generic_string(), "cannot create the folder: " + ec.message());
+  }
+  plsabort(on_plot_abort);
+  plsexit(on_plot_exit);
   FigureFiles out{name, title, ""};
   for (const char* dev : {"svg", "pngcairo"}) {
     const bool svg = std::string(dev) == "svg";
     const fs::path file = figures_dir / (name + (svg ? ".svg" : ".png"));
     const fs::path tmp = file.string() + ".tmp";
+    {
+      // PLplot reports an unopenable file on stderr and retries; find out first.
+      std::ofstream probe(tmp, std::ios::binary);
+      if (!probe) throw FigureWriteError(file.generic_string(), "cannot create the file");
+    }
+    g_plot_error.clear();
     plsdev(dev);
     plsfnam(tmp.c_str());
     plspage(0, 0, static_cast<PLINT>(w), static_cast<PLINT>(h), 0, 0);
@@ -132,9 +161,27 @@ FigureFiles render(const fs::path& figures_dir, const std::string& name, const s
     plinit();
     pladv(0);
     plschr(0, 0.9);
-    draw();
+    try {
+      draw();
+    } catch (...) {
+      plend();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw;
+    }
     plend();
-    fs::rename(tmp, file);
+    if (!g_plot_error.empty()) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw PlotError("figure " + name + ": PLplot: " + g_plot_error);
+    }
+    std::error_code ec;
+    if (fs::file_size(tmp, ec) == 0 || ec) {
+      fs::remove(tmp, ec);
+      throw FigureWriteError(file.generic_string(), "the figure file is empty (disk full?)");
+    }
+    fs::rename(tmp, file, ec);
+    if (ec) throw FigureWriteError(file.generic_string(), "cannot rename into place: " + ec.message());
     if (svg) {
       std::ifstream in(file, std::ios::binary);
       out.svg.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

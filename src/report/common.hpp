@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,17 @@ int series_colour(std::size_t i);
 /// RGB of a fraction in [0, 1] on the sequential map (cividis-like, colour-blind safe).
 void fraction_rgb(double f, int& r, int& g, int& b);
 
+/// A figure file that could not be written (egress-report exits 3 naming it).
+struct FigureWriteError : std::runtime_error {
+  FigureWriteError(std::string p, const std::string& why) : std::runtime_error(why), path(std::move(p)) {}
+  std::string path;
+};
+
+/// PLplot reported an error while drawing (its abort or exit handler was called).
+struct PlotError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 struct FigureFiles {
   std::string name;     ///< file stem, e.g. "vehicle_on_bank"
   std::string title;    ///< caption
@@ -55,6 +67,9 @@ struct FigureFiles {
 
 /// Draws a figure twice, DIR/figures/<name>.svg (PLplot svg driver) and .png (pngcairo), on a
 /// page of w x h points, white background, the project palette. `draw` makes PLplot calls.
+/// A file that cannot be created: FigureWriteError, checked before PLplot opens it. PLplot's
+/// own errors go to handlers set here (plsabort, plsexit) and become a PlotError instead of
+/// messages on stderr and an exit of the process.
 FigureFiles render(const std::filesystem::path& figures_dir, const std::string& name,
                    const std::string& title, double w, double h, const std::function<void()>& draw);
 

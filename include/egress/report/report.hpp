@@ -20,13 +20,16 @@ enum class FolderKind { run, study, optimisation, unknown };
 /// summary.csv, summary.partial.csv or journal.csv -> study; summary.json or history.csv -> run.
 FolderKind detect(const std::filesystem::path& dir);
 
-/// Exit codes of egress-report (docs/report.md).
-inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2;
+/// Exit codes of egress-report (docs/report.md): 3 when report.html or a figure cannot be
+/// written (the message names the path and suggests --out).
+inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2, kExitCannotWrite = 3;
 
-/// Writes the report of `dir`. Missing or partial inputs give a report of what is there with
-/// a note of what is missing (exit 0), or, when nothing usable is there, a message naming the
-/// missing files (exit 2). Log lines on `log`; the last names report.html.
-int make_report(const std::filesystem::path& dir, std::ostream& log);
+/// Writes the report of `dir` into `out` (report.html and figures/; empty: `dir` itself).
+/// Missing or partial inputs give a report of what is there with a note of what is missing
+/// (exit 0), or, when nothing usable is there, a message naming the missing files (exit 2).
+/// Log lines on `log`; the last names report.html.
+int make_report(const std::filesystem::path& dir, const std::filesystem::path& out, std::ostream& log);
+inline int make_report(const std::filesystem::path& dir, std::ostream& log) { return make_report(dir, {}, log); }
 
 // ---- The vehicle-on-bank scene (exposed for tests: geometry is checked numerically).
 
