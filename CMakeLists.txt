@@ -24,10 +24,21 @@ if(EGRESS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Version and commit, for --version and manifests.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE EGRESS_GIT_COMMIT
+# Version and commit, for --version and manifests. The commit is read only from a checkout
+# whose top level is the source folder (sources unpacked inside another repository: "unknown").
+execute_process(COMMAND git rev-parse --show-toplevel
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE EGRESS_GIT_TOPLEVEL
   OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set(EGRESS_GIT_COMMIT "")
+if(EGRESS_GIT_TOPLEVEL)
+  file(REAL_PATH "${EGRESS_GIT_TOPLEVEL}" EGRESS_GIT_TOPLEVEL_REAL)
+  file(REAL_PATH "${CMAKE_SOURCE_DIR}" EGRESS_SOURCE_DIR_REAL)
+  if(EGRESS_GIT_TOPLEVEL_REAL STREQUAL EGRESS_SOURCE_DIR_REAL)
+    execute_process(COMMAND git rev-parse --short=12 HEAD
+      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE EGRESS_GIT_COMMIT
+      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  endif()
+endif()
 if(NOT EGRESS_GIT_COMMIT)
   set(EGRESS_GIT_COMMIT "unknown")
 endif()
@@ -83,4 +94,11 @@ if(EGRESS_BUILD_TESTS)
 endif()
 if(EGRESS_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# libFuzzer targets for the run and design loaders (clang only; scripts/fuzz.sh configures
+# the instrumented build and runs them time-boxed).
+option(EGRESS_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+if(EGRESS_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -6,6 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc)"
+# Only the programs the main job runs (tests and benchmarks: scripts/test.sh).
+cmake --build build -j"$(nproc)" --target egress-sim egress-study egress-optimize egress-report
 ./build/egress-study studies/grid.json
 ./build/egress-report results/m151_grid

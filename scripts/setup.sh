@@ -4,7 +4,8 @@ set -euo pipefail
 packages=(build-essential cmake git libeigen3-dev libnlopt-cxx-dev libnlopt-dev nlohmann-json3-dev
           libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
           pkg-config libplplot-dev plplot-driver-cairo fonts-dejavu-core
-          libpng-dev chromium)  # egress-report (PLplot) and its browser test (PNG decoding, Chromium)
+          libpng-dev chromium   # egress-report (PLplot) and its browser test (PNG decoding, Chromium)
+          clang libomp-dev)     # the libFuzzer targets (scripts/fuzz.sh, CI)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
