@@ -54,6 +54,13 @@ int main(int argc, char** argv) {
       return r;
     }();
     const egress::RunInputs inputs = io::parse_run(resolved);
+    if (out_dir.empty() && (inputs.name.empty() || inputs.name == "." || inputs.name == ".." ||
+                            inputs.name.find_first_of("/\\") != std::string::npos)) {
+      const auto [file, pointer] = io::locate(resolved.origins, "/name");
+      throw io::InputError({{file, pointer, io::value_text(inputs.name),
+                             "names the default output folder results/<name>/: must be a non-empty name "
+                             "without \"/\" (or give --out DIR)"}});
+    }
     if (check) {
       std::cout << io::sheet_text(resolved, inputs);
       return io::kExitOk;

@@ -458,8 +458,76 @@ TEST_F(Cli, UnwritableOutputFolderIsAnErrorNotASuccess) {
   // --out under a regular file cannot be created: the run must not report success.
   std::ofstream(dir_ / "a_file") << "x";
   const Exit e = run(quote(kData / "run_short.json") + " --out " + quote(dir_ / "a_file" / "out"));
-  EXPECT_TRUE(e.code == 1 || e.code == 2) << "exit " << e.code << "\n" << e.err;
+  EXPECT_EQ(e.code, 3) << "documented code for an output that cannot be written\n" << e.err;
   EXPECT_NE(e.err.find("a_file"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("--out"), std::string::npos) << "no hint: " << e.err;
+  EXPECT_EQ(e.err.find("internal error"), std::string::npos) << e.err;
+}
+
+// ---------------------------------------------------------------------------------------------
+// --check, plausibility warnings, the dotted --set form.
+
+TEST_F(Cli, CheckPrintsTheSheetAndWritesNothing) {
+  const Exit e = run(quote(kDefaultRun) + " --check --out " + quote(dir_ / "out"));
+  EXPECT_EQ(e.code, 0) << e.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << "--check must not simulate or write";
+  EXPECT_FALSE(fs::exists(dir_ / "results"));
+  for (const char* part : {"axle", "load [N]", "bump stop", "CG height", "approach angle [deg]", "departure angle [deg]",
+                           "break-over angle [deg]", "buoyancy / weight", "water depth at the start [m]",
+                           "effort [N]", "weight x sin(slope)", "Warnings: none"}) {
+    EXPECT_NE(e.out.find(part), std::string::npos) << "\"" << part << "\" not in the sheet:\n" << e.out;
+  }
+  // One row per gear of the vehicle (the default M151 has 4).
+  const json vehicle = read_json(kSource / "studies/vehicles/m151.json");
+  const std::size_t gears = vehicle["drivetrain"]["gear_ratios"].size();
+  for (std::size_t g = 1; g <= gears; ++g) {
+    EXPECT_NE(e.out.find("\n  " + std::to_string(g) + " "), std::string::npos) << "gear " << g << ":\n" << e.out;
+  }
+}
+
+TEST_F(Cli, ImplausibleInputsAreWarnedAboutWithTheirPathAndDoNotChangeTheResult) {
+  // Slope typed in radians, water over the bank top, soil moduli in kN units: each warned with
+  // its file and JSON path; --no-warnings silences them; the summary is the same bytes either way.
+  const std::string args = quote(kData / "run_short.json") +
+                           " --set bank.parametric.slope_deg=0.35 --set /bank/water_level_m=3 --set /simulation/time_limit_s=0.5";
+  const Exit warned = run(args + " --out " + quote(dir_ / "a"));
+  ASSERT_EQ(warned.code, 0) << warned.err;
+  for (const char* part : {"warning: --set: /bank/parametric/slope_deg: value 0.35", "radians", "below 1 deg",
+                           "warning: --set: /bank/water_level_m: value 3", "above the bank top"}) {
+    EXPECT_NE(warned.err.find(part), std::string::npos) << "\"" << part << "\" not in:\n" << warned.err;
+  }
+  const Exit quiet = run(args + " --no-warnings --out " + quote(dir_ / "b"));
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err.find("warning"), std::string::npos) << quiet.err;
+  json a = json::parse(warned.out), b = json::parse(quiet.out);
+  a.erase("wall_time_s");  // the only field that may differ between two identical runs
+  b.erase("wall_time_s");
+  EXPECT_EQ(a, b) << "warnings changed the printed summary";
+  EXPECT_EQ(read_text(dir_ / "a" / "history.csv"), read_text(dir_ / "b" / "history.csv"));
+
+  const Exit kn = run(quote(kData / "run_short.json") +
+                      " --set /bank/soil_zones/0/soil/kphi_N_per_m_n2=1515.04 --set /bank/soil_zones/0/soil/cohesion_Pa=1.72 --check");
+  EXPECT_EQ(kn.code, 0) << kn.err;
+  EXPECT_NE(kn.out.find("/bank/soil_zones/0/soil/kphi_N_per_m_n2: value 1515.04"), std::string::npos) << kn.out;
+  EXPECT_NE(kn.out.find("kN"), std::string::npos) << kn.out;
+  EXPECT_NE(kn.out.find("/bank/soil_zones/0/soil/cohesion_Pa: value 1.72"), std::string::npos) << kn.out;
+
+  const Exit ahead = run(quote(kData / "run_short.json") + " --set initial.x_m=0 --check");
+  EXPECT_NE(ahead.out.find("/initial/x_m: value 0"), std::string::npos) << ahead.out;
+  EXPECT_NE(ahead.out.find("past the toe"), std::string::npos) << ahead.out;
+}
+
+TEST_F(Cli, DefaultRunHasNoWarnings) {
+  const Exit e = run(quote(kDefaultRun) + " --check");
+  EXPECT_NE(e.out.find("Warnings: none"), std::string::npos) << e.out;
+}
+
+TEST_F(Cli, DottedSetEqualsThePointerForm) {
+  const std::string base = quote(kData / "run_short.json") + " --set /simulation/time_limit_s=0.5";
+  run_ok(base + " --set bank.parametric.slope_deg=25 --out " + quote(dir_ / "dotted"), dir_ / "dotted");
+  run_ok(base + " --set /bank/parametric/slope_deg=25 --out " + quote(dir_ / "pointer"), dir_ / "pointer");
+  EXPECT_EQ(read_text(dir_ / "dotted" / "inputs.json"), read_text(dir_ / "pointer" / "inputs.json"));
+  EXPECT_EQ(read_json(dir_ / "dotted" / "inputs.json")["bank"]["parametric"]["slope_deg"], 25);
 }
 
 }  // namespace
