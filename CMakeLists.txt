@@ -73,6 +73,7 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 file(GLOB EGRESS_REPORT_SOURCES CONFIGURE_DEPENDS src/report/*.cpp)
 add_library(egress_report STATIC ${EGRESS_REPORT_SOURCES})
 target_link_libraries(egress_report PUBLIC egress_study PRIVATE PkgConfig::PLPLOT)
+target_compile_definitions(egress_report PRIVATE EGRESS_REPORT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # docs/validation.md
 
 add_executable(egress-sim src/apps/egress_sim.cpp)
 target_link_libraries(egress-sim PRIVATE egress_io CLI11::CLI11)

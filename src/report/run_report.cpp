@@ -8,7 +8,12 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <cctype>
+#include <fstream>
+
 #include "common.hpp"
+#include "egress/io/load.hpp"
+#include "egress/model/vehicle_sheet.hpp"
 #include "egress/report/report.hpp"
 
 namespace egress::report {
@@ -268,6 +273,114 @@ void draw_scene(const Scene& s) {
 
 }  // namespace
 
+namespace {
+
+std::string g4(double v) { return fmt(v, 4); }
+
+/// Vehicle data (masses, axles, tyres, suspension, drivetrain, and the static sheet of
+/// egress-sim --check) and soil data (Bekker and Janosi-Hanamoto values per zone), from the
+/// resolved inputs; numbers to 4 significant figures. Inputs that no longer validate (an older
+/// format): a sentence instead of the tables.
+std::string vehicle_and_soil_tables(const json& inputs, const fs::path& dir) {
+  RunInputs in;
+  io::ResolvedRun resolved;
+  try {
+    resolved = io::resolve_run_document(inputs, dir / "inputs.json");
+    in = io::parse_run(resolved);
+  } catch (const io::InputError& e) {
+    return "<p>No vehicle and soil tables: inputs.json does not validate with this version (" + escape(e.what()) +
+           ").</p>\n";
+  }
+  const VehicleSheet sh = vehicle_sheet(in);
+  const double deg = 180.0 / 3.141592653589793;
+  std::string o = "<h2 id=\"vehicle\">Vehicle data</h2>\n";
+  std::vector<std::pair<std::string, std::string>> kv = {
+      {"vehicle", in.vehicle.name},
+      {"sprung mass [kg]", g4(in.vehicle.body_mass)},
+      {"total mass [kg]", g4(sh.total_mass)},
+      {"pitch inertia [kg m^2]", g4(in.vehicle.body_pitch_inertia)},
+      {"wheelbase [m]", g4(sh.wheelbase)},
+      {"CG height above flat ground, static [m]", g4(sh.cg_height)},
+      {"approach / departure / break-over angle [deg]",
+       g4(sh.approach_angle * deg) + " / " + g4(sh.departure_angle * deg) + " / " + g4(sh.breakover_angle * deg) +
+           " (bank slope " + g4(sh.bank_slope * deg) + ")"},
+      {"displaced volume [m^3], buoyancy / weight [-]", g4(sh.displaced_volume) + ", " + g4(sh.float_ratio)},
+  };
+  double t_max = 0, w_max = 0;
+  for (double t : in.vehicle.drivetrain.map_torque) t_max = std::max(t_max, t);
+  for (double w : in.vehicle.drivetrain.map_speed) w_max = std::max(w_max, w);
+  kv.emplace_back("max engine torque [N m], at most [rpm]", g4(t_max) + ", " + g4(w_max * 60 / (2 * 3.141592653589793)));
+  std::string ratios;
+  for (double g : in.vehicle.drivetrain.gear_ratios) ratios += (ratios.empty() ? "" : ", ") + g4(g);
+  kv.emplace_back("gear ratios [-]", ratios);
+  kv.emplace_back("final drive ratio [-]", g4(in.vehicle.drivetrain.final_drive_ratio));
+  o += kv_table(kv);
+  std::vector<std::vector<std::string>> axles;
+  for (std::size_t i = 0; i < in.vehicle.axles.size(); ++i) {
+    const Axle& a = in.vehicle.axles[i];
+    const AxleSheet& as = sh.axles[i];
+    axles.push_back({std::to_string(i + 1), g4(a.x), g4(a.unsprung_mass), std::to_string(a.wheel.count), g4(a.wheel.radius),
+                     g4(a.wheel.width), g4(a.suspension.spring_rate), g4(as.ground_load), g4(as.static_deflection),
+                     g4(as.travel_to_bump_stop) + (as.on_bump_stop ? " (on the stop)" : "")});
+  }
+  o += table_html({"axle", "x [m]", "unsprung mass [kg]", "wheels", "tyre radius [m]", "tyre width [m]", "spring rate [N/m]",
+                   "static load [N]", "static deflection [m]", "travel to bump stop [m]"},
+                  axles);
+  std::vector<std::vector<std::string>> gears;
+  for (const GearSheet& g : sh.gears) {
+    gears.push_back({std::to_string(g.gear), g4(g.overall_ratio), g4(g.tractive_effort), g4(g.effort_to_grade), g4(g.top_speed)});
+  }
+  o += table_html({"gear", "overall ratio [-]", "tractive effort [N]", "effort / (weight sin slope) [-]",
+                   "speed at max rpm [m/s]"},
+                  gears);
+  o += "<h2 id=\"soil\">Soil data</h2>\n";
+  std::vector<std::vector<std::string>> soils;
+  for (std::size_t z = 0; z < in.bank.zones.size(); ++z) {
+    const SoilZone& zone = in.bank.zones[z];
+    const Soil& soil = zone.soil;
+    soils.push_back({std::to_string(z + 1), soil.name, z + 1 < in.bank.zones.size() ? g4(zone.end_x) : "end", g4(soil.n),
+                     g4(soil.kc), g4(soil.kphi), g4(soil.cohesion), g4(soil.friction_angle * deg), g4(soil.shear_modulus_k)});
+  }
+  o += table_html({"zone", "soil", "to x [m]", "n [-]", "kc [N/m^(n+1)]", "kphi [N/m^(n+2)]", "c [Pa]", "phi [deg]", "K [m]"},
+                  soils);
+  // The bank's name describes its soil when written; a --set or a design factor may have changed it.
+  const auto lower = [](std::string t) {
+    for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return t;
+  };
+  const std::string bank_name = lower(in.bank.name);
+  bool named = false;
+  for (const SoilZone& zone : in.bank.zones) {
+    const std::string first = lower(zone.soil.name.substr(0, zone.soil.name.find(',')));
+    if (!first.empty() && bank_name.find(first) != std::string::npos) named = true;
+  }
+  bool names_a_soil = false;
+  for (const char* word : {"loam", "sand", "clay", "snow", "silt", "mud", "gravel", "peat"}) {
+    names_a_soil = names_a_soil || bank_name.find(word) != std::string::npos;
+  }
+  if (names_a_soil && !named) {
+    o += "<p class=\"notes\"><b>Note:</b> the bank's name \"" + escape(in.bank.name) +
+         "\" names a soil that is not among its soil zones (changed by --set or a design factor?).</p>\n";
+  }
+  return o;
+}
+
+/// The validation page's verdict line (docs/validation.md of the sources this program was
+/// built from), for the provenance of the numbers.
+std::string validation_section() {
+  std::string o = "<h2 id=\"validation\">Provenance: validation</h2>\n";
+  std::ifstream in(fs::path(EGRESS_REPORT_SOURCE_DIR) / "docs" / "validation.md");
+  std::string line, verdict;
+  while (std::getline(in, line)) {
+    if (line.find("cases pass.") != std::string::npos) verdict = line;
+  }
+  if (verdict.empty()) return o + "<p>docs/validation.md was not found with the sources of this build.</p>\n";
+  return o + "<p>" + escape(verdict) + " Each physics case of the test suite (closed form, expected, computed, tolerance) "
+             "is listed in docs/validation.md, regenerated by <code>bash scripts/validation-page.sh</code>.</p>\n";
+}
+
+}  // namespace
+
 std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<std::string>& notes) {
   std::string body;
   nlohmann::ordered_json summary;  // in the file's order, for the table
@@ -288,7 +401,7 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
     std::vector<std::pair<std::string, std::string>> rows;
     for (const auto& [k, v] : summary.items()) {
       if (k == "wall_time_s") continue;
-      rows.emplace_back(k, v.is_number_float() ? fmt(v.get<double>(), 6) : value_text(v));
+      rows.emplace_back(k, v.is_number_float() ? fmt(v.get<double>(), 4) : value_text(v));
     }
     body += "<h2 id=\"summary\">Summary</h2>\n" + kv_table(rows);
   }
@@ -439,7 +552,9 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
     }
     body += "<h2 id=\"inputs\">Inputs</h2>\n" + kv_table(rows) +
             "<p>The complete resolved inputs are in inputs.json.</p>\n";
+    body += vehicle_and_soil_tables(inputs, dir);
   }
+  body += validation_section();
   if (body.empty()) throw std::runtime_error("no run outputs (summary.json, history.csv, bank.csv, inputs.json)");
   return page("Run report: " + (summary.is_object() ? summary.value("name", std::string("run")) : std::string("run")),
               summary.is_object() ? summary.value("outcome", std::string("")) + ": " + summary.value("reason", std::string(""))

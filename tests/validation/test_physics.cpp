@@ -1,6 +1,7 @@
 // Physics of whole runs against closed forms, balances and convergence (MODEL-NOTES 4 and
 // the engine issue's tests 3-8 and 11). Inputs are the bundled presets, changed with the
 // same --set mechanism the programs use.
+#include "validation_page.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -78,6 +79,9 @@ TEST(Physics, StaticDeflectionIsAxleLoadOverSpringRate) {
     // move the loads by well under 0.5 %).
     const double deflection = s.free_position - zi;
     EXPECT_NEAR(deflection, load[i] / s.spring_rate, 0.005 * load[i] / s.spring_rate) << "axle " << i;
+    validation::record("axle " + std::to_string(i + 1) + " static deflection [m]", "W_i / k_i (lever rule)",
+                       load[i] / s.spring_rate, deflection, "0.5 % relative",
+                       std::abs(deflection - load[i] / s.spring_rate) <= 0.005 * load[i] / s.spring_rate);
     sinkage[i] = diag.axles[i].soil.sinkage;
   }
   // Pitch as the CG position dictates: the wheel centres sit at ground + sinkage - r, and
@@ -89,6 +93,8 @@ TEST(Physics, StaticDeflectionIsAxleLoadOverSpringRate) {
   const double th_expected = ((y[L.zi(0)] - y[L.zi(1)]) - (zw[0] - zw[1])) / (xf - xr);
   // Tolerance: the small-angle solution of the geometry, error ~ th^3 and the 1e-10 m solves.
   EXPECT_NEAR(y[StateLayout::theta], th_expected, 1e-5);
+  validation::record("static pitch [rad]", "small-angle geometry of the wheel centres", th_expected,
+                     y[StateLayout::theta], "1e-5 rad", std::abs(y[StateLayout::theta] - th_expected) <= 1e-5);
 }
 
 // ---- Test 4: Bekker static sinkage of a rigid wheel ----------------------------------------
@@ -133,6 +139,8 @@ TEST(Physics, RigidWheelStaticSinkageMatchesBekkerForThreeSoils) {
     // Tolerance 5 %: the closed form's small-angle approximations (sin, cos of the contact
     // angle; the chord depth vs the arc) err by O(z0 / r), here 1-3 %.
     EXPECT_NEAR(z / (factor * z0), 1.0, 0.05) << name << " n=" << soil.n << " z=" << z << " z0=" << z0;
+    validation::record(std::string(name) + " sinkage [m], W = 1000 N", "Bekker z0 x ((3 - n)/4)^(2/(2n+1))",
+                       factor * z0, z, "5 % relative", std::abs(z / (factor * z0) - 1.0) <= 0.05);
   }
 }
 
@@ -159,10 +167,15 @@ TEST(Physics, SubmergedWheelSpeedBalancesEngineTorqueAgainstSpinDrag) {
     // 0.5 % (issue): after 6 s the spin-up has settled (in gear 1, the slowest, the wheel speed
     // changes by 3e-5 relative over the last 0.4 s, its error shrinking ~3x per 0.4 s).
     EXPECT_NEAR(torque / drag, 1.0, 0.005) << "gear " << gear;
+    validation::record("gear " + g + " wheel torque / spin drag [-]", "steady spin: T_w = n a q^b (eq. 22, 24)", 1.0,
+                       torque / drag, "0.5 % relative", std::abs(torque / drag - 1.0) <= 0.005);
     const double rpm = q * 60.0 / (2 * std::numbers::pi);
     // Table 1 is measured data through which eq. 22 is a regression with ~40 % scatter
     // (REFERENCE-DATA): agreement within that scatter.
     EXPECT_NEAR(rpm / table1_rpm[gear - 1], 1.0, 0.4) << "gear " << gear << ": " << rpm << " rpm";
+    validation::record("gear " + g + " submerged wheel speed [rpm]", "report Table 1 (measured, 4 wheels)",
+                       table1_rpm[gear - 1], rpm, "40 % (scatter of the drag fit)",
+                       std::abs(rpm / table1_rpm[gear - 1] - 1.0) <= 0.4);
     RecordProperty("gear" + g + "_wheel_rpm", std::to_string(rpm));
   }
 }
@@ -233,6 +246,8 @@ TEST(Physics, DefaultRunEgressTimeConvergesWithTolerance) {
   ASSERT_EQ(tight.outcome, Outcome::egressed) << tight.reason;
   // 0.5 % (issue): the default tolerance is converged to this.
   EXPECT_NEAR(base.egress_time / tight.egress_time, 1.0, 0.005);
+  validation::record("default run egress time [s]", "same run at 100x tighter rel_tol and abs_tol", tight.egress_time,
+                     base.egress_time, "0.5 % relative", std::abs(base.egress_time / tight.egress_time - 1.0) <= 0.005);
   RecordProperty("egress_time_default", std::to_string(base.egress_time));
   RecordProperty("egress_time_tight", std::to_string(tight.egress_time));
 }
@@ -249,6 +264,8 @@ TEST(Physics, DefaultRunEgressTimeConvergesWithBankGrid) {
   }
   // Within 1 % between the two finest grids (issue), and refining helps or is already flat.
   EXPECT_NEAR(t[1] / t[2], 1.0, 0.01) << t[0] << " " << t[1] << " " << t[2];
+  validation::record("default run egress time [s], 1 cm grid", "same run on a 5 mm bank grid", t[2], t[1], "1 % relative",
+                     std::abs(t[1] / t[2] - 1.0) <= 0.01);
 }
 
 TEST(Physics, RuttingAfterAStepDoesNotChangeTheForces) {
