@@ -90,7 +90,8 @@ TEST(Override, BadPointersAreErrorsNamingThePointer) {
       {"/name/first=1", "/name is a string, not an object or array"},
       {"/vehicle/drivetrain/gear_ratios/9=1", "array index 9 out of range"},
       {"/a~2b=1", "bad escape"},
-      {"name=1", "must be a JSON Pointer starting with \"/\""},
+      {"bank/x=1", "must be a JSON Pointer (\"/bank/parametric/slope_deg\") or a dotted path"},
+      {"bank..x=1", "dotted path has an empty part"},
   };
   for (const auto& c : cases) {
     const std::string& assignment = c.first;
@@ -105,6 +106,18 @@ TEST(Override, BadPointersAreErrorsNamingThePointer) {
   ASSERT_EQ(p.size(), 1u);
   EXPECT_EQ(p[0].rule, "must be PATH=VALUE");
   EXPECT_EQ(run.doc, before);
+}
+
+TEST(Override, DottedPathIsTheSameAsTheJsonPointer) {
+  // The form design factors accept: "a.b.c" is "/a/b/c"; a key with a dot needs the pointer.
+  ResolvedRun dotted = base_run(), pointer = base_run();
+  apply_override(dotted, "bank.water_level_m=0.25");
+  apply_override(pointer, "/bank/water_level_m=0.25");
+  EXPECT_EQ(dotted.doc, pointer.doc);
+  EXPECT_EQ(dotted.doc["bank"]["water_level_m"], 0.25);
+  EXPECT_EQ(override_pointer("name"), "/name");
+  EXPECT_EQ(override_pointer("/a.b"), "/a.b");
+  EXPECT_EQ(override_pointer("soil_zones.0.soil"), "/soil_zones/0/soil");
 }
 
 TEST(Override, SetsAPresetFileRelativeToTheCurrentDirectory) {
