@@ -89,6 +89,17 @@ std::pair<double, double> range_of(const std::vector<double>& v);
 /// Pads a range by a fraction; a zero-width range becomes +-0.5 (or +-5 % of |v|).
 std::pair<double, double> padded(std::pair<double, double> r, double frac = 0.05);
 
+// ---- Labels
+
+/// The human label with its unit of a factor column or input path: "/bank/parametric/slope_deg"
+/// or "slope_deg" -> "bank slope [deg]"; a known category (a soil, a vehicle, a driver file)
+/// -> "soil (category)"; an unknown key -> its words and the unit of its suffix (_m, _s, _deg,
+/// _rpm, _kg, _m_s, _N_per_m, _Pa, ...), "[-]" when it has none. One table for every figure.
+std::string human_label(const std::string& column);
+
+/// True if every value is a number (a numeric axis); else the axis is categorical.
+bool all_numeric(const std::vector<std::string>& values);
+
 // ---- HTML
 
 std::string escape(const std::string& s);

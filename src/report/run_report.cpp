@@ -512,10 +512,21 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
               plwind(tr.first, tr.second, 0.5, g1);
               plcol0(kBlack);
               plbox("", 0, 0, "cmstv", 1, 0);
-              plmtex("r", 3.0, 0.5, 0.5, "gear");
-              line(t, gear, kVermillion, 1.2, 1);
+              plmtex("r", 3.0, 0.5, 0.5, "gear [-]");
+              // A discrete signal: held between samples, changing at the sample where it
+              // changed (drawn as steps, not as ramps between samples).
+              std::vector<double> ts, gs;
+              for (std::size_t k = 0; k < t.size() && k < gear.size(); ++k) {
+                if (k > 0) {
+                  ts.push_back(t[k]);
+                  gs.push_back(gear[k - 1]);
+                }
+                ts.push_back(t[k]);
+                gs.push_back(gear[k]);
+              }
+              line(ts, gs, kPurple, 1.2, 1);  // a colour no other line of this figure uses
               plwind(tr.first, tr.second, yr.first, yr.second);
-              legend(1, "gear (right axis)", kVermillion, 1);
+              legend(1, "gear (right axis)", kPurple, 1);
             }
           }
         });

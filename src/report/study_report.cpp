@@ -142,9 +142,9 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
     // Rows: levels of a (bottom to top); columns: levels of b.
     const double w = 1000, h = std::max(320.0, 90.0 + 46.0 * static_cast<double>(na));
     const FigureFiles f = render(
-        figs, "map_" + std::to_string(++map_no), "Go/no-go map " + a + " x " + b +
+        figs, "map_" + std::to_string(++map_no), "Go/no-go map " + human_label(a) + " x " + human_label(b) +
             ": egress fraction per cell (colour, upper number) and median egress time [s] of the runs "
-            "that egressed (lower number); black line: the 50 % edge.",
+            "that egressed (lower number); black line: the 50 % edge, on cell boundaries along numeric axes.",
         w, h, [&] {
           const double vx0 = 0.14, vx1 = 0.86, vy0 = 0.2, vy1 = 0.93;
           plvpor(vx0, vx1, vy0, vy1);
@@ -163,29 +163,25 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
             }
           }
           plscol0(kYellow, 240, 228, 66);
-          // The 50 % edge: contour of the cell-centre grid.
-          bool full = true;
-          for (const auto& row : frac) {
-            for (double v : row) full = full && std::isfinite(v);
-          }
-          if (na >= 2 && nb >= 2 && full) {  // a cell without runs has no fraction to contour
-            std::vector<PLFLT> xg(nb), yg(na);
-            for (std::size_t j = 0; j < nb; ++j) xg[j] = static_cast<double>(j);
-            for (std::size_t i = 0; i < na; ++i) yg[i] = static_cast<double>(i);
-            std::vector<std::vector<PLFLT>> z(nb, std::vector<PLFLT>(na));
-            std::vector<PLFLT*> zp(nb);
+          // The 50 % edge: drawn on the cell boundaries between a cell at or above 0.5 and its
+          // neighbour below it, only along numeric axes (a contour would interpolate between
+          // categories such as soils, and would cross the cell text).
+          const bool a_numeric = all_numeric(la), b_numeric = all_numeric(lb);
+          plcol0(kBlack);
+          plwidth(2.5);
+          const auto side = [&](std::size_t i, std::size_t j) { return std::isfinite(frac[i][j]) ? (frac[i][j] >= 0.5 ? 1 : 0) : -1; };
+          for (std::size_t i = 0; i < na; ++i) {
             for (std::size_t j = 0; j < nb; ++j) {
-              for (std::size_t i = 0; i < na; ++i) z[j][i] = std::isfinite(frac[i][j]) ? frac[i][j] : 0.0;
-              zp[j] = z[j].data();
+              const double x = static_cast<double>(j), y = static_cast<double>(i);
+              if (a_numeric && i + 1 < na && side(i, j) >= 0 && side(i + 1, j) >= 0 && side(i, j) != side(i + 1, j)) {
+                line({x - 0.5, x + 0.5}, {y + 0.5, y + 0.5}, kBlack, 2.5);
+              }
+              if (b_numeric && j + 1 < nb && side(i, j) >= 0 && side(i, j + 1) >= 0 && side(i, j) != side(i, j + 1)) {
+                line({x + 0.5, x + 0.5}, {y - 0.5, y + 0.5}, kBlack, 2.5);
+              }
             }
-            PLcGrid cg{xg.data(), yg.data(), nullptr, static_cast<PLINT>(nb), static_cast<PLINT>(na), 0};
-            PLFLT level = 0.5;
-            plcol0(kBlack);
-            plwidth(2.5);
-            plcont(zp.data(), static_cast<PLINT>(nb), static_cast<PLINT>(na), 1, static_cast<PLINT>(nb), 1,
-                   static_cast<PLINT>(na), &level, 1, pltr1, &cg);
-            plwidth(1.0);
           }
+          plwidth(1.0);
           plcol0(kBlack);
           plbox("bc", 0, 0, "bc", 0, 0);
           plschr(0, 0.75);
@@ -198,8 +194,8 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
             plmtex("lv", 0.8, pos, 1.0, short_label(la[i], 14).c_str());
           }
           plschr(0, 0.9);
-          plmtex("b", 3.8, 0.5, 0.5, b.c_str());
-          plmtex("l", 5.5, 0.5, 0.5, a.c_str());
+          plmtex("b", 3.8, 0.5, 0.5, human_label(b).c_str());
+          plmtex("l", 5.5, 0.5, 0.5, human_label(a).c_str());
           // Colour bar.
           plvpor(0.89, 0.91, vy0, vy1);
           plwind(0, 1, 0, 1);
@@ -211,7 +207,13 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
           }
           plscol0(kYellow, 240, 228, 66);
           plcol0(kBlack);
-          plbox("bc", 0, 0, "bcmstv", 0.25, 0);
+          plbox("bc", 0, 0, "bcstv", 0.25, 0);
+          // Tick labels written out: PLplot's own round 0.25 and 0.75 to one decimal.
+          plschr(0, 0.75);
+          for (const char* tick : {"0", "0.25", "0.5", "0.75", "1"}) {
+            plmtex("rv", 0.6, std::strtod(tick, nullptr), 0.0, tick);
+          }
+          plschr(0, 0.9);
           plmtex("r", 4.0, 0.5, 0.5, "egress fraction [-]");
         });
     maps_html += figure_html(f, "fig-map-" + std::to_string(map_no));
@@ -265,7 +267,7 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
             const double top = 1.0 - 30.0 / (200.0 * nf + 60) - static_cast<double>(k) / static_cast<double>(nf) * (1.0 - 60.0 / (200.0 * nf + 60));
             const double hgt = (1.0 - 60.0 / (200.0 * nf + 60)) / static_cast<double>(nf);
             panel(0.1, 0.80, top - hgt + 0.35 * hgt, top - 0.08 * hgt, -0.5, static_cast<double>(names.size()) - 0.5,
-                  0, static_cast<double>(maxn) * 1.1, "", "runs", factors[k], false);
+                  0, static_cast<double>(maxn) * 1.1, "", "runs [-]", human_label(factors[k]), false);
             for (std::size_t i = 0; i < names.size(); ++i) {
               double y = 0;
               const double x = static_cast<double>(i);

@@ -171,6 +171,46 @@ TEST_F(ReportTest, DefaultRunReport) {
     EXPECT_NE(svg_text(read_text(run / "figures/time_histories.svg")).find(unit), std::string::npos) << unit;
   }
   EXPECT_NE(log_.find("Report: " + (run / "report.html").generic_string()), std::string::npos) << log_;
+  // Vehicle and soil data, and the validation verdict in the provenance.
+  for (const char* id : {"id=\"vehicle\"", "id=\"soil\"", "id=\"validation\"", "static load [N]", "kphi [N/m^(n+2)]",
+                         "tractive effort [N]"}) {
+    EXPECT_NE(html.find(id), std::string::npos) << id;
+  }
+}
+
+// Rule: a discrete signal (the gear) is drawn as steps: every segment of its line is horizontal
+// or vertical on the page (to 0.05 pt, PLplot's SVG coordinate resolution).
+TEST_F(ReportTest, GearIsDrawnAsSteps) {
+  const fs::path run = default_run();
+  ASSERT_EQ(report(run), 0) << log_;
+  std::size_t segments = 0;
+  for (const Polyline& l : polylines(read_text(run / "figures/time_histories.svg"))) {
+    if (l.stroke != "#CC79A7") continue;  // the gear's colour (kPurple), used by nothing else there
+    for (std::size_t k = 1; k < l.pts.size(); ++k) {
+      const double dx = std::abs(l.pts[k].first - l.pts[k - 1].first), dy = std::abs(l.pts[k].second - l.pts[k - 1].second);
+      EXPECT_TRUE(dx < 0.05 || dy < 0.05) << "a ramp in the gear line: " << dx << " x " << dy;
+      ++segments;
+    }
+  }
+  EXPECT_GT(segments, 2u) << "no gear line found";
+}
+
+// Rule: egress-report DIR --out DIR2 writes there and leaves DIR as it was.
+TEST_F(ReportTest, OutFolderReceivesTheReport) {
+  const fs::path run = default_run();
+  const fs::path out = dir_ / "elsewhere";
+  std::ostringstream log;
+  const bool had_report = fs::exists(run / "report.html");
+  ASSERT_EQ(egress::report::make_report(run, out, log), 0) << log.str();
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  EXPECT_TRUE(fs::exists(out / "figures/vehicle_on_bank.svg"));
+  EXPECT_EQ(fs::exists(run / "report.html"), had_report);
+  // An --out that cannot be created: exit 3 naming it.
+  std::ofstream(dir_ / "a_file") << "x";
+  std::ostringstream log3;
+  EXPECT_EQ(egress::report::make_report(run, dir_ / "a_file" / "x", log3), egress::report::kExitCannotWrite);
+  EXPECT_NE(log3.str().find("a_file"), std::string::npos) << log3.str();
+  EXPECT_NE(log3.str().find("--out"), std::string::npos) << log3.str();
 }
 
 // The scene matches the files, and the SVG draws it there: each wheel outline is a circle
@@ -283,6 +323,23 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
   }
   // The map annotates each cell: the 35 deg LETE sand cell egresses half of its runs.
   EXPECT_NE(svg_text(read_text(out / "figures/map_1.svg")).find("0.5"), std::string::npos);
+  // Rules of the maps: the colour bar is labelled at its true ticks (not 0.3 and 0.8, PLplot's
+  // one-decimal rounding of 0.25 and 0.75); the axes carry human labels with units, a
+  // categorical axis says so.
+  {
+    std::vector<std::string> spans;
+    const std::string svg = read_text(out / "figures/map_1.svg");
+    for (std::size_t p = svg.find("<tspan"); p != std::string::npos; p = svg.find("<tspan", p + 1)) {
+      const std::size_t s0 = svg.find('>', p) + 1;
+      spans.push_back(decoded(svg.substr(s0, svg.find("</tspan>", s0) - s0)));
+    }
+    const auto has = [&](const std::string& t) { return std::find(spans.begin(), spans.end(), t) != spans.end(); };
+    EXPECT_TRUE(has("0.25") && has("0.75")) << "colour bar ticks";
+    EXPECT_FALSE(has("0.3") || has("0.8")) << "rounded colour bar ticks";
+    EXPECT_TRUE(has("bank slope [deg]")) << "map axis label";
+    EXPECT_TRUE(has("soil (category)")) << "map axis label";
+    EXPECT_TRUE(has("egress fraction [-]"));
+  }
 
   // Headless Chromium renders the page (CI installs Debian's chromium).
   const fs::path shot = dir_ / "shot.png";
