@@ -56,12 +56,60 @@ int axle_count(const Table& h) {
 
 namespace {
 
+/// Snapshot colours, readable on white and on the water and soil fills (no yellow, no sky).
+constexpr int kSnapshotColours[] = {kBlue, kVermillion, kGreen, kPurple, kOrange, kDarkGrey};
+
+/// Label size on the page: the font of text(..., 0.7) is 0.7 x PLplot's default 3.5 mm
+/// character height (~6.9 pt); widths are taken at 0.62 em per character, wider than the
+/// DejaVu Sans average (digits 0.64, lower case ~0.55, space 0.32), so the boxes over-cover.
+constexpr double kLabelEm = 0.7 * 3.5 / 25.4 * 72.0 * 1.45, kLabelHeight = 0.7 * 3.5 / 25.4 * 72.0 * 1.3;
+
+/// Places each snapshot's label above its vehicle, raising it until its box overlaps no label
+/// placed before it (page coordinates: the scene's mapping of world to page).
+void place_labels(Scene& s) {
+  const auto page_x = [&](double x) { return s.page_w * (s.vx0 + (x - s.x0) / (s.x1 - s.x0) * (s.vx1 - s.vx0)); };
+  const auto page_y = [&](double y) { return s.page_h * (s.vy0 + (y - s.y0) / (s.y1 - s.y0) * (s.vy1 - s.vy0)); };
+  const double metres_per_point = (s.y1 - s.y0) / (s.page_h * (s.vy1 - s.vy0));
+  for (std::size_t k = 0; k < s.snapshots.size(); ++k) {
+    VehicleSnapshot& v = s.snapshots[k];
+    v.colour = kSnapshotColours[k % std::size(kSnapshotColours)];
+    double top = -1e300, mid = 0.0;
+    for (const auto& box : v.boxes) {
+      for (const Point& q : box) top = std::max(top, q.y);
+    }
+    for (std::size_t a = 0; a < v.wheel_centres.size(); ++a) {
+      top = std::max(top, v.wheel_centres[a].y + v.wheel_radii[a]);
+      mid += v.wheel_centres[a].x / static_cast<double>(v.wheel_centres.size());
+    }
+    const double w = 0.62 * kLabelEm * static_cast<double>(v.label.size());
+    double y = top + 4.0 * metres_per_point;
+    for (int tries = 0; tries < 200; ++tries) {
+      const double x0 = page_x(mid) - w / 2, x1 = page_x(mid) + w / 2, y0 = page_y(y) - 1.0, y1 = page_y(y) + kLabelHeight;
+      bool clear = true;
+      for (std::size_t j = 0; j < k; ++j) {
+        const VehicleSnapshot& o = s.snapshots[j];
+        clear = clear && (x1 <= o.label_x0 || o.label_x1 <= x0 || y1 <= o.label_y0 || o.label_y1 <= y0);
+      }
+      if (clear) {
+        v.label_at = {mid, y};
+        v.label_x0 = x0;
+        v.label_x1 = x1;
+        v.label_y0 = y0;
+        v.label_y1 = y1;
+        break;
+      }
+      y += 2.0 * metres_per_point;
+    }
+  }
+}
+
 /// The scene from the run's files, read once by the caller. t_contact: first bank contact
 /// (-1: none); outcome: the label of the last snapshot.
 Scene build_scene(const Table& bank, const Table& hist, const json& inputs, double t_contact,
-                  const std::string& outcome) {
+                  const std::string& outcome, double goal_x) {
   if (hist.rows.empty()) throw std::runtime_error("history.csv has no rows");
   Scene s;
+  s.goal_x = goal_x;
   const std::vector<double> bx = column(bank, "x_m"), bo = column(bank, "original_elevation_m"),
                             bc = column(bank, "current_elevation_m");
   const json& bankj = inputs.at("bank");
@@ -81,10 +129,11 @@ Scene build_scene(const Table& bank, const Table& hist, const json& inputs, doub
                             p = column(hist, "pitch_deg");
   const int na = axle_count(hist);
 
-  // Snapshot times: 6 regular ones over the run, plus first contact, maximum pitch and the end.
+  // Snapshot times: 3 regular ones over the run, plus first contact, maximum pitch and the end
+  // (at most 6 vehicles: more overprint each other).
   const double t_end = t.back();
   std::vector<std::pair<double, std::string>> times;
-  for (int k = 0; k < 5; ++k) times.emplace_back(t_end * k / 5.0, "");
+  for (int k = 0; k < 3; ++k) times.emplace_back(t_end * k / 3.0, "");
   if (t_contact >= 0) times.emplace_back(t_contact, "first contact");
   std::size_t imax = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -150,6 +199,9 @@ Scene build_scene(const Table& bank, const Table& hist, const json& inputs, doub
   }
   s.x0 = xmin - 2.0;
   s.x1 = xmax + 2.0;
+  // The whole climb: up to past the goal line (the crest by default), also for a run that
+  // stopped short of it.
+  if (std::isfinite(s.goal_x)) s.x1 = std::max(s.x1, s.goal_x + 2.0);
   for (std::size_t i = 0; i < bx.size(); ++i) {
     if (bx[i] < s.x0 || bx[i] > s.x1) continue;
     ymin = std::min({ymin, bo[i], bc[i]});
@@ -184,16 +236,24 @@ Scene build_scene(const Table& bank, const Table& hist, const json& inputs, doub
   // The rounding of the page height changes the scale slightly: recompute y1 so the aspect
   // is exact.
   s.y1 = s.y0 + (s.x1 - s.x0) * s.page_h * (s.vy1 - s.vy0) / (s.page_w * (s.vx1 - s.vx0));
+  place_labels(s);
   return s;
 }
 
 }  // namespace
 
+double goal_of(const nlohmann::ordered_json& summary) {
+  if (summary.is_object() && summary.contains("goal_x_m") && summary["goal_x_m"].is_number()) {
+    return summary["goal_x_m"].get<double>();
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 Scene vehicle_scene(const fs::path& dir) {
   const nlohmann::ordered_json summary =
       fs::exists(dir / "summary.json") ? read_json(dir / "summary.json") : nlohmann::ordered_json::object();
   return build_scene(read_table(dir / "bank.csv"), read_table(dir / "history.csv"), read_json(dir / "inputs.json"),
-                     first_contact(summary), summary.value("outcome", std::string("end")));
+                     first_contact(summary), summary.value("outcome", std::string("end")), goal_of(summary));
 }
 
 namespace {
@@ -237,9 +297,13 @@ void draw_scene(const Scene& s) {
   for (double z : s.zone_ends) {
     if (z > s.x0 && z < s.x1) line({z, z}, {s.y0, s.y1}, kGrey, 0.8, 3);
   }
+  if (std::isfinite(s.goal_x) && s.goal_x > s.x0 && s.goal_x < s.x1) {
+    line({s.goal_x, s.goal_x}, {s.y0, s.y1}, kBlack, 1.0, 2);
+    text(s.goal_x - 0.1, s.y1 - 0.25 * (s.y1 - s.y0) / 4, "goal x = " + fmt(s.goal_x, 3) + " m", 1.0, kBlack, 0.7);
+  }
   for (std::size_t k = 0; k < s.snapshots.size(); ++k) {
     const VehicleSnapshot& v = s.snapshots[k];
-    const int c = series_colour(k);
+    const int c = v.colour;
     double top = -1e300, mid = 0.0;
     for (const auto& box : v.boxes) {
       std::vector<double> bx, by;
@@ -263,12 +327,26 @@ void draw_scene(const Scene& s) {
       line({v.struts[a].first.x, v.struts[a].second.x}, {v.struts[a].first.y, v.struts[a].second.y}, c, 0.8);
       mid += v.wheel_centres[a].x / static_cast<double>(v.wheel_centres.size());
     }
-    // Labels staggered in height so that neighbours do not overlap.
-    text(mid, top + 0.15 + 0.28 * static_cast<double>(k % 3), v.label, 0.5, c, 0.7);
+    (void)top;
+    (void)mid;
+    // Placed by place_labels: no two overlap.
+    text(v.label_at.x, v.label_at.y, v.label, 0.5, c, 0.7);
   }
-  legend(0, "original bank", kDarkGrey, 2);
-  legend(1, "bank after the run (ruts)", kRut, 1);
-  legend(2, "water surface", kBlue, 1);
+  // The key, above the panel (outside the data).
+  plvpor(s.vx0, s.vx1, s.vy1 + 0.01, 1.0);
+  plwind(0, 1, 0, 1);
+  const std::pair<const char*, std::pair<int, int>> keys[] = {{"original bank", {kDarkGrey, 2}},
+                                                                {"bank after the run (ruts)", {kRut, 1}},
+                                                                {"water surface", {kBlue, 1}},
+                                                                {"goal line", {kBlack, 2}}};
+  double x = 0.01;
+  for (std::size_t k = 0; k < std::size(keys); ++k) {
+    line({x, x + 0.04}, {0.5, 0.5}, keys[k].second.first, 1.6, keys[k].second.second);
+    text(x + 0.05, 0.38, keys[k].first, 0.0, kBlack, 0.75);
+    // Next entry after this one's text (0.62 em per character, as for the snapshot labels).
+    x += 0.09 + 0.62 * 0.75 * 3.5 / 25.4 * 72.0 * 1.45 * static_cast<double>(std::string(keys[k].first).size()) /
+                    (s.page_w * (s.vx1 - s.vx0));
+  }
 }
 
 }  // namespace
@@ -414,7 +492,7 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
   if (hist_rows && fs::exists(dir / "bank.csv") && inputs.is_object()) {
     const Table bank = read_table(dir / "bank.csv");
     const Scene s = build_scene(bank, h, inputs, first_contact(summary),
-                                summary.is_object() ? summary.value("outcome", std::string("end")) : "end");
+                                summary.is_object() ? summary.value("outcome", std::string("end")) : "end", goal_of(summary));
     const FigureFiles f = render(figs, "vehicle_on_bank",
                                  "The vehicle on the bank, to scale: original (dashed) and rutted profile, water "
                                  "surface, soil zones shaded, the vehicle at regular times and at the events.",

@@ -178,6 +178,42 @@ TEST_F(ReportTest, DefaultRunReport) {
   }
 }
 
+// Rules of the vehicle-on-bank picture: at most 6 vehicles; no two snapshot labels overlap and
+// each lies on the page; the frame reaches past the goal line; no snapshot is drawn in yellow
+// (unreadable on white).
+TEST_F(ReportTest, SnapshotLabelsDoNotOverlapAndTheGoalIsInTheFrame) {
+  for (const std::string& variant : {std::string(""), std::string("--set /bank/parametric/slope_deg=45")}) {
+    fs::path run = default_run();
+    if (!variant.empty()) {  // a run that stops short of the crest
+      run = dir_ / "steep";
+      ASSERT_EQ(sh(quote((kBuild / "egress-sim").string()) + " " + quote((kSource / "studies/run.json").string()) + " " +
+                   variant + " --no-warnings --out " + quote(run.string()) + " >/dev/null 2>&1"),
+                0);
+    }
+    const egress::report::Scene s = egress::report::vehicle_scene(run);
+    ASSERT_FALSE(s.snapshots.empty());
+    EXPECT_LE(s.snapshots.size(), 6u) << variant;
+    for (std::size_t i = 0; i < s.snapshots.size(); ++i) {
+      const auto& a = s.snapshots[i];
+      // cmap0 indices 5 (yellow) and 3 (sky blue) of src/report/common.hpp are too pale on white.
+      EXPECT_TRUE(a.colour != 5 && a.colour != 3) << "pale snapshot colour " << a.colour << " for " << a.label;
+      EXPECT_GT(a.label_x1, a.label_x0) << a.label;
+      EXPECT_GE(a.label_x0, 0.0) << a.label;
+      EXPECT_LE(a.label_x1, s.page_w) << a.label;
+      EXPECT_LE(a.label_y1, s.page_h) << a.label;
+      for (std::size_t j = 0; j < i; ++j) {
+        const auto& b = s.snapshots[j];
+        const bool apart = a.label_x1 <= b.label_x0 || b.label_x1 <= a.label_x0 || a.label_y1 <= b.label_y0 ||
+                           b.label_y1 <= a.label_y0;
+        EXPECT_TRUE(apart) << "\"" << a.label << "\" overlaps \"" << b.label << "\" " << variant;
+      }
+    }
+    ASSERT_TRUE(std::isfinite(s.goal_x)) << variant;
+    EXPECT_LT(s.goal_x, s.x1) << "the goal line is outside the frame " << variant;
+    EXPECT_GT(s.goal_x, s.x0) << variant;
+  }
+}
+
 // Rule: a discrete signal (the gear) is drawn as steps: every segment of its line is horizontal
 // or vertical on the page (to 0.05 pt, PLplot's SVG coordinate resolution).
 TEST_F(ReportTest, GearIsDrawnAsSteps) {

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -45,12 +46,19 @@ struct VehicleSnapshot {
   std::vector<double> wheel_radii;        ///< per axle [m]
   std::vector<std::vector<Point>> boxes;  ///< body boxes, 4 corners each (closed polygon)
   std::vector<std::pair<Point, Point>> struts;  ///< body attachment -> wheel centre, per axle
+  int colour = 0;                         ///< PLplot cmap0 index (readable on white: no yellow)
+  /// The label's anchor (centre of its baseline, world coordinates) and its box on the page
+  /// (points from the bottom-left corner; width estimated generously from the font size), placed
+  /// so that no two labels overlap.
+  Point label_at;
+  double label_x0 = 0, label_x1 = 0, label_y0 = 0, label_y1 = 0;
 };
 
 struct Scene {
   std::vector<Point> original;  ///< bank profile before the run
   std::vector<Point> current;   ///< rutted profile at the end
   double water_level = 0.0;
+  double goal_x = std::numeric_limits<double>::quiet_NaN();  ///< the goal line (summary's goal_x_m)
   std::vector<double> zone_ends;  ///< x where soil zones end (all but the last)
   std::vector<VehicleSnapshot> snapshots;
   /// World window [m] and the page (points) and viewport (fraction of the page) it is drawn
@@ -58,7 +66,7 @@ struct Scene {
   /// y measured up from the bottom of the page likewise.
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   double page_w = 1000, page_h = 520;
-  double vx0 = 0.09, vx1 = 0.98, vy0 = 0.17, vy1 = 0.95;
+  double vx0 = 0.09, vx1 = 0.98, vy0 = 0.17, vy1 = 0.88;  ///< the key sits above vy1, outside the data
 };
 
 /// The scene of a run folder (bank.csv, history.csv, inputs.json, summary.json); throws
