@@ -62,7 +62,7 @@ constexpr int kSnapshotColours[] = {kBlue, kVermillion, kGreen, kPurple, kOrange
 /// Label size on the page: the font of text(..., 0.7) is 0.7 x PLplot's default 3.5 mm
 /// character height (~6.9 pt); widths are taken at 0.62 em per character, wider than the
 /// DejaVu Sans average (digits 0.64, lower case ~0.55, space 0.32), so the boxes over-cover.
-constexpr double kLabelEm = 0.7 * 3.5 / 25.4 * 72.0 * 1.45, kLabelHeight = 0.7 * 3.5 / 25.4 * 72.0 * 1.3;
+constexpr double kLabelEm = 0.7 * 3.5 / 25.4 * 72.0 * 1.45, kLabelHeight = 0.7 * 3.5 / 25.4 * 72.0 * 1.7;
 
 /// Places each snapshot's label above its vehicle, raising it until its box overlaps no label
 /// placed before it (page coordinates: the scene's mapping of world to page).
@@ -359,7 +359,76 @@ std::string g4(double v) { return fmt(v, 4); }
 /// egress-sim --check) and soil data (Bekker and Janosi-Hanamoto values per zone), from the
 /// resolved inputs; numbers to 4 significant figures. Inputs that no longer validate (an older
 /// format): a sentence instead of the tables.
-std::string vehicle_and_soil_tables(const json& inputs, const fs::path& dir) {
+std::string vehicle_and_soil_tables(const json& inputs, const fs::path& dir, const fs::path& figs);
+
+/// Side view of the vehicle at rest on flat ground, to scale: body boxes (filled, outlined),
+/// wheels at their static positions, axle positions, the CG.
+std::string side_view(const RunInputs& in, const VehicleSheet& sh, const fs::path& figs) {
+  const Vehicle& v = in.vehicle;
+  double x0 = 1e300, x1 = -1e300, ytop = 0;
+  for (const BodyBox& b : v.boxes) {
+    x0 = std::min(x0, b.x_rear);
+    x1 = std::max(x1, b.x_front);
+    ytop = std::max(ytop, sh.cg_height - b.z_top);
+  }
+  std::vector<double> wheel_y;
+  for (std::size_t i = 0; i < v.axles.size(); ++i) {
+    const Axle& a = v.axles[i];
+    const double y = sh.cg_height - (a.suspension.free_position - sh.axles[i].static_deflection);
+    wheel_y.push_back(y);
+    x0 = std::min(x0, a.x - a.wheel.radius);
+    x1 = std::max(x1, a.x + a.wheel.radius);
+    ytop = std::max(ytop, y + a.wheel.radius);
+  }
+  x0 -= 0.4;
+  x1 += 0.4;
+  const double y0 = -0.25, y1 = ytop + 0.45;
+  const double vx0 = 0.09, vx1 = 0.98, vy0 = 0.16, vy1 = 0.95, w = 1000;
+  const double h = std::round(w * (vx1 - vx0) / (x1 - x0) * (y1 - y0) / (vy1 - vy0));
+  const FigureFiles f = render(
+      figs, "vehicle_side_view",
+      "Side view of the vehicle at rest on flat ground, to scale: body boxes, wheels at their static positions, "
+      "axle positions (dashed) and the CG.",
+      w, std::clamp(h, 200.0, 700.0), [&] {
+        panel(vx0, vx1, vy0, vy1, x0, x1, y0, y1, "x forward of the CG [m]", "height above ground [m]", "");
+        fill_area({x0, x1, x1, x0}, {y0, y0, 0, 0}, kSoil1);
+        line({x0, x1}, {0, 0}, kDarkGrey, 1.0);
+        for (const BodyBox& b : v.boxes) {
+          const double yb = sh.cg_height - b.z_bottom, yt = sh.cg_height - b.z_top;
+          fill_area({b.x_rear, b.x_front, b.x_front, b.x_rear}, {yb, yb, yt, yt}, kLightGrey);
+          line({b.x_rear, b.x_front, b.x_front, b.x_rear, b.x_rear}, {yb, yb, yt, yt, yb}, kBlack, 1.2);
+        }
+        for (std::size_t i = 0; i < v.axles.size(); ++i) {
+          const Axle& a = v.axles[i];
+          std::vector<double> wx, wy, rx, ry;
+          for (int j = 0; j <= 64; ++j) {
+            const double th = 2 * 3.141592653589793 * j / 64;
+            wx.push_back(a.x + a.wheel.radius * std::cos(th));
+            wy.push_back(wheel_y[i] + a.wheel.radius * std::sin(th));
+            rx.push_back(a.x + a.wheel.rim_radius * std::cos(th));
+            ry.push_back(wheel_y[i] + a.wheel.rim_radius * std::sin(th));
+          }
+          line(wx, wy, kBlue, 1.6);
+          line(rx, ry, kBlue, 0.8);
+          line({a.x, a.x}, {0, y1}, kGrey, 0.8, 2);
+          text(a.x, y1 - 0.12, "axle " + std::to_string(i + 1) + ": x = " + fmt(a.x, 4) + " m", 0.5, kBlack, 0.7);
+        }
+        // The CG: a marked circle and its height.
+        std::vector<double> cx, cy;
+        for (int j = 0; j <= 32; ++j) {
+          const double th = 2 * 3.141592653589793 * j / 32;
+          cx.push_back(0.06 * std::cos(th));
+          cy.push_back(sh.cg_height + 0.06 * std::sin(th));
+        }
+        line(cx, cy, kVermillion, 1.6);
+        line({-0.06, 0.06}, {sh.cg_height, sh.cg_height}, kVermillion, 1.2);
+        line({0, 0}, {sh.cg_height - 0.06, sh.cg_height + 0.06}, kVermillion, 1.2);
+        text(0.1, sh.cg_height + 0.08, "CG, " + fmt(sh.cg_height, 3) + " m up", 0.0, kVermillion, 0.7);
+      });
+  return figure_html(f, "fig-vehicle-side-view");
+}
+
+std::string vehicle_and_soil_tables(const json& inputs, const fs::path& dir, const fs::path& figs) {
   RunInputs in;
   io::ResolvedRun resolved;
   try {
@@ -371,7 +440,7 @@ std::string vehicle_and_soil_tables(const json& inputs, const fs::path& dir) {
   }
   const VehicleSheet sh = vehicle_sheet(in);
   const double deg = 180.0 / 3.141592653589793;
-  std::string o = "<h2 id=\"vehicle\">Vehicle data</h2>\n";
+  std::string o = "<h2 id=\"vehicle\">Vehicle data</h2>\n" + side_view(in, sh, figs);
   std::vector<std::pair<std::string, std::string>> kv = {
       {"vehicle", in.vehicle.name},
       {"sprung mass [kg]", g4(in.vehicle.body_mass)},
@@ -641,7 +710,7 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
     }
     body += "<h2 id=\"inputs\">Inputs</h2>\n" + kv_table(rows) +
             "<p>The complete resolved inputs are in inputs.json.</p>\n";
-    body += vehicle_and_soil_tables(inputs, dir);
+    body += vehicle_and_soil_tables(inputs, dir, figs);
   }
   body += validation_section();
   if (body.empty()) throw std::runtime_error("no run outputs (summary.json, history.csv, bank.csv, inputs.json)");

@@ -161,8 +161,8 @@ TEST_F(ReportTest, DefaultRunReport) {
                          "egressed", "m151_default"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
-  EXPECT_EQ(count(html, "<svg"), 3u);  // vehicle on bank, rut depth, time histories
-  for (const char* f : {"vehicle_on_bank", "rut_depth", "time_histories"}) {
+  EXPECT_EQ(count(html, "<svg"), 4u);  // vehicle on bank, rut depth, time histories, side view
+  for (const char* f : {"vehicle_on_bank", "rut_depth", "time_histories", "vehicle_side_view"}) {
     EXPECT_GT(fs::file_size(run / "figures" / (std::string(f) + ".svg")), 1000u) << f;
     EXPECT_GT(fs::file_size(run / "figures" / (std::string(f) + ".png")), 1000u) << f;
   }
@@ -173,7 +173,7 @@ TEST_F(ReportTest, DefaultRunReport) {
   EXPECT_NE(log_.find("Report: " + (run / "report.html").generic_string()), std::string::npos) << log_;
   // Vehicle and soil data, and the validation verdict in the provenance.
   for (const char* id : {"id=\"vehicle\"", "id=\"soil\"", "id=\"validation\"", "static load [N]", "kphi [N/m^(n+2)]",
-                         "tractive effort [N]"}) {
+                         "tractive effort [N]", "fig-vehicle-side-view"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
 }
