@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -201,7 +202,7 @@ void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1,
   plwidth(1.0);
   plbox(x_numbers ? "bcnst" : "bcst", 0, 0, "bcnstv", 0, 0);
   if (!xlabel.empty()) plmtex("b", 2.6, 0.5, 0.5, xlabel.c_str());
-  if (!ylabel.empty()) plmtex("l", 4.4, 0.5, 0.5, ylabel.c_str());
+  if (!ylabel.empty()) plmtex("l", 5.2, 0.5, 0.5, ylabel.c_str());  // clear of 4-digit tick labels (rpm)
   if (!title.empty()) plmtex("t", 0.8, 0.0, 0.0, title.c_str());
 }
 
@@ -397,9 +398,20 @@ std::string figure_html(const FigureFiles& f, const std::string& id) {
          " <span class=\"files\">(figures/" + escape(f.name) + ".svg, .png)</span></figcaption>\n</figure>\n";
 }
 
+std::string table_number(const std::string& cell) {
+  // Only decimal fractions are shortened (integers, ids, counts, hashes and versions are not).
+  if (cell.find('.') == std::string::npos || cell.size() > 40) return cell;
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  if (end == cell.c_str() || *end != '\0' || !std::isfinite(v)) return cell;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
 std::string kv_table(const std::vector<std::pair<std::string, std::string>>& rows) {
   std::string o = "<table class=\"kv\">\n";
-  for (const auto& [k, v] : rows) o += "<tr><th>" + escape(k) + "</th><td>" + escape(v) + "</td></tr>\n";
+  for (const auto& [k, v] : rows) o += "<tr><th>" + escape(k) + "</th><td>" + escape(table_number(v)) + "</td></tr>\n";
   return o + "</table>\n";
 }
 
@@ -409,7 +421,7 @@ std::string table_html(const std::vector<std::string>& header, const std::vector
   o += "</tr></thead>\n<tbody>\n";
   for (const auto& r : rows) {
     o += "<tr>";
-    for (const std::string& c : r) o += "<td>" + escape(c) + "</td>";
+    for (const std::string& c : r) o += "<td>" + escape(table_number(c)) + "</td>";
     o += "</tr>\n";
   }
   return o + "</tbody>\n</table>\n";
@@ -426,8 +438,9 @@ std::string page(const std::string& title, const std::string& subtitle, const st
       "h1{font-size:18pt;margin:14px 0 4px}h2{font-size:14pt;margin:22px 0 6px;color:#0072B2}\n"
       ".sub{color:#444;margin:0}figure{margin:8px 0 18px}figure svg{width:100%;height:auto;display:block}\n"
       "figcaption{font-size:10pt;color:#333}.files{color:#777}\n"
-      "table{border-collapse:collapse;font-size:9.5pt;margin:6px 0 14px}th,td{border:1px solid #bbb;"
-      "padding:2px 6px;text-align:left;vertical-align:top}th{background:#eef3f8}\n"
+      "table{border-collapse:collapse;font-size:9.5pt;margin:6px 0 14px;max-width:100%}th,td{border:1px solid #bbb;"
+      "padding:2px 6px;text-align:left;vertical-align:top;overflow-wrap:anywhere;word-break:break-word}"
+      "th{background:#eef3f8}\n"
       ".notes{background:#fff4e0;border:1px solid #E69F00;padding:6px 12px}\n"
       "@media print{body{max-width:none}figure,table{page-break-inside:avoid}h2{page-break-after:avoid}}\n"
       "</style>\n</head>\n<body>\n<header><h1>" +

@@ -106,6 +106,9 @@ std::string escape(const std::string& s);
 /// The <svg> element of an SVG file's text (XML prolog and DOCTYPE removed).
 std::string inline_svg(const std::string& svg_text);
 std::string figure_html(const FigureFiles& f, const std::string& id);
+/// A table cell as shown: a decimal fraction to 4 significant figures ("2333.333333333333" ->
+/// "2333"), anything else as it is. Every table goes through it.
+std::string table_number(const std::string& cell);
 /// A two-column table of key / value pairs.
 std::string kv_table(const std::vector<std::pair<std::string, std::string>>& rows);
 /// A table with a header row.

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -151,6 +152,30 @@ std::vector<Polyline> polylines(const std::string& svg) {
 
 // ---------------------------------------------------------------------------------------------
 
+/// Rule: numbers in tables have at most 4 significant figures. Returns the first table cell
+/// holding a decimal fraction with more, or "".
+std::string long_number_cell(const std::string& html) {
+  for (std::size_t p = html.find("<td>"); p != std::string::npos; p = html.find("<td>", p + 1)) {
+    const std::size_t s0 = p + 4, s1 = html.find("</td>", s0);
+    const std::string c = html.substr(s0, s1 - s0);
+    if (c.find('.') == std::string::npos) continue;
+    char* end = nullptr;
+    std::strtod(c.c_str(), &end);
+    if (end == c.c_str() || *end != '\0') continue;
+    std::size_t digits = 0;
+    bool leading = true;
+    for (const char ch : c) {
+      if (ch == 'e' || ch == 'E') break;
+      if (!std::isdigit(static_cast<unsigned char>(ch))) continue;
+      if (leading && ch == '0') continue;
+      leading = false;
+      ++digits;
+    }
+    if (digits > 4) return c;
+  }
+  return "";
+}
+
 TEST_F(ReportTest, DefaultRunReport) {
   const fs::path run = default_run();
   ASSERT_EQ(egress::report::detect(run), egress::report::FolderKind::run);
@@ -162,6 +187,7 @@ TEST_F(ReportTest, DefaultRunReport) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
   EXPECT_EQ(count(html, "<svg"), 4u);  // vehicle on bank, rut depth, time histories, side view
+  EXPECT_EQ(long_number_cell(html), "") << "a table number with more than 4 significant figures";
   for (const char* f : {"vehicle_on_bank", "rut_depth", "time_histories", "vehicle_side_view"}) {
     EXPECT_GT(fs::file_size(run / "figures" / (std::string(f) + ".svg")), 1000u) << f;
     EXPECT_GT(fs::file_size(run / "figures" / (std::string(f) + ".png")), 1000u) << f;
@@ -353,6 +379,7 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
   ASSERT_EQ(report(out), 0) << log_;
   const std::string html = read_text(out / "report.html");
   expect_self_contained(html);
+  EXPECT_EQ(long_number_cell(html), "") << "a table number with more than 4 significant figures";
   for (const char* id : {"id=\"maps\"", "id=\"outcomes\"", "id=\"egress-times\"", "id=\"provenance\"",
                          "fig-map-1", "fig-map-2", "expanded_hash"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
@@ -440,6 +467,7 @@ TEST_F(ReportTest, DefaultOptimisationReport) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
   EXPECT_EQ(count(html, "<svg"), 2u);
+  EXPECT_EQ(long_number_cell(html), "") << "a table number with more than 4 significant figures";
 }
 
 // Bad and partial folders: a clear message (exit 2) or a report of what is there.
