@@ -127,6 +127,12 @@ int on_plot_exit(PLCHAR_VECTOR message) {
 
 }  // namespace
 
+namespace {
+double g_page_height = 500;  // points, of the figure being drawn
+}  // namespace
+
+double plgpage_height() { return g_page_height; }
+
 FigureFiles render(const fs::path& figures_dir, const std::string& name, const std::string& title,
                    double w, double h, const std::function<void()>& draw) {
   {
@@ -147,6 +153,7 @@ FigureFiles render(const fs::path& figures_dir, const std::string& name, const s
       if (!probe) throw FigureWriteError(file.generic_string(), "cannot create the file");
     }
     g_plot_error.clear();
+    g_page_height = h;
     plsdev(dev);
     plsfnam(tmp.c_str());
     plspage(0, 0, static_cast<PLINT>(w), static_cast<PLINT>(h), 0, 0);
@@ -201,7 +208,7 @@ void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1,
   plcol0(kBlack);
   plwidth(1.0);
   plbox(x_numbers ? "bcnst" : "bcst", 0, 0, "bcnstv", 0, 0);
-  if (!xlabel.empty()) plmtex("b", 2.6, 0.5, 0.5, xlabel.c_str());
+  if (!xlabel.empty()) plmtex("b", 3.1, 0.5, 0.5, xlabel.c_str());  // clear of the tick labels
   if (!ylabel.empty()) plmtex("l", 5.2, 0.5, 0.5, ylabel.c_str());  // clear of 4-digit tick labels (rpm)
   if (!title.empty()) plmtex("t", 0.8, 0.0, 0.0, title.c_str());
 }
@@ -248,8 +255,28 @@ void text(double x, double y, const std::string& s, double just, int colour, dou
 }
 
 void legend(int k, const std::string& s, int colour, int style) {
-  PLFLT x0, x1, y0, y1;
+  PLFLT x0, x1, y0, y1, vx0, vx1, vy0, vy1;
   plgvpw(&x0, &x1, &y0, &y1);
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  constexpr double kGap = 0.075;  // room for a right-hand axis's ticks and label
+  if (1.0 - vx1 >= kGap + 0.15) {
+    // Outside the data: a key in the right margin, row k from the panel's top.
+    plvpor(vx1 + kGap, 1.0, vy0, vy1);
+    plwind(0, 1, 0, 1);
+    plschr(0, 0.6);
+    PLFLT def_mm, char_mm, sx0, sx1, sy0, sy1;
+    plgchr(&def_mm, &char_mm);
+    plgspa(&sx0, &sx1, &sy0, &sy1);  // the page in mm
+    const double row = 1.9 * char_mm / ((vy1 - vy0) * (sy1 - sy0));  // one text line and a gap
+    const double y = 1.0 - row * (0.7 + k);
+    line({0.0, 0.1}, {y, y}, colour, 2.0, style);
+    plcol0(kBlack);
+    plptex(0.13, y - 0.25 * row, 1, 0, 0, s.c_str());
+    plschr(0, 0.9);
+    plvpor(vx0, vx1, vy0, vy1);
+    plwind(x0, x1, y0, y1);
+    return;
+  }
   const double dx = x1 - x0, dy = y1 - y0;
   const double y = y1 - dy * (0.12 + 0.13 * k);
   const double xa = x0 + 0.015 * dx, xb = x0 + 0.06 * dx;

@@ -82,8 +82,11 @@ void line(const std::vector<double>& x, const std::vector<double>& y, int colour
 void fill_area(const std::vector<double>& x, const std::vector<double>& y, int colour);
 void text(double x, double y, const std::string& s, double just = 0.5, int colour = kBlack,
           double scale = 0.8);
-/// A legend entry drawn in the panel's top-left corner, row k.
+/// A legend entry, row k: in the margin right of the panel (outside the data) when the panel
+/// leaves at least 0.225 of the page width there, else in the panel's top-left corner.
 void legend(int k, const std::string& s, int colour, int style = 1);
+/// Height [points] of the page being drawn by render().
+double plgpage_height();
 /// min and max of the finite values (NaN pair if none).
 std::pair<double, double> range_of(const std::vector<double>& v);
 /// Pads a range by a fraction; a zero-width range becomes +-0.5 (or +-5 % of |v|).

@@ -77,7 +77,7 @@ std::string optimisation_report(const fs::path& dir, const fs::path& figs, std::
                                  "far (black), baseline (dashed). " + std::to_string(infeasible) +
                                      " infeasible points were never simulated and are not shown.",
                                  1000, 380, [&] {
-                                   panel(0.1, 0.98, 0.15, 0.92, xr.first, xr.second, yr.first, yr.second,
+                                   panel(0.1, 0.76, 0.15, 0.92, xr.first, xr.second, yr.first, yr.second,
                                          "evaluation", "objective J [-]", "");
                                    const auto points = [](const std::vector<double>& x, const std::vector<double>& y, int c) {
                                      if (x.empty()) return;
@@ -115,7 +115,7 @@ std::string optimisation_report(const fs::path& dir, const fs::path& figs, std::
         "Baseline (orange) against best (blue), scenario by scenario: bar height = egress time; a cross at the top = "
         "did not egress.",
         1000, 380, [&] {
-          panel(0.1, 0.98, 0.18, 0.92, -0.5, static_cast<double>(n) - 0.5, 0, tmax, "scenario", "egress time [s]", "",
+          panel(0.1, 0.76, 0.18, 0.92, -0.5, static_cast<double>(n) - 0.5, 0, tmax, "scenario", "egress time [s]", "",
                 false);
           for (std::size_t r = 0; r < n; ++r) {
             const double x = static_cast<double>(r);

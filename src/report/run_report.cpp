@@ -627,7 +627,7 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
       const std::vector<double> b = column(h, "axle" + std::to_string(a) + "_buoyancy_N");
       for (std::size_t i = 0; i < b.size(); ++i) wheel_buoy[i] += b[i] / 1000.0;
     }
-    force.series.push_back({"wheel buoyancy, all wheels", wheel_buoy});
+    force.series.push_back({"wheel buoyancy (all)", wheel_buoy});
     panels.push_back(slip);
     panels.push_back({"pitch [deg]", {{"pitch (nose up +)", column(h, "pitch_deg")}}});
     panels.push_back(sink);
@@ -646,7 +646,7 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
             for (const Series& s : panels[k].series) all.insert(all.end(), s.v.begin(), s.v.end());
             const auto yr = padded(range_of(all), 0.08);
             const bool last = k + 1 == panels.size();
-            panel(0.12, 0.91, y0, y1, tr.first, tr.second, yr.first, yr.second, last ? "time t [s]" : "",
+            panel(0.12, 0.68, y0, y1, tr.first, tr.second, yr.first, yr.second, last ? "time t [s]" : "",
                   panels[k].ylabel, "", last);
             events(yr.first, yr.second);
             for (std::size_t j = 0; j < panels[k].series.size(); ++j) {
