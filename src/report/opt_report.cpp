@@ -115,7 +115,7 @@ std::string optimisation_report(const fs::path& dir, const fs::path& figs, std::
         "Baseline (orange) against best (blue), scenario by scenario: bar height = egress time; a cross at the top = "
         "did not egress.",
         1000, 380, [&] {
-          panel(0.1, 0.76, 0.18, 0.92, -0.5, static_cast<double>(n) - 0.5, 0, tmax, "scenario", "egress time [s]", "",
+          panel(0.1, 0.76, 0.18, 0.92, -0.5, static_cast<double>(n) - 0.5, 0, tmax, "scenario (category)", "egress time [s]", "",
                 false);
           for (std::size_t r = 0; r < n; ++r) {
             const double x = static_cast<double>(r);

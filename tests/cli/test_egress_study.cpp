@@ -91,6 +91,29 @@ TEST_F(EgressStudyCli, BadDesignFilesExitTwoNamingThePath) {
   EXPECT_FALSE(fs::exists(tmp_ / "bad/journal.csv"));
 }
 
+TEST_F(EgressStudyCli, WarningsArePrintedOncePerPathWithTheirRunCountAndChangeNoResult) {
+  // Two of the four runs have a slope typed in radians: one warning line naming the path, the
+  // run count and the first such run; --no-warnings silences it; summary.csv is the same bytes.
+  const std::string design = R"({"name": "warned", "base": ")" + (kSource / "studies/run.json").generic_string() +
+                             R"(", "factors": [
+      {"name": "slope_deg", "path": "/bank/parametric/slope_deg", "values": [20, 0.35]},
+      {"name": "gear", "path": "/driver/highest_gear", "values": [2, 3]}],
+    "maps": []})";
+  egress::test::write_text(tmp_ / "design.json", design);
+  const std::string d = quote((tmp_ / "design.json").string());
+  ASSERT_EQ(run(d + " --quiet -j 1 --out " + quote((tmp_ / "a").string())), 0) << err_;
+  // (The nearly flat bank also puts the start past its toe: a second, separate warning.)
+  std::size_t lines = 0;
+  for (std::size_t p = err_.find("/slope_deg: value"); p != std::string::npos; p = err_.find("/slope_deg: value", p + 1)) ++lines;
+  EXPECT_EQ(lines, 1u) << err_;
+  EXPECT_NE(err_.find("/bank/parametric/slope_deg"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("radians"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("2 of 4 runs"), std::string::npos) << err_;
+  ASSERT_EQ(run(d + " --quiet -j 1 --no-warnings --out " + quote((tmp_ / "b").string())), 0) << err_;
+  EXPECT_EQ(err_.find("warning:"), std::string::npos) << err_;
+  EXPECT_EQ(read_text(tmp_ / "a" / "summary.csv"), read_text(tmp_ / "b" / "summary.csv"));
+}
+
 TEST_F(EgressStudyCli, BadArgumentsExitTwo) {
   const std::string design = quote((kStudyData / "design.json").string());
   EXPECT_EQ(run(design + " --shard 3/2"), 2);
