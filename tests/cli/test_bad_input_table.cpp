@@ -221,3 +221,31 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputTable, ::testing::ValuesIn(catalogue
 TEST(BadInputTableSize, AtLeastFortyCases) { EXPECT_GE(catalogue().size(), 40u); }
 
 }  // namespace
+
+namespace {
+
+// The four programs' --help: the same shape. "Usage: PROGRAM [OPTIONS] ARG" with the positional
+// argument in upper case, a footer of exit codes (naming 2 and 3) and the documentation, and
+// --version giving "PROGRAM VERSION (COMMIT)".
+TEST(ConsistentHelp, EveryProgramHasTheSameUsageShapeAndFooter) {
+  const std::vector<std::pair<std::string, std::string>> programs = {
+      {"egress-sim", "RUN"}, {"egress-study", "DESIGN"}, {"egress-optimize", "DRIVER"}, {"egress-report", "DIR"}};
+  const fs::path out = fs::temp_directory_path() / ("egress_help_" + std::to_string(::getpid()) + ".txt");
+  for (const auto& [exe, arg] : programs) {
+    ASSERT_EQ(std::system((quote(kBin / exe) + " --help >" + quote(out) + " 2>&1").c_str()), 0) << exe;
+    const std::string help = read_text(out);
+    EXPECT_NE(help.find("Usage: " + exe + " [OPTIONS] " + arg), std::string::npos) << help;
+    EXPECT_NE(help.find("\nExit codes: 0 "), std::string::npos) << help;
+    EXPECT_NE(help.find(", 2 "), std::string::npos) << help;
+    EXPECT_NE(help.find(", 3 "), std::string::npos) << help;
+    EXPECT_NE(help.find("1 internal error."), std::string::npos) << help;
+    EXPECT_NE(help.find("\nDocumentation: docs/"), std::string::npos) << help;
+    ASSERT_EQ(std::system((quote(kBin / exe) + " --version >" + quote(out) + " 2>&1").c_str()), 0) << exe;
+    const std::string version = read_text(out);
+    EXPECT_EQ(version.rfind(exe + " ", 0), 0u) << version;
+    EXPECT_NE(version.find(" ("), std::string::npos) << version;
+  }
+  fs::remove(out);
+}
+
+}  // namespace
