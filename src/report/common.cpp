@@ -167,6 +167,11 @@ FigureFiles render(const fs::path& figures_dir, const std::string& name, const s
     plscmap0(r, g, b, n);
     plsfam(0, 0, 0);
     plinit();
+    // Errors of this stream into a buffer instead of stderr (the abort handler records them).
+    static PLINT error_code = 0;
+    static char error_message[320] = "";
+    error_code = 0;
+    plsError(&error_code, error_message);
     pladv(0);
     plschr(0, 0.9);
     try {

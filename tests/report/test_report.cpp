@@ -4,6 +4,7 @@
 // them, the rut where the bank was lowered), same bytes twice, bad and partial folders, and a
 // real browser (headless Chromium) screenshot that is not blank and shows the map below the header.
 #include <gtest/gtest.h>
+#include <plplot/plplot.h>
 #include <png.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -21,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "../../src/report/common.hpp"  // render(), FigureWriteError, PlotError
 #include "egress/report/report.hpp"
 #include "test_support.hpp"
 
@@ -534,6 +536,39 @@ TEST_F(ReportTest, BadAndPartialFolders) {
   std::ofstream(st / "journal.csv", std::ios::app) << "999,1";
   ASSERT_EQ(report(st), 0) << log_;
   EXPECT_NE(read_text(st / "report.html").find("still running"), std::string::npos);
+}
+
+}  // namespace
+
+// plexit() is exported by libplplot but declared only in its private header plplotP.h.
+extern "C" void plexit(const char* errormsg);
+
+namespace {
+
+// PLplot's fatal errors end in plexit(), which would exit the process: render() turns them into
+// a PlotError and removes the half-written file; the next figure draws normally. A figure that
+// cannot be created is a FigureWriteError naming the file, before PLplot is involved.
+TEST(ReportRender, PlplotErrorsAreExceptionsNotAnExit) {
+  namespace rep = egress::report;
+  const fs::path dir = fs::temp_directory_path() / ("egress_render_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  EXPECT_THROW(rep::render(dir, "broken", "t", 300, 200, [] { plexit("test: a fatal PLplot error"); }), rep::PlotError);
+  EXPECT_FALSE(fs::exists(dir / "broken.svg.tmp"));
+  EXPECT_FALSE(fs::exists(dir / "broken.svg"));
+  const rep::FigureFiles ok = rep::render(dir, "fine", "t", 300, 200, [] {
+    rep::panel(0.1, 0.9, 0.1, 0.9, 0, 1, 0, 1, "x [m]", "y [m]", "");
+  });
+  EXPECT_NE(ok.svg.find("<svg"), std::string::npos);
+  // A non-fatal PLplot error (plabort: invalid window limits) fails the figure too, with its message.
+  try {
+    rep::render(dir, "badwindow", "t", 300, 200, [] { plwind(0, 0, 0, 0); });
+    ADD_FAILURE() << "no PlotError for an invalid window";
+  } catch (const rep::PlotError& e) {
+    EXPECT_NE(std::string(e.what()).find("plwind"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "a_file") << "x";
+  EXPECT_THROW(rep::render(dir / "a_file", "x", "t", 300, 200, [] {}), rep::FigureWriteError);
+  fs::remove_all(dir);
 }
 
 }  // namespace
