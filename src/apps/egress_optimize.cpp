@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     std::cerr << "egress-optimize: invalid driver file:\n" << e.what() << "\n";
     return egress::opt::kExitInvalid;
   } catch (const egress::io::OutputError& e) {
-    std::cerr << egress::io::cannot_write_message("egress-optimize", e.path(), e.what() + e.path().size() + 2) << "\n";
+    std::cerr << egress::io::cannot_write_message("egress-optimize", e.path(), e.reason()) << "\n";
     return egress::io::kExitCannotWrite;
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << egress::io::cannot_write_message("egress-optimize", e.path1().string(), e.code().message()) << "\n";

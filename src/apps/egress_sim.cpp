@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     std::cerr << "egress-sim: invalid input:\n" << e.what() << "\n";
     return io::kExitInvalidInput;
   } catch (const io::OutputError& e) {
-    std::cerr << io::cannot_write_message("egress-sim", e.path(), e.what() + e.path().size() + 2) << "\n";
+    std::cerr << io::cannot_write_message("egress-sim", e.path(), e.reason()) << "\n";
     return io::kExitCannotWrite;
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << io::cannot_write_message("egress-sim", e.path1().string(), e.code().message()) << "\n";

@@ -58,7 +58,7 @@ int merge_main(int argc, char** argv) {
   try {
     return egress::study::merge_shards(paths, out, std::cerr);
   } catch (const egress::io::OutputError& e) {
-    return cannot_write("egress-study merge", e.path(), e.what() + e.path().size() + 2);
+    return cannot_write("egress-study merge", e.path(), e.reason());
   } catch (const std::filesystem::filesystem_error& e) {
     return cannot_write("egress-study merge", e.path1().string(), e.code().message());
   } catch (const std::exception& e) {
@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
     std::cerr << "egress-study: invalid design:\n" << e.what() << "\n";
     return egress::study::kExitInvalid;
   } catch (const egress::io::OutputError& e) {
-    return cannot_write("egress-study", e.path(), e.what() + e.path().size() + 2);
+    return cannot_write("egress-study", e.path(), e.reason());
   } catch (const std::filesystem::filesystem_error& e) {
     return cannot_write("egress-study", e.path1().string(), e.code().message());
   } catch (const std::exception& e) {

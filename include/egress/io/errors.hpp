@@ -46,12 +46,13 @@ inline constexpr int kExitCannotWrite = 3;
 /// A file or folder the program could not create or write.
 class OutputError : public std::runtime_error {
  public:
-  OutputError(std::string path, const std::string& reason)
-      : std::runtime_error(path + ": " + reason), path_(std::move(path)) {}
+  OutputError(std::string path, std::string reason)
+      : std::runtime_error(path + ": " + reason), path_(std::move(path)), reason_(std::move(reason)) {}
   const std::string& path() const noexcept { return path_; }
+  const std::string& reason() const noexcept { return reason_; }
 
  private:
-  std::string path_;
+  std::string path_, reason_;
 };
 
 /// The message of a cannot-write error: "PROGRAM: cannot write PATH: REASON" and the hint
