@@ -370,6 +370,11 @@ bool ends_with(const std::string& s, const std::string& tail) {
 }  // namespace
 
 std::string human_label(const std::string& column) {
+  // A design's own label: a factor named with its unit ("name": "Bank slope [deg]") is kept.
+  const std::size_t open = column.find(" [");
+  if ((open != std::string::npos && column.back() == ']') || column.find("(category)") != std::string::npos) {
+    return column;
+  }
   std::string key = column;
   const std::size_t slash = key.find_last_of("/.");
   if (slash != std::string::npos) key = key.substr(slash + 1);

@@ -98,6 +98,8 @@ std::pair<double, double> padded(std::pair<double, double> r, double frac = 0.05
 /// or "slope_deg" -> "bank slope [deg]"; a known category (a soil, a vehicle, a driver file)
 /// -> "soil (category)"; an unknown key -> its words and the unit of its suffix (_m, _s, _deg,
 /// _rpm, _kg, _m_s, _N_per_m, _Pa, ...), "[-]" when it has none. One table for every figure.
+/// A design overrides it per factor by naming the factor's column with a label and unit
+/// ("name": "Bank slope [deg]", or "... (category)"), which is used as it is.
 std::string human_label(const std::string& column);
 
 /// True if every value is a number (a numeric axis); else the axis is categorical.

@@ -572,3 +572,35 @@ TEST(ReportRender, PlplotErrorsAreExceptionsNotAnExit) {
 }
 
 }  // namespace
+
+namespace {
+
+// Rule: every axis label of a factor has a unit or says it is a category; one table gives
+// them, and a design's own "Label [unit]" name overrides it.
+TEST(ReportLabels, EveryFactorOfTheBundledDesignsHasAUnitOrIsACategory) {
+  namespace rep = egress::report;
+  EXPECT_EQ(rep::human_label("/bank/parametric/slope_deg"), "bank slope [deg]");
+  EXPECT_EQ(rep::human_label("slope_deg"), "bank slope [deg]");
+  EXPECT_EQ(rep::human_label("bank.parametric.slope_deg"), "bank slope [deg]");
+  EXPECT_EQ(rep::human_label("/bank/soil_zones/0/soil"), "soil (category)");
+  EXPECT_EQ(rep::human_label("Bank slope [deg]"), "Bank slope [deg]");
+  EXPECT_EQ(rep::human_label("/vehicle/axles/0/suspension/damping_rebound_N_s_per_m"), "damping rebound [N s/m]");
+  const auto labelled = [](const std::string& l) {
+    return (l.find(" [") != std::string::npos && l.back() == ']') || l.find("(category)") != std::string::npos;
+  };
+  std::size_t factors = 0;
+  for (const char* design : {"studies/grid.json", "studies/lhs.json"}) {
+    const json d = json::parse(read_text(kSource / design));
+    for (const json& f : d.at("factors")) {
+      for (const char* key : {"name", "path"}) {
+        if (!f.contains(key)) continue;
+        const std::string label = rep::human_label(f[key].get<std::string>());
+        EXPECT_TRUE(labelled(label)) << design << ": " << f[key] << " -> " << label;
+        ++factors;
+      }
+    }
+  }
+  EXPECT_GT(factors, 4u);
+}
+
+}  // namespace
