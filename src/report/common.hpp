@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,17 @@ int series_colour(std::size_t i);
 /// RGB of a fraction in [0, 1] on the sequential map (cividis-like, colour-blind safe).
 void fraction_rgb(double f, int& r, int& g, int& b);
 
+/// A figure file that could not be written (egress-report exits 3 naming it).
+struct FigureWriteError : std::runtime_error {
+  FigureWriteError(std::string p, const std::string& why) : std::runtime_error(why), path(std::move(p)) {}
+  std::string path;
+};
+
+/// PLplot reported an error while drawing (its abort or exit handler was called).
+struct PlotError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 struct FigureFiles {
   std::string name;     ///< file stem, e.g. "vehicle_on_bank"
   std::string title;    ///< caption
@@ -55,6 +67,9 @@ struct FigureFiles {
 
 /// Draws a figure twice, DIR/figures/<name>.svg (PLplot svg driver) and .png (pngcairo), on a
 /// page of w x h points, white background, the project palette. `draw` makes PLplot calls.
+/// A file that cannot be created: FigureWriteError, checked before PLplot opens it. PLplot's
+/// own errors go to handlers set here (plsabort, plsexit) and become a PlotError instead of
+/// messages on stderr and an exit of the process.
 FigureFiles render(const std::filesystem::path& figures_dir, const std::string& name,
                    const std::string& title, double w, double h, const std::function<void()>& draw);
 
@@ -67,12 +82,28 @@ void line(const std::vector<double>& x, const std::vector<double>& y, int colour
 void fill_area(const std::vector<double>& x, const std::vector<double>& y, int colour);
 void text(double x, double y, const std::string& s, double just = 0.5, int colour = kBlack,
           double scale = 0.8);
-/// A legend entry drawn in the panel's top-left corner, row k.
+/// A legend entry, row k: in the margin right of the panel (outside the data) when the panel
+/// leaves at least 0.225 of the page width there, else in the panel's top-left corner.
 void legend(int k, const std::string& s, int colour, int style = 1);
+/// Height [points] of the page being drawn by render().
+double plgpage_height();
 /// min and max of the finite values (NaN pair if none).
 std::pair<double, double> range_of(const std::vector<double>& v);
 /// Pads a range by a fraction; a zero-width range becomes +-0.5 (or +-5 % of |v|).
 std::pair<double, double> padded(std::pair<double, double> r, double frac = 0.05);
+
+// ---- Labels
+
+/// The human label with its unit of a factor column or input path: "/bank/parametric/slope_deg"
+/// or "slope_deg" -> "bank slope [deg]"; a known category (a soil, a vehicle, a driver file)
+/// -> "soil (category)"; an unknown key -> its words and the unit of its suffix (_m, _s, _deg,
+/// _rpm, _kg, _m_s, _N_per_m, _Pa, ...), "[-]" when it has none. One table for every figure.
+/// A design overrides it per factor by naming the factor's column with a label and unit
+/// ("name": "Bank slope [deg]", or "... (category)"), which is used as it is.
+std::string human_label(const std::string& column);
+
+/// True if every value is a number (a numeric axis); else the axis is categorical.
+bool all_numeric(const std::vector<std::string>& values);
 
 // ---- HTML
 
@@ -80,6 +111,9 @@ std::string escape(const std::string& s);
 /// The <svg> element of an SVG file's text (XML prolog and DOCTYPE removed).
 std::string inline_svg(const std::string& svg_text);
 std::string figure_html(const FigureFiles& f, const std::string& id);
+/// A table cell as shown: a decimal fraction to 4 significant figures ("2333.333333333333" ->
+/// "2333"), anything else as it is. Every table goes through it.
+std::string table_number(const std::string& cell);
 /// A two-column table of key / value pairs.
 std::string kv_table(const std::vector<std::pair<std::string, std::string>>& rows);
 /// A table with a header row.

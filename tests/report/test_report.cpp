@@ -4,12 +4,14 @@
 // them, the rut where the bank was lowered), same bytes twice, bad and partial folders, and a
 // real browser (headless Chromium) screenshot that is not blank and shows the map below the header.
 #include <gtest/gtest.h>
+#include <plplot/plplot.h>
 #include <png.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "../../src/report/common.hpp"  // render(), FigureWriteError, PlotError
 #include "egress/report/report.hpp"
 #include "test_support.hpp"
 
@@ -151,6 +154,30 @@ std::vector<Polyline> polylines(const std::string& svg) {
 
 // ---------------------------------------------------------------------------------------------
 
+/// Rule: numbers in tables have at most 4 significant figures. Returns the first table cell
+/// holding a decimal fraction with more, or "".
+std::string long_number_cell(const std::string& html) {
+  for (std::size_t p = html.find("<td>"); p != std::string::npos; p = html.find("<td>", p + 1)) {
+    const std::size_t s0 = p + 4, s1 = html.find("</td>", s0);
+    const std::string c = html.substr(s0, s1 - s0);
+    if (c.find('.') == std::string::npos) continue;
+    char* end = nullptr;
+    std::strtod(c.c_str(), &end);
+    if (end == c.c_str() || *end != '\0') continue;
+    std::size_t digits = 0;
+    bool leading = true;
+    for (const char ch : c) {
+      if (ch == 'e' || ch == 'E') break;
+      if (!std::isdigit(static_cast<unsigned char>(ch))) continue;
+      if (leading && ch == '0') continue;
+      leading = false;
+      ++digits;
+    }
+    if (digits > 4) return c;
+  }
+  return "";
+}
+
 TEST_F(ReportTest, DefaultRunReport) {
   const fs::path run = default_run();
   ASSERT_EQ(egress::report::detect(run), egress::report::FolderKind::run);
@@ -161,8 +188,9 @@ TEST_F(ReportTest, DefaultRunReport) {
                          "egressed", "m151_default"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
-  EXPECT_EQ(count(html, "<svg"), 3u);  // vehicle on bank, rut depth, time histories
-  for (const char* f : {"vehicle_on_bank", "rut_depth", "time_histories"}) {
+  EXPECT_EQ(count(html, "<svg"), 4u);  // vehicle on bank, rut depth, time histories, side view
+  EXPECT_EQ(long_number_cell(html), "") << "a table number with more than 4 significant figures";
+  for (const char* f : {"vehicle_on_bank", "rut_depth", "time_histories", "vehicle_side_view"}) {
     EXPECT_GT(fs::file_size(run / "figures" / (std::string(f) + ".svg")), 1000u) << f;
     EXPECT_GT(fs::file_size(run / "figures" / (std::string(f) + ".png")), 1000u) << f;
   }
@@ -171,6 +199,82 @@ TEST_F(ReportTest, DefaultRunReport) {
     EXPECT_NE(svg_text(read_text(run / "figures/time_histories.svg")).find(unit), std::string::npos) << unit;
   }
   EXPECT_NE(log_.find("Report: " + (run / "report.html").generic_string()), std::string::npos) << log_;
+  // Vehicle and soil data, and the validation verdict in the provenance.
+  for (const char* id : {"id=\"vehicle\"", "id=\"soil\"", "id=\"validation\"", "static load [N]", "kphi [N/m^(n+2)]",
+                         "tractive effort [N]", "fig-vehicle-side-view"}) {
+    EXPECT_NE(html.find(id), std::string::npos) << id;
+  }
+}
+
+// Rules of the vehicle-on-bank picture: at most 6 vehicles; no two snapshot labels overlap and
+// each lies on the page; the frame reaches past the goal line; no snapshot is drawn in yellow
+// (unreadable on white).
+TEST_F(ReportTest, SnapshotLabelsDoNotOverlapAndTheGoalIsInTheFrame) {
+  for (const std::string& variant : {std::string(""), std::string("--set /bank/parametric/slope_deg=45")}) {
+    fs::path run = default_run();
+    if (!variant.empty()) {  // a run that stops short of the crest
+      run = dir_ / "steep";
+      ASSERT_EQ(sh(quote((kBuild / "egress-sim").string()) + " " + quote((kSource / "studies/run.json").string()) + " " +
+                   variant + " --no-warnings --out " + quote(run.string()) + " >/dev/null 2>&1"),
+                0);
+    }
+    const egress::report::Scene s = egress::report::vehicle_scene(run);
+    ASSERT_FALSE(s.snapshots.empty());
+    EXPECT_LE(s.snapshots.size(), 6u) << variant;
+    for (std::size_t i = 0; i < s.snapshots.size(); ++i) {
+      const auto& a = s.snapshots[i];
+      // cmap0 indices 5 (yellow) and 3 (sky blue) of src/report/common.hpp are too pale on white.
+      EXPECT_TRUE(a.colour != 5 && a.colour != 3) << "pale snapshot colour " << a.colour << " for " << a.label;
+      EXPECT_GT(a.label_x1, a.label_x0) << a.label;
+      EXPECT_GE(a.label_x0, 0.0) << a.label;
+      EXPECT_LE(a.label_x1, s.page_w) << a.label;
+      EXPECT_LE(a.label_y1, s.page_h) << a.label;
+      for (std::size_t j = 0; j < i; ++j) {
+        const auto& b = s.snapshots[j];
+        const bool apart = a.label_x1 <= b.label_x0 || b.label_x1 <= a.label_x0 || a.label_y1 <= b.label_y0 ||
+                           b.label_y1 <= a.label_y0;
+        EXPECT_TRUE(apart) << "\"" << a.label << "\" overlaps \"" << b.label << "\" " << variant;
+      }
+    }
+    ASSERT_TRUE(std::isfinite(s.goal_x)) << variant;
+    EXPECT_LT(s.goal_x, s.x1) << "the goal line is outside the frame " << variant;
+    EXPECT_GT(s.goal_x, s.x0) << variant;
+  }
+}
+
+// Rule: a discrete signal (the gear) is drawn as steps: every segment of its line is horizontal
+// or vertical on the page (to 0.05 pt, PLplot's SVG coordinate resolution).
+TEST_F(ReportTest, GearIsDrawnAsSteps) {
+  const fs::path run = default_run();
+  ASSERT_EQ(report(run), 0) << log_;
+  std::size_t segments = 0;
+  for (const Polyline& l : polylines(read_text(run / "figures/time_histories.svg"))) {
+    if (l.stroke != "#CC79A7") continue;  // the gear's colour (kPurple), used by nothing else there
+    for (std::size_t k = 1; k < l.pts.size(); ++k) {
+      const double dx = std::abs(l.pts[k].first - l.pts[k - 1].first), dy = std::abs(l.pts[k].second - l.pts[k - 1].second);
+      EXPECT_TRUE(dx < 0.05 || dy < 0.05) << "a ramp in the gear line: " << dx << " x " << dy;
+      ++segments;
+    }
+  }
+  EXPECT_GT(segments, 2u) << "no gear line found";
+}
+
+// Rule: egress-report DIR --out DIR2 writes there and leaves DIR as it was.
+TEST_F(ReportTest, OutFolderReceivesTheReport) {
+  const fs::path run = default_run();
+  const fs::path out = dir_ / "elsewhere";
+  std::ostringstream log;
+  const bool had_report = fs::exists(run / "report.html");
+  ASSERT_EQ(egress::report::make_report(run, out, log), 0) << log.str();
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  EXPECT_TRUE(fs::exists(out / "figures/vehicle_on_bank.svg"));
+  EXPECT_EQ(fs::exists(run / "report.html"), had_report);
+  // An --out that cannot be created: exit 3 naming it.
+  std::ofstream(dir_ / "a_file") << "x";
+  std::ostringstream log3;
+  EXPECT_EQ(egress::report::make_report(run, dir_ / "a_file" / "x", log3), egress::report::kExitCannotWrite);
+  EXPECT_NE(log3.str().find("a_file"), std::string::npos) << log3.str();
+  EXPECT_NE(log3.str().find("--out"), std::string::npos) << log3.str();
 }
 
 // The scene matches the files, and the SVG draws it there: each wheel outline is a circle
@@ -277,12 +381,30 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
   ASSERT_EQ(report(out), 0) << log_;
   const std::string html = read_text(out / "report.html");
   expect_self_contained(html);
+  EXPECT_EQ(long_number_cell(html), "") << "a table number with more than 4 significant figures";
   for (const char* id : {"id=\"maps\"", "id=\"outcomes\"", "id=\"egress-times\"", "id=\"provenance\"",
                          "fig-map-1", "fig-map-2", "expanded_hash"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
   // The map annotates each cell: the 35 deg LETE sand cell egresses half of its runs.
   EXPECT_NE(svg_text(read_text(out / "figures/map_1.svg")).find("0.5"), std::string::npos);
+  // Rules of the maps: the colour bar is labelled at its true ticks (not 0.3 and 0.8, PLplot's
+  // one-decimal rounding of 0.25 and 0.75); the axes carry human labels with units, a
+  // categorical axis says so.
+  {
+    std::vector<std::string> spans;
+    const std::string svg = read_text(out / "figures/map_1.svg");
+    for (std::size_t p = svg.find("<tspan"); p != std::string::npos; p = svg.find("<tspan", p + 1)) {
+      const std::size_t s0 = svg.find('>', p) + 1;
+      spans.push_back(decoded(svg.substr(s0, svg.find("</tspan>", s0) - s0)));
+    }
+    const auto has = [&](const std::string& t) { return std::find(spans.begin(), spans.end(), t) != spans.end(); };
+    EXPECT_TRUE(has("0.25") && has("0.75")) << "colour bar ticks";
+    EXPECT_FALSE(has("0.3") || has("0.8")) << "rounded colour bar ticks";
+    EXPECT_TRUE(has("bank slope [deg]")) << "map axis label";
+    EXPECT_TRUE(has("soil (category)")) << "map axis label";
+    EXPECT_TRUE(has("egress fraction [-]"));
+  }
 
   // Headless Chromium renders the page (CI installs Debian's chromium).
   const fs::path shot = dir_ / "shot.png";
@@ -347,6 +469,7 @@ TEST_F(ReportTest, DefaultOptimisationReport) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
   EXPECT_EQ(count(html, "<svg"), 2u);
+  EXPECT_EQ(long_number_cell(html), "") << "a table number with more than 4 significant figures";
 }
 
 // Bad and partial folders: a clear message (exit 2) or a report of what is there.
@@ -413,6 +536,71 @@ TEST_F(ReportTest, BadAndPartialFolders) {
   std::ofstream(st / "journal.csv", std::ios::app) << "999,1";
   ASSERT_EQ(report(st), 0) << log_;
   EXPECT_NE(read_text(st / "report.html").find("still running"), std::string::npos);
+}
+
+}  // namespace
+
+// plexit() is exported by libplplot but declared only in its private header plplotP.h.
+extern "C" void plexit(const char* errormsg);
+
+namespace {
+
+// PLplot's fatal errors end in plexit(), which would exit the process: render() turns them into
+// a PlotError and removes the half-written file; the next figure draws normally. A figure that
+// cannot be created is a FigureWriteError naming the file, before PLplot is involved.
+TEST(ReportRender, PlplotErrorsAreExceptionsNotAnExit) {
+  namespace rep = egress::report;
+  const fs::path dir = fs::temp_directory_path() / ("egress_render_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  EXPECT_THROW(rep::render(dir, "broken", "t", 300, 200, [] { plexit("test: a fatal PLplot error"); }), rep::PlotError);
+  EXPECT_FALSE(fs::exists(dir / "broken.svg.tmp"));
+  EXPECT_FALSE(fs::exists(dir / "broken.svg"));
+  const rep::FigureFiles ok = rep::render(dir, "fine", "t", 300, 200, [] {
+    rep::panel(0.1, 0.9, 0.1, 0.9, 0, 1, 0, 1, "x [m]", "y [m]", "");
+  });
+  EXPECT_NE(ok.svg.find("<svg"), std::string::npos);
+  // A non-fatal PLplot error (plabort: invalid window limits) fails the figure too, with its message.
+  try {
+    rep::render(dir, "badwindow", "t", 300, 200, [] { plwind(0, 0, 0, 0); });
+    ADD_FAILURE() << "no PlotError for an invalid window";
+  } catch (const rep::PlotError& e) {
+    EXPECT_NE(std::string(e.what()).find("plwind"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "a_file") << "x";
+  EXPECT_THROW(rep::render(dir / "a_file", "x", "t", 300, 200, [] {}), rep::FigureWriteError);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+// Rule: every axis label of a factor has a unit or says it is a category; one table gives
+// them, and a design's own "Label [unit]" name overrides it.
+TEST(ReportLabels, EveryFactorOfTheBundledDesignsHasAUnitOrIsACategory) {
+  namespace rep = egress::report;
+  EXPECT_EQ(rep::human_label("/bank/parametric/slope_deg"), "bank slope [deg]");
+  EXPECT_EQ(rep::human_label("slope_deg"), "bank slope [deg]");
+  EXPECT_EQ(rep::human_label("bank.parametric.slope_deg"), "bank slope [deg]");
+  EXPECT_EQ(rep::human_label("/bank/soil_zones/0/soil"), "soil (category)");
+  EXPECT_EQ(rep::human_label("Bank slope [deg]"), "Bank slope [deg]");
+  EXPECT_EQ(rep::human_label("/vehicle/axles/0/suspension/damping_rebound_N_s_per_m"), "damping rebound [N s/m]");
+  const auto labelled = [](const std::string& l) {
+    return (l.find(" [") != std::string::npos && l.back() == ']') || l.find("(category)") != std::string::npos;
+  };
+  std::size_t factors = 0;
+  for (const char* design : {"studies/grid.json", "studies/lhs.json"}) {
+    const json d = json::parse(read_text(kSource / design));
+    for (const json& f : d.at("factors")) {
+      for (const char* key : {"name", "path"}) {
+        if (!f.contains(key)) continue;
+        const std::string label = rep::human_label(f[key].get<std::string>());
+        EXPECT_TRUE(labelled(label)) << design << ": " << f[key] << " -> " << label;
+        ++factors;
+      }
+    }
+  }
+  EXPECT_GT(factors, 4u);
 }
 
 }  // namespace

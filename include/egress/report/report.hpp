@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,13 +21,16 @@ enum class FolderKind { run, study, optimisation, unknown };
 /// summary.csv, summary.partial.csv or journal.csv -> study; summary.json or history.csv -> run.
 FolderKind detect(const std::filesystem::path& dir);
 
-/// Exit codes of egress-report (docs/report.md).
-inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2;
+/// Exit codes of egress-report (docs/report.md): 3 when report.html or a figure cannot be
+/// written (the message names the path and suggests --out).
+inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2, kExitCannotWrite = 3;
 
-/// Writes the report of `dir`. Missing or partial inputs give a report of what is there with
-/// a note of what is missing (exit 0), or, when nothing usable is there, a message naming the
-/// missing files (exit 2). Log lines on `log`; the last names report.html.
-int make_report(const std::filesystem::path& dir, std::ostream& log);
+/// Writes the report of `dir` into `out` (report.html and figures/; empty: `dir` itself).
+/// Missing or partial inputs give a report of what is there with a note of what is missing
+/// (exit 0), or, when nothing usable is there, a message naming the missing files (exit 2).
+/// Log lines on `log`; the last names report.html.
+int make_report(const std::filesystem::path& dir, const std::filesystem::path& out, std::ostream& log);
+inline int make_report(const std::filesystem::path& dir, std::ostream& log) { return make_report(dir, {}, log); }
 
 // ---- The vehicle-on-bank scene (exposed for tests: geometry is checked numerically).
 
@@ -42,12 +46,19 @@ struct VehicleSnapshot {
   std::vector<double> wheel_radii;        ///< per axle [m]
   std::vector<std::vector<Point>> boxes;  ///< body boxes, 4 corners each (closed polygon)
   std::vector<std::pair<Point, Point>> struts;  ///< body attachment -> wheel centre, per axle
+  int colour = 0;                         ///< PLplot cmap0 index (readable on white: no yellow)
+  /// The label's anchor (centre of its baseline, world coordinates) and its box on the page
+  /// (points from the bottom-left corner; width estimated generously from the font size), placed
+  /// so that no two labels overlap.
+  Point label_at;
+  double label_x0 = 0, label_x1 = 0, label_y0 = 0, label_y1 = 0;
 };
 
 struct Scene {
   std::vector<Point> original;  ///< bank profile before the run
   std::vector<Point> current;   ///< rutted profile at the end
   double water_level = 0.0;
+  double goal_x = std::numeric_limits<double>::quiet_NaN();  ///< the goal line (summary's goal_x_m)
   std::vector<double> zone_ends;  ///< x where soil zones end (all but the last)
   std::vector<VehicleSnapshot> snapshots;
   /// World window [m] and the page (points) and viewport (fraction of the page) it is drawn
@@ -55,7 +66,7 @@ struct Scene {
   /// y measured up from the bottom of the page likewise.
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   double page_w = 1000, page_h = 520;
-  double vx0 = 0.09, vx1 = 0.98, vy0 = 0.17, vy1 = 0.95;
+  double vx0 = 0.09, vx1 = 0.98, vy0 = 0.17, vy1 = 0.88;  ///< the key sits above vy1, outside the data
 };
 
 /// The scene of a run folder (bank.csv, history.csv, inputs.json, summary.json); throws
