@@ -41,6 +41,20 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// A label split at the space nearest its middle (the second part empty if it has no space or is
+// short), so that a long category name is shown whole on two lines.
+std::pair<std::string, std::string> wrap_label(const std::string& s) {
+  if (s.size() <= 22) return {s, ""};
+  std::size_t best = std::string::npos;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != ' ') continue;
+    const auto d = [&](std::size_t k) { return k > s.size() / 2 ? k - s.size() / 2 : s.size() / 2 - k; };
+    if (best == std::string::npos || d(i) < d(best)) best = i;
+  }
+  if (best == std::string::npos) return {s, ""};
+  return {s.substr(0, best), s.substr(best + 1)};
+}
+
 std::string short_label(const std::string& s, std::size_t n = 26) {
   return s.size() <= n ? s : s.substr(0, n - 1) + "~";
 }
@@ -185,16 +199,26 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
           plcol0(kBlack);
           plbox("bc", 0, 0, "bc", 0, 0);
           plschr(0, 0.75);
+          // Column labels: whole, wrapped onto two lines at a space when long (soil names), staggered
+          // only when short labels would still crowd.
+          bool wrap = false;
+          for (const std::string& l : lb) wrap |= l.size() > 22;
           for (std::size_t j = 0; j < nb; ++j) {
             const double pos = (static_cast<double>(j) + 0.5) / static_cast<double>(nb);
-            plmtex("b", 1.2 + 1.1 * static_cast<double>(j % 2), pos, 0.5, short_label(lb[j], 40).c_str());
+            if (!wrap) {
+              plmtex("b", 1.2 + 1.1 * static_cast<double>(j % 2), pos, 0.5, lb[j].c_str());
+              continue;
+            }
+            const auto [first, second] = wrap_label(lb[j]);
+            plmtex("b", 1.2, pos, 0.5, first.c_str());
+            if (!second.empty()) plmtex("b", 2.4, pos, 0.5, second.c_str());
           }
           for (std::size_t i = 0; i < na; ++i) {
             const double pos = (static_cast<double>(i) + 0.5) / static_cast<double>(na);
             plmtex("lv", 0.8, pos, 1.0, short_label(la[i], 14).c_str());
           }
           plschr(0, 0.9);
-          plmtex("b", 3.8, 0.5, 0.5, human_label(b).c_str());
+          plmtex("b", 4.0, 0.5, 0.5, human_label(b).c_str());
           plmtex("l", 5.5, 0.5, 0.5, human_label(a).c_str());
           // Colour bar.
           plvpor(0.89, 0.91, vy0, vy1);
