@@ -74,8 +74,10 @@ std::unique_ptr<Setup> prepare(Place place) {
   }
   for (int i = 0; i < na; ++i) {
     const bool contact = s->diag.axles[i].soil.contact;
-    if (place == Place::no_contact && contact) s->error = "axle " + std::to_string(i + 1) + " in contact";
-    if (place != Place::no_contact && !contact) s->error = "axle " + std::to_string(i + 1) + " not in contact";
+    if (place == Place::no_contact && contact)
+      s->error = "axle " + std::to_string(i + 1) + " in contact";
+    if (place != Place::no_contact && !contact)
+      s->error = "axle " + std::to_string(i + 1) + " not in contact";
     if (place == Place::ramp && !(s->diag.axles[i].soil.ground_slope > 0.2)) {
       s->error = "axle " + std::to_string(i + 1) + " not on the ramp";
     }
@@ -99,13 +101,15 @@ void run_derivatives(benchmark::State& state, Place place, bool with_diagnostics
     benchmark::DoNotOptimize(s->dy.data());
     benchmark::ClobberMemory();
   }
-  state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                     benchmark::Counter::kIsRate);
+  state.counters["evals_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_Derivative_OnBed(benchmark::State& state) { run_derivatives(state, Place::bed, false); }
 void BM_Derivative_OnRamp(benchmark::State& state) { run_derivatives(state, Place::ramp, false); }
-void BM_Derivative_NoContact(benchmark::State& state) { run_derivatives(state, Place::no_contact, false); }
+void BM_Derivative_NoContact(benchmark::State& state) {
+  run_derivatives(state, Place::no_contact, false);
+}
 void BM_Derivative_OnRampWithDiagnostics(benchmark::State& state) {
   run_derivatives(state, Place::ramp, true);
 }

@@ -55,9 +55,11 @@ void time_runs(benchmark::State& state, const egress::RunInputs& inputs) {
   state.counters["rejected_steps"] = static_cast<double>(last.rejected_steps);
   state.counters["derivative_evaluations"] = static_cast<double>(last.derivative_evaluations);
   state.counters["ns_per_eval"] =
-      last.derivative_evaluations > 0 ? 1e9 * per_run / static_cast<double>(last.derivative_evaluations) : 0.0;
-  state.SetLabel(std::string(egress::to_string(last.outcome)) + " at x = " +
-                 std::to_string(last.final_x) + " m");
+      last.derivative_evaluations > 0
+          ? 1e9 * per_run / static_cast<double>(last.derivative_evaluations)
+          : 0.0;
+  state.SetLabel(std::string(egress::to_string(last.outcome)) +
+                 " at x = " + std::to_string(last.final_x) + " m");
 }
 
 void BM_DefaultRun(benchmark::State& state) {
@@ -77,7 +79,12 @@ void BM_Tolerance(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_DefaultRun)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
-BENCHMARK(BM_Tolerance)->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_Tolerance)
+    ->Arg(6)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 // One main for both files.
 BENCHMARK_MAIN();

@@ -23,7 +23,8 @@ inline const std::filesystem::path& scratch() {
     }
     std::atexit([] {
       std::error_code ignored;
-      fs::remove_all(fs::temp_directory_path() / ("egress_fuzz_" + std::to_string(::getpid())), ignored);
+      fs::remove_all(fs::temp_directory_path() / ("egress_fuzz_" + std::to_string(::getpid())),
+                     ignored);
     });
     return d;
   }();

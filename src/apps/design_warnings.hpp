@@ -19,7 +19,8 @@ namespace egress::apps {
 /// At most this many runs are checked (evenly spread over the design beyond it).
 inline constexpr long kMaxWarningRuns = 20000;
 
-inline void print_design_warnings(const study::Design& design, const std::string& program, std::ostream& log) {
+inline void print_design_warnings(const study::Design& design, const std::string& program,
+                                  std::ostream& log) {
   const long n = study::run_count(design);
   const long checked = std::min(n, kMaxWarningRuns);
   struct Seen {

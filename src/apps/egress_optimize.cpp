@@ -14,17 +14,20 @@
 #include "egress/opt/search.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"egress-optimize: NLopt search for the driver strategy (gear range, shift points) "
-               "that gets the vehicle out of the most scenarios",
-               "egress-optimize"};
-  app.footer(egress::apps::footer("0 done, 2 invalid driver-search file or arguments, 3 an output file cannot "
-                                  "be written, 130 interrupted (best so far written), 1 internal error.",
-                                  "docs/optimize.md"));
+  CLI::App app{
+      "egress-optimize: NLopt search for the driver strategy (gear range, shift points) "
+      "that gets the vehicle out of the most scenarios",
+      "egress-optimize"};
+  app.footer(egress::apps::footer(
+      "0 done, 2 invalid driver-search file or arguments, 3 an output file cannot "
+      "be written, 130 interrupted (best so far written), 1 internal error.",
+      "docs/optimize.md"));
   std::string file, out;
   egress::opt::OptimizeOptions options;
   app.add_option("DRIVER", file, "driver-search file (JSON, docs/optimize.md)")->required();
   app.add_option("--out", out, "output folder (default results/<name>/)");
-  app.add_option("-j,--threads", options.threads, "threads (default: all cores, or OMP_NUM_THREADS)")
+  app.add_option("-j,--threads", options.threads,
+                 "threads (default: all cores, or OMP_NUM_THREADS)")
       ->check(egress::apps::thread_count());
   app.add_flag("--quiet", options.quiet, "no progress on stderr");
   bool no_warnings = false;
@@ -41,7 +44,8 @@ int main(int argc, char** argv) {
   options.out = out;
   try {
     const egress::opt::Problem problem = egress::opt::load_problem(file);
-    if (!no_warnings) egress::apps::print_design_warnings(problem.scenario_design, "egress-optimize", std::cerr);
+    if (!no_warnings)
+      egress::apps::print_design_warnings(problem.scenario_design, "egress-optimize", std::cerr);
     return egress::opt::optimize(problem, options, std::cerr);
   } catch (const egress::io::InputError& e) {
     std::cerr << "egress-optimize: invalid driver file:\n" << e.what() << "\n";
@@ -50,7 +54,9 @@ int main(int argc, char** argv) {
     std::cerr << egress::io::cannot_write_message("egress-optimize", e.path(), e.reason()) << "\n";
     return egress::io::kExitCannotWrite;
   } catch (const std::filesystem::filesystem_error& e) {
-    std::cerr << egress::io::cannot_write_message("egress-optimize", e.path1().string(), e.code().message()) << "\n";
+    std::cerr << egress::io::cannot_write_message("egress-optimize", e.path1().string(),
+                                                  e.code().message())
+              << "\n";
     return egress::io::kExitCannotWrite;
   } catch (const std::exception& e) {
     std::cerr << "egress-optimize: internal error: " << e.what() << "\n";

@@ -9,14 +9,17 @@
 #include "egress/report/report.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"egress-report: pictures and a self-contained HTML page from an output folder of "
-               "egress-sim, egress-study or egress-optimize",
-               "egress-report"};
-  app.footer(egress::apps::footer("0 written (DIR2/report.html, DIR2/figures/*.svg, *.png), 2 not an output "
-                                  "folder, 3 the report or a figure cannot be written, 1 internal error.",
-                                  "docs/report.md"));
+  CLI::App app{
+      "egress-report: pictures and a self-contained HTML page from an output folder of "
+      "egress-sim, egress-study or egress-optimize",
+      "egress-report"};
+  app.footer(egress::apps::footer(
+      "0 written (DIR2/report.html, DIR2/figures/*.svg, *.png), 2 not an output "
+      "folder, 3 the report or a figure cannot be written, 1 internal error.",
+      "docs/report.md"));
   std::string dir, out;
-  app.add_option("DIR", dir, "output folder of egress-sim, egress-study or egress-optimize")->required();
+  app.add_option("DIR", dir, "output folder of egress-sim, egress-study or egress-optimize")
+      ->required();
   app.add_option("--out", out, "folder for report.html and figures/ (default DIR itself)");
   app.set_version_flag("--version", egress::apps::version_text("egress-report"));
   try {

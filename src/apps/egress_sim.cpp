@@ -14,7 +14,8 @@
 
 int main(int argc, char** argv) {
   namespace io = egress::io;
-  CLI::App app{"egress-sim: one wheeled-vehicle river egress (Jurkat 1974, EGRES3 model)", "egress-sim"};
+  CLI::App app{"egress-sim: one wheeled-vehicle river egress (Jurkat 1974, EGRES3 model)",
+               "egress-sim"};
   app.footer(egress::apps::footer(
       "0 run completed (any outcome) or --check sheet printed, 2 invalid input or arguments, "
       "3 an output file cannot be written, 1 internal error.",
@@ -28,9 +29,10 @@ int main(int argc, char** argv) {
                  "PATH=VALUE: a value of the resolved run, PATH a JSON Pointer "
                  "(/bank/parametric/slope_deg=25) or dotted (bank.parametric.slope_deg=25)")
       ->allow_extra_args(false);  // one PATH=VALUE per --set, so options may precede the run file
-  app.add_flag("--check", check,
-               "print the vehicle and scenario sheet (axle loads, angles, buoyancy, tractive effort) "
-               "and the warnings; simulate nothing, write nothing");
+  app.add_flag(
+      "--check", check,
+      "print the vehicle and scenario sheet (axle loads, angles, buoyancy, tractive effort) "
+      "and the warnings; simulate nothing, write nothing");
   app.add_flag("--no-warnings", no_warnings, "do not print plausibility warnings");
   app.set_version_flag("--version", egress::apps::version_text("egress-sim"));
   try {
@@ -57,22 +59,26 @@ int main(int argc, char** argv) {
     if (out_dir.empty() && (inputs.name.empty() || inputs.name == "." || inputs.name == ".." ||
                             inputs.name.find_first_of("/\\") != std::string::npos)) {
       const auto [file, pointer] = io::locate(resolved.origins, "/name");
-      throw io::InputError({{file, pointer, io::value_text(inputs.name),
-                             "names the default output folder results/<name>/: must be a non-empty name "
-                             "without \"/\" (or give --out DIR)"}});
+      throw io::InputError(
+          {{file, pointer, io::value_text(inputs.name),
+            "names the default output folder results/<name>/: must be a non-empty name "
+            "without \"/\" (or give --out DIR)"}});
     }
     if (check) {
       std::cout << io::sheet_text(resolved, inputs);
       return io::kExitOk;
     }
     if (!no_warnings) {
-      for (const std::string& w : io::warning_lines(resolved, inputs)) std::cerr << "egress-sim: " << w << "\n";
+      for (const std::string& w : io::warning_lines(resolved, inputs))
+        std::cerr << "egress-sim: " << w << "\n";
     }
     const egress::RunResult result = egress::simulate(inputs);
-    dir = out_dir.empty() ? std::filesystem::path("results") / inputs.name : std::filesystem::path(out_dir);
+    dir = out_dir.empty() ? std::filesystem::path("results") / inputs.name
+                          : std::filesystem::path(out_dir);
     io::write_run_outputs(dir, result, inputs, resolved.doc);
     std::cout << io::summary_json(result, inputs).dump(2) << "\n";
-    std::cerr << "egress-sim: " << egress::to_string(result.outcome) << "; outputs in " << dir.string() << "/\n";
+    std::cerr << "egress-sim: " << egress::to_string(result.outcome) << "; outputs in "
+              << dir.string() << "/\n";
     std::cerr << "Report: egress-report " << dir.string() << "/\n";
     return io::kExitOk;
   } catch (const io::InputError& e) {
@@ -82,7 +88,8 @@ int main(int argc, char** argv) {
     std::cerr << io::cannot_write_message("egress-sim", e.path(), e.reason()) << "\n";
     return io::kExitCannotWrite;
   } catch (const std::filesystem::filesystem_error& e) {
-    std::cerr << io::cannot_write_message("egress-sim", e.path1().string(), e.code().message()) << "\n";
+    std::cerr << io::cannot_write_message("egress-sim", e.path1().string(), e.code().message())
+              << "\n";
     return io::kExitCannotWrite;
   } catch (const std::exception& e) {
     std::cerr << "egress-sim: internal error: " << e.what() << "\n";

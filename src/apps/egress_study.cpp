@@ -42,12 +42,14 @@ int parse_or_exit(CLI::App& app, int argc, char** argv, bool& done) {
 }
 
 int merge_main(int argc, char** argv) {
-  CLI::App app{"egress-study merge: merge shard output folders into one study output", "egress-study merge"};
+  CLI::App app{"egress-study merge: merge shard output folders into one study output",
+               "egress-study merge"};
   std::vector<std::string> dirs;
   std::string out;
-  app.footer(egress::apps::footer("0 merged, 2 invalid arguments or shards that do not belong together, "
-                                  "3 an output file cannot be written, 1 internal error.",
-                                  "docs/study.md"));
+  app.footer(
+      egress::apps::footer("0 merged, 2 invalid arguments or shards that do not belong together, "
+                           "3 an output file cannot be written, 1 internal error.",
+                           "docs/study.md"));
   app.add_option("SHARD_DIR", dirs, "shard output folders (egress-study --shard K/N)")->required();
   app.add_option("--out", out, "merged output folder")->required();
   app.set_version_flag("--version", kVersionText);
@@ -72,25 +74,31 @@ int merge_main(int argc, char** argv) {
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "merge") == 0) return merge_main(argc - 1, argv + 1);
 
-  CLI::App app{"egress-study: runs a design of egress runs in parallel (summary.csv, manifest, "
-               "go/no-go maps)",
-               "egress-study"};
-  app.footer("Merge shards: egress-study merge SHARD_DIR... --out DIR\n" +
-             egress::apps::footer("0 complete, 2 invalid design or arguments, 3 an output file cannot be "
-                                  "written, 130 interrupted (continue with --resume), 1 internal error.",
-                                  "docs/study.md"));
+  CLI::App app{
+      "egress-study: runs a design of egress runs in parallel (summary.csv, manifest, "
+      "go/no-go maps)",
+      "egress-study"};
+  app.footer(
+      "Merge shards: egress-study merge SHARD_DIR... --out DIR\n" +
+      egress::apps::footer("0 complete, 2 invalid design or arguments, 3 an output file cannot be "
+                           "written, 130 interrupted (continue with --resume), 1 internal error.",
+                           "docs/study.md"));
   std::string design_file, out, shard = "1/1", histories = "none";
   egress::study::StudyOptions options;
   app.add_option("DESIGN", design_file, "design file (JSON, docs/study.md)")->required();
-  app.add_option("--out", out, "output folder (default results/<design name>/, a shard results/<design name>/shard_K_of_N/)");
-  app.add_option("-j,--threads", options.threads, "threads (default: all cores, or OMP_NUM_THREADS)")
+  app.add_option("--out", out,
+                 "output folder (default results/<design name>/, a shard results/<design "
+                 "name>/shard_K_of_N/)");
+  app.add_option("-j,--threads", options.threads,
+                 "threads (default: all cores, or OMP_NUM_THREADS)")
       ->check(egress::apps::thread_count());
   app.add_flag("--resume", options.resume, "continue from DIR/journal.csv");
   app.add_flag("--force", options.force, "run more than 1000000 runs");
   app.add_flag("--quiet", options.quiet, "no progress on stderr");
   bool no_warnings = false;
   app.add_flag("--no-warnings", no_warnings, "do not print plausibility warnings of the runs");
-  app.add_option("--histories", histories, "per-run outputs under DIR/runs/<run_id>/ (failed: runs that did not egress)")
+  app.add_option("--histories", histories,
+                 "per-run outputs under DIR/runs/<run_id>/ (failed: runs that did not egress)")
       ->check(CLI::IsMember({"all", "failed", "none"}));
   app.add_option("--shard", shard, "run the K-th of N deterministic slices (run_id % N == K-1)");
   app.set_version_flag("--version", kVersionText);

@@ -62,7 +62,8 @@ class CheckedDomBuilder {
   }
   bool end_object() { return close(); }
   bool end_array() { return close(); }
-  bool parse_error(std::size_t byte, const std::string& token, const nlohmann::detail::exception& e) {
+  bool parse_error(std::size_t byte, const std::string& token,
+                   const nlohmann::detail::exception& e) {
     error_byte_ = byte;
     error_token_ = token;
     error_id_ = e.id;
@@ -243,9 +244,9 @@ std::optional<json> parse_json_text(const std::string& text, const std::string& 
   const auto [line, column] = line_column(text, builder.error_byte_);
   const std::string where = "line " + std::to_string(line) + ", column " + std::to_string(column);
   if (builder.error_id_ == 406) {  // out_of_range: a number beyond the range of a double
-    problems.push_back({label, builder.pointer(), builder.error_token_,
-                        "number out of the range of a double (magnitude above 1.8e308) at " +
-                            where});
+    problems.push_back(
+        {label, builder.pointer(), builder.error_token_,
+         "number out of the range of a double (magnitude above 1.8e308) at " + where});
     return std::nullopt;
   }
   problems.push_back(

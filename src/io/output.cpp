@@ -45,7 +45,9 @@ void write_file(const fs::path& path, Write write) {
   // Through path.tmp, renamed when complete: a full disk leaves no truncated file behind.
   const fs::path tmp = path.string() + ".tmp";
   std::ofstream out(tmp, std::ios::binary);
-  if (!out) throw OutputError(path.string(), std::string("cannot create the file: ") + std::strerror(errno));
+  if (!out)
+    throw OutputError(path.string(),
+                      std::string("cannot create the file: ") + std::strerror(errno));
   write(out);
   out.close();
   std::error_code ec;

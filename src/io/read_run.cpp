@@ -157,7 +157,8 @@ void check_sizes(const json& doc, const RunInputs& run, Problems& problems) {
                        short_number(n.time_limit) + given_or_default("output_interval_s") +
                        "; at most " + std::to_string(kMaxHistoryRows) +
                        " rows: must be >= time_limit_s / " + std::to_string(kMaxHistoryRows) +
-                       " = " + short_number(1.0001 * n.time_limit / static_cast<double>(kMaxHistoryRows)));
+                       " = " +
+                       short_number(1.0001 * n.time_limit / static_cast<double>(kMaxHistoryRows)));
     }
   }
   double x_min = 0.0, x_max = 0.0;
@@ -174,9 +175,9 @@ void check_sizes(const json& doc, const RunInputs& run, Problems& problems) {
       problems.add("/simulation/bank_grid_spacing_m", value_of("bank_grid_spacing_m"),
                    "gives " + short_number(points) + " grid points over the bank's " +
                        short_number(length) + " m" + given_or_default("bank_grid_spacing_m") +
-                       "; at most " + std::to_string(kMaxBankGridPoints) +
-                       " points: must be >= " +
-                       short_number(1.0001 * length / static_cast<double>(kMaxBankGridPoints - 1)) + " m");
+                       "; at most " + std::to_string(kMaxBankGridPoints) + " points: must be >= " +
+                       short_number(1.0001 * length / static_cast<double>(kMaxBankGridPoints - 1)) +
+                       " m");
     }
   }
 }

@@ -28,10 +28,14 @@ std::string subject_pointer(const RunInputs& inputs, const PlausibilityWarning& 
   switch (w.subject) {
     case WarningSubject::bank_slope:
       return inputs.bank.parametric ? "/bank/parametric/slope_deg" : "/bank/profile";
-    case WarningSubject::soil_moduli: return zone + "/kphi_N_per_m_n2";
-    case WarningSubject::soil_cohesion: return zone + "/cohesion_Pa";
-    case WarningSubject::water_level: return "/bank/water_level_m";
-    case WarningSubject::start_x: return "/initial/x_m";
+    case WarningSubject::soil_moduli:
+      return zone + "/kphi_N_per_m_n2";
+    case WarningSubject::soil_cohesion:
+      return zone + "/cohesion_Pa";
+    case WarningSubject::water_level:
+      return "/bank/water_level_m";
+    case WarningSubject::start_x:
+      return "/initial/x_m";
   }
   return "";
 }
@@ -76,35 +80,40 @@ std::string sheet_text(const ResolvedRun& run, const RunInputs& in) {
   for (std::size_t i = 0; i < s.axles.size(); ++i) {
     const AxleSheet& a = s.axles[i];
     char line[200];
-    std::snprintf(line, sizeof line, "  %-5zu %-9s %-11s %-10s %-15s %s%s\n", i + 1, num(a.x).c_str(),
-                  num(a.ground_load).c_str(), num(100 * a.load_fraction).c_str(),
+    std::snprintf(line, sizeof line, "  %-5zu %-9s %-11s %-10s %-15s %s%s\n", i + 1,
+                  num(a.x).c_str(), num(a.ground_load).c_str(), num(100 * a.load_fraction).c_str(),
                   num(a.static_deflection).c_str(), num(a.travel_to_bump_stop).c_str(),
                   a.on_bump_stop ? "  ON THE BUMP STOP" : "");
     o << line;
   }
   const double slope = deg(s.bank_slope);
   const auto versus = [&](double angle, const char* where) {
-    return num(deg(angle)) + (deg(angle) >= slope ? "  >= " : "  < ") + num(slope) + " deg slope (" + where +
-           (deg(angle) >= slope ? ": clears)" : ": touches)");
+    return num(deg(angle)) + (deg(angle) >= slope ? "  >= " : "  < ") + num(slope) +
+           " deg slope (" + where + (deg(angle) >= slope ? ": clears)" : ": touches)");
   };
   o << "\nGeometry against the bank (slope " << num(slope) << " deg)\n";
   row(o, "approach angle [deg]", versus(s.approach_angle, "toe, front overhang"));
   row(o, "departure angle [deg]", versus(s.departure_angle, "toe, rear overhang"));
   row(o, "break-over angle [deg]", versus(s.breakover_angle, "crest, belly"));
-  o << "\nWater (level " << num(in.bank.water_level) << " m, bank top " << num(s.bank_top_elevation) << " m)\n";
+  o << "\nWater (level " << num(in.bank.water_level) << " m, bank top " << num(s.bank_top_elevation)
+    << " m)\n";
   row(o, "displaced volume, submerged [m^3]", num(s.displaced_volume));
-  row(o, "buoyancy / weight, submerged [-]", num(s.float_ratio) + (s.float_ratio > 1 ? "  (floats)" : "  (does not float)"));
-  row(o, "water depth at which it floats [m]", std::isnan(s.float_depth) ? "never (sinks)" : num(s.float_depth));
-  row(o, "water depth at the start [m]", num(s.start_water_depth) + " (ground " + num(s.start_ground_elevation) +
-                                             " m at x = " + num(in.initial.x) + " m)");
+  row(o, "buoyancy / weight, submerged [-]",
+      num(s.float_ratio) + (s.float_ratio > 1 ? "  (floats)" : "  (does not float)"));
+  row(o, "water depth at which it floats [m]",
+      std::isnan(s.float_depth) ? "never (sinks)" : num(s.float_depth));
+  row(o, "water depth at the start [m]",
+      num(s.start_water_depth) + " (ground " + num(s.start_ground_elevation) +
+          " m at x = " + num(in.initial.x) + " m)");
   row(o, "start x [m] vs toe x [m]", num(in.initial.x) + " vs " + num(s.toe_x));
   o << "\nTractive effort at the wheels (max map torque) vs weight x sin(slope) = "
     << num(s.grade_resistance) << " N\n";
   o << "  gear  ratio G_i G_F  effort [N]   effort / grade [-]  speed at max map rpm [m/s]\n";
   for (const GearSheet& g : s.gears) {
     char line[200];
-    std::snprintf(line, sizeof line, "  %-5d %-14s %-12s %-19s %s\n", g.gear, num(g.overall_ratio).c_str(),
-                  num(g.tractive_effort).c_str(), num(g.effort_to_grade).c_str(), num(g.top_speed).c_str());
+    std::snprintf(line, sizeof line, "  %-5d %-14s %-12s %-19s %s\n", g.gear,
+                  num(g.overall_ratio).c_str(), num(g.tractive_effort).c_str(),
+                  num(g.effort_to_grade).c_str(), num(g.top_speed).c_str());
     o << line;
   }
   const std::vector<std::string> warnings = warning_lines(run, in);

@@ -153,7 +153,8 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
 }
 
 /// RFC 6901 tokens of a pointer; nullopt (with `error`) if malformed.
-std::optional<std::vector<std::string>> pointer_tokens(const std::string& pointer, std::string& error) {
+std::optional<std::vector<std::string>> pointer_tokens(const std::string& pointer,
+                                                       std::string& error) {
   if (pointer.empty() || pointer.front() != '/') {
     error = R"(must be a JSON Pointer starting with "/")";
     return std::nullopt;

@@ -53,7 +53,8 @@ double parametric_elevation(const ParametricBank& s, double x) {
   return x * t;
 }
 
-BankModel::BankModel(const Bank& bank, double grid_spacing) : dx_(grid_spacing), zones_(bank.zones) {
+BankModel::BankModel(const Bank& bank, double grid_spacing)
+    : dx_(grid_spacing), zones_(bank.zones) {
   if (!(grid_spacing > 0.0)) throw std::invalid_argument("bank grid spacing must be > 0");
   if (zones_.empty()) throw std::invalid_argument("bank needs at least one soil zone");
   double x_min = 0.0, x_max = 0.0;
@@ -70,9 +71,9 @@ BankModel::BankModel(const Bank& bank, double grid_spacing) : dx_(grid_spacing),
   original_.resize(n);
   for (int k = 0; k < n; ++k) {
     const double x = x_at(k);
-    const double elevation = bank.parametric
-                                 ? parametric_elevation(bank.shape, x)
-                                 : smooth_profile_elevation(bank.points_x, bank.points_elevation, x);
+    const double elevation =
+        bank.parametric ? parametric_elevation(bank.shape, x)
+                        : smooth_profile_elevation(bank.points_x, bank.points_elevation, x);
     original_[k] = bank.water_level - elevation;  // z' down from the water surface
   }
   update_blocks(original_, block_min_, block_max_);
@@ -131,7 +132,8 @@ double BankModel::profile_z(const double* z, double x, double* slope) const {
   const double f2 = f * f, f3 = f2 * f;
   if (slope) {
     *slope = ((6 * f2 - 6 * f) * z[k] + (3 * f2 - 4 * f + 1) * m0 + (-6 * f2 + 6 * f) * z[k + 1] +
-              (3 * f2 - 2 * f) * m1) / dx_;
+              (3 * f2 - 2 * f) * m1) /
+             dx_;
   }
   return (2 * f3 - 3 * f2 + 1) * z[k] + (f3 - 2 * f2 + f) * m0 + (-2 * f3 + 3 * f2) * z[k + 1] +
          (f3 - f2) * m1;

@@ -20,7 +20,11 @@ BoxBuoyancy clip_box(const BodyBox& box, double z_cg, double theta) {
   for (int j = 0; j < 4; ++j) {
     const int k = (j + 1) % 4;
     const bool in_j = depth[j] >= 0.0, in_k = depth[k] >= 0.0;
-    if (in_j) { qx[m] = px[j]; qz[m] = pz[j]; ++m; }
+    if (in_j) {
+      qx[m] = px[j];
+      qz[m] = pz[j];
+      ++m;
+    }
     if (in_j != in_k) {
       const double f = depth[j] / (depth[j] - depth[k]);
       qx[m] = px[j] + f * (px[k] - px[j]);
@@ -54,7 +58,8 @@ double submerged_disc_area(double r, double d) {
 
 double wheel_buoyancy(const Wheel& wheel, double depth, double rho_g) {
   return rho_g * wheel.width *
-         (submerged_disc_area(wheel.radius, depth) - submerged_disc_area(wheel.rim_radius, depth));  // eq. 21
+         (submerged_disc_area(wheel.radius, depth) -
+          submerged_disc_area(wheel.rim_radius, depth));  // eq. 21
 }
 
 double submerged_circumference_fraction(double r, double depth) {

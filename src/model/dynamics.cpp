@@ -25,7 +25,8 @@ double damper_force(const Suspension& s, double zdot) {
 }
 
 VehicleModel::VehicleModel(const RunInputs& inputs)
-    : in_(inputs), bank_(inputs.bank, inputs.numerics.bank_grid_spacing),
+    : in_(inputs),
+      bank_(inputs.bank, inputs.numerics.bank_grid_spacing),
       gauss_(inputs.numerics.soil_quadrature_points) {
   layout_.n_axles = static_cast<int>(in_.vehicle.axles.size());
   if (layout_.n_axles < 1) throw std::invalid_argument("vehicle needs at least one axle");
@@ -65,8 +66,8 @@ AxleForces VehicleModel::axle_forces(const BankState& bank, const DiscreteState&
   const double vbx = u + Q * zi, vbz = w - Q * xi + zdi;
   af.vx = vbx * c + vbz * s;
   af.vz = -vbx * s + vbz * c;
-  af.direction = loading_direction(af.vx, af.vz, in_.numerics.loading_arc_speed,
-                                   discrete.held_direction[i]);
+  af.direction =
+      loading_direction(af.vx, af.vz, in_.numerics.loading_arc_speed, discrete.held_direction[i]);
   af.soil = soil_wheel(bank_, bank, ax.wheel, af.x, af.z, af.vx, af.vz, qw, af.direction, gauss_,
                        soil_settings_);
   af.buoyancy = n * wheel_buoyancy(ax.wheel, af.z, rho_g_);  // eqs. 20-21, up
@@ -91,9 +92,8 @@ double VehicleModel::axle_static_residual(const BankState& bank, const DiscreteS
   return fzi + af.suspension;
 }
 
-void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete,
-                            const double* y, double* dy, double* residual,
-                            Diagnostics* diag) const {
+void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete, const double* y,
+                            double* dy, double* residual, Diagnostics* diag) const {
   const Vehicle& veh = in_.vehicle;
   const int na = layout_.n_axles;
   const double g = in_.numerics.gravity;
@@ -127,15 +127,15 @@ void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete
   }
 
   // Per-axle forces.
-  double sum_fx = 0.0;        // external x forces on the axles
-  double sum_d = 0.0;         // sum D_i
-  double sum_dx = 0.0;        // sum D_i x_i
-  double sum_zfx = 0.0;       // sum z_i F_xi
-  double sum_mz = 0.0;        // Mbar_u = sum M_ui z_i
-  double sum_mzz = 0.0;       // sum M_ui z_i^2
-  double sum_inert_x = 0.0;   // sum M_ui (w Q + 2 Q zdot_i - x_i Q^2)
-  double sum_inert_q = 0.0;   // sum M_ui z_i (w Q + 2 Q zdot_i - x_i Q^2)
-  double spin_resist = 0.0;   // sum over wheels of (T_tau + D_w)
+  double sum_fx = 0.0;       // external x forces on the axles
+  double sum_d = 0.0;        // sum D_i
+  double sum_dx = 0.0;       // sum D_i x_i
+  double sum_zfx = 0.0;      // sum z_i F_xi
+  double sum_mz = 0.0;       // Mbar_u = sum M_ui z_i
+  double sum_mzz = 0.0;      // sum M_ui z_i^2
+  double sum_inert_x = 0.0;  // sum M_ui (w Q + 2 Q zdot_i - x_i Q^2)
+  double sum_inert_q = 0.0;  // sum M_ui z_i (w Q + 2 Q zdot_i - x_i Q^2)
+  double spin_resist = 0.0;  // sum over wheels of (T_tau + D_w)
   for (int i = 0; i < na; ++i) {
     const Axle& ax = veh.axles[i];
     const double xi = ax.x, zi = y[layout_.zi(i)], zdi = y[layout_.zdi(i)];
@@ -164,7 +164,7 @@ void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete
     diag->body_buoyancy = fb_total;
   }
 
-  const double fz_heave = fz_body - sum_d;                 // eq. 44 right side less M_s u Q
+  const double fz_heave = fz_body - sum_d;                // eq. 44 right side less M_s u Q
   const double g_y = sum_dx + sum_zfx + fb_moment + t_w;  // applied pitch moment (eq. 45)
   if (statics) {
     residual[0] = fz_heave;
@@ -180,10 +180,10 @@ void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete
   const double r_x = fx_body + sum_fx - ms * w * Q - sum_inert_x;
   const double r_q = g_y - sum_inert_q;
   const double i_y = veh.body_pitch_inertia + sum_mzz;
-  const double det = mtot * i_y - sum_mz * sum_mz;          // Mbar (eq. 58)
-  const double udot = (i_y * r_x - sum_mz * r_q) / det;      // eq. 60
-  const double qdot = (mtot * r_q - sum_mz * r_x) / det;     // eq. 62
-  const double wdot = fz_heave / ms + u * Q;                 // eq. 61
+  const double det = mtot * i_y - sum_mz * sum_mz;        // Mbar (eq. 58)
+  const double udot = (i_y * r_x - sum_mz * r_q) / det;   // eq. 60
+  const double qdot = (mtot * r_q - sum_mz * r_x) / det;  // eq. 62
+  const double wdot = fz_heave / ms + u * Q;              // eq. 61
 
   if (diag) diag->free_surge_acceleration = udot;
   if (!dy) return;  // diagnostics only
@@ -206,7 +206,8 @@ void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete
     const double zi = y[layout_.zi(i)];
     dy[layout_.zi(i)] = y[layout_.zdi(i)];  // eq. 63
     // eq. 64 with the body's acceleration terms (MODEL-NOTES 2.19).
-    dy[layout_.zdi(i)] = dy[layout_.zdi(i)] / ax.unsprung_mass - wdot + ax.x * qdot + Q * u + Q * Q * zi;
+    dy[layout_.zdi(i)] =
+        dy[layout_.zdi(i)] / ax.unsprung_mass - wdot + ax.x * qdot + Q * u + Q * Q * zi;
   }
 }
 

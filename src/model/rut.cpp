@@ -7,8 +7,8 @@
 
 namespace egress {
 
-void sweep_rim(const BankModel& model, BankState& state, double r, double xc, double zc,
-               double wa, double wb) {
+void sweep_rim(const BankModel& model, BankState& state, double r, double xc, double zc, double wa,
+               double wb) {
   int lo = 0, hi = -1;
   model.index_range(xc + std::max(-r, wa), xc + std::min(r, wb), lo, hi);
   const double r2 = r * r;
@@ -88,7 +88,8 @@ bool rut_bank(const BankModel& model, BankState& state, double r, double xc, dou
       state.rut_hi = std::max(state.rut_hi, xk);
     }
   }
-  for (int b = changed_lo / ProfileRef::kBlock; changed && b <= changed_hi / ProfileRef::kBlock; ++b)
+  for (int b = changed_lo / ProfileRef::kBlock; changed && b <= changed_hi / ProfileRef::kBlock;
+       ++b)
     update_blocks(cur, state.current_block_min, state.current_block_max, b);
   return changed;
 }

@@ -18,10 +18,25 @@ constexpr double kHalfPi = 0.5 * std::numbers::pi;
 // sincos per node.
 inline void sincos_small(double x, double& s, double& c) {
   const double x2 = x * x;
-  s = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42 * (1 - x2 / 72 * (1 - x2 / 110 * (1 - x2 / 156 *
-      (1 - x2 / 210 * (1 - x2 / 272))))))));
-  c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56 * (1 - x2 / 90 * (1 - x2 / 132 *
-      (1 - x2 / 182 * (1 - x2 / 240 * (1 - x2 / 306))))))));
+  s = x *
+      (1 -
+       x2 / 6 *
+           (1 -
+            x2 / 20 *
+                (1 -
+                 x2 / 42 *
+                     (1 - x2 / 72 *
+                              (1 - x2 / 110 * (1 - x2 / 156 * (1 - x2 / 210 * (1 - x2 / 272))))))));
+  c = 1 -
+      x2 / 2 *
+          (1 -
+           x2 / 12 *
+               (1 - x2 / 30 *
+                        (1 - x2 / 56 *
+                                 (1 - x2 / 90 *
+                                          (1 - x2 / 132 *
+                                                   (1 - x2 / 182 *
+                                                            (1 - x2 / 240 * (1 - x2 / 306))))))));
 }
 
 // Root X in [xa, xb] of g(X) = sqrt(r^2 - X^2) - (z(xc + X) - zc), the rim meeting the
@@ -38,12 +53,20 @@ double rim_bank_crossing(const BankModel& model, const double* prof, double xc, 
     const double root = std::sqrt(std::max(0.0, r * r - x * x));
     const double g = root - (model.profile_z(prof, xc + x, &slope) - zc);
     if (g == 0.0) return x;
-    if ((g > 0.0) == (glo > 0.0)) { lo = x; glo = g; } else { hi = x; }
+    if ((g > 0.0) == (glo > 0.0)) {
+      lo = x;
+      glo = g;
+    } else {
+      hi = x;
+    }
     if (hi - lo < 1e-12) break;
     const double dg = (root > 1e-12 ? -x / root : 0.0) - slope;
     double next = dg != 0.0 ? x - g / dg : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - x) < 1e-13) { x = next; break; }
+    if (std::abs(next - x) < 1e-13) {
+      x = next;
+      break;
+    }
     x = next;
   }
   return x;
@@ -187,8 +210,8 @@ double regularised_slip(double v_rim, double u_g, double floor) {
   return (v_rim - u_g) / std::max(u_g, floor);                      // skidding
 }
 
-WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel, double xc, double zc,
-                     double vx, double vz, double q_w, double psi, const GaussRule& rule,
+WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel, double xc,
+                     double zc, double vx, double vz, double q_w, double psi, const GaussRule& rule,
                      const SoilWheelSettings& settings) {
   WheelSoil out;
   const double r = wheel.radius;
@@ -227,9 +250,9 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   // Original runs: the ground chord of each (theta_G, eq. 4, fig. 8) and its part inside the
   // loading arc (for the pre-compaction shape, fig. 6).
   struct Chord {
-    double lo, hi;          // beta interval of the original run
-    double arc_lo, arc_hi;  // hull of its parts inside the loading arc (arc_hi < arc_lo: none)
-    double theta_g, px, pz; // chord slope and its entry point
+    double lo, hi;           // beta interval of the original run
+    double arc_lo, arc_hi;   // hull of its parts inside the loading arc (arc_hi < arc_lo: none)
+    double theta_g, px, pz;  // chord slope and its entry point
   };
   Chord chords[kMaxRuns];
   for (int m = 0; m < n_org; ++m) {
@@ -354,13 +377,14 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
           }
           const double sin_rel = sb * cos_g - cb * sin_g;  // sin(beta - theta_G)
           const double j = r * ((entry - beta) - (1.0 - slip) * (sin_entry - sin_rel));  // eq. 6
-          const double tau = limit * std::copysign(1.0 - std::exp(-std::abs(j) * inv_k), j);  // eq. 5
+          const double tau =
+              limit * std::copysign(1.0 - std::exp(-std::abs(j) * inv_k), j);  // eq. 5
           // Normal stress pushes the rim inward (-n), shear drives it along t = (cos, -sin).
           fx += w * (-sigma * sb + tau * cb);  // eqs. 8, 10
           fz += w * (-sigma * cb - tau * sb);  // eqs. 9, 11
           tx += w * tau * cb;
           tz -= w * tau * sb;
-          moment += w * tau;                   // eq. 12
+          moment += w * tau;  // eq. 12
         }
         cap += part_cap;
       }

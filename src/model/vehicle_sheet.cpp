@@ -37,7 +37,8 @@ double circle_below(double rho, double hc, double d) {
   if (!(rho > 0.0)) return 0.0;
   const double u = std::clamp(d - (hc - rho), 0.0, 2.0 * rho);
   const double a = rho - u;
-  return rho * rho * std::acos(std::clamp(a / rho, -1.0, 1.0)) - a * std::sqrt(std::max(0.0, 2.0 * rho * u - u * u));
+  return rho * rho * std::acos(std::clamp(a / rho, -1.0, 1.0)) -
+         a * std::sqrt(std::max(0.0, 2.0 * rho * u - u * u));
 }
 
 double bank_elevation(const Bank& bank, double x) {
@@ -119,10 +120,13 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
   const auto height = [&](double x, double z) { return (h0 + gs * x - z) * cosp; };
 
   s.vehicle_height = 0.0;
-  for (const BodyBox& b : v.boxes) s.vehicle_height = std::max(s.vehicle_height, height(b.x_front, b.z_top));
-  for (const BodyBox& b : v.boxes) s.vehicle_height = std::max(s.vehicle_height, height(b.x_rear, b.z_top));
+  for (const BodyBox& b : v.boxes)
+    s.vehicle_height = std::max(s.vehicle_height, height(b.x_front, b.z_top));
+  for (const BodyBox& b : v.boxes)
+    s.vehicle_height = std::max(s.vehicle_height, height(b.x_rear, b.z_top));
   for (std::size_t i = 0; i < n; ++i) {
-    s.vehicle_height = std::max(s.vehicle_height, height(v.axles[i].x, zc[i]) + v.axles[i].wheel.radius);
+    s.vehicle_height =
+        std::max(s.vehicle_height, height(v.axles[i].x, zc[i]) + v.axles[i].wheel.radius);
   }
 
   // Approach, departure, break-over.
@@ -131,18 +135,21 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
   if (n > 0) {
     std::vector<std::size_t> order(n);
     for (std::size_t i = 0; i < n; ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) { return v.axles[p].x < v.axles[q].x; });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t p, std::size_t q) { return v.axles[p].x < v.axles[q].x; });
     const std::size_t rear = order.front(), front = order.back();
     const auto wheel_h = [&](std::size_t i) { return height(v.axles[i].x, zc[i]); };
     for (const BodyBox& b : v.boxes) {
       for (const double x : {b.x_front, b.x_rear}) {
         const double h = height(x, b.z_bottom);
         if (x > v.axles[front].x) {
-          const double a = tangent_angle(x - v.axles[front].x, h - wheel_h(front), v.axles[front].wheel.radius);
+          const double a =
+              tangent_angle(x - v.axles[front].x, h - wheel_h(front), v.axles[front].wheel.radius);
           if (std::isfinite(a)) s.approach_angle = std::min(s.approach_angle, a);
         }
         if (x < v.axles[rear].x) {
-          const double a = tangent_angle(v.axles[rear].x - x, h - wheel_h(rear), v.axles[rear].wheel.radius);
+          const double a =
+              tangent_angle(v.axles[rear].x - x, h - wheel_h(rear), v.axles[rear].wheel.radius);
           if (std::isfinite(a)) s.departure_angle = std::min(s.departure_angle, a);
         }
       }
@@ -160,7 +167,8 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
           const double h = height(x, b.z_bottom);
           const double ar = tangent_angle(x - xa, h - wheel_h(ra), v.axles[ra].wheel.radius);
           const double af = tangent_angle(xb - x, h - wheel_h(fa), v.axles[fa].wheel.radius);
-          if (std::isfinite(ar) && std::isfinite(af)) s.breakover_angle = std::min(s.breakover_angle, ar + af);
+          if (std::isfinite(ar) && std::isfinite(af))
+            s.breakover_angle = std::min(s.breakover_angle, ar + af);
         }
       }
     }
@@ -168,10 +176,12 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
 
   // Volume, float ratio, depth at which it floats.
   const double rho = run.numerics.water_density;
-  for (const BodyBox& b : v.boxes) s.displaced_volume += (b.x_front - b.x_rear) * (b.z_bottom - b.z_top) * b.width;
+  for (const BodyBox& b : v.boxes)
+    s.displaced_volume += (b.x_front - b.x_rear) * (b.z_bottom - b.z_top) * b.width;
   for (const Axle& a : v.axles) {
-    s.displaced_volume += a.wheel.count * std::numbers::pi *
-                          (a.wheel.radius * a.wheel.radius - a.wheel.rim_radius * a.wheel.rim_radius) * a.wheel.width;
+    s.displaced_volume +=
+        a.wheel.count * std::numbers::pi *
+        (a.wheel.radius * a.wheel.radius - a.wheel.rim_radius * a.wheel.rim_radius) * a.wheel.width;
   }
   s.float_ratio = s.total_mass > 0 ? rho * s.displaced_volume / s.total_mass : kNaN;
   const auto volume_below = [&](double d) {
@@ -184,7 +194,8 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
     for (std::size_t i = 0; i < n; ++i) {
       const Wheel& w = v.axles[i].wheel;
       const double hc = height(v.axles[i].x, zc[i]);
-      vol += w.count * w.width * (circle_below(w.radius, hc, d) - circle_below(w.rim_radius, hc, d));
+      vol +=
+          w.count * w.width * (circle_below(w.radius, hc, d) - circle_below(w.rim_radius, hc, d));
     }
     return vol;
   };
@@ -236,7 +247,8 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
     GearSheet gsh;
     gsh.gear = static_cast<int>(i + 1);
     gsh.overall_ratio = d.gear_ratios[i] * d.final_drive_ratio;
-    gsh.tractive_effort = t_max * gsh.overall_ratio * d.gear_efficiency * d.final_drive_efficiency / r1;
+    gsh.tractive_effort =
+        t_max * gsh.overall_ratio * d.gear_efficiency * d.final_drive_efficiency / r1;
     gsh.effort_to_grade = s.grade_resistance > 0 ? gsh.tractive_effort / s.grade_resistance
                                                  : std::numeric_limits<double>::infinity();
     gsh.top_speed = gsh.overall_ratio > 0 ? w_max / gsh.overall_ratio * r1 : kNaN;
@@ -245,17 +257,19 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
   return s;
 }
 
-std::vector<PlausibilityWarning> plausibility_warnings(const RunInputs& run, const VehicleSheet& s) {
+std::vector<PlausibilityWarning> plausibility_warnings(const RunInputs& run,
+                                                       const VehicleSheet& s) {
   std::vector<PlausibilityWarning> out;
   const Bank& bank = run.bank;
   const double slope_deg = deg(s.bank_slope);
-  const std::string what = bank.parametric ? "the bank slope" : "the steepest slope of the bank profile";
+  const std::string what =
+      bank.parametric ? "the bank slope" : "the steepest slope of the bank profile";
   if (slope_deg < 1.0 || (bank.parametric && slope_deg <= std::numbers::pi / 2)) {
     std::string t = what + " is " + num(slope_deg) + " deg";
     if (slope_deg < 1.0) t += ", below 1 deg";
     if (bank.parametric && slope_deg <= std::numbers::pi / 2 && slope_deg > 0) {
-      t += "; the value looks like radians (" + num(slope_deg) + " rad would be " + num(deg(slope_deg)) +
-           " deg): slope_deg is in degrees";
+      t += "; the value looks like radians (" + num(slope_deg) + " rad would be " +
+           num(deg(slope_deg)) + " deg): slope_deg is in degrees";
     }
     if (bank.parametric) {
       double x0 = 0, x1 = 0;
@@ -267,15 +281,17 @@ std::vector<PlausibilityWarning> plausibility_warnings(const RunInputs& run, con
   for (std::size_t z = 0; z < bank.zones.size(); ++z) {
     const Soil& soil = bank.zones[z].soil;
     if (soil.kphi < 1e4) {
-      out.push_back({WarningSubject::soil_moduli, z,
-                     "soil '" + soil.name + "': kphi " + num(soil.kphi) + " N/m^(n+2) (kc " + num(soil.kc) +
-                         " N/m^(n+1)) looks like kN units: every soil of Wong's Table 2.3 has kphi above "
-                         "4e4 N/m^(n+2); multiply kN values by 1000"});
+      out.push_back(
+          {WarningSubject::soil_moduli, z,
+           "soil '" + soil.name + "': kphi " + num(soil.kphi) + " N/m^(n+2) (kc " + num(soil.kc) +
+               " N/m^(n+1)) looks like kN units: every soil of Wong's Table 2.3 has kphi above "
+               "4e4 N/m^(n+2); multiply kN values by 1000"});
     }
     if (soil.cohesion > 0 && soil.cohesion < 100) {
-      out.push_back({WarningSubject::soil_cohesion, z,
-                     "soil '" + soil.name + "': cohesion " + num(soil.cohesion) +
-                         " Pa looks like kPa (cohesive soils have 1e3-7e4 Pa); multiply kPa by 1000"});
+      out.push_back(
+          {WarningSubject::soil_cohesion, z,
+           "soil '" + soil.name + "': cohesion " + num(soil.cohesion) +
+               " Pa looks like kPa (cohesive soils have 1e3-7e4 Pa); multiply kPa by 1000"});
     }
   }
   if (bank.water_level > s.bank_top_elevation) {
@@ -291,8 +307,9 @@ std::vector<PlausibilityWarning> plausibility_warnings(const RunInputs& run, con
   }
   if (std::isfinite(s.toe_x) && run.initial.x > s.toe_x) {
     out.push_back({WarningSubject::start_x, 0,
-                   "the start position x = " + num(run.initial.x) + " m (CG) is past the toe of the bank (x = " +
-                       num(s.toe_x) + " m): the vehicle starts on the ramp"});
+                   "the start position x = " + num(run.initial.x) +
+                       " m (CG) is past the toe of the bank (x = " + num(s.toe_x) +
+                       " m): the vehicle starts on the ramp"});
   }
   return out;
 }

@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::vector<std::string> kGlobalMethods = {"GN_DIRECT_L", "GN_DIRECT", "GN_DIRECT_L_RAND",
-                                                 "GN_CRS2_LM", "GN_ESCH", "GN_ISRES"};
+                                                 "GN_CRS2_LM",  "GN_ESCH",   "GN_ISRES"};
 const std::vector<std::string> kLocalMethods = {"LN_SBPLX", "LN_NELDERMEAD", "LN_BOBYQA",
                                                 "LN_COBYLA", "none"};
 /// More scenarios than this are refused: every evaluation runs them all.
@@ -31,7 +31,8 @@ constexpr long kMaxScenarios = 100000;
 
 class Loader {
  public:
-  explicit Loader(const fs::path& file) : file_(file), label_(study::file_label(file)), dir_(file.parent_path()) {}
+  explicit Loader(const fs::path& file)
+      : file_(file), label_(study::file_label(file)), dir_(file.parent_path()) {}
 
   Problem load() {
     const json doc = io::read_json_file(file_, label_);
@@ -56,7 +57,8 @@ class Loader {
 
   void read_top(io::ObjectReader& top) {
     if (std::optional<std::string> name = top.string("name")) {
-      if (const std::string rule = study::output_name_rule(*name); !rule.empty()) top.problem("name", rule);
+      if (const std::string rule = study::output_name_rule(*name); !rule.empty())
+        top.problem("name", rule);
       problem_.name = *name;
     }
     const std::string logic = top.choice_or("logic", "hysteresis", {"hysteresis", "report_rule"});
@@ -64,8 +66,8 @@ class Loader {
     if (const json* s = top.require("scenarios")) read_scenarios(*s);
     // Everything below needs the scenario vehicles (gear counts, ratios).
     if (!scenarios_ok_) {
-      for (const char* key : {"weights", "variables", "constraints", "objective", "algorithm",
-                              "baseline"}) {
+      for (const char* key :
+           {"weights", "variables", "constraints", "objective", "algorithm", "baseline"}) {
         top.allow(key);
       }
       return;
@@ -111,16 +113,18 @@ class Loader {
     const study::Design& d = problem_.scenario_design;
     for (std::size_t i = 0; i < d.factors.size(); ++i) {
       if (d.factors[i].pointer == "/driver" || d.factors[i].pointer.rfind("/driver/", 0) == 0) {
-        problems_.add("/scenarios", d.factors[i].pointer,
-                      "a scenario factor may not vary the driver: the driver is what egress-optimize "
-                      "searches (and the baseline replaces it)");
+        problems_.add(
+            "/scenarios", d.factors[i].pointer,
+            "a scenario factor may not vary the driver: the driver is what egress-optimize "
+            "searches (and the baseline replaces it)");
       }
     }
     if (!problems_.empty()) return;
     const long n = study::run_count(d);
     if (n > kMaxScenarios) {
       problems_.add("/scenarios", std::to_string(n) + " runs",
-                    "at most " + std::to_string(kMaxScenarios) + " scenarios (each evaluation runs them all)");
+                    "at most " + std::to_string(kMaxScenarios) +
+                        " scenarios (each evaluation runs them all)");
       return;
     }
     // Expand once: the vehicles are needed for the gear rules; parse_scenarios re-parses with
@@ -245,7 +249,8 @@ class Loader {
     double sum = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const std::string at = io::child_pointer("/weights", i);
-      if (const std::optional<double> x = io::read_number((*w)[i], at, problems_, io::Range::ge(0))) {
+      if (const std::optional<double> x =
+              io::read_number((*w)[i], at, problems_, io::Range::ge(0))) {
         weights_[i] = *x;
         sum += *x;
       }
@@ -274,8 +279,9 @@ class Loader {
       r.finish();
       if (!lo || !hi) return std::nullopt;
       if (*lo > *hi) {
-        problems_.add(at, v, "contradictory bounds: min (" + std::to_string(*lo) + ") > max (" +
-                                 std::to_string(*hi) + ")");
+        problems_.add(at, v,
+                      "contradictory bounds: min (" + std::to_string(*lo) + ") > max (" +
+                          std::to_string(*hi) + ")");
         return std::nullopt;
       }
       return IntegerVariable{static_cast<int>(*lo), static_cast<int>(*hi)};
@@ -285,7 +291,8 @@ class Loader {
     return IntegerVariable{static_cast<int>(*x), static_cast<int>(*x)};
   }
 
-  std::optional<ContinuousVariable> continuous_variable(io::ObjectReader& vars, const std::string& key,
+  std::optional<ContinuousVariable> continuous_variable(io::ObjectReader& vars,
+                                                        const std::string& key,
                                                         const io::Range& range,
                                                         std::optional<double> fallback) {
     const json* v = vars.find(key);
@@ -304,8 +311,9 @@ class Loader {
       r.finish();
       if (!lo || !hi) return std::nullopt;
       if (*lo > *hi) {
-        problems_.add(at, v, "contradictory bounds: min (" + io::format_double(*lo) + ") > max (" +
-                                 io::format_double(*hi) + ")");
+        problems_.add(at, v,
+                      "contradictory bounds: min (" + io::format_double(*lo) + ") > max (" +
+                          io::format_double(*hi) + ")");
         return std::nullopt;
       }
       return ContinuousVariable{key, *lo, *hi};
@@ -331,9 +339,11 @@ class Loader {
     const auto dwell = continuous_variable(vars, "min_time_in_gear_s", io::Range::ge(0), 0.0);
     vars.finish();
     if (lowest && highest && lowest->lo > highest->hi) {
-      problems_.add("/variables/highest_gear", node.contains("highest_gear") ? &node["highest_gear"] : nullptr,
-                    "contradictory bounds: the highest gear can never reach the lowest gear's minimum (" +
-                        std::to_string(lowest->lo) + ")");
+      problems_.add(
+          "/variables/highest_gear",
+          node.contains("highest_gear") ? &node["highest_gear"] : nullptr,
+          "contradictory bounds: the highest gear can never reach the lowest gear's minimum (" +
+              std::to_string(lowest->lo) + ")");
     }
     if (start && lowest && highest && (start->hi < lowest->lo || start->lo > highest->hi)) {
       problems_.add("/variables/start_gear", &node["start_gear"],
@@ -375,7 +385,8 @@ class Loader {
       if (const std::optional<double> e = r.number("secondary_weight", io::Range::ge(0))) {
         if (!(*e < fraction)) {
           r.problem("secondary_weight",
-                    "must be < the smallest scenario weight fraction (" + io::format_double(fraction) +
+                    "must be < the smallest scenario weight fraction (" +
+                        io::format_double(fraction) +
                         "), so that one more success always outweighs the secondary term");
         }
         problem_.objective.secondary_weight = *e;
@@ -390,10 +401,13 @@ class Loader {
     Algorithm& a = problem_.algorithm;
     a.global = r.choice_or("global", a.global, kGlobalMethods);
     a.local = r.choice_or("local", a.local, kLocalMethods);
-    a.max_evaluations = r.integer_or("max_evaluations", a.max_evaluations, io::IntRange::closed(1, 1000000));
-    a.global_fraction = r.number_or("global_fraction", a.global_fraction, io::Range::open_closed(0, 1));
+    a.max_evaluations =
+        r.integer_or("max_evaluations", a.max_evaluations, io::IntRange::closed(1, 1000000));
+    a.global_fraction =
+        r.number_or("global_fraction", a.global_fraction, io::Range::open_closed(0, 1));
     a.xtol_rel = r.number_or("xtol_rel", a.xtol_rel, io::Range::gt(0));
-    a.seed = static_cast<unsigned>(r.integer_or("seed", a.seed, io::IntRange::closed(0, 4294967295LL)));
+    a.seed =
+        static_cast<unsigned>(r.integer_or("seed", a.seed, io::IntRange::closed(0, 4294967295LL)));
     r.finish();
   }
 
@@ -427,7 +441,8 @@ class Loader {
   void check_feasible_set() {
     if (!problems_.empty() || !external_.empty()) return;
     if (const long need = minimum_budget(problem_); problem_.algorithm.max_evaluations < need) {
-      problems_.add("/algorithm/max_evaluations", std::to_string(problem_.algorithm.max_evaluations),
+      problems_.add("/algorithm/max_evaluations",
+                    std::to_string(problem_.algorithm.max_evaluations),
                     "must be >= " + std::to_string(need) +
                         " (1 per one-gear combination, 2 per searched one)");
     }

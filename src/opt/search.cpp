@@ -7,8 +7,7 @@
 // evaluations.csv and best.json are the same bytes whatever the thread count.
 #include "egress/opt/search.hpp"
 
-
-#include <nlopt.hpp>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -17,12 +16,12 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
-#include <memory>
 #include <map>
+#include <memory>
+#include <nlopt.hpp>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "egress/io/number.hpp"
 #include "egress/io/readers.hpp"
@@ -65,18 +64,20 @@ double violation(const Problem& p, const Strategy& s, std::string* rule) {
   };
   if (!(down < up)) note(down - up + 1.0, "downshift_rpm must be < upshift_rpm");
   if (down + c.min_shift_gap_rpm > up) {
-    note(down + c.min_shift_gap_rpm - up, "downshift_rpm + min_shift_gap_rpm must be <= upshift_rpm");
+    note(down + c.min_shift_gap_rpm - up,
+         "downshift_rpm + min_shift_gap_rpm must be <= upshift_rpm");
   }
   if (c.no_hunting) {
     for (const std::vector<double>& r : p.overall_ratios) {
       for (int g = s.gears.lowest_gear; g < s.gears.highest_gear; ++g) {
         // Upshift g -> g+1 at `up` rpm, clutch locked: the wheels keep their speed.
-        const double after = up * r[static_cast<std::size_t>(g)] / r[static_cast<std::size_t>(g - 1)];
+        const double after =
+            up * r[static_cast<std::size_t>(g)] / r[static_cast<std::size_t>(g - 1)];
         const double need = down + c.hunting_margin_rpm;
         if (after < need) {
-          note(need - after, "after the upshift " + std::to_string(g) + " -> " + std::to_string(g + 1) +
-                                 " at " + io::format_double(up) + " rpm the engine turns " +
-                                 io::format_double(after) +
+          note(need - after, "after the upshift " + std::to_string(g) + " -> " +
+                                 std::to_string(g + 1) + " at " + io::format_double(up) +
+                                 " rpm the engine turns " + io::format_double(after) +
                                  " rpm, below downshift_rpm + hunting_margin_rpm (hunting)");
         }
       }
@@ -132,19 +133,34 @@ struct EvalRecord {
   std::vector<double> values;
   double objective = 0.0;  ///< the value NLopt saw (a penalty below 0 when infeasible)
   const Evaluation* eval = nullptr;
-  std::string rule;        ///< broken constraint
+  std::string rule;  ///< broken constraint
 };
 
-const std::vector<std::string> kEvalHeader = {
-    "eval_id",     "phase",        "status",          "lowest_gear",         "highest_gear",
-    "start_gear",  "upshift_rpm",  "downshift_rpm",   "min_time_in_gear_s",  "objective",
-    "success_fraction", "successes", "mean_egress_time_s", "best_objective", "constraint"};
+const std::vector<std::string> kEvalHeader = {"eval_id",
+                                              "phase",
+                                              "status",
+                                              "lowest_gear",
+                                              "highest_gear",
+                                              "start_gear",
+                                              "upshift_rpm",
+                                              "downshift_rpm",
+                                              "min_time_in_gear_s",
+                                              "objective",
+                                              "success_fraction",
+                                              "successes",
+                                              "mean_egress_time_s",
+                                              "best_objective",
+                                              "constraint"};
 
 /// The search state shared by every NLopt objective call.
 class Search {
  public:
   Search(const Problem& p, const OptimizeOptions& o, std::ostream& log, std::ofstream& csv)
-      : p_(p), o_(o), log_(log), csv_(csv), threads_(thread_count(o.threads)),
+      : p_(p),
+        o_(o),
+        log_(log),
+        csv_(csv),
+        threads_(thread_count(o.threads)),
         live_(isatty(STDERR_FILENO) != 0 && &log == &std::cerr) {}
 
   /// Evaluates a driver block, counts it, records it. Returns nullptr if interrupted.
@@ -186,7 +202,8 @@ class Search {
     // Fixed coordinates keep their value (lo == hi); searched ones come from NLopt.
     Strategy s{gears, {}};
     for (const ContinuousVariable& v : p_.variables.continuous) s.values.push_back(v.lo);
-    for (std::size_t k = 0; k < dims.size(); ++k) s.values[static_cast<std::size_t>(dims[k])] = x[k];
+    for (std::size_t k = 0; k < dims.size(); ++k)
+      s.values[static_cast<std::size_t>(dims[k])] = x[k];
     EvalRecord rec;
     rec.id = calls_;
     rec.phase = phase;
@@ -266,7 +283,8 @@ class Search {
       hi.push_back(v.hi);
       x.push_back(0.5 * (v.lo + v.hi));
     }
-    const long global_budget = std::max(1L, std::lround(static_cast<double>(budget) * p_.algorithm.global_fraction));
+    const long global_budget =
+        std::max(1L, std::lround(static_cast<double>(budget) * p_.algorithm.global_fraction));
     const long local_budget = p_.algorithm.local == "none" ? 0 : budget - global_budget;
     const long global_cap = p_.algorithm.local == "none" ? budget : global_budget;
     std::pair<std::string, std::string> codes{"none", "none"};
@@ -382,7 +400,9 @@ class Search {
     if (rec.eval != nullptr) {
       f.push_back(io::format_double(rec.eval->success_fraction));
       f.push_back(std::to_string(rec.eval->successes));
-      f.push_back(std::isfinite(rec.eval->mean_egress_time_s) ? io::format_double(rec.eval->mean_egress_time_s) : "");
+      f.push_back(std::isfinite(rec.eval->mean_egress_time_s)
+                      ? io::format_double(rec.eval->mean_egress_time_s)
+                      : "");
     } else {
       f.insert(f.end(), {"", "", ""});
     }
@@ -403,7 +423,8 @@ class Search {
     std::snprintf(buf, sizeof buf,
                   "eval %ld/%ld  gears %s, %s  best J %.5f (%ld/%zu egress)  %.2f eval/s  ETA %s",
                   calls_, budget_, gears_text(gears).c_str(), phase, best_ ? best_->objective : 0.0,
-                  best_ ? best_->successes : 0L, p_.scenarios.size(), rate, duration_text(eta).c_str());
+                  best_ ? best_->successes : 0L, p_.scenarios.size(), rate,
+                  duration_text(eta).c_str());
     if (live_) {
       log_ << "\r" << buf << "\033[K" << std::flush;
     } else {
@@ -438,7 +459,8 @@ ordered_json evaluation_json(const Evaluation& e, std::size_t n) {
   j["successes"] = e.successes;
   j["scenarios"] = n;
   j["secondary"] = e.secondary;
-  j["mean_egress_time_s"] = std::isfinite(e.mean_egress_time_s) ? ordered_json(e.mean_egress_time_s) : ordered_json();
+  j["mean_egress_time_s"] =
+      std::isfinite(e.mean_egress_time_s) ? ordered_json(e.mean_egress_time_s) : ordered_json();
   return j;
 }
 
@@ -483,9 +505,11 @@ std::string comparison_csv(const Problem& p, const Evaluation* base, const Evalu
 
 long minimum_budget(const Problem& p) {
   bool any_searched = false;
-  for (const ContinuousVariable& v : p.variables.continuous) any_searched = any_searched || v.searched();
+  for (const ContinuousVariable& v : p.variables.continuous)
+    any_searched = any_searched || v.searched();
   long n = 0;
-  for (const GearCombination& g : gear_combinations(p)) n += (g.lowest_gear == g.highest_gear || !any_searched) ? 1 : 2;
+  for (const GearCombination& g : gear_combinations(p))
+    n += (g.lowest_gear == g.highest_gear || !any_searched) ? 1 : 2;
   return n;
 }
 
@@ -514,9 +538,10 @@ std::string infeasibility(const Problem& problem, const Strategy& s) {
 ordered_json driver_block(const Problem& p, const Strategy& s) {
   const GearCombination& g = s.gears;
   char name[200];
-  std::snprintf(name, sizeof name, "Optimised (%s): gears %d-%d from %d, up %.0f rpm, down %.0f rpm, dwell %.2f s",
-                p.driver_template.value("logic", "hysteresis").c_str(), g.lowest_gear, g.highest_gear,
-                g.start_gear, s.values[0], s.values[1], s.values[2]);
+  std::snprintf(name, sizeof name,
+                "Optimised (%s): gears %d-%d from %d, up %.0f rpm, down %.0f rpm, dwell %.2f s",
+                p.driver_template.value("logic", "hysteresis").c_str(), g.lowest_gear,
+                g.highest_gear, g.start_gear, s.values[0], s.values[1], s.values[2]);
   ordered_json d;
   d["name"] = name;
   d["description"] = "Found by egress-optimize over the scenarios of " +
@@ -533,7 +558,8 @@ ordered_json driver_block(const Problem& p, const Strategy& s) {
 
 double secondary_score(const ScenarioResult& r, double time_limit_s) {
   if (r.outcome == Outcome::egressed && r.error.empty()) {
-    const double t = time_limit_s > 0.0 ? std::clamp(r.egress_time_s / time_limit_s, 0.0, 1.0) : 1.0;
+    const double t =
+        time_limit_s > 0.0 ? std::clamp(r.egress_time_s / time_limit_s, 0.0, 1.0) : 1.0;
     return 0.5 + 0.5 * (1.0 - t);
   }
   return 0.5 * std::clamp(r.progress, 0.0, 1.0);
@@ -554,7 +580,8 @@ Evaluation evaluate(const Problem& p, const json& driver, int threads) {
   const Driver d = io::read_driver(driver, "/driver", problems, gears);
   if (!problems.empty()) {  // never for a feasible strategy; a failure of every scenario
     for (ScenarioResult& r : e.scenarios) {
-      r.error = "driver: " + problems.items().front().pointer + ": " + problems.items().front().rule;
+      r.error =
+          "driver: " + problems.items().front().pointer + ": " + problems.items().front().rule;
     }
     std::fill(done.begin(), done.end(), 1);
   } else {
@@ -609,23 +636,27 @@ int optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log
   std::vector<char> single(combos.size(), 0);
   long n_single = 0;
   bool any_searched = false;
-  for (const ContinuousVariable& v : p.variables.continuous) any_searched = any_searched || v.searched();
+  for (const ContinuousVariable& v : p.variables.continuous)
+    any_searched = any_searched || v.searched();
   for (std::size_t i = 0; i < combos.size(); ++i) {
     single[i] = combos[i].lowest_gear == combos[i].highest_gear || !any_searched;
     n_single += single[i];
   }
   const long n_search = static_cast<long>(combos.size()) - n_single;
-  const long budget = options.max_evaluations > 0 ? options.max_evaluations : p.algorithm.max_evaluations;
+  const long budget =
+      options.max_evaluations > 0 ? options.max_evaluations : p.algorithm.max_evaluations;
   if (budget < minimum_budget(p)) {  // the file's own value is checked by load_problem
     log << "egress-optimize: --max-evaluations " << budget << ": must be >= " << minimum_budget(p)
-        << " (1 per one-gear combination, 2 per searched one; " << combos.size() << " gear combinations)\n";
+        << " (1 per one-gear combination, 2 per searched one; " << combos.size()
+        << " gear combinations)\n";
     return kExitInvalid;
   }
   const int threads = thread_count(options.threads);
-  log << "egress-optimize: '" << p.name << "' (" << p.file.generic_string() << "): " << p.scenarios.size()
-      << " scenarios, " << combos.size() << " gear combinations (" << n_search << " searched), budget "
-      << budget << " evaluations, " << p.algorithm.global << " + " << p.algorithm.local << ", "
-      << threads << " threads; outputs in " << dir.generic_string() << "/\n";
+  log << "egress-optimize: '" << p.name << "' (" << p.file.generic_string()
+      << "): " << p.scenarios.size() << " scenarios, " << combos.size() << " gear combinations ("
+      << n_search << " searched), budget " << budget << " evaluations, " << p.algorithm.global
+      << " + " << p.algorithm.local << ", " << threads << " threads; outputs in "
+      << dir.generic_string() << "/\n";
 
   study::StopSignalGuard signals;
   // Outputs of an earlier search in the same folder must not sit next to this one's.
@@ -656,8 +687,10 @@ int optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log
         --searched_left;
       }
       const auto codes = search.search(combos[i], share);
-      results.push_back({{"gears", gears_text(combos[i])}, {"evaluations", share},
-                         {"global", codes.first}, {"local", codes.second}});
+      results.push_back({{"gears", gears_text(combos[i])},
+                         {"evaluations", share},
+                         {"global", codes.first},
+                         {"local", codes.second}});
     }
   }
   csv.close();
@@ -699,15 +732,21 @@ int optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log
     m["scenario_expanded_hash"] = study::expanded_hash(p.scenario_design);
     m["scenarios"] = p.scenarios.size();
     m["baseline"] = p.baseline_label;
-    m["algorithm"] = {{"global", p.algorithm.global}, {"local", p.algorithm.local},
-                      {"max_evaluations", budget}, {"global_fraction", p.algorithm.global_fraction},
-                      {"xtol_rel", p.algorithm.xtol_rel}, {"seed", p.algorithm.seed},
+    m["algorithm"] = {{"global", p.algorithm.global},
+                      {"local", p.algorithm.local},
+                      {"max_evaluations", budget},
+                      {"global_fraction", p.algorithm.global_fraction},
+                      {"xtol_rel", p.algorithm.xtol_rel},
+                      {"seed", p.algorithm.seed},
                       {"secondary_weight", p.objective.secondary_weight}};
-    m["nlopt_version"] = std::to_string(nlopt::version_major()) + "." + std::to_string(nlopt::version_minor()) +
-                         "." + std::to_string(nlopt::version_bugfix());
+    m["nlopt_version"] = std::to_string(nlopt::version_major()) + "." +
+                         std::to_string(nlopt::version_minor()) + "." +
+                         std::to_string(nlopt::version_bugfix());
     m["gear_combinations"] = results;
-    m["evaluations"] = {{"calls", search.calls()}, {"simulated", search.simulated()},
-                        {"cached", search.cached()}, {"infeasible", search.infeasible()},
+    m["evaluations"] = {{"calls", search.calls()},
+                        {"simulated", search.simulated()},
+                        {"cached", search.cached()},
+                        {"infeasible", search.infeasible()},
                         {"baseline", 1}};
     m["scenario_runs"] = search.scenario_runs();
     m["threads"] = search.threads();
@@ -724,18 +763,21 @@ int optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log
     study::write_atomically(dir / "manifest.json", m.dump(2) + "\n");
 
     if (best != nullptr && base != nullptr) {
-      log << "best: " << search.best_block().value("name", "") << "\n  J " << io::format_double(best->objective)
-          << ", " << best->successes << "/" << p.scenarios.size() << " egress (baseline "
-          << base->successes << "/" << p.scenarios.size() << ", J " << io::format_double(base->objective) << ")\n";
+      log << "best: " << search.best_block().value("name", "") << "\n  J "
+          << io::format_double(best->objective) << ", " << best->successes << "/"
+          << p.scenarios.size() << " egress (baseline " << base->successes << "/"
+          << p.scenarios.size() << ", J " << io::format_double(base->objective) << ")\n";
     }
     char perf[200];
-    std::snprintf(perf, sizeof perf,
-                  "%ld calls (%ld simulated, %ld cached, %ld infeasible), %ld runs in %.1f s: %.2f eval/s, "
-                  "%.1f runs/s, optimiser overhead %.2f %%\n",
-                  search.calls(), search.simulated(), search.cached(), search.infeasible(),
-                  search.scenario_runs(), wall, static_cast<double>(search.simulated() + 1) / std::max(wall, 1e-9),
-                  static_cast<double>(search.scenario_runs()) / std::max(wall, 1e-9),
-                  100.0 * (wall - search.time_in_runs()) / std::max(wall, 1e-9));
+    std::snprintf(
+        perf, sizeof perf,
+        "%ld calls (%ld simulated, %ld cached, %ld infeasible), %ld runs in %.1f s: %.2f eval/s, "
+        "%.1f runs/s, optimiser overhead %.2f %%\n",
+        search.calls(), search.simulated(), search.cached(), search.infeasible(),
+        search.scenario_runs(), wall,
+        static_cast<double>(search.simulated() + 1) / std::max(wall, 1e-9),
+        static_cast<double>(search.scenario_runs()) / std::max(wall, 1e-9),
+        100.0 * (wall - search.time_in_runs()) / std::max(wall, 1e-9));
     log << perf;
   } catch (const std::exception& e) {
     log << "egress-optimize: cannot write the outputs: " << e.what() << "\n";

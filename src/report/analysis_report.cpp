@@ -72,7 +72,8 @@ std::string limit_label(const fs::path& dir) {
   return "critical value of the limit factor";
 }
 
-std::string limit_section(const fs::path& dir, const fs::path& figs, std::vector<std::string>& notes) {
+std::string limit_section(const fs::path& dir, const fs::path& figs,
+                          std::vector<std::string>& notes) {
   const Table t = read_table(dir / "limits.csv");
   const int c_lo = t.col("critical_lo"), c_hi = t.col("critical_hi"), c_status = t.col("status");
   if (c_lo < 0 || c_hi < 0 || c_status < 0 || t.rows.empty()) return "";
@@ -80,7 +81,8 @@ std::string limit_section(const fs::path& dir, const fs::path& figs, std::vector
   for (int c = 0; c < c_lo; ++c) factors.push_back(c);
   int cx = -1, cs = -1;
   limit_axes(t, factors, cx, cs);
-  if (factors.size() > 2) notes.push_back("limit curves: factors beyond the first two are pooled in the table only");
+  if (factors.size() > 2)
+    notes.push_back("limit curves: factors beyond the first two are pooled in the table only");
   const bool numeric_x = cx >= 0 && numeric_column(t, cx);
   const std::vector<std::string> xl = cx >= 0 ? levels_of(t, cx) : std::vector<std::string>{""};
   const std::vector<std::string> sl = cs >= 0 ? levels_of(t, cs) : std::vector<std::string>{""};
@@ -110,8 +112,8 @@ std::string limit_section(const fs::path& dir, const fs::path& figs, std::vector
           "(bars) and its midpoint (line). Combinations without such a transition are left out" +
           (flagged > 0 ? " (" + std::to_string(flagged) + " flagged in the table)" : "") + ".",
       1000, 420, [&] {
-        panel(0.1, 0.72, 0.15, 0.92, xr.first, xr.second, yr.first, yr.second, xlabel,
-              ylabel, "", numeric_x);
+        panel(0.1, 0.72, 0.15, 0.92, xr.first, xr.second, yr.first, yr.second, xlabel, ylabel, "",
+              numeric_x);
         for (std::size_t s = 0; s < sl.size(); ++s) {
           std::vector<double> x, y;
           for (std::size_t r = 0; r < t.rows.size(); ++r) {
@@ -133,7 +135,8 @@ std::string limit_section(const fs::path& dir, const fs::path& figs, std::vector
         }
         if (!numeric_x) {
           for (std::size_t i = 0; i < xl.size(); ++i) {
-            plmtex("b", 1.4, (static_cast<double>(i) - xr.first) / (xr.second - xr.first), 0.5, xl[i].c_str());
+            plmtex("b", 1.4, (static_cast<double>(i) - xr.first) / (xr.second - xr.first), 0.5,
+                   xl[i].c_str());
           }
         }
         // Legend outside the data, right of the panel.
@@ -142,7 +145,8 @@ std::string limit_section(const fs::path& dir, const fs::path& figs, std::vector
         for (std::size_t s = 0; s < sl.size() && cs >= 0; ++s) {
           const double y = 0.95 - 0.08 * static_cast<double>(s);
           line({0.0, 0.12}, {y, y}, series_colour(s), 2.5);
-          text(0.15, y - 0.015, sl[s].size() > 30 ? sl[s].substr(0, 29) + "~" : sl[s], 0.0, kBlack, 0.65);
+          text(0.15, y - 0.015, sl[s].size() > 30 ? sl[s].substr(0, 29) + "~" : sl[s], 0.0, kBlack,
+               0.65);
         }
       });
   std::vector<std::vector<std::string>> rows = t.rows;
@@ -152,7 +156,8 @@ std::string limit_section(const fs::path& dir, const fs::path& figs, std::vector
 
 std::string probability_section(const fs::path& dir, const fs::path& figs) {
   const Table t = read_table(dir / "probability.csv");
-  const int c_runs = t.col("runs"), c_p = t.col("p_egress"), c_lo = t.col("p_lo"), c_hi = t.col("p_hi");
+  const int c_runs = t.col("runs"), c_p = t.col("p_egress"), c_lo = t.col("p_lo"),
+            c_hi = t.col("p_hi");
   if (c_runs < 0 || c_p < 0 || t.rows.empty()) return "";
   // Rows: levels of the first factor; columns: levels of the second (one column if none).
   const int ca = c_runs >= 1 ? 0 : -1, cb = c_runs >= 2 ? 1 : -1;
@@ -161,8 +166,14 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
   const std::size_t na = la.size(), nb = lb.size();
   std::map<std::pair<std::size_t, std::size_t>, std::size_t> row_of;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const std::size_t i = ca >= 0 ? static_cast<std::size_t>(std::find(la.begin(), la.end(), t.cell(r, ca)) - la.begin()) : 0;
-    const std::size_t j = cb >= 0 ? static_cast<std::size_t>(std::find(lb.begin(), lb.end(), t.cell(r, cb)) - lb.begin()) : 0;
+    const std::size_t i =
+        ca >= 0
+            ? static_cast<std::size_t>(std::find(la.begin(), la.end(), t.cell(r, ca)) - la.begin())
+            : 0;
+    const std::size_t j =
+        cb >= 0
+            ? static_cast<std::size_t>(std::find(lb.begin(), lb.end(), t.cell(r, cb)) - lb.begin())
+            : 0;
     row_of.emplace(std::make_pair(i, j), r);  // further factors: the first row of a cell
   }
   const std::string an = ca >= 0 ? t.header[0] : "", bn = cb >= 0 ? t.header[1] : "";
@@ -181,7 +192,8 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
           int rr = 221, g = 221, b = 221;
           if (std::isfinite(p)) fraction_rgb(p, rr, g, b);
           plscol0(kYellow, rr, g, b);
-          fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5}, kYellow);
+          fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5},
+                    kYellow);
           const int tc = std::isfinite(p) && p < 0.55 ? kWhite : kBlack;
           text(x, y + 0.1, fmt(p, 3) + " (" + t.cell(r, c_runs) + " runs)", 0.5, tc, 0.75);
           if (c_lo >= 0 && c_hi >= 0) {
@@ -198,10 +210,12 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
         plbox("bc", 0, 0, "bc", 0, 0);
         plschr(0, 0.75);
         for (std::size_t j = 0; j < nb; ++j) {
-          plmtex("b", 1.2, (static_cast<double>(j) + 0.5) / static_cast<double>(nb), 0.5, lb[j].c_str());
+          plmtex("b", 1.2, (static_cast<double>(j) + 0.5) / static_cast<double>(nb), 0.5,
+                 lb[j].c_str());
         }
         for (std::size_t i = 0; i < na; ++i) {
-          plmtex("lv", 0.8, (static_cast<double>(i) + 0.5) / static_cast<double>(na), 1.0, la[i].substr(0, 16).c_str());
+          plmtex("lv", 0.8, (static_cast<double>(i) + 0.5) / static_cast<double>(na), 1.0,
+                 la[i].substr(0, 16).c_str());
         }
         if (!bn.empty()) plmtex("b", 3.0, 0.5, 0.5, bn.c_str());
         if (!an.empty()) plmtex("l", 11.5, 0.5, 0.5, an.c_str());
@@ -212,7 +226,9 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
     std::vector<std::string> row;
     for (std::size_t c = 0; c < t.header.size(); ++c) {
       const double v = t.num(r, static_cast<int>(c));
-      row.push_back(static_cast<int>(c) >= c_p && std::isfinite(v) ? fmt(v, 4) : t.cell(r, static_cast<int>(c)));
+      row.push_back(static_cast<int>(c) >= c_p && std::isfinite(v)
+                        ? fmt(v, 4)
+                        : t.cell(r, static_cast<int>(c)));
     }
     rows.push_back(row);
   }
@@ -224,7 +240,8 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
   const Table t = read_table(dir / "sensitivity.csv");
   const int c_f = t.col("factor"), s1 = t.col("S1"), st = t.col("ST");
   if (c_f < 0 || s1 < 0 || st < 0 || t.rows.empty()) return "";
-  const int s1lo = t.col("S1_lo"), s1hi = t.col("S1_hi"), stlo = t.col("ST_lo"), sthi = t.col("ST_hi");
+  const int s1lo = t.col("S1_lo"), s1hi = t.col("S1_hi"), stlo = t.col("ST_lo"),
+            sthi = t.col("ST_hi");
   const std::size_t k = t.rows.size();
   std::vector<double> all{0.0, 1.0};
   for (std::size_t r = 0; r < k; ++r) {
@@ -241,13 +258,17 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
         for (std::size_t r = 0; r < k; ++r) {
           const double x = static_cast<double>(r);
           const double a = t.num(r, s1), b = t.num(r, st);
-          if (std::isfinite(a)) fill_area({x - 0.35, x - 0.02, x - 0.02, x - 0.35}, {0, 0, a, a}, kBlue);
-          if (std::isfinite(b)) fill_area({x + 0.02, x + 0.35, x + 0.35, x + 0.02}, {0, 0, b, b}, kOrange);
-          if (s1lo >= 0 && s1hi >= 0) error_bar(x - 0.185, t.num(r, s1lo), t.num(r, s1hi), 0.05, kBlack);
-          if (stlo >= 0 && sthi >= 0) error_bar(x + 0.185, t.num(r, stlo), t.num(r, sthi), 0.05, kBlack);
+          if (std::isfinite(a))
+            fill_area({x - 0.35, x - 0.02, x - 0.02, x - 0.35}, {0, 0, a, a}, kBlue);
+          if (std::isfinite(b))
+            fill_area({x + 0.02, x + 0.35, x + 0.35, x + 0.02}, {0, 0, b, b}, kOrange);
+          if (s1lo >= 0 && s1hi >= 0)
+            error_bar(x - 0.185, t.num(r, s1lo), t.num(r, s1hi), 0.05, kBlack);
+          if (stlo >= 0 && sthi >= 0)
+            error_bar(x + 0.185, t.num(r, stlo), t.num(r, sthi), 0.05, kBlack);
           plschr(0, 0.75);
-          plmtex("b", 1.2 + 1.1 * static_cast<double>(r % 2), (x + 0.5) / static_cast<double>(k), 0.5,
-                 t.cell(r, c_f).c_str());
+          plmtex("b", 1.2 + 1.1 * static_cast<double>(r % 2), (x + 0.5) / static_cast<double>(k),
+                 0.5, t.cell(r, c_f).c_str());
           plschr(0, 0.9);
         }
         line({-0.5, static_cast<double>(k) - 0.5}, {0, 0}, kBlack, 1.0);
@@ -261,7 +282,8 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
   std::vector<std::vector<std::string>> rows;
   for (std::size_t r = 0; r < k; ++r) {
     std::vector<std::string> row{t.cell(r, c_f)};
-    for (std::size_t c = 1; c < t.header.size(); ++c) row.push_back(fmt(t.num(r, static_cast<int>(c)), 3));
+    for (std::size_t c = 1; c < t.header.size(); ++c)
+      row.push_back(fmt(t.num(r, static_cast<int>(c)), 3));
     rows.push_back(row);
   }
   return "<h2 id=\"sensitivity\">Global sensitivity (sensitivity.csv)</h2>\n" +
@@ -272,21 +294,28 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
 /// become '_', leading '_' dropped.
 std::string sanitize(const std::string& s) {
   std::string out;
-  for (const char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_') ? c : '_';
+  for (const char c : s)
+    out +=
+        (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_') ? c : '_';
   const std::size_t first = out.find_first_not_of('_');
   return first == std::string::npos ? std::string("factor") : out.substr(first);
 }
 
 /// One pivot CSV of the study (first header cell "a\b") as a heat map with its medians.
-FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::string& file, int k) {
+FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::string& file,
+                         int k) {
   const Table t = read_table(dir / file);
-  const std::string median_file = fs::path(file).replace_extension("").string() + ".median_egress_time_s.csv";
+  const std::string median_file =
+      fs::path(file).replace_extension("").string() + ".median_egress_time_s.csv";
   const Table m = fs::exists(dir / median_file) ? read_table(dir / median_file) : Table{};
   const std::size_t na = t.rows.size(), nb = t.header.size() - 1;
   const std::string corner = t.header.empty() ? "" : t.header[0];
   const std::size_t slash = std::min(corner.find('\\'), corner.size());
   const std::string an(corner.begin(), corner.begin() + static_cast<std::ptrdiff_t>(slash));
-  const std::string bn = slash < corner.size() ? std::string(corner.begin() + static_cast<std::ptrdiff_t>(slash) + 1, corner.end()) : "";
+  const std::string bn =
+      slash < corner.size()
+          ? std::string(corner.begin() + static_cast<std::ptrdiff_t>(slash) + 1, corner.end())
+          : "";
   const std::string stem = fs::path(file).stem().string();
   return render(
       figs, "conditioned_map_" + std::to_string(k),
@@ -303,7 +332,8 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
             int r = 221, g = 221, b = 221;
             if (std::isfinite(f)) fraction_rgb(f, r, g, b);
             plscol0(kYellow, r, g, b);
-            fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5}, kYellow);
+            fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5},
+                      kYellow);
             const int tc = std::isfinite(f) && f < 0.55 ? kWhite : kBlack;
             text(x, y + 0.08, std::isfinite(f) ? fmt(f, 2) : "no runs", 0.5, tc, 0.8);
             const double med = i < m.rows.size() ? m.num(i, static_cast<int>(j + 1)) : kNaN;
@@ -315,11 +345,13 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
         plbox("bc", 0, 0, "bc", 0, 0);
         plschr(0, 0.7);
         for (std::size_t j = 0; j < nb; ++j) {
-          plmtex("b", 1.2 + 1.1 * static_cast<double>(j % 2), (static_cast<double>(j) + 0.5) / static_cast<double>(nb), 0.5,
+          plmtex("b", 1.2 + 1.1 * static_cast<double>(j % 2),
+                 (static_cast<double>(j) + 0.5) / static_cast<double>(nb), 0.5,
                  t.header[j + 1].c_str());
         }
         for (std::size_t i = 0; i < na; ++i) {
-          plmtex("lv", 0.8, (static_cast<double>(i) + 0.5) / static_cast<double>(na), 1.0, t.cell(i, 0).substr(0, 18).c_str());
+          plmtex("lv", 0.8, (static_cast<double>(i) + 0.5) / static_cast<double>(na), 1.0,
+                 t.cell(i, 0).substr(0, 18).c_str());
         }
         plmtex("b", 3.6, 0.5, 0.5, bn.c_str());
         plmtex("l", 11.5, 0.5, 0.5, an.c_str());
@@ -334,8 +366,10 @@ std::string conditioned_maps_section(const fs::path& dir, const fs::path& figs) 
   if (!m.contains("maps") || !m.contains("map_files")) return "";
   std::vector<std::string> prefixes;
   for (const auto& spec : m["maps"]) {
-    if (spec.contains("facet") || spec.contains("where") || spec.contains("bins_a") || spec.contains("bins_b")) {
-      prefixes.push_back("maps/" + sanitize(spec.value("a", "")) + "__" + sanitize(spec.value("b", "")));
+    if (spec.contains("facet") || spec.contains("where") || spec.contains("bins_a") ||
+        spec.contains("bins_b")) {
+      prefixes.push_back("maps/" + sanitize(spec.value("a", "")) + "__" +
+                         sanitize(spec.value("b", "")));
     }
   }
   std::string html;
@@ -343,19 +377,23 @@ std::string conditioned_maps_section(const fs::path& dir, const fs::path& figs) 
   for (const auto& f : m["map_files"]) {
     const std::string file = f.get<std::string>();
     if (file.find(".median_egress_time_s.") != std::string::npos) continue;
-    const bool conditioned = std::any_of(prefixes.begin(), prefixes.end(), [&](const std::string& p) {
-      return file.rfind(p, 0) == 0 && (file.size() == p.size() + 4 || file[p.size()] == '_' || file[p.size()] == '.');
-    });
+    const bool conditioned =
+        std::any_of(prefixes.begin(), prefixes.end(), [&](const std::string& p) {
+          return file.rfind(p, 0) == 0 &&
+                 (file.size() == p.size() + 4 || file[p.size()] == '_' || file[p.size()] == '.');
+        });
     if (!conditioned || !fs::exists(dir / file)) continue;
     ++k;
     html += figure_html(pivot_figure(dir, figs, file, k), "fig-cmap-" + std::to_string(k));
   }
-  return html.empty() ? "" : "<h2 id=\"conditioned-maps\">Conditioned and binned maps</h2>\n" + html;
+  return html.empty() ? ""
+                      : "<h2 id=\"conditioned-maps\">Conditioned and binned maps</h2>\n" + html;
 }
 
 }  // namespace
 
-std::string analysis_sections(const fs::path& dir, const fs::path& figs, std::vector<std::string>& notes) {
+std::string analysis_sections(const fs::path& dir, const fs::path& figs,
+                              std::vector<std::string>& notes) {
   std::string html;
   if (fs::exists(dir / "limits.csv")) html += limit_section(dir, figs, notes);
   if (fs::exists(dir / "probability.csv")) html += probability_section(dir, figs);

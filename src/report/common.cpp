@@ -80,21 +80,21 @@ struct Rgb {
 };
 
 // cmap0: see the Colour enum.
-const Rgb kPalette[] = {
-    {255, 255, 255}, {0, 0, 0},       {230, 159, 0},   {86, 180, 233}, {0, 158, 115},
-    {240, 228, 66},  {0, 114, 178},   {213, 94, 0},    {204, 121, 167}, {153, 153, 153},
-    {207, 232, 247}, {232, 220, 196}, {217, 199, 163}, {221, 221, 221}, {85, 85, 85},
-    {140, 81, 10}};
+const Rgb kPalette[] = {{255, 255, 255}, {0, 0, 0},       {230, 159, 0},   {86, 180, 233},
+                        {0, 158, 115},   {240, 228, 66},  {0, 114, 178},   {213, 94, 0},
+                        {204, 121, 167}, {153, 153, 153}, {207, 232, 247}, {232, 220, 196},
+                        {217, 199, 163}, {221, 221, 221}, {85, 85, 85},    {140, 81, 10}};
 
 // A cividis-like sequential map (dark blue -> grey -> yellow), readable with every common
 // colour-vision deficiency and in grey print.
-const Rgb kSequential[] = {{0, 32, 77},     {49, 68, 107},  {87, 92, 109},  {124, 123, 120},
+const Rgb kSequential[] = {{0, 32, 77},     {49, 68, 107},  {87, 92, 109}, {124, 123, 120},
                            {166, 157, 117}, {210, 193, 97}, {253, 231, 55}};
 
 }  // namespace
 
 int series_colour(std::size_t i) {
-  static const int order[] = {kBlue, kOrange, kGreen, kVermillion, kPurple, kSky, kDarkGrey, kYellow};
+  static const int order[] = {kBlue,   kOrange, kGreen,    kVermillion,
+                              kPurple, kSky,    kDarkGrey, kYellow};
   return order[i % 8];
 }
 
@@ -138,7 +138,9 @@ FigureFiles render(const fs::path& figures_dir, const std::string& name, const s
   {
     std::error_code ec;
     fs::create_directories(figures_dir, ec);
-    if (ec) throw FigureWriteError(figures_dir.generic_string(), "cannot create the folder: " + ec.message());
+    if (ec)
+      throw FigureWriteError(figures_dir.generic_string(),
+                             "cannot create the folder: " + ec.message());
   }
   plsabort(on_plot_abort);
   plsexit(on_plot_exit);
@@ -194,7 +196,8 @@ FigureFiles render(const fs::path& figures_dir, const std::string& name, const s
       throw FigureWriteError(file.generic_string(), "the figure file is empty (disk full?)");
     }
     fs::rename(tmp, file, ec);
-    if (ec) throw FigureWriteError(file.generic_string(), "cannot rename into place: " + ec.message());
+    if (ec)
+      throw FigureWriteError(file.generic_string(), "cannot rename into place: " + ec.message());
     if (svg) {
       std::ifstream in(file, std::ios::binary);
       out.svg.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -203,8 +206,9 @@ FigureFiles render(const fs::path& figures_dir, const std::string& name, const s
   return out;
 }
 
-void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1, double y0, double y1,
-           const std::string& xlabel, const std::string& ylabel, const std::string& title, bool x_numbers) {
+void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1, double y0,
+           double y1, const std::string& xlabel, const std::string& ylabel,
+           const std::string& title, bool x_numbers) {
   plvpor(vx0, vx1, vy0, vy1);
   plwind(x0, x1, y0, y1);
   plcol0(kLightGrey);
@@ -214,11 +218,13 @@ void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1,
   plwidth(1.0);
   plbox(x_numbers ? "bcnst" : "bcst", 0, 0, "bcnstv", 0, 0);
   if (!xlabel.empty()) plmtex("b", 3.1, 0.5, 0.5, xlabel.c_str());  // clear of the tick labels
-  if (!ylabel.empty()) plmtex("l", 5.2, 0.5, 0.5, ylabel.c_str());  // clear of 4-digit tick labels (rpm)
+  if (!ylabel.empty())
+    plmtex("l", 5.2, 0.5, 0.5, ylabel.c_str());  // clear of 4-digit tick labels (rpm)
   if (!title.empty()) plmtex("t", 0.8, 0.0, 0.0, title.c_str());
 }
 
-void line(const std::vector<double>& x, const std::vector<double>& y, int colour, double width, int style) {
+void line(const std::vector<double>& x, const std::vector<double>& y, int colour, double width,
+          int style) {
   plcol0(colour);
   plwidth(width);
   pllsty(style);
@@ -271,7 +277,7 @@ void legend(int k, const std::string& s, int colour, int style) {
     plschr(0, 0.6);
     PLFLT def_mm, char_mm, sx0, sx1, sy0, sy1;
     plgchr(&def_mm, &char_mm);
-    plgspa(&sx0, &sx1, &sy0, &sy1);  // the page in mm
+    plgspa(&sx0, &sx1, &sy0, &sy1);                                  // the page in mm
     const double row = 1.9 * char_mm / ((vy1 - vy0) * (sy1 - sy0));  // one text line and a gap
     const double y = 1.0 - row * (0.7 + k);
     line({0.0, 0.1}, {y, y}, colour, 2.0, style);
@@ -299,7 +305,8 @@ std::pair<double, double> range_of(const std::vector<double>& v) {
     lo = std::min(lo, x);
     hi = std::max(hi, x);
   }
-  if (lo > hi) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  if (lo > hi)
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   return {lo, hi};
 }
 
@@ -358,9 +365,14 @@ const KnownLabel kLabels[] = {
 };
 
 const std::pair<const char*, const char*> kUnitSuffixes[] = {
-    {"_N_per_m", "N/m"}, {"_N_s_per_m", "N s/m"}, {"_kg_m2", "kg m^2"}, {"_m_s2", "m/s^2"}, {"_m_s", "m/s"},
-    {"_deg_s", "deg/s"}, {"_N_m", "N m"},       {"_kg_m3", "kg/m^3"}, {"_deg", "deg"},   {"_rpm", "rpm"},
-    {"_kg", "kg"},       {"_Pa", "Pa"},          {"_N", "N"},          {"_m", "m"},       {"_s", "s"},
+    {"_N_per_m", "N/m"},  {"_N_s_per_m", "N s/m"},
+    {"_kg_m2", "kg m^2"}, {"_m_s2", "m/s^2"},
+    {"_m_s", "m/s"},      {"_deg_s", "deg/s"},
+    {"_N_m", "N m"},      {"_kg_m3", "kg/m^3"},
+    {"_deg", "deg"},      {"_rpm", "rpm"},
+    {"_kg", "kg"},        {"_Pa", "Pa"},
+    {"_N", "N"},          {"_m", "m"},
+    {"_s", "s"},
 };
 
 bool ends_with(const std::string& s, const std::string& tail) {
@@ -372,7 +384,8 @@ bool ends_with(const std::string& s, const std::string& tail) {
 std::string human_label(const std::string& column) {
   // A design's own label: a factor named with its unit ("name": "Bank slope [deg]") is kept.
   const std::size_t open = column.find(" [");
-  if ((open != std::string::npos && column.back() == ']') || column.find("(category)") != std::string::npos) {
+  if ((open != std::string::npos && column.back() == ']') ||
+      column.find("(category)") != std::string::npos) {
     return column;
   }
   std::string key = column;
@@ -408,11 +421,20 @@ std::string escape(const std::string& s) {
   o.reserve(s.size());
   for (const char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -432,7 +454,8 @@ std::string figure_html(const FigureFiles& f, const std::string& id) {
     svg.replace(p, from.size(), to);
   }
   return "<figure id=\"" + escape(id) + "\">\n" + svg + "<figcaption>" + escape(f.title) +
-         " <span class=\"files\">(figures/" + escape(f.name) + ".svg, .png)</span></figcaption>\n</figure>\n";
+         " <span class=\"files\">(figures/" + escape(f.name) +
+         ".svg, .png)</span></figcaption>\n</figure>\n";
 }
 
 std::string table_number(const std::string& cell) {
@@ -448,11 +471,13 @@ std::string table_number(const std::string& cell) {
 
 std::string kv_table(const std::vector<std::pair<std::string, std::string>>& rows) {
   std::string o = "<table class=\"kv\">\n";
-  for (const auto& [k, v] : rows) o += "<tr><th>" + escape(k) + "</th><td>" + escape(table_number(v)) + "</td></tr>\n";
+  for (const auto& [k, v] : rows)
+    o += "<tr><th>" + escape(k) + "</th><td>" + escape(table_number(v)) + "</td></tr>\n";
   return o + "</table>\n";
 }
 
-std::string table_html(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+std::string table_html(const std::vector<std::string>& header,
+                       const std::vector<std::vector<std::string>>& rows) {
   std::string o = "<table>\n<thead><tr>";
   for (const std::string& h : header) o += "<th>" + escape(h) + "</th>";
   o += "</tr></thead>\n<tbody>\n";
@@ -464,26 +489,33 @@ std::string table_html(const std::vector<std::string>& header, const std::vector
   return o + "</tbody>\n</table>\n";
 }
 
-std::string page(const std::string& title, const std::string& subtitle, const std::vector<std::string>& notes,
-                 const std::string& body) {
+std::string page(const std::string& title, const std::string& subtitle,
+                 const std::vector<std::string>& notes, const std::string& body) {
   std::string o =
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + escape(title) +
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
+      escape(title) +
       "</title>\n<style>\n"
-      "body{font-family:'DejaVu Sans',Arial,Helvetica,sans-serif;font-size:11pt;color:#111;margin:0 auto;"
+      "body{font-family:'DejaVu "
+      "Sans',Arial,Helvetica,sans-serif;font-size:11pt;color:#111;margin:0 auto;"
       "max-width:1000px;padding:0 12px;background:#fff}\n"
       "header{height:96px;overflow:hidden;border-bottom:2px solid #0072B2;margin-bottom:12px}\n"
       "h1{font-size:18pt;margin:14px 0 4px}h2{font-size:14pt;margin:22px 0 6px;color:#0072B2}\n"
-      ".sub{color:#444;margin:0}figure{margin:8px 0 18px}figure svg{width:100%;height:auto;display:block}\n"
+      ".sub{color:#444;margin:0}figure{margin:8px 0 18px}figure "
+      "svg{width:100%;height:auto;display:block}\n"
       "figcaption{font-size:10pt;color:#333}.files{color:#777}\n"
-      "table{border-collapse:collapse;font-size:9.5pt;margin:6px 0 14px;max-width:100%}th,td{border:1px solid #bbb;"
-      "padding:2px 6px;text-align:left;vertical-align:top;overflow-wrap:anywhere;word-break:break-word}"
+      "table{border-collapse:collapse;font-size:9.5pt;margin:6px 0 "
+      "14px;max-width:100%}th,td{border:1px solid #bbb;"
+      "padding:2px "
+      "6px;text-align:left;vertical-align:top;overflow-wrap:anywhere;word-break:break-word}"
       "th{background:#eef3f8}\n"
       ".notes{background:#fff4e0;border:1px solid #E69F00;padding:6px 12px}\n"
-      "@media print{body{max-width:none}figure,table{page-break-inside:avoid}h2{page-break-after:avoid}}\n"
+      "@media "
+      "print{body{max-width:none}figure,table{page-break-inside:avoid}h2{page-break-after:avoid}}\n"
       "</style>\n</head>\n<body>\n<header><h1>" +
       escape(title) + "</h1><p class=\"sub\">" + escape(subtitle) + "</p></header>\n";
   if (!notes.empty()) {
-    o += "<div class=\"notes\"><p><b>Incomplete folder.</b> This report shows what is there:</p><ul>\n";
+    o += "<div class=\"notes\"><p><b>Incomplete folder.</b> This report shows what is "
+         "there:</p><ul>\n";
     for (const std::string& n : notes) o += "<li>" + escape(n) + "</li>\n";
     o += "</ul></div>\n";
   }

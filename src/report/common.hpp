@@ -39,9 +39,22 @@ nlohmann::ordered_json read_json(const std::filesystem::path& path);
 /// Colours of PLplot's cmap0 as set for every figure: Okabe-Ito (colour-blind safe) for
 /// lines and categories, plus fills.
 enum Colour : int {
-  kWhite = 0, kBlack = 1, kOrange = 2, kSky = 3, kGreen = 4, kYellow = 5, kBlue = 6,
-  kVermillion = 7, kPurple = 8, kGrey = 9, kWater = 10, kSoil1 = 11, kSoil2 = 12,
-  kLightGrey = 13, kDarkGrey = 14, kRut = 15
+  kWhite = 0,
+  kBlack = 1,
+  kOrange = 2,
+  kSky = 3,
+  kGreen = 4,
+  kYellow = 5,
+  kBlue = 6,
+  kVermillion = 7,
+  kPurple = 8,
+  kGrey = 9,
+  kWater = 10,
+  kSoil1 = 11,
+  kSoil2 = 12,
+  kLightGrey = 13,
+  kDarkGrey = 14,
+  kRut = 15
 };
 /// The line colours in order of use (series 0, 1, ...).
 int series_colour(std::size_t i);
@@ -50,7 +63,8 @@ void fraction_rgb(double f, int& r, int& g, int& b);
 
 /// A figure file that could not be written (egress-report exits 3 naming it).
 struct FigureWriteError : std::runtime_error {
-  FigureWriteError(std::string p, const std::string& why) : std::runtime_error(why), path(std::move(p)) {}
+  FigureWriteError(std::string p, const std::string& why)
+      : std::runtime_error(why), path(std::move(p)) {}
   std::string path;
 };
 
@@ -60,9 +74,9 @@ struct PlotError : std::runtime_error {
 };
 
 struct FigureFiles {
-  std::string name;     ///< file stem, e.g. "vehicle_on_bank"
-  std::string title;    ///< caption
-  std::string svg;      ///< the SVG text (to inline)
+  std::string name;   ///< file stem, e.g. "vehicle_on_bank"
+  std::string title;  ///< caption
+  std::string svg;    ///< the SVG text (to inline)
 };
 
 /// Draws a figure twice, DIR/figures/<name>.svg (PLplot svg driver) and .png (pngcairo), on a
@@ -74,11 +88,11 @@ FigureFiles render(const std::filesystem::path& figures_dir, const std::string& 
                    const std::string& title, double w, double h, const std::function<void()>& draw);
 
 /// A panel: viewport (page fractions) and world window, box with ticks and labels.
-void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1, double y0, double y1,
-           const std::string& xlabel, const std::string& ylabel, const std::string& title,
-           bool x_numbers = true);
-void line(const std::vector<double>& x, const std::vector<double>& y, int colour, double width = 1.5,
-          int style = 1);
+void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1, double y0,
+           double y1, const std::string& xlabel, const std::string& ylabel,
+           const std::string& title, bool x_numbers = true);
+void line(const std::vector<double>& x, const std::vector<double>& y, int colour,
+          double width = 1.5, int style = 1);
 void fill_area(const std::vector<double>& x, const std::vector<double>& y, int colour);
 void text(double x, double y, const std::string& s, double just = 0.5, int colour = kBlack,
           double scale = 0.8);
@@ -117,10 +131,11 @@ std::string table_number(const std::string& cell);
 /// A two-column table of key / value pairs.
 std::string kv_table(const std::vector<std::pair<std::string, std::string>>& rows);
 /// A table with a header row.
-std::string table_html(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
+std::string table_html(const std::vector<std::string>& header,
+                       const std::vector<std::vector<std::string>>& rows);
 /// The whole page: title, subtitle, a note list (problems found), sections.
-std::string page(const std::string& title, const std::string& subtitle, const std::vector<std::string>& notes,
-                 const std::string& body);
+std::string page(const std::string& title, const std::string& subtitle,
+                 const std::vector<std::string>& notes, const std::string& body);
 /// Text of a JSON value for a table: study::value_text (numbers shortest round-trip).
 using study::value_text;
 /// The folder's name, also for "DIR/" (whose filename() is empty).
@@ -136,9 +151,11 @@ std::string study_report(const std::filesystem::path& dir, const std::filesystem
                          std::vector<std::string>& notes);
 /// Sections of a limit search, an uncertain or a sensitivity design (analysis_report.cpp):
 /// limit curves, probability map with intervals, Sobol' index bars; "" if none applies.
-std::string analysis_sections(const std::filesystem::path& dir, const std::filesystem::path& figures,
+std::string analysis_sections(const std::filesystem::path& dir,
+                              const std::filesystem::path& figures,
                               std::vector<std::string>& notes);
-std::string optimisation_report(const std::filesystem::path& dir, const std::filesystem::path& figures,
+std::string optimisation_report(const std::filesystem::path& dir,
+                                const std::filesystem::path& figures,
                                 std::vector<std::string>& notes);
 
 }  // namespace egress::report

@@ -14,8 +14,10 @@ namespace fs = std::filesystem;
 
 FolderKind detect(const fs::path& dir) {
   const auto has = [&](const char* f) { return fs::exists(dir / f); };
-  if (has("best.json") || has("evaluations.csv") || has("comparison.csv")) return FolderKind::optimisation;
-  if (has("summary.csv") || has("summary.partial.csv") || has("journal.csv")) return FolderKind::study;
+  if (has("best.json") || has("evaluations.csv") || has("comparison.csv"))
+    return FolderKind::optimisation;
+  if (has("summary.csv") || has("summary.partial.csv") || has("journal.csv"))
+    return FolderKind::study;
   if (has("summary.json") || has("history.csv")) return FolderKind::run;
   return FolderKind::unknown;
 }
@@ -29,7 +31,8 @@ int make_report(const fs::path& dir, const fs::path& out_dir, std::ostream& log)
   const FolderKind kind = detect(dir);
   if (kind == FolderKind::unknown) {
     log << "egress-report: " << dir.generic_string()
-        << ": not an output folder of egress-sim (summary.json, history.csv), egress-study (summary.csv, "
+        << ": not an output folder of egress-sim (summary.json, history.csv), egress-study "
+           "(summary.csv, "
            "journal.csv) or egress-optimize (best.json, evaluations.csv)\n";
     return kExitInvalid;
   }
@@ -37,7 +40,9 @@ int make_report(const fs::path& dir, const fs::path& out_dir, std::ostream& log)
   const fs::path figs = out / "figures";
   std::vector<std::string> notes;
   std::string html;
-  const char* what = kind == FolderKind::run ? "run" : kind == FolderKind::study ? "study" : "optimisation";
+  const char* what = kind == FolderKind::run     ? "run"
+                     : kind == FolderKind::study ? "study"
+                                                 : "optimisation";
   const auto cannot_write = [&](const std::string& path, const std::string& reason) {
     log << "egress-report: cannot write " << path << ": " << reason
         << "\n  (choose a folder you can write with --out DIR; exit code 3)\n";
@@ -70,7 +75,8 @@ int make_report(const fs::path& dir, const fs::path& out_dir, std::ostream& log)
   for (const std::string& n : notes) log << "egress-report: note: " << n << "\n";
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   log << "egress-report: " << what << " report in " << fmt(s, 3) << " s\n";
-  log << "Report: " << (out / "report.html").generic_string() << " (figures in " << figs.generic_string() << "/)\n";
+  log << "Report: " << (out / "report.html").generic_string() << " (figures in "
+      << figs.generic_string() << "/)\n";
   return kExitOk;
 }
 

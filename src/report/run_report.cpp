@@ -3,13 +3,12 @@
 #include <plplot/plplot.h>
 
 #include <algorithm>
-#include <limits>
+#include <cctype>
 #include <cmath>
+#include <fstream>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
-
-#include <cctype>
-#include <fstream>
 
 #include "common.hpp"
 #include "egress/io/load.hpp"
@@ -62,13 +61,18 @@ constexpr int kSnapshotColours[] = {kBlue, kVermillion, kGreen, kPurple, kOrange
 /// Label size on the page: the font of text(..., 0.7) is 0.7 x PLplot's default 3.5 mm
 /// character height (~6.9 pt); widths are taken at 0.62 em per character, wider than the
 /// DejaVu Sans average (digits 0.64, lower case ~0.55, space 0.32), so the boxes over-cover.
-constexpr double kLabelEm = 0.7 * 3.5 / 25.4 * 72.0 * 1.45, kLabelHeight = 0.7 * 3.5 / 25.4 * 72.0 * 1.7;
+constexpr double kLabelEm = 0.7 * 3.5 / 25.4 * 72.0 * 1.45,
+                 kLabelHeight = 0.7 * 3.5 / 25.4 * 72.0 * 1.7;
 
 /// Places each snapshot's label above its vehicle, raising it until its box overlaps no label
 /// placed before it (page coordinates: the scene's mapping of world to page).
 void place_labels(Scene& s) {
-  const auto page_x = [&](double x) { return s.page_w * (s.vx0 + (x - s.x0) / (s.x1 - s.x0) * (s.vx1 - s.vx0)); };
-  const auto page_y = [&](double y) { return s.page_h * (s.vy0 + (y - s.y0) / (s.y1 - s.y0) * (s.vy1 - s.vy0)); };
+  const auto page_x = [&](double x) {
+    return s.page_w * (s.vx0 + (x - s.x0) / (s.x1 - s.x0) * (s.vx1 - s.vx0));
+  };
+  const auto page_y = [&](double y) {
+    return s.page_h * (s.vy0 + (y - s.y0) / (s.y1 - s.y0) * (s.vy1 - s.vy0));
+  };
   const double metres_per_point = (s.y1 - s.y0) / (s.page_h * (s.vy1 - s.vy0));
   for (std::size_t k = 0; k < s.snapshots.size(); ++k) {
     VehicleSnapshot& v = s.snapshots[k];
@@ -84,11 +88,13 @@ void place_labels(Scene& s) {
     const double w = 0.62 * kLabelEm * static_cast<double>(v.label.size());
     double y = top + 4.0 * metres_per_point;
     for (int tries = 0; tries < 200; ++tries) {
-      const double x0 = page_x(mid) - w / 2, x1 = page_x(mid) + w / 2, y0 = page_y(y) - 1.0, y1 = page_y(y) + kLabelHeight;
+      const double x0 = page_x(mid) - w / 2, x1 = page_x(mid) + w / 2, y0 = page_y(y) - 1.0,
+                   y1 = page_y(y) + kLabelHeight;
       bool clear = true;
       for (std::size_t j = 0; j < k; ++j) {
         const VehicleSnapshot& o = s.snapshots[j];
-        clear = clear && (x1 <= o.label_x0 || o.label_x1 <= x0 || y1 <= o.label_y0 || o.label_y1 <= y0);
+        clear =
+            clear && (x1 <= o.label_x0 || o.label_x1 <= x0 || y1 <= o.label_y0 || o.label_y1 <= y0);
       }
       if (clear) {
         v.label_at = {mid, y};
@@ -125,8 +131,8 @@ Scene build_scene(const Table& bank, const Table& hist, const json& inputs, doub
     radii.push_back(a.at("wheel").at("radius_m").get<double>());
     axle_x.push_back(a.at("x_m").get<double>());
   }
-  const std::vector<double> t = column(hist, "t_s"), x = column(hist, "x_m"), e = column(hist, "elevation_m"),
-                            p = column(hist, "pitch_deg");
+  const std::vector<double> t = column(hist, "t_s"), x = column(hist, "x_m"),
+                            e = column(hist, "elevation_m"), p = column(hist, "pitch_deg");
   const int na = axle_count(hist);
 
   // Snapshot times: 3 regular ones over the run, plus first contact, maximum pitch and the end
@@ -151,7 +157,8 @@ Scene build_scene(const Table& bank, const Table& hist, const json& inputs, doub
     }
     if (label.empty()) {
       bool near_event = false;
-      for (const auto& [t2, l2] : times) near_event = near_event || (!l2.empty() && std::abs(t2 - tt) < 0.4);
+      for (const auto& [t2, l2] : times)
+        near_event = near_event || (!l2.empty() && std::abs(t2 - tt) < 0.4);
       if (near_event) continue;
     }
     if (!picks.empty() && picks.back().first == best) {
@@ -169,12 +176,15 @@ Scene build_scene(const Table& bank, const Table& hist, const json& inputs, doub
       const std::string k = "axle" + std::to_string(a + 1);
       const Point c{hist.num(i, hist.col(k + "_x_m")), hist.num(i, hist.col(k + "_elevation_m"))};
       v.wheel_centres.push_back(c);
-      v.wheel_radii.push_back(a < static_cast<int>(radii.size()) ? radii[static_cast<std::size_t>(a)] : 0.3);
-      const double ax = a < static_cast<int>(axle_x.size()) ? axle_x[static_cast<std::size_t>(a)] : 0.0;
+      v.wheel_radii.push_back(
+          a < static_cast<int>(radii.size()) ? radii[static_cast<std::size_t>(a)] : 0.3);
+      const double ax =
+          a < static_cast<int>(axle_x.size()) ? axle_x[static_cast<std::size_t>(a)] : 0.0;
       v.struts.emplace_back(to_world(x[i], e[i], pitch, ax, 0.0), c);
     }
     for (const json& b : veh.at("body").at("boxes")) {
-      const double xf = b.at("x_front_m"), xr = b.at("x_rear_m"), zt = b.at("top_m"), zb = b.at("bottom_m");
+      const double xf = b.at("x_front_m"), xr = b.at("x_rear_m"), zt = b.at("top_m"),
+                   zb = b.at("bottom_m");
       v.boxes.push_back({to_world(x[i], e[i], pitch, xr, zb), to_world(x[i], e[i], pitch, xf, zb),
                          to_world(x[i], e[i], pitch, xf, zt), to_world(x[i], e[i], pitch, xr, zt)});
     }
@@ -250,17 +260,19 @@ double goal_of(const nlohmann::ordered_json& summary) {
 }
 
 Scene vehicle_scene(const fs::path& dir) {
-  const nlohmann::ordered_json summary =
-      fs::exists(dir / "summary.json") ? read_json(dir / "summary.json") : nlohmann::ordered_json::object();
-  return build_scene(read_table(dir / "bank.csv"), read_table(dir / "history.csv"), read_json(dir / "inputs.json"),
-                     first_contact(summary), summary.value("outcome", std::string("end")), goal_of(summary));
+  const nlohmann::ordered_json summary = fs::exists(dir / "summary.json")
+                                             ? read_json(dir / "summary.json")
+                                             : nlohmann::ordered_json::object();
+  return build_scene(read_table(dir / "bank.csv"), read_table(dir / "history.csv"),
+                     read_json(dir / "inputs.json"), first_contact(summary),
+                     summary.value("outcome", std::string("end")), goal_of(summary));
 }
 
 namespace {
 
 void draw_scene(const Scene& s) {
-  panel(s.vx0, s.vx1, s.vy0, s.vy1, s.x0, s.x1, s.y0, s.y1, "x [m] (bank coordinate)", "elevation [m]",
-        "");
+  panel(s.vx0, s.vx1, s.vy0, s.vy1, s.x0, s.x1, s.y0, s.y1, "x [m] (bank coordinate)",
+        "elevation [m]", "");
   // Water (under the surface), ground by soil zone, then the profiles.
   fill_area({s.x0, s.x1, s.x1, s.x0}, {s.y0, s.y0, s.water_level, s.water_level}, kWater);
   std::vector<double> cuts = {s.x0};
@@ -299,7 +311,8 @@ void draw_scene(const Scene& s) {
   }
   if (std::isfinite(s.goal_x) && s.goal_x > s.x0 && s.goal_x < s.x1) {
     line({s.goal_x, s.goal_x}, {s.y0, s.y1}, kBlack, 1.0, 2);
-    text(s.goal_x - 0.1, s.y1 - 0.25 * (s.y1 - s.y0) / 4, "goal x = " + fmt(s.goal_x, 3) + " m", 1.0, kBlack, 0.7);
+    text(s.goal_x - 0.1, s.y1 - 0.25 * (s.y1 - s.y0) / 4, "goal x = " + fmt(s.goal_x, 3) + " m",
+         1.0, kBlack, 0.7);
   }
   for (std::size_t k = 0; k < s.snapshots.size(); ++k) {
     const VehicleSnapshot& v = s.snapshots[k];
@@ -324,7 +337,8 @@ void draw_scene(const Scene& s) {
         wy.push_back(v.wheel_centres[a].y + v.wheel_radii[a] * std::sin(th));
       }
       line(wx, wy, c, 1.4);
-      line({v.struts[a].first.x, v.struts[a].second.x}, {v.struts[a].first.y, v.struts[a].second.y}, c, 0.8);
+      line({v.struts[a].first.x, v.struts[a].second.x}, {v.struts[a].first.y, v.struts[a].second.y},
+           c, 0.8);
       mid += v.wheel_centres[a].x / static_cast<double>(v.wheel_centres.size());
     }
     (void)top;
@@ -335,16 +349,18 @@ void draw_scene(const Scene& s) {
   // The key, above the panel (outside the data).
   plvpor(s.vx0, s.vx1, s.vy1 + 0.01, 1.0);
   plwind(0, 1, 0, 1);
-  const std::pair<const char*, std::pair<int, int>> keys[] = {{"original bank", {kDarkGrey, 2}},
-                                                                {"bank after the run (ruts)", {kRut, 1}},
-                                                                {"water surface", {kBlue, 1}},
-                                                                {"goal line", {kBlack, 2}}};
+  const std::pair<const char*, std::pair<int, int>> keys[] = {
+      {"original bank", {kDarkGrey, 2}},
+      {"bank after the run (ruts)", {kRut, 1}},
+      {"water surface", {kBlue, 1}},
+      {"goal line", {kBlack, 2}}};
   double x = 0.01;
   for (std::size_t k = 0; k < std::size(keys); ++k) {
     line({x, x + 0.04}, {0.5, 0.5}, keys[k].second.first, 1.6, keys[k].second.second);
     text(x + 0.05, 0.38, keys[k].first, 0.0, kBlack, 0.75);
     // Next entry after this one's text (0.62 em per character, as for the snapshot labels).
-    x += 0.09 + 0.62 * 0.75 * 3.5 / 25.4 * 72.0 * 1.45 * static_cast<double>(std::string(keys[k].first).size()) /
+    x += 0.09 + 0.62 * 0.75 * 3.5 / 25.4 * 72.0 * 1.45 *
+                    static_cast<double>(std::string(keys[k].first).size()) /
                     (s.page_w * (s.vx1 - s.vx0));
   }
 }
@@ -387,16 +403,19 @@ std::string side_view(const RunInputs& in, const VehicleSheet& sh, const fs::pat
   const double h = std::round(w * (vx1 - vx0) / (x1 - x0) * (y1 - y0) / (vy1 - vy0));
   const FigureFiles f = render(
       figs, "vehicle_side_view",
-      "Side view of the vehicle at rest on flat ground, to scale: body boxes, wheels at their static positions, "
+      "Side view of the vehicle at rest on flat ground, to scale: body boxes, wheels at their "
+      "static positions, "
       "axle positions (dashed) and the CG.",
       w, std::clamp(h, 200.0, 700.0), [&] {
-        panel(vx0, vx1, vy0, vy1, x0, x1, y0, y1, "x forward of the CG [m]", "height above ground [m]", "");
+        panel(vx0, vx1, vy0, vy1, x0, x1, y0, y1, "x forward of the CG [m]",
+              "height above ground [m]", "");
         fill_area({x0, x1, x1, x0}, {y0, y0, 0, 0}, kSoil1);
         line({x0, x1}, {0, 0}, kDarkGrey, 1.0);
         for (const BodyBox& b : v.boxes) {
           const double yb = sh.cg_height - b.z_bottom, yt = sh.cg_height - b.z_top;
           fill_area({b.x_rear, b.x_front, b.x_front, b.x_rear}, {yb, yb, yt, yt}, kLightGrey);
-          line({b.x_rear, b.x_front, b.x_front, b.x_rear, b.x_rear}, {yb, yb, yt, yt, yb}, kBlack, 1.2);
+          line({b.x_rear, b.x_front, b.x_front, b.x_rear, b.x_rear}, {yb, yb, yt, yt, yb}, kBlack,
+               1.2);
         }
         for (std::size_t i = 0; i < v.axles.size(); ++i) {
           const Axle& a = v.axles[i];
@@ -411,7 +430,8 @@ std::string side_view(const RunInputs& in, const VehicleSheet& sh, const fs::pat
           line(wx, wy, kBlue, 1.6);
           line(rx, ry, kBlue, 0.8);
           line({a.x, a.x}, {0, y1}, kGrey, 0.8, 2);
-          text(a.x, y1 - 0.12, "axle " + std::to_string(i + 1) + ": x = " + fmt(a.x, 4) + " m", 0.5, kBlack, 0.7);
+          text(a.x, y1 - 0.12, "axle " + std::to_string(i + 1) + ": x = " + fmt(a.x, 4) + " m", 0.5,
+               kBlack, 0.7);
         }
         // The CG: a marked circle and its height.
         std::vector<double> cx, cy;
@@ -423,7 +443,8 @@ std::string side_view(const RunInputs& in, const VehicleSheet& sh, const fs::pat
         line(cx, cy, kVermillion, 1.6);
         line({-0.06, 0.06}, {sh.cg_height, sh.cg_height}, kVermillion, 1.2);
         line({0, 0}, {sh.cg_height - 0.06, sh.cg_height + 0.06}, kVermillion, 1.2);
-        text(0.1, sh.cg_height + 0.08, "CG, " + fmt(sh.cg_height, 3) + " m up", 0.0, kVermillion, 0.7);
+        text(0.1, sh.cg_height + 0.08, "CG, " + fmt(sh.cg_height, 3) + " m up", 0.0, kVermillion,
+             0.7);
       });
   return figure_html(f, "fig-vehicle-side-view");
 }
@@ -435,8 +456,8 @@ std::string vehicle_and_soil_tables(const json& inputs, const fs::path& dir, con
     resolved = io::resolve_run_document(inputs, dir / "inputs.json");
     in = io::parse_run(resolved);
   } catch (const io::InputError& e) {
-    return "<p>No vehicle and soil tables: inputs.json does not validate with this version (" + escape(e.what()) +
-           ").</p>\n";
+    return "<p>No vehicle and soil tables: inputs.json does not validate with this version (" +
+           escape(e.what()) + ").</p>\n";
   }
   const VehicleSheet sh = vehicle_sheet(in);
   const double deg = 180.0 / 3.141592653589793;
@@ -449,14 +470,16 @@ std::string vehicle_and_soil_tables(const json& inputs, const fs::path& dir, con
       {"wheelbase [m]", g4(sh.wheelbase)},
       {"CG height above flat ground, static [m]", g4(sh.cg_height)},
       {"approach / departure / break-over angle [deg]",
-       g4(sh.approach_angle * deg) + " / " + g4(sh.departure_angle * deg) + " / " + g4(sh.breakover_angle * deg) +
-           " (bank slope " + g4(sh.bank_slope * deg) + ")"},
-      {"displaced volume [m^3], buoyancy / weight [-]", g4(sh.displaced_volume) + ", " + g4(sh.float_ratio)},
+       g4(sh.approach_angle * deg) + " / " + g4(sh.departure_angle * deg) + " / " +
+           g4(sh.breakover_angle * deg) + " (bank slope " + g4(sh.bank_slope * deg) + ")"},
+      {"displaced volume [m^3], buoyancy / weight [-]",
+       g4(sh.displaced_volume) + ", " + g4(sh.float_ratio)},
   };
   double t_max = 0, w_max = 0;
   for (double t : in.vehicle.drivetrain.map_torque) t_max = std::max(t_max, t);
   for (double w : in.vehicle.drivetrain.map_speed) w_max = std::max(w_max, w);
-  kv.emplace_back("max engine torque [N m], at most [rpm]", g4(t_max) + ", " + g4(w_max * 60 / (2 * 3.141592653589793)));
+  kv.emplace_back("max engine torque [N m], at most [rpm]",
+                  g4(t_max) + ", " + g4(w_max * 60 / (2 * 3.141592653589793)));
   std::string ratios;
   for (double g : in.vehicle.drivetrain.gear_ratios) ratios += (ratios.empty() ? "" : ", ") + g4(g);
   kv.emplace_back("gear ratios [-]", ratios);
@@ -466,31 +489,38 @@ std::string vehicle_and_soil_tables(const json& inputs, const fs::path& dir, con
   for (std::size_t i = 0; i < in.vehicle.axles.size(); ++i) {
     const Axle& a = in.vehicle.axles[i];
     const AxleSheet& as = sh.axles[i];
-    axles.push_back({std::to_string(i + 1), g4(a.x), g4(a.unsprung_mass), std::to_string(a.wheel.count), g4(a.wheel.radius),
-                     g4(a.wheel.width), g4(a.suspension.spring_rate), g4(as.ground_load), g4(as.static_deflection),
+    axles.push_back({std::to_string(i + 1), g4(a.x), g4(a.unsprung_mass),
+                     std::to_string(a.wheel.count), g4(a.wheel.radius), g4(a.wheel.width),
+                     g4(a.suspension.spring_rate), g4(as.ground_load), g4(as.static_deflection),
                      g4(as.travel_to_bump_stop) + (as.on_bump_stop ? " (on the stop)" : "")});
   }
-  o += table_html({"axle", "x [m]", "unsprung mass [kg]", "wheels", "tyre radius [m]", "tyre width [m]", "spring rate [N/m]",
-                   "static load [N]", "static deflection [m]", "travel to bump stop [m]"},
-                  axles);
+  o += table_html(
+      {"axle", "x [m]", "unsprung mass [kg]", "wheels", "tyre radius [m]", "tyre width [m]",
+       "spring rate [N/m]", "static load [N]", "static deflection [m]", "travel to bump stop [m]"},
+      axles);
   std::vector<std::vector<std::string>> gears;
   for (const GearSheet& g : sh.gears) {
-    gears.push_back({std::to_string(g.gear), g4(g.overall_ratio), g4(g.tractive_effort), g4(g.effort_to_grade), g4(g.top_speed)});
+    gears.push_back({std::to_string(g.gear), g4(g.overall_ratio), g4(g.tractive_effort),
+                     g4(g.effort_to_grade), g4(g.top_speed)});
   }
-  o += table_html({"gear", "overall ratio [-]", "tractive effort [N]", "effort / (weight sin slope) [-]",
-                   "speed at max rpm [m/s]"},
+  o += table_html({"gear", "overall ratio [-]", "tractive effort [N]",
+                   "effort / (weight sin slope) [-]", "speed at max rpm [m/s]"},
                   gears);
   o += "<h2 id=\"soil\">Soil data</h2>\n";
   std::vector<std::vector<std::string>> soils;
   for (std::size_t z = 0; z < in.bank.zones.size(); ++z) {
     const SoilZone& zone = in.bank.zones[z];
     const Soil& soil = zone.soil;
-    soils.push_back({std::to_string(z + 1), soil.name, z + 1 < in.bank.zones.size() ? g4(zone.end_x) : "end", g4(soil.n),
-                     g4(soil.kc), g4(soil.kphi), g4(soil.cohesion), g4(soil.friction_angle * deg), g4(soil.shear_modulus_k)});
+    soils.push_back({std::to_string(z + 1), soil.name,
+                     z + 1 < in.bank.zones.size() ? g4(zone.end_x) : "end", g4(soil.n), g4(soil.kc),
+                     g4(soil.kphi), g4(soil.cohesion), g4(soil.friction_angle * deg),
+                     g4(soil.shear_modulus_k)});
   }
-  o += table_html({"zone", "soil", "to x [m]", "n [-]", "kc [N/m^(n+1)]", "kphi [N/m^(n+2)]", "c [Pa]", "phi [deg]", "K [m]"},
+  o += table_html({"zone", "soil", "to x [m]", "n [-]", "kc [N/m^(n+1)]", "kphi [N/m^(n+2)]",
+                   "c [Pa]", "phi [deg]", "K [m]"},
                   soils);
-  // The bank's name describes its soil when written; a --set or a design factor may have changed it.
+  // The bank's name describes its soil when written; a --set or a design factor may have changed
+  // it.
   const auto lower = [](std::string t) {
     for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return t;
@@ -507,7 +537,8 @@ std::string vehicle_and_soil_tables(const json& inputs, const fs::path& dir, con
   }
   if (names_a_soil && !named) {
     o += "<p class=\"notes\"><b>Note:</b> the bank's name \"" + escape(in.bank.name) +
-         "\" names a soil that is not among its soil zones (changed by --set or a design factor?).</p>\n";
+         "\" names a soil that is not among its soil zones (changed by --set or a design "
+         "factor?).</p>\n";
   }
   return o;
 }
@@ -521,9 +552,12 @@ std::string validation_section() {
   while (std::getline(in, line)) {
     if (line.find("cases pass.") != std::string::npos) verdict = line;
   }
-  if (verdict.empty()) return o + "<p>docs/validation.md was not found with the sources of this build.</p>\n";
-  return o + "<p>" + escape(verdict) + " Each physics case of the test suite (closed form, expected, computed, tolerance) "
-             "is listed in docs/validation.md, regenerated by <code>bash scripts/validation-page.sh</code>.</p>\n";
+  if (verdict.empty())
+    return o + "<p>docs/validation.md was not found with the sources of this build.</p>\n";
+  return o + "<p>" + escape(verdict) +
+         " Each physics case of the test suite (closed form, expected, computed, tolerance) "
+         "is listed in docs/validation.md, regenerated by <code>bash "
+         "scripts/validation-page.sh</code>.</p>\n";
 }
 
 }  // namespace
@@ -554,19 +588,25 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
   }
 
   const bool have_hist = fs::exists(dir / "history.csv");
-  if (!have_hist) notes.push_back("history.csv is missing: no time histories and no vehicle drawing");
+  if (!have_hist)
+    notes.push_back("history.csv is missing: no time histories and no vehicle drawing");
   const Table h = have_hist ? read_table(dir / "history.csv") : Table{};
   const bool hist_rows = !h.rows.empty();
-  if (have_hist && !hist_rows) notes.push_back("history.csv has no rows (the run ended before its first output)");
+  if (have_hist && !hist_rows)
+    notes.push_back("history.csv has no rows (the run ended before its first output)");
   if (hist_rows && fs::exists(dir / "bank.csv") && inputs.is_object()) {
     const Table bank = read_table(dir / "bank.csv");
-    const Scene s = build_scene(bank, h, inputs, first_contact(summary),
-                                summary.is_object() ? summary.value("outcome", std::string("end")) : "end", goal_of(summary));
-    const FigureFiles f = render(figs, "vehicle_on_bank",
-                                 "The vehicle on the bank, to scale: original (dashed) and rutted profile, water "
-                                 "surface, soil zones shaded, the vehicle at regular times and at the events.",
-                                 s.page_w, s.page_h, [&] { draw_scene(s); });
-    body += "<h2 id=\"vehicle-on-bank\">Vehicle on the bank</h2>\n" + figure_html(f, "fig-vehicle-on-bank");
+    const Scene s =
+        build_scene(bank, h, inputs, first_contact(summary),
+                    summary.is_object() ? summary.value("outcome", std::string("end")) : "end",
+                    goal_of(summary));
+    const FigureFiles f =
+        render(figs, "vehicle_on_bank",
+               "The vehicle on the bank, to scale: original (dashed) and rutted profile, water "
+               "surface, soil zones shaded, the vehicle at regular times and at the events.",
+               s.page_w, s.page_h, [&] { draw_scene(s); });
+    body += "<h2 id=\"vehicle-on-bank\">Vehicle on the bank</h2>\n" +
+            figure_html(f, "fig-vehicle-on-bank");
 
     // Rut depth along the bank.
     std::vector<double> bx, depth;
@@ -580,12 +620,12 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
     auto dr = range_of(depth);
     dr.first = 0.0;
     dr = padded(dr, 0.1);
-    const FigureFiles rut = render(figs, "rut_depth", "Rut depth: original minus rutted bank elevation.", 1000, 260,
-                                   [&] {
-                                     panel(0.1, 0.98, 0.22, 0.88, s.x0, s.x1, dr.first, dr.second,
-                                           "x [m] (bank coordinate)", "rut depth [mm]", "");
-                                     line(bx, depth, kRut, 1.6);
-                                   });
+    const FigureFiles rut = render(
+        figs, "rut_depth", "Rut depth: original minus rutted bank elevation.", 1000, 260, [&] {
+          panel(0.1, 0.98, 0.22, 0.88, s.x0, s.x1, dr.first, dr.second, "x [m] (bank coordinate)",
+                "rut depth [mm]", "");
+          line(bx, depth, kRut, 1.6);
+        });
     body += figure_html(rut, "fig-rut-depth");
   }
 
@@ -606,8 +646,9 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
       std::vector<Series> series;
     };
     std::vector<Panel> panels;
-    panels.push_back({"speed [m/s]", {{"surge speed", column(h, "surge_speed_m_s")},
-                                       {"wheel rim speed", column(h, "wheel_rim_speed_m_s")}}});
+    panels.push_back({"speed [m/s]",
+                      {{"surge speed", column(h, "surge_speed_m_s")},
+                       {"wheel rim speed", column(h, "wheel_rim_speed_m_s")}}});
     Panel slip{"slip [-]", {}}, sink{"sinkage [mm]", {}}, force{"force [kN]", {}};
     for (int a = 1; a <= na; ++a) {
       const std::string k = "axle" + std::to_string(a);
@@ -636,22 +677,25 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
     const std::vector<double> gear = column(h, "gear");
     const FigureFiles f = render(
         figs, "time_histories",
-        "Time histories on aligned axes (dashed grey: first bank contact); gear on the right axis of the engine panel.",
+        "Time histories on aligned axes (dashed grey: first bank contact); gear on the right axis "
+        "of the engine panel.",
         1000, 1240, [&] {
           const double top = 0.97, bottom = 0.065, gap = 0.018;
-          const double hgt = (top - bottom - gap * (panels.size() - 1)) / static_cast<double>(panels.size());
+          const double hgt =
+              (top - bottom - gap * (panels.size() - 1)) / static_cast<double>(panels.size());
           for (std::size_t k = 0; k < panels.size(); ++k) {
             const double y1 = top - k * (hgt + gap), y0 = y1 - hgt;
             std::vector<double> all;
             for (const Series& s : panels[k].series) all.insert(all.end(), s.v.begin(), s.v.end());
             const auto yr = padded(range_of(all), 0.08);
             const bool last = k + 1 == panels.size();
-            panel(0.12, 0.68, y0, y1, tr.first, tr.second, yr.first, yr.second, last ? "time t [s]" : "",
-                  panels[k].ylabel, "", last);
+            panel(0.12, 0.68, y0, y1, tr.first, tr.second, yr.first, yr.second,
+                  last ? "time t [s]" : "", panels[k].ylabel, "", last);
             events(yr.first, yr.second);
             for (std::size_t j = 0; j < panels[k].series.size(); ++j) {
               line(t, panels[k].series[j].v, series_colour(j), 1.5, 1 + static_cast<int>(j % 4));
-              legend(static_cast<int>(j), panels[k].series[j].label, series_colour(j), 1 + static_cast<int>(j % 4));
+              legend(static_cast<int>(j), panels[k].series[j].label, series_colour(j),
+                     1 + static_cast<int>(j % 4));
             }
             if (panels[k].ylabel == "engine [rpm]") {
               const auto gr = range_of(gear);
@@ -677,14 +721,16 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
             }
           }
         });
-    body += "<h2 id=\"time-histories\">Time histories</h2>\n" + figure_html(f, "fig-time-histories");
+    body +=
+        "<h2 id=\"time-histories\">Time histories</h2>\n" + figure_html(f, "fig-time-histories");
   }
 
   if (inputs.is_object()) {
     std::vector<std::pair<std::string, std::string>> rows;
     const auto name_of = [&](const char* key) {
-      return inputs.contains(key) && inputs[key].is_object() ? inputs[key].value("name", std::string("-"))
-                                                              : std::string("-");
+      return inputs.contains(key) && inputs[key].is_object()
+                 ? inputs[key].value("name", std::string("-"))
+                 : std::string("-");
     };
     rows.emplace_back("run", inputs.value("name", std::string("-")));
     rows.emplace_back("vehicle", name_of("vehicle"));
@@ -692,30 +738,41 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
     rows.emplace_back("driver", name_of("driver"));
     if (inputs.contains("bank") && inputs["bank"].contains("soil_zones")) {
       for (const json& z : inputs["bank"]["soil_zones"]) {
-        std::string soil = z.contains("soil") && z["soil"].is_object() ? z["soil"].value("name", std::string("-")) : "-";
-        rows.emplace_back("soil zone" + (z.contains("end_x_m") ? " to x = " + value_text(z["end_x_m"]) + " m" : std::string(" (last)")), soil);
+        std::string soil = z.contains("soil") && z["soil"].is_object()
+                               ? z["soil"].value("name", std::string("-"))
+                               : "-";
+        rows.emplace_back(
+            "soil zone" + (z.contains("end_x_m") ? " to x = " + value_text(z["end_x_m"]) + " m"
+                                                 : std::string(" (last)")),
+            soil);
       }
     }
     if (inputs.contains("bank") && inputs["bank"].contains("parametric")) {
-      for (const auto& [k, v] : inputs["bank"]["parametric"].items()) rows.emplace_back("bank " + k, value_text(v));
+      for (const auto& [k, v] : inputs["bank"]["parametric"].items())
+        rows.emplace_back("bank " + k, value_text(v));
     }
-    rows.emplace_back("water level [m]", value_text(inputs["bank"].value("water_level_m", json(0))));
+    rows.emplace_back("water level [m]",
+                      value_text(inputs["bank"].value("water_level_m", json(0))));
     if (inputs.contains("driver")) {
       for (const auto& [k, v] : inputs["driver"].items()) {
         if (k != "description" && k != "name") rows.emplace_back("driver " + k, value_text(v));
       }
     }
     if (inputs.contains("initial")) {
-      for (const auto& [k, v] : inputs["initial"].items()) rows.emplace_back("initial " + k, value_text(v));
+      for (const auto& [k, v] : inputs["initial"].items())
+        rows.emplace_back("initial " + k, value_text(v));
     }
     body += "<h2 id=\"inputs\">Inputs</h2>\n" + kv_table(rows) +
             "<p>The complete resolved inputs are in inputs.json.</p>\n";
     body += vehicle_and_soil_tables(inputs, dir, figs);
   }
   body += validation_section();
-  if (body.empty()) throw std::runtime_error("no run outputs (summary.json, history.csv, bank.csv, inputs.json)");
-  return page("Run report: " + (summary.is_object() ? summary.value("name", std::string("run")) : std::string("run")),
-              summary.is_object() ? summary.value("outcome", std::string("")) + ": " + summary.value("reason", std::string(""))
+  if (body.empty())
+    throw std::runtime_error("no run outputs (summary.json, history.csv, bank.csv, inputs.json)");
+  return page("Run report: " + (summary.is_object() ? summary.value("name", std::string("run"))
+                                                    : std::string("run")),
+              summary.is_object() ? summary.value("outcome", std::string("")) + ": " +
+                                        summary.value("reason", std::string(""))
                                   : dir.generic_string(),
               notes, body);
 }

@@ -20,8 +20,8 @@ using json = nlohmann::ordered_json;  // keys in the files' order
 
 namespace {
 
-const std::vector<std::string> kOutcomes = {"egressed", "stuck", "slid_back", "capsized",
-                                            "high_centred", "timeout", "numerical_failure"};
+const std::vector<std::string> kOutcomes = {
+    "egressed", "stuck", "slid_back", "capsized", "high_centred", "timeout", "numerical_failure"};
 const int kOutcomeColour[] = {kBlue, kOrange, kPurple, kVermillion, kGreen, kSky, kDarkGrey};
 
 /// Levels of a column in order of first appearance.
@@ -48,7 +48,9 @@ std::pair<std::string, std::string> wrap_label(const std::string& s) {
   std::size_t best = std::string::npos;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (s[i] != ' ') continue;
-    const auto d = [&](std::size_t k) { return k > s.size() / 2 ? k - s.size() / 2 : s.size() / 2 - k; };
+    const auto d = [&](std::size_t k) {
+      return k > s.size() / 2 ? k - s.size() / 2 : s.size() / 2 - k;
+    };
     if (best == std::string::npos || d(i) < d(best)) best = i;
   }
   if (best == std::string::npos) return {s, ""};
@@ -61,7 +63,8 @@ std::string short_label(const std::string& s, std::size_t n = 26) {
 
 }  // namespace
 
-std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<std::string>& notes) {
+std::string study_report(const fs::path& dir, const fs::path& figs,
+                         std::vector<std::string>& notes) {
   json manifest;
   if (fs::exists(dir / "manifest.json")) {
     manifest = read_json(dir / "manifest.json");
@@ -73,18 +76,21 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
     t = read_table(dir / "summary.csv");
   } else if (fs::exists(dir / "summary.partial.csv")) {
     t = read_table(dir / "summary.partial.csv");
-    notes.push_back("the study was interrupted: summary.partial.csv holds the " + std::to_string(t.rows.size()) +
+    notes.push_back("the study was interrupted: summary.partial.csv holds the " +
+                    std::to_string(t.rows.size()) +
                     " finished runs (continue with egress-study DESIGN --resume)");
   } else if (fs::exists(dir / "journal.csv")) {
     t = read_table(dir / "journal.csv", 1);
-    notes.push_back("the study is still running or was killed: journal.csv holds " + std::to_string(t.rows.size()) +
-                    " finished runs, in completion order");
+    notes.push_back("the study is still running or was killed: journal.csv holds " +
+                    std::to_string(t.rows.size()) + " finished runs, in completion order");
     // Journal rows are in completion order: sort by run id for the level order.
     const int id = t.col("run_id");
     if (id < 0) throw std::runtime_error("journal.csv has no run_id column");
     std::stable_sort(t.rows.begin(), t.rows.end(), [&](const auto& a, const auto& b) {
       const auto key = [&](const std::vector<std::string>& r) {
-        return static_cast<std::size_t>(id) < r.size() ? std::atol(r[static_cast<std::size_t>(id)].c_str()) : -1L;
+        return static_cast<std::size_t>(id) < r.size()
+                   ? std::atol(r[static_cast<std::size_t>(id)].c_str())
+                   : -1L;
       };
       return key(a) < key(b);
     });
@@ -96,8 +102,10 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
   if (c_out < 0 || c_id < 0) throw std::runtime_error("summary has no run_id or outcome column");
   std::vector<std::string> factors;
   for (int c = c_id + 1; c < c_out; ++c) factors.push_back(t.header[static_cast<std::size_t>(c)]);
-  if (manifest.contains("runs_total") && manifest.value("runs_total", 0L) != static_cast<long>(t.rows.size())) {
-    notes.push_back(std::to_string(t.rows.size()) + " of " + value_text(manifest["runs_total"]) + " runs are in the summary");
+  if (manifest.contains("runs_total") &&
+      manifest.value("runs_total", 0L) != static_cast<long>(t.rows.size())) {
+    notes.push_back(std::to_string(t.rows.size()) + " of " + value_text(manifest["runs_total"]) +
+                    " runs are in the summary");
   }
 
   std::string body;
@@ -131,8 +139,10 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
       continue;
     }
     const std::size_t na = la.size(), nb = lb.size();
-    std::vector<std::vector<double>> frac(na, std::vector<double>(nb, std::numeric_limits<double>::quiet_NaN()));
-    std::vector<std::vector<double>> med(na, std::vector<double>(nb, std::numeric_limits<double>::quiet_NaN()));
+    std::vector<std::vector<double>> frac(
+        na, std::vector<double>(nb, std::numeric_limits<double>::quiet_NaN()));
+    std::vector<std::vector<double>> med(
+        na, std::vector<double>(nb, std::numeric_limits<double>::quiet_NaN()));
     {
       std::map<std::pair<std::string, std::string>, std::pair<long, long>> cnt;
       std::map<std::pair<std::string, std::string>, std::vector<double>> times;
@@ -148,7 +158,8 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
         for (std::size_t j = 0; j < nb; ++j) {
           const auto it = cnt.find({la[i], lb[j]});
           if (it == cnt.end()) continue;
-          frac[i][j] = static_cast<double>(it->second.first) / static_cast<double>(it->second.second);
+          frac[i][j] =
+              static_cast<double>(it->second.first) / static_cast<double>(it->second.second);
           med[i][j] = median(times[{la[i], lb[j]}]);
         }
       }
@@ -156,9 +167,12 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
     // Rows: levels of a (bottom to top); columns: levels of b.
     const double w = 1000, h = std::max(320.0, 90.0 + 46.0 * static_cast<double>(na));
     const FigureFiles f = render(
-        figs, "map_" + std::to_string(++map_no), "Go/no-go map " + human_label(a) + " x " + human_label(b) +
-            ": egress fraction per cell (colour, upper number) and median egress time [s] of the runs "
-            "that egressed (lower number); black line: the 50 % edge, on cell boundaries along numeric axes.",
+        figs, "map_" + std::to_string(++map_no),
+        "Go/no-go map " + human_label(a) + " x " + human_label(b) +
+            ": egress fraction per cell (colour, upper number) and median egress time [s] of the "
+            "runs "
+            "that egressed (lower number); black line: the 50 % edge, on cell boundaries along "
+            "numeric axes.",
         w, h, [&] {
           const double vx0 = 0.14, vx1 = 0.86, vy0 = 0.2, vy1 = 0.93;
           plvpor(vx0, vx1, vy0, vy1);
@@ -169,11 +183,14 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
               int r = 221, g = 221, bl = 221;
               if (std::isfinite(frac[i][j])) fraction_rgb(frac[i][j], r, g, bl);
               plscol0(kYellow, r, g, bl);  // a scratch entry for the cell colour
-              fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5}, kYellow);
+              fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5},
+                        kYellow);
               const bool dark = std::isfinite(frac[i][j]) && frac[i][j] < 0.55;
               const int tc = dark ? kWhite : kBlack;
-              text(x, y + 0.08, std::isfinite(frac[i][j]) ? fmt(frac[i][j], 2) : "no runs", 0.5, tc, 0.8);
-              if (std::isfinite(med[i][j])) text(x, y - 0.25, fmt(med[i][j], 3) + " s", 0.5, tc, 0.65);
+              text(x, y + 0.08, std::isfinite(frac[i][j]) ? fmt(frac[i][j], 2) : "no runs", 0.5, tc,
+                   0.8);
+              if (std::isfinite(med[i][j]))
+                text(x, y - 0.25, fmt(med[i][j], 3) + " s", 0.5, tc, 0.65);
             }
           }
           plscol0(kYellow, 240, 228, 66);
@@ -183,14 +200,18 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
           const bool a_numeric = all_numeric(la), b_numeric = all_numeric(lb);
           plcol0(kBlack);
           plwidth(2.5);
-          const auto side = [&](std::size_t i, std::size_t j) { return std::isfinite(frac[i][j]) ? (frac[i][j] >= 0.5 ? 1 : 0) : -1; };
+          const auto side = [&](std::size_t i, std::size_t j) {
+            return std::isfinite(frac[i][j]) ? (frac[i][j] >= 0.5 ? 1 : 0) : -1;
+          };
           for (std::size_t i = 0; i < na; ++i) {
             for (std::size_t j = 0; j < nb; ++j) {
               const double x = static_cast<double>(j), y = static_cast<double>(i);
-              if (a_numeric && i + 1 < na && side(i, j) >= 0 && side(i + 1, j) >= 0 && side(i, j) != side(i + 1, j)) {
+              if (a_numeric && i + 1 < na && side(i, j) >= 0 && side(i + 1, j) >= 0 &&
+                  side(i, j) != side(i + 1, j)) {
                 line({x - 0.5, x + 0.5}, {y + 0.5, y + 0.5}, kBlack, 2.5);
               }
-              if (b_numeric && j + 1 < nb && side(i, j) >= 0 && side(i, j + 1) >= 0 && side(i, j) != side(i, j + 1)) {
+              if (b_numeric && j + 1 < nb && side(i, j) >= 0 && side(i, j + 1) >= 0 &&
+                  side(i, j) != side(i, j + 1)) {
                 line({x + 0.5, x + 0.5}, {y - 0.5, y + 0.5}, kBlack, 2.5);
               }
             }
@@ -199,8 +220,8 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
           plcol0(kBlack);
           plbox("bc", 0, 0, "bc", 0, 0);
           plschr(0, 0.75);
-          // Column labels: whole, wrapped onto two lines at a space when long (soil names), staggered
-          // only when short labels would still crowd.
+          // Column labels: whole, wrapped onto two lines at a space when long (soil names),
+          // staggered only when short labels would still crowd.
           bool wrap = false;
           for (const std::string& l : lb) wrap |= l.size() > 22;
           for (std::size_t j = 0; j < nb; ++j) {
@@ -249,8 +270,8 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
     const std::size_t nf = std::min<std::size_t>(factors.size(), 6);
     const FigureFiles f = render(
         figs, "outcomes_by_level",
-        "Outcome counts by factor level (stacked); factors with more than 12 levels are binned.", 1000,
-        200.0 * static_cast<double>(nf) + 60, [&] {
+        "Outcome counts by factor level (stacked); factors with more than 12 levels are binned.",
+        1000, 200.0 * static_cast<double>(nf) + 60, [&] {
           for (std::size_t k = 0; k < nf; ++k) {
             const int c = t.col(factors[k]);
             std::vector<std::string> lv = levels(t, c);
@@ -258,15 +279,19 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
             std::vector<std::size_t> bin(t.rows.size(), 0);
             std::vector<std::string> names;
             bool numeric = true;
-            for (std::size_t r = 0; r < t.rows.size(); ++r) numeric = numeric && std::isfinite(t.num(r, c));
+            for (std::size_t r = 0; r < t.rows.size(); ++r)
+              numeric = numeric && std::isfinite(t.num(r, c));
             if (lv.size() > 12 && numeric) {
               std::vector<double> v;
               for (std::size_t r = 0; r < t.rows.size(); ++r) v.push_back(t.num(r, c));
               const auto rg = range_of(v);
               const double width = (rg.second - rg.first) / 10.0;
-              for (int bIdx = 0; bIdx < 10; ++bIdx) names.push_back(fmt(rg.first + width * (bIdx + 0.5), 3));
+              for (int bIdx = 0; bIdx < 10; ++bIdx)
+                names.push_back(fmt(rg.first + width * (bIdx + 0.5), 3));
               for (std::size_t r = 0; r < t.rows.size(); ++r) {
-                bin[r] = width > 0 ? std::min<std::size_t>(9, static_cast<std::size_t>((v[r] - rg.first) / width)) : 0;
+                bin[r] = width > 0 ? std::min<std::size_t>(
+                                         9, static_cast<std::size_t>((v[r] - rg.first) / width))
+                                   : 0;
               }
             } else {
               if (lv.size() > 12) lv.resize(12);
@@ -281,28 +306,34 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
             for (std::size_t r = 0; r < t.rows.size(); ++r) {
               if (bin[r] >= names.size()) continue;
               const auto it = std::find(kOutcomes.begin(), kOutcomes.end(), t.cell(r, c_out));
-              if (it != kOutcomes.end()) ++n[bin[r]][static_cast<std::size_t>(it - kOutcomes.begin())];
+              if (it != kOutcomes.end())
+                ++n[bin[r]][static_cast<std::size_t>(it - kOutcomes.begin())];
             }
             for (const auto& row : n) {
               long s = 0;
               for (long x : row) s += x;
               maxn = std::max(maxn, s);
             }
-            const double top = 1.0 - 30.0 / (200.0 * nf + 60) - static_cast<double>(k) / static_cast<double>(nf) * (1.0 - 60.0 / (200.0 * nf + 60));
+            const double top =
+                1.0 - 30.0 / (200.0 * nf + 60) -
+                static_cast<double>(k) / static_cast<double>(nf) * (1.0 - 60.0 / (200.0 * nf + 60));
             const double hgt = (1.0 - 60.0 / (200.0 * nf + 60)) / static_cast<double>(nf);
-            panel(0.1, 0.80, top - hgt + 0.35 * hgt, top - 0.08 * hgt, -0.5, static_cast<double>(names.size()) - 0.5,
-                  0, static_cast<double>(maxn) * 1.1, "", "runs [-]", human_label(factors[k]), false);
+            panel(0.1, 0.80, top - hgt + 0.35 * hgt, top - 0.08 * hgt, -0.5,
+                  static_cast<double>(names.size()) - 0.5, 0, static_cast<double>(maxn) * 1.1, "",
+                  "runs [-]", human_label(factors[k]), false);
             for (std::size_t i = 0; i < names.size(); ++i) {
               double y = 0;
               const double x = static_cast<double>(i);
               for (std::size_t o = 0; o < kOutcomes.size(); ++o) {
                 if (n[i][o] == 0) continue;
                 const double y2 = y + static_cast<double>(n[i][o]);
-                fill_area({x - 0.35, x + 0.35, x + 0.35, x - 0.35}, {y, y, y2, y2}, kOutcomeColour[o]);
+                fill_area({x - 0.35, x + 0.35, x + 0.35, x - 0.35}, {y, y, y2, y2},
+                          kOutcomeColour[o]);
                 y = y2;
               }
               plschr(0, 0.7);
-              plmtex("b", 1.0 + 1.0 * static_cast<double>(i % 2), (x + 0.5) / static_cast<double>(names.size()), 0.5,
+              plmtex("b", 1.0 + 1.0 * static_cast<double>(i % 2),
+                     (x + 0.5) / static_cast<double>(names.size()), 0.5,
                      short_label(names[i], 22).c_str());
               plschr(0, 0.9);
             }
@@ -313,7 +344,8 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
               for (std::size_t o = 0; o < kOutcomes.size(); ++o) {
                 if (counts[o] == 0) continue;
                 const double yy = 0.92 - 0.14 * row++;
-                fill_area({0.02, 0.12, 0.12, 0.02}, {yy - 0.05, yy - 0.05, yy + 0.05, yy + 0.05}, kOutcomeColour[o]);
+                fill_area({0.02, 0.12, 0.12, 0.02}, {yy - 0.05, yy - 0.05, yy + 0.05, yy + 0.05},
+                          kOutcomeColour[o]);
                 text(0.16, yy - 0.03, kOutcomes[o], 0.0, kBlack, 0.7);
               }
             }
@@ -325,29 +357,34 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
   // ---- Egress times.
   std::vector<double> et;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    if (t.cell(r, c_out) == "egressed" && std::isfinite(t.num(r, c_time))) et.push_back(t.num(r, c_time));
+    if (t.cell(r, c_out) == "egressed" && std::isfinite(t.num(r, c_time)))
+      et.push_back(t.num(r, c_time));
   }
   std::string times_html;
   if (!et.empty()) {
     const auto rg = padded(range_of(et), 0.02);
-    const int nbins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(et.size()))), 5, 30);
+    const int nbins =
+        std::clamp(static_cast<int>(std::sqrt(static_cast<double>(et.size()))), 5, 30);
     std::vector<long> hist(static_cast<std::size_t>(nbins), 0);
     const double bw = (rg.second - rg.first) / nbins;
-    for (double v : et) ++hist[static_cast<std::size_t>(std::clamp(static_cast<int>((v - rg.first) / bw), 0, nbins - 1))];
+    for (double v : et)
+      ++hist[static_cast<std::size_t>(
+          std::clamp(static_cast<int>((v - rg.first) / bw), 0, nbins - 1))];
     const long hmax = *std::max_element(hist.begin(), hist.end());
-    const FigureFiles f = render(figs, "egress_times",
-                                 "Distribution of egress times of the runs that egressed (" +
-                                     std::to_string(et.size()) + " runs; median " + fmt(median(et), 4) + " s).",
-                                 1000, 340, [&] {
-                                   panel(0.1, 0.98, 0.17, 0.92, rg.first, rg.second, 0, static_cast<double>(hmax) * 1.1,
-                                         "egress time [s]", "runs", "");
-                                   for (int k = 0; k < nbins; ++k) {
-                                     const double x0 = rg.first + k * bw;
-                                     const double hh = static_cast<double>(hist[static_cast<std::size_t>(k)]);
-                                     fill_area({x0, x0 + bw, x0 + bw, x0}, {0, 0, hh, hh}, kBlue);
-                                     line({x0, x0 + bw, x0 + bw, x0, x0}, {0, 0, hh, hh, 0}, kWhite, 0.8);
-                                   }
-                                 });
+    const FigureFiles f =
+        render(figs, "egress_times",
+               "Distribution of egress times of the runs that egressed (" +
+                   std::to_string(et.size()) + " runs; median " + fmt(median(et), 4) + " s).",
+               1000, 340, [&] {
+                 panel(0.1, 0.98, 0.17, 0.92, rg.first, rg.second, 0,
+                       static_cast<double>(hmax) * 1.1, "egress time [s]", "runs", "");
+                 for (int k = 0; k < nbins; ++k) {
+                   const double x0 = rg.first + k * bw;
+                   const double hh = static_cast<double>(hist[static_cast<std::size_t>(k)]);
+                   fill_area({x0, x0 + bw, x0 + bw, x0}, {0, 0, hh, hh}, kBlue);
+                   line({x0, x0 + bw, x0 + bw, x0, x0}, {0, 0, hh, hh, 0}, kWhite, 0.8);
+                 }
+               });
     times_html = figure_html(f, "fig-egress-times");
   }
 
@@ -367,13 +404,17 @@ std::string study_report(const fs::path& dir, const fs::path& figs, std::vector<
     }
     body += "<h2 id=\"provenance\">Provenance (manifest.json)</h2>\n" + kv_table(rows);
   }
-  const std::string name = manifest.is_object() ? manifest.value("design_name", folder_name(dir))
-                                                : folder_name(dir);
+  const std::string name =
+      manifest.is_object() ? manifest.value("design_name", folder_name(dir)) : folder_name(dir);
   long eg = counts[0];
-  return page("Study report: " + name,
-              std::to_string(t.rows.size()) + " runs: " + std::to_string(eg) + " egressed (" +
-                  fmt(t.rows.empty() ? 0.0 : 100.0 * static_cast<double>(eg) / static_cast<double>(t.rows.size()), 3) + " %)",
-              notes, body);
+  return page(
+      "Study report: " + name,
+      std::to_string(t.rows.size()) + " runs: " + std::to_string(eg) + " egressed (" +
+          fmt(t.rows.empty() ? 0.0
+                             : 100.0 * static_cast<double>(eg) / static_cast<double>(t.rows.size()),
+              3) +
+          " %)",
+      notes, body);
 }
 
 }  // namespace egress::report

@@ -19,11 +19,19 @@ double decreasing_root(const std::function<double(double)>& f, double lo, double
   double flo = f(lo), fhi = f(hi);
   double step = std::max(hi - lo, 0.05);
   for (int k = 0; k < grow && flo < 0.0; ++k) {
-    hi = lo; fhi = flo; lo -= step; step *= 2.0; flo = f(lo);
+    hi = lo;
+    fhi = flo;
+    lo -= step;
+    step *= 2.0;
+    flo = f(lo);
   }
   step = std::max(hi - lo, 0.05);
   for (int k = 0; k < grow && fhi > 0.0; ++k) {
-    lo = hi; flo = fhi; hi += step; step *= 2.0; fhi = f(hi);
+    lo = hi;
+    flo = fhi;
+    hi += step;
+    step *= 2.0;
+    fhi = f(hi);
   }
   if (flo < 0.0) return lo;
   if (fhi > 0.0) return hi;
@@ -35,11 +43,13 @@ double decreasing_root(const std::function<double(double)>& f, double lo, double
     const double fx = f(x);
     if (fx == 0.0) return x;
     if (fx > 0.0) {
-      lo = x; flo = fx;
+      lo = x;
+      flo = fx;
       if (side == -1) fhi *= 0.5;
       side = -1;
     } else {
-      hi = x; fhi = fx;
+      hi = x;
+      fhi = fx;
       if (side == 1) flo *= 0.5;
       side = 1;
     }
@@ -51,7 +61,11 @@ class Settler {
  public:
   Settler(const VehicleModel& model, const BankState& bank, const DiscreteState& start,
           std::vector<double>& y)
-      : model_(model), bank_(bank), start_(start), y_(y), L_(model.layout()),
+      : model_(model),
+        bank_(bank),
+        start_(start),
+        y_(y),
+        L_(model.layout()),
         full_(2 + model.layout().n_axles) {
     const Vehicle& veh = model.inputs().vehicle;
     double mass = veh.body_mass;
@@ -89,7 +103,10 @@ class Settler {
       const Suspension& s = veh.axles[i].suspension;
       double& zi = y_[L_.zi(i)];
       zi = decreasing_root(
-          [&](double z) { zi = z; return model_.axle_static_residual(bank_, start_, y_.data(), i); },
+          [&](double z) {
+            zi = z;
+            return model_.axle_static_residual(bank_, start_, y_.data(), i);
+          },
           s.bump_stop_position - 0.05, s.rebound_stop_position + 0.05, tol);
     }
   }
@@ -118,8 +135,8 @@ class Settler {
     const Vehicle& veh = model_.inputs().vehicle;
     for (int i = 0; i < L_.n_axles; ++i) {
       const Suspension& s = veh.axles[i].suspension;
-      const double zi = s.free_position -
-                        veh.body_mass * model_.inputs().numerics.gravity / L_.n_axles / s.spring_rate;
+      const double zi = s.free_position - veh.body_mass * model_.inputs().numerics.gravity /
+                                              L_.n_axles / s.spring_rate;
       y_[L_.zi(i)] = std::clamp(zi, s.bump_stop_position, s.rebound_stop_position);
     }
   }
@@ -139,7 +156,9 @@ class Settler {
   // Newton on (z, theta, z_i) from the pose in y_. Returns the final scaled norm.
   double newton(int& iterations, double tol) {
     const int n = 2 + L_.n_axles;
-    auto index = [&](int k) { return k == 0 ? StateLayout::z : k == 1 ? StateLayout::theta : L_.zi(k - 2); };
+    auto index = [&](int k) {
+      return k == 0 ? StateLayout::z : k == 1 ? StateLayout::theta : L_.zi(k - 2);
+    };
     Eigen::VectorXd r(n), r2(n), v(n), dv(n);
     Eigen::MatrixXd J(n, n);
     residuals(r.data());
@@ -180,7 +199,8 @@ class Settler {
         for (int ls = 0; ls < (attempt == 0 ? 30 : 4); ++ls) {
           for (int k = 0; k < n; ++k) y_[index(k)] = v[k] + dv[k];
           y_[StateLayout::z] = std::clamp(y_[StateLayout::z], z_clear_, z_deep_ + 10.0);
-          y_[StateLayout::theta] = std::clamp(y_[StateLayout::theta], th0_ - kPitchRange, th0_ + kPitchRange);
+          y_[StateLayout::theta] =
+              std::clamp(y_[StateLayout::theta], th0_ - kPitchRange, th0_ + kPitchRange);
           residuals(r2.data());
           const double n2 = r2.norm();
           if (std::isfinite(n2) && n2 < nrm) {
@@ -239,9 +259,13 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
   // heave bracketed at that pitch (the whole vehicle moves as one), then each axle settled.
   const double x_cg = y[StateLayout::x];
   double xa = x_cg, xb = x_cg;
-  for (const Axle& a : veh.axles) { xa = std::min(xa, x_cg + a.x); xb = std::max(xb, x_cg + a.x); }
+  for (const Axle& a : veh.axles) {
+    xa = std::min(xa, x_cg + a.x);
+    xb = std::max(xb, x_cg + a.x);
+  }
   const BankModel& m = model.bank();
-  const double th0 = xb > xa ? std::atan2(-(bank.current_z(m, xb) - bank.current_z(m, xa)), xb - xa) : 0.0;
+  const double th0 =
+      xb > xa ? std::atan2(-(bank.current_z(m, xb) - bank.current_z(m, xa)), xb - xa) : 0.0;
   s.set_bank_pitch(th0);
   s.axles_at_static_deflection();
   const double z0 = s.heave_root(th0, 1e-4);

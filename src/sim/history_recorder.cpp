@@ -58,12 +58,14 @@ void HistoryRecorder::step(double t0, double t1, const DiscreteState& disc, cons
     const double theta = std::min(1.0, std::max(0.0, (tr - t0) / h));
     dense(theta, y_.data());
     probe(y_.data(), diag_);
-    rows_.push_back(make_history_row(tr, y_.data(), disc, diag_, model_.inputs().vehicle, model_.layout()));
+    rows_.push_back(
+        make_history_row(tr, y_.data(), disc, diag_, model_.inputs().vehicle, model_.layout()));
     ++next_;
   }
 }
 
-void HistoryRecorder::finish(double t, const double* y, const DiscreteState& disc, const Probe& probe) {
+void HistoryRecorder::finish(double t, const double* y, const DiscreteState& disc,
+                             const Probe& probe) {
   if (!rows_.empty() && rows_.back().t >= t) return;
   probe(y, diag_);
   rows_.push_back(make_history_row(t, y, disc, diag_, model_.inputs().vehicle, model_.layout()));

@@ -14,8 +14,8 @@ constexpr double a51 = 19372.0 / 6561.0, a52 = -25360.0 / 2187.0, a53 = 64448.0 
                  a54 = -212.0 / 729.0;
 constexpr double a61 = 9017.0 / 3168.0, a62 = -355.0 / 33.0, a63 = 46732.0 / 5247.0,
                  a64 = 49.0 / 176.0, a65 = -5103.0 / 18656.0;
-constexpr double b1 = 35.0 / 384.0, b3 = 500.0 / 1113.0, b4 = 125.0 / 192.0,
-                 b5 = -2187.0 / 6784.0, b6 = 11.0 / 84.0;
+constexpr double b1 = 35.0 / 384.0, b3 = 500.0 / 1113.0, b4 = 125.0 / 192.0, b5 = -2187.0 / 6784.0,
+                 b6 = 11.0 / 84.0;
 // Error coefficients b - b_hat.
 constexpr double e1 = 71.0 / 57600.0, e3 = -71.0 / 16695.0, e4 = 71.0 / 1920.0,
                  e5 = -17253.0 / 339200.0, e6 = 22.0 / 525.0, e7 = -1.0 / 40.0;
@@ -29,8 +29,21 @@ constexpr double kMinFactor = 0.2, kMaxFactor = 10.0;
 }  // namespace
 
 Dopri5::Dopri5(int n, StepControl control)
-    : n_(n), ctl_(control), y_(n), y_prev_(n), k1_(n), k1_prev_(n), k2_(n), k3_(n), k4_(n),
-      k5_(n), k6_(n), k7_(n), ytmp_(n), ynew_(n), scale_(control.abs_scale) {
+    : n_(n),
+      ctl_(control),
+      y_(n),
+      y_prev_(n),
+      k1_(n),
+      k1_prev_(n),
+      k2_(n),
+      k3_(n),
+      k4_(n),
+      k5_(n),
+      k6_(n),
+      k7_(n),
+      ytmp_(n),
+      ynew_(n),
+      scale_(control.abs_scale) {
   if (!scale_.empty() && static_cast<int>(scale_.size()) != n)
     throw std::invalid_argument("Dopri5: abs_scale must have one entry per component");
   h_next_ = std::min(ctl_.max_step, 1e-4);
@@ -86,8 +99,8 @@ bool Dopri5::try_step(const Rhs& f, double h, double& error) {
   // Scaled RMS error norm (Hairer eq. 4.11).
   double sum = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double e = h * (e1 * k1_[i] + e3 * k3_[i] + e4 * k4_[i] + e5 * k5_[i] + e6 * k6_[i] +
-                          e7 * k7_[i]);
+    const double e =
+        h * (e1 * k1_[i] + e3 * k3_[i] + e4 * k4_[i] + e5 * k5_[i] + e6 * k6_[i] + e7 * k7_[i]);
     const double atol = scale_.empty() ? ctl_.abs_tol : ctl_.abs_tol * scale_[i];
     const double scale = atol + ctl_.rel_tol * std::max(std::abs(y[i]), std::abs(yn[i]));
     sum += (e / scale) * (e / scale);
@@ -122,8 +135,8 @@ double Dopri5::interpolate_component(double h, double theta, int i) const {
   const double r1 = y_prev_[i], r2 = y_[i] - y_prev_[i];
   const double r3 = h * k1_prev_[i] - r2;
   const double r4 = r2 - h * k1_[i] - r3;
-  const double r5 = h * (d1 * k1_prev_[i] + d3 * k3_[i] + d4 * k4_[i] + d5 * k5_[i] +
-                         d6 * k6_[i] + d7 * k1_[i]);
+  const double r5 =
+      h * (d1 * k1_prev_[i] + d3 * k3_[i] + d4 * k4_[i] + d5 * k5_[i] + d6 * k6_[i] + d7 * k1_[i]);
   const double u = 1.0 - theta;
   return r1 + theta * (r2 + u * (r3 + theta * (r4 + u * r5)));
 }

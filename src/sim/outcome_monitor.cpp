@@ -30,7 +30,8 @@ double rearmost_x(const Vehicle& v, const StateLayout& L, const double* y) {
   const double s = std::sin(th), c = std::cos(th);
   double x = 1e300;
   for (std::size_t i = 0; i < v.axles.size(); ++i) {
-    const double xc = y[StateLayout::x] + v.axles[i].x * c + y[L.zi(static_cast<int>(i))] * s;  // eq. 29
+    const double xc =
+        y[StateLayout::x] + v.axles[i].x * c + y[L.zi(static_cast<int>(i))] * s;  // eq. 29
     x = std::min(x, xc - v.axles[i].wheel.radius);
   }
   for (const BodyBox& b : v.boxes) {
@@ -60,7 +61,11 @@ double body_penetration(const Vehicle& v, const BankModel& model, const BankStat
       }
       if (low < -1e299) return;
       const double pen = low - bank_z;
-      if (pen > worst) { worst = pen; at_x = x; box_index = static_cast<int>(b); }
+      if (pen > worst) {
+        worst = pen;
+        at_x = x;
+        box_index = static_cast<int>(b);
+      }
     };
     for (int j = 0; j < 4; ++j) probe(cx[j], bank.current_z(model, cx[j]));
     const double xa = *std::min_element(cx, cx + 4), xb = *std::max_element(cx, cx + 4);
@@ -73,7 +78,10 @@ double body_penetration(const Vehicle& v, const BankModel& model, const BankStat
 
 OutcomeMonitor::OutcomeMonitor(const RunInputs& inputs, const StateLayout& layout, double goal_x,
                                double x0)
-    : in_(inputs), layout_(layout), goal_x_(goal_x), max_x_(x0),
+    : in_(inputs),
+      layout_(layout),
+      goal_x_(goal_x),
+      max_x_(x0),
       sample_dt_(inputs.outcome.stuck_window / kStuckSamples) {
   x_samples_.reserve(static_cast<std::size_t>(inputs.numerics.time_limit / sample_dt_) + 2);
   x_samples_.push_back(x0);
@@ -98,11 +106,13 @@ OutcomeMonitor::Verdict OutcomeMonitor::check(double t, const double* y, const B
     finish(Outcome::capsized, fmt("pitch %.1f deg beyond the %.0f deg limit at t = %.2f s",
                                   th * kRadToDeg, rules.pitch_limit * kRadToDeg, t));
   } else if (rearmost_x(veh, layout_, y) > goal_x_) {
-    finish(Outcome::egressed, fmt("the whole vehicle passed the goal x = %.2f m at t = %.2f s", goal_x_, t));
+    finish(Outcome::egressed,
+           fmt("the whole vehicle passed the goal x = %.2f m at t = %.2f s", goal_x_, t));
   } else if (const double pen = body_penetration(veh, model, bank, y, pen_x, pen_box);
              pen > rules.body_clearance) {
-    finish(Outcome::high_centred, fmt("body box %.0f is %.3f m into the bank at x = %.2f m",
-                                      pen_box + 1.0, pen, pen_x) + fmt(" at t = %.2f s", t));
+    finish(Outcome::high_centred,
+           fmt("body box %.0f is %.3f m into the bank at x = %.2f m", pen_box + 1.0, pen, pen_x) +
+               fmt(" at t = %.2f s", t));
   } else if (max_x_ - x > rules.slide_back_distance) {
     finish(Outcome::slid_back, fmt("slid back %.2f m from the farthest x = %.2f m at t = %.2f s",
                                    max_x_ - x, max_x_, t));
@@ -112,12 +122,13 @@ OutcomeMonitor::Verdict OutcomeMonitor::check(double t, const double* y, const B
     if (k > static_cast<std::size_t>(kStuckSamples)) {
       const double progress = x_samples_[k - 1] - x_samples_[k - 1 - kStuckSamples];
       if (progress < rules.stuck_speed * rules.stuck_window)
-        finish(Outcome::stuck, fmt("moved %.3f m in the last %.1f s (stuck below %.3f m/s)", progress,
-                                   rules.stuck_window, rules.stuck_speed) +
+        finish(Outcome::stuck, fmt("moved %.3f m in the last %.1f s (stuck below %.3f m/s)",
+                                   progress, rules.stuck_window, rules.stuck_speed) +
                                    fmt(" at x = %.2f m, t = %.2f s", x, t));
     }
     if (!v.done && t >= in_.numerics.time_limit * (1.0 - 1e-12))
-      finish(Outcome::timeout, fmt("time limit %.1f s reached at x = %.2f m", in_.numerics.time_limit, x));
+      finish(Outcome::timeout,
+             fmt("time limit %.1f s reached at x = %.2f m", in_.numerics.time_limit, x));
   }
   return v;
 }

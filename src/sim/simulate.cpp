@@ -7,8 +7,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <stdexcept>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "egress/model/bank.hpp"
@@ -28,13 +28,20 @@ namespace egress {
 
 const char* to_string(Outcome o) {
   switch (o) {
-    case Outcome::egressed: return "egressed";
-    case Outcome::stuck: return "stuck";
-    case Outcome::slid_back: return "slid_back";
-    case Outcome::capsized: return "capsized";
-    case Outcome::high_centred: return "high_centred";
-    case Outcome::timeout: return "timeout";
-    case Outcome::numerical_failure: return "numerical_failure";
+    case Outcome::egressed:
+      return "egressed";
+    case Outcome::stuck:
+      return "stuck";
+    case Outcome::slid_back:
+      return "slid_back";
+    case Outcome::capsized:
+      return "capsized";
+    case Outcome::high_centred:
+      return "high_centred";
+    case Outcome::timeout:
+      return "timeout";
+    case Outcome::numerical_failure:
+      return "numerical_failure";
   }
   return "numerical_failure";
 }
@@ -58,7 +65,8 @@ std::vector<double> abs_scale(const StateLayout& L, double max_step) {
 }
 
 // Wheel centre of axle i in the bank frame for state y (eq. 29).
-void wheel_centre(const Vehicle& v, const StateLayout& L, const double* y, int i, double& x, double& z) {
+void wheel_centre(const Vehicle& v, const StateLayout& L, const double* y, int i, double& x,
+                  double& z) {
   const double th = y[StateLayout::theta], s = std::sin(th), c = std::cos(th);
   const double xi = v.axles[i].x, zi = y[L.zi(i)];
   x = y[StateLayout::x] + xi * c + zi * s;
@@ -68,11 +76,18 @@ void wheel_centre(const Vehicle& v, const StateLayout& L, const double* y, int i
 class Run {
  public:
   Run(const RunInputs& in, const SimulateOptions& options, RunResult& res)
-      : in_(in), opt_(options), res_(res), model_(in), L_(model_.layout()), bank_(model_.bank()),
-        y_(L_.size(), 0.0), scratch_(L_.size(), 0.0),
+      : in_(in),
+        opt_(options),
+        res_(res),
+        model_(in),
+        L_(model_.layout()),
+        bank_(model_.bank()),
+        y_(L_.size(), 0.0),
+        scratch_(L_.size(), 0.0),
         ode_(L_.size(), StepControl{in.numerics.rel_tol, in.numerics.abs_tol, in.numerics.min_step,
                                     in.numerics.max_step, abs_scale(L_, in.numerics.max_step)}),
-        monitor_(in, L_, std::isnan(in.outcome.goal_x) ? model_.bank().crest_x() : in.outcome.goal_x,
+        monitor_(in, L_,
+                 std::isnan(in.outcome.goal_x) ? model_.bank().crest_x() : in.outcome.goal_x,
                  in.initial.x),
         recorder_(model_, in.numerics.output_interval, in.numerics.time_limit, res.history) {
     y_end_.assign(L_.size(), 0.0);
@@ -105,10 +120,12 @@ class Run {
         int box = 0;
         const double pen = body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box);
         if (pen > -kBodyReach)
-          return end_before_start(Outcome::high_centred,
-                                  fmt("started high-centred: no static equilibrium on the wheels "
-                                      "(residual %.2g of the weight); body box %.0f reaches the bank "
-                                      "at x = %.2f m", eq.residual, box + 1.0, pen_x));
+          return end_before_start(
+              Outcome::high_centred,
+              fmt("started high-centred: no static equilibrium on the wheels "
+                  "(residual %.2g of the weight); body box %.0f reaches the bank "
+                  "at x = %.2f m",
+                  eq.residual, box + 1.0, pen_x));
         // An axle that carries (almost) nothing at the best pose found: the vehicle pivots on
         // the other and tips until its body meets the bank (e.g. a buoyant tail under water).
         probe_(y_.data(), diag_);
@@ -120,7 +137,8 @@ class Run {
             return end_before_start(Outcome::high_centred,
                                     fmt("started high-centred: no static equilibrium on the wheels "
                                         "(residual %.2g of the weight): axle %.0f carries %.2g N, "
-                                        "the vehicle tips onto its body", eq.residual, i + 1.0, n));
+                                        "the vehicle tips onto its body",
+                                        eq.residual, i + 1.0, n));
         }
         return end_before_start(Outcome::numerical_failure, eq.message);
       }
@@ -129,7 +147,8 @@ class Run {
       y_[StateLayout::theta] = in_.initial.pitch;
       for (int i = 0; i < L_.n_axles; ++i) {
         const Suspension& s = veh.axles[i].suspension;
-        const double zi = s.free_position - veh.body_mass * in_.numerics.gravity / L_.n_axles / s.spring_rate;
+        const double zi =
+            s.free_position - veh.body_mass * in_.numerics.gravity / L_.n_axles / s.spring_rate;
         y_[L_.zi(i)] = std::clamp(zi, s.bump_stop_position, s.rebound_stop_position);
       }
     }
@@ -142,7 +161,8 @@ class Run {
     const double pen = body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box);
     if (pen > in_.outcome.body_clearance) {
       finish(Outcome::high_centred, fmt("started high-centred: at the settled start body box %.0f "
-                                        "is %.3f m into the bank at x = %.2f m", box + 1.0, pen, pen_x));
+                                        "is %.3f m into the bank at x = %.2f m",
+                                        box + 1.0, pen, pen_x));
       return false;
     }
     for (int i = 0; i < L_.n_axles; ++i) {  // the start position's rims are part of the ruts
@@ -157,8 +177,9 @@ class Run {
     const Numerics& num = in_.numerics;
     while (true) {
       if (res_.steps >= num.max_steps) {
-        finish(Outcome::numerical_failure,
-               fmt("maximum number of steps (%.0f) reached at t = %.3f s", double(num.max_steps), t_));
+        finish(
+            Outcome::numerical_failure,
+            fmt("maximum number of steps (%.0f) reached at t = %.3f s", double(num.max_steps), t_));
         return;
       }
       double h = std::min(ode_.proposed_step(), ode_.max_step());
@@ -170,8 +191,9 @@ class Run {
         ++res_.rejected_steps;
         if (ode_.proposed_step() < num.min_step) {
           finish(Outcome::numerical_failure,
-                 std::isfinite(err) ? fmt("step size fell below min_step_s (%g s) at t = %.4f s", num.min_step, t_)
-                                    : fmt("non-finite derivatives at t = %.4f s", t_));
+                 std::isfinite(err)
+                     ? fmt("step size fell below min_step_s (%g s) at t = %.4f s", num.min_step, t_)
+                     : fmt("non-finite derivatives at t = %.4f s", t_));
           return;
         }
         continue;
@@ -198,9 +220,10 @@ class Run {
       if (resting) res_.rest_time += t_ - t0;
       const double* yn = y_end_.data();
       if (opt_.record_history)
-        recorder_.step(t0, t_, disc_, [this, h](double th, double* out) {
-          ode_.interpolate(h, th * theta_end_, out);
-        }, probe_);
+        recorder_.step(
+            t0, t_, disc_,
+            [this, h](double th, double* out) { ode_.interpolate(h, th * theta_end_, out); },
+            probe_);
       metrics_->update(t_, yn, diag_);
       const OutcomeMonitor::Verdict v = monitor_.check(t_, yn, bank_, bank_state_);
       if (v.done) {
@@ -226,7 +249,8 @@ class Run {
   double shift_fraction(double h) const {
     if (in_.driver.logic != ShiftLogic::hysteresis) return 1.0;
     auto shifts = [&](double th) {
-      const double qw = th == 1.0 ? ode_.y()[StateLayout::qw] : ode_.interpolate_component(h, th, StateLayout::qw);
+      const double qw = th == 1.0 ? ode_.y()[StateLayout::qw]
+                                  : ode_.interpolate_component(h, th, StateLayout::qw);
       return choose_gear(in_.driver, in_.vehicle.drivetrain, disc_.gear,
                          disc_.time_in_gear + th * h, qw) != disc_.gear;
     };
@@ -294,11 +318,13 @@ class Run {
       if (!(th > lo && th < hi)) th = 0.5 * (lo + hi);
       const double ft = f(th);
       if (ft > 0.0) {
-        hi = th; fhi = ft;
+        hi = th;
+        fhi = ft;
         if (side == 1) flo *= 0.5;
         side = 1;
       } else {
-        lo = th; flo = ft;
+        lo = th;
+        flo = ft;
         if (side == -1) fhi *= 0.5;
         side = -1;
       }
@@ -315,8 +341,8 @@ class Run {
     // below the loading-arc speed it follows the velocity's direction step by step.
     for (int i = 0; i < L_.n_axles; ++i) {
       const AxleForces& a = diag_.axles[i];
-      disc_.held_direction[i] = loading_direction(a.vx, a.vz, in_.numerics.loading_arc_speed,
-                                                  disc_.held_direction[i]);
+      disc_.held_direction[i] =
+          loading_direction(a.vx, a.vz, in_.numerics.loading_arc_speed, disc_.held_direction[i]);
     }
     bool restart = false;
     track_stall();
@@ -427,11 +453,11 @@ class Run {
   std::optional<RunMetrics> metrics_;
   double t_ = 0.0;
   double released_at_ = -1e300;
-  double a_stuck_ = 0.0;            ///< surge acceleration at rest when the vehicle stuck
+  double a_stuck_ = 0.0;              ///< surge acceleration at rest when the vehicle stuck
   std::array<double, 11> stall_x_{};  ///< CG x' over the last stall window (ring)
   long stall_next_ = 0;
-  double theta_end_ = 1.0;          ///< fraction of the last accepted step actually taken
-  std::vector<double> y_end_;       ///< state at the effective end of the last step
+  double theta_end_ = 1.0;     ///< fraction of the last accepted step actually taken
+  std::vector<double> y_end_;  ///< state at the effective end of the last step
 };
 
 }  // namespace
@@ -439,7 +465,8 @@ class Run {
 RunResult simulate(const RunInputs& in, const SimulateOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const Vehicle& veh = in.vehicle;
-  if (veh.axles.empty() || veh.drivetrain.gear_ratios.empty() || veh.drivetrain.map_speed.size() < 2)
+  if (veh.axles.empty() || veh.drivetrain.gear_ratios.empty() ||
+      veh.drivetrain.map_speed.size() < 2)
     throw std::invalid_argument("simulate: inputs not validated (axles, gears, engine map)");
   RunResult res;
   {

@@ -133,7 +133,8 @@ class LimitAnalysis final : public Analysis {
   Summary summarise(const Combo& k) const {
     Summary s;
     for (std::size_t i = 0; i + 1 < k.points.size(); ++i) {
-      if (is_success(success_, k.points[i].outcome) != is_success(success_, k.points[i + 1].outcome)) {
+      if (is_success(success_, k.points[i].outcome) !=
+          is_success(success_, k.points[i + 1].outcome)) {
         s.transitions.push_back({i});
       }
     }
@@ -165,10 +166,10 @@ class LimitAnalysis final : public Analysis {
     }
     f.push_back(std::to_string(k.points.size()));
     f.emplace_back(s.transitions.size() <= 1 ? "true" : "false");
-    f.emplace_back(s.transitions.empty()        ? "no transition in range"
-                   : s.transitions.size() > 1   ? "non-monotone"
-                   : critical == nullptr        ? "opposite direction"
-                                                : "ok");
+    f.emplace_back(s.transitions.empty()      ? "no transition in range"
+                   : s.transitions.size() > 1 ? "non-monotone"
+                   : critical == nullptr      ? "opposite direction"
+                                              : "ok");
     f.push_back(list);
     return f;
   }
@@ -310,8 +311,9 @@ class SensitivityAnalysis final : public Analysis {
 
   std::string log_text() const override {
     const SobolResult r = result();
-    std::string s = "egress-study: Sobol' indices of " + output_ + " (N = " +
-                    std::to_string(r.samples) + " of " + std::to_string(n_) + " base samples):\n";
+    std::string s = "egress-study: Sobol' indices of " + output_ +
+                    " (N = " + std::to_string(r.samples) + " of " + std::to_string(n_) +
+                    " base samples):\n";
     char buf[200];
     for (std::size_t i = 0; i < r.indices.size(); ++i) {
       std::snprintf(buf, sizeof buf, "  %-28s S1 %6.3f [%6.3f, %6.3f]  ST %6.3f [%6.3f, %6.3f]\n",
@@ -365,8 +367,9 @@ class SensitivityAnalysis final : public Analysis {
     if (fa.size() < 2) {
       SobolResult r;
       r.samples = static_cast<long>(fa.size());
-      r.indices.assign(static_cast<std::size_t>(k_), SobolIndex{std::nan(""), std::nan(""), std::nan(""),
-                                                              std::nan(""), std::nan(""), std::nan("")});
+      r.indices.assign(static_cast<std::size_t>(k_),
+                       SobolIndex{std::nan(""), std::nan(""), std::nan(""), std::nan(""),
+                                  std::nan(""), std::nan("")});
       return r;
     }
     return sobol_indices(fa, fb, fab, resamples_, confidence_, seed_);

@@ -30,8 +30,8 @@ bool CsvReader::next(std::vector<std::string>& fields) {
   std::streambuf* buf = in_.rdbuf();
   using traits = std::streambuf::traits_type;
   std::string field;
-  bool quoted = false;    // inside a quoted field
-  bool any = false;       // read at least one character of this record
+  bool quoted = false;  // inside a quoted field
+  bool any = false;     // read at least one character of this record
   for (;;) {
     const traits::int_type ci = buf->sbumpc();
     if (traits::eq_int_type(ci, traits::eof())) {
@@ -77,7 +77,9 @@ bool CsvReader::next_strict(std::vector<std::string>& fields) {
   std::streambuf* buf = in_.rdbuf();
   using traits = std::streambuf::traits_type;
   const auto peek = [&] { return buf->sgetc(); };
-  const auto is = [&](traits::int_type c, char x) { return traits::eq_int_type(c, traits::to_int_type(x)); };
+  const auto is = [&](traits::int_type c, char x) {
+    return traits::eq_int_type(c, traits::to_int_type(x));
+  };
   const auto eof = [&](traits::int_type c) { return traits::eq_int_type(c, traits::eof()); };
   const auto take = [&] {
     const traits::int_type c = buf->sbumpc();
@@ -118,7 +120,8 @@ bool CsvReader::next_strict(std::vector<std::string>& fields) {
         }
         field += traits::to_char_type(c);
       }
-      if (!eof(peek()) && !is(peek(), ',') && !at_line_end()) fail(line_, "text after a closing quote");
+      if (!eof(peek()) && !is(peek(), ',') && !at_line_end())
+        fail(line_, "text after a closing quote");
     } else {
       while (!eof(peek()) && !is(peek(), ',') && !at_line_end()) {
         if (is(peek(), '"')) {

@@ -72,13 +72,20 @@ struct Fnv1a {
 
 const char* kind_name(DesignKind k) {
   switch (k) {
-    case DesignKind::full_factorial: return "full_factorial";
-    case DesignKind::list: return "list";
-    case DesignKind::lhs: return "lhs";
-    case DesignKind::sobol: return "sobol";
-    case DesignKind::uncertain: return "uncertain";
-    case DesignKind::sensitivity: return "sensitivity";
-    case DesignKind::limit: return "limit";
+    case DesignKind::full_factorial:
+      return "full_factorial";
+    case DesignKind::list:
+      return "list";
+    case DesignKind::lhs:
+      return "lhs";
+    case DesignKind::sobol:
+      return "sobol";
+    case DesignKind::uncertain:
+      return "uncertain";
+    case DesignKind::sensitivity:
+      return "sensitivity";
+    case DesignKind::limit:
+      return "limit";
   }
   return "?";
 }
@@ -87,9 +94,12 @@ bool is_sampled(const Design& d, std::size_t j) {
   switch (d.kind) {
     case DesignKind::lhs:
     case DesignKind::sobol:
-    case DesignKind::sensitivity: return true;
-    case DesignKind::uncertain: return d.factors[j].continuous;
-    default: return false;
+    case DesignKind::sensitivity:
+      return true;
+    case DesignKind::uncertain:
+      return d.factors[j].continuous;
+    default:
+      return false;
   }
 }
 
@@ -106,14 +116,19 @@ long combination_count(const Design& d) {
 long run_count(const Design& d) {
   const auto capped = [](long a, long b) { return b != 0 && a > kMaxRuns / b ? kMaxRuns : a * b; };
   switch (d.kind) {
-    case DesignKind::full_factorial: return d.groups.empty() ? 0 : combination_count(d);
-    case DesignKind::list: return static_cast<long>(d.rows.size());
+    case DesignKind::full_factorial:
+      return d.groups.empty() ? 0 : combination_count(d);
+    case DesignKind::list:
+      return static_cast<long>(d.rows.size());
     case DesignKind::lhs:
-    case DesignKind::sobol: return d.samples;
-    case DesignKind::uncertain: return capped(combination_count(d), d.replicates);
+    case DesignKind::sobol:
+      return d.samples;
+    case DesignKind::uncertain:
+      return capped(combination_count(d), d.replicates);
     case DesignKind::sensitivity:
       return capped(d.samples, static_cast<long>(d.factors.size()) + 2);
-    case DesignKind::limit: return capped(combination_count(d), d.limit.grid_points);
+    case DesignKind::limit:
+      return capped(combination_count(d), d.limit.grid_points);
   }
   return 0;
 }
@@ -126,8 +141,12 @@ std::vector<json> run_levels(const Design& d, long run_id) {
   const std::size_t n = d.factors.size();
   std::vector<json> out(n);
   switch (d.kind) {
-    case DesignKind::full_factorial: combination_levels(d, run_id, out); break;
-    case DesignKind::list: out = d.rows[static_cast<std::size_t>(run_id)]; break;
+    case DesignKind::full_factorial:
+      combination_levels(d, run_id, out);
+      break;
+    case DesignKind::list:
+      out = d.rows[static_cast<std::size_t>(run_id)];
+      break;
     case DesignKind::lhs:
       for (std::size_t j = 0; j < n; ++j) {
         const double x =
@@ -162,8 +181,8 @@ std::vector<json> run_levels(const Design& d, long run_id) {
     }
     case DesignKind::sensitivity: {
       const long k = static_cast<long>(n);
-      const std::vector<double> u =
-          saltelli_point(d.seed, static_cast<int>(k), run_id / (k + 2), static_cast<int>(run_id % (k + 2)));
+      const std::vector<double> u = saltelli_point(d.seed, static_cast<int>(k), run_id / (k + 2),
+                                                   static_cast<int>(run_id % (k + 2)));
       for (std::size_t j = 0; j < n; ++j) out[j] = sampled_value(d.factors[j], u[j]);
       break;
     }
@@ -252,7 +271,8 @@ ordered_json analysis_spec(const Design& d) {
       s["seed"] = d.seed;
       break;
     }
-    default: break;
+    default:
+      break;
   }
   return s;
 }

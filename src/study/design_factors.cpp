@@ -1,13 +1,12 @@
 // Reading a design's factors: paths, levels (values, range, linspace), bounds, distributions
 // and the limit factor (design_loader.hpp).
-#include "design_loader.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "design_loader.hpp"
 #include "egress/io/number.hpp"
 #include "egress/study/csv.hpp"
 #include "egress/study/sampling.hpp"
@@ -21,9 +20,8 @@ void Loader::read_factors(const json& factors) {
     io::Problems local;
     Factor f;
     read_factor(factors[i], i, f, local);
-    const std::string who =
-        "factor " + std::to_string(i) +
-        (drafts_[i].path_text.empty() ? "" : " (" + drafts_[i].path_text + ")");
+    const std::string who = "factor " + std::to_string(i) +
+                            (drafts_[i].path_text.empty() ? "" : " (" + drafts_[i].path_text + ")");
     for (const io::DocProblem& p : local.items())
       problems_.add(p.pointer, p.value, who + ": " + p.rule);
     drafts_[i].ok = local.empty();
@@ -73,7 +71,7 @@ void Loader::read_factor(const json& node, std::size_t i, Factor& f, io::Problem
 }
 
 void Loader::check_factor_path(io::ObjectReader& r, const Factor& f, std::size_t i,
-                       const std::vector<std::string>& tokens) {
+                               const std::vector<std::string>& tokens) {
   if (tokens.size() == 1 && tokens[0] == "name") {
     r.problem("path", "the run name is set by the study (\"<design name>/<run id>\")");
     return;
@@ -104,17 +102,17 @@ void Loader::read_levels(io::ObjectReader& r, Factor& f, io::Problems& problems)
   if (!kind_ok_) return;
   if (kind == DesignKind::list) {
     for (const std::string& k : present) {
-      r.problem(k, "a list design takes its values from design.rows or design.csv; remove \"" +
-                       k + "\"");
+      r.problem(
+          k, "a list design takes its values from design.rows or design.csv; remove \"" + k + "\"");
     }
     return;
   }
   const bool sampled = kind == DesignKind::lhs || kind == DesignKind::sobol ||
                        kind == DesignKind::uncertain || kind == DesignKind::sensitivity;
-  const std::string choices =
-      kind == DesignKind::sensitivity ? R"("distribution" or "bounds")"
-      : sampled ? R"("values", "range", "linspace", "bounds" or "distribution")"
-                : R"("values", "range" or "linspace")";
+  const std::string choices = kind == DesignKind::sensitivity ? R"("distribution" or "bounds")"
+                              : sampled
+                                  ? R"("values", "range", "linspace", "bounds" or "distribution")"
+                                  : R"("values", "range" or "linspace")";
   if (present.empty()) {
     r.problem_here("needs exactly one of " + choices +
                    (kind == DesignKind::lhs || kind == DesignKind::sobol
@@ -132,14 +130,17 @@ void Loader::read_levels(io::ObjectReader& r, Factor& f, io::Problems& problems)
   const std::string vp = r.pointer_to(k);
   const bool uncertain_key = k == "bounds" || k == "distribution";
   if (uncertain_key && !sampled) {
-    r.problem(k, k + " are for lhs, sobol, uncertain and sensitivity designs; use \"range\" or "
+    r.problem(k, k +
+                     " are for lhs, sobol, uncertain and sensitivity designs; use \"range\" or "
                      "\"linspace\"" +
                      (kind == DesignKind::limit ? " (the limit factor is /design/factor)" : ""));
     return;
   }
   if (!uncertain_key && kind == DesignKind::sensitivity) {
-    r.problem(k, "a sensitivity design's factors are uncertain: give \"distribution\" or "
-                 "\"bounds\" instead of \"" + k + "\"");
+    r.problem(k,
+              "a sensitivity design's factors are uncertain: give \"distribution\" or "
+              "\"bounds\" instead of \"" +
+                  k + "\"");
     return;
   }
   if (k == "bounds") {
@@ -175,7 +176,8 @@ void Loader::read_distribution(const json& v, const std::string& vp, Factor& f,
     d.mean = *mean;
     const bool has_sd = r.find("sd") != nullptr, has_cv = r.find("cv") != nullptr;
     if (has_sd == has_cv) {
-      r.problem_here(R"(needs exactly one of "sd" (standard deviation) or "cv" (coefficient of variation, sd / |mean|))");
+      r.problem_here(
+          R"(needs exactly one of "sd" (standard deviation) or "cv" (coefficient of variation, sd / |mean|))");
       return;
     }
     if (has_sd) {
@@ -206,8 +208,9 @@ void Loader::read_distribution(const json& v, const std::string& vp, Factor& f,
     return;
   }
   if (const std::string rule = d.check(); !rule.empty()) {
-    problems.add(vp, &v, "invalid " + std::string(Distribution::type_name(d.type)) +
-                             " distribution: " + rule);
+    problems.add(
+        vp, &v,
+        "invalid " + std::string(Distribution::type_name(d.type)) + " distribution: " + rule);
     return;
   }
   f.continuous = true;
@@ -231,13 +234,15 @@ void Loader::read_limit_factor(const json& node) {
         if (std::optional<std::vector<std::string>> tokens = io::pointer_tokens(f.pointer, error)) {
           for (std::size_t k = 0; k < design_.factors.size(); ++k) {
             if (design_.factors[k].pointer == f.pointer) {
-              r.problem("path", "is also ordinary factor " + std::to_string(k) +
-                                    ": the limit factor varies on its own; remove it from \"factors\"");
+              r.problem("path",
+                        "is also ordinary factor " + std::to_string(k) +
+                            ": the limit factor varies on its own; remove it from \"factors\"");
             }
           }
           bool key_missing = false;
           if (base_ok_) {
-            if (const std::string reason = check_path(design_.base.doc, *tokens, key_missing); !reason.empty()) {
+            if (const std::string reason = check_path(design_.base.doc, *tokens, key_missing);
+                !reason.empty()) {
               r.problem("path", reason);
             }
           }
@@ -248,7 +253,8 @@ void Loader::read_limit_factor(const json& node) {
     }
     f.column = r.string_or("name", f.pointer);
     for (const Factor& o : design_.factors) {
-      if (o.column == f.column) r.problem("name", "same column \"" + f.column + "\" as an ordinary factor");
+      if (o.column == f.column)
+        r.problem("name", "same column \"" + f.column + "\" as an ordinary factor");
     }
     const std::optional<double> from = r.number("from"), to = r.number("to");
     LimitSpec& l = design_.limit;
@@ -259,7 +265,8 @@ void Loader::read_limit_factor(const json& node) {
         l.from = *from;
         l.to = *to;
         const double spacing = (*to - *from) / static_cast<double>(l.scan_count - 1);
-        l.bisections = std::max(0, static_cast<int>(std::ceil(std::log2(spacing / l.tolerance) - 1e-12)));
+        l.bisections =
+            std::max(0, static_cast<int>(std::ceil(std::log2(spacing / l.tolerance) - 1e-12)));
         if (l.bisections > 40) {
           problems_.add("/design/tolerance", "", "is below 2^-40 of the scan spacing: too fine");
         } else {
@@ -274,7 +281,8 @@ void Loader::read_limit_factor(const json& node) {
     (void)path_text;
   }
   const std::string who = "limit factor" + (f.pointer.empty() ? "" : " (" + f.pointer + ")");
-  for (const io::DocProblem& p : local.items()) problems_.add(p.pointer, p.value, who + ": " + p.rule);
+  for (const io::DocProblem& p : local.items())
+    problems_.add(p.pointer, p.value, who + ": " + p.rule);
   if (!local.empty()) factors_ok_ = false;
   design_.factors.push_back(std::move(f));
   drafts_.emplace_back();
@@ -332,8 +340,7 @@ void Loader::read_range(const json& v, const std::string& vp, Factor& f, io::Pro
     return;
   }
   const bool integers = rr.find("from")->is_number_integer() &&
-                        rr.find("to")->is_number_integer() &&
-                        rr.find("step")->is_number_integer();
+                        rr.find("to")->is_number_integer() && rr.find("step")->is_number_integer();
   const auto n = static_cast<long long>(count);
   for (long long k = 0; k < n; ++k) {
     if (integers) {
@@ -347,7 +354,8 @@ void Loader::read_range(const json& v, const std::string& vp, Factor& f, io::Pro
   }
 }
 
-void Loader::read_linspace(const json& v, const std::string& vp, Factor& f, io::Problems& problems) {
+void Loader::read_linspace(const json& v, const std::string& vp, Factor& f,
+                           io::Problems& problems) {
   io::ObjectReader rr(v, vp, problems);
   if (!rr.is_object()) return;
   const std::optional<double> from = rr.number("from");
@@ -365,7 +373,7 @@ void Loader::read_linspace(const json& v, const std::string& vp, Factor& f, io::
 /// A level put at `pointer`: file references in it are inlined (relative to the design
 /// file), so that every level is self-contained. Problems are reported at `where`.
 json Loader::inline_level(const std::string& pointer, const json& value, const std::string& where,
-                  io::Problems& problems) {
+                          io::Problems& problems) {
   if (!path_ok_ || !(value.is_string() || value.is_structured())) return value;
   std::string error;
   const std::optional<std::vector<std::string>> tokens = io::pointer_tokens(pointer, error);
@@ -379,7 +387,8 @@ json Loader::inline_level(const std::string& pointer, const json& value, const s
     for (const io::InputProblem& p : e.problems()) problems.add(where, &value, p.rule);
     return value;
   } catch (const nlohmann::json::out_of_range& e) {
-    problems.add(where, &value, std::string("the file holds a number out of the range of a double: ") + e.what());
+    problems.add(where, &value,
+                 std::string("the file holds a number out of the range of a double: ") + e.what());
     return value;
   }
   json resolved = scratch.doc.at(json::json_pointer(pointer));

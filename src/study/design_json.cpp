@@ -33,7 +33,8 @@ class PathSax : public nlohmann::json_sax<json> {
     return true;
   }
   bool end_array() override { return pop(); }
-  bool parse_error(std::size_t, const std::string& last, const nlohmann::detail::exception&) override {
+  bool parse_error(std::size_t, const std::string& last,
+                   const nlohmann::detail::exception&) override {
     where = path(true);
     token = last;
     return false;
@@ -78,8 +79,8 @@ json read_design_json(const fs::path& file, const std::string& label) {
     const std::string text = read_file_bytes(file);
     PathSax sax;
     (void)json::sax_parse(text, &sax);
-    throw io::InputError({{label, sax.where, sax.token,
-                           "a number out of the range of a double (about 1.8e308)"}});
+    throw io::InputError(
+        {{label, sax.where, sax.token, "a number out of the range of a double (about 1.8e308)"}});
   }
 }
 

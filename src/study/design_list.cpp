@@ -16,7 +16,6 @@ json csv_value(const std::string& cell) {
   return cell;
 }
 
-
 void Loader::read_list(const json& design) {
   const json* rows = design.contains("rows") ? &design["rows"] : nullptr;
   const json* csv = design.contains("csv") ? &design["csv"] : nullptr;
@@ -55,9 +54,8 @@ void Loader::read_rows(const json& rows) {
       values.push_back(
           inline_level(design_.factors[j].pointer, row[j], io::child_pointer(rp, j), local));
       for (const io::DocProblem& p : local.items()) {
-        problems_.add(
-            p.pointer, p.value,
-            "factor " + std::to_string(j) + " (" + drafts_[j].path_text + "): " + p.rule);
+        problems_.add(p.pointer, p.value,
+                      "factor " + std::to_string(j) + " (" + drafts_[j].path_text + "): " + p.rule);
       }
     }
     design_.rows.push_back(std::move(values));
@@ -130,8 +128,8 @@ void Loader::read_csv(const fs::path& path) {
   }
   for (std::size_t j = 0; j < n; ++j) {
     if (column_of[j] < 0) {
-      fail("line 1: no column for factor " + std::to_string(j) + " (" +
-           design_.factors[j].column + ")");
+      fail("line 1: no column for factor " + std::to_string(j) + " (" + design_.factors[j].column +
+           ")");
     }
   }
   if (!ok) return;

@@ -1,13 +1,12 @@
 // Reading a design file: the file, its base run, kind, list rows, zip groups, maps and the
 // whole-design checks (design_loader.hpp).
-#include "design_loader.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "design_loader.hpp"
 #include "egress/io/number.hpp"
 #include "egress/study/csv.hpp"
 #include "egress/study/progress.hpp"
@@ -19,8 +18,8 @@ namespace detail {
 
 namespace {
 
-const std::vector<std::string> kKinds = {"full_factorial", "list", "lhs", "sobol", "uncertain",
-                                         "sensitivity", "limit"};
+const std::vector<std::string> kKinds = {"full_factorial", "list",        "lhs",  "sobol",
+                                         "uncertain",      "sensitivity", "limit"};
 
 std::vector<std::string> keys_of(const json& object) {
   std::vector<std::string> keys;
@@ -29,7 +28,6 @@ std::vector<std::string> keys_of(const json& object) {
 }
 
 }  // namespace
-
 
 // ---------------------------------------------------------------- pointers
 
@@ -109,7 +107,6 @@ bool may_hold_reference(const std::vector<std::string>& t) {
   return t.size() <= 3 || (t.size() == 4 && t[3] == "soil");
 }
 
-
 /// `doc` is the design; its problems are reported against file_ at prefix + their pointer.
 Design Loader::load(const json& doc, std::string hash, const std::string& prefix) {
   design_.file = file_;
@@ -162,8 +159,9 @@ void Loader::read_base(const json& base) {
       const fs::path path = dir_ / base.get<std::string>();
       std::error_code ec;
       if (!fs::exists(path, ec)) {
-        problems_.add("/base", &base,
-                      "file not found: " + file_label(path) + " (relative to the design file's folder)");
+        problems_.add(
+            "/base", &base,
+            "file not found: " + file_label(path) + " (relative to the design file's folder)");
         return;
       }
       if (fs::equivalent(path, file_, ec)) {
@@ -182,7 +180,10 @@ void Loader::read_base(const json& base) {
     }
     base_ok_ = true;
   } catch (const nlohmann::json::out_of_range& e) {
-    problems_.add("/base", &base, std::string("a file the base run names holds a number out of the range of a double: ") + e.what());
+    problems_.add(
+        "/base", &base,
+        std::string("a file the base run names holds a number out of the range of a double: ") +
+            e.what());
   } catch (const io::InputError& e) {
     for (io::InputProblem p : e.problems()) {
       // An inline base: its pointers are inside the design file's /base.
@@ -228,8 +229,7 @@ void Loader::read_kind(const json& kind) {
     design_.kind = t == "lhs" ? DesignKind::lhs : DesignKind::sobol;
     const long long max_n =
         t == "lhs" ? static_cast<long long>(kMaxRuns) : static_cast<long long>(kSobolMaxIndex);
-    design_.samples =
-        static_cast<long>(r.integer("n", io::IntRange::closed(1, max_n)).value_or(0));
+    design_.samples = static_cast<long>(r.integer("n", io::IntRange::closed(1, max_n)).value_or(0));
     design_.seed = static_cast<std::uint64_t>(
         r.integer_or("seed", 0, io::IntRange::closed(0, std::numeric_limits<long long>::max())));
   } else if (t == "uncertain") {
@@ -237,7 +237,8 @@ void Loader::read_kind(const json& kind) {
     design_.replicates = static_cast<long>(
         r.integer("replicates", io::IntRange::closed(1, kSobolMaxIndex - 1)).value_or(0));
     const std::string sampling = r.string_or("sampling", "sobol");
-    if (sampling != "sobol" && sampling != "lhs") r.problem("sampling", R"(must be "sobol" or "lhs")");
+    if (sampling != "sobol" && sampling != "lhs")
+      r.problem("sampling", R"(must be "sobol" or "lhs")");
     design_.sample_lhs = sampling == "lhs";
     design_.seed = static_cast<std::uint64_t>(
         r.integer_or("seed", 1, io::IntRange::closed(0, std::numeric_limits<long long>::max())));
@@ -256,10 +257,12 @@ void Loader::read_kind(const json& kind) {
 
 void Loader::read_sensitivity_kind(io::ObjectReader& r) {
   design_.kind = DesignKind::sensitivity;
-  design_.samples = static_cast<long>(r.integer("n", io::IntRange::closed(2, 1L << 31)).value_or(0));
+  design_.samples =
+      static_cast<long>(r.integer("n", io::IntRange::closed(2, 1L << 31)).value_or(0));
   design_.seed = static_cast<std::uint64_t>(
       r.integer_or("seed", 1, io::IntRange::closed(0, std::numeric_limits<long long>::max())));
-  static const std::vector<std::string> outputs = {"egressed", "egress_time_s", "final_x_m", "max_slip"};
+  static const std::vector<std::string> outputs = {"egressed", "egress_time_s", "final_x_m",
+                                                   "max_slip"};
   SensitivitySpec& s = design_.sensitivity;
   s.output = r.string_or("output", "egressed");
   if (std::find(outputs.begin(), outputs.end(), s.output) == outputs.end()) {
@@ -300,17 +303,6 @@ void Loader::read_limit_kind(io::ObjectReader& r) {
   }
   l.success_to_failure = direction != "failure_to_success";
 }
-
-
-
-
-
-
-
-
-
-
-
 
 void Loader::check_counts() {
   build_groups();
@@ -368,12 +360,13 @@ void Loader::check_counts_new_kinds() {
   }
   if (design_.kind == DesignKind::uncertain) {
     if (sampled == 0) {
-      problems_.add("/factors", "",
-                    R"(an uncertain design needs at least one factor with "distribution" or "bounds")");
+      problems_.add(
+          "/factors", "",
+          R"(an uncertain design needs at least one factor with "distribution" or "bounds")");
     } else if (!design_.sample_lhs && sampled > kSobolDimensions) {
-      problems_.add("/factors", "", "sobol sampling takes at most " +
-                                        std::to_string(kSobolDimensions) +
-                                        " uncertain factors (has " + std::to_string(sampled) + ")");
+      problems_.add("/factors", "",
+                    "sobol sampling takes at most " + std::to_string(kSobolDimensions) +
+                        " uncertain factors (has " + std::to_string(sampled) + ")");
     }
     capped_product(combos, design_.replicates, "uncertain design");
   } else if (design_.kind == DesignKind::sensitivity) {
@@ -390,9 +383,9 @@ void Loader::check_sensitivity() {
                   "a sensitivity design needs at least 2 uncertain factors (has " +
                       std::to_string(k) + (k == 1 ? ": " + design_.factors[0].column : "") + ")");
   } else if (2 * k > kSobolDimensions) {
-    problems_.add("/factors", "", "a sensitivity design takes at most " +
-                                      std::to_string(kSobolDimensions / 2) + " factors (has " +
-                                      std::to_string(k) + ")");
+    problems_.add("/factors", "",
+                  "a sensitivity design takes at most " + std::to_string(kSobolDimensions / 2) +
+                      " factors (has " + std::to_string(k) + ")");
   }
   if (design_.sensitivity.output != "egress_time_s") return;
   for (const Factor& f : design_.factors) {
@@ -449,12 +442,12 @@ void Loader::check_missing_keys() {
   }
 }
 
-
 }  // namespace detail
 
 Design load_design(const std::filesystem::path& file) { return detail::Loader(file).load(); }
 
-Design load_design(const nlohmann::json& doc, const std::filesystem::path& file, const std::string& pointer_prefix) {
+Design load_design(const nlohmann::json& doc, const std::filesystem::path& file,
+                   const std::string& pointer_prefix) {
   return detail::Loader(file).load(doc, fnv1a_hex(doc.dump()), pointer_prefix);
 }
 

@@ -1,8 +1,7 @@
 // Reading what names factors in a design: zip groups and maps (design_loader.hpp).
-#include "design_loader.hpp"
-
 #include <algorithm>
 
+#include "design_loader.hpp"
 #include "egress/study/support.hpp"
 
 namespace egress::study::detail {
@@ -56,8 +55,10 @@ int Loader::read_ref(const json& ref, const std::string& pointer) {
 
 void Loader::read_zip(const json& zip) {
   const DesignKind kind = design_.kind;
-  if (kind != DesignKind::full_factorial && kind != DesignKind::uncertain && kind != DesignKind::limit) {
-    problems_.add("/zip", &zip, "zip groups are for full_factorial, uncertain and limit designs only");
+  if (kind != DesignKind::full_factorial && kind != DesignKind::uncertain &&
+      kind != DesignKind::limit) {
+    problems_.add("/zip", &zip,
+                  "zip groups are for full_factorial, uncertain and limit designs only");
     return;
   }
   if (!zip.is_array()) {
@@ -79,9 +80,10 @@ void Loader::read_zip(const json& zip) {
       const int j = read_ref(group[k], mp);
       if (j < 0) continue;
       if (design_.factors[j].continuous) {
-        problems_.add(mp, &group[k],
-                      "factor " + std::to_string(j) + " (" + design_.factors[j].column +
-                          ") is sampled or the limit factor: only factors with levels can be zipped");
+        problems_.add(
+            mp, &group[k],
+            "factor " + std::to_string(j) + " (" + design_.factors[j].column +
+                ") is sampled or the limit factor: only factors with levels can be zipped");
         continue;
       }
       if (group_of[j] >= 0) {
@@ -184,7 +186,8 @@ void Loader::read_map_object(const json& entry, const std::string& mp) {
     }
     ok = ok && o.facet >= 0;
   }
-  if (const json* where = r.find("where")) ok = read_map_where(*where, r.pointer_to("where"), o) && ok;
+  if (const json* where = r.find("where"))
+    ok = read_map_where(*where, r.pointer_to("where"), o) && ok;
   o.bins = static_cast<int>(r.integer_or("bins", 0, io::IntRange::closed(0, 1000)));
   if (!ok) return;
   design_.maps.emplace_back(a, b);
@@ -193,7 +196,8 @@ void Loader::read_map_object(const json& entry, const std::string& mp) {
 
 bool Loader::read_map_where(const json& where, const std::string& wp, MapOptions& o) {
   if (!where.is_object()) {
-    problems_.add(wp, &where, "must be an object {factor: level or [levels]} (levels as in summary.csv)");
+    problems_.add(wp, &where,
+                  "must be an object {factor: level or [levels]} (levels as in summary.csv)");
     return false;
   }
   bool ok = true;
@@ -201,7 +205,8 @@ bool Loader::read_map_where(const json& where, const std::string& wp, MapOptions
     const std::string kp = io::child_pointer(wp, it.key());
     const int j = find_factor(it.key());
     if (j < 0) {
-      problems_.add(kp, &it.value(), "\"" + it.key() + "\" is not a factor's name or path" + factor_hint(it.key()));
+      problems_.add(kp, &it.value(),
+                    "\"" + it.key() + "\" is not a factor's name or path" + factor_hint(it.key()));
       ok = false;
       continue;
     }

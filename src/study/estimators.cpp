@@ -26,12 +26,12 @@ double normal_quantile(double p) {
   if (!(p > 0.0)) return -std::numeric_limits<double>::infinity();
   if (!(p < 1.0)) return std::numeric_limits<double>::infinity();
   // P. J. Acklam's rational approximation (relative error 1.15e-9), then one Halley step.
-  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
-                             1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
+                             1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
                              6.680131188771972e+01, -1.328068155288572e+01};
   static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-                             -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00};
+                             -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
                              3.754408661907416e+00};
   const double plow = 0.02425;
@@ -77,9 +77,12 @@ void lognormal_parameters(double m, double s, double& mu, double& sigma) {
 
 const char* Distribution::type_name(Type t) {
   switch (t) {
-    case Type::uniform: return "uniform";
-    case Type::normal: return "normal";
-    case Type::lognormal: return "lognormal";
+    case Type::uniform:
+      return "uniform";
+    case Type::normal:
+      return "normal";
+    case Type::lognormal:
+      return "lognormal";
   }
   return "?";
 }
@@ -106,8 +109,8 @@ std::string Distribution::check() const {
   if (truncated) {
     if (!(lower < upper)) return "truncation needs lower < upper";
     const double mass = kept_mass();
-    if (!(mass > 1e-12)) return "the truncation removes all probability mass (it keeps " +
-                                std::to_string(mass) + ")";
+    if (!(mass > 1e-12))
+      return "the truncation removes all probability mass (it keeps " + std::to_string(mass) + ")";
   }
   return "";
 }
@@ -172,7 +175,8 @@ SobolResult sobol_indices(const std::vector<double>& f_a, const std::vector<doub
                           const std::vector<std::vector<double>>& f_ab, int resamples,
                           double confidence, std::uint64_t seed) {
   const std::size_t n = f_a.size();
-  if (n < 2 || f_b.size() != n) throw std::invalid_argument("sobol_indices: need N >= 2 A and B values");
+  if (n < 2 || f_b.size() != n)
+    throw std::invalid_argument("sobol_indices: need N >= 2 A and B values");
   for (const auto& f : f_ab) {
     if (f.size() != n) throw std::invalid_argument("sobol_indices: an AB matrix has another N");
   }

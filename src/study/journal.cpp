@@ -11,8 +11,8 @@ namespace fs = std::filesystem;
 
 std::string journal_key_line(const JournalKey& key) {
   return "# egress-study journal v1 design_hash=" + key.design_hash +
-         " expanded_hash=" + key.expanded_hash + " shard=" + std::to_string(key.shard_index) +
-         "/" + std::to_string(key.shard_count);
+         " expanded_hash=" + key.expanded_hash + " shard=" + std::to_string(key.shard_index) + "/" +
+         std::to_string(key.shard_count);
 }
 
 std::string key_value(const std::string& key_line, const std::string& name) {

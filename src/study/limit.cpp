@@ -56,8 +56,9 @@ bool StudyState::run_limit_search() {
     // ETA: what is done, this round, and as many runs per remaining round as this one.
     const long remaining_rounds = std::max(0L, rounds_left_at_start - round - 1);
     progress->set_total(resumed + session_done + static_cast<long>(todo.size()) +
-                        remaining_rounds * (round == 0 ? static_cast<long>(ids.size()) / design.limit.scan_count
-                                                       : static_cast<long>(ids.size())));
+                        remaining_rounds *
+                            (round == 0 ? static_cast<long>(ids.size()) / design.limit.scan_count
+                                        : static_cast<long>(ids.size())));
     run_ids(todo);
     if (stop_requested()) {
       for (long id : todo) {

@@ -83,7 +83,8 @@ ordered_json MapSpec::to_json() const {
 MapSpec MapSpec::from_json(const ordered_json& j, const std::vector<std::string>& header) {
   const auto index = [&](const std::string& column) {
     const auto it = std::find(header.begin(), header.end(), column);
-    if (it == header.end()) throw std::runtime_error("map column " + column + " not in summary.csv");
+    if (it == header.end())
+      throw std::runtime_error("map column " + column + " not in summary.csv");
     return static_cast<int>(it - header.begin());
   };
   MapSpec s;
@@ -138,7 +139,8 @@ void GoNoGoMap::finish() {
     std::vector<double> v;
     for (const Pending& p : pending_) v.push_back(number_of(first ? p.a : p.b));
     edges = quantile_edges(v, bins);
-    for (std::size_t k = 0; k + 1 < edges.size(); ++k) level_index(bin_label(edges, k), levels, index);
+    for (std::size_t k = 0; k + 1 < edges.size(); ++k)
+      level_index(bin_label(edges, k), levels, index);
     return edges;
   };
   const std::vector<double> ea = axis(spec_.bins_a, true, levels_a_, index_a_);
@@ -146,8 +148,8 @@ void GoNoGoMap::finish() {
   const auto label = [](const std::vector<double>& edges, const std::string& text) {
     if (edges.empty()) return text;
     const double x = number_of(text);
-    std::size_t k = static_cast<std::size_t>(std::upper_bound(edges.begin() + 1, edges.end() - 1, x) -
-                                             (edges.begin() + 1));
+    std::size_t k = static_cast<std::size_t>(
+        std::upper_bound(edges.begin() + 1, edges.end() - 1, x) - (edges.begin() + 1));
     return bin_label(edges, k);
   };
   for (const Pending& p : pending_) count(label(ea, p.a), label(eb, p.b), p.egressed, p.t);
@@ -328,8 +330,8 @@ std::vector<double> quantile_edges(std::vector<double>& values, int bins) {
 std::string bin_label(const std::vector<double>& edges, std::size_t bin) {
   char buf[80];
   const bool last = bin + 2 >= edges.size();
-  std::snprintf(buf, sizeof buf, "[%.4g, %.4g%c", edges[bin], edges[std::min(bin + 1, edges.size() - 1)],
-                last ? ']' : ')');
+  std::snprintf(buf, sizeof buf, "[%.4g, %.4g%c", edges[bin],
+                edges[std::min(bin + 1, edges.size() - 1)], last ? ']' : ')');
   return buf;
 }
 

@@ -42,14 +42,17 @@ struct ShardStream {
   void advance() {
     has = summary->next(row);
     if (!has) {
-      if (summary->torn()) throw std::runtime_error(dir.string() + "/summary.csv: torn last record");
+      if (summary->torn())
+        throw std::runtime_error(dir.string() + "/summary.csv: torn last record");
       return;
     }
     if (!parse_long(row.at(0), id)) {
-      throw std::runtime_error(dir.string() + "/summary.csv: run id '" + row[0] + "' is not an integer");
+      throw std::runtime_error(dir.string() + "/summary.csv: run id '" + row[0] +
+                               "' is not an integer");
     }
     if (!timings->next(timing) || timing.size() != 2 || timing[0] != row[0]) {
-      throw std::runtime_error(dir.string() + "/timings.csv does not match summary.csv at run " + row[0]);
+      throw std::runtime_error(dir.string() + "/timings.csv does not match summary.csv at run " +
+                               row[0]);
     }
   }
 };
@@ -140,7 +143,9 @@ void merge_rows(std::vector<std::unique_ptr<ShardStream>>& streams, RowSink& sin
     }
     if (best == nullptr) break;
     if (sparse) {
-      if (best->id == last) throw Refused("run " + std::to_string(last) + " appears more than once in the shards given");
+      if (best->id == last)
+        throw Refused("run " + std::to_string(last) +
+                      " appears more than once in the shards given");
       last = best->id;
     } else if (best->id != expected) {
       throw Refused("run " + std::to_string(best->id < expected ? best->id : expected) +
@@ -157,16 +162,17 @@ void merge_rows(std::vector<std::unique_ptr<ShardStream>>& streams, RowSink& sin
   }
 }
 
-ordered_json merge_manifest(const std::vector<fs::path>& shards, const std::vector<ordered_json>& ms,
-                            long runs, const OutcomeCounts& counts,
+ordered_json merge_manifest(const std::vector<fs::path>& shards,
+                            const std::vector<ordered_json>& ms, long runs,
+                            const OutcomeCounts& counts,
                             const std::vector<std::string>& map_files) {
   const ordered_json& first = ms.front();
   ordered_json m;
   m["tool"] = "egress-study merge";
   m["version"] = kVersion;
   m["git_commit"] = kGitCommit;
-  for (const char* k : {"design_name", "design_file", "design_kind", "design_hash",
-                        "expanded_hash", "seed", "design_runs"}) {
+  for (const char* k : {"design_name", "design_file", "design_kind", "design_hash", "expanded_hash",
+                        "seed", "design_runs"}) {
     if (first.contains(k)) m[k] = first[k];
   }
   m["runs_total"] = runs;

@@ -11,9 +11,9 @@ namespace egress::study {
 const std::array<std::string, kOutcomeCount>& outcome_names() {
   static const std::array<std::string, kOutcomeCount> names = [] {
     std::array<std::string, kOutcomeCount> n;
-    const Outcome all[kOutcomeCount] = {Outcome::egressed,  Outcome::stuck,        Outcome::slid_back,
-                                        Outcome::capsized,  Outcome::high_centred, Outcome::timeout,
-                                        Outcome::numerical_failure};
+    const Outcome all[kOutcomeCount] = {
+        Outcome::egressed,     Outcome::stuck,   Outcome::slid_back,        Outcome::capsized,
+        Outcome::high_centred, Outcome::timeout, Outcome::numerical_failure};
     for (int i = 0; i < kOutcomeCount; ++i) n[static_cast<std::size_t>(i)] = to_string(all[i]);
     return n;
   }();
@@ -40,8 +40,13 @@ std::string format_counts(const OutcomeCounts& counts) {
 }
 
 Progress::Progress(std::ostream& log, Mode mode, long total, long done)
-    : log_(log), mode_(mode), total_(total), resumed_(done), done_(done),
-      start_(std::chrono::steady_clock::now()), last_print_(start_) {}
+    : log_(log),
+      mode_(mode),
+      total_(total),
+      resumed_(done),
+      done_(done),
+      start_(std::chrono::steady_clock::now()),
+      last_print_(start_) {}
 
 std::string Progress::line(const OutcomeCounts& counts) const {
   const double elapsed =

@@ -82,7 +82,9 @@ std::vector<std::string> write_analyses(const fs::path& dir,
 struct Slice {
   long total = 0, first = 0, stride = 1, size = 0;
   Slice(long total_runs, int index, int count)
-      : total(total_runs), first(index - 1), stride(count),
+      : total(total_runs),
+        first(index - 1),
+        stride(count),
         size(total_runs > first ? (total_runs - first + count - 1) / count : 0) {}
   long id(long i) const { return first + i * stride; }
   /// Position of run_id in the slice, or -1.

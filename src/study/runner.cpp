@@ -31,11 +31,14 @@
 
 namespace egress::study {
 
-const std::vector<std::string> kResultColumns = {
-    "outcome",        "reason",        "egress_time_s",       "end_time_s",
-    "final_x_m",      "max_pitch_deg", "min_pitch_deg",       "max_slip",
-    "max_sinkage_m",  "max_engine_rpm", "gear_changes",       "steps",
-    "rejected_steps", "derivative_evaluations", "goal_x_m",   "first_contact_time_s"};
+const std::vector<std::string> kResultColumns = {"outcome",        "reason",
+                                                 "egress_time_s",  "end_time_s",
+                                                 "final_x_m",      "max_pitch_deg",
+                                                 "min_pitch_deg",  "max_slip",
+                                                 "max_sinkage_m",  "max_engine_rpm",
+                                                 "gear_changes",   "steps",
+                                                 "rejected_steps", "derivative_evaluations",
+                                                 "goal_x_m",       "first_contact_time_s"};
 
 namespace detail {
 
@@ -135,7 +138,9 @@ void StudyState::run_ids(const std::vector<long>& ids) {
   BatchOptions batch{threads, 1, [this](long, long) { progress->update(counts); }};
   run_batch<Row>(
       static_cast<long>(ids.size()), batch,
-      [&](long i) { return execute_run(design, ids[static_cast<std::size_t>(i)], options.histories, dir); },
+      [&](long i) {
+        return execute_run(design, ids[static_cast<std::size_t>(i)], options.histories, dir);
+      },
       [&](long i, Row* result, const std::string* error) {
         const long id = ids[static_cast<std::size_t>(i)];
         Row row = result != nullptr ? std::move(*result) : error_row(design, id, *error);
@@ -185,7 +190,8 @@ bool parse_shard(const std::string& text, int& index, int& count) {
   const std::size_t slash = text.find('/');
   if (slash == std::string::npos) return false;
   long k = 0, n = 0;
-  if (!detail::parse_long(text.substr(0, slash), k) || !detail::parse_long(text.substr(slash + 1), n)) {
+  if (!detail::parse_long(text.substr(0, slash), k) ||
+      !detail::parse_long(text.substr(slash + 1), n)) {
     return false;
   }
   if (n < 1 || k < 1 || k > n || n > 1000000) return false;

@@ -20,9 +20,12 @@ namespace {
 
 const char* histories_name(Histories h) {
   switch (h) {
-    case Histories::none: return "none";
-    case Histories::failed: return "failed";
-    case Histories::all: return "all";
+    case Histories::none:
+      return "none";
+    case Histories::failed:
+      return "failed";
+    case Histories::all:
+      return "all";
   }
   return "?";
 }
@@ -34,7 +37,9 @@ std::vector<MapSpec> map_specs(const Design& design) {
   for (std::size_t m = 0; m < design.maps.size(); ++m) {
     const auto [a, b] = design.maps[m];
     const MapOptions o = m < design.map_options.size() ? design.map_options[m] : MapOptions{};
-    const auto factor = [&](int j) -> const Factor& { return design.factors.at(static_cast<std::size_t>(j)); };
+    const auto factor = [&](int j) -> const Factor& {
+      return design.factors.at(static_cast<std::size_t>(j));
+    };
     MapSpec s;
     s.column_a = factor(a).column;
     s.column_b = factor(b).column;
@@ -54,7 +59,11 @@ std::vector<MapSpec> map_specs(const Design& design) {
 }
 
 StudyState::StudyState(const Design& d, const StudyOptions& o, std::ostream& l)
-    : design(d), options(o), log(l), t0_(std::chrono::steady_clock::now()), start_time_(utc_now()) {}
+    : design(d),
+      options(o),
+      log(l),
+      t0_(std::chrono::steady_clock::now()),
+      start_time_(utc_now()) {}
 
 void StudyState::prepare() {
   shard_index = options.shard_index;
@@ -67,12 +76,10 @@ void StudyState::prepare() {
   total = run_count(design);
   slice = Slice(total, K, N);
   const bool limit = design.kind == DesignKind::limit;
-  log << "egress-study: design '" << design.name << "' (" << design.file.generic_string()
-      << "): ";
+  log << "egress-study: design '" << design.name << "' (" << design.file.generic_string() << "): ";
   if (limit) {
-    log << "limit search over " << design.factors.back().column << ", "
-        << combination_count(design) << " combinations, at most " << total
-        << " runs (a plain scan at the tolerance)";
+    log << "limit search over " << design.factors.back().column << ", " << combination_count(design)
+        << " combinations, at most " << total << " runs (a plain scan at the tolerance)";
   } else {
     log << total << " runs (" << kind_name(design.kind) << ")";
   }
@@ -169,9 +176,9 @@ void StudyState::open_journal() {
       log << "egress-study: starting over in " << dir_text(dir)
           << " (the previous journal is replaced; --resume continues it)\n";
     }
-    for (const char* stale : {"summary.csv", "summary.partial.csv", "timings.csv",
-                              "timings.partial.csv", "manifest.json", "limits.csv",
-                              "probability.csv", "sensitivity.csv"}) {
+    for (const char* stale :
+         {"summary.csv", "summary.partial.csv", "timings.csv", "timings.partial.csv",
+          "manifest.json", "limits.csv", "probability.csv", "sensitivity.csv"}) {
       remove_quietly(dir / stale);
     }
     journal = std::make_unique<JournalWriter>(journal_path, key, columns);
@@ -270,7 +277,8 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
   m["complete"] = complete;
   m["counts_by_outcome"] = counts_json(row_counts);
   m["factor_columns"] = ordered_json::array();
-  for (std::size_t i = 0; i < design.factors.size(); ++i) m["factor_columns"].push_back(header[1 + i]);
+  for (std::size_t i = 0; i < design.factors.size(); ++i)
+    m["factor_columns"].push_back(header[1 + i]);
   m["maps"] = ordered_json::array();
   for (const MapSpec& s : map_specs(design)) m["maps"].push_back(s.to_json());
   m["map_files"] = map_files;
@@ -303,7 +311,7 @@ int StudyState::run() {
   // 2. The journal: continue it (--resume) or start a new one.
   open_journal();
   // 3. Run the remaining runs of the shard.
-  const Progress::Mode mode = options.quiet ? Progress::Mode::quiet
+  const Progress::Mode mode = options.quiet                            ? Progress::Mode::quiet
                               : (&log == &std::cerr && isatty(2) == 1) ? Progress::Mode::live
                                                                        : Progress::Mode::periodic;
   bool complete = false;
@@ -349,7 +357,8 @@ int StudyState::finish(bool complete, const std::vector<std::string>& map_files)
     return kExitInterrupted;
   }
   if (history_failures > 0) {
-    log << "egress-study: per-run outputs of " << history_failures << " runs could not be written\n";
+    log << "egress-study: per-run outputs of " << history_failures
+        << " runs could not be written\n";
   }
   log << "egress-study: " << row_total << " runs: " << format_counts(row_counts) << "\n";
   log << "Results: " << dir_text(dir) << " (summary.csv, manifest.json"

@@ -82,8 +82,8 @@ class StudyState {
   JournalKey key;
   std::vector<std::string> header, columns;
   std::size_t outcome_column = 0;
-  std::vector<char> done;          ///< by position (a limit search: by run id)
-  std::map<long, bool> success;    ///< a limit search: run id -> success
+  std::vector<char> done;        ///< by position (a limit search: by run id)
+  std::map<long, bool> success;  ///< a limit search: run id -> success
   long resumed = 0, session_done = 0, history_failures = 0;
   OutcomeCounts counts{}, row_counts{};
   std::unique_ptr<JournalWriter> journal;

@@ -2,13 +2,11 @@
 #include "egress/study/support.hpp"
 
 #include <atomic>
-#include <csignal>
-#include <ctime>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
+#include <ctime>
 #include <fstream>
-
-#include "egress/io/errors.hpp"
 #include <iterator>
 #include <stdexcept>
 
@@ -48,7 +46,8 @@ std::string text_of(const Json& v) {
 }  // namespace
 
 struct StopSignalGuard::Saved {
-  struct sigaction old_int {}, old_term {};
+  struct sigaction old_int {
+  }, old_term{};
 };
 
 StopSignalGuard::StopSignalGuard() : saved_(new Saved) {
@@ -79,7 +78,9 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
   std::error_code ec;
   {
     std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw io::OutputError(path.string(), std::string("cannot create the file: ") + std::strerror(errno));
+    if (!out)
+      throw io::OutputError(path.string(),
+                            std::string("cannot create the file: ") + std::strerror(errno));
     out << text;
     out.close();
     if (!out) {
@@ -98,7 +99,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string file_label(const std::filesystem::path& path) { return path.lexically_normal().generic_string(); }
+std::string file_label(const std::filesystem::path& path) {
+  return path.lexically_normal().generic_string();
+}
 
 std::string read_file_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -106,7 +109,8 @@ std::string read_file_bytes(const std::filesystem::path& path) {
 }
 
 std::string output_name_rule(const std::string& name) {
-  if (name.empty() || name == "." || name == ".." || name.find_first_of("/\\") != std::string::npos) {
+  if (name.empty() || name == "." || name == ".." ||
+      name.find_first_of("/\\") != std::string::npos) {
     return "must be a non-empty name without \"/\" (it names the output folder)";
   }
   return "";

@@ -4,8 +4,8 @@
 // arguments (stderr names the file and the JSON path), 130 when interrupted by SIGINT/SIGTERM
 // (best so far written), 1 for internal errors; the last line on stderr names the output
 // folder. Each test runs the built executable (EGRESS_OPTIMIZE_EXE) in its own temporary folder.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+
 #include "test_support.hpp"
 
 namespace {
@@ -32,22 +33,22 @@ const std::string kExe = EGRESS_OPTIMIZE_EXE;
 
 /// Two scenarios (28 and 30 deg), gears 1-4, upshift and downshift searched.
 json driver_file(long budget) {
-  return {{"name", "cli"},
-          {"scenarios",
-           {{"base", (kStudies / "run.json").string()},
-            {"factors", {{{"name", "slope_deg"}, {"path", "/bank/parametric/slope_deg"}, {"values", {28, 30}}}}}}},
-          {"variables",
-           {{"highest_gear", 4},
-            {"upshift_rpm", {{"min", 3000}, {"max", 5000}}},
-            {"downshift_rpm", {{"min", 1000}, {"max", 2000}}}}},
-          {"algorithm", {{"max_evaluations", budget}}}};
+  return {
+      {"name", "cli"},
+      {"scenarios",
+       {{"base", (kStudies / "run.json").string()},
+        {"factors",
+         {{{"name", "slope_deg"}, {"path", "/bank/parametric/slope_deg"}, {"values", {28, 30}}}}}}},
+      {"variables",
+       {{"highest_gear", 4},
+        {"upshift_rpm", {{"min", 3000}, {"max", 5000}}},
+        {"downshift_rpm", {{"min", 1000}, {"max", 2000}}}}},
+      {"algorithm", {{"max_evaluations", budget}}}};
 }
 
 class EgressOptimizeCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    tmp_ = egress::test::fresh_test_dir("egress_opt_cli_");
-  }
+  void SetUp() override { tmp_ = egress::test::fresh_test_dir("egress_opt_cli_"); }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(tmp_);
   }
@@ -80,7 +81,8 @@ TEST_F(EgressOptimizeCli, HelpAndVersionExit0) {
 TEST_F(EgressOptimizeCli, SmallSearchWritesOutputsAndNamesTheFolder) {
   const fs::path out = tmp_ / "out";
   ASSERT_EQ(run(quote(write(driver_file(8))) + " --out " + quote(out.string())), 0) << err_;
-  for (const char* f : {"best.json", "best_driver.json", "evaluations.csv", "comparison.csv", "manifest.json"}) {
+  for (const char* f :
+       {"best.json", "best_driver.json", "evaluations.csv", "comparison.csv", "manifest.json"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   EXPECT_NE(last_line(err_).find(out.generic_string() + "/"), std::string::npos) << err_;
@@ -94,8 +96,9 @@ TEST_F(EgressOptimizeCli, ContradictoryBoundsExit2NamingFileAndPath) {
   doc["variables"]["upshift_rpm"] = {{"min", 5000}, {"max", 3000}};
   const std::string file = write(doc);
   EXPECT_EQ(run(quote(file)), 2);
-  EXPECT_NE(err_.find(fs::path(file).lexically_normal().generic_string() + ": /variables/upshift_rpm"),
-            std::string::npos)
+  EXPECT_NE(
+      err_.find(fs::path(file).lexically_normal().generic_string() + ": /variables/upshift_rpm"),
+      std::string::npos)
       << err_;
   EXPECT_NE(err_.find("contradictory bounds"), std::string::npos) << err_;
 }

@@ -24,6 +24,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
 #include "test_support.hpp"
 
 namespace {
@@ -139,12 +140,12 @@ class Cli : public ::testing::Test {
 };
 
 const std::vector<std::string> kSummaryKeys = {
-    "outcome",       "egress_time_s",  "end_time_s",     "final_x_m",
-    "max_pitch_deg", "min_pitch_deg",  "max_slip",       "max_sinkage_m",
-    "max_engine_rpm", "gear_changes",  "steps",          "derivative_evaluations",
-    "wall_time_s",   "reason"};
+    "outcome",        "egress_time_s", "end_time_s", "final_x_m",
+    "max_pitch_deg",  "min_pitch_deg", "max_slip",   "max_sinkage_m",
+    "max_engine_rpm", "gear_changes",  "steps",      "derivative_evaluations",
+    "wall_time_s",    "reason"};
 
-const std::set<std::string> kOutcomes = {"egressed", "stuck",        "slid_back",        "capsized",
+const std::set<std::string> kOutcomes = {"egressed",     "stuck",   "slid_back",        "capsized",
                                          "high_centred", "timeout", "numerical_failure"};
 
 /// True if `needles` appear in `hay` in this order (other items may come between).
@@ -169,7 +170,8 @@ TEST_F(Cli, ShortRunWritesTheFourFilesAndPrintsTheSummary) {
   // summary.json: every key of the contract, types, and stdout is the same JSON.
   const json summary = read_json(out / "summary.json");
   ASSERT_TRUE(summary.is_object());
-  for (const std::string& k : kSummaryKeys) EXPECT_TRUE(summary.contains(k)) << "summary lacks " << k;
+  for (const std::string& k : kSummaryKeys)
+    EXPECT_TRUE(summary.contains(k)) << "summary lacks " << k;
   ASSERT_TRUE(summary["outcome"].is_string());
   EXPECT_TRUE(kOutcomes.count(summary["outcome"].get<std::string>())) << summary["outcome"];
   EXPECT_TRUE(summary["reason"].is_string());
@@ -209,16 +211,24 @@ TEST_F(Cli, ShortRunWritesTheFourFilesAndPrintsTheSummary) {
 
   // history.csv: header, one row per 0.05 s, every row as wide as the header.
   const Csv h = read_csv(out / "history.csv");
-  std::vector<std::string> wanted = {"t_s",          "x_m",        "elevation_m",
-                                     "pitch_deg",    "surge_speed_m_s", "wheel_speed_rad_s",
-                                     "gear",         "engine_rpm", "wheel_torque_N_m",
+  std::vector<std::string> wanted = {"t_s",
+                                     "x_m",
+                                     "elevation_m",
+                                     "pitch_deg",
+                                     "surge_speed_m_s",
+                                     "wheel_speed_rad_s",
+                                     "gear",
+                                     "engine_rpm",
+                                     "wheel_torque_N_m",
                                      "body_buoyancy_N"};
   for (std::size_t i = 1; i <= n_axles; ++i) {
     const std::string a = "axle" + std::to_string(i) + "_";
-    for (const char* c : {"sinkage_m", "slip", "normal_force_N", "thrust_N"}) wanted.push_back(a + c);
+    for (const char* c : {"sinkage_m", "slip", "normal_force_N", "thrust_N"})
+      wanted.push_back(a + c);
   }
   std::string missing;
-  EXPECT_TRUE(in_order(h.header, wanted, missing)) << "history.csv header lacks (or misorders) " << missing;
+  EXPECT_TRUE(in_order(h.header, wanted, missing))
+      << "history.csv header lacks (or misorders) " << missing;
   ASSERT_FALSE(h.header.empty());
   EXPECT_EQ(h.header[0], "t_s");
   const std::set<std::string> unique(h.header.begin(), h.header.end());
@@ -240,7 +250,8 @@ TEST_F(Cli, ShortRunWritesTheFourFilesAndPrintsTheSummary) {
   }
   EXPECT_GT(t.back(), t[t.size() - 2]);
   EXPECT_LE(t.back() - t[t.size() - 2], 0.05 + 1e-9) << "rows missing before the final state";
-  EXPECT_NEAR(t.back(), summary["end_time_s"].get<double>(), 1e-12) << "the last row is the final state";
+  EXPECT_NEAR(t.back(), summary["end_time_s"].get<double>(), 1e-12)
+      << "the last row is the final state";
   if (summary["outcome"] == "timeout") {
     EXPECT_NEAR(t.back(), 2.0, 1e-9);
     EXPECT_EQ(h.rows.size(), 41u) << "0, 0.05, ..., 2 s";
@@ -248,9 +259,11 @@ TEST_F(Cli, ShortRunWritesTheFourFilesAndPrintsTheSummary) {
 
   // bank.csv: the final bank.
   const Csv b = read_csv(out / "bank.csv");
-  EXPECT_EQ(b.header, (std::vector<std::string>{"x_m", "original_elevation_m", "current_elevation_m"}));
+  EXPECT_EQ(b.header,
+            (std::vector<std::string>{"x_m", "original_elevation_m", "current_elevation_m"}));
   ASSERT_GT(b.rows.size(), 100u);
-  for (std::size_t r = 0; r < b.rows.size(); ++r) ASSERT_EQ(b.rows[r].size(), 3u) << "row " << r + 1;
+  for (std::size_t r = 0; r < b.rows.size(); ++r)
+    ASSERT_EQ(b.rows[r].size(), 3u) << "row " << r + 1;
 
   // stderr: a one-line note with the outcome.
   EXPECT_NE(e.err.find(summary["outcome"].get<std::string>()), std::string::npos) << e.err;
@@ -278,7 +291,8 @@ TEST_F(Cli, SameRunTwiceGivesIdenticalFiles) {
   const fs::path a = dir_ / "a", b = dir_ / "b";
   run_ok(quote(kDefaultRun) + " --out " + quote(a), a);
   run_ok(quote(kDefaultRun) + " --out " + quote(b), b);
-  EXPECT_TRUE(read_text(a / "history.csv") == read_text(b / "history.csv")) << "history.csv differs";
+  EXPECT_TRUE(read_text(a / "history.csv") == read_text(b / "history.csv"))
+      << "history.csv differs";
   EXPECT_TRUE(read_text(a / "bank.csv") == read_text(b / "bank.csv")) << "bank.csv differs";
   EXPECT_EQ(read_text(a / "inputs.json"), read_text(b / "inputs.json"));
   json sa = read_json(a / "summary.json"), sb = read_json(b / "summary.json");
@@ -308,13 +322,16 @@ TEST_F(Cli, DefaultOutputFolderIsResultsRunName) {
 TEST_F(Cli, SetChangesTheRunAndIsRecordedInInputs) {
   const fs::path base = dir_ / "base", steep = dir_ / "steep";
   run_ok(quote(kData / "run_short.json") + " --out " + quote(base), base);
-  run_ok(quote(kData / "run_short.json") + " --set /bank/parametric/slope_deg=25 --out " + quote(steep),
+  run_ok(quote(kData / "run_short.json") + " --set /bank/parametric/slope_deg=25 --out " +
+             quote(steep),
          steep);
   const json inputs = read_json(steep / "inputs.json");
   EXPECT_EQ(inputs["bank"]["parametric"]["slope_deg"], 25);
   EXPECT_EQ(read_json(base / "inputs.json")["bank"]["parametric"]["slope_deg"], 15);
-  EXPECT_NE(read_text(base / "bank.csv"), read_text(steep / "bank.csv")) << "the bank did not change";
-  EXPECT_NE(read_text(base / "history.csv"), read_text(steep / "history.csv")) << "the run did not change";
+  EXPECT_NE(read_text(base / "bank.csv"), read_text(steep / "bank.csv"))
+      << "the bank did not change";
+  EXPECT_NE(read_text(base / "history.csv"), read_text(steep / "history.csv"))
+      << "the run did not change";
 }
 
 TEST_F(Cli, RepeatedSetAppliesEveryAssignment) {
@@ -331,7 +348,9 @@ TEST_F(Cli, RepeatedSetAppliesEveryAssignment) {
 TEST_F(Cli, SetBeforeTheRunFileIsAccepted) {
   // `egress-sim --help` shows "Usage: egress-sim [OPTIONS] run": options may come first.
   const fs::path out = dir_ / "out";
-  run_ok("--set /simulation/time_limit_s=1 " + quote(kData / "run_short.json") + " --out " + quote(out), out);
+  run_ok("--set /simulation/time_limit_s=1 " + quote(kData / "run_short.json") + " --out " +
+             quote(out),
+         out);
   if (fs::exists(out / "inputs.json")) {
     EXPECT_EQ(read_json(out / "inputs.json")["simulation"]["time_limit_s"], 1);
   }
@@ -339,23 +358,27 @@ TEST_F(Cli, SetBeforeTheRunFileIsAccepted) {
 
 TEST_F(Cli, SetWithABadPointerExits2NamingThePointer) {
   {
-    const Exit e = run_invalid(quote(kData / "run_short.json") + " --set /bank/parametrik/slope_deg=25");
+    const Exit e =
+        run_invalid(quote(kData / "run_short.json") + " --set /bank/parametrik/slope_deg=25");
     EXPECT_NE(e.err.find("/bank/parametrik/slope_deg"), std::string::npos) << e.err;
     EXPECT_NE(e.err.find("--set"), std::string::npos) << e.err;
     EXPECT_NE(e.err.find("parametric"), std::string::npos) << "no suggestion: " << e.err;
   }
   {
-    const Exit e = run_invalid(quote(kData / "run_short.json") + " --set bank/parametric/slope_deg=25");
+    const Exit e =
+        run_invalid(quote(kData / "run_short.json") + " --set bank/parametric/slope_deg=25");
     EXPECT_NE(e.err.find("bank/parametric/slope_deg"), std::string::npos) << e.err;
   }
   {
     // A value that breaks a rule of the resolved run.
-    const Exit e = run_invalid(quote(kData / "run_short.json") + " --set /bank/parametric/slope_deg=95");
+    const Exit e =
+        run_invalid(quote(kData / "run_short.json") + " --set /bank/parametric/slope_deg=95");
     EXPECT_NE(e.err.find("/bank/parametric/slope_deg"), std::string::npos) << e.err;
     EXPECT_NE(e.err.find("95"), std::string::npos) << e.err;
   }
   {
-    const Exit e = run_invalid(quote(kData / "run_short.json") + " --set /bank/parametric/slope_deg");
+    const Exit e =
+        run_invalid(quote(kData / "run_short.json") + " --set /bank/parametric/slope_deg");
     EXPECT_NE(e.err.find("PATH=VALUE"), std::string::npos) << e.err;
   }
 }
@@ -433,7 +456,8 @@ TEST_F(Cli, MissingRunArgumentExits2) {
 }
 
 TEST_F(Cli, TwoRunFilesExit2) {
-  const Exit e = run_invalid(quote(kData / "run_short.json") + " " + quote(kData / "run_short.json"));
+  const Exit e =
+      run_invalid(quote(kData / "run_short.json") + " " + quote(kData / "run_short.json"));
   (void)e;
 }
 
@@ -472,16 +496,20 @@ TEST_F(Cli, CheckPrintsTheSheetAndWritesNothing) {
   EXPECT_EQ(e.code, 0) << e.err;
   EXPECT_FALSE(fs::exists(dir_ / "out")) << "--check must not simulate or write";
   EXPECT_FALSE(fs::exists(dir_ / "results"));
-  for (const char* part : {"axle", "load [N]", "bump stop", "CG height", "approach angle [deg]", "departure angle [deg]",
-                           "break-over angle [deg]", "buoyancy / weight", "water depth at the start [m]",
-                           "effort [N]", "weight x sin(slope)", "Warnings: none"}) {
-    EXPECT_NE(e.out.find(part), std::string::npos) << "\"" << part << "\" not in the sheet:\n" << e.out;
+  for (const char* part :
+       {"axle", "load [N]", "bump stop", "CG height", "approach angle [deg]",
+        "departure angle [deg]", "break-over angle [deg]", "buoyancy / weight",
+        "water depth at the start [m]", "effort [N]", "weight x sin(slope)", "Warnings: none"}) {
+    EXPECT_NE(e.out.find(part), std::string::npos) << "\"" << part << "\" not in the sheet:\n"
+                                                   << e.out;
   }
   // One row per gear of the vehicle (the default M151 has 4).
   const json vehicle = read_json(kSource / "studies/vehicles/m151.json");
   const std::size_t gears = vehicle["drivetrain"]["gear_ratios"].size();
   for (std::size_t g = 1; g <= gears; ++g) {
-    EXPECT_NE(e.out.find("\n  " + std::to_string(g) + " "), std::string::npos) << "gear " << g << ":\n" << e.out;
+    EXPECT_NE(e.out.find("\n  " + std::to_string(g) + " "), std::string::npos)
+        << "gear " << g << ":\n"
+        << e.out;
   }
 }
 
@@ -489,12 +517,15 @@ TEST_F(Cli, ImplausibleInputsAreWarnedAboutWithTheirPathAndDoNotChangeTheResult)
   // Slope typed in radians, water over the bank top, soil moduli in kN units: each warned with
   // its file and JSON path; --no-warnings silences them; the summary is the same bytes either way.
   const std::string args = quote(kData / "run_short.json") +
-                           " --set bank.parametric.slope_deg=0.35 --set /bank/water_level_m=3 --set /simulation/time_limit_s=0.5";
+                           " --set bank.parametric.slope_deg=0.35 --set /bank/water_level_m=3 "
+                           "--set /simulation/time_limit_s=0.5";
   const Exit warned = run(args + " --out " + quote(dir_ / "a"));
   ASSERT_EQ(warned.code, 0) << warned.err;
-  for (const char* part : {"warning: --set: /bank/parametric/slope_deg: value 0.35", "radians", "below 1 deg",
-                           "warning: --set: /bank/water_level_m: value 3", "above the bank top"}) {
-    EXPECT_NE(warned.err.find(part), std::string::npos) << "\"" << part << "\" not in:\n" << warned.err;
+  for (const char* part :
+       {"warning: --set: /bank/parametric/slope_deg: value 0.35", "radians", "below 1 deg",
+        "warning: --set: /bank/water_level_m: value 3", "above the bank top"}) {
+    EXPECT_NE(warned.err.find(part), std::string::npos) << "\"" << part << "\" not in:\n"
+                                                        << warned.err;
   }
   const Exit quiet = run(args + " --no-warnings --out " + quote(dir_ / "b"));
   ASSERT_EQ(quiet.code, 0) << quiet.err;
@@ -506,11 +537,15 @@ TEST_F(Cli, ImplausibleInputsAreWarnedAboutWithTheirPathAndDoNotChangeTheResult)
   EXPECT_EQ(read_text(dir_ / "a" / "history.csv"), read_text(dir_ / "b" / "history.csv"));
 
   const Exit kn = run(quote(kData / "run_short.json") +
-                      " --set /bank/soil_zones/0/soil/kphi_N_per_m_n2=1515.04 --set /bank/soil_zones/0/soil/cohesion_Pa=1.72 --check");
+                      " --set /bank/soil_zones/0/soil/kphi_N_per_m_n2=1515.04 --set "
+                      "/bank/soil_zones/0/soil/cohesion_Pa=1.72 --check");
   EXPECT_EQ(kn.code, 0) << kn.err;
-  EXPECT_NE(kn.out.find("/bank/soil_zones/0/soil/kphi_N_per_m_n2: value 1515.04"), std::string::npos) << kn.out;
+  EXPECT_NE(kn.out.find("/bank/soil_zones/0/soil/kphi_N_per_m_n2: value 1515.04"),
+            std::string::npos)
+      << kn.out;
   EXPECT_NE(kn.out.find("kN"), std::string::npos) << kn.out;
-  EXPECT_NE(kn.out.find("/bank/soil_zones/0/soil/cohesion_Pa: value 1.72"), std::string::npos) << kn.out;
+  EXPECT_NE(kn.out.find("/bank/soil_zones/0/soil/cohesion_Pa: value 1.72"), std::string::npos)
+      << kn.out;
 
   const Exit ahead = run(quote(kData / "run_short.json") + " --set initial.x_m=0 --check");
   EXPECT_NE(ahead.out.find("/initial/x_m: value 0"), std::string::npos) << ahead.out;
@@ -524,9 +559,12 @@ TEST_F(Cli, DefaultRunHasNoWarnings) {
 
 TEST_F(Cli, DottedSetEqualsThePointerForm) {
   const std::string base = quote(kData / "run_short.json") + " --set /simulation/time_limit_s=0.5";
-  run_ok(base + " --set bank.parametric.slope_deg=25 --out " + quote(dir_ / "dotted"), dir_ / "dotted");
-  run_ok(base + " --set /bank/parametric/slope_deg=25 --out " + quote(dir_ / "pointer"), dir_ / "pointer");
-  EXPECT_EQ(read_text(dir_ / "dotted" / "inputs.json"), read_text(dir_ / "pointer" / "inputs.json"));
+  run_ok(base + " --set bank.parametric.slope_deg=25 --out " + quote(dir_ / "dotted"),
+         dir_ / "dotted");
+  run_ok(base + " --set /bank/parametric/slope_deg=25 --out " + quote(dir_ / "pointer"),
+         dir_ / "pointer");
+  EXPECT_EQ(read_text(dir_ / "dotted" / "inputs.json"),
+            read_text(dir_ / "pointer" / "inputs.json"));
   EXPECT_EQ(read_json(dir_ / "dotted" / "inputs.json")["bank"]["parametric"]["slope_deg"], 25);
 }
 

@@ -5,8 +5,8 @@
 // (finished runs kept in DIR/journal.csv), 1 for internal errors; the last line on stderr
 // names the output folder. Each test runs the built executable (EGRESS_STUDY_EXE) in its own
 // temporary folder; designs are those of tests/study/runner_data (runs of ~20 ms).
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +20,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+
 #include "test_support.hpp"
 
 namespace {
@@ -33,9 +34,7 @@ const std::string kExe = EGRESS_STUDY_EXE;
 
 class EgressStudyCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    tmp_ = egress::test::fresh_test_dir("egress_study_cli_");
-  }
+  void SetUp() override { tmp_ = egress::test::fresh_test_dir("egress_study_cli_"); }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(tmp_);
   }
@@ -68,9 +67,9 @@ TEST_F(EgressStudyCli, HelpAndVersion) {
 
 TEST_F(EgressStudyCli, CompleteStudyExitsZeroAndNamesTheResults) {
   const fs::path out = tmp_ / "study";
-  ASSERT_EQ(run(quote((kStudyData / "design.json").string()) + " --out " + quote(out.string()) +
-                " -j 2"),
-            0)
+  ASSERT_EQ(
+      run(quote((kStudyData / "design.json").string()) + " --out " + quote(out.string()) + " -j 2"),
+      0)
       << err_;
   EXPECT_TRUE(fs::exists(out / "summary.csv"));
   EXPECT_EQ(count_lines(out / "summary.csv"), 17);
@@ -94,7 +93,8 @@ TEST_F(EgressStudyCli, BadDesignFilesExitTwoNamingThePath) {
 TEST_F(EgressStudyCli, WarningsArePrintedOncePerPathWithTheirRunCountAndChangeNoResult) {
   // Two of the four runs have a slope typed in radians: one warning line naming the path, the
   // run count and the first such run; --no-warnings silences it; summary.csv is the same bytes.
-  const std::string design = R"({"name": "warned", "base": ")" + (kSource / "studies/run.json").generic_string() +
+  const std::string design = R"({"name": "warned", "base": ")" +
+                             (kSource / "studies/run.json").generic_string() +
                              R"(", "factors": [
       {"name": "slope_deg", "path": "/bank/parametric/slope_deg", "values": [20, 0.35]},
       {"name": "gear", "path": "/driver/highest_gear", "values": [2, 3]}],
@@ -104,12 +104,15 @@ TEST_F(EgressStudyCli, WarningsArePrintedOncePerPathWithTheirRunCountAndChangeNo
   ASSERT_EQ(run(d + " --quiet -j 1 --out " + quote((tmp_ / "a").string())), 0) << err_;
   // (The nearly flat bank also puts the start past its toe: a second, separate warning.)
   std::size_t lines = 0;
-  for (std::size_t p = err_.find("/slope_deg: value"); p != std::string::npos; p = err_.find("/slope_deg: value", p + 1)) ++lines;
+  for (std::size_t p = err_.find("/slope_deg: value"); p != std::string::npos;
+       p = err_.find("/slope_deg: value", p + 1))
+    ++lines;
   EXPECT_EQ(lines, 1u) << err_;
   EXPECT_NE(err_.find("/bank/parametric/slope_deg"), std::string::npos) << err_;
   EXPECT_NE(err_.find("radians"), std::string::npos) << err_;
   EXPECT_NE(err_.find("2 of 4 runs"), std::string::npos) << err_;
-  ASSERT_EQ(run(d + " --quiet -j 1 --no-warnings --out " + quote((tmp_ / "b").string())), 0) << err_;
+  ASSERT_EQ(run(d + " --quiet -j 1 --no-warnings --out " + quote((tmp_ / "b").string())), 0)
+      << err_;
   EXPECT_EQ(err_.find("warning:"), std::string::npos) << err_;
   EXPECT_EQ(read_text(tmp_ / "a" / "summary.csv"), read_text(tmp_ / "b" / "summary.csv"));
 }

@@ -52,8 +52,8 @@ int main(int argc, char** argv) {
     const egress::RunInputs inputs = egress::io::load_run(argv[1]);
     const egress::RunResult r = egress::simulate(inputs);
     const std::string outcome = egress::to_string(r.outcome);
-    std::cout << "egress " << egress::kVersion << ": " << inputs.name << " " << outcome << " at t = "
-              << r.end_time << " s (" << r.reason << ")\n";
+    std::cout << "egress " << egress::kVersion << ": " << inputs.name << " " << outcome
+              << " at t = " << r.end_time << " s (" << r.reason << ")\n";
 
     // The contract of RunResult.
     check(r.outcome != egress::Outcome::numerical_failure,
@@ -62,7 +62,8 @@ int main(int argc, char** argv) {
     check(std::isfinite(r.end_time) && r.end_time > 0.0, "end time > 0 and finite");
     check(r.end_time <= inputs.numerics.time_limit, "end time within the time limit");
     check(r.egressed == (r.outcome == egress::Outcome::egressed), "egressed iff outcome egressed");
-    if (r.egressed) check(r.egress_time > 0.0 && r.egress_time <= r.end_time, "0 < egress time <= end");
+    if (r.egressed)
+      check(r.egress_time > 0.0 && r.egress_time <= r.end_time, "0 < egress time <= end");
     check(std::isfinite(r.final_x) && std::isfinite(r.max_pitch) && std::isfinite(r.min_pitch) &&
               std::isfinite(r.max_sinkage) && std::isfinite(r.max_engine_speed),
           "final state and extremes finite");
@@ -82,7 +83,8 @@ int main(int argc, char** argv) {
     std::ifstream in(argv[2]);
     const nlohmann::json summary = nlohmann::json::parse(in);
     check(summary.at("outcome").get<std::string>() == outcome, "egress-sim's outcome is the same");
-    check(summary.at("end_time_s").get<double>() == r.end_time, "egress-sim's end time is the same");
+    check(summary.at("end_time_s").get<double>() == r.end_time,
+          "egress-sim's end time is the same");
     check(summary.at("final_x_m").get<double>() == r.final_x, "egress-sim's final x is the same");
   } catch (const std::exception& e) {
     std::cerr << "egress_downstream: " << e.what() << "\n";

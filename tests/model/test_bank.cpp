@@ -55,13 +55,15 @@ TEST(ProfileSmoothing, PassesThroughEveryPointAndUsesTheStraddlingFour) {
   for (double x : kPx) pz.push_back(std::sin(1.3 * x) + 0.1 * x);  // not a polynomial
   const int n = static_cast<int>(kPx.size());
   const double tol = lagrange_tol(pz);
-  for (int k = 0; k < n; ++k) EXPECT_NEAR(smooth_profile_elevation(kPx, pz, kPx[k]), pz[k], tol) << k;
+  for (int k = 0; k < n; ++k)
+    EXPECT_NEAR(smooth_profile_elevation(kPx, pz, kPx[k]), pz[k], tol) << k;
   // On [x_k, x_k+1]: the cubic through P_k-1..P_k+2, the first / last four at the ends.
   for (int k = 0; k + 1 < n; ++k) {
     const int first = std::clamp(k - 1, 0, n - 4);
     for (double f : {0.13, 0.5, 0.91}) {
       const double x = kPx[k] + f * (kPx[k + 1] - kPx[k]);
-      EXPECT_NEAR(smooth_profile_elevation(kPx, pz, x), newton_cubic(&kPx[first], &pz[first], x), tol)
+      EXPECT_NEAR(smooth_profile_elevation(kPx, pz, x), newton_cubic(&kPx[first], &pz[first], x),
+                  tol)
           << "segment " << k;
     }
   }
@@ -166,7 +168,8 @@ TEST(BankGrid, HeightsAreWaterLevelMinusElevation) {
   // original_z passes through the grid values (round-off of the interpolation weights, 1e-12 m)
   // and is exact on the straight ramp, where any consistent interpolation (linear or a cubic
   // Hermite with difference slopes) gives the line; level outside the grid.
-  for (int k = 0; k < p.size(); k += 7) ASSERT_NEAR(p.original_z(p.x_at(k)), p.original()[k], 1e-12) << k;
+  for (int k = 0; k < p.size(); k += 7)
+    ASSERT_NEAR(p.original_z(p.x_at(k)), p.original()[k], 1e-12) << k;
   const double t = std::tan(b.shape.slope);
   for (double x : {-4.0, -2.123, -0.5, 0.0, 1.234, 3.0})  // inside the ramp, clear of toe and crest
     EXPECT_NEAR(p.original_z(x), b.water_level - x * t, 1e-12) << x;
@@ -199,8 +202,8 @@ TEST(BankGrid, IndexRangeHoldsExactlyThePointsInside) {
   b.zones.resize(1);
   const BankModel p(b, 0.5);  // grid 0, 0.5, ..., 10 (exact in binary)
   ASSERT_EQ(p.size(), 21);
-  const double cases[][2] = {{1.2, 3.7}, {1.0, 2.0}, {-5.0, 100.0}, {1.1, 1.2}, {-3.0, -1.0},
-                             {11.0, 12.0}, {9.99, 10.0}, {0.0, 0.0}, {4.0, 3.0}};
+  const double cases[][2] = {{1.2, 3.7},   {1.0, 2.0},   {-5.0, 100.0}, {1.1, 1.2}, {-3.0, -1.0},
+                             {11.0, 12.0}, {9.99, 10.0}, {0.0, 0.0},    {4.0, 3.0}};
   for (const auto& c : cases) {
     int lo = 0, hi = -1;
     p.index_range(c[0], c[1], lo, hi);
@@ -270,7 +273,8 @@ TEST(BankGrid, CrestIsTheFirstHighestPoint) {
     const Bank b = make_parametric_bank(R, 0.0);
     const double dx = 0.01;
     const BankModel p(b, dx);
-    const double x_flat = b.shape.bank_height / std::tan(b.shape.slope) + R * std::tan(0.5 * b.shape.slope);
+    const double x_flat =
+        b.shape.bank_height / std::tan(b.shape.slope) + R * std::tan(0.5 * b.shape.slope);
     EXPECT_GE(p.crest_x(), x_flat - 1e-6);  // sqrt(R^2 - d^2) rounds to R for d < ~1e-8 m
     EXPECT_LT(p.crest_x(), x_flat + dx);
   }

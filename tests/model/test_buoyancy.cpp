@@ -49,17 +49,21 @@ struct Area {
 struct ReportBox {
   // Corner coordinates in the vehicle frame, the report's subscripts.
   double xB1, zB1, xB2, zB2, xB3, zB3, xB4, zB4;
-  double l, h;     // l = x_B1 - x_B2 (case 3), h = z_B1 - z_B3 (case 4)
-  double sw, zw;   // waterline z = s_w x + z_w (eq. 28)
-  double depth[4]; // eq. 29, j = 1..4 stored at 0..3
+  double l, h;      // l = x_B1 - x_B2 (case 3), h = z_B1 - z_B3 (case 4)
+  double sw, zw;    // waterline z = s_w x + z_w (eq. 28)
+  double depth[4];  // eq. 29, j = 1..4 stored at 0..3
 };
 
 ReportBox report_box(const BodyBox& b, double z_cg, double theta) {
   ReportBox r;
-  r.xB1 = b.x_front; r.zB1 = b.z_bottom;
-  r.xB2 = b.x_rear;  r.zB2 = b.z_bottom;
-  r.xB3 = b.x_front; r.zB3 = b.z_top;
-  r.xB4 = b.x_rear;  r.zB4 = b.z_top;
+  r.xB1 = b.x_front;
+  r.zB1 = b.z_bottom;
+  r.xB2 = b.x_rear;
+  r.zB2 = b.z_bottom;
+  r.xB3 = b.x_front;
+  r.zB3 = b.z_top;
+  r.xB4 = b.x_rear;
+  r.zB4 = b.z_top;
   r.l = r.xB1 - r.xB2;
   r.h = r.zB1 - r.zB3;
   r.sw = std::tan(theta);
@@ -115,9 +119,13 @@ Area case3(const ReportBox& r) {
   const double zB = r.xB1 * r.sw + r.zw;  // B = (x_B1, z_B)
   double xC, zC, zD;
   if (zB >= zA) {
-    xC = r.xB2; zC = zB; zD = zA;
+    xC = r.xB2;
+    zC = zB;
+    zD = zA;
   } else {
-    xC = r.xB1; zC = zA; zD = zB;
+    xC = r.xB1;
+    zC = zA;
+    zD = zB;
   }
   const double l = r.l;
   const double AT = 0.5 * l * (zC - zD);
@@ -215,15 +223,24 @@ Area case8(const ReportBox& r) {
 // make; the poses below all have |theta| >= 0.05).
 Area report_bbox(const ReportBox& r) {
   switch (report_case(r)) {
-    case 1: return case1(r);
-    case 2: return case2(r);
-    case 3: return case3(r);
-    case 4: return case4(r);
-    case 5: return case5(r);
-    case 6: return case6(r);
-    case 7: return case7(r);
-    case 8: return case8(r);
-    default: return Area{};  // case 0 (eq. 30): no force, centroid undefined
+    case 1:
+      return case1(r);
+    case 2:
+      return case2(r);
+    case 3:
+      return case3(r);
+    case 4:
+      return case4(r);
+    case 5:
+      return case5(r);
+    case 6:
+      return case6(r);
+    case 7:
+      return case7(r);
+    case 8:
+      return case8(r);
+    default:
+      return Area{};  // case 0 (eq. 30): no force, centroid undefined
   }
 }
 
@@ -236,16 +253,16 @@ struct Pose {
 // test by report_case): nose down (theta < 0) wets the front, nose up the rear; cases 4 and 5
 // need |tan theta| > h / l = 0.286.
 constexpr Pose kPoses[] = {
-    {0, -3.0, 0.1},   {1, -0.3, -0.2}, {2, -0.3, 0.2}, {3, 0.0, 0.05}, {3, 0.0, -0.05},
-    {4, 0.0, -0.6},   {5, 0.0, 0.6},   {6, 0.45, 0.2}, {7, 0.45, -0.2}, {8, 3.0, 0.3},
+    {0, -3.0, 0.1}, {1, -0.3, -0.2}, {2, -0.3, 0.2}, {3, 0.0, 0.05},  {3, 0.0, -0.05},
+    {4, 0.0, -0.6}, {5, 0.0, 0.6},   {6, 0.45, 0.2}, {7, 0.45, -0.2}, {8, 3.0, 0.3},
 };
 
 TEST(BoxBuoyancy, EveryReportCaseMatchesTheClip) {
   const BodyBox box = test_box();
   bool seen[9] = {};
   for (const Pose& p : kPoses) {
-    SCOPED_TRACE(::testing::Message() << "case " << p.expected_case << ", z_cg " << p.z_cg
-                                      << ", theta " << p.theta);
+    SCOPED_TRACE(::testing::Message()
+                 << "case " << p.expected_case << ", z_cg " << p.z_cg << ", theta " << p.theta);
     const ReportBox r = report_box(box, p.z_cg, p.theta);
     ASSERT_EQ(report_case(r), p.expected_case) << "the pose does not produce the intended case";
     seen[p.expected_case] = true;
@@ -281,7 +298,8 @@ TEST(BoxBuoyancy, CaseFormulasMatchTheClipOverASweep) {
       ++count[c];
       const Area want = report_bbox(r);
       const BoxBuoyancy got = clip_box(box, z_cg, theta);
-      ASSERT_NEAR(got.area, want.area, kGeomTol) << "case " << c << " z_cg " << z_cg << " theta " << theta;
+      ASSERT_NEAR(got.area, want.area, kGeomTol)
+          << "case " << c << " z_cg " << z_cg << " theta " << theta;
       if (c == 0) continue;  // centroid undefined
       // A sliver's centroid is ill-conditioned: the shoelace sums cross products of O(1 m)
       // coordinates (round-off ~1e-16 m^2 each) and divides by the area, so the centroid's
@@ -300,7 +318,7 @@ TEST(BoxBuoyancy, CaseFormulasMatchTheClipOverASweep) {
 TEST(BoxBuoyancy, Case3CoversBothBranches) {
   const BodyBox box = test_box();
   const ReportBox up = report_box(box, 0.0, 0.05), down = report_box(box, 0.0, -0.05);
-  EXPECT_GE(up.xB1 * up.sw + up.zw, up.xB2 * up.sw + up.zw);        // z_B >= z_A
+  EXPECT_GE(up.xB1 * up.sw + up.zw, up.xB2 * up.sw + up.zw);              // z_B >= z_A
   EXPECT_LT(down.xB1 * down.sw + down.zw, down.xB2 * down.sw + down.zw);  // z_B < z_A
 }
 
@@ -437,7 +455,8 @@ TEST(WheelBuoyancy, AnnulusForceEq21) {
   w.rim_radius = 0.2;
   w.width = 0.25;
   const double rho_g = 1000.0 * 9.80665;
-  const double full = rho_g * w.width * std::numbers::pi * (w.radius * w.radius - w.rim_radius * w.rim_radius);
+  const double full =
+      rho_g * w.width * std::numbers::pi * (w.radius * w.radius - w.rim_radius * w.rim_radius);
   for (double d : {-0.4, -0.3, -0.2, -0.1, 0.0, 0.1, 0.133, 0.2, 0.3, 0.4, 0.8}) {
     SCOPED_TRACE(::testing::Message() << "depth " << d);
     const double want = rho_g * w.width * (eq20(w.radius, d) - eq20(w.rim_radius, d));

@@ -12,7 +12,7 @@ namespace {
 
 Drivetrain test_drivetrain() {
   Drivetrain d;
-  d.map_speed = {100.0, 200.0, 400.0};  // rad/s
+  d.map_speed = {100.0, 200.0, 400.0};   // rad/s
   d.map_torque = {150.0, 200.0, 120.0};  // N m
   d.governor_band = 50.0;
   d.gear_ratios = {4.0, 2.5, 1.6, 1.0};
@@ -44,7 +44,8 @@ TEST(Engine, InterpolatesLinearlyInsideTheMap) {
 
 TEST(Engine, ClutchHoldsTheFirstTorqueBelowTheMap) {
   const Drivetrain d = test_drivetrain();
-  for (double e : {99.0, 50.0, 0.0, -30.0, -1e4}) EXPECT_EQ(engine_torque(d, e), d.map_torque.front()) << e;
+  for (double e : {99.0, 50.0, 0.0, -30.0, -1e4})
+    EXPECT_EQ(engine_torque(d, e), d.map_torque.front()) << e;
 }
 
 TEST(Engine, GovernorFallsLinearlyToZero) {
@@ -52,7 +53,8 @@ TEST(Engine, GovernorFallsLinearlyToZero) {
   const double top = d.map_speed.back(), t_top = d.map_torque.back(), band = d.governor_band;
   for (double f : {0.0, 0.25, 0.5, 0.9, 1.0})
     EXPECT_NEAR(engine_torque(d, top + f * band), (1 - f) * t_top, kRel * 200) << f;
-  for (double e : {top + band + 1e-9, top + 2 * band, 1e6}) EXPECT_EQ(engine_torque(d, e), 0.0) << e;
+  for (double e : {top + band + 1e-9, top + 2 * band, 1e6})
+    EXPECT_EQ(engine_torque(d, e), 0.0) << e;
   // Continuous at the top of the map (one-sided values within slope x step).
   const double h = 1e-6;
   EXPECT_NEAR(engine_torque(d, top - h), engine_torque(d, top + h), 2 * h * t_top / band * 1.01);
@@ -87,7 +89,8 @@ TEST(Drivetrain, SpinInertiaReflectsTheEngine) {
   const double wheels = 2 * 1.1 + 4 * 0.8;
   for (int g = 1; g <= 4; ++g) {
     const double ratio = v.drivetrain.gear_ratios[g - 1] * v.drivetrain.final_drive_ratio;
-    const double want = wheels + v.drivetrain.driveline_inertia + v.drivetrain.engine_inertia * ratio * ratio;
+    const double want =
+        wheels + v.drivetrain.driveline_inertia + v.drivetrain.engine_inertia * ratio * ratio;
     EXPECT_NEAR(spin_inertia(v, g), want, kRel * want) << g;
   }
   // Kinetic energy check: 1/2 I q_w^2 = wheels + driveline at q_w, engine at E = G G_F q_w.
@@ -114,7 +117,9 @@ Driver test_driver(ShiftLogic logic) {
 }
 
 // q_w that puts the engine at speed e in gear g.
-double qw_for(const Drivetrain& d, int g, double e) { return e / (d.gear_ratios[g - 1] * d.final_drive_ratio); }
+double qw_for(const Drivetrain& d, int g, double e) {
+  return e / (d.gear_ratios[g - 1] * d.final_drive_ratio);
+}
 
 TEST(Driver, HysteresisShiftsOneGearAtTheShiftPoints) {
   const Drivetrain d = test_drivetrain();
@@ -204,7 +209,8 @@ TEST(Driver, NoChatterBetweenTheShiftPoints) {
   for (int g : {2, 3}) {
     int gear = g;
     for (int call = 0; call < 100; ++call) {
-      const double qw = 20.0 + 0.5 * std::sin(0.7 * call);  // small wobble: E_2 in [244, 256], E_3 in [156, 164]
+      const double qw =
+          20.0 + 0.5 * std::sin(0.7 * call);  // small wobble: E_2 in [244, 256], E_3 in [156, 164]
       gear = choose_gear(hy, d, gear, 10.0, qw);
     }
     EXPECT_EQ(gear, g);

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "bank_fixture.hpp"
 #include "egress/model/bank.hpp"
 #include "egress/model/soil_wheel.hpp"
-#include "bank_fixture.hpp"
 
 namespace egress {
 namespace {
@@ -25,8 +25,10 @@ BankFixture flat(double boundary, double dx = 0.005) {
   Bank b;
   b.points_x = {-5.0, -2.0, 2.0, 5.0};
   b.points_elevation = {-1.0, -1.0, -1.0, -1.0};
-  if (std::isfinite(boundary)) b.zones = {SoilZone{boundary, loam()}, SoilZone{1e300, clay()}};
-  else b.zones = {SoilZone{1e300, loam()}};
+  if (std::isfinite(boundary))
+    b.zones = {SoilZone{boundary, loam()}, SoilZone{1e300, clay()}};
+  else
+    b.zones = {SoilZone{1e300, loam()}};
   return BankFixture(b, dx);
 }
 
@@ -42,7 +44,8 @@ WheelSoil driven(const BankFixture& bank, double xc, int points) {
   const Wheel w = tyre();
   const double zc = 1.0 - w.radius + 0.04;
   const double q = 1.0 / (0.7 * w.radius);
-  return soil_wheel(bank.model, bank.state, w, xc, zc, 1.0, 0.0, q, 0.0, GaussRule(points), SoilWheelSettings{});
+  return soil_wheel(bank.model, bank.state, w, xc, zc, 1.0, 0.0, q, 0.0, GaussRule(points),
+                    SoilWheelSettings{});
 }
 
 TEST(SoilWheel, QuadratureConvergesAsPointsAreAdded) {

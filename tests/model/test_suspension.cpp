@@ -13,16 +13,16 @@ namespace {
 
 Suspension test_suspension() {
   Suspension s;
-  s.spring_rate = 60000.0;           // k
-  s.free_position = 0.55;            // z_R
-  s.bump_stop_position = 0.30;       // z_u (jounce: wheel up, smaller z)
-  s.bump_stop_rate = 400000.0;       // k_u
-  s.rebound_stop_position = 0.62;    // z_l
-  s.rebound_stop_rate = 900000.0;    // k_l
-  s.damping_compression = 3000.0;    // d_c, zdot < 0
-  s.damping_rebound = 7000.0;        // d_r, zdot >= 0
-  s.blowoff_compression = 1500.0;    // F_dc
-  s.blowoff_rebound = 2800.0;        // F_dr
+  s.spring_rate = 60000.0;         // k
+  s.free_position = 0.55;          // z_R
+  s.bump_stop_position = 0.30;     // z_u (jounce: wheel up, smaller z)
+  s.bump_stop_rate = 400000.0;     // k_u
+  s.rebound_stop_position = 0.62;  // z_l
+  s.rebound_stop_rate = 900000.0;  // k_l
+  s.damping_compression = 3000.0;  // d_c, zdot < 0
+  s.damping_rebound = 7000.0;      // d_r, zdot >= 0
+  s.blowoff_compression = 1500.0;  // F_dc
+  s.blowoff_rebound = 2800.0;      // F_dr
   return s;
 }
 
@@ -58,7 +58,9 @@ TEST(Spring, ContinuousAtTheStopsWithTheBranchRates) {
   // Slopes (central differences inside each branch are exact for a linear function up to
   // round-off ~1e-16 * 1e4 N / 1e-3 m = 1e-9 N/m, relative 1e-12 of the rates).
   const double d = 1e-3;
-  auto slope = [&](double z) { return (spring_force(s, z + d) - spring_force(s, z - d)) / (2 * d); };
+  auto slope = [&](double z) {
+    return (spring_force(s, z + d) - spring_force(s, z - d)) / (2 * d);
+  };
   EXPECT_NEAR(slope(0.45), -s.spring_rate, 1e-6 * s.spring_rate);
   EXPECT_NEAR(slope(0.1), -s.bump_stop_rate, 1e-6 * s.bump_stop_rate);
   EXPECT_NEAR(slope(0.8), -s.rebound_stop_rate, 1e-6 * s.rebound_stop_rate);
@@ -79,8 +81,8 @@ TEST(Damper, Eq26RatesByDirectionAndBlowOff) {
   for (double v : {-0.6, -2.0, -50.0}) EXPECT_EQ(damper_force(s, v), -s.blowoff_compression) << v;
   for (double v : {0.41, 2.0, 50.0}) EXPECT_EQ(damper_force(s, v), s.blowoff_rebound) << v;
   // Exactly at the blow-off speeds both expressions agree.
-  EXPECT_NEAR(damper_force(s, -s.blowoff_compression / s.damping_compression), -s.blowoff_compression,
-              kForceTol);
+  EXPECT_NEAR(damper_force(s, -s.blowoff_compression / s.damping_compression),
+              -s.blowoff_compression, kForceTol);
   EXPECT_NEAR(damper_force(s, s.blowoff_rebound / s.damping_rebound), s.blowoff_rebound, kForceTol);
 }
 

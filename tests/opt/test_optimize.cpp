@@ -101,7 +101,9 @@ class OptimizeTest : public ::testing::Test {
   std::string log_;
 };
 
-Strategy strategy(double up, double down, double dwell = 0.0) { return {{1, 4, 1}, {up, down, dwell}}; }
+Strategy strategy(double up, double down, double dwell = 0.0) {
+  return {{1, 4, 1}, {up, down, dwell}};
+}
 
 json block(const Problem& p, const Strategy& s) { return json::parse(driver_block(p, s).dump()); }
 
@@ -160,7 +162,8 @@ TEST_F(OptimizeTest, InfeasiblePointsAreNeverSimulated) {
   // A box of which a large corner breaks the no-hunting rule (downshift above ~0.536 x upshift).
   doc["variables"]["upshift_rpm"] = {{"min", 2500}, {"max", 4500}};
   doc["variables"]["downshift_rpm"] = {{"min", 900}, {"max", 2400}};
-  doc["constraints"] = {{"min_shift_gap_rpm", 300}, {"no_hunting", true}, {"hunting_margin_rpm", 50}};
+  doc["constraints"] = {
+      {"min_shift_gap_rpm", 300}, {"no_hunting", true}, {"hunting_margin_rpm", 50}};
   const Problem p = load_problem(write_file(doc));
   ASSERT_EQ(run(p, dir_ / "out"), kExitOk) << log_;
 
@@ -197,7 +200,8 @@ TEST_F(OptimizeTest, InfeasiblePointsAreNeverSimulated) {
   const json m = json::parse(read_text(dir_ / "out/manifest.json"));
   EXPECT_EQ(m["evaluations"]["simulated"].get<long>(), simulated);
   EXPECT_EQ(m["evaluations"]["infeasible"].get<long>(), infeasible);
-  EXPECT_EQ(m["scenario_runs"].get<long>(), (simulated + 1) * static_cast<long>(p.scenarios.size()));
+  EXPECT_EQ(m["scenario_runs"].get<long>(),
+            (simulated + 1) * static_cast<long>(p.scenarios.size()));
 }
 
 // Several gear combinations: one-gear ones are evaluated once, the others share the rest of the
@@ -255,7 +259,8 @@ TEST_F(OptimizeTest, ContradictoryBoundsNameTheJsonPath) {
   };
   json a = search_file({28}, 10);
   a["variables"]["upshift_rpm"] = {{"min", 4000}, {"max", 3000}};
-  EXPECT_NE(problems_of(a).find("/variables/upshift_rpm: value {\"max\":3000,\"min\":4000}: contradictory bounds"),
+  EXPECT_NE(problems_of(a).find(
+                "/variables/upshift_rpm: value {\"max\":3000,\"min\":4000}: contradictory bounds"),
             std::string::npos)
       << problems_of(a);
   json b = search_file({28}, 10);
@@ -267,20 +272,24 @@ TEST_F(OptimizeTest, ContradictoryBoundsNameTheJsonPath) {
   EXPECT_NE(problems_of(c).find("/variables/highest_gear"), std::string::npos) << problems_of(c);
   json d = search_file({28}, 10);
   d["variables"]["highest_gear"] = 7;
-  EXPECT_NE(problems_of(d).find("/variables/highest_gear: value 7"), std::string::npos) << problems_of(d);
+  EXPECT_NE(problems_of(d).find("/variables/highest_gear: value 7"), std::string::npos)
+      << problems_of(d);
   // Each range alone is fine, but no point keeps 1000 rpm above the downshift after an upshift.
   json e = search_file({28}, 10);
   e["constraints"]["hunting_margin_rpm"] = 3000;
   EXPECT_NE(problems_of(e).find("/constraints"), std::string::npos) << problems_of(e);
   json g = search_file({28}, 10);
-  g["scenarios"]["factors"].push_back({{"name", "up"}, {"path", "/driver/upshift_rpm"}, {"values", {3000, 3500}}});
+  g["scenarios"]["factors"].push_back(
+      {{"name", "up"}, {"path", "/driver/upshift_rpm"}, {"values", {3000, 3500}}});
   EXPECT_NE(problems_of(g).find("may not vary the driver"), std::string::npos) << problems_of(g);
   json b2 = search_file({28}, 1);
-  EXPECT_NE(problems_of(b2).find("/algorithm/max_evaluations: value 1: must be >= 2"), std::string::npos)
+  EXPECT_NE(problems_of(b2).find("/algorithm/max_evaluations: value 1: must be >= 2"),
+            std::string::npos)
       << problems_of(b2);
   json f = search_file({28}, 10);
   f["variables"]["upshfit_rpm"] = 3000;
-  EXPECT_NE(problems_of(f).find("/variables/upshfit_rpm: value 3000: unknown key; did you mean \"upshift_rpm\"?"),
+  EXPECT_NE(problems_of(f).find(
+                "/variables/upshfit_rpm: value 3000: unknown key; did you mean \"upshift_rpm\"?"),
             std::string::npos)
       << problems_of(f);
 }
@@ -298,8 +307,8 @@ TEST_F(OptimizeTest, AllScenariosEgress) {
   EXPECT_LE(best["objective"].get<double>(), 1.0 + eps);
 }
 
-// No scenario egresses (36 and 38 deg: stuck part-way up): success 0, and J = epsilon x 0.5 x mean progress, so the
-// objective orders strategies by how far up the bank they got.
+// No scenario egresses (36 and 38 deg: stuck part-way up): success 0, and J = epsilon x 0.5 x mean
+// progress, so the objective orders strategies by how far up the bank they got.
 TEST_F(OptimizeTest, NoneEgressOrdersByProgress) {
   const Problem p = load_problem(write_file(search_file({36, 38}, 6)));
   const double eps = p.objective.secondary_weight;
@@ -365,12 +374,13 @@ TEST_F(OptimizeTest, BestDriverReproducesComparison) {
   for (std::size_t r = 1; r < rows.size(); ++r) {
     const std::string slope = rows[r][column(h, "slope_deg")];
     const egress::RunInputs in = egress::io::load_run(
-        kStudies / "run.json",
-        {"/bank/parametric/slope_deg=" + slope, "/driver=" + (dir_ / "out/best_driver.json").string()});
+        kStudies / "run.json", {"/bank/parametric/slope_deg=" + slope,
+                                "/driver=" + (dir_ / "out/best_driver.json").string()});
     const egress::RunResult res = egress::simulate(in);
     EXPECT_EQ(egress::to_string(res.outcome), rows[r][column(h, "best_outcome")]) << slope;
     if (res.egressed) {
-      EXPECT_EQ(egress::io::format_double(res.egress_time), rows[r][column(h, "best_egress_time_s")]);
+      EXPECT_EQ(egress::io::format_double(res.egress_time),
+                rows[r][column(h, "best_egress_time_s")]);
     }
   }
 }

@@ -22,7 +22,8 @@ fs::path study_folder(const std::string& manifest_extra) {
   write_text(d / "summary.csv",
              "run_id,soil,water_level_m,outcome,egress_time_s\n0,a,0,egressed,5\n1,a,0.5,stuck,\n"
              "2,b,0,egressed,6\n3,b,0.5,egressed,7\n");
-  write_text(d / "manifest.json", "{\"design_name\": \"t\", \"runs_total\": 4" + manifest_extra + "}\n");
+  write_text(d / "manifest.json",
+             "{\"design_name\": \"t\", \"runs_total\": 4" + manifest_extra + "}\n");
   return d;
 }
 
@@ -56,25 +57,30 @@ TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
   const fs::path d = study_folder(R"(, "analysis": {"type": "limit", "column": "slope_deg"},
     "maps": [{"a": "soil", "b": "water_level_m", "facet": "x"}], "map_files": ["maps/soil__water_level_m__x_1.csv"])");
   write_text(d / "limits.csv",
-             "soil,water_level_m,critical_lo,critical_hi,outcome_lo,outcome_hi,runs,monotone,status,transitions\n"
+             "soil,water_level_m,critical_lo,critical_hi,outcome_lo,outcome_hi,runs,monotone,"
+             "status,transitions\n"
              "a,0,28.28125,28.4375,egressed,stuck,13,true,ok,28.28125..28.4375 egressed>stuck\n"
              "a,0.5,34.84375,35,egressed,stuck,13,true,ok,34.84375..35 egressed>stuck\n"
              "b,0,,,egressed,egressed,8,true,no transition in range,\n");
   write_text(d / "probability.csv",
-             "slope_deg,water_level_m,runs,egressed,p_egress,p_lo,p_hi\n20,0,32,31,0.96875,0.8425573617998744,0.9944621398359969\n"
+             "slope_deg,water_level_m,runs,egressed,p_egress,p_lo,p_hi\n20,0,32,31,0.96875,0."
+             "8425573617998744,0.9944621398359969\n"
              "30,0,32,10,0.3125,0.17952541633609737,0.48566678300955407\n");
   write_text(d / "sensitivity.csv",
-             "factor,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi\nslope_deg,0.15,-0.07,0.39,0.43,0.32,0.57\nphi,0.22,-0.1,0.5,0.67,0.53,0.82\n");
+             "factor,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi\nslope_deg,0.15,-0.07,0.39,0.43,0.32,0.57\nphi,"
+             "0.22,-0.1,0.5,0.67,0.53,0.82\n");
   fs::create_directories(d / "maps");
   write_text(d / "maps/soil__water_level_m__x_1.csv", "soil\\water_level_m,0,0.5\na,1,0\nb,1,1\n");
   std::string log;
   ASSERT_EQ(report(d, log), 0) << log;
-  for (const char* f : {"limit_curves", "probability_map", "sensitivity_bars", "conditioned_map_1"}) {
+  for (const char* f :
+       {"limit_curves", "probability_map", "sensitivity_bars", "conditioned_map_1"}) {
     EXPECT_TRUE(fs::exists(d / "figures" / (std::string(f) + ".svg"))) << f;
     EXPECT_TRUE(fs::exists(d / "figures" / (std::string(f) + ".png"))) << f;
   }
   const std::string html = read_text(d / "report.html");
-  for (const char* id : {"id=\"limits\"", "id=\"probability\"", "id=\"sensitivity\"", "id=\"conditioned-maps\""}) {
+  for (const char* id :
+       {"id=\"limits\"", "id=\"probability\"", "id=\"sensitivity\"", "id=\"conditioned-maps\""}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
   // The limit's y axis names the limit factor; the flagged combination is counted in the caption.
@@ -82,7 +88,8 @@ TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
   EXPECT_NE(svg.find("critical slope_deg"), std::string::npos);
   EXPECT_NE(html.find("1 flagged in the table"), std::string::npos);
   // The Wilson interval of a cell is printed with it (3 significant digits).
-  EXPECT_NE(svg_text(read_text(d / "figures" / "probability_map.svg")).find("[0.18, 0.486]"), std::string::npos);
+  EXPECT_NE(svg_text(read_text(d / "figures" / "probability_map.svg")).find("[0.18, 0.486]"),
+            std::string::npos);
   fs::remove_all(d);
 }
 

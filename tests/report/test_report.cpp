@@ -30,8 +30,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace egress::test;  // tests/support/test_support.hpp
-using nlohmann::json;
 using egress::report::make_report;
+using nlohmann::json;
 
 const fs::path kSource = fs::path(EGRESS_SOURCE_DIR);
 const fs::path kBuild = fs::path(EGRESS_SIM_EXE).parent_path();
@@ -52,12 +52,14 @@ std::size_t count(const std::string& hay, const std::string& needle) {
 void expect_self_contained(const std::string& html) {
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
   for (const char* tag : {"html", "head", "body", "figure", "table", "svg", "style", "h2"}) {
-    EXPECT_EQ(count(html, std::string("<") + tag + ">") + count(html, std::string("<") + tag + " ") +
+    EXPECT_EQ(count(html, std::string("<") + tag + ">") +
+                  count(html, std::string("<") + tag + " ") +
                   count(html, std::string("<") + tag + "\n"),
               count(html, std::string("</") + tag + ">"))
         << tag;
   }
-  for (const char* bad : {"<script", "<link", "<img", "<iframe", "src=", "href=\"http", "@import", "<object"}) {
+  for (const char* bad :
+       {"<script", "<link", "<img", "<iframe", "src=", "href=\"http", "@import", "<object"}) {
     EXPECT_EQ(html.find(bad), std::string::npos) << bad;
   }
   // url(...) only to elements of the page itself (the SVG clip paths).
@@ -68,9 +70,7 @@ void expect_self_contained(const std::string& html) {
 
 class ReportTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = egress::test::fresh_test_dir("egress_report_");
-  }
+  void SetUp() override { dir_ = egress::test::fresh_test_dir("egress_report_"); }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
   }
@@ -83,8 +83,8 @@ class ReportTest : public ::testing::Test {
   /// The default run (studies/run.json) into dir_/run.
   fs::path default_run() {
     const fs::path out = dir_ / "run";
-    EXPECT_EQ(sh(quote(EGRESS_SIM_EXE) + " " + quote((kSource / "studies/run.json").string()) + " --out " +
-                 quote(out.string()) + " >/dev/null 2>&1"),
+    EXPECT_EQ(sh(quote(EGRESS_SIM_EXE) + " " + quote((kSource / "studies/run.json").string()) +
+                 " --out " + quote(out.string()) + " >/dev/null 2>&1"),
               0);
     return out;
   }
@@ -137,7 +137,8 @@ struct Polyline {
 
 std::vector<Polyline> polylines(const std::string& svg) {
   std::vector<Polyline> out;
-  for (std::size_t p = svg.find("<polyline"); p != std::string::npos; p = svg.find("<polyline", p + 1)) {
+  for (std::size_t p = svg.find("<polyline"); p != std::string::npos;
+       p = svg.find("<polyline", p + 1)) {
     const std::string el = svg.substr(p, svg.find("/>", p) - p);
     Polyline line;
     line.stroke = attribute(el, "stroke");
@@ -184,8 +185,8 @@ TEST_F(ReportTest, DefaultRunReport) {
   ASSERT_EQ(report(run), 0) << log_;
   const std::string html = read_text(run / "report.html");
   expect_self_contained(html);
-  for (const char* id : {"id=\"summary\"", "id=\"vehicle-on-bank\"", "id=\"time-histories\"", "id=\"inputs\"",
-                         "egressed", "m151_default"}) {
+  for (const char* id : {"id=\"summary\"", "id=\"vehicle-on-bank\"", "id=\"time-histories\"",
+                         "id=\"inputs\"", "egressed", "m151_default"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
   EXPECT_EQ(count(html, "<svg"), 4u);  // vehicle on bank, rut depth, time histories, side view
@@ -196,12 +197,14 @@ TEST_F(ReportTest, DefaultRunReport) {
   }
   // Units on every axis of the histories.
   for (const char* unit : {"[m/s]", "[deg]", "[mm]", "[rpm]", "[kN]", "time t [s]"}) {
-    EXPECT_NE(svg_text(read_text(run / "figures/time_histories.svg")).find(unit), std::string::npos) << unit;
+    EXPECT_NE(svg_text(read_text(run / "figures/time_histories.svg")).find(unit), std::string::npos)
+        << unit;
   }
-  EXPECT_NE(log_.find("Report: " + (run / "report.html").generic_string()), std::string::npos) << log_;
+  EXPECT_NE(log_.find("Report: " + (run / "report.html").generic_string()), std::string::npos)
+      << log_;
   // Vehicle and soil data, and the validation verdict in the provenance.
-  for (const char* id : {"id=\"vehicle\"", "id=\"soil\"", "id=\"validation\"", "static load [N]", "kphi [N/m^(n+2)]",
-                         "tractive effort [N]", "fig-vehicle-side-view"}) {
+  for (const char* id : {"id=\"vehicle\"", "id=\"soil\"", "id=\"validation\"", "static load [N]",
+                         "kphi [N/m^(n+2)]", "tractive effort [N]", "fig-vehicle-side-view"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
 }
@@ -210,12 +213,14 @@ TEST_F(ReportTest, DefaultRunReport) {
 // each lies on the page; the frame reaches past the goal line; no snapshot is drawn in yellow
 // (unreadable on white).
 TEST_F(ReportTest, SnapshotLabelsDoNotOverlapAndTheGoalIsInTheFrame) {
-  for (const std::string& variant : {std::string(""), std::string("--set /bank/parametric/slope_deg=45")}) {
+  for (const std::string& variant :
+       {std::string(""), std::string("--set /bank/parametric/slope_deg=45")}) {
     fs::path run = default_run();
     if (!variant.empty()) {  // a run that stops short of the crest
       run = dir_ / "steep";
-      ASSERT_EQ(sh(quote((kBuild / "egress-sim").string()) + " " + quote((kSource / "studies/run.json").string()) + " " +
-                   variant + " --no-warnings --out " + quote(run.string()) + " >/dev/null 2>&1"),
+      ASSERT_EQ(sh(quote((kBuild / "egress-sim").string()) + " " +
+                   quote((kSource / "studies/run.json").string()) + " " + variant +
+                   " --no-warnings --out " + quote(run.string()) + " >/dev/null 2>&1"),
                 0);
     }
     const egress::report::Scene s = egress::report::vehicle_scene(run);
@@ -224,15 +229,16 @@ TEST_F(ReportTest, SnapshotLabelsDoNotOverlapAndTheGoalIsInTheFrame) {
     for (std::size_t i = 0; i < s.snapshots.size(); ++i) {
       const auto& a = s.snapshots[i];
       // cmap0 indices 5 (yellow) and 3 (sky blue) of src/report/common.hpp are too pale on white.
-      EXPECT_TRUE(a.colour != 5 && a.colour != 3) << "pale snapshot colour " << a.colour << " for " << a.label;
+      EXPECT_TRUE(a.colour != 5 && a.colour != 3)
+          << "pale snapshot colour " << a.colour << " for " << a.label;
       EXPECT_GT(a.label_x1, a.label_x0) << a.label;
       EXPECT_GE(a.label_x0, 0.0) << a.label;
       EXPECT_LE(a.label_x1, s.page_w) << a.label;
       EXPECT_LE(a.label_y1, s.page_h) << a.label;
       for (std::size_t j = 0; j < i; ++j) {
         const auto& b = s.snapshots[j];
-        const bool apart = a.label_x1 <= b.label_x0 || b.label_x1 <= a.label_x0 || a.label_y1 <= b.label_y0 ||
-                           b.label_y1 <= a.label_y0;
+        const bool apart = a.label_x1 <= b.label_x0 || b.label_x1 <= a.label_x0 ||
+                           a.label_y1 <= b.label_y0 || b.label_y1 <= a.label_y0;
         EXPECT_TRUE(apart) << "\"" << a.label << "\" overlaps \"" << b.label << "\" " << variant;
       }
     }
@@ -251,7 +257,8 @@ TEST_F(ReportTest, GearIsDrawnAsSteps) {
   for (const Polyline& l : polylines(read_text(run / "figures/time_histories.svg"))) {
     if (l.stroke != "#CC79A7") continue;  // the gear's colour (kPurple), used by nothing else there
     for (std::size_t k = 1; k < l.pts.size(); ++k) {
-      const double dx = std::abs(l.pts[k].first - l.pts[k - 1].first), dy = std::abs(l.pts[k].second - l.pts[k - 1].second);
+      const double dx = std::abs(l.pts[k].first - l.pts[k - 1].first),
+                   dy = std::abs(l.pts[k].second - l.pts[k - 1].second);
       EXPECT_TRUE(dx < 0.05 || dy < 0.05) << "a ramp in the gear line: " << dx << " x " << dy;
       ++segments;
     }
@@ -272,7 +279,8 @@ TEST_F(ReportTest, OutFolderReceivesTheReport) {
   // An --out that cannot be created: exit 3 naming it.
   std::ofstream(dir_ / "a_file") << "x";
   std::ostringstream log3;
-  EXPECT_EQ(egress::report::make_report(run, dir_ / "a_file" / "x", log3), egress::report::kExitCannotWrite);
+  EXPECT_EQ(egress::report::make_report(run, dir_ / "a_file" / "x", log3),
+            egress::report::kExitCannotWrite);
   EXPECT_NE(log3.str().find("a_file"), std::string::npos) << log3.str();
   EXPECT_NE(log3.str().find("--out"), std::string::npos) << log3.str();
 }
@@ -286,11 +294,13 @@ TEST_F(ReportTest, VehicleDrawingGeometryMatchesHistoryAndBank) {
   const egress::report::Scene s = egress::report::vehicle_scene(run);
   ASSERT_GE(s.snapshots.size(), 4u);
   const auto page = [&](double x, double y) {
-    return std::pair<double, double>{s.page_w * (s.vx0 + (x - s.x0) / (s.x1 - s.x0) * (s.vx1 - s.vx0)),
-                                     s.page_h * (s.vy0 + (y - s.y0) / (s.y1 - s.y0) * (s.vy1 - s.vy0))};
+    return std::pair<double, double>{
+        s.page_w * (s.vx0 + (x - s.x0) / (s.x1 - s.x0) * (s.vx1 - s.vx0)),
+        s.page_h * (s.vy0 + (y - s.y0) / (s.y1 - s.y0) * (s.vy1 - s.vy0))};
   };
   // To scale: a metre is the same length across and up.
-  EXPECT_NEAR((s.vx1 - s.vx0) * s.page_w / (s.x1 - s.x0), (s.vy1 - s.vy0) * s.page_h / (s.y1 - s.y0), 1e-9);
+  EXPECT_NEAR((s.vx1 - s.vx0) * s.page_w / (s.x1 - s.x0),
+              (s.vy1 - s.vy0) * s.page_h / (s.y1 - s.y0), 1e-9);
 
   // History rows at the snapshot times.
   std::ifstream hin(run / "history.csv");
@@ -308,7 +318,9 @@ TEST_F(ReportTest, VehicleDrawingGeometryMatchesHistoryAndBank) {
     std::stringstream ss(header);
     for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
   }
-  const auto ci = [&](const std::string& n) { return std::find(cols.begin(), cols.end(), n) - cols.begin(); };
+  const auto ci = [&](const std::string& n) {
+    return std::find(cols.begin(), cols.end(), n) - cols.begin();
+  };
   const std::vector<Polyline> lines = polylines(read_text(run / "figures/vehicle_on_bank.svg"));
   std::vector<std::pair<double, double>> circle_centres;
   for (const Polyline& p : lines) {
@@ -322,7 +334,8 @@ TEST_F(ReportTest, VehicleDrawingGeometryMatchesHistoryAndBank) {
   }
   std::size_t checked = 0;
   for (const auto& v : s.snapshots) {
-    const auto row = std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r[0] == v.t; });
+    const auto row =
+        std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r[0] == v.t; });
     ASSERT_NE(row, rows.end()) << v.t;
     for (std::size_t a = 0; a < v.wheel_centres.size(); ++a) {
       const std::string k = "axle" + std::to_string(a + 1);
@@ -330,7 +343,8 @@ TEST_F(ReportTest, VehicleDrawingGeometryMatchesHistoryAndBank) {
       EXPECT_EQ(v.wheel_centres[a].y, (*row)[static_cast<std::size_t>(ci(k + "_elevation_m"))]);
       const auto expect = page(v.wheel_centres[a].x, v.wheel_centres[a].y);
       double best = 1e300;
-      for (const auto& c : circle_centres) best = std::min(best, std::hypot(c.first - expect.first, c.second - expect.second));
+      for (const auto& c : circle_centres)
+        best = std::min(best, std::hypot(c.first - expect.first, c.second - expect.second));
       EXPECT_LT(best, 1.5) << v.label << " axle " << a + 1;
       ++checked;
     }
@@ -357,7 +371,8 @@ TEST_F(ReportTest, VehicleDrawingGeometryMatchesHistoryAndBank) {
   double best = 1e300;
   for (const Polyline& p : lines) {
     if (p.stroke != "#8C510A") continue;  // kRut
-    for (const auto& q : p.pts) best = std::min(best, std::hypot(q.first - expect.first, q.second - expect.second));
+    for (const auto& q : p.pts)
+      best = std::min(best, std::hypot(q.first - expect.first, q.second - expect.second));
   }
   EXPECT_LT(best, 1.5);
 }
@@ -365,25 +380,28 @@ TEST_F(ReportTest, VehicleDrawingGeometryMatchesHistoryAndBank) {
 TEST_F(ReportTest, SameInputSameSvgBytes) {
   const fs::path run = default_run();
   ASSERT_EQ(report(run), 0) << log_;
-  const std::string a = read_text(run / "figures/vehicle_on_bank.svg") + read_text(run / "figures/time_histories.svg");
+  const std::string a = read_text(run / "figures/vehicle_on_bank.svg") +
+                        read_text(run / "figures/time_histories.svg");
   const std::string page1 = read_text(run / "report.html");
   ASSERT_EQ(report(run), 0) << log_;
-  EXPECT_EQ(a, read_text(run / "figures/vehicle_on_bank.svg") + read_text(run / "figures/time_histories.svg"));
+  EXPECT_EQ(a, read_text(run / "figures/vehicle_on_bank.svg") +
+                   read_text(run / "figures/time_histories.svg"));
   EXPECT_EQ(page1, read_text(run / "report.html"));
 }
 
 // The default study (studies/grid.json, 288 runs) and its report; then a real browser.
 TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
   const fs::path out = dir_ / "grid";
-  ASSERT_EQ(sh(quote((kBuild / "egress-study").string()) + " " + quote((kSource / "studies/grid.json").string()) +
-               " --quiet --out " + quote(out.string()) + " >/dev/null 2>&1"),
+  ASSERT_EQ(sh(quote((kBuild / "egress-study").string()) + " " +
+               quote((kSource / "studies/grid.json").string()) + " --quiet --out " +
+               quote(out.string()) + " >/dev/null 2>&1"),
             0);
   ASSERT_EQ(report(out), 0) << log_;
   const std::string html = read_text(out / "report.html");
   expect_self_contained(html);
   EXPECT_EQ(long_number_cell(html), "") << "a table number with more than 4 significant figures";
-  for (const char* id : {"id=\"maps\"", "id=\"outcomes\"", "id=\"egress-times\"", "id=\"provenance\"",
-                         "fig-map-1", "fig-map-2", "expanded_hash"}) {
+  for (const char* id : {"id=\"maps\"", "id=\"outcomes\"", "id=\"egress-times\"",
+                         "id=\"provenance\"", "fig-map-1", "fig-map-2", "expanded_hash"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
   // The map annotates each cell: the 35 deg LETE sand cell egresses half of its runs.
@@ -394,11 +412,14 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
   {
     std::vector<std::string> spans;
     const std::string svg = read_text(out / "figures/map_1.svg");
-    for (std::size_t p = svg.find("<tspan"); p != std::string::npos; p = svg.find("<tspan", p + 1)) {
+    for (std::size_t p = svg.find("<tspan"); p != std::string::npos;
+         p = svg.find("<tspan", p + 1)) {
       const std::size_t s0 = svg.find('>', p) + 1;
       spans.push_back(decoded(svg.substr(s0, svg.find("</tspan>", s0) - s0)));
     }
-    const auto has = [&](const std::string& t) { return std::find(spans.begin(), spans.end(), t) != spans.end(); };
+    const auto has = [&](const std::string& t) {
+      return std::find(spans.begin(), spans.end(), t) != spans.end();
+    };
     EXPECT_TRUE(has("0.25") && has("0.75")) << "colour bar ticks";
     EXPECT_FALSE(has("0.3") || has("0.8")) << "rounded colour bar ticks";
     EXPECT_TRUE(has("bank slope [deg]")) << "map axis label";
@@ -408,12 +429,14 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
 
   // Headless Chromium renders the page (CI installs Debian's chromium).
   const fs::path shot = dir_ / "shot.png";
-  const std::string cmd = "chromium --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions "
-                          "--disable-background-networking --disable-sync --disable-dev-shm-usage --hide-scrollbars "
-                          "--user-data-dir=" + quote((dir_ / "chrome").string()) +
-                          " --window-size=1024,1400 --screenshot=" + quote(shot.string()) + " " +
-                          quote("file://" + (out / "report.html").string()) + " >" +
-                          quote((dir_ / "chrome.log").string()) + " 2>&1";
+  const std::string cmd =
+      "chromium --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions "
+      "--disable-background-networking --disable-sync --disable-dev-shm-usage --hide-scrollbars "
+      "--user-data-dir=" +
+      quote((dir_ / "chrome").string()) +
+      " --window-size=1024,1400 --screenshot=" + quote(shot.string()) + " " +
+      quote("file://" + (out / "report.html").string()) + " >" +
+      quote((dir_ / "chrome.log").string()) + " 2>&1";
   ASSERT_EQ(sh(cmd), 0) << read_text(dir_ / "chrome.log");
   ASSERT_TRUE(fs::exists(shot)) << read_text(dir_ / "chrome.log");
   png_image img{};
@@ -431,8 +454,10 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
       const unsigned char* p = &px[3 * (static_cast<std::size_t>(y) * W + x)];
       if (p[0] < 245 || p[1] < 245 || p[2] < 245) ++non_white;
       // The map's end colours: navy (0, 32, 77) for 0, yellow (253, 231, 55) for 1.
-      const bool navy = std::abs(p[0] - 0) < 20 && std::abs(p[1] - 32) < 20 && std::abs(p[2] - 77) < 20;
-      const bool yellow = std::abs(p[0] - 253) < 20 && std::abs(p[1] - 231) < 20 && std::abs(p[2] - 55) < 25;
+      const bool navy =
+          std::abs(p[0] - 0) < 20 && std::abs(p[1] - 32) < 20 && std::abs(p[2] - 77) < 20;
+      const bool yellow =
+          std::abs(p[0] - 253) < 20 && std::abs(p[1] - 231) < 20 && std::abs(p[2] - 55) < 25;
       if (navy || yellow) {
         (y < 110 ? map_above : map_below)++;
         map_top = std::min(map_top, y);
@@ -440,7 +465,8 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
       }
     }
   }
-  EXPECT_GT(non_white, static_cast<long>(W) * H / 20) << "blank screenshot";  // a page of figures: >> 5 %
+  EXPECT_GT(non_white, static_cast<long>(W) * H / 20)
+      << "blank screenshot";  // a page of figures: >> 5 %
   // The first map sits right under the 96 px header, within the first screen. Bounds: the
   // header ends at 96 px (+ margin: 110); the first map's cells start below the "Go/no-go maps"
   // heading, about 170 px down, so 400 leaves room for font differences; its navy and yellow
@@ -457,15 +483,16 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
 // The default optimisation (studies/driver.json) with a budget of 12 evaluations.
 TEST_F(ReportTest, DefaultOptimisationReport) {
   const fs::path out = dir_ / "opt";
-  ASSERT_EQ(sh(quote((kBuild / "egress-optimize").string()) + " " + quote((kSource / "studies/driver.json").string()) +
+  ASSERT_EQ(sh(quote((kBuild / "egress-optimize").string()) + " " +
+               quote((kSource / "studies/driver.json").string()) +
                " --quiet --max-evaluations 12 --out " + quote(out.string()) + " >/dev/null 2>&1"),
             0);
   ASSERT_EQ(egress::report::detect(out), egress::report::FolderKind::optimisation);
   ASSERT_EQ(report(out), 0) << log_;
   const std::string html = read_text(out / "report.html");
   expect_self_contained(html);
-  for (const char* id : {"id=\"summary\"", "id=\"objective\"", "id=\"scenarios\"", "id=\"provenance\"",
-                         "baseline_outcome"}) {
+  for (const char* id : {"id=\"summary\"", "id=\"objective\"", "id=\"scenarios\"",
+                         "id=\"provenance\"", "baseline_outcome"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
   EXPECT_EQ(count(html, "<svg"), 2u);
@@ -491,7 +518,8 @@ TEST_F(ReportTest, BadAndPartialFolders) {
   // A run that never reaches the bank (first_contact_time_s is null): reported.
   const fs::path shortrun = dir_ / "short";
   ASSERT_EQ(sh(quote(EGRESS_SIM_EXE) + " " + quote((kSource / "studies/run.json").string()) +
-               " --set /simulation/time_limit_s=0.5 --out " + quote(shortrun.string()) + " >/dev/null 2>&1"),
+               " --set /simulation/time_limit_s=0.5 --out " + quote(shortrun.string()) +
+               " >/dev/null 2>&1"),
             0);
   ASSERT_TRUE(json::parse(read_text(shortrun / "summary.json"))["first_contact_time_s"].is_null());
   EXPECT_EQ(report(shortrun), 0) << log_;
@@ -516,11 +544,13 @@ TEST_F(ReportTest, BadAndPartialFolders) {
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    execl((kBuild / "egress-study").c_str(), "egress-study", design.c_str(), "--out", st.c_str(), "-j", "1",
-          "--quiet", static_cast<char*>(nullptr));
+    execl((kBuild / "egress-study").c_str(), "egress-study", design.c_str(), "--out", st.c_str(),
+          "-j", "1", "--quiet", static_cast<char*>(nullptr));
     _exit(127);
   }
-  for (int i = 0; i < 3000 && !(fs::exists(st / "journal.csv") && fs::file_size(st / "journal.csv") > 2000); ++i) {
+  for (int i = 0;
+       i < 3000 && !(fs::exists(st / "journal.csv") && fs::file_size(st / "journal.csv") > 2000);
+       ++i) {
     usleep(10000);
   }
   kill(pid, SIGINT);
@@ -552,14 +582,17 @@ TEST(ReportRender, PlplotErrorsAreExceptionsNotAnExit) {
   namespace rep = egress::report;
   const fs::path dir = fs::temp_directory_path() / ("egress_render_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  EXPECT_THROW(rep::render(dir, "broken", "t", 300, 200, [] { plexit("test: a fatal PLplot error"); }), rep::PlotError);
+  EXPECT_THROW(
+      rep::render(dir, "broken", "t", 300, 200, [] { plexit("test: a fatal PLplot error"); }),
+      rep::PlotError);
   EXPECT_FALSE(fs::exists(dir / "broken.svg.tmp"));
   EXPECT_FALSE(fs::exists(dir / "broken.svg"));
   const rep::FigureFiles ok = rep::render(dir, "fine", "t", 300, 200, [] {
     rep::panel(0.1, 0.9, 0.1, 0.9, 0, 1, 0, 1, "x [m]", "y [m]", "");
   });
   EXPECT_NE(ok.svg.find("<svg"), std::string::npos);
-  // A non-fatal PLplot error (plabort: invalid window limits) fails the figure too, with its message.
+  // A non-fatal PLplot error (plabort: invalid window limits) fails the figure too, with its
+  // message.
   try {
     rep::render(dir, "badwindow", "t", 300, 200, [] { plwind(0, 0, 0, 0); });
     ADD_FAILURE() << "no PlotError for an invalid window";
@@ -584,9 +617,11 @@ TEST(ReportLabels, EveryFactorOfTheBundledDesignsHasAUnitOrIsACategory) {
   EXPECT_EQ(rep::human_label("bank.parametric.slope_deg"), "bank slope [deg]");
   EXPECT_EQ(rep::human_label("/bank/soil_zones/0/soil"), "soil (category)");
   EXPECT_EQ(rep::human_label("Bank slope [deg]"), "Bank slope [deg]");
-  EXPECT_EQ(rep::human_label("/vehicle/axles/0/suspension/damping_rebound_N_s_per_m"), "damping rebound [N s/m]");
+  EXPECT_EQ(rep::human_label("/vehicle/axles/0/suspension/damping_rebound_N_s_per_m"),
+            "damping rebound [N s/m]");
   const auto labelled = [](const std::string& l) {
-    return (l.find(" [") != std::string::npos && l.back() == ']') || l.find("(category)") != std::string::npos;
+    return (l.find(" [") != std::string::npos && l.back() == ']') ||
+           l.find("(category)") != std::string::npos;
   };
   std::size_t factors = 0;
   for (const char* design : {"studies/grid.json", "studies/lhs.json"}) {

@@ -20,9 +20,9 @@ namespace egress {
 namespace {
 
 constexpr double kLength = 4.0, kWidth = 2.0, kHeight = 1.0;
-constexpr double kDraft = 0.4;        // Archimedes draft the mass is chosen for [m]
-constexpr double kStartDraft = 0.3;   // released here, at rest [m]
-constexpr double kUnsprung = 5.0;     // per axle [kg]
+constexpr double kDraft = 0.4;       // Archimedes draft the mass is chosen for [m]
+constexpr double kStartDraft = 0.3;  // released here, at rest [m]
+constexpr double kUnsprung = 5.0;    // per axle [kg]
 constexpr int kAxles = 2;
 
 // The box is centred on the CG (z_top = -h/2, z_bottom = +h/2), so the draft of the level box
@@ -171,7 +171,9 @@ TEST(FloatingBox, HeavesAboutTheArchimedesDraft) {
     const double a = std::max(t[k - 1], up.front()), b = std::min(t[k], up.back());
     if (b <= a) continue;
     // Linear within the row interval: the trapezoid over the overlapping part.
-    auto at = [&](double tt) { return d[k - 1] + (d[k] - d[k - 1]) * (tt - t[k - 1]) / (t[k] - t[k - 1]); };
+    auto at = [&](double tt) {
+      return d[k - 1] + (d[k] - d[k - 1]) * (tt - t[k - 1]) / (t[k] - t[k - 1]);
+    };
     area += 0.5 * (at(a) + at(b)) * (b - a);
   }
   EXPECT_NEAR(area / (up.back() - up.front()), kDraft, 1e-3);
@@ -190,7 +192,8 @@ TEST(FloatingBox, HeavesAboutTheArchimedesDraft) {
   // The buoyancy reported is rho g A_wp draft (wall-sided box); round-off of the clip and the
   // product, 1e-12 of the full-immersion force.
   for (std::size_t k = 0; k < res.history.size(); k += 97)
-    EXPECT_NEAR(res.history[k].body_buoyancy, rho_g * waterplane * d[k], 1e-12 * rho_g * waterplane * kHeight);
+    EXPECT_NEAR(res.history[k].body_buoyancy, rho_g * waterplane * d[k],
+                1e-12 * rho_g * waterplane * kHeight);
 }
 
 }  // namespace

@@ -58,9 +58,9 @@ double scaled_norm(const std::vector<double>& e, const std::vector<double>& ya,
 }
 
 struct AdaptiveRun {
-  std::vector<double> y;        // at t_end
-  double global_error = 0.0;    // max-norm error against the exact solution at t_end
-  double worst_local = 0.0;     // largest scaled TRUE local error of an accepted step
+  std::vector<double> y;      // at t_end
+  double global_error = 0.0;  // max-norm error against the exact solution at t_end
+  double worst_local = 0.0;   // largest scaled TRUE local error of an accepted step
   long accepted = 0, rejected = 0;
 };
 
@@ -90,7 +90,8 @@ AdaptiveRun run_adaptive(const Problem& p, StepControl ctl, double t_end) {
   r.y = ode.y();
   std::vector<double> exact(p.n);
   p.flow(p.y0.data(), t_end, exact.data());
-  for (int i = 0; i < p.n; ++i) r.global_error = std::max(r.global_error, std::abs(r.y[i] - exact[i]));
+  for (int i = 0; i < p.n; ++i)
+    r.global_error = std::max(r.global_error, std::abs(r.y[i] - exact[i]));
   return r;
 }
 
@@ -128,7 +129,8 @@ TEST(Dopri5, GlobalErrorFallsWithTheTolerance) {
   for (const Problem& p : {decay(), oscillator()}) {
     SCOPED_TRACE(::testing::Message() << "n " << p.n);
     std::vector<double> errors;
-    for (double tol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9}) errors.push_back(run_adaptive(p, control(tol), 10.0).global_error);
+    for (double tol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9})
+      errors.push_back(run_adaptive(p, control(tol), 10.0).global_error);
     for (std::size_t k = 1; k < errors.size(); ++k) EXPECT_LT(errors[k], errors[k - 1]) << k;
     EXPECT_LE(errors[3], errors[0] / 100.0);
     // The error stays of the order of the tolerance times the length of the run (10 time

@@ -10,12 +10,11 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "egress/io/errors.hpp"
 #include "egress/io/load.hpp"
@@ -46,7 +45,8 @@ TEST(SobolIndices, IshigamiFunctionRecoversAnalyticIndicesAtN8192) {
   const auto f = [&](const std::vector<double>& u) {
     std::vector<double> x(3);
     for (int i = 0; i < 3; ++i) x[i] = -M_PI + 2.0 * M_PI * u[i];
-    return std::sin(x[0]) + a * std::pow(std::sin(x[1]), 2) + b * std::pow(x[2], 4) * std::sin(x[0]);
+    return std::sin(x[0]) + a * std::pow(std::sin(x[1]), 2) +
+           b * std::pow(x[2], 4) * std::sin(x[0]);
   };
   const long n = 8192;
   std::vector<double> fa, fb;
@@ -238,7 +238,8 @@ TEST(Maps, QuantileBinsHoldEqualShares) {
   GoNoGoMap m(s);
   for (int i = 1; i <= 100; ++i) m.add({std::to_string(i), std::to_string(i), "k"}, i <= 50, 1.0);
   m.finish();
-  EXPECT_EQ(m.fraction_csv(), "x\\k,k\n\"[1, 26)\",1\n\"[26, 51)\",1\n\"[51, 76)\",0\n\"[76, 100]\",0\n");
+  EXPECT_EQ(m.fraction_csv(),
+            "x\\k,k\n\"[1, 26)\",1\n\"[26, 51)\",1\n\"[51, 76)\",0\n\"[76, 100]\",0\n");
 }
 
 // ------------------------------------------------------------------ batch runner
@@ -300,35 +301,46 @@ std::string design_problems(const std::string& text, const std::string& file = "
 }
 
 std::string base_path() {
-  return nlohmann::json((fs::path(EGRESS_SOURCE_DIR) / "tests/study/runner_data/run_short.json").string()).dump();
+  return nlohmann::json(
+             (fs::path(EGRESS_SOURCE_DIR) / "tests/study/runner_data/run_short.json").string())
+      .dump();
 }
 
 TEST(DesignErrors, NewKindsAreCheckedBeforeAnythingRuns) {
   const std::string base = R"({"name": "x", "base": )" + base_path();
   const std::string speed = R"({"name": "speed", "path": "/initial/speed_m_s", )";
   // A limit factor that is also an ordinary factor.
-  std::string p = design_problems(base + R"(, "factors": [{"name": "s", "path": "/bank/parametric/slope_deg", "values": [1, 2]}],
+  std::string p = design_problems(
+      base +
+      R"(, "factors": [{"name": "s", "path": "/bank/parametric/slope_deg", "values": [1, 2]}],
     "design": {"type": "limit", "tolerance": 1, "factor": {"path": "/bank/parametric/slope_deg", "from": 5, "to": 40}}})");
   EXPECT_NE(p.find("/design/factor/path"), std::string::npos) << p;
   EXPECT_NE(p.find("is also ordinary factor 0"), std::string::npos) << p;
   // An invalid distribution, naming the factor.
-  p = design_problems(base + R"(, "factors": [)" + speed + R"("distribution": {"type": "normal", "mean": 2, "sd": -1}}],
+  p = design_problems(base + R"(, "factors": [)" + speed +
+                      R"("distribution": {"type": "normal", "mean": 2, "sd": -1}}],
     "design": {"type": "uncertain", "replicates": 4}})");
   EXPECT_NE(p.find("/factors/0/distribution/sd"), std::string::npos) << p;
   EXPECT_NE(p.find("factor 0 (/initial/speed_m_s)"), std::string::npos) << p;
   // A truncation that removes all mass.
-  p = design_problems(base + R"(, "factors": [)" + speed + R"("distribution": {"type": "normal", "mean": 2, "sd": 0.1, "truncate": [9, 10]}}],
+  p = design_problems(
+      base + R"(, "factors": [)" + speed +
+      R"("distribution": {"type": "normal", "mean": 2, "sd": 0.1, "truncate": [9, 10]}}],
     "design": {"type": "uncertain", "replicates": 4}})");
   EXPECT_NE(p.find("removes all probability mass"), std::string::npos) << p;
   EXPECT_NE(p.find("factor 0"), std::string::npos) << p;
   // replicates < 1.
-  p = design_problems(base + R"(, "factors": [)" + speed + R"("bounds": [1, 2]}], "design": {"type": "uncertain", "replicates": 0}})");
+  p = design_problems(base + R"(, "factors": [)" + speed +
+                      R"("bounds": [1, 2]}], "design": {"type": "uncertain", "replicates": 0}})");
   EXPECT_NE(p.find("/design/replicates"), std::string::npos) << p;
   // A sensitivity design with fewer than 2 factors names the one it has.
-  p = design_problems(base + R"(, "factors": [)" + speed + R"("bounds": [1, 2]}], "design": {"type": "sensitivity", "n": 8}})");
+  p = design_problems(base + R"(, "factors": [)" + speed +
+                      R"("bounds": [1, 2]}], "design": {"type": "sensitivity", "n": 8}})");
   EXPECT_NE(p.find("at least 2 uncertain factors (has 1: speed)"), std::string::npos) << p;
   // Levels in a sensitivity design.
-  p = design_problems(base + R"(, "factors": [)" + speed + R"("values": [1, 2]}, {"path": "/bank/parametric/slope_deg", "bounds": [1, 2]}],
+  p = design_problems(
+      base + R"(, "factors": [)" + speed +
+      R"("values": [1, 2]}, {"path": "/bank/parametric/slope_deg", "bounds": [1, 2]}],
     "design": {"type": "sensitivity", "n": 8}})");
   EXPECT_NE(p.find("a sensitivity design's factors are uncertain"), std::string::npos) << p;
 }
@@ -351,13 +363,16 @@ TEST(DesignErrors, ZipInUncertainDesignsTakesLevelFactorsOnly) {
 }
 
 TEST(DesignErrors, BaseMissingCircularOverflowAndAllBadPaths) {
-  std::string p = design_problems(R"({"name": "x", "base": "nofile.json", "factors": [{"path": "/a", "values": [1]}]})");
+  std::string p = design_problems(
+      R"({"name": "x", "base": "nofile.json", "factors": [{"path": "/a", "values": [1]}]})");
   EXPECT_NE(p.find("d.json: /base: value \"nofile.json\": file not found"), std::string::npos) << p;
-  p = design_problems(R"({"name": "x", "base": "d.json", "factors": [{"path": "/a", "values": [1]}]})");
+  p = design_problems(
+      R"({"name": "x", "base": "d.json", "factors": [{"path": "/a", "values": [1]}]})");
   EXPECT_NE(p.find("d.json: /base"), std::string::npos) << p;
   EXPECT_NE(p.find("circular"), std::string::npos) << p;
-  p = design_problems(R"({"name": "x", "base": )" + base_path() +
-                      R"(, "factors": [{"path": "/initial/speed_m_s", "bounds": [0, 1e400]}], "design": {"type": "lhs", "n": 4}})");
+  p = design_problems(
+      R"({"name": "x", "base": )" + base_path() +
+      R"(, "factors": [{"path": "/initial/speed_m_s", "bounds": [0, 1e400]}], "design": {"type": "lhs", "n": 4}})");
   EXPECT_NE(p.find("d.json: /factors/0/bounds/1"), std::string::npos) << p;
   EXPECT_NE(p.find("out of the range of a double"), std::string::npos) << p;
   // Two bad paths of different kinds (a missing parent, a misspelt last key): both reported.
@@ -426,7 +441,8 @@ TEST_F(AnalysisStudy, LimitSearchAgreesWithThePlainScanAtItsToleranceWithFewerRu
     const std::string speed = limits[c][0];
     std::vector<std::pair<double, bool>> line;
     for (std::size_t r = 1; r < scan_rows.size(); ++r) {
-      if (scan_rows[r][1] == speed) line.emplace_back(std::stod(scan_rows[r][2]), scan_rows[r][3] == "egressed");
+      if (scan_rows[r][1] == speed)
+        line.emplace_back(std::stod(scan_rows[r][2]), scan_rows[r][3] == "egressed");
     }
     int transitions = 0;
     std::string lo, hi;
@@ -543,7 +559,8 @@ TEST(BundledStudies, LimitProbabilityAndSensitivityStudiesLoad) {
   const Design limit = load_design(studies / "limit_slope.json");
   EXPECT_EQ(limit.kind, DesignKind::limit);
   EXPECT_EQ(combination_count(limit), 8);
-  EXPECT_LE((limit.limit.to - limit.limit.from) / (limit.limit.grid_points - 1), limit.limit.tolerance);
+  EXPECT_LE((limit.limit.to - limit.limit.from) / (limit.limit.grid_points - 1),
+            limit.limit.tolerance);
   const Design prob = load_design(studies / "probability.json");
   EXPECT_EQ(run_count(prob), 6 * prob.replicates);
   const Design sens = load_design(studies / "sensitivity.json");

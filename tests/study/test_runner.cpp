@@ -41,9 +41,7 @@ const fs::path kData = fs::path(EGRESS_SOURCE_DIR) / "tests/study/runner_data";
 /// A fresh temporary folder per test.
 class RunnerTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    tmp_ = egress::test::fresh_test_dir("egress_runner_");
-  }
+  void SetUp() override { tmp_ = egress::test::fresh_test_dir("egress_runner_"); }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(tmp_);
   }
@@ -165,9 +163,12 @@ TEST_F(RunnerTest, OneAndTwoThreadsGiveByteIdenticalSummary) {
   EXPECT_EQ(m["complete"], true);
   EXPECT_EQ(m["design_hash"], small_design().design_hash);
   EXPECT_EQ(m["expanded_hash"], expanded_hash(small_design()));
-  EXPECT_EQ(m["counts_by_outcome"]["egressed"].get<long>() + m["counts_by_outcome"]["timeout"].get<long>(), 16);
+  EXPECT_EQ(m["counts_by_outcome"]["egressed"].get<long>() +
+                m["counts_by_outcome"]["timeout"].get<long>(),
+            16);
   EXPECT_NE(log_.find("16 runs"), std::string::npos) << log_;
-  EXPECT_NE(log_.find("Results: " + (tmp_ / "j2").generic_string() + "/"), std::string::npos) << log_;
+  EXPECT_NE(log_.find("Results: " + (tmp_ / "j2").generic_string() + "/"), std::string::npos)
+      << log_;
 }
 
 TEST_F(RunnerTest, HistoriesDoNotChangeTheSummary) {
@@ -220,7 +221,8 @@ TEST_F(RunnerTest, InterruptedThenResumedEqualsUninterrupted) {
   EXPECT_FALSE(fs::exists(out / "summary.partial.csv"));
   EXPECT_EQ(read_csv(out / "journal.csv").size(), 18u);  // key line, header, 16 runs
   EXPECT_EQ(read_csv(out / "timings.csv").size(), 17u);
-  EXPECT_EQ(json::parse(read_text(out / "manifest.json"))["runs_resumed"].get<std::size_t>(), journal_rows);
+  EXPECT_EQ(json::parse(read_text(out / "manifest.json"))["runs_resumed"].get<std::size_t>(),
+            journal_rows);
 
   // Resuming a complete study runs nothing and rewrites the same summary.
   ASSERT_EQ(run(small_design(), out, o), kExitOk) << log_;
@@ -234,7 +236,8 @@ TEST_F(RunnerTest, ResumeRefusesAChangedDesignOrShard) {
   const auto design_with = [&](const std::string& slopes) {
     return "{\"name\": \"changed\", \"base\": \"" + base +
            "\", \"factors\": [{\"path\": \"/bank/parametric/slope_deg\", \"name\": \"slope_deg\", "
-           "\"values\": " + slopes + "}]}";
+           "\"values\": " +
+           slopes + "}]}";
   };
   write_text(tmp_ / "a.json", design_with("[10, 20, 30]"));
   write_text(tmp_ / "b.json", design_with("[10, 20, 35]"));
@@ -319,8 +322,8 @@ TEST_F(RunnerTest, RowsEqualEgressSimSummariesOfTheSameRuns) {
     const auto& row = rows.at(static_cast<std::size_t>(id) + 1);
     for (std::size_t c = 0; c < kResultColumns.size(); ++c) {
       const auto& v = summary.at(kResultColumns[c]);
-      const std::string want = v.is_null() ? ""
-                               : v.is_string() ? v.get<std::string>()
+      const std::string want = v.is_null()           ? ""
+                               : v.is_string()       ? v.get<std::string>()
                                : v.is_number_float() ? egress::io::format_double(v.get<double>())
                                                      : v.dump();
       EXPECT_EQ(row[first + c], want) << "run " << id << " " << kResultColumns[c];
@@ -372,9 +375,10 @@ TEST_F(RunnerTest, MapValuesEqualARecountFromSummary) {
       std::vector<double> t = times[key];
       EXPECT_EQ(fraction[r][c], egress::io::format_double(double(t.size()) / runs[key]));
       std::sort(t.begin(), t.end());
-      const std::string m = t.empty() ? ""
-                            : t.size() % 2 ? egress::io::format_double(t[t.size() / 2])
-                                           : egress::io::format_double(0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]));
+      const std::string m =
+          t.empty()      ? ""
+          : t.size() % 2 ? egress::io::format_double(t[t.size() / 2])
+                         : egress::io::format_double(0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]));
       EXPECT_EQ(median[r][c], m);
       ++cells;
     }

@@ -116,7 +116,8 @@ TEST(Engine, SettlesInAnyWaterDepth) {
     ASSERT_FALSE(a.history.empty());
     if (depth >= 3.5) {
       const HistoryRow& h = a.history[0];
-      for (const AxleSample& s : h.axles) EXPECT_EQ(s.normal_force, 0.0) << "wheels clear at " << depth;
+      for (const AxleSample& s : h.axles)
+        EXPECT_EQ(s.normal_force, 0.0) << "wheels clear at " << depth;
       // Archimedes: buoyancy (body + wheels) = weight; 1e-6 is the settle's acceptance.
       const RunInputs in = io::load_run(kStudies + "amphibian_run.json", {d});
       double mass = in.vehicle.body_mass;
@@ -151,10 +152,10 @@ TEST(Engine, StartIsInBalanceOnEverySoil) {
   for (const auto& e : std::filesystem::directory_iterator(kStudies + "soils")) {
     ++soils;
     for (const char* water : {"0", "-2", "3"}) {  // bed under 1 m, dry (water below), 4 m deep
-      const RunInputs in = io::load_run(kStudies + "run.json",
-                                        {"/bank/soil_zones/0/soil=" + e.path().string(),
-                                         std::string("/bank/water_level_m=") + water,
-                                         "/simulation/time_limit_s=0.05"});
+      const RunInputs in =
+          io::load_run(kStudies + "run.json", {"/bank/soil_zones/0/soil=" + e.path().string(),
+                                               std::string("/bank/water_level_m=") + water,
+                                               "/simulation/time_limit_s=0.05"});
       const RunResult r = simulate(in);
       const std::string key = e.path().filename().string() + " " + water;
       if (r.outcome == Outcome::numerical_failure) {
@@ -185,8 +186,8 @@ TEST(Engine, StartIsInBalanceOnEverySoil) {
 // A settled pose with a body box in the soil ends at once as high_centred and says it started so:
 // the M151 on very soft ground (moduli a few per mille of the loam's) sinks to its belly.
 TEST(Engine, BelliedStartIsHighCentred) {
-  const RunResult r = run({"/bank/soil_zones/0/soil/kphi_N_per_m_n2=5000",
-                           "/bank/soil_zones/0/soil/kc_N_per_m_n1=10"});
+  const RunResult r = run(
+      {"/bank/soil_zones/0/soil/kphi_N_per_m_n2=5000", "/bank/soil_zones/0/soil/kc_N_per_m_n1=10"});
   EXPECT_EQ(r.outcome, Outcome::high_centred) << r.reason;
   EXPECT_NE(r.reason.find("started high-centred"), std::string::npos) << r.reason;
   EXPECT_EQ(r.end_time, 0.0);

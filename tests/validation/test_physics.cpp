@@ -1,7 +1,6 @@
 // Physics of whole runs against closed forms, balances and convergence (MODEL-NOTES 4 and
 // the engine issue's tests 3-8 and 11). Inputs are the bundled presets, changed with the
 // same --set mechanism the programs use.
-#include "validation_page.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,12 +10,13 @@
 
 #include "egress/io/load.hpp"
 #include "egress/model/bank.hpp"
-#include "egress/model/rut.hpp"
 #include "egress/model/drivetrain.hpp"
 #include "egress/model/dynamics.hpp"
+#include "egress/model/rut.hpp"
 #include "egress/model/soil_wheel.hpp"
 #include "egress/sim/equilibrium.hpp"
 #include "egress/sim/simulate.hpp"
+#include "validation_page.hpp"
 
 namespace egress {
 namespace {
@@ -80,10 +80,12 @@ TEST(Physics, StaticDeflectionIsAxleLoadOverSpringRate) {
     // not exactly zero (cos(theta) and the soil's horizontal forces at the wheel centres
     // move the loads by well under 0.5 %).
     const double deflection = s.free_position - zi;
-    EXPECT_NEAR(deflection, load[i] / s.spring_rate, 0.005 * load[i] / s.spring_rate) << "axle " << i;
-    validation::record("axle " + std::to_string(i + 1) + " static deflection [m]", "W_i / k_i (lever rule)",
-                       load[i] / s.spring_rate, deflection, "0.5 % relative",
-                       std::abs(deflection - load[i] / s.spring_rate) <= 0.005 * load[i] / s.spring_rate);
+    EXPECT_NEAR(deflection, load[i] / s.spring_rate, 0.005 * load[i] / s.spring_rate)
+        << "axle " << i;
+    validation::record(
+        "axle " + std::to_string(i + 1) + " static deflection [m]", "W_i / k_i (lever rule)",
+        load[i] / s.spring_rate, deflection, "0.5 % relative",
+        std::abs(deflection - load[i] / s.spring_rate) <= 0.005 * load[i] / s.spring_rate);
     sinkage[i] = diag.axles[i].soil.sinkage;
   }
   // Pitch as the CG position dictates: the wheel centres sit at ground + sinkage - r, and
@@ -96,7 +98,8 @@ TEST(Physics, StaticDeflectionIsAxleLoadOverSpringRate) {
   // Tolerance: the small-angle solution of the geometry, error ~ th^3 and the 1e-10 m solves.
   EXPECT_NEAR(y[StateLayout::theta], th_expected, 1e-5);
   validation::record("static pitch [rad]", "small-angle geometry of the wheel centres", th_expected,
-                     y[StateLayout::theta], "1e-5 rad", std::abs(y[StateLayout::theta] - th_expected) <= 1e-5);
+                     y[StateLayout::theta], "1e-5 rad",
+                     std::abs(y[StateLayout::theta] - th_expected) <= 1e-5);
 }
 
 // ---- Test 4: Bekker static sinkage of a rigid wheel ----------------------------------------
@@ -122,8 +125,12 @@ double static_sinkage(const Soil& soil, double load, double r, double b) {
   double lo = 10.0 - r, hi = 10.0 - r + 0.5 * r;
   for (int it = 0; it < 100; ++it) {
     const double zc = 0.5 * (lo + hi);
-    const WheelSoil s = soil_wheel(profile, state, wheel, 0.0, zc, 0.0, 0.0, 0.0, kRestDirection, rule, settings);
-    if (-s.fz < load) lo = zc; else hi = zc;
+    const WheelSoil s =
+        soil_wheel(profile, state, wheel, 0.0, zc, 0.0, 0.0, 0.0, kRestDirection, rule, settings);
+    if (-s.fz < load)
+      lo = zc;
+    else
+      hi = zc;
   }
   return 0.5 * (lo + hi) - (10.0 - r);
 }
@@ -141,9 +148,11 @@ TEST(Physics, RigidWheelStaticSinkageMatchesBekkerForThreeSoils) {
     const double z = static_sinkage(soil, load, r, b);
     // Tolerance 5 %: the closed form's small-angle approximations (sin, cos of the contact
     // angle; the chord depth vs the arc) err by O(z0 / r), here 1-3 %.
-    EXPECT_NEAR(z / (factor * z0), 1.0, 0.05) << name << " n=" << soil.n << " z=" << z << " z0=" << z0;
-    validation::record(std::string(name) + " sinkage [m], W = 1000 N", "Bekker z0 x ((3 - n)/4)^(2/(2n+1))",
-                       factor * z0, z, "5 % relative", std::abs(z / (factor * z0) - 1.0) <= 0.05);
+    EXPECT_NEAR(z / (factor * z0), 1.0, 0.05)
+        << name << " n=" << soil.n << " z=" << z << " z0=" << z0;
+    validation::record(std::string(name) + " sinkage [m], W = 1000 N",
+                       "Bekker z0 x ((3 - n)/4)^(2/(2n+1))", factor * z0, z, "5 % relative",
+                       std::abs(z / (factor * z0) - 1.0) <= 0.05);
   }
 }
 
@@ -155,8 +164,9 @@ TEST(Physics, SubmergedWheelSpeedBalancesEngineTorqueAgainstSpinDrag) {
     std::vector<std::string> o = flat_dry("frictionless");
     o.push_back("/bank/water_level_m=3");  // later --set wins: 4 m of water over the bed
     const std::string g = std::to_string(gear);
-    o.insert(o.end(), {"/driver/lowest_gear=" + g, "/driver/highest_gear=" + g, "/driver/start_gear=" + g,
-                       "/initial/speed_m_s=0", "/simulation/time_limit_s=6", "/outcome={\"stuck_window_s\": 100}"});
+    o.insert(o.end(), {"/driver/lowest_gear=" + g, "/driver/highest_gear=" + g,
+                       "/driver/start_gear=" + g, "/initial/speed_m_s=0",
+                       "/simulation/time_limit_s=6", "/outcome={\"stuck_window_s\": 100}"});
     const RunInputs in = load(o);
     const RunResult res = simulate(in);
     ASSERT_FALSE(res.history.empty());
@@ -170,14 +180,16 @@ TEST(Physics, SubmergedWheelSpeedBalancesEngineTorqueAgainstSpinDrag) {
     // 0.5 % (issue): after 6 s the spin-up has settled (in gear 1, the slowest, the wheel speed
     // changes by 3e-5 relative over the last 0.4 s, its error shrinking ~3x per 0.4 s).
     EXPECT_NEAR(torque / drag, 1.0, 0.005) << "gear " << gear;
-    validation::record("gear " + g + " wheel torque / spin drag [-]", "steady spin: T_w = n a q^b (eq. 22, 24)", 1.0,
-                       torque / drag, "0.5 % relative", std::abs(torque / drag - 1.0) <= 0.005);
+    validation::record("gear " + g + " wheel torque / spin drag [-]",
+                       "steady spin: T_w = n a q^b (eq. 22, 24)", 1.0, torque / drag,
+                       "0.5 % relative", std::abs(torque / drag - 1.0) <= 0.005);
     const double rpm = q * 60.0 / (2 * std::numbers::pi);
     // Table 1 is measured data through which eq. 22 is a regression with ~40 % scatter
     // (REFERENCE-DATA): agreement within that scatter.
     EXPECT_NEAR(rpm / table1_rpm[gear - 1], 1.0, 0.4) << "gear " << gear << ": " << rpm << " rpm";
-    validation::record("gear " + g + " submerged wheel speed [rpm]", "report Table 1 (measured, 4 wheels)",
-                       table1_rpm[gear - 1], rpm, "40 % (scatter of the drag fit)",
+    validation::record("gear " + g + " submerged wheel speed [rpm]",
+                       "report Table 1 (measured, 4 wheels)", table1_rpm[gear - 1], rpm,
+                       "40 % (scatter of the drag fit)",
                        std::abs(rpm / table1_rpm[gear - 1] - 1.0) <= 0.4);
     RecordProperty("gear" + g + "_wheel_rpm", std::to_string(rpm));
   }
@@ -186,7 +198,8 @@ TEST(Physics, SubmergedWheelSpeedBalancesEngineTorqueAgainstSpinDrag) {
 // ---- Test 6: driving off on flat soil ------------------------------------------------------
 TEST(Physics, DrivingOffSquatsNoseUpWithPositiveBoundedSlip) {
   std::vector<std::string> o = flat_dry("sandy_loam_michigan_23");
-  o.insert(o.end(), {"/initial/speed_m_s=0", "/simulation/time_limit_s=1.5", "/driver/highest_gear=1"});
+  o.insert(o.end(),
+           {"/initial/speed_m_s=0", "/simulation/time_limit_s=1.5", "/driver/highest_gear=1"});
   const RunInputs in = load(o);
   const RunResult res = simulate(in);
   ASSERT_GE(res.history.size(), 20u);
@@ -196,7 +209,7 @@ TEST(Physics, DrivingOffSquatsNoseUpWithPositiveBoundedSlip) {
     if (row.t < 0.1) continue;
     EXPECT_GT(row.u, 0.0) << "t=" << row.t;
     for (const AxleSample& a : row.axles) {
-      EXPECT_GT(a.slip, 0.0) << "t=" << row.t;   // driven wheel: rim faster than ground
+      EXPECT_GT(a.slip, 0.0) << "t=" << row.t;  // driven wheel: rim faster than ground
       EXPECT_LE(a.slip, 1.0) << "t=" << row.t;
       EXPECT_GT(a.thrust, 0.0) << "t=" << row.t;  // shear drives the vehicle forward
     }
@@ -228,7 +241,8 @@ TEST(Physics, CohesionlessSoilNeverClimbsSteeperThanPhi) {
                                   "/bank/soil_zones/0/soil/cohesion_Pa=0",
                                   "/bank/soil_zones/0/soil/friction_angle_deg=25",
                                   "/bank/parametric/slope_deg=" + std::to_string(slope_deg),
-                                  "/initial/speed_m_s=0.3", "/simulation/time_limit_s=40"};
+                                  "/initial/speed_m_s=0.3",
+                                  "/simulation/time_limit_s=40"};
     return simulate(load(o), SimulateOptions{false, false});
   };
   for (double steep : {27.0, 32.0}) {
@@ -249,8 +263,9 @@ TEST(Physics, DefaultRunEgressTimeConvergesWithTolerance) {
   ASSERT_EQ(tight.outcome, Outcome::egressed) << tight.reason;
   // 0.5 % (issue): the default tolerance is converged to this.
   EXPECT_NEAR(base.egress_time / tight.egress_time, 1.0, 0.005);
-  validation::record("default run egress time [s]", "same run at 100x tighter rel_tol and abs_tol", tight.egress_time,
-                     base.egress_time, "0.5 % relative", std::abs(base.egress_time / tight.egress_time - 1.0) <= 0.005);
+  validation::record("default run egress time [s]", "same run at 100x tighter rel_tol and abs_tol",
+                     tight.egress_time, base.egress_time, "0.5 % relative",
+                     std::abs(base.egress_time / tight.egress_time - 1.0) <= 0.005);
   RecordProperty("egress_time_default", std::to_string(base.egress_time));
   RecordProperty("egress_time_tight", std::to_string(tight.egress_time));
 }
@@ -260,15 +275,16 @@ TEST(Physics, DefaultRunEgressTimeConvergesWithBankGrid) {
   double t[3];
   const double grids[3] = {0.02, 0.01, 0.005};
   for (int k = 0; k < 3; ++k) {
-    const RunResult r = simulate(load({"/simulation/bank_grid_spacing_m=" + std::to_string(grids[k])}),
-                                 SimulateOptions{false, false});
+    const RunResult r =
+        simulate(load({"/simulation/bank_grid_spacing_m=" + std::to_string(grids[k])}),
+                 SimulateOptions{false, false});
     ASSERT_EQ(r.outcome, Outcome::egressed) << grids[k] << ": " << r.reason;
     t[k] = r.egress_time;
   }
   // Within 1 % between the two finest grids (issue), and refining helps or is already flat.
   EXPECT_NEAR(t[1] / t[2], 1.0, 0.01) << t[0] << " " << t[1] << " " << t[2];
-  validation::record("default run egress time [s], 1 cm grid", "same run on a 5 mm bank grid", t[2], t[1], "1 % relative",
-                     std::abs(t[1] / t[2] - 1.0) <= 0.01);
+  validation::record("default run egress time [s], 1 cm grid", "same run on a 5 mm bank grid", t[2],
+                     t[1], "1 % relative", std::abs(t[1] / t[2] - 1.0) <= 0.01);
 }
 
 TEST(Physics, RuttingAfterAStepDoesNotChangeTheForces) {
@@ -299,7 +315,8 @@ TEST(Physics, RuttingAfterAStepDoesNotChangeTheForces) {
     if (!changed) continue;
     ++compared;
     for (int i = 0; i < L.size(); ++i)  // round-off of the run-end search: 1e-9 relative
-      EXPECT_NEAR(after[i], before[i], 1e-9 * (1.0 + std::abs(before[i]))) << "t=" << r.t << " i=" << i;
+      EXPECT_NEAR(after[i], before[i], 1e-9 * (1.0 + std::abs(before[i])))
+          << "t=" << r.t << " i=" << i;
   }
   EXPECT_GT(compared, 5);
 }
@@ -329,11 +346,13 @@ namespace {
 // ramp must meet the body before the wheels climb it. Driving into the toe compresses the front
 // suspension and dips the nose (42 deg already touches by 2 cm), so the clear case is 30 deg.
 TEST(Physics, RampSteeperThanTheApproachAngleHighCentresTheBody) {
-  const RunResult steep = simulate(load({"/bank/parametric/slope_deg=60", "/bank/parametric/crest_radius_m=0"}),
-                                   SimulateOptions{false, false});
+  const RunResult steep =
+      simulate(load({"/bank/parametric/slope_deg=60", "/bank/parametric/crest_radius_m=0"}),
+               SimulateOptions{false, false});
   EXPECT_EQ(steep.outcome, Outcome::high_centred) << steep.reason;
-  const RunResult gentle = simulate(load({"/bank/parametric/slope_deg=30", "/bank/parametric/crest_radius_m=0"}),
-                                    SimulateOptions{false, false});
+  const RunResult gentle =
+      simulate(load({"/bank/parametric/slope_deg=30", "/bank/parametric/crest_radius_m=0"}),
+               SimulateOptions{false, false});
   EXPECT_NE(gentle.outcome, Outcome::high_centred) << gentle.reason;
 }
 

@@ -25,10 +25,12 @@ TEST(VehicleSheet, TwoAxleLoadsAndDeflectionsFollowTheLeverRule) {
     const double expected = spring[i] / v.axles[i].suspension.spring_rate;
     // Tolerance 1e-9 relative: the sheet's 2x2 solve is exact for two axles (rounding only).
     EXPECT_NEAR(s.axles[i].static_deflection, expected, 1e-9 * expected);
-    validation::record("sheet: axle " + std::to_string(i + 1) + " static deflection [m]", "lever rule W_i / k_i", expected,
-                       s.axles[i].static_deflection, "1e-9 relative",
+    validation::record("sheet: axle " + std::to_string(i + 1) + " static deflection [m]",
+                       "lever rule W_i / k_i", expected, s.axles[i].static_deflection,
+                       "1e-9 relative",
                        std::abs(s.axles[i].static_deflection - expected) <= 1e-9 * expected);
-    EXPECT_NEAR(s.axles[i].ground_load, spring[i] + v.axles[i].unsprung_mass * in.numerics.gravity, 1e-9 * ws);
+    EXPECT_NEAR(s.axles[i].ground_load, spring[i] + v.axles[i].unsprung_mass * in.numerics.gravity,
+                1e-9 * ws);
   }
   EXPECT_NEAR(s.axles[0].ground_load + s.axles[1].ground_load, s.weight, 1e-9 * s.weight);
 }
@@ -45,7 +47,8 @@ TEST(VehicleSheet, ApproachLineIsTangentToTheFrontTyre) {
   double best = 10.0;
   for (const BodyBox& b : v.boxes) {
     if (b.x_front <= front.x) continue;
-    const double dx = b.x_front - front.x, dy = z_wheel - b.z_bottom;  // corner above the wheel centre: dy > 0
+    const double dx = b.x_front - front.x,
+                 dy = z_wheel - b.z_bottom;  // corner above the wheel centre: dy > 0
     // The angle at which this corner's line is tangent; the smallest is the approach angle.
     const double R = std::hypot(dx, dy);
     const double a = std::atan2(dy, dx) + std::asin(front.wheel.radius / R);
@@ -58,8 +61,10 @@ TEST(VehicleSheet, ApproachLineIsTangentToTheFrontTyre) {
   // Tolerance 1e-3 rad: the sheet measures heights normal to the static ground line (pitch
   // 4e-5 deg here), this hand computation in the body frame.
   EXPECT_NEAR(s.approach_angle, best, 1e-3);
-  validation::record("sheet: approach angle [deg]", "tangent to the front tyre through the lowest front corner",
-                     best * 180 / M_PI, s.approach_angle * 180 / M_PI, "1e-3 rad", std::abs(s.approach_angle - best) <= 1e-3);
+  validation::record("sheet: approach angle [deg]",
+                     "tangent to the front tyre through the lowest front corner", best * 180 / M_PI,
+                     s.approach_angle * 180 / M_PI, "1e-3 rad",
+                     std::abs(s.approach_angle - best) <= 1e-3);
   // The slope the engine high-centres at (tests/validation/test_physics.cpp) is steeper.
   EXPECT_LT(s.approach_angle, 60.0 * M_PI / 180.0);
 }
@@ -83,8 +88,8 @@ TEST(VehicleSheet, OneBoxFloatsAtArchimedesDepth) {
   const double expected = bottom + s.total_mass / (rho * 2.0 * 1.0);
   // Tolerance 1e-9 m: 60 bisection steps over the vehicle height.
   EXPECT_NEAR(s.float_depth, expected, 1e-9);
-  validation::record("sheet: float depth of one box [m]", "Archimedes: bottom + M / (rho L W)", expected, s.float_depth,
-                     "1e-9 m", std::abs(s.float_depth - expected) <= 1e-9);
+  validation::record("sheet: float depth of one box [m]", "Archimedes: bottom + M / (rho L W)",
+                     expected, s.float_depth, "1e-9 m", std::abs(s.float_depth - expected) <= 1e-9);
 }
 
 }  // namespace

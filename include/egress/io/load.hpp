@@ -10,8 +10,8 @@
 
 #include <cstddef>
 #include <filesystem>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -64,10 +64,11 @@ void resolve_references(ResolvedRun& run, const std::string& pointer,
 
 /// Applies one "--set PATH=VALUE" (docs/input-spec.md; PATH ends at the first '='). PATH is a
 /// JSON Pointer into the resolved run whose parent must exist (a missing last key of an object
-/// is added; "-" appends to an array); VALUE is parsed as JSON, else taken as a string. A string put where a vehicle, bank,
-/// driver or soil object is expected is a file path relative to the current directory and is
-/// inlined (with its own references). Errors (bad pointer, missing parent, missing file) are an
-/// InputError against "--set" naming the pointer; the run is then left unchanged.
+/// is added; "-" appends to an array); VALUE is parsed as JSON, else taken as a string. A string
+/// put where a vehicle, bank, driver or soil object is expected is a file path relative to the
+/// current directory and is inlined (with its own references). Errors (bad pointer, missing parent,
+/// missing file) are an InputError against "--set" naming the pointer; the run is then left
+/// unchanged.
 void apply_override(ResolvedRun& run, const std::string& assignment);
 
 /// PATH of a --set as a JSON Pointer: a pointer ("/bank/parametric/slope_deg") as it is, or the

@@ -58,7 +58,8 @@ std::string value_text(const nlohmann::json& value);
 /// pointer + "/" + key with '~' and '/' escaped (RFC 6901).
 /// RFC 6901 reference tokens of a pointer ("/a/b~1c" -> {"a", "b/c"}); nullopt, with the
 /// rule broken in `error`, if malformed.
-std::optional<std::vector<std::string>> pointer_tokens(const std::string& pointer, std::string& error);
+std::optional<std::vector<std::string>> pointer_tokens(const std::string& pointer,
+                                                       std::string& error);
 
 /// An array-index token: "0" or digits without a leading zero (at most 9); nullopt otherwise.
 std::optional<std::size_t> array_index(const std::string& token);

@@ -65,13 +65,13 @@ struct DiscreteState {
 
 /// Per-axle quantities of one derivative evaluation (for outputs and outcome tests).
 struct AxleForces {
-  double x = 0.0, z = 0.0;       ///< wheel centre, bank frame [m]
-  double vx = 0.0, vz = 0.0;     ///< wheel-centre velocity, bank frame [m/s]
-  double direction = 0.0;        ///< loading direction used [rad]
-  WheelSoil soil;                ///< one wheel
-  double buoyancy = 0.0;         ///< all wheels of the axle [N]
-  double spin_drag = 0.0;        ///< all wheels of the axle, signed with q_w [N m]
-  double suspension = 0.0;       ///< D_i (eq. 27) [N]
+  double x = 0.0, z = 0.0;    ///< wheel centre, bank frame [m]
+  double vx = 0.0, vz = 0.0;  ///< wheel-centre velocity, bank frame [m/s]
+  double direction = 0.0;     ///< loading direction used [rad]
+  WheelSoil soil;             ///< one wheel
+  double buoyancy = 0.0;      ///< all wheels of the axle [N]
+  double spin_drag = 0.0;     ///< all wheels of the axle, signed with q_w [N m]
+  double suspension = 0.0;    ///< D_i (eq. 27) [N]
 };
 
 struct Diagnostics {
@@ -109,8 +109,8 @@ class VehicleModel {
 
   /// Heave balance of axle i alone (F_zi + D_i of eq. 48) with the body pose in y [N];
   /// decreasing in z_i. For the equilibrium search.
-  double axle_static_residual(const BankState& bank, const DiscreteState& discrete,
-                              const double* y, int i) const;
+  double axle_static_residual(const BankState& bank, const DiscreteState& discrete, const double* y,
+                              int i) const;
 
   /// Full-immersion buoyancy of the body boxes [N] (for scaling the hull drag).
   double full_body_buoyancy() const { return full_body_buoyancy_; }
@@ -120,8 +120,8 @@ class VehicleModel {
  private:
   AxleForces axle_forces(const BankState& bank, const DiscreteState& discrete, int i,
                          const double* y, double s, double c, double& fxi, double& fzi) const;
-  void evaluate(const BankState& bank, const DiscreteState& discrete, const double* y,
-                double* dy, double* residual, Diagnostics* diag) const;
+  void evaluate(const BankState& bank, const DiscreteState& discrete, const double* y, double* dy,
+                double* residual, Diagnostics* diag) const;
 
   const RunInputs& in_;
   BankModel bank_;

@@ -19,20 +19,20 @@ namespace egress {
 
 /// One rectangular buoyancy box of the body (eqs. 28-38), in vehicle coordinates [m].
 struct BodyBox {
-  double x_front = 0.0;  ///< x of the front face (forward of CG positive) [m]
-  double x_rear = 0.0;   ///< x of the rear face [m], x_rear < x_front
-  double z_top = 0.0;    ///< z of the top face (z down: top has the smaller z) [m]
-  double z_bottom = 0.0; ///< z of the bottom face [m], z_top < z_bottom
-  double width = 0.0;    ///< lateral width [m]
+  double x_front = 0.0;   ///< x of the front face (forward of CG positive) [m]
+  double x_rear = 0.0;    ///< x of the rear face [m], x_rear < x_front
+  double z_top = 0.0;     ///< z of the top face (z down: top has the smaller z) [m]
+  double z_bottom = 0.0;  ///< z of the bottom face [m], z_top < z_bottom
+  double width = 0.0;     ///< lateral width [m]
 };
 
 /// Rigid wheel of an axle. Quantities are per wheel unless stated.
 struct Wheel {
-  int count = 2;               ///< wheels on the axle (the report: 2, left and right)
-  double radius = 0.0;         ///< tyre radius r_w [m]
-  double width = 0.0;          ///< tyre width b [m]
-  double rim_radius = 0.0;     ///< rim radius r_R [m] (eq. 20-21: the rim displaces no water)
-  double spin_inertia = 0.0;   ///< polar moment of inertia of one wheel [kg m^2]
+  int count = 2;              ///< wheels on the axle (the report: 2, left and right)
+  double radius = 0.0;        ///< tyre radius r_w [m]
+  double width = 0.0;         ///< tyre width b [m]
+  double rim_radius = 0.0;    ///< rim radius r_R [m] (eq. 20-21: the rim displaces no water)
+  double spin_inertia = 0.0;  ///< polar moment of inertia of one wheel [kg m^2]
   double spin_drag_coefficient = 0.0;  ///< a of eq. 22, D_w = a q^b with q in rad/s [N m]
   double spin_drag_exponent = 2.0;     ///< b of eq. 22 [-]
 };
@@ -40,16 +40,16 @@ struct Wheel {
 /// Suspension of one axle: the sum of both sides (eqs. 25-27). Positions are of the wheel
 /// centre along the vehicle z axis below the CG (z down) [m].
 struct Suspension {
-  double spring_rate = 0.0;          ///< k [N/m]
-  double free_position = 0.0;        ///< z_R: wheel-centre z at which the spring force is zero [m]
-  double bump_stop_position = 0.0;   ///< z_u: upper (jounce) bump stop first touched [m]
-  double bump_stop_rate = 0.0;       ///< k_u [N/m]
-  double rebound_stop_position = 0.0;///< z_l: lower (rebound) stop first touched [m]
-  double rebound_stop_rate = 0.0;    ///< k_l [N/m]
-  double damping_compression = 0.0;  ///< d_c [N s/m], for zdot < 0 (wheel moving up)
-  double damping_rebound = 0.0;      ///< d_r [N s/m], for zdot >= 0
-  double blowoff_compression = 1e300;///< F_dc [N]
-  double blowoff_rebound = 1e300;    ///< F_dr [N]
+  double spring_rate = 0.0;         ///< k [N/m]
+  double free_position = 0.0;       ///< z_R: wheel-centre z at which the spring force is zero [m]
+  double bump_stop_position = 0.0;  ///< z_u: upper (jounce) bump stop first touched [m]
+  double bump_stop_rate = 0.0;      ///< k_u [N/m]
+  double rebound_stop_position = 0.0;  ///< z_l: lower (rebound) stop first touched [m]
+  double rebound_stop_rate = 0.0;      ///< k_l [N/m]
+  double damping_compression = 0.0;    ///< d_c [N s/m], for zdot < 0 (wheel moving up)
+  double damping_rebound = 0.0;        ///< d_r [N s/m], for zdot >= 0
+  double blowoff_compression = 1e300;  ///< F_dc [N]
+  double blowoff_rebound = 1e300;      ///< F_dr [N]
 };
 
 struct Axle {
@@ -61,14 +61,14 @@ struct Axle {
 
 /// Engine at full throttle, gearbox and final drive (eqs. 23-24).
 struct Drivetrain {
-  std::vector<double> map_speed;   ///< engine speed points [rad/s], strictly increasing
-  std::vector<double> map_torque;  ///< full-throttle torque at those points [N m]
-  double governor_band = 20.0;     ///< torque falls linearly to 0 this far above the map [rad/s]
-  std::vector<double> gear_ratios; ///< G_i, gear 1 first [-]
-  double final_drive_ratio = 1.0;  ///< G_F [-]
-  double gear_efficiency = 1.0;    ///< eta_G [-]
+  std::vector<double> map_speed;    ///< engine speed points [rad/s], strictly increasing
+  std::vector<double> map_torque;   ///< full-throttle torque at those points [N m]
+  double governor_band = 20.0;      ///< torque falls linearly to 0 this far above the map [rad/s]
+  std::vector<double> gear_ratios;  ///< G_i, gear 1 first [-]
+  double final_drive_ratio = 1.0;   ///< G_F [-]
+  double gear_efficiency = 1.0;     ///< eta_G [-]
   double final_drive_efficiency = 1.0;  ///< eta_F [-]
-  double engine_inertia = 0.0;     ///< engine + flywheel + clutch [kg m^2], reflected as I (G_i G_F)^2
+  double engine_inertia = 0.0;  ///< engine + flywheel + clutch [kg m^2], reflected as I (G_i G_F)^2
   double driveline_inertia = 0.0;  ///< shafts and differentials referred to the wheels [kg m^2]
 };
 
@@ -80,10 +80,10 @@ struct HullDrag {
 
 struct Vehicle {
   std::string name;
-  double body_mass = 0.0;          ///< M_s, sprung mass [kg]
-  double body_pitch_inertia = 0.0; ///< I_ys about the sprung CG [kg m^2]
+  double body_mass = 0.0;           ///< M_s, sprung mass [kg]
+  double body_pitch_inertia = 0.0;  ///< I_ys about the sprung CG [kg m^2]
   std::vector<BodyBox> boxes;
-  std::vector<Axle> axles;         ///< front first is not required; any order
+  std::vector<Axle> axles;  ///< front first is not required; any order
   Drivetrain drivetrain;
   HullDrag hull_drag;
 };
@@ -91,11 +91,11 @@ struct Vehicle {
 /// Land-locomotion soil values (Bekker, Janosi-Hanamoto), SI.
 struct Soil {
   std::string name;
-  double n = 1.0;          ///< sinkage exponent [-], 0 < n < 2
-  double kc = 0.0;         ///< cohesive modulus [N/m^(n+1)]
-  double kphi = 0.0;       ///< frictional modulus [N/m^(n+2)]
-  double cohesion = 0.0;   ///< c [Pa]
-  double friction_angle = 0.0;  ///< phi [rad]
+  double n = 1.0;                  ///< sinkage exponent [-], 0 < n < 2
+  double kc = 0.0;                 ///< cohesive modulus [N/m^(n+1)]
+  double kphi = 0.0;               ///< frictional modulus [N/m^(n+2)]
+  double cohesion = 0.0;           ///< c [Pa]
+  double friction_angle = 0.0;     ///< phi [rad]
   double shear_modulus_k = 0.025;  ///< Janosi-Hanamoto K [m]
 };
 
@@ -108,52 +108,52 @@ struct SoilZone {
 /// Parametric bank (elevations relative to the water surface, x = 0 where the ramp meets
 /// the water at water_level = 0).
 struct ParametricBank {
-  double bed_depth = 1.0;        ///< stream-bed depth below elevation 0 [m]
-  double slope = 0.35;           ///< ramp angle [rad]
-  double bank_height = 1.5;      ///< top of the bank above elevation 0 [m]
-  double top_length = 10.0;      ///< length of the flat top [m]
-  double approach_length = 15.0; ///< length of flat stream bed before the toe [m]
-  double crest_radius = 0.0;     ///< radius of the circular rounding at the crest [m], 0 = sharp
+  double bed_depth = 1.0;         ///< stream-bed depth below elevation 0 [m]
+  double slope = 0.35;            ///< ramp angle [rad]
+  double bank_height = 1.5;       ///< top of the bank above elevation 0 [m]
+  double top_length = 10.0;       ///< length of the flat top [m]
+  double approach_length = 15.0;  ///< length of flat stream bed before the toe [m]
+  double crest_radius = 0.0;      ///< radius of the circular rounding at the crest [m], 0 = sharp
 };
 
 struct Bank {
   std::string name;
   bool parametric = false;
-  ParametricBank shape;                 ///< used when parametric
-  std::vector<double> points_x;         ///< explicit profile: x [m], strictly increasing
-  std::vector<double> points_elevation; ///< explicit profile: elevation [m]
-  double water_level = 0.0;             ///< water-surface elevation [m]
-  std::vector<SoilZone> zones;          ///< ordered by end_x
+  ParametricBank shape;                  ///< used when parametric
+  std::vector<double> points_x;          ///< explicit profile: x [m], strictly increasing
+  std::vector<double> points_elevation;  ///< explicit profile: elevation [m]
+  double water_level = 0.0;              ///< water-surface elevation [m]
+  std::vector<SoilZone> zones;           ///< ordered by end_x
 };
 
 enum class ShiftLogic { hysteresis, report_rule };
 
 struct Driver {
   std::string name;
-  int lowest_gear = 1;   ///< 1-based
-  int highest_gear = 1;  ///< 1-based
-  int start_gear = 1;    ///< 1-based
-  double upshift_speed = 0.0;    ///< U_R, engine speed [rad/s]
-  double downshift_speed = 0.0;  ///< S_R, engine speed [rad/s]
-  double min_time_in_gear = 0.0; ///< [s]
+  int lowest_gear = 1;            ///< 1-based
+  int highest_gear = 1;           ///< 1-based
+  int start_gear = 1;             ///< 1-based
+  double upshift_speed = 0.0;     ///< U_R, engine speed [rad/s]
+  double downshift_speed = 0.0;   ///< S_R, engine speed [rad/s]
+  double min_time_in_gear = 0.0;  ///< [s]
   ShiftLogic logic = ShiftLogic::hysteresis;
 };
 
 struct InitialState {
-  double x = -8.0;      ///< x' of the CG [m]
-  double speed = 1.0;   ///< surge speed [m/s]; the wheels start rolling at speed / r
-  bool settle = true;   ///< find static equilibrium; else use z_cg and pitch below
-  double z_cg = 0.0;    ///< z' of the CG (down positive) when settle == false [m]
-  double pitch = 0.0;   ///< [rad] when settle == false
+  double x = -8.0;     ///< x' of the CG [m]
+  double speed = 1.0;  ///< surge speed [m/s]; the wheels start rolling at speed / r
+  bool settle = true;  ///< find static equilibrium; else use z_cg and pitch below
+  double z_cg = 0.0;   ///< z' of the CG (down positive) when settle == false [m]
+  double pitch = 0.0;  ///< [rad] when settle == false
 };
 
 struct Numerics {
-  double time_limit = 60.0;         ///< [s]
-  double output_interval = 0.05;    ///< history row spacing [s]
-  double rel_tol = 1e-4;  // converged: 100x tighter moves the default egress time 0.09 %
-  double abs_tol = 1e-6;  // state units (m, rad, m/s, rad/s)
-  double min_step = 1e-9;           ///< [s]
-  double max_step = 0.01;           ///< [s]
+  double time_limit = 60.0;       ///< [s]
+  double output_interval = 0.05;  ///< history row spacing [s]
+  double rel_tol = 1e-4;          // converged: 100x tighter moves the default egress time 0.09 %
+  double abs_tol = 1e-6;          // state units (m, rad, m/s, rad/s)
+  double min_step = 1e-9;         ///< [s]
+  double max_step = 0.01;         ///< [s]
   long max_steps = 2000000;
   double bank_grid_spacing = 0.01;  ///< [m]
   int soil_quadrature_points = 12;  ///< Gauss-Legendre points per contact arc (per zone part)
@@ -170,11 +170,11 @@ struct OutcomeRules {
   /// The rearmost vehicle point must pass this x' [m]. NaN: the bank's crest (the first
   /// profile point of maximum elevation).
   double goal_x = std::numeric_limits<double>::quiet_NaN();
-  double stuck_speed = 0.05;        ///< mean forward speed below this over the window [m/s]
-  double stuck_window = 3.0;        ///< [s]
-  double slide_back_distance = 0.5; ///< retreat from the farthest x reached [m]
+  double stuck_speed = 0.05;                ///< mean forward speed below this over the window [m/s]
+  double stuck_window = 3.0;                ///< [s]
+  double slide_back_distance = 0.5;         ///< retreat from the farthest x reached [m]
   double pitch_limit = 1.0471975511965976;  ///< |theta| beyond this is capsized [rad]
-  double body_clearance = 0.02;     ///< bank above the body bottom by more: high_centred [m]
+  double body_clearance = 0.02;  ///< bank above the body bottom by more: high_centred [m]
 };
 
 struct RunInputs {

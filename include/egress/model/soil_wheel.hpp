@@ -13,12 +13,12 @@
 // between steps only): d = v / v0 + (1 - |v|^2 / v0^2) d_held. Widening the
 // arc at low speed instead, as MODEL-NOTES suggests, brings the rutted soil behind a
 // stalling wheel into the patch, where it touches the rim tangentially: the patch then
-// flickers and the step size collapses (seen: 10^6 steps for 1 s of a stalled climb). Contact runs are where the current bank is above
-// the rim, their ends found exactly on the piecewise-linear profile; the envelope of the runs
-// clipped to the loading arc is the patch [beta_2, beta_1] (eqs. 8-12 integrate over it);
-// the original bank gives [beta_20, beta_10], the ground chord (theta_G, eq. 4) and, with
-// the patch, the stress shape interval (eqs. 1-2: from the current exit to the original
-// entry, pre-compaction, fig. 6).
+// flickers and the step size collapses (seen: 10^6 steps for 1 s of a stalled climb). Contact runs
+// are where the current bank is above the rim, their ends found exactly on the piecewise-linear
+// profile; the envelope of the runs clipped to the loading arc is the patch [beta_2, beta_1] (eqs.
+// 8-12 integrate over it); the original bank gives [beta_20, beta_10], the ground chord (theta_G,
+// eq. 4) and, with the patch, the stress shape interval (eqs. 1-2: from the current exit to the
+// original entry, pre-compaction, fig. 6).
 #pragma once
 
 #include <limits>
@@ -75,25 +75,25 @@ struct WheelSoil {
 };
 
 struct SoilWheelSettings {
-  double slip_speed_floor = 0.05;   ///< [m/s]
+  double slip_speed_floor = 0.05;  ///< [m/s]
 };
 
 /// Contact runs of a circle of radius r centred at (xc, zc) with a profile on the bank grid,
 /// as x-offsets X = x - xc of the run ends (lower semicircle only). Returns the number of
 /// runs (at most max_runs; further runs are merged into the last). `profile` is the original
 /// or a current profile on the model's grid.
-int contact_runs(const BankModel& model, const ProfileRef& profile, double xc, double zc,
-                 double r, double* run_lo, double* run_hi, int max_runs);
+int contact_runs(const BankModel& model, const ProfileRef& profile, double xc, double zc, double r,
+                 double* run_lo, double* run_hi, int max_runs);
 /// The same inside the window X in [wa, wb] (-r <= wa < wb <= r): a run reaching an end of the
 /// window ends there.
-int contact_runs(const BankModel& model, const ProfileRef& profile, double xc, double zc,
-                 double r, double wa, double wb, double* run_lo, double* run_hi, int max_runs);
+int contact_runs(const BankModel& model, const ProfileRef& profile, double xc, double zc, double r,
+                 double wa, double wb, double* run_lo, double* run_hi, int max_runs);
 
 /// Soil forces on one wheel whose centre is at (xc, zc) moving with (vx, vz), spinning at
 /// q_w (positive forward), loading direction psi (see loading_direction). Pure: reads the
 /// bank as it stands.
-WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel, double xc, double zc,
-                     double vx, double vz, double q_w, double psi, const GaussRule& rule,
+WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel, double xc,
+                     double zc, double vx, double vz, double q_w, double psi, const GaussRule& rule,
                      const SoilWheelSettings& settings);
 
 /// Regularised longitudinal slip (eq. 7 and MODEL-NOTES 2.4) for rim speed v_rim = r q_w and

@@ -40,11 +40,11 @@ struct AxleSheet {
 };
 
 struct GearSheet {
-  int gear = 1;                 ///< 1-based
-  double overall_ratio = 0.0;   ///< G_i G_F [-]
-  double tractive_effort = 0.0; ///< at the wheels, max map torque [N]
-  double effort_to_grade = 0.0; ///< tractive_effort / (M g sin(slope)) [-]
-  double top_speed = 0.0;       ///< at the highest map speed [m/s]
+  int gear = 1;                  ///< 1-based
+  double overall_ratio = 0.0;    ///< G_i G_F [-]
+  double tractive_effort = 0.0;  ///< at the wheels, max map torque [N]
+  double effort_to_grade = 0.0;  ///< tractive_effort / (M g sin(slope)) [-]
+  double top_speed = 0.0;        ///< at the highest map speed [m/s]
 };
 
 struct VehicleSheet {
@@ -63,7 +63,7 @@ struct VehicleSheet {
   double float_ratio = 0.0;       ///< rho g V / (M g) [-]; > 1: floats when submerged
   double float_depth = 0.0;       ///< water depth above ground at which it floats [m]; NaN if never
   double start_ground_elevation = 0.0;  ///< under the CG at the start [m]
-  double start_water_depth = 0.0; ///< water level - start ground elevation [m]
+  double start_water_depth = 0.0;       ///< water level - start ground elevation [m]
   double bank_top_elevation = 0.0;
   double toe_x = 0.0;             ///< where the profile starts to rise [m]
   double grade_resistance = 0.0;  ///< M g sin(bank_slope) [N]

@@ -43,8 +43,8 @@ struct Variables {
 };
 
 struct Constraints {
-  double min_shift_gap_rpm = 0.0;   ///< downshift_rpm + gap <= upshift_rpm (and always <)
-  bool no_hunting = true;           ///< after any upshift in the range, rpm >= downshift + margin
+  double min_shift_gap_rpm = 0.0;  ///< downshift_rpm + gap <= upshift_rpm (and always <)
+  bool no_hunting = true;          ///< after any upshift in the range, rpm >= downshift + margin
   double hunting_margin_rpm = 0.0;
 };
 
@@ -65,25 +65,25 @@ struct Algorithm {
 
 /// One scenario: a run of the scenario design, parsed once.
 struct Scenario {
-  long id = 0;                          ///< run id in the scenario design
-  std::vector<nlohmann::json> levels;   ///< factor values (comparison.csv)
-  RunInputs inputs;                     ///< with the scenario's own driver (replaced per evaluation)
+  long id = 0;                         ///< run id in the scenario design
+  std::vector<nlohmann::json> levels;  ///< factor values (comparison.csv)
+  RunInputs inputs;                    ///< with the scenario's own driver (replaced per evaluation)
   double weight = 1.0;
 };
 
 struct Problem {
-  std::string name;                     ///< default output folder results/<name>/
+  std::string name;  ///< default output folder results/<name>/
   std::filesystem::path file;
-  std::string file_hash;                ///< FNV-1a 64 of the driver file bytes, hex
-  study::Design scenario_design;        ///< the scenarios as a study design
+  std::string file_hash;          ///< FNV-1a 64 of the driver file bytes, hex
+  study::Design scenario_design;  ///< the scenarios as a study design
   std::vector<Scenario> scenarios;
-  nlohmann::json driver_template;       ///< fixed driver keys (logic, name, ...), no variables
+  nlohmann::json driver_template;  ///< fixed driver keys (logic, name, ...), no variables
   Variables variables;
   Constraints constraints;
   Objective objective;
   Algorithm algorithm;
-  nlohmann::json baseline;              ///< driver block (file references inlined)
-  std::string baseline_label;           ///< where it came from ("default: report rule ...")
+  nlohmann::json baseline;     ///< driver block (file references inlined)
+  std::string baseline_label;  ///< where it came from ("default: report rule ...")
   /// Overall ratio G_i G_F of each gear, per scenario vehicle (identical vehicles once).
   std::vector<std::vector<double>> overall_ratios;
 };

@@ -64,7 +64,7 @@ struct Evaluation {
   long successes = 0;
   double mean_egress_time_s = 0.0;  ///< over the successes; NaN if none
   std::vector<ScenarioResult> scenarios;
-  bool complete = true;  ///< false: a stop request skipped some scenarios (result unusable)
+  bool complete = true;      ///< false: a stop request skipped some scenarios (result unusable)
   double wall_time_s = 0.0;  ///< time in the parallel run loop (not part of the result)
 };
 

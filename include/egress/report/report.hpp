@@ -17,8 +17,9 @@ namespace egress::report {
 
 enum class FolderKind { run, study, optimisation, unknown };
 
-/// Recognises an output folder by its files: best.json, evaluations.csv or comparison.csv -> optimisation;
-/// summary.csv, summary.partial.csv or journal.csv -> study; summary.json or history.csv -> run.
+/// Recognises an output folder by its files: best.json, evaluations.csv or comparison.csv ->
+/// optimisation; summary.csv, summary.partial.csv or journal.csv -> study; summary.json or
+/// history.csv -> run.
 FolderKind detect(const std::filesystem::path& dir);
 
 /// Exit codes of egress-report (docs/report.md): 3 when report.html or a figure cannot be
@@ -29,8 +30,11 @@ inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2, kExitCann
 /// Missing or partial inputs give a report of what is there with a note of what is missing
 /// (exit 0), or, when nothing usable is there, a message naming the missing files (exit 2).
 /// Log lines on `log`; the last names report.html.
-int make_report(const std::filesystem::path& dir, const std::filesystem::path& out, std::ostream& log);
-inline int make_report(const std::filesystem::path& dir, std::ostream& log) { return make_report(dir, {}, log); }
+int make_report(const std::filesystem::path& dir, const std::filesystem::path& out,
+                std::ostream& log);
+inline int make_report(const std::filesystem::path& dir, std::ostream& log) {
+  return make_report(dir, {}, log);
+}
 
 // ---- The vehicle-on-bank scene (exposed for tests: geometry is checked numerically).
 
@@ -41,12 +45,12 @@ struct Point {
 /// One snapshot of the vehicle: wheel centres, radii and body outline at time t.
 struct VehicleSnapshot {
   double t = 0.0;
-  std::string label;                      ///< "t = 1.35 s (first contact)"
-  std::vector<Point> wheel_centres;       ///< per axle
-  std::vector<double> wheel_radii;        ///< per axle [m]
-  std::vector<std::vector<Point>> boxes;  ///< body boxes, 4 corners each (closed polygon)
+  std::string label;                            ///< "t = 1.35 s (first contact)"
+  std::vector<Point> wheel_centres;             ///< per axle
+  std::vector<double> wheel_radii;              ///< per axle [m]
+  std::vector<std::vector<Point>> boxes;        ///< body boxes, 4 corners each (closed polygon)
   std::vector<std::pair<Point, Point>> struts;  ///< body attachment -> wheel centre, per axle
-  int colour = 0;                         ///< PLplot cmap0 index (readable on white: no yellow)
+  int colour = 0;  ///< PLplot cmap0 index (readable on white: no yellow)
   /// The label's anchor (centre of its baseline, world coordinates) and its box on the page
   /// (points from the bottom-left corner; width estimated generously from the font size), placed
   /// so that no two labels overlap.
@@ -66,7 +70,8 @@ struct Scene {
   /// y measured up from the bottom of the page likewise.
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   double page_w = 1000, page_h = 520;
-  double vx0 = 0.09, vx1 = 0.98, vy0 = 0.17, vy1 = 0.88;  ///< the key sits above vy1, outside the data
+  double vx0 = 0.09, vx1 = 0.98, vy0 = 0.17,
+         vy1 = 0.88;  ///< the key sits above vy1, outside the data
 };
 
 /// The scene of a run folder (bank.csv, history.csv, inputs.json, summary.json); throws

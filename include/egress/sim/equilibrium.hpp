@@ -11,9 +11,9 @@ namespace egress {
 
 struct EquilibriumResult {
   bool converged = false;
-  int iterations = 0;     ///< Newton iterations (after the bracketing start)
-  bool bracketed = false; ///< the nested bracketing solve was needed (Newton alone stalled)
-  double residual = 0.0;  ///< scaled residual norm at the end [-]
+  int iterations = 0;      ///< Newton iterations (after the bracketing start)
+  bool bracketed = false;  ///< the nested bracketing solve was needed (Newton alone stalled)
+  double residual = 0.0;   ///< scaled residual norm at the end [-]
   std::string message;
 };
 

@@ -12,7 +12,8 @@ namespace egress {
 
 /// One history row of state y at time t with its diagnostics.
 HistoryRow make_history_row(double t, const double* y, const DiscreteState& discrete,
-                            const Diagnostics& diag, const Vehicle& vehicle, const StateLayout& layout);
+                            const Diagnostics& diag, const Vehicle& vehicle,
+                            const StateLayout& layout);
 
 class HistoryRecorder {
  public:
@@ -27,7 +28,8 @@ class HistoryRecorder {
   /// The row at t = 0.
   void start(const double* y0, const DiscreteState& discrete, const Probe& probe);
   /// Rows at the output times in (t0, t1] of the accepted step [t0, t1].
-  void step(double t0, double t1, const DiscreteState& discrete, const Dense& dense, const Probe& probe);
+  void step(double t0, double t1, const DiscreteState& discrete, const Dense& dense,
+            const Probe& probe);
   /// The final row at t unless a row is already there.
   void finish(double t, const double* y, const DiscreteState& discrete, const Probe& probe);
 

@@ -34,18 +34,18 @@ struct AxleSample {
 };
 
 struct HistoryRow {
-  double t = 0.0;        ///< [s]
-  double x = 0.0;        ///< CG x' [m]
-  double z = 0.0;        ///< CG z' (down) [m]
-  double pitch = 0.0;    ///< [rad], nose up positive
-  double u = 0.0;        ///< surge speed, vehicle frame [m/s]
-  double w = 0.0;        ///< heave speed, vehicle frame, down positive [m/s]
-  double pitch_rate = 0.0;  ///< Q [rad/s]
-  double wheel_speed = 0.0; ///< q_w [rad/s]
-  int gear = 1;          ///< 1-based
-  double engine_speed = 0.0;  ///< [rad/s]
-  double wheel_torque = 0.0;  ///< T_w, engine-side torque at the wheels, all wheels [N m]
-  double body_buoyancy = 0.0; ///< [N]
+  double t = 0.0;              ///< [s]
+  double x = 0.0;              ///< CG x' [m]
+  double z = 0.0;              ///< CG z' (down) [m]
+  double pitch = 0.0;          ///< [rad], nose up positive
+  double u = 0.0;              ///< surge speed, vehicle frame [m/s]
+  double w = 0.0;              ///< heave speed, vehicle frame, down positive [m/s]
+  double pitch_rate = 0.0;     ///< Q [rad/s]
+  double wheel_speed = 0.0;    ///< q_w [rad/s]
+  int gear = 1;                ///< 1-based
+  double engine_speed = 0.0;   ///< [rad/s]
+  double wheel_torque = 0.0;   ///< T_w, engine-side torque at the wheels, all wheels [N m]
+  double body_buoyancy = 0.0;  ///< [N]
   std::vector<AxleSample> axles;
 };
 
@@ -59,26 +59,26 @@ struct BankSnapshot {
 
 struct RunResult {
   Outcome outcome = Outcome::numerical_failure;
-  std::string reason;         ///< short text: what decided the outcome
+  std::string reason;  ///< short text: what decided the outcome
   bool egressed = false;
-  double egress_time = 0.0;   ///< valid only when egressed [s]
-  double end_time = 0.0;      ///< [s]
-  double final_x = 0.0;       ///< CG x' at the end [m]
-  double max_pitch = 0.0;     ///< [rad]
-  double min_pitch = 0.0;     ///< [rad]
-  double max_slip = 0.0;      ///< largest |slip| of a wheel in contact [-]
-  double max_sinkage = 0.0;   ///< [m]
-  double max_engine_speed = 0.0;  ///< [rad/s]
+  double egress_time = 0.0;          ///< valid only when egressed [s]
+  double end_time = 0.0;             ///< [s]
+  double final_x = 0.0;              ///< CG x' at the end [m]
+  double max_pitch = 0.0;            ///< [rad]
+  double min_pitch = 0.0;            ///< [rad]
+  double max_slip = 0.0;             ///< largest |slip| of a wheel in contact [-]
+  double max_sinkage = 0.0;          ///< [m]
+  double max_engine_speed = 0.0;     ///< [rad/s]
   double first_contact_time = -1.0;  ///< first bank contact after leaving the bed; -1 none [s]
-  double goal_x = 0.0;        ///< the goal used [m]
+  double goal_x = 0.0;               ///< the goal used [m]
   int gear_changes = 0;
-  int rests = 0;              ///< times the stalled vehicle came to rest (MODEL-NOTES 2.23)
-  double rest_time = 0.0;     ///< simulated time spent at rest [s]
-  long rest_steps = 0;        ///< steps (accepted and rejected) taken at rest
-  long steps = 0;             ///< accepted steps
+  int rests = 0;           ///< times the stalled vehicle came to rest (MODEL-NOTES 2.23)
+  double rest_time = 0.0;  ///< simulated time spent at rest [s]
+  long rest_steps = 0;     ///< steps (accepted and rejected) taken at rest
+  long steps = 0;          ///< accepted steps
   long rejected_steps = 0;
   long derivative_evaluations = 0;
-  double wall_time = 0.0;     ///< [s], not part of the deterministic result
+  double wall_time = 0.0;           ///< [s], not part of the deterministic result
   std::vector<HistoryRow> history;  ///< one row per output interval (plus the final state)
   BankSnapshot bank;
 };

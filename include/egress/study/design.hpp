@@ -18,14 +18,14 @@ namespace egress::study {
 
 /// One factor: a parameter of the resolved run (JSON Pointer, RFC 6901) and its levels.
 struct Factor {
-  std::string pointer;                  ///< e.g. "/bank/parametric/slope_deg"
-  std::string column;                   ///< summary.csv column (default: the pointer)
-  std::vector<nlohmann::json> levels;   ///< explicit levels (values, range, linspace; objects
-                                        ///< and file references already inlined)
-  bool continuous = false;              ///< sampled: uniformly in [lower, upper], or from
-                                        ///< `distribution` if uncertain
+  std::string pointer;                 ///< e.g. "/bank/parametric/slope_deg"
+  std::string column;                  ///< summary.csv column (default: the pointer)
+  std::vector<nlohmann::json> levels;  ///< explicit levels (values, range, linspace; objects
+                                       ///< and file references already inlined)
+  bool continuous = false;             ///< sampled: uniformly in [lower, upper], or from
+                                       ///< `distribution` if uncertain
   double lower = 0.0, upper = 0.0;
-  bool uncertain = false;               ///< has a distribution (inverse CDF sampling)
+  bool uncertain = false;  ///< has a distribution (inverse CDF sampling)
   Distribution distribution;
 };
 
@@ -40,12 +40,12 @@ const char* kind_name(DesignKind k);
 /// (grid_points - 1); the scan is every q that is a multiple of 2^bisections.
 struct LimitSpec {
   double from = 0.0, to = 0.0;
-  int scan_count = 0;          ///< coarse scan levels, both ends included
-  double tolerance = 0.0;      ///< largest final bracket width
-  int bisections = 0;          ///< per bracket: ceil(log2(scan spacing / tolerance))
-  long grid_points = 0;        ///< (scan_count - 1) * 2^bisections + 1
+  int scan_count = 0;      ///< coarse scan levels, both ends included
+  double tolerance = 0.0;  ///< largest final bracket width
+  int bisections = 0;      ///< per bracket: ceil(log2(scan spacing / tolerance))
+  long grid_points = 0;    ///< (scan_count - 1) * 2^bisections + 1
   std::vector<std::string> success{"egressed"};  ///< outcomes that count as success
-  bool success_to_failure = true;  ///< the critical transition's direction, ascending
+  bool success_to_failure = true;                ///< the critical transition's direction, ascending
 };
 
 /// A sensitivity design: N base samples, N (k + 2) runs, run id j (k + 2) + m (m = 0: A,
@@ -54,20 +54,20 @@ struct SensitivitySpec {
   std::string output = "egressed";  ///< egressed, egress_time_s, final_x_m, max_slip
   int bootstrap = 1000;
   double confidence = 0.95;
-  double time_limit_s = 0.0;        ///< censoring of egress_time_s (the base run's limit)
+  double time_limit_s = 0.0;  ///< censoring of egress_time_s (the base run's limit)
 };
 
 /// Options of a map pair beyond its two axes (docs/study.md, "Maps").
 struct MapOptions {
-  int facet = -1;                                        ///< factor index, or -1
+  int facet = -1;                                               ///< factor index, or -1
   std::vector<std::pair<int, std::vector<std::string>>> where;  ///< factor, level texts kept
-  int bins = 0;                                          ///< quantile bins of sampled axes
+  int bins = 0;                                                 ///< quantile bins of sampled axes
 };
 
 struct Design {
-  std::string name;                         ///< default output folder results/<name>/
-  std::filesystem::path file;               ///< the design file
-  io::ResolvedRun base;                     ///< the base run, references resolved
+  std::string name;            ///< default output folder results/<name>/
+  std::filesystem::path file;  ///< the design file
+  io::ResolvedRun base;        ///< the base run, references resolved
   std::vector<Factor> factors;
   /// Factors that vary together level by level (indices into factors); every factor not in a
   /// group is a group of its own. Full factorial: the product over groups, the LAST group
@@ -75,15 +75,15 @@ struct Design {
   std::vector<std::vector<int>> groups;
   DesignKind kind = DesignKind::full_factorial;
   std::vector<std::vector<nlohmann::json>> rows;  ///< list design: one value per factor per row
-  long samples = 0;                         ///< lhs / sobol: number of runs; sensitivity: N
-  std::uint64_t seed = 0;                   ///< lhs / sobol / uncertain / sensitivity
-  long replicates = 0;                      ///< uncertain: samples per combination
-  bool sample_lhs = false;                  ///< uncertain: lhs instead of sobol samples
+  long samples = 0;                               ///< lhs / sobol: number of runs; sensitivity: N
+  std::uint64_t seed = 0;                         ///< lhs / sobol / uncertain / sensitivity
+  long replicates = 0;                            ///< uncertain: samples per combination
+  bool sample_lhs = false;                        ///< uncertain: lhs instead of sobol samples
   LimitSpec limit;
   SensitivitySpec sensitivity;
-  std::vector<std::pair<int, int>> maps;    ///< go/no-go map pairs (factor indices)
-  std::vector<MapOptions> map_options;      ///< one per map pair
-  std::string design_hash;                  ///< FNV-1a 64 of the design file bytes, hex
+  std::vector<std::pair<int, int>> maps;  ///< go/no-go map pairs (factor indices)
+  std::vector<MapOptions> map_options;    ///< one per map pair
+  std::string design_hash;                ///< FNV-1a 64 of the design file bytes, hex
 };
 
 /// Reads and validates a design file: the base run (path relative to the design file, or

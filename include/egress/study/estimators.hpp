@@ -34,9 +34,9 @@ double quantile_sorted(const std::vector<double>& sorted, double p);
 struct Distribution {
   enum class Type { uniform, normal, lognormal };
   Type type = Type::uniform;
-  double mean = 0.0, sd = 0.0;             ///< normal, lognormal
-  double lower = 0.0, upper = 0.0;         ///< uniform bounds, or the truncation
-  bool truncated = false;                  ///< normal, lognormal: lower/upper apply
+  double mean = 0.0, sd = 0.0;      ///< normal, lognormal
+  double lower = 0.0, upper = 0.0;  ///< uniform bounds, or the truncation
+  bool truncated = false;           ///< normal, lognormal: lower/upper apply
   /// The value at probability u in [0, 1): the inverse CDF (of the truncated distribution:
   /// u is mapped to [F(lower), F(upper)) first).
   double quantile(double u) const;

@@ -28,15 +28,15 @@ namespace egress::study {
 enum class Histories { none, failed, all };
 
 struct StudyOptions {
-  int threads = 0;                     ///< 0: all cores (omp_get_max_threads(), OMP_NUM_THREADS)
-  std::filesystem::path out;           ///< empty: results/<design name>/ (a shard:
-                                       ///< results/<design name>/shard_K_of_N/)
+  int threads = 0;            ///< 0: all cores (omp_get_max_threads(), OMP_NUM_THREADS)
+  std::filesystem::path out;  ///< empty: results/<design name>/ (a shard:
+                              ///< results/<design name>/shard_K_of_N/)
   bool resume = false;
-  bool force = false;                  ///< allow more than max_runs
+  bool force = false;  ///< allow more than max_runs
   bool quiet = false;
   Histories histories = Histories::none;
   int shard_index = 1, shard_count = 1;  ///< --shard K/N (1-based K)
-  long max_runs = 1000000;             ///< limit on the design's number of runs without force
+  long max_runs = 1000000;               ///< limit on the design's number of runs without force
   /// Testing hook: after this many runs finished in this session, stop as SIGINT does
   /// (runs not yet started are skipped, exit 130). 0: never.
   long stop_after = 0;
