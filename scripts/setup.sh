@@ -5,7 +5,8 @@ packages=(build-essential cmake git libeigen3-dev libnlopt-cxx-dev libnlopt-dev 
           libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
           pkg-config libplplot-dev plplot-driver-cairo fonts-dejavu-core
           libpng-dev chromium   # egress-report (PLplot) and its browser test (PNG decoding, Chromium)
-          clang libomp-dev)     # the libFuzzer targets (scripts/fuzz.sh, CI)
+          clang libomp-dev      # the libFuzzer targets (scripts/fuzz.sh, CI)
+          clang-format)         # the format check (scripts/check-format.sh, CI)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
