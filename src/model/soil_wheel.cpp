@@ -288,7 +288,6 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   const double bw = wheel.width;
   const int npts = static_cast<int>(rule.nodes.size());
   double fx_sum = 0.0, fz_sum = 0.0, moment_sum = 0.0, best_normal = -1.0;
-  double cap_sum = 0.0, shear_sum = 0.0;
   for (int k = 0; k < n_cur; ++k) {
     const double c_lo = to_beta(cur_lo[k]), c_hi = to_beta(cur_hi[k]);
     for (int a = 0; a < arc.count; ++a) {
@@ -347,7 +346,7 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         for (int q = i; q > 1 && cuts[q - 1] > cuts[q]; --q) std::swap(cuts[q - 1], cuts[q]);
       cuts[n_cuts++] = p_hi;
 
-      double fx = 0.0, fz = 0.0, moment = 0.0, tx = 0.0, tz = 0.0, cap = 0.0;
+      double fx = 0.0, fz = 0.0, moment = 0.0;
       const double cos_g = std::cos(theta_gm), sin_g = std::sin(theta_gm);
       for (int part = 0; part + 1 < n_cuts; ++part) {
         const double lo = cuts[part], hi = cuts[part + 1];
@@ -358,7 +357,6 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         const double shape_c = sigma_max * shape_k;
         const double tan_phi = zs.tan_phi;
         const double inv_k = zs.inv_shear_k;
-        double part_cap = 0.0;
         const double sm = std::sin(mid), cm = std::cos(mid);
         for (int q = 0; q < npts; ++q) {
           const double d = half * rule.nodes[q];
@@ -369,7 +367,6 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
           const double sb = sm * cd + cm * sd, cb = cm * cd - sm * sd;  // sin, cos of beta
           const double sigma = std::max(0.0, shape_c * (beta - s_lo) * (s_hi - beta));  // eq. 1
           const double limit = soil.cohesion + sigma * tan_phi;  // Mohr-Coulomb (eq. 5, j -> inf)
-          part_cap += w * limit;
           if (at_rest) {  // static equilibrium: nothing has moved, no shear displacement, no shear
             fx -= w * sigma * sb;
             fz -= w * sigma * cb;
@@ -382,15 +379,9 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
           // Normal stress pushes the rim inward (-n), shear drives it along t = (cos, -sin).
           fx += w * (-sigma * sb + tau * cb);  // eqs. 8, 10
           fz += w * (-sigma * cb - tau * sb);  // eqs. 9, 11
-          tx += w * tau * cb;
-          tz -= w * tau * sb;
-          moment += w * tau;  // eq. 12
+          moment += w * tau;                   // eq. 12
         }
-        cap += part_cap;
       }
-      const double shear_thrust = bw * r * (dir * tx * tgx + tz * tgz);
-      cap_sum += bw * r * cap;
-      shear_sum += shear_thrust;
       fx *= dir * bw * r;
       fz *= bw * r;
       fx_sum += fx;
@@ -413,8 +404,6 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   if (!out.contact) return out;
   out.fx = fx_sum;
   out.fz = fz_sum;
-  out.shear_capacity = cap_sum;
-  out.shear_thrust = shear_sum;
   out.shear_moment = moment_sum;
   const double ngx = std::sin(out.ground_slope), ngz = std::cos(out.ground_slope);
   out.normal_force = -(out.fx * ngx + out.fz * ngz);

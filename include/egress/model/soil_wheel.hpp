@@ -68,10 +68,6 @@ struct WheelSoil {
   double thrust = 0.0;        ///< force component along the ground, forward [N]
   double beta_exit = 0.0;     ///< patch [beta_2, beta_1] (valid with contact) [rad]
   double beta_entry = 0.0;
-  double shear_thrust = 0.0;  ///< the shear stresses' part of `thrust` [N]
-  /// Mohr-Coulomb limit of the ground-tangential reaction over the patches,
-  /// b r int (c + sigma tan phi) d beta (MODEL-NOTES 2.23: what the soil can hold at rest) [N]
-  double shear_capacity = 0.0;
 };
 
 struct SoilWheelSettings {
