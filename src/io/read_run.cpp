@@ -78,16 +78,17 @@ InitialState read_initial(const json& node, const std::string& pointer, Problems
 }
 
 Numerics read_numerics(const json& node, const std::string& pointer, Problems& problems) {
+  const Numerics d;  // the defaults, in one place (params.hpp)
   Numerics n;
   ObjectReader r(node, pointer, problems);
   if (!r.is_object()) return n;
   const Range positive = Range::gt(0);
-  n.time_limit = r.number_or("time_limit_s", 60.0, positive);
-  n.output_interval = r.number_or("output_interval_s", 0.05, positive);
-  n.rel_tol = r.number_or("rel_tol", 1e-4, positive);
-  n.abs_tol = r.number_or("abs_tol", 1e-6, positive);
-  n.min_step = r.number_or("min_step_s", 1e-9, positive);
-  n.max_step = r.number_or("max_step_s", 0.01, positive);
+  n.time_limit = r.number_or("time_limit_s", d.time_limit, positive);
+  n.output_interval = r.number_or("output_interval_s", d.output_interval, positive);
+  n.rel_tol = r.number_or("rel_tol", d.rel_tol, positive);
+  n.abs_tol = r.number_or("abs_tol", d.abs_tol, positive);
+  n.min_step = r.number_or("min_step_s", d.min_step, positive);
+  n.max_step = r.number_or("max_step_s", d.max_step, positive);
   if (n.max_step < n.min_step) {  // compared with the given or the default value
     if (r.find("max_step_s") != nullptr) {
       r.problem("max_step_s", "must be >= min_step_s (" + format_double(n.min_step) + ")");
@@ -96,31 +97,32 @@ Numerics read_numerics(const json& node, const std::string& pointer, Problems& p
     }
   }
   n.max_steps = static_cast<long>(
-      r.integer_or("max_steps", 2000000, IntRange{1, std::numeric_limits<long long>::max()}));
-  n.bank_grid_spacing = r.number_or("bank_grid_spacing_m", 0.01, positive);
-  n.soil_quadrature_points =
-      static_cast<int>(r.integer_or("soil_quadrature_points", 12, IntRange::closed(2, 64)));
-  n.slip_speed_floor = r.number_or("slip_speed_floor_m_s", 0.05, positive);
-  n.loading_arc_speed = r.number_or("loading_arc_speed_m_s", 0.2, positive);
-  n.rut_recovery = r.number_or("rut_recovery_fraction", 0.0, Range::closed(0, 0.5));
-  n.rest_speed = r.number_or("rest_speed_m_s", 0.02, positive);
-  n.rest_max_step = r.number_or("rest_max_step_s", 0.1, positive);
-  n.gravity = r.number_or("gravity_m_s2", 9.80665, positive);
-  n.water_density = r.number_or("water_density_kg_m3", 1000.0, positive);
+      r.integer_or("max_steps", d.max_steps, IntRange{1, std::numeric_limits<long long>::max()}));
+  n.bank_grid_spacing = r.number_or("bank_grid_spacing_m", d.bank_grid_spacing, positive);
+  n.soil_quadrature_points = static_cast<int>(
+      r.integer_or("soil_quadrature_points", d.soil_quadrature_points, IntRange::closed(2, 64)));
+  n.slip_speed_floor = r.number_or("slip_speed_floor_m_s", d.slip_speed_floor, positive);
+  n.loading_arc_speed = r.number_or("loading_arc_speed_m_s", d.loading_arc_speed, positive);
+  n.rut_recovery = r.number_or("rut_recovery_fraction", d.rut_recovery, Range::closed(0, 0.5));
+  n.rest_speed = r.number_or("rest_speed_m_s", d.rest_speed, positive);
+  n.rest_max_step = r.number_or("rest_max_step_s", d.rest_max_step, positive);
+  n.gravity = r.number_or("gravity_m_s2", d.gravity, positive);
+  n.water_density = r.number_or("water_density_kg_m3", d.water_density, positive);
   return n;
 }
 
 OutcomeRules read_outcome_rules(const json& node, const std::string& pointer, Problems& problems) {
+  const OutcomeRules d;  // the defaults (params.hpp)
   OutcomeRules o;
   ObjectReader r(node, pointer, problems);
   if (!r.is_object()) return o;
   o.goal_x = r.number_or("goal_x_m", o.goal_x);  // NaN: the engine uses the bank's crest
-  o.stuck_speed = r.number_or("stuck_speed_m_s", 0.05, Range::gt(0));
-  o.stuck_window = r.number_or("stuck_window_s", 3.0, Range::gt(0));
-  o.slide_back_distance = r.number_or("slide_back_distance_m", 0.5, Range::gt(0));
+  o.stuck_speed = r.number_or("stuck_speed_m_s", d.stuck_speed, Range::gt(0));
+  o.stuck_window = r.number_or("stuck_window_s", d.stuck_window, Range::gt(0));
+  o.slide_back_distance = r.number_or("slide_back_distance_m", d.slide_back_distance, Range::gt(0));
   o.pitch_limit =
       degrees_to_radians(r.number_or("pitch_limit_deg", 60.0, Range::open_closed(0, 90)));
-  o.body_clearance = r.number_or("body_clearance_m", 0.02, Range::ge(0));
+  o.body_clearance = r.number_or("body_clearance_m", d.body_clearance, Range::ge(0));
   return o;
 }
 

@@ -139,6 +139,18 @@ double BankModel::profile_z(const double* z, double x, double* slope) const {
          (f3 - f2) * m1;
 }
 
+BankModel::Cell BankModel::profile_cell(const double* z, double x) const {
+  const double s = (x - x0_) / dx_;
+  const int last = size() - 1;
+  if (s <= 0.0 || s >= last) return {x, {s <= 0.0 ? z[0] : z[last], 0.0, 0.0, 0.0}};
+  const int k = std::min(static_cast<int>(s), last - 1);
+  const double m0 = k > 0 ? 0.5 * (z[k + 1] - z[k - 1]) : z[k + 1] - z[k];
+  const double m1 = k + 1 < last ? 0.5 * (z[k + 2] - z[k]) : z[k + 1] - z[k];
+  // The Hermite basis of profile_z regrouped by powers of f.
+  return {x_at(k),
+          {z[k], m0, 3.0 * (z[k + 1] - z[k]) - 2.0 * m0 - m1, 2.0 * (z[k] - z[k + 1]) + m0 + m1}};
+}
+
 void BankModel::index_range(double xa, double xb, int& lo, int& hi) const {
   lo = std::max(0, static_cast<int>(std::ceil((xa - x0_) / dx_)));
   hi = std::min(size() - 1, static_cast<int>(std::floor((xb - x0_) / dx_)));

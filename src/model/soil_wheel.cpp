@@ -40,18 +40,24 @@ inline void sincos_small(double x, double& s, double& c) {
 }
 
 // Root X in [xa, xb] of g(X) = sqrt(r^2 - X^2) - (z(xc + X) - zc), the rim meeting the
-// profile, given g(xa) = ga and g(xb) = gb of opposite signs. Safeguarded Newton on the C1
-// profile, started from the secant root; ends within 1e-12 m.
+// profile, given g(xa) = ga and g(xb) = gb of opposite signs. [xa, xb] lies inside one grid
+// cell (contact_runs samples the grid points and the window's ends), so the profile there is
+// one cubic, taken once. Safeguarded Newton started from the secant root; ends within 1e-12 m.
 double rim_bank_crossing(const BankModel& model, const double* prof, double xc, double zc, double r,
                          double xa, double ga, double xb, double gb) {
   if (xb <= xa) return xa;
+  const BankModel::Cell cell = model.profile_cell(prof, xc + 0.5 * (xa + xb));
+  const double inv_dx = 1.0 / model.dx(), c1 = cell.c[1], c2 = cell.c[2], c3 = cell.c[3];
+  const double off = xc - cell.xk;  // f = (X + off) / dx
   double lo = xa, hi = xb, glo = ga;
   double x = xa + ga * (xb - xa) / (ga - gb);
   if (!(x > xa && x < xb)) x = 0.5 * (xa + xb);  // signs equal by round-off at a tangency
   for (int it = 0; it < 30; ++it) {
-    double slope = 0.0;
+    const double f = (x + off) * inv_dx;
+    const double zrel = cell.c[0] + f * (c1 + f * (c2 + f * c3)) - zc;
+    const double slope = (c1 + f * (2.0 * c2 + 3.0 * f * c3)) * inv_dx;
     const double root = std::sqrt(std::max(0.0, r * r - x * x));
-    const double g = root - (model.profile_z(prof, xc + x, &slope) - zc);
+    const double g = root - zrel;
     if (g == 0.0) return x;
     if ((g > 0.0) == (glo > 0.0)) {
       lo = x;
@@ -222,24 +228,29 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   // Where the bank under the wheel is untouched, the current runs are the original runs.
   // (margin: the C1 profile between two grid points reads the two points on either side)
   const double margin = 2.0 * bank.dx();
-  const bool untouched = xc + r + margin < state.rut_lo || xc - r - margin > state.rut_hi;
   const int n_org = contact_runs(bank, bank.original_ref(), xc, zc, r, org_lo, org_hi, kMaxRuns);
-  int n_cur = 0;
-  if (untouched) {
-    n_cur = n_org;
-    std::copy(org_lo, org_lo + n_org, cur_lo);
-    std::copy(org_hi, org_hi + n_org, cur_hi);
-  }
   const ArcSet arc = loading_arc(psi);
-  if (!untouched) {
-    // The current runs are used clipped to the loading arc only: scan its x range (behind a
-    // rolling wheel the current bank is its own rut, tangent to the rim, whose scan was the
-    // costliest part of the search and whose runs the arc clips away).
-    double wa = r, wb = -r;
-    for (int a = 0; a < arc.count; ++a) {
-      wa = std::min(wa, r * std::sin(arc.lo[a]));
-      wb = std::max(wb, r * std::sin(arc.hi[a]));
+  // The current runs are used clipped to the loading arc only: its x range [wa, wb] is all
+  // that is needed of them (behind a rolling wheel the current bank is its own rut, tangent to
+  // the rim, whose scan was the costliest part of the search and whose runs the arc clips away).
+  double wa = r, wb = -r;
+  for (int a = 0; a < arc.count; ++a) {
+    wa = std::min(wa, r * std::sin(arc.lo[a]));
+    wb = std::max(wb, r * std::sin(arc.hi[a]));
+  }
+  int n_cur = 0;
+  if (xc + wb + margin < state.rut_lo || xc + wa - margin > state.rut_hi) {
+    // The bank in [wa, wb] is untouched (a leading wheel ahead of its own rut, or no rut):
+    // the original runs clipped to it, the same runs a scan of the current profile finds
+    // there (ends to the crossings' 1e-12 m).
+    for (int m = 0; m < n_org; ++m) {
+      const double lo = std::max(org_lo[m], wa), hi = std::min(org_hi[m], wb);
+      if (hi > lo) {
+        cur_lo[n_cur] = lo;
+        cur_hi[n_cur++] = hi;
+      }
     }
+  } else {
     n_cur = contact_runs(bank, state.current_ref(), xc, zc, r, wa, wb, cur_lo, cur_hi, kMaxRuns);
   }
   if (n_cur == 0 || n_org == 0) return out;

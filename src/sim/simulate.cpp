@@ -53,12 +53,17 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 // Error scale of the integrator per component: positions and angles against abs_tol; rates
-// against abs_tol / max_step, so that a rate error held for the largest step moves a position
-// by at most abs_tol. (The axle heave rates, fast and of no consequence for the egress, would
-// otherwise dominate the error norm: 212 of 235 rejections of the default run.)
-std::vector<double> abs_scale(const StateLayout& L, double max_step) {
+// against abs_tol / kRateTime, so that a rate error held for kRateTime moves a position by at
+// most abs_tol. (The axle heave rates, fast and of no consequence for the egress, would
+// otherwise dominate the error norm: 212 of 235 rejections of the default run.) kRateTime is
+// the 0.01 s that max_step_s was when this scale was chosen, fixed rather than tied to
+// max_step_s: with max_step_s 0.02 s the default run took 1994 evaluations at this scale and
+// 2192 at 1 / max_step_s (looser rates, more rejected steps: 24 vs 42).
+constexpr double kRateTime = 0.01;  // [s]
+
+std::vector<double> abs_scale(const StateLayout& L) {
   std::vector<double> s(L.size(), 1.0);
-  const double rate = 1.0 / max_step;
+  const double rate = 1.0 / kRateTime;
   s[StateLayout::u] = s[StateLayout::w] = s[StateLayout::q] = s[StateLayout::qw] = rate;
   for (int i = 0; i < L.n_axles; ++i) s[L.zdi(i)] = rate;
   return s;
@@ -85,7 +90,7 @@ class Run {
         y_(L_.size(), 0.0),
         scratch_(L_.size(), 0.0),
         ode_(L_.size(), StepControl{in.numerics.rel_tol, in.numerics.abs_tol, in.numerics.min_step,
-                                    in.numerics.max_step, abs_scale(L_, in.numerics.max_step)}),
+                                    in.numerics.max_step, abs_scale(L_)}),
         monitor_(in, L_,
                  std::isnan(in.outcome.goal_x) ? model_.bank().crest_x() : in.outcome.goal_x,
                  in.initial.x),

@@ -195,6 +195,28 @@ TEST(BankGrid, ExplicitProfileUsesTheSmoothing) {
         << k;
 }
 
+// profile_cell is the cubic profile_z evaluates, regrouped by powers: the two agree in value and
+// slope everywhere on a curved profile, inside cells, at grid points and beyond the ends (1e-12
+// m: round-off of the two evaluation orders on heights of order 1 m).
+TEST(BankGrid, ProfileCellIsTheCubicOfProfileZ) {
+  Bank b;
+  b.points_x = kPx;
+  for (double x : kPx) b.points_elevation.push_back(std::sin(1.3 * x) + 0.1 * x);
+  b.zones.resize(1);
+  const BankModel p(b, 0.05);
+  const std::vector<double>& z = p.original();
+  for (double x = p.x0() - 0.3; x < p.x_at(p.size() - 1) + 0.3; x += 0.0137) {
+    double slope = 0.0;
+    const double want = p.profile_z(z, x, &slope);
+    const BankModel::Cell c = p.profile_cell(z.data(), x);
+    const double f = (x - c.xk) / p.dx();
+    ASSERT_GE(f, -1e-12) << x;  // x lies in its cell
+    ASSERT_LE(f, 1.0 + 1e-12) << x;
+    ASSERT_NEAR(c.c[0] + f * (c.c[1] + f * (c.c[2] + f * c.c[3])), want, 1e-12) << x;
+    ASSERT_NEAR((c.c[1] + f * (2.0 * c.c[2] + 3.0 * f * c.c[3])) / p.dx(), slope, 1e-10) << x;
+  }
+}
+
 TEST(BankGrid, IndexRangeHoldsExactlyThePointsInside) {
   Bank b;
   b.points_x = {0.0, 3.0, 7.0, 10.0};

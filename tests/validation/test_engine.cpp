@@ -30,14 +30,14 @@ double egress_time(const std::vector<std::string>& overrides) {
 }
 
 // Tolerance convergence of the default run: between rel_tol 1e-6 / abs_tol 1e-8 and 100x
-// tighter the egress time moves < 0.02 % (the engine issue's figure; measured 3.1e-4 %). Before
+// tighter the egress time moves < 0.02 % (the engine issue's figure; measured 5e-4 %). Before
 // the rut was traced from the dense path and the shifts and the egress were located inside the
 // step, it moved 0.16 %.
 TEST(Engine, EgressTimeConvergesWithTheTolerance) {
   const double a = egress_time({"/simulation/rel_tol=1e-6", "/simulation/abs_tol=1e-8"});
   const double b = egress_time({"/simulation/rel_tol=1e-8", "/simulation/abs_tol=1e-10"});
   EXPECT_NEAR(a / b, 1.0, 2e-4) << a << " " << b;
-  // The default tolerance is converged: within 0.5 % of the 100x tighter run (measured 8e-5 %).
+  // The default tolerance is converged: within 0.5 % of the 100x tighter run (measured 0.024 %).
   const double d = egress_time({});
   EXPECT_NEAR(d / a, 1.0, 5e-3) << d << " " << a;
 }
@@ -59,6 +59,55 @@ TEST(Engine, DefaultRunNeedsFewEvaluations) {
   const RunResult r = run({});
   ASSERT_EQ(r.outcome, Outcome::egressed);
   EXPECT_LE(r.derivative_evaluations, 3500);
+}
+
+// The default quadrature (8 Gauss-Legendre points per patch part) is converged where runs go:
+// at the settled poses on the bed (x' = -6 m, in 1 m of water) and on the ramp (x' = +1 m),
+// at 2 m/s and slips from -0.3 (skidding) to 0.5, each axle's soil forces and shear moment
+// agree with 48 points to 1e-12 relative (measured: 2e-15; 6 points: 1e-10, 4 points: 2e-6).
+// The tolerance is far below the 1e-4 an independent implementation is compared at and far
+// above round-off.
+TEST(Engine, DefaultQuadratureIsConverged) {
+  for (const double x : {-6.0, 1.0}) {
+    RunInputs in = io::load_run(kStudies + "run.json");
+    ASSERT_EQ(in.numerics.soil_quadrature_points, 8);
+    in.initial.x = x;
+    std::vector<double> settled;
+    for (const double slip : {-0.3, -0.05, 0.0, 0.01, 0.5}) {
+      Diagnostics diag[2];
+      for (int pass = 0; pass < 2; ++pass) {
+        RunInputs p = in;
+        p.numerics.soil_quadrature_points = pass == 0 ? 8 : 48;
+        const VehicleModel model(p);
+        const BankState bank(model.bank());
+        const StateLayout& L = model.layout();
+        DiscreteState disc;
+        disc.gear = p.driver.start_gear;
+        disc.held_direction.assign(L.n_axles, 0.0);
+        std::vector<double> y(L.size(), 0.0), dy(L.size(), 0.0);
+        if (settled.empty()) {
+          y[StateLayout::x] = x;
+          ASSERT_TRUE(settle(model, bank, disc, y).converged) << x;
+          settled = y;
+        }
+        y = settled;
+        y[StateLayout::u] = 2.0;
+        y[StateLayout::qw] = (1.0 + slip) * 2.0 / p.vehicle.axles[0].wheel.radius;
+        diag[pass].axles.resize(L.n_axles);
+        model.derivatives(bank, disc, y.data(), dy.data(), &diag[pass]);
+      }
+      for (std::size_t i = 0; i < diag[0].axles.size(); ++i) {
+        const WheelSoil& a = diag[0].axles[i].soil;
+        const WheelSoil& b = diag[1].axles[i].soil;
+        ASSERT_TRUE(b.contact) << x << " axle " << i;
+        const double scale = std::hypot(b.fx, b.fz);
+        EXPECT_NEAR(a.fx, b.fx, 1e-12 * scale) << x << " " << slip << " axle " << i;
+        EXPECT_NEAR(a.fz, b.fz, 1e-12 * scale) << x << " " << slip << " axle " << i;
+        EXPECT_NEAR(a.shear_moment, b.shear_moment, 1e-12 * std::abs(b.shear_moment) + 1e-9)
+            << x << " " << slip << " axle " << i;
+      }
+    }
+  }
 }
 
 // A stalled vehicle rests: the M151 on a 10 deg dry-sand ramp cannot climb; with the stuck rule

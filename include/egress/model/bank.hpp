@@ -64,6 +64,15 @@ class BankModel {
   /// The same for a profile given by its first element (size() points).
   double profile_z(const double* z, double x, double* slope) const;
 
+  /// The cubic that profile_z evaluates on the grid cell holding x, in the cell's own
+  /// coordinate f = (x - x_k) / dx: z' = c[0] + f (c[1] + f (c[2] + f c[3])) (level beyond the
+  /// ends). A root search inside one cell evaluates it without locating the cell again.
+  struct Cell {
+    double xk;    ///< x' of the cell's left grid point
+    double c[4];  ///< power-basis coefficients of the cubic Hermite in f
+  };
+  Cell profile_cell(const double* z, double x) const;
+
   /// Index range [lo, hi] of the grid points with x in [xa, xb], clamped to the grid;
   /// lo > hi when empty.
   void index_range(double xa, double xb, int& lo, int& hi) const;
