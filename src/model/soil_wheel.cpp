@@ -78,6 +78,58 @@ double rim_bank_crossing(const BankModel& model, const double* prof, double xc, 
   return x;
 }
 
+// Between two samples X = xa < xb (one grid cell) that are both outside the rim (the bank
+// below it), the bank can still rise above the rim's bottom inside the cell: a rim that has
+// sunk less than the cell's sagitta, dx^2 / (8 r) (34 um for a 0.37 m rim on a 10 mm grid),
+// between two grid points. Missing that contact made it appear at a finite width when the rim
+// reached a grid point: on stiff soils (n = 0.2, sigma ~ z^0.2) a jump of ~150 N per wheel.
+// Here the squared distance D(X) = X^2 + (z(xc + X) - zc)^2 of the cell's cubic from the centre
+// is minimised; the cell hides a contact run iff D < r^2 there. Returns that minimiser
+// (and z' - zc at it), or false. The candidate test is generous: the profile in the cell stays
+// within its arc length of both samples, bounded by the cell width plus the rise plus half a
+// cell for the cubic's overshoot.
+bool hidden_contact(const BankModel& model, const double* prof, double xc, double zc, double r,
+                    double xa, double za, double xb, double zb, double& x_star, double& z_star) {
+  if (!(xb > xa)) return false;
+  const double reach = r + 1.5 * (xb - xa) + std::abs(zb - za);
+  if (std::min(xa * xa + za * za, xb * xb + zb * zb) >= reach * reach) return false;
+  const BankModel::Cell cell = model.profile_cell(prof, xc + 0.5 * (xa + xb));
+  const double inv_dx = 1.0 / model.dx(), c1 = cell.c[1], c2 = cell.c[2], c3 = cell.c[3];
+  const double off = xc - cell.xk;
+  auto eval = [&](double x, double& zr, double& dz, double& d2z) {
+    const double f = (x + off) * inv_dx;
+    zr = cell.c[0] + f * (c1 + f * (c2 + f * c3)) - zc;
+    dz = (c1 + f * (2.0 * c2 + 3.0 * f * c3)) * inv_dx;
+    d2z = (2.0 * c2 + 6.0 * f * c3) * inv_dx * inv_dx;
+  };
+  double zr, dz, d2z;
+  eval(xa, zr, dz, d2z);
+  if (xa + zr * dz >= 0.0) return false;  // D' >= 0 at xa: D grows from xa (D is convex here)
+  eval(xb, zr, dz, d2z);
+  if (xb + zr * dz <= 0.0) return false;  // D' <= 0 at xb: D falls to xb
+  // D'/2 = X + (z - zc) z' changes sign inside: its root by safeguarded Newton.
+  double lo = xa, hi = xb, x = 0.5 * (xa + xb);
+  for (int it = 0; it < 40; ++it) {
+    eval(x, zr, dz, d2z);
+    const double d1 = x + zr * dz;
+    if (d1 > 0.0)
+      hi = x;
+    else
+      lo = x;
+    const double d2 = 1.0 + dz * dz + zr * d2z;
+    double next = d2 > 0.0 ? x - d1 / d2 : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool done = std::abs(next - x) < 1e-14 || hi - lo < 1e-13;
+    x = next;
+    if (done) break;
+  }
+  eval(x, zr, dz, d2z);
+  if (!(zr < 0.0 || x * x + zr * zr < r * r)) return false;
+  x_star = x;
+  z_star = zr;
+  return true;
+}
+
 }  // namespace
 
 GaussRule::GaussRule(int points) : nodes(points), weights(points) {
@@ -172,6 +224,20 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
         run_hi[max_runs - 1] = cross;  // merge extra runs into the last
       }
       in_run = inside;
+    } else if (!inside) {
+      double xs, zs;
+      if (hidden_contact(model, z, xc, zc, r, x_prev, z_prev, x, zrel, xs, zs)) {
+        const double gs = g_of(xs, zs);  // > 0: the bank above the rim at xs
+        const double a =
+            rim_bank_crossing(model, z, xc, zc, r, x_prev, g_of(x_prev, z_prev), xs, gs);
+        const double b = rim_bank_crossing(model, z, xc, zc, r, xs, gs, x, g_of(x, zrel));
+        if (runs < max_runs) {
+          run_lo[runs] = a;
+          run_hi[runs++] = b;
+        } else {
+          run_hi[max_runs - 1] = b;
+        }
+      }
     }
     x_prev = x;
     z_prev = zrel;

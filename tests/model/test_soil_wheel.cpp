@@ -60,13 +60,49 @@ TEST(SoilWheel, QuadratureConvergesAsPointsAreAdded) {
     EXPECT_LT(err, previous) << n;  // monotone convergence of Gauss-Legendre on smooth integrands
     previous = err;
   }
-  // The default 12 points: within 1e-6 of the 64-point value, relative to the vertical force
+  // The default 8 points: within 1e-6 of the 64-point value, relative to the vertical force
   // (Gauss on an analytic integrand converges geometrically; 1e-6 is far below any input's
   // accuracy).
-  const WheelSoil d = driven(bank, 0.0, 12);
+  const WheelSoil d = driven(bank, 0.0, Numerics{}.soil_quadrature_points);
   EXPECT_NEAR(d.fz, ref.fz, 1e-6 * std::abs(ref.fz));
   EXPECT_NEAR(d.fx, ref.fx, 1e-6 * std::abs(ref.fz));
   EXPECT_NEAR(d.shear_moment, ref.shear_moment, 1e-6 * std::abs(ref.fz) * tyre().radius);
+}
+
+// A rim that touches a bank between two grid points is in contact at once: the force grows
+// from zero as it sinks, also while it is shallower than the cell's sagitta dx^2 / (8 r)
+// (33 um here) and no grid point is inside it yet. A stiff soil with n = 0.2 (the WES clays),
+// whose force ~ sinkage^0.7 rises steepest at first touch: before, the contact appeared when the
+// rim reached a grid point, with a jump of ~45 % of the force at 100 um (and a static
+// equilibrium on those clays was not found). Sinkage 1 um .. 100 um in 1 um steps, the wheel at
+// rest (whole rim) and mid-cell; no step may move the force by more than 5 % of its rise (the
+// smooth curve's largest step after the first is ~3 %).
+TEST(SoilWheel, ContactBetweenGridPointsStartsAtZeroForce) {
+  Bank b;
+  b.points_x = {-5.0, -2.0, 2.0, 5.0};
+  b.points_elevation = {-1.0, -1.0, -1.0, -1.0};
+  b.zones = {SoilZone{
+      1e300, Soil{"stiff clay", 0.2, 16430.0, 1724690.0, 68950.0, 20.0 * M_PI / 180.0, 0.006}}};
+  const BankFixture bank(b, 0.01);
+  const Wheel w = tyre();
+  const double xc = 0.005;  // mid-cell: grid points at -5 + 0.01 k
+  auto force = [&](double sinkage) {
+    return soil_wheel(bank.model, bank.state, w, xc, 1.0 - w.radius + sinkage, 0.0, 0.0, 0.0, NAN,
+                      GaussRule(8), SoilWheelSettings{});
+  };
+  const WheelSoil first = force(1e-6);
+  ASSERT_TRUE(first.contact);  // 1 um deep: no grid point inside, in contact all the same
+  double prev = -first.fz, max_step = 0.0;
+  const double top = -force(100e-6).fz;
+  for (int k = 2; k <= 100; ++k) {
+    const WheelSoil s = force(k * 1e-6);
+    ASSERT_TRUE(s.contact) << k;
+    EXPECT_GT(-s.fz, prev) << k;  // the support grows with the sinkage
+    max_step = std::max(max_step, -s.fz - prev);
+    prev = -s.fz;
+  }
+  EXPECT_LT(max_step, 0.05 * top);
+  EXPECT_FALSE(force(-1e-6).contact);  // above the bank: no contact
 }
 
 TEST(SoilWheel, ZoneBoundaryAcrossThePatchKeepsForcesContinuous) {

@@ -184,18 +184,14 @@ TEST(Engine, SettlesInAnyWaterDepth) {
 // the loading arc). The residual part is the soil's tangential force's vertical share on a bed
 // of slope 0.
 //
-// Known exceptions, listed here so that a change in them shows: the two clays with n = 0.2
-// (lean clay 22 %, heavy clay 25 %) in 1 m of water (and lean clay under 4 m) end as
-// numerical_failure: at the best pose
-// the rear wheel's soil force jumps by ~3 % of the weight across a 1e-11 m change of its axle
-// offset (a discontinuity of the soil-wheel force at that sinkage, not yet found). A start
+// Every start is found (no numerical_failure): the n = 0.2 clays (lean clay 22 %, heavy clay
+// 25 %) failed in 1 m of water and under 4 m until a rim's contact with the bank between two
+// grid points was found (SoilWheel.ContactBetweenGridPointsStartsAtZeroForce). A start
 // pitched by more than 5 deg (a vehicle on one axle, its buoyant tail lifted by the water) is
 // balanced along the vehicle's axes, not the vertical, and is not counted; under 4 m of water
 // the M151's buoyant tub tips most starts onto the front wheels or the body (its boxes are
 // assumed, studies/vehicles/m151.json). At least two water levels a soil are counted.
 TEST(Engine, StartIsInBalanceOnEverySoil) {
-  const std::set<std::string> known = {"lean_clay_wes_22.json 0", "lean_clay_wes_22.json 3",
-                                       "heavy_clay_wes_25.json 0"};
   int soils = 0, balanced = 0;
   std::set<std::string> failed;
   for (const auto& e : std::filesystem::directory_iterator(kStudies + "soils")) {
@@ -228,7 +224,7 @@ TEST(Engine, StartIsInBalanceOnEverySoil) {
     }
   }
   EXPECT_GE(soils, 20);
-  for (const std::string& f : failed) EXPECT_TRUE(known.count(f)) << "settle failed: " << f;
+  for (const std::string& f : failed) ADD_FAILURE() << "settle failed: " << f;
   EXPECT_GE(balanced, 2 * soils);
 }
 
