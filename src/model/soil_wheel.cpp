@@ -207,11 +207,24 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
   // (zrel < 0) or inside the circle: no square root except at the few transitions.
   auto inside_of = [r2](double x, double zrel) { return zrel < 0.0 || x * x + zrel * zrel < r2; };
   auto g_of = [r2](double x, double zrel) { return std::sqrt(std::max(0.0, r2 - x * x)) - zrel; };
+  // Each sample also carries D'/2 = X + zrel z', half the derivative of its squared distance
+  // from the centre (z' of the C1 profile at a grid point is its central difference): a run
+  // hidden between two samples clear of the rim needs D to have a minimum between them.
+  const int last = model.size() - 1;
+  const double inv_dx = 1.0 / model.dx();
+  auto slope_at = [z, last, inv_dx](int k) {
+    if (last < 1) return 0.0;
+    if (k == 0) return (z[1] - z[0]) * inv_dx;
+    if (k == last) return (z[last] - z[last - 1]) * inv_dx;
+    return 0.5 * (z[k + 1] - z[k - 1]) * inv_dx;
+  };
+  double slope_end = 0.0;
   double x_prev = wa;
-  double z_prev = model.profile_z(z, xc + wa, nullptr) - zc;
+  double z_prev = model.profile_z(z, xc + wa, &slope_end) - zc;
+  double d_prev = wa + z_prev * slope_end;
   bool in_run = inside_of(x_prev, z_prev);
   if (in_run) run_lo[runs] = wa;
-  auto visit = [&](double x, double zrel) {
+  auto visit = [&](double x, double zrel, double d) {
     const bool inside = inside_of(x, zrel);
     if (inside != in_run) {
       const double cross =
@@ -224,7 +237,7 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
         run_hi[max_runs - 1] = cross;  // merge extra runs into the last
       }
       in_run = inside;
-    } else if (!inside) {
+    } else if (!inside && d_prev < 0.0 && d > 0.0) {
       double xs, zs;
       if (hidden_contact(model, z, xc, zc, r, x_prev, z_prev, x, zrel, xs, zs)) {
         const double gs = g_of(xs, zs);  // > 0: the bank above the rim at xs
@@ -241,6 +254,7 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
     }
     x_prev = x;
     z_prev = zrel;
+    d_prev = d;
   };
   const double x0 = model.x0(), dx = model.dx();
   constexpr int B = ProfileRef::kBlock;
@@ -256,16 +270,21 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
       const bool all_out = zlo >= 0.0 && zlo * zlo >= r2 - near2;
       const bool all_in = zhi < 0.0 || zhi * zhi < r2 - far2;
       if (all_out || all_in) {
-        visit(xa, z[k] - zc);
+        visit(xa, z[k] - zc, xa + (z[k] - zc) * slope_at(k));
         x_prev = xb;  // same side throughout: the block's last point continues the scan
         z_prev = z[k_end] - zc;
+        d_prev = xb + z_prev * slope_at(k_end);
         k = k_end + 1;
         continue;
       }
     }
-    for (; k <= k_end; ++k) visit(x0 + dx * k - xc, z[k] - zc);  // a mixed block, point by point
+    for (; k <= k_end; ++k) {  // a mixed block, point by point
+      const double x = x0 + dx * k - xc, zrel = z[k] - zc;
+      visit(x, zrel, x + zrel * slope_at(k));
+    }
   }
-  visit(wb, model.profile_z(z, xc + wb, nullptr) - zc);
+  const double z_end = model.profile_z(z, xc + wb, &slope_end) - zc;
+  visit(wb, z_end, wb + z_end * slope_end);
   if (in_run) {
     if (runs < max_runs) {
       run_hi[runs] = wb;
