@@ -191,11 +191,6 @@ ArcSet loading_arc(double psi) {
 }
 
 int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double zc, double r,
-                 double* run_lo, double* run_hi, int max_runs) {
-  return contact_runs(model, p, xc, zc, r, -r, r, run_lo, run_hi, max_runs);
-}
-
-int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double zc, double r,
                  double wa, double wb, double* run_lo, double* run_hi, int max_runs) {
   const double* z = p.z;
   int lo = 0, hi = -1;
@@ -313,7 +308,8 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   // Where the bank under the wheel is untouched, the current runs are the original runs.
   // (margin: the C1 profile between two grid points reads the two points on either side)
   const double margin = 2.0 * bank.dx();
-  const int n_org = contact_runs(bank, bank.original_ref(), xc, zc, r, org_lo, org_hi, kMaxRuns);
+  const int n_org =
+      contact_runs(bank, bank.original_ref(), xc, zc, r, -r, r, org_lo, org_hi, kMaxRuns);
   const ArcSet arc = loading_arc(psi);
   // The current runs are used clipped to the loading arc only: its x range [wa, wb] is all
   // that is needed of them (behind a rolling wheel the current bank is its own rut, tangent to

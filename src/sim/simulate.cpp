@@ -365,8 +365,7 @@ class Run {
       if (may_stick(probe_rest_)) {
         disc_.resting = true;  // sticks: the body's velocities vanish, the wheels spin on
         a_stuck_ = probe_rest_.free_surge_acceleration;
-        for (int k : {StateLayout::u, StateLayout::w, StateLayout::q}) y_end_[k] = 0.0;
-        for (int i = 0; i < L_.n_axles; ++i) y_end_[L_.zdi(i)] = 0.0;
+        zero_body_velocities(y_end_.data());
         ode_.set_max_step(in_.numerics.rest_max_step);
         ++res_.rests;
         restart = true;
@@ -417,11 +416,16 @@ class Run {
   // (rest.hpp), into probe_rest_.
   void rest_forces() {
     scratch_ = y_end_;
-    for (int k : {StateLayout::u, StateLayout::w, StateLayout::q}) scratch_[k] = 0.0;
-    for (int i = 0; i < L_.n_axles; ++i) scratch_[L_.zdi(i)] = 0.0;
-    DiscreteState rolling = disc_;
-    rolling.resting = false;
-    model_.derivatives(bank_state_, rolling, scratch_.data(), nullptr, &probe_rest_);
+    zero_body_velocities(scratch_.data());
+    rolling_ = disc_;  // assignment into a member: no allocation between steps
+    rolling_.resting = false;
+    model_.derivatives(bank_state_, rolling_, scratch_.data(), nullptr, &probe_rest_);
+  }
+
+  // The body's velocities and the axles' heave rates set to zero (at rest only the wheels spin).
+  void zero_body_velocities(double* y) const {
+    for (int k : {StateLayout::u, StateLayout::w, StateLayout::q}) y[k] = 0.0;
+    for (int i = 0; i < L_.n_axles; ++i) y[L_.zdi(i)] = 0.0;
   }
 
   // CG x' every kStallWindow / 10, for the stall test.
@@ -448,6 +452,7 @@ class Run {
   const BankModel& bank_;
   BankState bank_state_{model_.bank()};
   DiscreteState disc_;
+  DiscreteState rolling_;  ///< disc_ rolling (not resting), for the forces at rest
   Diagnostics diag_, probe_rest_;
   std::vector<double> y_, scratch_;
   Dopri5 ode_;

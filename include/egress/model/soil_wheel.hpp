@@ -74,14 +74,11 @@ struct SoilWheelSettings {
   double slip_speed_floor = 0.05;  ///< [m/s]
 };
 
-/// Contact runs of a circle of radius r centred at (xc, zc) with a profile on the bank grid,
-/// as x-offsets X = x - xc of the run ends (lower semicircle only). Returns the number of
-/// runs (at most max_runs; further runs are merged into the last). `profile` is the original
-/// or a current profile on the model's grid.
-int contact_runs(const BankModel& model, const ProfileRef& profile, double xc, double zc, double r,
-                 double* run_lo, double* run_hi, int max_runs);
-/// The same inside the window X in [wa, wb] (-r <= wa < wb <= r): a run reaching an end of the
-/// window ends there.
+/// Contact runs of a circle of radius r centred at (xc, zc) with a profile on the bank grid
+/// inside the window X = x - xc in [wa, wb] (-r <= wa < wb <= r; the whole lower semicircle is
+/// [-r, r]), as X of the run ends; a run reaching an end of the window ends there. Returns the
+/// number of runs (at most max_runs; further runs are merged into the last). `profile` is the
+/// original or a current profile on the model's grid.
 int contact_runs(const BankModel& model, const ProfileRef& profile, double xc, double zc, double r,
                  double wa, double wb, double* run_lo, double* run_hi, int max_runs);
 
