@@ -345,6 +345,7 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
     double lo, hi;           // beta interval of the original run
     double arc_lo, arc_hi;   // hull of its parts inside the loading arc (arc_hi < arc_lo: none)
     double theta_g, px, pz;  // chord slope and its entry point
+    double ngx, ngz;         // sin and cos of theta_g: the ground normal, into the soil
   };
   Chord chords[kMaxRuns];
   for (int m = 0; m < n_org; ++m) {
@@ -360,15 +361,24 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         ch.arc_hi = std::max(ch.arc_hi, hi);
       }
     }
-    const double p2x = xc + r * std::sin(ch.lo), p2z = zc + r * std::cos(ch.lo);
-    ch.px = xc + r * std::sin(ch.hi);
-    ch.pz = zc + r * std::cos(ch.hi);
-    if (ch.px - p2x > 1e-9 * r) {
-      ch.theta_g = std::atan2(-(ch.pz - p2z), ch.px - p2x);
+    // The run ends on the rim: sin(beta) = X / r, cos(beta) >= 0 on the lower half.
+    const double s_lo = std::clamp(org_lo[m] / r, -1.0, 1.0);
+    const double s_hi = std::clamp(org_hi[m] / r, -1.0, 1.0);
+    const double p2x = xc + r * s_lo, p2z = zc + r * std::sqrt(1.0 - s_lo * s_lo);
+    ch.px = xc + r * s_hi;
+    ch.pz = zc + r * std::sqrt(1.0 - s_hi * s_hi);
+    double cx = ch.px - p2x, cz = ch.pz - p2z;
+    if (cx > 1e-9 * r) {
+      ch.theta_g = std::atan2(-cz, cx);
     } else {  // a run of zero length: the slope of the original profile there
       const double h = bank.dx(), xm = 0.5 * (ch.px + p2x);
-      ch.theta_g = std::atan2(-(bank.original_z(xm + h) - bank.original_z(xm - h)), 2.0 * h);
+      cx = 2.0 * h;
+      cz = bank.original_z(xm + h) - bank.original_z(xm - h);
+      ch.theta_g = std::atan2(-cz, cx);
     }
+    const double len = std::sqrt(cx * cx + cz * cz);
+    ch.ngx = -cz / len;
+    ch.ngz = cx / len;
   }
 
   // Each current run inside the loading arc is a contact patch [beta_2, beta_1] (eqs. 8-12).
@@ -380,6 +390,7 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   const double bw = wheel.width;
   const int npts = static_cast<int>(rule.nodes.size());
   double fx_sum = 0.0, fz_sum = 0.0, moment_sum = 0.0, best_normal = -1.0;
+  double best_ngx = 0.0, best_ngz = 1.0;  // ground normal of the patch the outputs describe
   for (int k = 0; k < n_cur; ++k) {
     const double c_lo = to_beta(cur_lo[k]), c_hi = to_beta(cur_hi[k]);
     for (int a = 0; a < arc.count; ++a) {
@@ -401,8 +412,8 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         sh_hi = std::max(sh_hi, ch.arc_hi);
       }
       const double theta_g = ch.theta_g;
-      const double ngx = std::sin(theta_g), ngz = std::cos(theta_g);   // ground normal, into soil
-      const double tgx = std::cos(theta_g), tgz = -std::sin(theta_g);  // ground tangent, forward
+      const double ngx = ch.ngx, ngz = ch.ngz;  // ground normal, into soil
+      const double tgx = ngz, tgz = -ngx;       // ground tangent, forward
       // Sinkage at the middle of the stress shape, normal to the chord (eq. 4).
       const double beta_m = 0.5 * (sh_lo + sh_hi);
       const double z_m = std::max(0.0, (xc + r * std::sin(beta_m) - ch.px) * ngx +
@@ -439,7 +450,7 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
       cuts[n_cuts++] = p_hi;
 
       double fx = 0.0, fz = 0.0, moment = 0.0;
-      const double cos_g = std::cos(theta_gm), sin_g = std::sin(theta_gm);
+      const double cos_g = ngz, sin_g = dir * ngx;  // cos, sin of theta_gm = dir theta_G
       for (int part = 0; part + 1 < n_cuts; ++part) {
         const double lo = cuts[part], hi = cuts[part + 1];
         const double half = 0.5 * (hi - lo), mid = 0.5 * (lo + hi);
@@ -485,6 +496,8 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         best_normal = normal;
         out.slip = dir * slip;
         out.ground_slope = theta_g;
+        best_ngx = ngx;
+        best_ngz = ngz;
         out.sinkage = std::max(0.0, (xc - ch.px) * ngx + (zc - ch.pz) * ngz + r);
         out.beta_exit = p_lo0;
         out.beta_entry = p_hi0;
@@ -497,9 +510,8 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   out.fx = fx_sum;
   out.fz = fz_sum;
   out.shear_moment = moment_sum;
-  const double ngx = std::sin(out.ground_slope), ngz = std::cos(out.ground_slope);
-  out.normal_force = -(out.fx * ngx + out.fz * ngz);
-  out.thrust = out.fx * ngz - out.fz * ngx;
+  out.normal_force = -(out.fx * best_ngx + out.fz * best_ngz);
+  out.thrust = out.fx * best_ngz - out.fz * best_ngx;
   return out;
 }
 
