@@ -114,6 +114,7 @@ std::string limit_section(const fs::path& dir, const fs::path& figs,
       1000, 420, [&] {
         panel(0.1, 0.72, 0.15, 0.92, xr.first, xr.second, yr.first, yr.second, xlabel, ylabel, "",
               numeric_x);
+        use_font(Font::marker);
         for (std::size_t s = 0; s < sl.size(); ++s) {
           std::vector<double> x, y;
           for (std::size_t r = 0; r < t.rows.size(); ++r) {
@@ -134,10 +135,12 @@ std::string limit_section(const fs::path& dir, const fs::path& figs,
           }
         }
         if (!numeric_x) {
+          use_font(Font::tick_label);
           for (std::size_t i = 0; i < xl.size(); ++i) {
             plmtex("b", 1.4, (static_cast<double>(i) - xr.first) / (xr.second - xr.first), 0.5,
                    xl[i].c_str());
           }
+          use_font(Font::axis_label);
         }
         // Legend outside the data, right of the panel.
         plvpor(0.74, 0.99, 0.15, 0.92);
@@ -146,7 +149,7 @@ std::string limit_section(const fs::path& dir, const fs::path& figs,
           const double y = 0.95 - 0.08 * static_cast<double>(s);
           line({0.0, 0.12}, {y, y}, series_colour(s), 2.5);
           text(0.15, y - 0.015, sl[s].size() > 30 ? sl[s].substr(0, 29) + "~" : sl[s], 0.0, kBlack,
-               0.65);
+               Font::legend);
         }
       });
   std::vector<std::vector<std::string>> rows = t.rows;
@@ -177,14 +180,18 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
     row_of.emplace(std::make_pair(i, j), r);  // further factors: the first row of a cell
   }
   const std::string an = ca >= 0 ? t.header[0] : "", bn = cb >= 0 ? t.header[1] : "";
+  const double prob_h = std::max(320.0, 90.0 + 56.0 * static_cast<double>(na));
+  const MapMargin margin = map_margin(la, 1000, 0.16);
   const FigureFiles f = render(
       figs, "probability_map",
       "Egress probability per combination" + (an.empty() ? "" : " of " + an + " (rows)") +
           (bn.empty() ? "" : " x " + bn + " (columns)") +
           ": colour and upper number the fraction of the sampled runs that egressed, lower line "
           "its 95 % Wilson interval; uncertain inputs sampled per combination.",
-      1000, std::max(320.0, 90.0 + 56.0 * static_cast<double>(na)), [&] {
-        plvpor(0.16, 0.96, 0.2, 0.93);
+      1000, prob_h, [&] {
+        const double cell_w = 1000.0 * (0.96 - margin.vx0) / static_cast<double>(nb),
+                     cell_h = prob_h * (0.93 - 0.2) / static_cast<double>(na);
+        plvpor(margin.vx0, 0.96, 0.2, 0.93);
         plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
         for (const auto& [ij, r] : row_of) {
           const double x = static_cast<double>(ij.second), y = static_cast<double>(ij.first);
@@ -195,31 +202,25 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
           fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5},
                     kYellow);
           const int tc = std::isfinite(p) && p < 0.55 ? kWhite : kBlack;
-          text(x, y + 0.1, fmt(p, 3) + " (" + t.cell(r, c_runs) + " runs)", 0.5, tc, 0.75);
+          std::string interval;
           if (c_lo >= 0 && c_hi >= 0) {
-            std::string interval(1, '[');
+            // Appended piece by piece: GCC 12 gives a false -Wrestrict for "[" + std::string.
+            interval += '[';
             interval += fmt(t.num(r, c_lo), 3);
             interval += ", ";
             interval += fmt(t.num(r, c_hi), 3);
             interval += ']';
-            text(x, y - 0.25, interval, 0.5, tc, 0.65);
           }
+          annotate_cell(x, y, cell_w, cell_h, fmt(p, 3) + " (" + t.cell(r, c_runs) + " runs)",
+                        interval, tc);
         }
         plscol0(kYellow, 240, 228, 66);
         plcol0(kBlack);
         plbox("bc", 0, 0, "bc", 0, 0);
-        plschr(0, 0.75);
-        for (std::size_t j = 0; j < nb; ++j) {
-          plmtex("b", 1.2, (static_cast<double>(j) + 0.5) / static_cast<double>(nb), 0.5,
-                 lb[j].c_str());
-        }
-        for (std::size_t i = 0; i < na; ++i) {
-          plmtex("lv", 0.8, (static_cast<double>(i) + 0.5) / static_cast<double>(na), 1.0,
-                 la[i].substr(0, 16).c_str());
-        }
+        category_axis_labels(lb, false);
+        map_row_labels(la, cell_h * static_cast<double>(na));
         if (!bn.empty()) plmtex("b", 3.0, 0.5, 0.5, bn.c_str());
-        if (!an.empty()) plmtex("l", 11.5, 0.5, 0.5, an.c_str());
-        plschr(0, 0.9);
+        if (!an.empty()) plmtex("l", margin.label_disp, 0.5, 0.5, an.c_str());
       });
   std::vector<std::vector<std::string>> rows;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
@@ -266,18 +267,17 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
             error_bar(x - 0.185, t.num(r, s1lo), t.num(r, s1hi), 0.05, kBlack);
           if (stlo >= 0 && sthi >= 0)
             error_bar(x + 0.185, t.num(r, stlo), t.num(r, sthi), 0.05, kBlack);
-          plschr(0, 0.75);
-          plmtex("b", 1.2 + 1.1 * static_cast<double>(r % 2), (x + 0.5) / static_cast<double>(k),
-                 0.5, t.cell(r, c_f).c_str());
-          plschr(0, 0.9);
         }
+        std::vector<std::string> names;
+        for (std::size_t r = 0; r < k; ++r) names.push_back(t.cell(r, c_f));
+        category_axis_labels(names, true);
         line({-0.5, static_cast<double>(k) - 0.5}, {0, 0}, kBlack, 1.0);
         plvpor(0.82, 0.99, 0.2, 0.92);
         plwind(0, 1, 0, 1);
         fill_area({0.0, 0.15, 0.15, 0.0}, {0.9, 0.9, 0.96, 0.96}, kBlue);
-        text(0.2, 0.91, "S1 first order", 0.0, kBlack, 0.7);
+        text(0.2, 0.91, "S1 first order", 0.0, kBlack, Font::legend);
         fill_area({0.0, 0.15, 0.15, 0.0}, {0.8, 0.8, 0.86, 0.86}, kOrange);
-        text(0.2, 0.81, "ST total", 0.0, kBlack, 0.7);
+        text(0.2, 0.81, "ST total", 0.0, kBlack, Font::legend);
       });
   std::vector<std::vector<std::string>> rows;
   for (std::size_t r = 0; r < k; ++r) {
@@ -317,13 +317,19 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
           ? std::string(corner.begin() + static_cast<std::ptrdiff_t>(slash) + 1, corner.end())
           : "";
   const std::string stem = fs::path(file).stem().string();
+  std::vector<std::string> rows_l, cols_l(t.header.begin() + (t.header.empty() ? 0 : 1), t.header.end());
+  for (std::size_t i = 0; i < na; ++i) rows_l.push_back(t.cell(i, 0));
+  const double h = std::max(300.0, 90.0 + 46.0 * static_cast<double>(na));
+  const MapMargin margin = map_margin(rows_l, 1000, 0.16);
+  const double cell_w = 1000.0 * (0.96 - margin.vx0) / static_cast<double>(nb),
+               cell_h = h * (0.93 - 0.2) / static_cast<double>(na);
   return render(
       figs, "conditioned_map_" + std::to_string(k),
       "Go/no-go map " + stem + " (maps/" + fs::path(file).filename().string() +
           "): egress fraction per cell (colour, upper number) and median egress time of the runs "
           "that egressed (lower number); bins of a sampled factor are its quantile bins.",
-      1000, std::max(300.0, 90.0 + 46.0 * static_cast<double>(na)), [&] {
-        plvpor(0.16, 0.96, 0.2, 0.93);
+      1000, h, [&] {
+        plvpor(margin.vx0, 0.96, 0.2, 0.93);
         plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
         for (std::size_t i = 0; i < na; ++i) {
           for (std::size_t j = 0; j < nb; ++j) {
@@ -335,27 +341,18 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
             fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5},
                       kYellow);
             const int tc = std::isfinite(f) && f < 0.55 ? kWhite : kBlack;
-            text(x, y + 0.08, std::isfinite(f) ? fmt(f, 2) : "no runs", 0.5, tc, 0.8);
             const double med = i < m.rows.size() ? m.num(i, static_cast<int>(j + 1)) : kNaN;
-            if (std::isfinite(med)) text(x, y - 0.25, fmt(med, 3) + " s", 0.5, tc, 0.65);
+            annotate_cell(x, y, cell_w, cell_h, std::isfinite(f) ? fmt(f, 2) : "no runs",
+                          std::isfinite(med) ? fmt(med, 3) + " s" : "", tc);
           }
         }
         plscol0(kYellow, 240, 228, 66);
         plcol0(kBlack);
         plbox("bc", 0, 0, "bc", 0, 0);
-        plschr(0, 0.7);
-        for (std::size_t j = 0; j < nb; ++j) {
-          plmtex("b", 1.2 + 1.1 * static_cast<double>(j % 2),
-                 (static_cast<double>(j) + 0.5) / static_cast<double>(nb), 0.5,
-                 t.header[j + 1].c_str());
-        }
-        for (std::size_t i = 0; i < na; ++i) {
-          plmtex("lv", 0.8, (static_cast<double>(i) + 0.5) / static_cast<double>(na), 1.0,
-                 t.cell(i, 0).substr(0, 18).c_str());
-        }
+        category_axis_labels(cols_l, true);
+        map_row_labels(rows_l, cell_h * static_cast<double>(na));
         plmtex("b", 3.6, 0.5, 0.5, bn.c_str());
-        plmtex("l", 11.5, 0.5, 0.5, an.c_str());
-        plschr(0, 0.9);
+        plmtex("l", margin.label_disp, 0.5, 0.5, an.c_str());
       });
 }
 

@@ -133,6 +133,126 @@ double g_page_height = 500;  // points, of the figure being drawn
 
 double plgpage_height() { return g_page_height; }
 
+// ---- Fonts: the one table of character heights.
+
+int font_size(Font f) {
+  switch (f) {
+    case Font::title:
+      return 16;
+    case Font::axis_label:
+      return 15;
+    case Font::tick_label:
+    case Font::legend:
+    case Font::annotation:
+      return 13;
+    case Font::marker:
+      return 12;
+  }
+  return 13;
+}
+
+void use_font(Font f) {
+  // PLplot's SVG driver writes font-size = trunc(height [mm] x 96 / 25.4) (its text is sized
+  // at 96 per inch on a page of 72-per-inch points); a quarter unit above the size keeps the
+  // truncation on it.
+  const double mm = (font_size(f) + 0.25) * 25.4 / 96.0;
+  if (f == Font::marker) {
+    plssym(mm, 1.0);
+  } else {
+    plschr(mm, 1.0);
+  }
+}
+
+double text_width_bound(Font f, std::size_t chars) {
+  return 0.62 * font_size(f) * static_cast<double>(chars);
+}
+
+double char_height_pt(Font f) { return (font_size(f) + 0.25) * 0.75; }
+
+std::pair<std::string, std::string> wrap_label(const std::string& s) {
+  if (s.size() <= 22) return {s, ""};
+  std::size_t best = std::string::npos;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != ' ') continue;
+    const auto d = [&](std::size_t k) {
+      return k > s.size() / 2 ? k - s.size() / 2 : s.size() / 2 - k;
+    };
+    if (best == std::string::npos || d(i) < d(best)) best = i;
+  }
+  if (best == std::string::npos) return {s, ""};
+  return {s.substr(0, best), s.substr(best + 1)};
+}
+
+MapMargin map_margin(const std::vector<std::string>& rows, double w, double min_vx0) {
+  std::size_t chars = 0;
+  for (const std::string& l : rows) {
+    const auto [first, second] = wrap_label(l);
+    chars = std::max({chars, first.size(), second.size()});
+  }
+  const double tick = char_height_pt(Font::tick_label), axis = char_height_pt(Font::axis_label);
+  // The labels end 0.8 tick heights left of the map; the axis label's middle 1.2 of its own
+  // heights beyond them, and a height of room to the page's edge.
+  const double labels = 0.8 * tick + text_width_bound(Font::tick_label, chars);
+  MapMargin m;
+  m.label_disp = std::max(5.5, labels / axis + 1.2);
+  m.vx0 = std::max(min_vx0, (m.label_disp + 1.0) * axis / w);
+  return m;
+}
+
+void map_row_labels(const std::vector<std::string>& rows, double plot_h) {
+  use_font(Font::tick_label);
+  const double half_line = 0.625 * font_size(Font::tick_label) / plot_h;  // lines 1.25 em apart
+  const double n = static_cast<double>(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double pos = (static_cast<double>(i) + 0.5) / n;
+    const auto [first, second] = wrap_label(rows[i]);
+    if (second.empty()) {
+      plmtex("lv", 0.8, pos, 1.0, first.c_str());
+    } else {
+      plmtex("lv", 0.8, pos + half_line, 1.0, first.c_str());
+      plmtex("lv", 0.8, pos - half_line, 1.0, second.c_str());
+    }
+  }
+  use_font(Font::axis_label);
+}
+
+void category_axis_labels(const std::vector<std::string>& cols, bool stagger) {
+  use_font(Font::tick_label);
+  bool wrap = false;
+  for (const std::string& l : cols) wrap |= l.size() > 22;
+  const double n = static_cast<double>(cols.size());
+  for (std::size_t j = 0; j < cols.size(); ++j) {
+    const double pos = (static_cast<double>(j) + 0.5) / n;
+    if (!wrap) {
+      plmtex("b", 1.2 + (stagger ? 1.1 * static_cast<double>(j % 2) : 0.0), pos, 0.5,
+             cols[j].c_str());
+      continue;
+    }
+    // Lines 1.25 em (1.66 character heights) apart, clear of each other's boxes.
+    const auto [first, second] = wrap_label(cols[j]);
+    plmtex("b", 1.2, pos, 0.5, first.c_str());
+    if (!second.empty()) plmtex("b", 2.86, pos, 0.5, second.c_str());
+  }
+  use_font(Font::axis_label);
+}
+
+void annotate_cell(double x, double y, double cell_w, double cell_h, const std::string& upper,
+                   const std::string& lower, int colour) {
+  // Lines 1.25 em apart: a line's box (the font's ascent and descent) is 1.16 em high.
+  const double line = 1.25 * font_size(Font::annotation);
+  const auto fits = [&](const std::string& s, double lines) {
+    return text_width_bound(Font::annotation, s.size()) <= 0.95 * cell_w &&
+           lines * line <= cell_h;
+  };
+  if (!fits(upper, 1.0)) return;
+  const bool two = !lower.empty() && fits(lower, 2.0);
+  // Two lines: either side of the middle (world units: the cell is 1 high). One line: where
+  // the upper line of a neighbour is, so a row reads on one level.
+  const double half = std::max(0.5 * line / cell_h, 0.165);
+  text(x, y + half - 0.085, upper, 0.5, colour, Font::annotation);
+  if (two) text(x, y - half - 0.085, lower, 0.5, colour, Font::annotation);
+}
+
 FigureFiles render(const fs::path& figures_dir, const std::string& name, const std::string& title,
                    double w, double h, const std::function<void()>& draw) {
   {
@@ -175,7 +295,8 @@ FigureFiles render(const fs::path& figures_dir, const std::string& name, const s
     error_code = 0;
     plsError(&error_code, error_message);
     pladv(0);
-    plschr(0, 0.9);
+    use_font(Font::marker);
+    use_font(Font::axis_label);
     try {
       draw();
     } catch (...) {
@@ -216,11 +337,17 @@ void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1,
   plbox("g", 0, 0, "g", 0, 0);
   plcol0(kBlack);
   plwidth(1.0);
+  use_font(Font::tick_label);
   plbox(x_numbers ? "bcnst" : "bcst", 0, 0, "bcnstv", 0, 0);
+  use_font(Font::axis_label);
   if (!xlabel.empty()) plmtex("b", 3.1, 0.5, 0.5, xlabel.c_str());  // clear of the tick labels
   if (!ylabel.empty())
     plmtex("l", 5.2, 0.5, 0.5, ylabel.c_str());  // clear of 4-digit tick labels (rpm)
-  if (!title.empty()) plmtex("t", 0.8, 0.0, 0.0, title.c_str());
+  if (!title.empty()) {
+    use_font(Font::title);
+    plmtex("t", 0.8, 0.0, 0.0, title.c_str());
+    use_font(Font::axis_label);
+  }
 }
 
 void line(const std::vector<double>& x, const std::vector<double>& y, int colour, double width,
@@ -257,11 +384,11 @@ void fill_area(const std::vector<double>& x, const std::vector<double>& y, int c
   plcol0(kBlack);
 }
 
-void text(double x, double y, const std::string& s, double just, int colour, double scale) {
+void text(double x, double y, const std::string& s, double just, int colour, Font font) {
   plcol0(colour);
-  plschr(0, scale);
+  use_font(font);
   plptex(x, y, 1, 0, just, s.c_str());
-  plschr(0, 0.9);
+  use_font(Font::axis_label);
   plcol0(kBlack);
 }
 
@@ -274,7 +401,7 @@ void legend(int k, const std::string& s, int colour, int style) {
     // Outside the data: a key in the right margin, row k from the panel's top.
     plvpor(vx1 + kGap, 1.0, vy0, vy1);
     plwind(0, 1, 0, 1);
-    plschr(0, 0.6);
+    use_font(Font::legend);
     PLFLT def_mm, char_mm, sx0, sx1, sy0, sy1;
     plgchr(&def_mm, &char_mm);
     plgspa(&sx0, &sx1, &sy0, &sy1);                                  // the page in mm
@@ -283,7 +410,7 @@ void legend(int k, const std::string& s, int colour, int style) {
     line({0.0, 0.1}, {y, y}, colour, 2.0, style);
     plcol0(kBlack);
     plptex(0.13, y - 0.25 * row, 1, 0, 0, s.c_str());
-    plschr(0, 0.9);
+    use_font(Font::axis_label);
     plvpor(vx0, vx1, vy0, vy1);
     plwind(x0, x1, y0, y1);
     return;
@@ -292,10 +419,10 @@ void legend(int k, const std::string& s, int colour, int style) {
   const double y = y1 - dy * (0.12 + 0.13 * k);
   const double xa = x0 + 0.015 * dx, xb = x0 + 0.06 * dx;
   line({xa, xb}, {y, y}, colour, 2.0, style);
-  plschr(0, 0.75);
+  use_font(Font::legend);
   plcol0(kBlack);
   plptex(xb + 0.01 * dx, y, 1, 0, 0, s.c_str());
-  plschr(0, 0.9);
+  use_font(Font::axis_label);
 }
 
 std::pair<double, double> range_of(const std::vector<double>& v) {

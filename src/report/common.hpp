@@ -87,6 +87,50 @@ struct FigureFiles {
 FigureFiles render(const std::filesystem::path& figures_dir, const std::string& name,
                    const std::string& title, double w, double h, const std::function<void()>& draw);
 
+/// What a piece of figure text is. Every text of every figure is drawn at the size of its
+/// role (use_font); the sizes are one table, font_size().
+enum class Font { title, axis_label, tick_label, legend, annotation, marker };
+/// Character height of a role as the font-size of the figure's SVG text (page points = SVG user
+/// units; every figure is 1000 points wide, so these are also the sizes on screen at the
+/// report's width): title 16, axis label 15, tick label, legend and annotation (map cells,
+/// snapshot labels) 13, marker symbols 12.
+int font_size(Font f);
+/// Sets PLplot's character height (plschr; for Font::marker the symbol height, plssym) to the
+/// size of `f`, whatever the page size (PLplot's own default grows with the page).
+void use_font(Font f);
+/// Width [page points] that a text of `chars` characters takes at most at the size of `f`:
+/// 0.62 em per character, above the widest average of the sans-serif fonts a browser or
+/// cairo picks (DejaVu Sans: digits 0.64 em, lower case ~0.55, space 0.32; measured by the
+/// browser test, tests/report).
+double text_width_bound(Font f, std::size_t chars);
+
+/// PLplot's character height at the size of `f` [page points]: the unit of plmtex's
+/// displacement (0.75 of the SVG font-size).
+double char_height_pt(Font f);
+/// The text of a map cell centred at (x, y) (world units: cells 1 wide and high), cell_w x
+/// cell_h page points: `upper` and, below it, `lower` (if not empty), at the annotation size;
+/// a line that does not fit in the cell is left out (the colour still shows the value).
+void annotate_cell(double x, double y, double cell_w, double cell_h, const std::string& upper,
+                   const std::string& lower, int colour);
+
+/// A label split at the space nearest its middle when longer than 22 characters (the second
+/// part empty if it is short or has no space), so that a long category name (a soil) is shown
+/// whole on two lines.
+std::pair<std::string, std::string> wrap_label(const std::string& s);
+/// The left edge (page fraction, at least `min_vx0`) of a map whose row labels are `rows`
+/// (wrapped by wrap_label) with the axis label beyond them on a page `w` points wide, and the
+/// axis label's displacement (plmtex, in axis-label character heights).
+struct MapMargin {
+  double vx0 = 0.14, label_disp = 5.5;
+};
+MapMargin map_margin(const std::vector<std::string>& rows, double w, double min_vx0);
+/// Row labels of the map in the current viewport (rows bottom to top), whole, wrapped onto two
+/// lines either side of the row's middle; `plot_h` the viewport's height [page points].
+void map_row_labels(const std::vector<std::string>& rows, double plot_h);
+/// Category labels under a map or bar chart, whole: wrapped onto two lines when one is long, else staggered
+/// on two lines when `stagger` (many short labels).
+void category_axis_labels(const std::vector<std::string>& cols, bool stagger);
+
 /// A panel: viewport (page fractions) and world window, box with ticks and labels.
 void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1, double y0,
            double y1, const std::string& xlabel, const std::string& ylabel,
@@ -95,7 +139,7 @@ void line(const std::vector<double>& x, const std::vector<double>& y, int colour
           double width = 1.5, int style = 1);
 void fill_area(const std::vector<double>& x, const std::vector<double>& y, int colour);
 void text(double x, double y, const std::string& s, double just = 0.5, int colour = kBlack,
-          double scale = 0.8);
+          Font font = Font::annotation);
 /// A legend entry, row k: in the margin right of the panel (outside the data) when the panel
 /// leaves at least 0.225 of the page width there, else in the panel's top-left corner.
 void legend(int k, const std::string& s, int colour, int style = 1);

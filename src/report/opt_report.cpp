@@ -94,6 +94,7 @@ std::string optimisation_report(const fs::path& dir, const fs::path& figs,
             if (x.empty()) return;
             std::vector<PLFLT> px(x.begin(), x.end()), py(y.begin(), y.end());
             plcol0(c);
+            use_font(Font::marker);
             plpoin(static_cast<PLINT>(px.size()), px.data(), py.data(), 4);  // circles
             plcol0(kBlack);
           };
@@ -138,15 +139,15 @@ std::string optimisation_report(const fs::path& dir, const fs::path& figs,
                        fill_area({x + off - 0.17, x + off + 0.17, x + off + 0.17, x + off - 0.17},
                                  {0, 0, h, h}, colour);
                      } else {
-                       text(x + off, tmax * 0.93, "x", 0.5, colour, 1.0);
+                       text(x + off, tmax * 0.93, "x", 0.5, colour, Font::annotation);
                      }
                    };
                    bar(-0.19, bo, bt, kOrange);
                    bar(0.19, so, st, kBlue);
-                   plschr(0, 0.7);
-                   plmtex("b", 1.0, (x + 0.5) / static_cast<double>(n), 0.5, c.cell(r, id).c_str());
-                   plschr(0, 0.9);
                  }
+                 std::vector<std::string> ids;
+                 for (std::size_t r = 0; r < n; ++r) ids.push_back(c.cell(r, id));
+                 category_axis_labels(ids, false);
                  legend(0, "baseline", kOrange, 1);
                  legend(1, "best", kBlue, 1);
                });

@@ -58,11 +58,13 @@ namespace {
 /// Snapshot colours, readable on white and on the water and soil fills (no yellow, no sky).
 constexpr int kSnapshotColours[] = {kBlue, kVermillion, kGreen, kPurple, kOrange, kDarkGrey};
 
-/// Label size on the page: the font of text(..., 0.7) is 0.7 x PLplot's default 3.5 mm
-/// character height (~6.9 pt); widths are taken at 0.62 em per character, wider than the
-/// DejaVu Sans average (digits 0.64, lower case ~0.55, space 0.32), so the boxes over-cover.
-constexpr double kLabelEm = 0.7 * 3.5 / 25.4 * 72.0 * 1.45,
-                 kLabelHeight = 0.7 * 3.5 / 25.4 * 72.0 * 1.7;
+/// A snapshot label's box on the page [points] around its anchor. Width: text_width_bound
+/// (0.62 em per character). Height: PLplot's SVG puts the baseline 0.4 em below the anchor,
+/// and a line of DejaVu Sans reaches 0.93 em above and 0.24 em below its baseline (the
+/// font's ascent and descent, what a browser's getBBox() reports), so 0.53 em above and 0.64
+/// em below the anchor; the box takes 0.6 and 0.7. tests/report measures the rendered labels
+/// in Chromium and checks that each lies inside its box.
+constexpr double kLabelAboveEm = 0.6, kLabelBelowEm = 0.7;
 
 /// Places each snapshot's label above its vehicle, raising it until its box overlaps no label
 /// placed before it (page coordinates: the scene's mapping of world to page).
@@ -85,11 +87,12 @@ void place_labels(Scene& s) {
       top = std::max(top, v.wheel_centres[a].y + v.wheel_radii[a]);
       mid += v.wheel_centres[a].x / static_cast<double>(v.wheel_centres.size());
     }
-    const double w = 0.62 * kLabelEm * static_cast<double>(v.label.size());
-    double y = top + 4.0 * metres_per_point;
+    const double w = text_width_bound(Font::annotation, v.label.size());
+    const double em = font_size(Font::annotation);
+    double y = top + (4.0 + kLabelBelowEm * em) * metres_per_point;
     for (int tries = 0; tries < 200; ++tries) {
-      const double x0 = page_x(mid) - w / 2, x1 = page_x(mid) + w / 2, y0 = page_y(y) - 1.0,
-                   y1 = page_y(y) + kLabelHeight;
+      const double x0 = page_x(mid) - w / 2, x1 = page_x(mid) + w / 2,
+                   y0 = page_y(y) - kLabelBelowEm * em, y1 = page_y(y) + kLabelAboveEm * em;
       bool clear = true;
       for (std::size_t j = 0; j < k; ++j) {
         const VehicleSnapshot& o = s.snapshots[j];
@@ -312,7 +315,7 @@ void draw_scene(const Scene& s) {
   if (std::isfinite(s.goal_x) && s.goal_x > s.x0 && s.goal_x < s.x1) {
     line({s.goal_x, s.goal_x}, {s.y0, s.y1}, kBlack, 1.0, 2);
     text(s.goal_x - 0.1, s.y1 - 0.25 * (s.y1 - s.y0) / 4, "goal x = " + fmt(s.goal_x, 3) + " m",
-         1.0, kBlack, 0.7);
+         1.0, kBlack, Font::annotation);
   }
   for (std::size_t k = 0; k < s.snapshots.size(); ++k) {
     const VehicleSnapshot& v = s.snapshots[k];
@@ -344,7 +347,7 @@ void draw_scene(const Scene& s) {
     (void)top;
     (void)mid;
     // Placed by place_labels: no two overlap.
-    text(v.label_at.x, v.label_at.y, v.label, 0.5, c, 0.7);
+    text(v.label_at.x, v.label_at.y, v.label, 0.5, c, Font::annotation);
   }
   // The key, above the panel (outside the data).
   plvpor(s.vx0, s.vx1, s.vy1 + 0.01, 1.0);
@@ -357,10 +360,9 @@ void draw_scene(const Scene& s) {
   double x = 0.01;
   for (std::size_t k = 0; k < std::size(keys); ++k) {
     line({x, x + 0.04}, {0.5, 0.5}, keys[k].second.first, 1.6, keys[k].second.second);
-    text(x + 0.05, 0.38, keys[k].first, 0.0, kBlack, 0.75);
-    // Next entry after this one's text (0.62 em per character, as for the snapshot labels).
-    x += 0.09 + 0.62 * 0.75 * 3.5 / 25.4 * 72.0 * 1.45 *
-                    static_cast<double>(std::string(keys[k].first).size()) /
+    text(x + 0.05, 0.38, keys[k].first, 0.0, kBlack, Font::legend);
+    // Next entry after this one's text (its width bound, as for the snapshot labels).
+    x += 0.09 + text_width_bound(Font::legend, std::string(keys[k].first).size()) /
                     (s.page_w * (s.vx1 - s.vx0));
   }
 }
@@ -399,14 +401,18 @@ std::string side_view(const RunInputs& in, const VehicleSheet& sh, const fs::pat
   x0 -= 0.4;
   x1 += 0.4;
   const double y0 = -0.25, y1 = ytop + 0.45;
-  const double vx0 = 0.09, vx1 = 0.98, vy0 = 0.16, vy1 = 0.95, w = 1000;
-  const double h = std::round(w * (vx1 - vx0) / (x1 - x0) * (y1 - y0) / (vy1 - vy0));
+  const double vx0 = 0.09, vx1 = 0.98, w = 1000;
+  // To scale (unless the page would be shorter than 200 or taller than 700 points), with fixed
+  // margins for the axis labels: 62 points under the plot, 14 above.
+  const double plot_h = w * (vx1 - vx0) / (x1 - x0) * (y1 - y0);
+  const double h = std::clamp(std::round(plot_h + 76.0), 200.0, 700.0);
+  const double vy0 = 62.0 / h, vy1 = 1.0 - 14.0 / h;
   const FigureFiles f = render(
       figs, "vehicle_side_view",
       "Side view of the vehicle at rest on flat ground, to scale: body boxes, wheels at their "
       "static positions, "
       "axle positions (dashed) and the CG.",
-      w, std::clamp(h, 200.0, 700.0), [&] {
+      w, h, [&] {
         panel(vx0, vx1, vy0, vy1, x0, x1, y0, y1, "x forward of the CG [m]",
               "height above ground [m]", "");
         fill_area({x0, x1, x1, x0}, {y0, y0, 0, 0}, kSoil1);
@@ -431,7 +437,7 @@ std::string side_view(const RunInputs& in, const VehicleSheet& sh, const fs::pat
           line(rx, ry, kBlue, 0.8);
           line({a.x, a.x}, {0, y1}, kGrey, 0.8, 2);
           text(a.x, y1 - 0.12, "axle " + std::to_string(i + 1) + ": x = " + fmt(a.x, 4) + " m", 0.5,
-               kBlack, 0.7);
+               kBlack, Font::annotation);
         }
         // The CG: a marked circle and its height.
         std::vector<double> cx, cy;
@@ -444,7 +450,7 @@ std::string side_view(const RunInputs& in, const VehicleSheet& sh, const fs::pat
         line({-0.06, 0.06}, {sh.cg_height, sh.cg_height}, kVermillion, 1.2);
         line({0, 0}, {sh.cg_height - 0.06, sh.cg_height + 0.06}, kVermillion, 1.2);
         text(0.1, sh.cg_height + 0.08, "CG, " + fmt(sh.cg_height, 3) + " m up", 0.0, kVermillion,
-             0.7);
+             Font::annotation);
       });
   return figure_html(f, "fig-vehicle-side-view");
 }
@@ -702,7 +708,9 @@ std::string run_report(const fs::path& dir, const fs::path& figs, std::vector<st
               const double g1 = std::isfinite(gr.second) ? gr.second + 0.5 : 1.5;
               plwind(tr.first, tr.second, 0.5, g1);
               plcol0(kBlack);
+              use_font(Font::tick_label);
               plbox("", 0, 0, "cmstv", 1, 0);
+              use_font(Font::axis_label);
               plmtex("r", 3.0, 0.5, 0.5, "gear [-]");
               // A discrete signal: held between samples, changing at the sample where it
               // changed (drawn as steps, not as ramps between samples).

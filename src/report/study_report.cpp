@@ -41,25 +41,6 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// A label split at the space nearest its middle (the second part empty if it has no space or is
-// short), so that a long category name is shown whole on two lines.
-std::pair<std::string, std::string> wrap_label(const std::string& s) {
-  if (s.size() <= 22) return {s, ""};
-  std::size_t best = std::string::npos;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] != ' ') continue;
-    const auto d = [&](std::size_t k) {
-      return k > s.size() / 2 ? k - s.size() / 2 : s.size() / 2 - k;
-    };
-    if (best == std::string::npos || d(i) < d(best)) best = i;
-  }
-  if (best == std::string::npos) return {s, ""};
-  return {s.substr(0, best), s.substr(best + 1)};
-}
-
-std::string short_label(const std::string& s, std::size_t n = 26) {
-  return s.size() <= n ? s : s.substr(0, n - 1) + "~";
-}
 
 }  // namespace
 
@@ -124,7 +105,12 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
   // ---- Maps: the manifest's pairs, else the first two factors with few levels.
   std::vector<std::pair<std::string, std::string>> pairs;
   if (manifest.contains("maps")) {
-    for (const json& m : manifest["maps"]) pairs.emplace_back(m.value("a", ""), m.value("b", ""));
+    for (const json& m : manifest["maps"]) {
+      // A map that bins sampled factors is drawn from the study's binned file (the conditioned
+      // and binned maps): its raw levels are one run each.
+      if (m.contains("bins_a") || m.contains("bins_b")) continue;
+      pairs.emplace_back(m.value("a", ""), m.value("b", ""));
+    }
   } else if (factors.size() >= 2) {
     pairs.emplace_back(factors[0], factors[1]);
   }
@@ -166,6 +152,7 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
     }
     // Rows: levels of a (bottom to top); columns: levels of b.
     const double w = 1000, h = std::max(320.0, 90.0 + 46.0 * static_cast<double>(na));
+    const MapMargin margin = map_margin(la, w, 0.14);
     const FigureFiles f = render(
         figs, "map_" + std::to_string(++map_no),
         "Go/no-go map " + human_label(a) + " x " + human_label(b) +
@@ -174,7 +161,9 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
             "that egressed (lower number); black line: the 50 % edge, on cell boundaries along "
             "numeric axes.",
         w, h, [&] {
-          const double vx0 = 0.14, vx1 = 0.86, vy0 = 0.2, vy1 = 0.93;
+          const double vx0 = margin.vx0, vx1 = 0.86, vy0 = 0.2, vy1 = 0.93;
+          const double cell_w = w * (vx1 - vx0) / static_cast<double>(nb),
+                       cell_h = h * (vy1 - vy0) / static_cast<double>(na);
           plvpor(vx0, vx1, vy0, vy1);
           plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
           for (std::size_t i = 0; i < na; ++i) {
@@ -187,10 +176,9 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
                         kYellow);
               const bool dark = std::isfinite(frac[i][j]) && frac[i][j] < 0.55;
               const int tc = dark ? kWhite : kBlack;
-              text(x, y + 0.08, std::isfinite(frac[i][j]) ? fmt(frac[i][j], 2) : "no runs", 0.5, tc,
-                   0.8);
-              if (std::isfinite(med[i][j]))
-                text(x, y - 0.25, fmt(med[i][j], 3) + " s", 0.5, tc, 0.65);
+              annotate_cell(x, y, cell_w, cell_h,
+                            std::isfinite(frac[i][j]) ? fmt(frac[i][j], 2) : "no runs",
+                            std::isfinite(med[i][j]) ? fmt(med[i][j], 3) + " s" : "", tc);
             }
           }
           plscol0(kYellow, 240, 228, 66);
@@ -219,28 +207,14 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
           plwidth(1.0);
           plcol0(kBlack);
           plbox("bc", 0, 0, "bc", 0, 0);
-          plschr(0, 0.75);
-          // Column labels: whole, wrapped onto two lines at a space when long (soil names),
+          // Labels whole: wrapped onto two lines at a space when long (soil names), columns
           // staggered only when short labels would still crowd.
-          bool wrap = false;
-          for (const std::string& l : lb) wrap |= l.size() > 22;
-          for (std::size_t j = 0; j < nb; ++j) {
-            const double pos = (static_cast<double>(j) + 0.5) / static_cast<double>(nb);
-            if (!wrap) {
-              plmtex("b", 1.2 + 1.1 * static_cast<double>(j % 2), pos, 0.5, lb[j].c_str());
-              continue;
-            }
-            const auto [first, second] = wrap_label(lb[j]);
-            plmtex("b", 1.2, pos, 0.5, first.c_str());
-            if (!second.empty()) plmtex("b", 2.4, pos, 0.5, second.c_str());
-          }
-          for (std::size_t i = 0; i < na; ++i) {
-            const double pos = (static_cast<double>(i) + 0.5) / static_cast<double>(na);
-            plmtex("lv", 0.8, pos, 1.0, short_label(la[i], 14).c_str());
-          }
-          plschr(0, 0.9);
-          plmtex("b", 4.0, 0.5, 0.5, human_label(b).c_str());
-          plmtex("l", 5.5, 0.5, 0.5, human_label(a).c_str());
+          category_axis_labels(lb, true);
+          map_row_labels(la, h * (vy1 - vy0));
+          const double tick_chr = char_height_pt(Font::tick_label),
+                       axis_chr = char_height_pt(Font::axis_label);
+          plmtex("b", 4.6 * tick_chr / axis_chr, 0.5, 0.5, human_label(b).c_str());
+          plmtex("l", margin.label_disp, 0.5, 0.5, human_label(a).c_str());
           // Colour bar.
           plvpor(0.89, 0.91, vy0, vy1);
           plwind(0, 1, 0, 1);
@@ -254,11 +228,11 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
           plcol0(kBlack);
           plbox("bc", 0, 0, "bcstv", 0.25, 0);
           // Tick labels written out: PLplot's own round 0.25 and 0.75 to one decimal.
-          plschr(0, 0.75);
+          use_font(Font::tick_label);
           for (const char* tick : {"0", "0.25", "0.5", "0.75", "1"}) {
             plmtex("rv", 0.6, std::strtod(tick, nullptr), 0.0, tick);
           }
-          plschr(0, 0.9);
+          use_font(Font::axis_label);
           plmtex("r", 4.0, 0.5, 0.5, "egress fraction [-]");
         });
     maps_html += figure_html(f, "fig-map-" + std::to_string(map_no));
@@ -331,12 +305,9 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
                           kOutcomeColour[o]);
                 y = y2;
               }
-              plschr(0, 0.7);
-              plmtex("b", 1.0 + 1.0 * static_cast<double>(i % 2),
-                     (x + 0.5) / static_cast<double>(names.size()), 0.5,
-                     short_label(names[i], 22).c_str());
-              plschr(0, 0.9);
+
             }
+            category_axis_labels(names, true);
             if (k == 0) {
               plvpor(0.82, 0.99, top - hgt + 0.35 * hgt, top - 0.08 * hgt);
               plwind(0, 1, 0, 1);
@@ -346,7 +317,7 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
                 const double yy = 0.92 - 0.14 * row++;
                 fill_area({0.02, 0.12, 0.12, 0.02}, {yy - 0.05, yy - 0.05, yy + 0.05, yy + 0.05},
                           kOutcomeColour[o]);
-                text(0.16, yy - 0.03, kOutcomes[o], 0.0, kBlack, 0.7);
+                text(0.16, yy - 0.03, kOutcomes[o], 0.0, kBlack, Font::legend);
               }
             }
           }

@@ -3,12 +3,15 @@
 // PNG, and its section in report.html; the numbers drawn are those of the files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "egress/report/report.hpp"
+#include "svg_checks.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -90,6 +93,8 @@ TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
   // The Wilson interval of a cell is printed with it (3 significant digits).
   EXPECT_NE(svg_text(read_text(d / "figures" / "probability_map.svg")).find("[0.18, 0.486]"),
             std::string::npos);
+  EXPECT_GT(expect_table_font_sizes(d / "figures"), 50u);
+  EXPECT_GT(expect_no_text_overlap(d / "figures", d / "measure"), 50u);
   fs::remove_all(d);
 }
 
@@ -100,6 +105,44 @@ TEST(AnalysisReport, NoAnalysisFilesNoSections) {
   const std::string html = read_text(d / "report.html");
   EXPECT_EQ(html.find("id=\"limits\""), std::string::npos);
   EXPECT_EQ(html.find("id=\"sensitivity\""), std::string::npos);
+  fs::remove_all(d);
+}
+
+// Rule: category labels of a map are shown whole, on rows as on columns: a long soil name
+// wraps onto two lines at a space (no cut, no "~"), and the rows' labels, the axis label beyond
+// them and the cells' text do not overlap as Chromium renders them.
+TEST(AnalysisReport, MapRowLabelsAreWholeSoilNames) {
+  const std::vector<std::string> soils = {"Sandy loam, 23 % moisture (Michigan)", "LETE sand",
+                                          "Clayey soil (Thailand), 55 % moisture",
+                                          "Heavy clay (Vicksburg), 40 % moisture"};
+  const fs::path d = fresh_test_dir("egress_analysis_report_");
+  std::string summary = "run_id,soil,water_level_m,outcome,egress_time_s\n";
+  int id = 0;
+  for (const std::string& soil : soils) {
+    for (const char* water : {"0", "0.5"}) {
+      summary += std::to_string(id) + ",\"" + soil + "\"," + water +
+                 (id % 3 == 2 ? ",stuck,\n" : ",egressed,5.5\n");
+      ++id;
+    }
+  }
+  write_text(d / "summary.csv", summary);
+  write_text(d / "manifest.json",
+             R"({"design_name": "rows", "runs_total": 8, "maps": [{"a": "soil", "b": "water_level_m"}]})");
+  std::string log;
+  ASSERT_EQ(report(d, log), 0) << log;
+  const std::vector<std::string> spans = svg_spans(read_text(d / "figures/map_1.svg"));
+  for (const std::string& soil : soils) {
+    bool whole = false;
+    for (std::size_t i = 0; i < spans.size(); ++i) {
+      whole = whole || spans[i] == soil || (i + 1 < spans.size() && spans[i] + " " + spans[i + 1] == soil);
+    }
+    EXPECT_TRUE(whole) << "row label not shown whole: " << soil;
+  }
+  for (const std::string& s : spans) {
+    EXPECT_TRUE(s.empty() || s.back() != '~') << "a cut label: " << s;
+  }
+  EXPECT_NE(std::find(spans.begin(), spans.end(), "soil (category)"), spans.end());
+  EXPECT_GT(expect_no_text_overlap(d / "figures", d / "measure"), 20u);
   fs::remove_all(d);
 }
 

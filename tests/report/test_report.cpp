@@ -24,6 +24,7 @@
 
 #include "../../src/report/common.hpp"  // render(), FigureWriteError, PlotError
 #include "egress/report/report.hpp"
+#include "svg_checks.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -207,11 +208,17 @@ TEST_F(ReportTest, DefaultRunReport) {
                          "kphi [N/m^(n+2)]", "tractive effort [N]", "fig-vehicle-side-view"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
+  // Rules of every figure: only the sizes of the font table; no two texts overlap, none leaves
+  // its page, as Chromium lays them out.
+  EXPECT_GT(expect_table_font_sizes(run / "figures"), 40u);
+  EXPECT_GT(expect_no_text_overlap(run / "figures", dir_ / "measure"), 40u);
 }
 
 // Rules of the vehicle-on-bank picture: at most 6 vehicles; no two snapshot labels overlap and
 // each lies on the page; the frame reaches past the goal line; no snapshot is drawn in yellow
-// (unreadable on white).
+// (unreadable on white). The label boxes that the placement keeps apart are estimates (a width
+// bound per character, the font's height): each label as Chromium renders it lies inside its
+// box, so boxes apart means labels apart; and the rendered labels are checked apart too.
 TEST_F(ReportTest, SnapshotLabelsDoNotOverlapAndTheGoalIsInTheFrame) {
   for (const std::string& variant :
        {std::string(""), std::string("--set /bank/parametric/slope_deg=45")}) {
@@ -241,6 +248,26 @@ TEST_F(ReportTest, SnapshotLabelsDoNotOverlapAndTheGoalIsInTheFrame) {
                            a.label_y1 <= b.label_y0 || b.label_y1 <= a.label_y0;
         EXPECT_TRUE(apart) << "\"" << a.label << "\" overlaps \"" << b.label << "\" " << variant;
       }
+    }
+    ASSERT_EQ(report(run), 0) << log_;
+    const auto measured =
+        browser_text_boxes({run / "figures/vehicle_on_bank.svg"}, dir_ / (variant.empty() ? "measure_default" : "measure_steep"));
+    ASSERT_EQ(measured.size(), 1u);
+    std::vector<TextBox> rendered;
+    for (const auto& a : s.snapshots) {
+      const auto it = std::find_if(measured[0].begin(), measured[0].end(),
+                                   [&](const TextBox& b) { return b.text == a.label; });
+      ASSERT_NE(it, measured[0].end()) << "label not drawn: " << a.label;
+      // Slack 0.1 pt: PLplot writes the text's position to 1e-6 pt, the browser lays out to
+      // 1/64 px; anything beyond is a box that does not cover its text.
+      EXPECT_GE(it->x0, a.label_x0 - 0.1) << a.label;
+      EXPECT_LE(it->x1, a.label_x1 + 0.1) << a.label;
+      EXPECT_GE(it->y0, a.label_y0 - 0.1) << a.label;
+      EXPECT_LE(it->y1, a.label_y1 + 0.1) << a.label;
+      for (const TextBox& o : rendered) {
+        EXPECT_FALSE(boxes_overlap(*it, o)) << "\"" << a.label << "\" overlaps \"" << o.text << "\"";
+      }
+      rendered.push_back(*it);
     }
     ASSERT_TRUE(std::isfinite(s.goal_x)) << variant;
     EXPECT_LT(s.goal_x, s.x1) << "the goal line is outside the frame " << variant;
@@ -427,6 +454,9 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
     EXPECT_TRUE(has("egress fraction [-]"));
   }
 
+  EXPECT_GT(expect_table_font_sizes(out / "figures"), 100u);
+  EXPECT_GT(expect_no_text_overlap(out / "figures", dir_ / "measure"), 100u);
+
   // Headless Chromium renders the page (CI installs Debian's chromium).
   const fs::path shot = dir_ / "shot.png";
   const std::string cmd =
@@ -497,6 +527,8 @@ TEST_F(ReportTest, DefaultOptimisationReport) {
   }
   EXPECT_EQ(count(html, "<svg"), 2u);
   EXPECT_EQ(long_number_cell(html), "") << "a table number with more than 4 significant figures";
+  EXPECT_GT(expect_table_font_sizes(out / "figures"), 20u);
+  EXPECT_GT(expect_no_text_overlap(out / "figures", dir_ / "measure"), 20u);
 }
 
 // Bad and partial folders: a clear message (exit 2) or a report of what is there.

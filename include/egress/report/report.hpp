@@ -51,7 +51,7 @@ struct VehicleSnapshot {
   std::vector<std::vector<Point>> boxes;        ///< body boxes, 4 corners each (closed polygon)
   std::vector<std::pair<Point, Point>> struts;  ///< body attachment -> wheel centre, per axle
   int colour = 0;  ///< PLplot cmap0 index (readable on white: no yellow)
-  /// The label's anchor (centre of its baseline, world coordinates) and its box on the page
+  /// The label's anchor (the middle of its text height, world coordinates) and its box on the page
   /// (points from the bottom-left corner; width estimated generously from the font size), placed
   /// so that no two labels overlap.
   Point label_at;
