@@ -199,7 +199,16 @@ io::ResolvedRun expand_run(const Design& d, long run_id) {
   io::ResolvedRun run = d.base;
   const fs::path dir = d.file.parent_path();
   for (std::size_t j = 0; j < d.factors.size(); ++j) {
-    io::apply_value(run, d.factors[j].pointer, levels[j], dir);
+    const std::string& pointer = d.factors[j].pointer;
+    io::apply_value(run, pointer, levels[j], dir);
+    // The value came from the design, not from a command line: problems and warnings about it
+    // name the design file and the factor ("grid.json: factor /bank/water_level_m: value 3:
+    // ..."), inside its value as a file's are inside the file.
+    for (auto& [prefix, origin] : run.origins) {
+      if (prefix == pointer && origin == io::kOverrideOrigin) {
+        origin = d.file.generic_string() + ": factor " + pointer;
+      }
+    }
   }
   run.doc["name"] = d.name + "/" + std::to_string(run_id);
   return run;

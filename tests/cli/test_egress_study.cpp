@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -111,10 +112,63 @@ TEST_F(EgressStudyCli, WarningsArePrintedOncePerPathWithTheirRunCountAndChangeNo
   EXPECT_NE(err_.find("/bank/parametric/slope_deg"), std::string::npos) << err_;
   EXPECT_NE(err_.find("radians"), std::string::npos) << err_;
   EXPECT_NE(err_.find("2 of 4 runs"), std::string::npos) << err_;
+  // The value came from the design: the warning names the design file and the factor, not
+  // "--set" (the origin of a command-line value).
+  EXPECT_NE(err_.find("warning: " + (tmp_ / "design.json").generic_string() +
+                      ": factor /bank/parametric/slope_deg: value 0.35"),
+            std::string::npos)
+      << err_;
+  EXPECT_EQ(err_.find("--set"), std::string::npos) << err_;
   ASSERT_EQ(run(d + " --quiet -j 1 --no-warnings --out " + quote((tmp_ / "b").string())), 0)
       << err_;
   EXPECT_EQ(err_.find("warning:"), std::string::npos) << err_;
   EXPECT_EQ(read_text(tmp_ / "a" / "summary.csv"), read_text(tmp_ / "b" / "summary.csv"));
+}
+
+TEST_F(EgressStudyCli, WarningsInsideAFactorsValueNameTheFactorAndThePathInIt) {
+  // A soil level (a file, inlined when the design is read) with moduli typed in kN units: the
+  // warning names the design file, the soil factor and the path inside the soil; the design's
+  // other soil (the base run's) gives none.
+  std::string soil = read_text(kSource / "studies/soils/dry_sand.json");
+  const std::string key = "\"kphi_N_per_m_n2\": 1528430";
+  ASSERT_NE(soil.find(key), std::string::npos);
+  soil.replace(soil.find(key), key.size(), "\"kphi_N_per_m_n2\": 1528.43");
+  egress::test::write_text(tmp_ / "soil_kN.json", soil);
+  egress::test::write_text(tmp_ / "design.json",
+                           R"({"name": "soils", "base": ")" +
+                               (kSource / "studies/run.json").generic_string() +
+                               R"(", "factors": [
+      {"name": "soil", "path": "/bank/soil_zones/0/soil",
+       "values": [")" + (kSource / "studies/soils/dry_sand.json").generic_string() +
+                               R"(", "soil_kN.json"]},
+      {"name": "water", "path": "/bank/water_level_m", "values": [0, 3]},
+      {"name": "time", "path": "/simulation/time_limit_s", "values": [0.2]}],
+    "maps": []})");
+  ASSERT_EQ(run(quote((tmp_ / "design.json").string()) + " --quiet -j 1 --out " +
+                quote((tmp_ / "a").string())),
+            0)
+      << err_;
+  EXPECT_NE(err_.find("warning: " + (tmp_ / "design.json").generic_string() +
+                      ": factor /bank/soil_zones/0/soil: /kphi_N_per_m_n2: value 1528.43"),
+            std::string::npos)
+      << err_;
+  EXPECT_NE(err_.find("looks like kN"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("(run 2; 2 of 4 runs)"), std::string::npos) << err_;
+  // Water 3 m up (runs 1 and 3) gives two warnings of one factor value, above the bank top and
+  // over the vehicle: each printed with its own 2 runs.
+  const std::string water = (tmp_ / "design.json").generic_string() +
+                            ": factor /bank/water_level_m: value 3: ";
+  for (const char* what : {"above the bank top", "over the vehicle"}) {
+    std::vector<std::string> lines;
+    std::istringstream in(err_);
+    for (std::string l; std::getline(in, l);) {
+      if (l.find(water) != std::string::npos && l.find(what) != std::string::npos)
+        lines.push_back(l);
+    }
+    ASSERT_EQ(lines.size(), 1u) << what << "\n" << err_;
+    EXPECT_NE(lines[0].find("(run 1; 2 of 4 runs)"), std::string::npos) << lines[0];
+  }
+  EXPECT_EQ(err_.find("--set"), std::string::npos) << err_;
 }
 
 TEST_F(EgressStudyCli, BadArgumentsExitTwo) {

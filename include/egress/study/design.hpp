@@ -116,7 +116,9 @@ nlohmann::ordered_json analysis_spec(const Design& d);
 std::vector<nlohmann::json> run_levels(const Design& d, long run_id);
 
 /// The resolved run of run `run_id`: the base with every factor's value set at its pointer
-/// (io::apply_value). Its name is "<design name>/<run_id>".
+/// (io::apply_value). Its name is "<design name>/<run_id>". The origin of each factor's value
+/// is "<design file>: factor <pointer>", so problems and warnings about it name the factor
+/// (not "--set", the origin of a command-line value).
 io::ResolvedRun expand_run(const Design& d, long run_id);
 
 /// Hash of the expanded design (FNV-1a 64 over every run's factor values in order), hex.
