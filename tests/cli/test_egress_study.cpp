@@ -156,8 +156,8 @@ TEST_F(EgressStudyCli, WarningsInsideAFactorsValueNameTheFactorAndThePathInIt) {
   EXPECT_NE(err_.find("(run 2; 2 of 4 runs)"), std::string::npos) << err_;
   // Water 3 m up (runs 1 and 3) gives two warnings of one factor value, above the bank top and
   // over the vehicle: each printed with its own 2 runs.
-  const std::string water = (tmp_ / "design.json").generic_string() +
-                            ": factor /bank/water_level_m: value 3: ";
+  const std::string water =
+      (tmp_ / "design.json").generic_string() + ": factor /bank/water_level_m: value 3: ";
   for (const char* what : {"above the bank top", "over the vehicle"}) {
     std::vector<std::string> lines;
     std::istringstream in(err_);

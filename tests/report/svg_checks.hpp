@@ -3,7 +3,6 @@
 #pragma once
 
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -59,7 +58,8 @@ inline std::size_t expect_table_font_sizes(const std::filesystem::path& figures)
     const std::string svg = read_text(e.path());
     const std::string key = "font-size=\"";
     for (std::size_t p = svg.find(key); p != std::string::npos; p = svg.find(key, p + 1)) {
-      const std::string v = svg.substr(p + key.size(), svg.find('"', p + key.size()) - p - key.size());
+      const std::string v =
+          svg.substr(p + key.size(), svg.find('"', p + key.size()) - p - key.size());
       char* end = nullptr;
       const double size = std::strtod(v.c_str(), &end);
       EXPECT_TRUE(*end == '\0' && table.count(static_cast<int>(size)) == 1 &&

@@ -126,15 +126,17 @@ TEST(AnalysisReport, MapRowLabelsAreWholeSoilNames) {
     }
   }
   write_text(d / "summary.csv", summary);
-  write_text(d / "manifest.json",
-             R"({"design_name": "rows", "runs_total": 8, "maps": [{"a": "soil", "b": "water_level_m"}]})");
+  write_text(
+      d / "manifest.json",
+      R"({"design_name": "rows", "runs_total": 8, "maps": [{"a": "soil", "b": "water_level_m"}]})");
   std::string log;
   ASSERT_EQ(report(d, log), 0) << log;
   const std::vector<std::string> spans = svg_spans(read_text(d / "figures/map_1.svg"));
   for (const std::string& soil : soils) {
     bool whole = false;
     for (std::size_t i = 0; i < spans.size(); ++i) {
-      whole = whole || spans[i] == soil || (i + 1 < spans.size() && spans[i] + " " + spans[i + 1] == soil);
+      whole = whole || spans[i] == soil ||
+              (i + 1 < spans.size() && spans[i] + " " + spans[i + 1] == soil);
     }
     EXPECT_TRUE(whole) << "row label not shown whole: " << soil;
   }

@@ -251,7 +251,8 @@ TEST_F(ReportTest, SnapshotLabelsDoNotOverlapAndTheGoalIsInTheFrame) {
     }
     ASSERT_EQ(report(run), 0) << log_;
     const auto measured =
-        browser_text_boxes({run / "figures/vehicle_on_bank.svg"}, dir_ / (variant.empty() ? "measure_default" : "measure_steep"));
+        browser_text_boxes({run / "figures/vehicle_on_bank.svg"},
+                           dir_ / (variant.empty() ? "measure_default" : "measure_steep"));
     ASSERT_EQ(measured.size(), 1u);
     std::vector<TextBox> rendered;
     for (const auto& a : s.snapshots) {
@@ -265,7 +266,8 @@ TEST_F(ReportTest, SnapshotLabelsDoNotOverlapAndTheGoalIsInTheFrame) {
       EXPECT_GE(it->y0, a.label_y0 - 0.1) << a.label;
       EXPECT_LE(it->y1, a.label_y1 + 0.1) << a.label;
       for (const TextBox& o : rendered) {
-        EXPECT_FALSE(boxes_overlap(*it, o)) << "\"" << a.label << "\" overlaps \"" << o.text << "\"";
+        EXPECT_FALSE(boxes_overlap(*it, o))
+            << "\"" << a.label << "\" overlaps \"" << o.text << "\"";
       }
       rendered.push_back(*it);
     }
