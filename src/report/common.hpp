@@ -1,4 +1,7 @@
-// Internal pieces of egress-report: CSV tables, the PLplot figure wrapper, HTML helpers.
+// Internal pieces of egress-report, shared by its figure families: CSV tables (table.cpp), the
+// PLplot figure wrapper and the font table (plot.cpp), map and category labels (plot_maps.cpp),
+// human labels of input paths (labels.cpp), HTML (html.cpp); the reports' sections (report
+// families: run_*.cpp, study_*.cpp, analysis_*.cpp, opt_report.cpp) at the end.
 #pragma once
 
 #include <filesystem>
@@ -10,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "egress/report/report.hpp"
 #include "egress/study/support.hpp"
 
 namespace egress::report {
@@ -33,6 +37,13 @@ Table read_table(const std::filesystem::path& path, int skip = 0);
 
 /// A JSON file, keys in the file's order (tables list them as written).
 nlohmann::ordered_json read_json(const std::filesystem::path& path);
+
+/// Levels of column c in order of first appearance.
+std::vector<std::string> levels(const Table& t, int c);
+/// True if the table has rows and every cell of column c is a number.
+bool numeric_column(const Table& t, int c);
+/// Median of the values (NaN if none).
+double median(std::vector<double> v);
 
 // ---- Figures (PLplot)
 
@@ -127,8 +138,8 @@ MapMargin map_margin(const std::vector<std::string>& rows, double w, double min_
 /// Row labels of the map in the current viewport (rows bottom to top), whole, wrapped onto two
 /// lines either side of the row's middle; `plot_h` the viewport's height [page points].
 void map_row_labels(const std::vector<std::string>& rows, double plot_h);
-/// Category labels under a map or bar chart, whole: wrapped onto two lines when one is long, else staggered
-/// on two lines when `stagger` (many short labels).
+/// Category labels under a map or bar chart, whole: wrapped onto two lines when one is long, else
+/// staggered on two lines when `stagger` (many short labels).
 void category_axis_labels(const std::vector<std::string>& cols, bool stagger);
 
 /// A panel: viewport (page fractions) and world window, box with ticks and labels.
@@ -143,6 +154,8 @@ void text(double x, double y, const std::string& s, double just = 0.5, int colou
 /// A legend entry, row k: in the margin right of the panel (outside the data) when the panel
 /// leaves at least 0.225 of the page width there, else in the panel's top-left corner.
 void legend(int k, const std::string& s, int colour, int style = 1);
+/// A vertical error bar with caps (half width `cap`) at x from y0 to y1.
+void error_bar(double x, double y0, double y1, double cap, int colour);
 /// Height [points] of the page being drawn by render().
 double plgpage_height();
 /// min and max of the finite values (NaN pair if none).
@@ -182,24 +195,91 @@ std::string page(const std::string& title, const std::string& subtitle,
                  const std::vector<std::string>& notes, const std::string& body);
 /// Text of a JSON value for a table: study::value_text (numbers shortest round-trip).
 using study::value_text;
+/// The "Provenance (manifest.json)" section: the manifest's keys and values (objects and
+/// arrays as JSON text).
+std::string provenance_section(const nlohmann::ordered_json& manifest);
 /// The folder's name, also for "DIR/" (whose filename() is empty).
 std::string folder_name(const std::filesystem::path& dir);
 /// Number with `digits` significant figures.
 std::string fmt(double v, int digits = 4);
 
-// ---- The three reports: each returns the page text; notes collects what is missing.
+// ---- The reports (report.cpp calls these three), each page made of its families' sections;
+// a section returns its HTML (heading, figures, tables), "" when it has nothing to show, and
+// adds to `notes` what is missing.
 
 std::string run_report(const std::filesystem::path& dir, const std::filesystem::path& figures,
                        std::vector<std::string>& notes);
 std::string study_report(const std::filesystem::path& dir, const std::filesystem::path& figures,
                          std::vector<std::string>& notes);
-/// Sections of a limit search, an uncertain or a sensitivity design (analysis_report.cpp):
-/// limit curves, probability map with intervals, Sobol' index bars; "" if none applies.
-std::string analysis_sections(const std::filesystem::path& dir,
-                              const std::filesystem::path& figures,
-                              std::vector<std::string>& notes);
 std::string optimisation_report(const std::filesystem::path& dir,
                                 const std::filesystem::path& figures,
                                 std::vector<std::string>& notes);
+
+// ---- Run report families (run_scene.cpp, run_bank.cpp, run_histories.cpp, run_vehicle.cpp).
+
+/// Column `name` as numbers (NaN where empty or absent).
+std::vector<double> column(const Table& t, const std::string& name);
+/// First bank contact time, or -1 (null in summary.json when the wheels never touched the bank).
+double first_contact(const nlohmann::ordered_json& summary);
+/// Number of axles in a history (axle1_x_m, axle2_x_m, ...).
+int axle_count(const Table& history);
+/// The goal line x [m] of summary.json (NaN if absent).
+double goal_of(const nlohmann::ordered_json& summary);
+/// The vehicle-on-bank scene from the run's files, read once by the caller. t_contact: first
+/// bank contact (-1: none); outcome: the label of the last snapshot.
+Scene build_scene(const Table& bank, const Table& hist, const nlohmann::ordered_json& inputs,
+                  double t_contact, const std::string& outcome, double goal_x);
+/// The vehicle on the bank and the rut depth (DIR/bank.csv).
+std::string bank_figures(const std::filesystem::path& dir, const Table& hist,
+                         const nlohmann::ordered_json& summary,
+                         const nlohmann::ordered_json& inputs, const std::filesystem::path& figs);
+/// Time histories on aligned axes.
+std::string time_histories(const Table& hist, const nlohmann::ordered_json& summary,
+                           const std::filesystem::path& figs);
+/// Vehicle data (side view, masses, axles, tyres, suspension, drivetrain, and the static sheet
+/// of egress-sim --check) and soil data (Bekker and Janosi-Hanamoto values per zone), from the
+/// resolved inputs; numbers to 4 significant figures. Inputs that no longer validate (an older
+/// format): a sentence instead of the tables.
+std::string vehicle_and_soil_tables(const nlohmann::ordered_json& inputs,
+                                    const std::filesystem::path& dir,
+                                    const std::filesystem::path& figs);
+
+// ---- Study report families (study_maps.cpp, study_outcomes.cpp, study_binned_maps.cpp,
+// analysis_*.cpp).
+
+/// The summary rows of a study and their columns.
+struct StudyRows {
+  Table t;
+  int c_out = -1, c_time = -1, c_id = -1;
+  std::vector<std::string> factors;  ///< the factor columns (between run_id and outcome)
+};
+/// The outcomes in the order of every table and key.
+extern const std::vector<std::string> kOutcomes;
+/// Runs per outcome (kOutcomes order).
+std::vector<long> outcome_counts(const StudyRows& s);
+std::string outcome_table(const std::vector<long>& counts);
+/// Outcome counts by factor level (stacked bars, at most 6 factors).
+std::string outcomes_by_level(const StudyRows& s, const std::vector<long>& counts,
+                              const std::filesystem::path& figs);
+/// The distribution of the egress times of the runs that egressed.
+std::string egress_times(const StudyRows& s, const std::filesystem::path& figs);
+/// The go/no-go maps (figures only; the caller adds the heading).
+std::string go_no_go_maps(const StudyRows& s, const nlohmann::ordered_json& manifest,
+                          const std::filesystem::path& figs, std::vector<std::string>& notes);
+/// Sections of a limit search, an uncertain or a sensitivity design (analysis_report.cpp):
+/// limit curves, probability map with intervals, Sobol' index bars, then the conditioned and
+/// binned maps; "" if none applies.
+std::string analysis_sections(const std::filesystem::path& dir,
+                              const std::filesystem::path& figures,
+                              std::vector<std::string>& notes);
+std::string limit_section(const std::filesystem::path& dir, const std::filesystem::path& figs,
+                          std::vector<std::string>& notes);
+std::string probability_section(const std::filesystem::path& dir,
+                                const std::filesystem::path& figs);
+std::string sensitivity_section(const std::filesystem::path& dir,
+                                const std::filesystem::path& figs);
+/// The maps the study conditioned (facet, where) or binned (sampled factors), from their files.
+std::string conditioned_maps_section(const std::filesystem::path& dir,
+                                     const std::filesystem::path& figs);
 
 }  // namespace egress::report

@@ -1,0 +1,150 @@
+// The study report's limit curves of a limit search (limits.csv): the bracket [critical_lo,
+// critical_hi] of each combination's first success-to-failure transition against the first
+// numeric factor, one curve per level of another factor.
+#include <plplot/plplot.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "common.hpp"
+
+namespace egress::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// x: the first numeric factor (else the first factor, as categories); series: another factor.
+void limit_axes(const Table& t, const std::vector<int>& factors, int& cx, int& cs) {
+  cx = factors.empty() ? -1 : factors[0];
+  for (int c : factors) {
+    if (numeric_column(t, c)) {
+      cx = c;
+      break;
+    }
+  }
+  cs = -1;
+  for (int c : factors) {
+    if (c != cx) {
+      cs = c;
+      break;
+    }
+  }
+}
+
+/// The limit factor's name, from the manifest's analysis spec.
+std::string limit_label(const fs::path& dir) {
+  if (fs::exists(dir / "manifest.json")) {
+    const auto m = read_json(dir / "manifest.json");
+    if (m.contains("analysis") && m["analysis"].contains("column")) {
+      return "critical " + m["analysis"]["column"].get<std::string>();
+    }
+  }
+  return "critical value of the limit factor";
+}
+
+/// What the figure draws: the table's columns, the x axis and the series.
+struct LimitPlot {
+  explicit LimitPlot(const Table& table) : t(table) {}
+  const Table& t;
+  int c_lo = -1, c_hi = -1, cx = -1, cs = -1;
+  bool numeric_x = false;
+  std::vector<std::string> xl, sl;  ///< x levels (categories), series levels
+  std::pair<double, double> xr{0, 1}, yr{0, 1};
+  double x_of(std::size_t r) const {
+    if (numeric_x) return t.num(r, cx);
+    const std::string& v = cx >= 0 ? t.cell(r, cx) : xl[0];
+    return static_cast<double>(std::find(xl.begin(), xl.end(), v) - xl.begin());
+  }
+};
+
+/// One curve: bars, midpoint line and markers of series s.
+void draw_series(const LimitPlot& p, std::size_t s) {
+  const Table& t = p.t;
+  std::vector<double> x, y;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    if (p.cs >= 0 && t.cell(r, p.cs) != p.sl[s]) continue;
+    const double lo = t.num(r, p.c_lo), hi = t.num(r, p.c_hi);
+    if (!std::isfinite(lo) || !std::isfinite(hi)) continue;
+    x.push_back(p.x_of(r));
+    y.push_back(0.5 * (lo + hi));
+    error_bar(x.back(), lo, hi, 0.008 * (p.xr.second - p.xr.first), series_colour(s));
+  }
+  line(x, y, series_colour(s), 2.0);
+  PLFLT px = 0.0, py = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    px = x[i];
+    py = y[i];
+    plcol0(series_colour(s));
+    plpoin(1, &px, &py, 17);
+  }
+}
+
+void draw_limits(const LimitPlot& p, const std::string& xlabel, const std::string& ylabel) {
+  panel(0.1, 0.72, 0.15, 0.92, p.xr.first, p.xr.second, p.yr.first, p.yr.second, xlabel, ylabel, "",
+        p.numeric_x);
+  use_font(Font::marker);
+  for (std::size_t s = 0; s < p.sl.size(); ++s) draw_series(p, s);
+  if (!p.numeric_x) {
+    use_font(Font::tick_label);
+    for (std::size_t i = 0; i < p.xl.size(); ++i) {
+      plmtex("b", 1.4, (static_cast<double>(i) - p.xr.first) / (p.xr.second - p.xr.first), 0.5,
+             p.xl[i].c_str());
+    }
+    use_font(Font::axis_label);
+  }
+  // Legend outside the data, right of the panel.
+  plvpor(0.74, 0.99, 0.15, 0.92);
+  plwind(0, 1, 0, 1);
+  for (std::size_t s = 0; s < p.sl.size() && p.cs >= 0; ++s) {
+    const double y = 0.95 - 0.08 * static_cast<double>(s);
+    line({0.0, 0.12}, {y, y}, series_colour(s), 2.5);
+    text(0.15, y - 0.015, p.sl[s].size() > 30 ? p.sl[s].substr(0, 29) + "~" : p.sl[s], 0.0, kBlack,
+         Font::legend);
+  }
+}
+
+}  // namespace
+
+std::string limit_section(const fs::path& dir, const fs::path& figs,
+                          std::vector<std::string>& notes) {
+  const Table t = read_table(dir / "limits.csv");
+  LimitPlot p(t);
+  p.c_lo = t.col("critical_lo");
+  p.c_hi = t.col("critical_hi");
+  const int c_status = t.col("status");
+  if (p.c_lo < 0 || p.c_hi < 0 || c_status < 0 || t.rows.empty()) return "";
+  std::vector<int> factors;
+  for (int c = 0; c < p.c_lo; ++c) factors.push_back(c);
+  limit_axes(t, factors, p.cx, p.cs);
+  if (factors.size() > 2)
+    notes.push_back("limit curves: factors beyond the first two are pooled in the table only");
+  p.numeric_x = p.cx >= 0 && numeric_column(t, p.cx);
+  p.xl = p.cx >= 0 ? levels(t, p.cx) : std::vector<std::string>{""};
+  p.sl = p.cs >= 0 ? levels(t, p.cs) : std::vector<std::string>{""};
+  std::vector<double> all, xs;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    all.push_back(t.num(r, p.c_lo));
+    all.push_back(t.num(r, p.c_hi));
+  }
+  p.yr = padded(range_of(all), 0.1);
+  for (std::size_t r = 0; r < t.rows.size(); ++r) xs.push_back(p.x_of(r));
+  p.xr = padded(range_of(xs), 0.08);
+  const std::string xlabel = p.cx >= 0 ? t.header[static_cast<std::size_t>(p.cx)] : "";
+  const std::string ylabel = limit_label(dir);
+  long flagged = 0;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) flagged += t.cell(r, c_status) == "ok" ? 0 : 1;
+  const FigureFiles f = render(
+      figs, "limit_curves",
+      "Critical value of the limit factor against " + xlabel +
+          (p.cs >= 0 ? ", one curve per " + t.header[static_cast<std::size_t>(p.cs)] : "") +
+          ": the bracket [critical_lo, critical_hi] of the first success-to-failure transition "
+          "(bars) and its midpoint (line). Combinations without such a transition are left out" +
+          (flagged > 0 ? " (" + std::to_string(flagged) + " flagged in the table)" : "") + ".",
+      1000, 420, [&] { draw_limits(p, xlabel, ylabel); });
+  std::vector<std::vector<std::string>> rows = t.rows;
+  return "<h2 id=\"limits\">Critical limits (limits.csv)</h2>\n" + figure_html(f, "fig-limits") +
+         table_html(t.header, rows);
+}
+
+}  // namespace egress::report

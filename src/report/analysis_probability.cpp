@@ -1,0 +1,95 @@
+// The study report's probability map of an uncertain design (probability.csv): per combination
+// the fraction of the sampled runs that egressed and its 95 % Wilson interval.
+#include <plplot/plplot.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "common.hpp"
+
+namespace egress::report {
+
+namespace fs = std::filesystem;
+
+std::string probability_section(const fs::path& dir, const fs::path& figs) {
+  const Table t = read_table(dir / "probability.csv");
+  const int c_runs = t.col("runs"), c_p = t.col("p_egress"), c_lo = t.col("p_lo"),
+            c_hi = t.col("p_hi");
+  if (c_runs < 0 || c_p < 0 || t.rows.empty()) return "";
+  // Rows: levels of the first factor; columns: levels of the second (one column if none).
+  const int ca = c_runs >= 1 ? 0 : -1, cb = c_runs >= 2 ? 1 : -1;
+  const std::vector<std::string> la = ca >= 0 ? levels(t, ca) : std::vector<std::string>{"all"};
+  const std::vector<std::string> lb = cb >= 0 ? levels(t, cb) : std::vector<std::string>{"all"};
+  const std::size_t na = la.size(), nb = lb.size();
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> row_of;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const std::size_t i =
+        ca >= 0
+            ? static_cast<std::size_t>(std::find(la.begin(), la.end(), t.cell(r, ca)) - la.begin())
+            : 0;
+    const std::size_t j =
+        cb >= 0
+            ? static_cast<std::size_t>(std::find(lb.begin(), lb.end(), t.cell(r, cb)) - lb.begin())
+            : 0;
+    row_of.emplace(std::make_pair(i, j), r);  // further factors: the first row of a cell
+  }
+  const std::string an = ca >= 0 ? t.header[0] : "", bn = cb >= 0 ? t.header[1] : "";
+  const double prob_h = std::max(320.0, 90.0 + 56.0 * static_cast<double>(na));
+  const MapMargin margin = map_margin(la, 1000, 0.16);
+  const FigureFiles f = render(
+      figs, "probability_map",
+      "Egress probability per combination" + (an.empty() ? "" : " of " + an + " (rows)") +
+          (bn.empty() ? "" : " x " + bn + " (columns)") +
+          ": colour and upper number the fraction of the sampled runs that egressed, lower line "
+          "its 95 % Wilson interval; uncertain inputs sampled per combination.",
+      1000, prob_h, [&] {
+        const double cell_w = 1000.0 * (0.96 - margin.vx0) / static_cast<double>(nb),
+                     cell_h = prob_h * (0.93 - 0.2) / static_cast<double>(na);
+        plvpor(margin.vx0, 0.96, 0.2, 0.93);
+        plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
+        for (const auto& [ij, r] : row_of) {
+          const double x = static_cast<double>(ij.second), y = static_cast<double>(ij.first);
+          const double p = t.num(r, c_p);
+          int rr = 221, g = 221, b = 221;
+          if (std::isfinite(p)) fraction_rgb(p, rr, g, b);
+          plscol0(kYellow, rr, g, b);
+          fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5},
+                    kYellow);
+          const int tc = std::isfinite(p) && p < 0.55 ? kWhite : kBlack;
+          std::string interval;
+          if (c_lo >= 0 && c_hi >= 0) {
+            // Appended piece by piece: GCC 12 gives a false -Wrestrict for "[" + std::string.
+            interval += '[';
+            interval += fmt(t.num(r, c_lo), 3);
+            interval += ", ";
+            interval += fmt(t.num(r, c_hi), 3);
+            interval += ']';
+          }
+          annotate_cell(x, y, cell_w, cell_h, fmt(p, 3) + " (" + t.cell(r, c_runs) + " runs)",
+                        interval, tc);
+        }
+        plscol0(kYellow, 240, 228, 66);
+        plcol0(kBlack);
+        plbox("bc", 0, 0, "bc", 0, 0);
+        category_axis_labels(lb, false);
+        map_row_labels(la, cell_h * static_cast<double>(na));
+        if (!bn.empty()) plmtex("b", 3.0, 0.5, 0.5, bn.c_str());
+        if (!an.empty()) plmtex("l", margin.label_disp, 0.5, 0.5, an.c_str());
+      });
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    std::vector<std::string> row;
+    for (std::size_t c = 0; c < t.header.size(); ++c) {
+      const double v = t.num(r, static_cast<int>(c));
+      row.push_back(static_cast<int>(c) >= c_p && std::isfinite(v)
+                        ? fmt(v, 4)
+                        : t.cell(r, static_cast<int>(c)));
+    }
+    rows.push_back(row);
+  }
+  return "<h2 id=\"probability\">Egress probability (probability.csv)</h2>\n" +
+         figure_html(f, "fig-probability") + table_html(t.header, rows);
+}
+
+}  // namespace egress::report

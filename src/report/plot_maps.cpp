@@ -1,0 +1,96 @@
+// The pieces every map figure of egress-report shares (go/no-go, binned and probability maps)
+// and the category labels of bar charts: whole labels wrapped at a space, the left margin their
+// rows need, the cells' text where it fits.
+#include <plplot/plplot.h>
+
+#include <algorithm>
+
+#include "common.hpp"
+
+namespace egress::report {
+
+namespace fs = std::filesystem;
+
+std::pair<std::string, std::string> wrap_label(const std::string& s) {
+  if (s.size() <= 22) return {s, ""};
+  std::size_t best = std::string::npos;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != ' ') continue;
+    const auto d = [&](std::size_t k) {
+      return k > s.size() / 2 ? k - s.size() / 2 : s.size() / 2 - k;
+    };
+    if (best == std::string::npos || d(i) < d(best)) best = i;
+  }
+  if (best == std::string::npos) return {s, ""};
+  return {s.substr(0, best), s.substr(best + 1)};
+}
+
+MapMargin map_margin(const std::vector<std::string>& rows, double w, double min_vx0) {
+  std::size_t chars = 0;
+  for (const std::string& l : rows) {
+    const auto [first, second] = wrap_label(l);
+    chars = std::max({chars, first.size(), second.size()});
+  }
+  const double tick = char_height_pt(Font::tick_label), axis = char_height_pt(Font::axis_label);
+  // The labels end 0.8 tick heights left of the map; the axis label's middle 1.2 of its own
+  // heights beyond them, and a height of room to the page's edge.
+  const double labels = 0.8 * tick + text_width_bound(Font::tick_label, chars);
+  MapMargin m;
+  m.label_disp = std::max(5.5, labels / axis + 1.2);
+  m.vx0 = std::max(min_vx0, (m.label_disp + 1.0) * axis / w);
+  return m;
+}
+
+void map_row_labels(const std::vector<std::string>& rows, double plot_h) {
+  use_font(Font::tick_label);
+  const double half_line = 0.625 * font_size(Font::tick_label) / plot_h;  // lines 1.25 em apart
+  const double n = static_cast<double>(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double pos = (static_cast<double>(i) + 0.5) / n;
+    const auto [first, second] = wrap_label(rows[i]);
+    if (second.empty()) {
+      plmtex("lv", 0.8, pos, 1.0, first.c_str());
+    } else {
+      plmtex("lv", 0.8, pos + half_line, 1.0, first.c_str());
+      plmtex("lv", 0.8, pos - half_line, 1.0, second.c_str());
+    }
+  }
+  use_font(Font::axis_label);
+}
+
+void category_axis_labels(const std::vector<std::string>& cols, bool stagger) {
+  use_font(Font::tick_label);
+  bool wrap = false;
+  for (const std::string& l : cols) wrap |= l.size() > 22;
+  const double n = static_cast<double>(cols.size());
+  for (std::size_t j = 0; j < cols.size(); ++j) {
+    const double pos = (static_cast<double>(j) + 0.5) / n;
+    if (!wrap) {
+      plmtex("b", 1.2 + (stagger ? 1.1 * static_cast<double>(j % 2) : 0.0), pos, 0.5,
+             cols[j].c_str());
+      continue;
+    }
+    // Lines 1.25 em (1.66 character heights) apart, clear of each other's boxes.
+    const auto [first, second] = wrap_label(cols[j]);
+    plmtex("b", 1.2, pos, 0.5, first.c_str());
+    if (!second.empty()) plmtex("b", 2.86, pos, 0.5, second.c_str());
+  }
+  use_font(Font::axis_label);
+}
+
+void annotate_cell(double x, double y, double cell_w, double cell_h, const std::string& upper,
+                   const std::string& lower, int colour) {
+  // Lines 1.25 em apart: a line's box (the font's ascent and descent) is 1.16 em high.
+  const double line = 1.25 * font_size(Font::annotation);
+  const auto fits = [&](const std::string& s, double lines) {
+    return text_width_bound(Font::annotation, s.size()) <= 0.95 * cell_w && lines * line <= cell_h;
+  };
+  if (!fits(upper, 1.0)) return;
+  const bool two = !lower.empty() && fits(lower, 2.0);
+  // Two lines: either side of the middle (world units: the cell is 1 high). One line: where
+  // the upper line of a neighbour is, so a row reads on one level.
+  const double half = std::max(0.5 * line / cell_h, 0.165);
+  text(x, y + half - 0.085, upper, 0.5, colour, Font::annotation);
+  if (two) text(x, y - half - 0.085, lower, 0.5, colour, Font::annotation);
+}
+}  // namespace egress::report
