@@ -37,7 +37,7 @@ std::string limit_label(const fs::path& dir) {
   if (fs::exists(dir / "manifest.json")) {
     const auto m = read_json(dir / "manifest.json");
     if (m.contains("analysis") && m["analysis"].contains("column")) {
-      return "critical " + m["analysis"]["column"].get<std::string>();
+      return "critical " + human_label(m["analysis"]["column"].get<std::string>());
     }
   }
   return "critical value of the limit factor";
@@ -93,14 +93,17 @@ void draw_limits(const LimitPlot& p, const std::string& xlabel, const std::strin
     }
     use_font(Font::axis_label);
   }
-  // Legend outside the data, right of the panel.
+  // Legend outside the data, right of the panel; a long name (a soil) whole on two lines.
   plvpor(0.74, 0.99, 0.15, 0.92);
   plwind(0, 1, 0, 1);
+  const double line_h = 1.25 * font_size(Font::legend) / (420.0 * (0.92 - 0.15));
+  double y = 0.95;
   for (std::size_t s = 0; s < p.sl.size() && p.cs >= 0; ++s) {
-    const double y = 0.95 - 0.08 * static_cast<double>(s);
     line({0.0, 0.12}, {y, y}, series_colour(s), 2.5);
-    text(0.15, y - 0.015, p.sl[s].size() > 30 ? p.sl[s].substr(0, 29) + "~" : p.sl[s], 0.0, kBlack,
-         Font::legend);
+    const auto [first, second] = wrap_label(p.sl[s]);
+    text(0.15, y - 0.015, first, 0.0, kBlack, Font::legend);
+    if (!second.empty()) text(0.15, y - 0.015 - line_h, second, 0.0, kBlack, Font::legend);
+    y -= 0.08 + (second.empty() ? 0.0 : line_h);
   }
 }
 
@@ -130,14 +133,15 @@ std::string limit_section(const fs::path& dir, const fs::path& figs,
   p.yr = padded(range_of(all), 0.1);
   for (std::size_t r = 0; r < t.rows.size(); ++r) xs.push_back(p.x_of(r));
   p.xr = padded(range_of(xs), 0.08);
-  const std::string xlabel = p.cx >= 0 ? t.header[static_cast<std::size_t>(p.cx)] : "";
+  const std::string xlabel = p.cx >= 0 ? human_label(t.header[static_cast<std::size_t>(p.cx)]) : "";
   const std::string ylabel = limit_label(dir);
   long flagged = 0;
   for (std::size_t r = 0; r < t.rows.size(); ++r) flagged += t.cell(r, c_status) == "ok" ? 0 : 1;
   const FigureFiles f = render(
       figs, "limit_curves",
       "Critical value of the limit factor against " + xlabel +
-          (p.cs >= 0 ? ", one curve per " + t.header[static_cast<std::size_t>(p.cs)] : "") +
+          (p.cs >= 0 ? ", one curve per " + human_label(t.header[static_cast<std::size_t>(p.cs)])
+                     : "") +
           ": the bracket [critical_lo, critical_hi] of the first success-to-failure transition "
           "(bars) and its midpoint (line). Combinations without such a transition are left out" +
           (flagged > 0 ? " (" + std::to_string(flagged) + " flagged in the table)" : "") + ".",

@@ -34,7 +34,8 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
             : 0;
     row_of.emplace(std::make_pair(i, j), r);  // further factors: the first row of a cell
   }
-  const std::string an = ca >= 0 ? t.header[0] : "", bn = cb >= 0 ? t.header[1] : "";
+  const std::string an = ca >= 0 ? human_label(t.header[0]) : "",
+                    bn = cb >= 0 ? human_label(t.header[1]) : "";
   const double prob_h = std::max(320.0, 90.0 + 56.0 * static_cast<double>(na));
   const MapMargin margin = map_margin(la, 1000, 0.16);
   const FigureFiles f = render(

@@ -80,8 +80,8 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
         plbox("bc", 0, 0, "bc", 0, 0);
         category_axis_labels(cols_l, true);
         map_row_labels(rows_l, cell_h * static_cast<double>(na));
-        plmtex("b", 3.6, 0.5, 0.5, bn.c_str());
-        plmtex("l", margin.label_disp, 0.5, 0.5, an.c_str());
+        if (!bn.empty()) plmtex("b", 3.6, 0.5, 0.5, human_label(bn).c_str());
+        if (!an.empty()) plmtex("l", margin.label_disp, 0.5, 0.5, human_label(an).c_str());
       });
 }
 

@@ -49,6 +49,9 @@ std::string svg_text(const std::string& svg) {
   return out;
 }
 
+/// A soil name longer than a legend line (wrapped onto two).
+const std::string kLongSoil = "Sandy loam, 23 % moisture (Michigan)";
+
 int report(const fs::path& d, std::string& log_text) {
   std::ostringstream log;
   const int code = egress::report::make_report(d, log);
@@ -62,9 +65,13 @@ TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
   write_text(d / "limits.csv",
              "soil,water_level_m,critical_lo,critical_hi,outcome_lo,outcome_hi,runs,monotone,"
              "status,transitions\n"
-             "a,0,28.28125,28.4375,egressed,stuck,13,true,ok,28.28125..28.4375 egressed>stuck\n"
-             "a,0.5,34.84375,35,egressed,stuck,13,true,ok,34.84375..35 egressed>stuck\n"
-             "b,0,,,egressed,egressed,8,true,no transition in range,\n");
+             "\"" +
+                 kLongSoil +
+                 "\",0,28.28125,28.4375,egressed,stuck,13,true,ok,"
+                 "28.28125..28.4375 egressed>stuck\n\"" +
+                 kLongSoil +
+                 "\",0.5,34.84375,35,egressed,stuck,13,true,ok,34.84375..35 egressed>stuck\n"
+                 "b,0,,,egressed,egressed,8,true,no transition in range,\n");
   write_text(d / "probability.csv",
              "slope_deg,water_level_m,runs,egressed,p_egress,p_lo,p_hi\n20,0,32,31,0.96875,0."
              "8425573617998744,0.9944621398359969\n"
@@ -86,9 +93,19 @@ TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
        {"id=\"limits\"", "id=\"probability\"", "id=\"sensitivity\"", "id=\"conditioned-maps\""}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
-  // The limit's y axis names the limit factor; the flagged combination is counted in the caption.
+  // The limit's y axis names the limit factor by its human label and unit, the x axis too; the
+  // series' long names are whole in the legend (over two lines); the flagged combination is
+  // counted in the caption.
   const std::string svg = svg_text(read_text(d / "figures" / "limit_curves.svg"));
-  EXPECT_NE(svg.find("critical slope_deg"), std::string::npos);
+  EXPECT_NE(svg.find("critical bank slope [deg]"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("water level [m]"), std::string::npos) << svg;
+  {
+    const std::vector<std::string> spans = svg_spans(read_text(d / "figures" / "limit_curves.svg"));
+    bool whole = false;
+    for (std::size_t i = 0; i + 1 < spans.size(); ++i)
+      whole = whole || spans[i] + " " + spans[i + 1] == kLongSoil;
+    EXPECT_TRUE(whole) << "legend entry not whole: " << kLongSoil;
+  }
   EXPECT_NE(html.find("1 flagged in the table"), std::string::npos);
   // The Wilson interval of a cell is printed with it (3 significant digits).
   EXPECT_NE(svg_text(read_text(d / "figures" / "probability_map.svg")).find("[0.18, 0.486]"),
