@@ -66,8 +66,9 @@ AxleForces VehicleModel::axle_forces(const BankState& bank, const DiscreteState&
   const double vbx = u + Q * zi, vbz = w - Q * xi + zdi;
   af.vx = vbx * c + vbz * s;
   af.vz = -vbx * s + vbz * c;
-  af.direction =
-      loading_direction(af.vx, af.vz, in_.numerics.loading_arc_speed, discrete.held_direction[i]);
+  // The axle's heave rate zdi in the bank frame: (zdi s, zdi c) of (vx, vz).
+  af.direction = loading_direction(af.vx, af.vz, zdi * s, zdi * c, in_.numerics.loading_arc_speed,
+                                   discrete.held_direction[i]);
   af.soil = soil_wheel(bank_, bank, ax.wheel, af.x, af.z, af.vx, af.vz, qw, af.direction, gauss_,
                        soil_settings_);
   af.buoyancy = n * wheel_buoyancy(ax.wheel, af.z, rho_g_);  // eqs. 20-21, up

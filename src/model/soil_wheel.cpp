@@ -155,16 +155,20 @@ GaussRule::GaussRule(int points) : nodes(points), weights(points) {
   }
 }
 
-double loading_direction(double vx, double vz, double phase_speed, double held) {
+double loading_direction(double vx, double vz, double hx, double hz, double phase_speed,
+                         double held) {
   if (std::isnan(held)) return held;  // at rest: the whole rim
   const double s2 = (vx * vx + vz * vz) / (phase_speed * phase_speed);
   if (s2 >= 1.0) return std::atan2(vz, vx);
-  // Below the phase speed: v / v0 + (1 - |v|^2 / v0^2) d_held, continuous in v (equal to the
-  // velocity's direction at |v| = v0, to the held one at rest) and smooth where v passes
-  // through zero (a weight 1 - |v| / v0 has a cone there: the force's derivative jumped every
-  // time a rocking wheel reversed, and the steps fell to 0.3 ms).
+  // Below the phase speed: (v - f h) / v0 + f d_held with f = 1 - |v|^2 / v0^2, continuous in v
+  // (equal to the velocity's direction at |v| = v0, to the held one at rest) and smooth where v
+  // passes through zero (a weight 1 - |v| / v0 has a cone there: the force's derivative jumped
+  // every time a rocking wheel reversed, and the steps fell to 0.3 ms). The axle's heave rate h
+  // enters with the weight 1 - f = |v|^2 / v0^2: at full weight the direction turned by h / v0
+  // per unit heave rate, a damper on the unsprung mass that held stalled runs at ~1 ms steps.
   const double f = 1.0 - s2;
-  return std::atan2(vz / phase_speed + f * std::sin(held), vx / phase_speed + f * std::cos(held));
+  return std::atan2((vz - f * hz) / phase_speed + f * std::sin(held),
+                    (vx - f * hx) / phase_speed + f * std::cos(held));
 }
 
 ArcSet loading_arc(double psi) {

@@ -342,13 +342,10 @@ class Run {
     const Vehicle& veh = in_.vehicle;
     const bool truncated = theta_end_ < 1.0;
     if (!disc_.resting) rut(h);
-    // The held loading direction becomes the one used at this step's end (soil_wheel.hpp):
-    // below the loading-arc speed it follows the velocity's direction step by step.
-    for (int i = 0; i < L_.n_axles; ++i) {
-      const AxleForces& a = diag_.axles[i];
-      disc_.held_direction[i] =
-          loading_direction(a.vx, a.vz, in_.numerics.loading_arc_speed, disc_.held_direction[i]);
-    }
+    // The held loading direction becomes the one used at this step's end (soil_wheel.hpp;
+    // diag_ holds the step end's diagnostics): below the loading-arc speed it follows the
+    // velocity's direction step by step.
+    for (int i = 0; i < L_.n_axles; ++i) disc_.held_direction[i] = diag_.axles[i].direction;
     bool restart = false;
     track_stall();
     if (disc_.resting) {

@@ -150,9 +150,34 @@ TEST(SoilWheel, LoadingArcIsTheHalfFacingTheMotion) {
   EXPECT_NEAR(rest.lo[0], -M_PI / 2, 1e-15);
   EXPECT_NEAR(rest.hi[0], M_PI / 2, 1e-15);
   // Below the phase speed the direction blends continuously into the held one.
-  EXPECT_DOUBLE_EQ(loading_direction(0.0, 0.0, 0.2, 0.7), 0.7);
-  EXPECT_NEAR(loading_direction(0.2, 0.0, 0.2, 1.0), 0.0, 1e-15);
-  EXPECT_NEAR(loading_direction(0.2 * (1 - 1e-9), 0.0, 0.2, 1.0), 0.0, 1e-8);
+  EXPECT_DOUBLE_EQ(loading_direction(0.0, 0.0, 0.0, 0.0, 0.2, 0.7), 0.7);
+  EXPECT_NEAR(loading_direction(0.2, 0.0, 0.0, 0.0, 0.2, 1.0), 0.0, 1e-15);
+  EXPECT_NEAR(loading_direction(0.2 * (1 - 1e-9), 0.0, 0.0, 0.0, 0.2, 1.0), 0.0, 1e-8);
+  // At and above the phase speed the heave rate is part of the velocity like any other.
+  EXPECT_DOUBLE_EQ(loading_direction(0.3, 0.1, 0.0, 0.1, 0.2, 1.0), std::atan2(0.1, 0.3));
+  // ... and just below it the direction is still the velocity's, heave rate included
+  // (continuous at |v| = v0: f = 2e-9 there).
+  const double vx = 0.2 * (1 - 1e-9) * std::cos(0.3), vz = 0.2 * (1 - 1e-9) * std::sin(0.3);
+  EXPECT_NEAR(loading_direction(vx, vz, 0.0, vz, 0.2, 1.0), 0.3, 1e-8);
+}
+
+// Below the phase speed the suspension's heave rate phases in with |v|^2 / v0^2: near rest it
+// barely turns the loading direction (its gain falls as |v|^2, so the soil is no stiff damper
+// on the unsprung heave of a stalling wheel), while the body's own velocity turns it as before.
+TEST(SoilWheel, HeaveRatePhasesInBelowThePhaseSpeed) {
+  const double v0 = 0.2, held = 0.0, e = 1e-6;
+  for (const double u : {0.0, 0.02, 0.1, 0.19}) {
+    // d psi / d vz for a vertical velocity that is heave rate, and one that is not.
+    const double d_heave = (loading_direction(u, e, 0.0, e, v0, held) -
+                            loading_direction(u, 0.0, 0.0, 0.0, v0, held)) /
+                           e;
+    const double d_body = (loading_direction(u, e, 0.0, 0.0, v0, held) -
+                           loading_direction(u, 0.0, 0.0, 0.0, v0, held)) /
+                          e;
+    const double s2 = u * u / (v0 * v0);
+    EXPECT_NEAR(d_heave, s2 * d_body, 1e-4 * std::abs(d_body) + 1e-6) << u;
+    EXPECT_GT(d_body, 0.7 / v0) << u;  // the body's velocity: gain 1 / (u + f v0) ~ 1 / v0
+  }
 }
 
 }  // namespace

@@ -43,9 +43,14 @@ struct ArcSet {
   double hi[2] = {0.0, 0.0};
 };
 
-/// Direction that sets the loading arc: atan2(vz, vx) when |v| >= phase_speed, else the
-/// direction of v / v0 + (1 - |v|^2 / v0^2) (cos held, sin held); NaN held gives NaN (rest).
-double loading_direction(double vx, double vz, double phase_speed, double held);
+/// Direction that sets the loading arc from the wheel centre's velocity v = (vx, vz), of which
+/// h = (hx, hz) is the suspension's own heave rate: atan2(vz, vx) when |v| >= phase_speed v0,
+/// else the direction of (v - f h) / v0 + f (cos held, sin held), f = 1 - |v|^2 / v0^2: below
+/// v0 the held direction phases out and the heave rate phases in with the same weight (a heave
+/// rate at full weight made the soil an unsprung damper ~ 2 F / |v| and held slow rolling at the
+/// explicit stability limit, docs/model.md). NaN held gives NaN (the whole rim).
+double loading_direction(double vx, double vz, double hx, double hz, double phase_speed,
+                         double held);
 
 /// The loading arc for a loading direction psi (angle of v in the bank frame, atan2(vz, vx)),
 /// intersected with the lower half of the rim: the half of the rim facing the direction.
