@@ -39,17 +39,19 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : egress::opt::kExitInvalid;
+    return app.exit(e) == 0 ? egress::io::kExitOk : egress::io::kExitInvalidInput;
   }
   options.out = out;
   try {
     const egress::opt::Problem problem = egress::opt::load_problem(file);
     if (!no_warnings)
       egress::apps::print_design_warnings(problem.scenario_design, "egress-optimize", std::cerr);
-    return egress::opt::optimize(problem, options, std::cerr);
+    const egress::opt::OptimizeStatus status = egress::opt::optimize(problem, options, std::cerr);
+    return status == egress::opt::OptimizeStatus::complete ? egress::io::kExitOk
+                                                           : egress::io::kExitInterrupted;
   } catch (const egress::io::InputError& e) {
-    std::cerr << "egress-optimize: invalid driver file:\n" << e.what() << "\n";
-    return egress::opt::kExitInvalid;
+    std::cerr << "egress-optimize: invalid input:\n" << e.what() << "\n";
+    return egress::io::kExitInvalidInput;
   } catch (const egress::io::OutputError& e) {
     std::cerr << egress::io::cannot_write_message("egress-optimize", e.path(), e.reason()) << "\n";
     return egress::io::kExitCannotWrite;
@@ -60,6 +62,6 @@ int main(int argc, char** argv) {
     return egress::io::kExitCannotWrite;
   } catch (const std::exception& e) {
     std::cerr << "egress-optimize: internal error: " << e.what() << "\n";
-    return egress::opt::kExitInternal;
+    return egress::io::kExitInternalError;
   }
 }

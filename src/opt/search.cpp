@@ -1,5 +1,7 @@
-// Gear combinations, constraints, the objective and the NLopt search (see
-// egress/opt/search.hpp). NLopt appears in this file only.
+// The NLopt search of egress-optimize (see egress/opt/search.hpp): every gear combination in
+// turn, a global method then a local polish over its continuous shift points, each objective
+// call an evaluation (evaluate.cpp) recorded in evaluations.csv (outputs.cpp). NLopt appears in
+// this file and, for its version in the manifest, in outputs.cpp only.
 //
 // Determinism: an evaluation's scenarios run in parallel but each result is a function of its
 // scenario and the driver only, and the objective is summed in scenario order; NLopt calls the
@@ -12,25 +14,21 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <memory>
 #include <nlopt.hpp>
-#include <optional>
 #include <ostream>
-#include <stdexcept>
 
+#include "egress/io/errors.hpp"
 #include "egress/io/number.hpp"
-#include "egress/io/readers.hpp"
-#include "egress/io/validate.hpp"
-#include "egress/sim/simulate.hpp"
 #include "egress/study/batch.hpp"
-#include "egress/study/csv.hpp"
 #include "egress/study/support.hpp"
-#include "egress/version.hpp"
+#include "outputs.hpp"
+#include "space.hpp"
 
 namespace egress::opt {
 
@@ -40,71 +38,13 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
+using detail::corner_values;
+using detail::EvalRecord;
+using detail::EvaluationsCsv;
+using detail::gears_text;
+using detail::SearchSummary;
+using detail::violation;
 using study::seconds_since;
-
-int thread_count(int requested) { return study::batch_threads(requested); }
-
-/// The point with every variable at the end of its range most likely to be feasible: the
-/// highest upshift, the lowest downshift (widest hysteresis), the shortest dwell.
-std::vector<double> corner_values(const Problem& p) {
-  const auto& c = p.variables.continuous;
-  return {c[0].hi, c[1].lo, c[2].lo};
-}
-
-/// Amount by which a strategy breaks the constraints [rpm], 0 if feasible.
-double violation(const Problem& p, const Strategy& s, std::string* rule) {
-  const double up = s.values[0], down = s.values[1];
-  const Constraints& c = p.constraints;
-  double worst = 0.0;
-  const auto note = [&](double amount, const std::string& text) {
-    if (amount > worst) {
-      worst = amount;
-      if (rule != nullptr) *rule = text;
-    }
-  };
-  if (!(down < up)) note(down - up + 1.0, "downshift_rpm must be < upshift_rpm");
-  if (down + c.min_shift_gap_rpm > up) {
-    note(down + c.min_shift_gap_rpm - up,
-         "downshift_rpm + min_shift_gap_rpm must be <= upshift_rpm");
-  }
-  if (c.no_hunting) {
-    for (const std::vector<double>& r : p.overall_ratios) {
-      for (int g = s.gears.lowest_gear; g < s.gears.highest_gear; ++g) {
-        // Upshift g -> g+1 at `up` rpm, clutch locked: the wheels keep their speed.
-        const double after =
-            up * r[static_cast<std::size_t>(g)] / r[static_cast<std::size_t>(g - 1)];
-        const double need = down + c.hunting_margin_rpm;
-        if (after < need) {
-          note(need - after, "after the upshift " + std::to_string(g) + " -> " +
-                                 std::to_string(g + 1) + " at " + io::format_double(up) +
-                                 " rpm the engine turns " + io::format_double(after) +
-                                 " rpm, below downshift_rpm + hunting_margin_rpm (hunting)");
-        }
-      }
-    }
-  }
-  return worst;
-}
-
-/// One scenario under a driver. It may throw: the batch runner turns the exception into the
-/// scenario's error (see evaluate).
-ScenarioResult run_scenario(const Scenario& s, const Driver& driver) {
-  ScenarioResult r;
-  RunInputs in = s.inputs;
-  in.driver = driver;
-  const RunResult res = simulate(in, SimulateOptions{false, false});
-  r.outcome = res.outcome;
-  r.egress_time_s = res.egress_time;
-  const double span = res.goal_x - in.initial.x;
-  const double p = span > 0.0 ? (res.final_x - in.initial.x) / span : 0.0;
-  r.progress = std::isfinite(p) ? std::clamp(p, 0.0, 1.0) : 0.0;
-  return r;
-}
-
-std::string gears_text(const GearCombination& g) {
-  return std::to_string(g.lowest_gear) + "-" + std::to_string(g.highest_gear) + " start " +
-         std::to_string(g.start_gear);
-}
 
 std::string duration_text(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
@@ -122,45 +62,15 @@ std::string result_name(nlopt::result r) {
   return s != nullptr ? s : std::to_string(static_cast<int>(r));
 }
 
-// ---------------------------------------------------------------------------------------------
-
-/// One row of evaluations.csv.
-struct EvalRecord {
-  long id = 0;
-  std::string phase;   ///< baseline, single, global, local
-  std::string status;  ///< simulated, cached, infeasible, interrupted
-  GearCombination gears;
-  std::vector<double> values;
-  double objective = 0.0;  ///< the value NLopt saw (a penalty below 0 when infeasible)
-  const Evaluation* eval = nullptr;
-  std::string rule;  ///< broken constraint
-};
-
-const std::vector<std::string> kEvalHeader = {"eval_id",
-                                              "phase",
-                                              "status",
-                                              "lowest_gear",
-                                              "highest_gear",
-                                              "start_gear",
-                                              "upshift_rpm",
-                                              "downshift_rpm",
-                                              "min_time_in_gear_s",
-                                              "objective",
-                                              "success_fraction",
-                                              "successes",
-                                              "mean_egress_time_s",
-                                              "best_objective",
-                                              "constraint"};
-
 /// The search state shared by every NLopt objective call.
 class Search {
  public:
-  Search(const Problem& p, const OptimizeOptions& o, std::ostream& log, std::ofstream& csv)
+  Search(const Problem& p, const OptimizeOptions& o, std::ostream& log, EvaluationsCsv& csv)
       : p_(p),
         o_(o),
         log_(log),
         csv_(csv),
-        threads_(thread_count(o.threads)),
+        threads_(study::batch_threads(o.threads)),
         live_(isatty(STDERR_FILENO) != 0 && &log == &std::cerr) {}
 
   /// Evaluates a driver block, counts it, records it. Returns nullptr if interrupted.
@@ -327,17 +237,24 @@ class Search {
     return codes;
   }
 
-  const Evaluation* best() const { return best_; }
-  const ordered_json& best_block() const { return best_block_; }
-  long best_id() const { return best_id_; }
+  /// The counts and results so far, for the outputs.
+  SearchSummary summary() const {
+    SearchSummary s;
+    s.baseline = baseline_;
+    s.best = best_;
+    s.best_block = best_block_;
+    s.best_id = best_id_;
+    s.calls = calls_;
+    s.simulated = simulated_;
+    s.cached = cached_;
+    s.infeasible = infeasible_;
+    s.scenario_runs = scenario_runs_;
+    s.time_in_runs_s = time_in_runs_;
+    s.threads = threads_;
+    s.budget = budget_;
+    return s;
+  }
   const Evaluation* baseline_eval() const { return baseline_; }
-  long calls() const { return calls_; }
-  long simulated() const { return simulated_; }
-  long cached() const { return cached_; }
-  long infeasible() const { return infeasible_; }
-  long scenario_runs() const { return scenario_runs_; }
-  double time_in_runs() const { return time_in_runs_; }
-  int threads() const { return threads_; }
   void set_budget(long b) { budget_ = b; }
 
  private:
@@ -386,31 +303,7 @@ class Search {
     }
   }
 
-  void write(const EvalRecord& rec) {
-    std::vector<std::string> f;
-    f.push_back(std::to_string(rec.id));
-    f.push_back(rec.phase);
-    f.push_back(rec.status);
-    f.push_back(std::to_string(rec.gears.lowest_gear));
-    f.push_back(std::to_string(rec.gears.highest_gear));
-    f.push_back(std::to_string(rec.gears.start_gear));
-    for (double v : rec.values) f.push_back(io::format_double(v));
-    const bool has = rec.status != "interrupted";
-    f.push_back(has ? io::format_double(rec.objective) : "");
-    if (rec.eval != nullptr) {
-      f.push_back(io::format_double(rec.eval->success_fraction));
-      f.push_back(std::to_string(rec.eval->successes));
-      f.push_back(std::isfinite(rec.eval->mean_egress_time_s)
-                      ? io::format_double(rec.eval->mean_egress_time_s)
-                      : "");
-    } else {
-      f.insert(f.end(), {"", "", ""});
-    }
-    f.push_back(best_ != nullptr ? io::format_double(best_->objective) : "");
-    f.push_back(rec.rule);
-    csv_ << study::csv_line(f);
-    csv_.flush();
-  }
+  void write(const EvalRecord& rec) { csv_.write(rec, best_); }
 
   void progress(const GearCombination& gears, const char* phase) {
     if (o_.quiet) return;
@@ -435,7 +328,7 @@ class Search {
   const Problem& p_;
   const OptimizeOptions& o_;
   std::ostream& log_;
-  std::ofstream& csv_;
+  EvaluationsCsv& csv_;
   int threads_;
   bool live_;
   std::vector<std::unique_ptr<Evaluation>> evals_;
@@ -452,342 +345,92 @@ class Search {
   Clock::time_point start_ = Clock::now(), last_print_ = Clock::now() - std::chrono::hours(1);
 };
 
-ordered_json evaluation_json(const Evaluation& e, std::size_t n) {
-  ordered_json j;
-  j["objective"] = e.objective;
-  j["success_fraction"] = e.success_fraction;
-  j["successes"] = e.successes;
-  j["scenarios"] = n;
-  j["secondary"] = e.secondary;
-  j["mean_egress_time_s"] =
-      std::isfinite(e.mean_egress_time_s) ? ordered_json(e.mean_egress_time_s) : ordered_json();
-  return j;
+/// The gear combinations and how the budget is shared: one evaluation per single one (one gear,
+/// or nothing searched), the rest in equal shares over the searched ones.
+struct Plan {
+  std::vector<GearCombination> combos;
+  std::vector<char> single;
+  long n_single = 0, n_search = 0, budget = 0;
+};
+
+Plan make_plan(const Problem& p, const OptimizeOptions& options) {
+  Plan plan;
+  plan.combos = gear_combinations(p);
+  const bool any_searched = detail::any_searched(p);
+  plan.single.assign(plan.combos.size(), 0);
+  for (std::size_t i = 0; i < plan.combos.size(); ++i) {
+    plan.single[i] = plan.combos[i].lowest_gear == plan.combos[i].highest_gear || !any_searched;
+    plan.n_single += plan.single[i];
+  }
+  plan.n_search = static_cast<long>(plan.combos.size()) - plan.n_single;
+  plan.budget = options.max_evaluations > 0 ? options.max_evaluations : p.algorithm.max_evaluations;
+  if (plan.budget < minimum_budget(p)) {  // the file's own value is checked by load_problem
+    throw io::InputError({{"--max-evaluations", "", std::to_string(plan.budget),
+                           "must be >= " + std::to_string(minimum_budget(p)) +
+                               " (1 per one-gear combination, 2 per searched one; " +
+                               std::to_string(plan.combos.size()) + " gear combinations)"}});
+  }
+  return plan;
 }
 
-std::string comparison_csv(const Problem& p, const Evaluation* base, const Evaluation* best) {
-  std::vector<std::string> header = {"scenario_id"};
-  for (const study::Factor& f : p.scenario_design.factors) header.push_back(f.column);
-  for (const char* c : {"weight", "baseline_outcome", "baseline_egress_time_s", "baseline_progress",
-                        "best_outcome", "best_egress_time_s", "best_progress", "change"}) {
-    header.emplace_back(c);
-  }
-  std::string text = study::csv_line(header);
-  const auto cells = [](const Evaluation* e, std::size_t i, std::vector<std::string>& f) {
-    if (e == nullptr) {
-      f.insert(f.end(), {"", "", ""});
-      return;
+/// The baseline, then every gear combination with its share of the budget (until a stop
+/// request); the NLopt results per combination for the manifest.
+ordered_json run_search(const Problem& p, const Plan& plan, Search& search, std::ostream& log) {
+  ordered_json results = ordered_json::array();
+  search.baseline();
+  if (search.baseline_eval() == nullptr) return results;
+  const Evaluation& b = *search.baseline_eval();
+  log << "baseline (" << p.baseline_label << "): J " << io::format_double(b.objective) << ", "
+      << b.successes << "/" << p.scenarios.size() << " egress\n";
+  long remaining = plan.budget - plan.n_single;
+  long searched_left = plan.n_search;
+  for (std::size_t i = 0; i < plan.combos.size() && !study::stop_requested(); ++i) {
+    long share = 1;
+    if (!plan.single[i]) {
+      share = remaining / searched_left;
+      remaining -= share;
+      --searched_left;
     }
-    const ScenarioResult& r = e->scenarios[i];
-    f.push_back(r.error.empty() ? to_string(r.outcome) : "error: " + r.error);
-    f.push_back(r.outcome == Outcome::egressed ? io::format_double(r.egress_time_s) : "");
-    f.push_back(io::format_double(r.progress));
-  };
-  for (std::size_t i = 0; i < p.scenarios.size(); ++i) {
-    const Scenario& s = p.scenarios[i];
-    std::vector<std::string> f = {std::to_string(s.id)};
-    for (const json& v : s.levels) f.push_back(study::value_text(v));
-    f.push_back(io::format_double(s.weight));
-    cells(base, i, f);
-    cells(best, i, f);
-    std::string change;
-    if (base != nullptr && best != nullptr) {
-      const bool a = base->scenarios[i].outcome == Outcome::egressed;
-      const bool b = best->scenarios[i].outcome == Outcome::egressed;
-      change = a == b ? (a ? "both egress" : "both fail") : (b ? "gained" : "lost");
-    }
-    f.push_back(change);
-    text += study::csv_line(f);
+    const auto codes = search.search(plan.combos[i], share);
+    results.push_back({{"gears", gears_text(plan.combos[i])},
+                       {"evaluations", share},
+                       {"global", codes.first},
+                       {"local", codes.second}});
   }
-  return text;
+  return results;
 }
 
 }  // namespace
 
-long minimum_budget(const Problem& p) {
-  bool any_searched = false;
-  for (const ContinuousVariable& v : p.variables.continuous)
-    any_searched = any_searched || v.searched();
-  long n = 0;
-  for (const GearCombination& g : gear_combinations(p))
-    n += (g.lowest_gear == g.highest_gear || !any_searched) ? 1 : 2;
-  return n;
-}
-
-std::vector<GearCombination> gear_combinations(const Problem& p) {
-  std::vector<GearCombination> out;
-  const Variables& v = p.variables;
-  if (v.continuous.size() != 3) return out;
-  for (int lo = v.lowest_gear.lo; lo <= v.lowest_gear.hi; ++lo) {
-    for (int hi = std::max(lo, v.highest_gear.lo); hi <= v.highest_gear.hi; ++hi) {
-      const int s0 = v.start_is_lowest ? lo : std::max(lo, v.start_gear.lo);
-      const int s1 = v.start_is_lowest ? lo : std::min(hi, v.start_gear.hi);
-      for (int st = s0; st <= s1; ++st) {
-        const GearCombination g{lo, hi, st};
-        if (violation(p, Strategy{g, corner_values(p)}, nullptr) == 0.0) out.push_back(g);
-      }
-    }
-  }
-  return out;
-}
-
-std::string infeasibility(const Problem& problem, const Strategy& s) {
-  std::string rule;
-  return violation(problem, s, &rule) > 0.0 ? rule : std::string();
-}
-
-ordered_json driver_block(const Problem& p, const Strategy& s) {
-  const GearCombination& g = s.gears;
-  char name[200];
-  std::snprintf(name, sizeof name,
-                "Optimised (%s): gears %d-%d from %d, up %.0f rpm, down %.0f rpm, dwell %.2f s",
-                p.driver_template.value("logic", "hysteresis").c_str(), g.lowest_gear,
-                g.highest_gear, g.start_gear, s.values[0], s.values[1], s.values[2]);
-  ordered_json d;
-  d["name"] = name;
-  d["description"] = "Found by egress-optimize over the scenarios of " +
-                     p.file.lexically_normal().generic_string() + " (" + p.name + ").";
-  d["logic"] = p.driver_template.value("logic", "hysteresis");
-  d["lowest_gear"] = g.lowest_gear;
-  d["highest_gear"] = g.highest_gear;
-  d["start_gear"] = g.start_gear;
-  d["upshift_rpm"] = s.values[0];
-  d["downshift_rpm"] = s.values[1];
-  d["min_time_in_gear_s"] = s.values[2];
-  return d;
-}
-
-double secondary_score(const ScenarioResult& r, double time_limit_s) {
-  if (r.outcome == Outcome::egressed && r.error.empty()) {
-    const double t =
-        time_limit_s > 0.0 ? std::clamp(r.egress_time_s / time_limit_s, 0.0, 1.0) : 1.0;
-    return 0.5 + 0.5 * (1.0 - t);
-  }
-  return 0.5 * std::clamp(r.progress, 0.0, 1.0);
-}
-
-Evaluation evaluate(const Problem& p, const json& driver, int threads) {
-  Evaluation e;
-  const std::size_t n = p.scenarios.size();
-  e.scenarios.resize(n);
-  std::vector<char> done(n, 0);
-  const Clock::time_point t0 = Clock::now();
-  const long count = static_cast<long>(n);
-  // One driver for every scenario: load_problem checked that its gears exist on every vehicle
-  // (the fewest gears is the tightest limit).
-  std::size_t gears = std::numeric_limits<std::size_t>::max();
-  for (const std::vector<double>& r : p.overall_ratios) gears = std::min(gears, r.size());
-  io::Problems problems;
-  const Driver d = io::read_driver(driver, "/driver", problems, gears);
-  if (!problems.empty()) {  // never for a feasible strategy; a failure of every scenario
-    for (ScenarioResult& r : e.scenarios) {
-      r.error =
-          "driver: " + problems.items().front().pointer + ": " + problems.items().front().rule;
-    }
-    std::fill(done.begin(), done.end(), 1);
-  } else {
-    study::run_batch<ScenarioResult>(
-        count, study::BatchOptions{thread_count(threads), 1, nullptr},
-        [&](long i) { return run_scenario(p.scenarios[static_cast<std::size_t>(i)], d); },
-        [&](long i, ScenarioResult* r, const std::string* error) {
-          const auto k = static_cast<std::size_t>(i);
-          if (r != nullptr) {
-            e.scenarios[k] = std::move(*r);
-          } else {
-            e.scenarios[k] = ScenarioResult{};
-            e.scenarios[k].error = *error;
-          }
-          done[k] = 1;
-        });
-  }
-  e.wall_time_s = seconds_since(t0);
-  double wsum = 0.0, f = 0.0, s = 0.0, tsum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!done[i]) e.complete = false;
-    const double w = p.scenarios[i].weight;
-    const ScenarioResult& r = e.scenarios[i];
-    const bool ok = r.outcome == Outcome::egressed && r.error.empty();
-    wsum += w;
-    if (ok) {
-      f += w;
-      ++e.successes;
-      tsum += r.egress_time_s;
-    }
-    s += w * secondary_score(r, p.scenarios[i].inputs.numerics.time_limit);
-  }
-  e.success_fraction = wsum > 0.0 ? f / wsum : 0.0;
-  e.secondary = wsum > 0.0 ? s / wsum : 0.0;
-  e.objective = e.success_fraction + p.objective.secondary_weight * e.secondary;
-  e.mean_egress_time_s = e.successes > 0 ? tsum / static_cast<double>(e.successes)
-                                         : std::numeric_limits<double>::quiet_NaN();
-  return e;
-}
-
-int optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log) {
+OptimizeStatus optimize(const Problem& p, const OptimizeOptions& options, std::ostream& log) {
   const Clock::time_point t0 = Clock::now();
   const std::string start_time = study::utc_now();
   const fs::path dir = options.out.empty() ? fs::path("results") / p.name : options.out;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) {
-    log << "egress-optimize: cannot create " << dir.string() << ": " << ec.message() << "\n";
-    return kExitInternal;
-  }
-  const std::vector<GearCombination> combos = gear_combinations(p);
-  std::vector<char> single(combos.size(), 0);
-  long n_single = 0;
-  bool any_searched = false;
-  for (const ContinuousVariable& v : p.variables.continuous)
-    any_searched = any_searched || v.searched();
-  for (std::size_t i = 0; i < combos.size(); ++i) {
-    single[i] = combos[i].lowest_gear == combos[i].highest_gear || !any_searched;
-    n_single += single[i];
-  }
-  const long n_search = static_cast<long>(combos.size()) - n_single;
-  const long budget =
-      options.max_evaluations > 0 ? options.max_evaluations : p.algorithm.max_evaluations;
-  if (budget < minimum_budget(p)) {  // the file's own value is checked by load_problem
-    log << "egress-optimize: --max-evaluations " << budget << ": must be >= " << minimum_budget(p)
-        << " (1 per one-gear combination, 2 per searched one; " << combos.size()
-        << " gear combinations)\n";
-    return kExitInvalid;
-  }
-  const int threads = thread_count(options.threads);
+  const Plan plan = make_plan(p, options);
+  detail::prepare_folder(dir);
   log << "egress-optimize: '" << p.name << "' (" << p.file.generic_string()
-      << "): " << p.scenarios.size() << " scenarios, " << combos.size() << " gear combinations ("
-      << n_search << " searched), budget " << budget << " evaluations, " << p.algorithm.global
-      << " + " << p.algorithm.local << ", " << threads << " threads; outputs in "
-      << dir.generic_string() << "/\n";
+      << "): " << p.scenarios.size() << " scenarios, " << plan.combos.size()
+      << " gear combinations (" << plan.n_search << " searched), budget " << plan.budget
+      << " evaluations, " << p.algorithm.global << " + " << p.algorithm.local << ", "
+      << study::batch_threads(options.threads) << " threads; outputs in " << dir.generic_string()
+      << "/\n";
 
   study::StopSignalGuard signals;
-  // Outputs of an earlier search in the same folder must not sit next to this one's.
-  for (const char* f : {"best.json", "best_driver.json", "comparison.csv", "manifest.json"}) {
-    fs::remove(dir / f, ec);
-  }
-  std::ofstream csv(dir / "evaluations.csv", std::ios::binary | std::ios::trunc);
-  if (!csv) {
-    log << "egress-optimize: cannot write " << (dir / "evaluations.csv").string() << "\n";
-    return kExitInternal;
-  }
-  csv << study::csv_line(kEvalHeader);
+  EvaluationsCsv csv(dir / "evaluations.csv");
   Search search(p, options, log, csv);
-  search.set_budget(budget);
-  search.baseline();
-  ordered_json results = ordered_json::array();
-  if (search.baseline_eval() != nullptr) {
-    const Evaluation& b = *search.baseline_eval();
-    log << "baseline (" << p.baseline_label << "): J " << io::format_double(b.objective) << ", "
-        << b.successes << "/" << p.scenarios.size() << " egress\n";
-    long remaining = budget - n_single;
-    long searched_left = n_search;
-    for (std::size_t i = 0; i < combos.size() && !study::stop_requested(); ++i) {
-      long share = 1;
-      if (!single[i]) {
-        share = remaining / searched_left;
-        remaining -= share;
-        --searched_left;
-      }
-      const auto codes = search.search(combos[i], share);
-      results.push_back({{"gears", gears_text(combos[i])},
-                         {"evaluations", share},
-                         {"global", codes.first},
-                         {"local", codes.second}});
-    }
-  }
+  search.set_budget(plan.budget);
+  const ordered_json results = run_search(p, plan, search, log);
   csv.close();
-  if (!csv) {
-    log << "egress-optimize: cannot write " << (dir / "evaluations.csv").generic_string() << "\n";
-    return kExitInternal;
-  }
-  const bool complete = !study::stop_requested();
-  const double wall = seconds_since(t0);
+  SearchSummary summary = search.summary();
+  summary.combinations = results;
+  summary.start_time_utc = start_time;
+  summary.complete = !study::stop_requested();
+  summary.wall_time_s = seconds_since(t0);
   if (!options.quiet && isatty(STDERR_FILENO) != 0 && &log == &std::cerr) log << "\n";
-
-  // Outputs: the best so far (the baseline if nothing beat it).
-  int code = complete ? kExitOk : kExitInterrupted;
-  try {
-    const Evaluation* best = search.best();
-    const Evaluation* base = search.baseline_eval();
-    if (best != nullptr) {
-      ordered_json b;
-      b["driver"] = search.best_block();
-      b["source"] = search.best_id() == 0 ? "baseline (no strategy searched beat it)" : "search";
-      b["eval_id"] = search.best_id();
-      const ordered_json summary = evaluation_json(*best, p.scenarios.size());
-      for (const auto& [k, v] : summary.items()) b[k] = v;
-      b["baseline"] = evaluation_json(*base, p.scenarios.size());
-      b["baseline"]["driver"] = ordered_json(p.baseline);
-      b["gained_successes"] = best->successes - base->successes;
-      b["complete"] = complete;
-      study::write_atomically(dir / "best.json", b.dump(2) + "\n");
-      study::write_atomically(dir / "best_driver.json", search.best_block().dump(2) + "\n");
-    }
-    study::write_atomically(dir / "comparison.csv", comparison_csv(p, base, best));
-    ordered_json m;
-    m["tool"] = "egress-optimize";
-    m["version"] = kVersion;
-    m["git_commit"] = kGitCommit;
-    m["driver_file"] = p.file.lexically_normal().generic_string();
-    m["driver_file_hash"] = p.file_hash;
-    m["scenario_design_hash"] = p.scenario_design.design_hash;
-    m["scenario_expanded_hash"] = study::expanded_hash(p.scenario_design);
-    m["scenarios"] = p.scenarios.size();
-    m["baseline"] = p.baseline_label;
-    m["algorithm"] = {{"global", p.algorithm.global},
-                      {"local", p.algorithm.local},
-                      {"max_evaluations", budget},
-                      {"global_fraction", p.algorithm.global_fraction},
-                      {"xtol_rel", p.algorithm.xtol_rel},
-                      {"seed", p.algorithm.seed},
-                      {"secondary_weight", p.objective.secondary_weight}};
-    m["nlopt_version"] = std::to_string(nlopt::version_major()) + "." +
-                         std::to_string(nlopt::version_minor()) + "." +
-                         std::to_string(nlopt::version_bugfix());
-    m["gear_combinations"] = results;
-    m["evaluations"] = {{"calls", search.calls()},
-                        {"simulated", search.simulated()},
-                        {"cached", search.cached()},
-                        {"infeasible", search.infeasible()},
-                        {"baseline", 1}};
-    m["scenario_runs"] = search.scenario_runs();
-    m["threads"] = search.threads();
-    m["start_time_utc"] = start_time;
-    m["end_time_utc"] = study::utc_now();
-    m["complete"] = complete;
-    m["wall_time_s"] = wall;
-    m["time_in_runs_s"] = search.time_in_runs();
-    m["optimiser_overhead_fraction"] = wall > 0 ? (wall - search.time_in_runs()) / wall : 0.0;
-    m["evaluations_per_s"] = wall > 0 ? static_cast<double>(search.simulated() + 1) / wall : 0.0;
-    m["scenario_runs_per_s"] = wall > 0 ? static_cast<double>(search.scenario_runs()) / wall : 0.0;
-    if (best != nullptr) m["best"] = evaluation_json(*best, p.scenarios.size());
-    if (base != nullptr) m["baseline_result"] = evaluation_json(*base, p.scenarios.size());
-    study::write_atomically(dir / "manifest.json", m.dump(2) + "\n");
-
-    if (best != nullptr && base != nullptr) {
-      log << "best: " << search.best_block().value("name", "") << "\n  J "
-          << io::format_double(best->objective) << ", " << best->successes << "/"
-          << p.scenarios.size() << " egress (baseline " << base->successes << "/"
-          << p.scenarios.size() << ", J " << io::format_double(base->objective) << ")\n";
-    }
-    char perf[200];
-    std::snprintf(
-        perf, sizeof perf,
-        "%ld calls (%ld simulated, %ld cached, %ld infeasible), %ld runs in %.1f s: %.2f eval/s, "
-        "%.1f runs/s, optimiser overhead %.2f %%\n",
-        search.calls(), search.simulated(), search.cached(), search.infeasible(),
-        search.scenario_runs(), wall,
-        static_cast<double>(search.simulated() + 1) / std::max(wall, 1e-9),
-        static_cast<double>(search.scenario_runs()) / std::max(wall, 1e-9),
-        100.0 * (wall - search.time_in_runs()) / std::max(wall, 1e-9));
-    log << perf;
-  } catch (const std::exception& e) {
-    log << "egress-optimize: cannot write the outputs: " << e.what() << "\n";
-    return kExitInternal;
-  }
-  if (!complete) log << "egress-optimize: interrupted; best so far written\n";
-  log << "Results: " << dir.generic_string() << "/ (best.json, best_driver.json, evaluations.csv, "
-      << "comparison.csv, manifest.json)\n";
-  log << "Report: egress-report " << dir.generic_string() << "/\n";
-  return code;
+  // The best so far (the baseline if nothing beat it), also when interrupted.
+  detail::write_outputs(dir, p, summary);
+  detail::log_summary(log, dir, p, summary);
+  return summary.complete ? OptimizeStatus::complete : OptimizeStatus::interrupted;
 }
 
 }  // namespace egress::opt

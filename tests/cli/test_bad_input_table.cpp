@@ -463,6 +463,22 @@ std::vector<Case> catalogue() {
                2,
                {"--max-evaluations", "whole number >= 1"},
                true});
+  c.push_back({"optimize budget below the minimum",
+               Program::optimize,
+               {},
+               "",
+               "{SRC}/studies/driver.json --max-evaluations 5 --out {DIR}/out",
+               2,
+               {"invalid input", "--max-evaluations", "value 5", "must be >="},
+               true});
+  c.push_back({"optimize output folder under a file",
+               Program::optimize,
+               {},
+               "",
+               "{SRC}/studies/driver.json --out {DIR}/a_file/out",
+               3,
+               {"cannot write", "a_file", "--out"},
+               true});
   c.push_back({"report of a file",
                Program::report,
                {},

@@ -84,17 +84,17 @@ class OptimizeTest : public ::testing::Test {
     return p;
   }
 
-  /// Runs the optimiser quietly; returns the exit code.
-  int run(const Problem& p, const fs::path& out, int threads = 2, long stop_after = 0) {
+  /// Runs the optimiser quietly; returns how the search ended.
+  OptimizeStatus run(const Problem& p, const fs::path& out, int threads = 2, long stop_after = 0) {
     OptimizeOptions o;
     o.out = out;
     o.threads = threads;
     o.quiet = true;
     o.stop_after = stop_after;
     std::ostringstream log;
-    const int code = optimize(p, o, log);
+    const OptimizeStatus status = optimize(p, o, log);
     log_ = log.str();
-    return code;
+    return status;
   }
 
   fs::path dir_;
@@ -114,7 +114,7 @@ json block(const Problem& p, const Strategy& s) { return json::parse(driver_bloc
 // 30 deg, where the baseline climbs only the first.
 TEST_F(OptimizeTest, BestBeatsBruteForceGridAndBaseline) {
   const Problem p = load_problem(write_file(search_file({28, 30}, 30)));
-  ASSERT_EQ(run(p, dir_ / "out"), kExitOk) << log_;
+  ASSERT_EQ(run(p, dir_ / "out"), OptimizeStatus::complete) << log_;
   const json best = json::parse(read_text(dir_ / "out/best.json"));
 
   double grid_best = -1.0;
@@ -144,8 +144,8 @@ TEST_F(OptimizeTest, BestBeatsBruteForceGridAndBaseline) {
 // Same file: the same best.json and evaluations.csv bytes with 1 and 2 threads.
 TEST_F(OptimizeTest, SameBytesWithOneAndTwoThreads) {
   const Problem p = load_problem(write_file(search_file({28, 30}, 12)));
-  ASSERT_EQ(run(p, dir_ / "j1", 1), kExitOk) << log_;
-  ASSERT_EQ(run(p, dir_ / "j2", 2), kExitOk) << log_;
+  ASSERT_EQ(run(p, dir_ / "j1", 1), OptimizeStatus::complete) << log_;
+  ASSERT_EQ(run(p, dir_ / "j2", 2), OptimizeStatus::complete) << log_;
   for (const char* f : {"best.json", "best_driver.json", "evaluations.csv", "comparison.csv"}) {
     const std::string a = read_text(dir_ / "j1" / f);
     EXPECT_FALSE(a.empty()) << f;
@@ -165,7 +165,7 @@ TEST_F(OptimizeTest, InfeasiblePointsAreNeverSimulated) {
   doc["constraints"] = {
       {"min_shift_gap_rpm", 300}, {"no_hunting", true}, {"hunting_margin_rpm", 50}};
   const Problem p = load_problem(write_file(doc));
-  ASSERT_EQ(run(p, dir_ / "out"), kExitOk) << log_;
+  ASSERT_EQ(run(p, dir_ / "out"), OptimizeStatus::complete) << log_;
 
   const json vehicle = json::parse(read_text(kStudies / "vehicles/m151.json"));
   const std::vector<double> g = vehicle["drivetrain"]["gear_ratios"].get<std::vector<double>>();
@@ -215,7 +215,7 @@ TEST_F(OptimizeTest, GearCombinationsShareTheBudget) {
   const auto combos = gear_combinations(p);
   ASSERT_EQ(combos.size(), 5u);  // 1-1, 1-2, 1-3, 2-2, 2-3
   EXPECT_EQ(minimum_budget(p), 2 * 1 + 3 * 2);
-  ASSERT_EQ(run(p, dir_ / "out"), kExitOk) << log_;
+  ASSERT_EQ(run(p, dir_ / "out"), OptimizeStatus::complete) << log_;
   const auto rows = read_csv(dir_ / "out/evaluations.csv");
   const auto& h = rows[0];
   std::map<std::string, long> calls;
@@ -245,6 +245,32 @@ TEST_F(OptimizeTest, GearCombinationsShareTheBudget) {
     ASSERT_TRUE(first_local.count(g) && best_global.count(g)) << g;
     EXPECT_EQ(first_local[g], best_global[g].second) << g;
   }
+}
+
+// A --max-evaluations budget below the minimum (1 per one-gear combination, 2 per searched one)
+// is an input error naming the option, thrown before anything is written.
+TEST_F(OptimizeTest, BudgetBelowTheMinimumIsAnInputError) {
+  json doc = search_file({28}, 14);
+  doc["variables"]["lowest_gear"] = {{"min", 1}, {"max", 2}};
+  doc["variables"]["highest_gear"] = {{"min", 1}, {"max", 3}};
+  const Problem p = load_problem(write_file(doc));
+  OptimizeOptions o;
+  o.out = dir_ / "out";
+  o.quiet = true;
+  o.max_evaluations = minimum_budget(p) - 1;
+  std::ostringstream log;
+  try {
+    optimize(p, o, log);
+    ADD_FAILURE() << "no InputError for a budget of " << o.max_evaluations;
+  } catch (const egress::io::InputError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_EQ(e.problems()[0].file, "--max-evaluations");
+    EXPECT_EQ(e.problems()[0].value, std::to_string(minimum_budget(p) - 1));
+    EXPECT_NE(e.problems()[0].rule.find("must be >= " + std::to_string(minimum_budget(p))),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
 // Contradictory bounds and an empty feasible set: InputError naming the JSON path.
@@ -297,7 +323,7 @@ TEST_F(OptimizeTest, ContradictoryBoundsNameTheJsonPath) {
 // Every scenario egresses: success 1.0 for the best and the baseline.
 TEST_F(OptimizeTest, AllScenariosEgress) {
   const Problem p = load_problem(write_file(search_file({10, 14}, 6)));
-  ASSERT_EQ(run(p, dir_ / "out"), kExitOk) << log_;
+  ASSERT_EQ(run(p, dir_ / "out"), OptimizeStatus::complete) << log_;
   const json best = json::parse(read_text(dir_ / "out/best.json"));
   EXPECT_EQ(best["success_fraction"].get<double>(), 1.0);
   EXPECT_EQ(best["baseline"]["success_fraction"].get<double>(), 1.0);
@@ -355,7 +381,7 @@ TEST(SecondaryScore, SuccessesAboveFailuresAndMonotone) {
 // An interrupted search (as SIGINT) writes the best so far and returns 130.
 TEST_F(OptimizeTest, InterruptedWritesBestSoFar) {
   const Problem p = load_problem(write_file(search_file({28}, 40)));
-  ASSERT_EQ(run(p, dir_ / "out", 2, 4), kExitInterrupted) << log_;
+  ASSERT_EQ(run(p, dir_ / "out", 2, 4), OptimizeStatus::interrupted) << log_;
   const json best = json::parse(read_text(dir_ / "out/best.json"));
   EXPECT_FALSE(best["complete"].get<bool>());
   const auto rows = read_csv(dir_ / "out/evaluations.csv");
@@ -367,7 +393,7 @@ TEST_F(OptimizeTest, InterruptedWritesBestSoFar) {
 // time that comparison.csv reports for the best.
 TEST_F(OptimizeTest, BestDriverReproducesComparison) {
   const Problem p = load_problem(write_file(search_file({28, 30}, 10)));
-  ASSERT_EQ(run(p, dir_ / "out"), kExitOk) << log_;
+  ASSERT_EQ(run(p, dir_ / "out"), OptimizeStatus::complete) << log_;
   const auto rows = read_csv(dir_ / "out/comparison.csv");
   ASSERT_EQ(rows.size(), 3u);
   const auto& h = rows[0];

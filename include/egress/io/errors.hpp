@@ -35,13 +35,18 @@ class InputError : public std::runtime_error {
   std::vector<InputProblem> problems_;
 };
 
-/// Exit codes shared by the four programs (docs/formats.md, "Exit codes").
+/// The exit codes of the four programs: the one table (documented once, docs/formats.md,
+/// "Exit codes"). Only the programs' main()s return them; the library throws InputError /
+/// OutputError or returns a status.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternalError = 1;
 inline constexpr int kExitInvalidInput = 2;
 /// An output file or folder could not be created or written (permission, full disk, a file
 /// where a folder should be): the message names the path and suggests --out.
 inline constexpr int kExitCannotWrite = 3;
+/// Interrupted by SIGINT/SIGTERM (egress-study: continue with --resume; egress-optimize: the
+/// best so far is written).
+inline constexpr int kExitInterrupted = 130;
 
 /// A file or folder the program could not create or write.
 class OutputError : public std::runtime_error {

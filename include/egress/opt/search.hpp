@@ -85,13 +85,18 @@ struct OptimizeOptions {
   long stop_after = 0;
 };
 
-/// Exit codes of egress-optimize (docs/optimize.md).
-inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2, kExitInterrupted = 130;
+/// How a search ended (egress-optimize maps it to the exit codes of io/errors.hpp: 0, 130).
+enum class OptimizeStatus {
+  complete,     ///< every gear combination searched within the budget
+  interrupted,  ///< SIGINT/SIGTERM (or stop_after): the best so far was written
+};
 
 /// Evaluates the baseline, searches every gear combination, writes DIR/best.json,
 /// best_driver.json, evaluations.csv, comparison.csv and manifest.json. Progress on `log`;
 /// its last line names the report command. On SIGINT/SIGTERM (or stop_after) the best so far
-/// is written and 130 returned.
-int optimize(const Problem& problem, const OptimizeOptions& options, std::ostream& log);
+/// is written and `interrupted` returned. Throws io::InputError (a --max-evaluations budget
+/// below minimum_budget, before anything is written) and io::OutputError (the folder or a file
+/// cannot be created or written).
+OptimizeStatus optimize(const Problem& problem, const OptimizeOptions& options, std::ostream& log);
 
 }  // namespace egress::opt

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "egress/io/errors.hpp"
+
 namespace egress::report {
 
 enum class FolderKind { run, study, optimisation, unknown };
@@ -22,9 +24,11 @@ enum class FolderKind { run, study, optimisation, unknown };
 /// history.csv -> run.
 FolderKind detect(const std::filesystem::path& dir);
 
-/// Exit codes of egress-report (docs/report.md): 3 when report.html or a figure cannot be
-/// written (the message names the path and suggests --out).
-inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2, kExitCannotWrite = 3;
+/// What make_report returns: codes of the one table (egress/io/errors.hpp, docs/formats.md
+/// "Exit codes"), under the names the report code uses; 3 when report.html or a figure cannot
+/// be written (the message names the path and suggests --out).
+inline constexpr int kExitOk = io::kExitOk, kExitInternal = io::kExitInternalError,
+                     kExitInvalid = io::kExitInvalidInput, kExitCannotWrite = io::kExitCannotWrite;
 
 /// Writes the report of `dir` into `out` (report.html and figures/; empty: `dir` itself).
 /// Missing or partial inputs give a report of what is there with a note of what is missing

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "egress/io/errors.hpp"
 #include "egress/study/design.hpp"
 
 namespace egress::study {
@@ -42,8 +43,10 @@ struct StudyOptions {
   long stop_after = 0;
 };
 
-/// Exit codes of egress-study (documented in docs/study.md).
-inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2, kExitInterrupted = 130;
+/// What run_study and merge_shards return: codes of the one table (egress/io/errors.hpp,
+/// docs/formats.md "Exit codes"), under the names the study code uses.
+inline constexpr int kExitOk = io::kExitOk, kExitInternal = io::kExitInternalError,
+                     kExitInvalid = io::kExitInvalidInput, kExitInterrupted = io::kExitInterrupted;
 
 /// Columns after the factor columns, before "error": egress-sim's summary names, in order.
 extern const std::vector<std::string> kResultColumns;
