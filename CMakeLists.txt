@@ -65,11 +65,17 @@ configure_file(src/version.hpp.in ${PROJECT_BINARY_DIR}/generated/egress/version
 #   opt    NLopt, OpenMP (private)
 #   report PLplot (private)
 # tests/layering checks that no layer includes what it must not (docs/library.md).
+# Headers: the public ones (what another program uses: run inputs, simulate, results, loading,
+# the study, optimiser and report entry points) are in include/egress/<layer>/ and installed;
+# the internal ones live next to their sources, src/<layer>/*.hpp, included as
+# "<layer>/name.hpp" through src/, a PRIVATE include directory of the layers, the programs,
+# the tests and the benchmarks (never exported, never installed). docs/library.md lists them.
 function(egress_add_layer layer)
   file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*.cpp)
   add_library(egress_${layer} STATIC ${srcs})
   add_library(egress::${layer} ALIAS egress_${layer})
   set_target_properties(egress_${layer} PROPERTIES EXPORT_NAME ${layer})
+  target_include_directories(egress_${layer} PRIVATE ${PROJECT_SOURCE_DIR}/src)
 endfunction()
 
 egress_add_layer(model)
@@ -114,6 +120,9 @@ add_executable(egress-report src/apps/egress_report.cpp)
 target_link_libraries(egress-report PRIVATE egress_report CLI11::CLI11)
 
 set(EGRESS_PROGRAMS egress-sim egress-study egress-optimize egress-report)
+foreach(program IN LISTS EGRESS_PROGRAMS)
+  target_include_directories(${program} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+endforeach()
 include(cmake/EgressInstall.cmake)
 
 if(EGRESS_BUILD_TESTS)
@@ -122,6 +131,7 @@ if(EGRESS_BUILD_TESTS)
 endif()
 if(EGRESS_BUILD_BENCH)
   add_subdirectory(bench)
+  target_include_directories(egress_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)  # internal headers
 endif()
 
 # libFuzzer targets for the run and design loaders (clang only; scripts/fuzz.sh configures

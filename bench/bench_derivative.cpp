@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "egress/io/load.hpp"
-#include "egress/model/bank.hpp"
-#include "egress/model/dynamics.hpp"
-#include "egress/sim/equilibrium.hpp"
+#include "model/bank.hpp"
+#include "model/dynamics.hpp"
+#include "sim/equilibrium.hpp"
 
 namespace {
 

@@ -9,6 +9,7 @@ endif()
 foreach(target fuzz_run_loader fuzz_design_loader)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE egress_study)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)  # internal headers
   target_compile_definitions(${target} PRIVATE EGRESS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -5,9 +5,9 @@
 #include <cstdint>
 
 #include "egress/io/errors.hpp"
-#include "egress/io/sheet.hpp"
 #include "egress/study/design.hpp"
 #include "fuzz_common.hpp"
+#include "io/sheet.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace io = egress::io;

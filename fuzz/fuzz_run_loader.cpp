@@ -9,8 +9,8 @@
 
 #include "egress/io/errors.hpp"
 #include "egress/io/load.hpp"
-#include "egress/io/sheet.hpp"
 #include "fuzz_common.hpp"
+#include "io/sheet.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace io = egress::io;

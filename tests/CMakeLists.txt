@@ -14,7 +14,9 @@ function(egress_test_dir dir lib)
   endif()
   add_executable(test_${dir} ${srcs})
   target_link_libraries(test_${dir} PRIVATE ${lib} GTest::gtest_main)
-  target_include_directories(test_${dir} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  # support/: the test helpers; src/: the internal headers ("model/bank.hpp", ...).
+  target_include_directories(test_${dir} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+    ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(test_${dir} PRIVATE EGRESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   foreach(program IN LISTS arg_PROGRAMS)
     string(REGEX REPLACE "^egress-" "" name ${program})

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "egress/io/errors.hpp"
-#include "egress/io/sheet.hpp"
 #include "egress/study/design.hpp"
+#include "io/sheet.hpp"
 
 namespace egress::apps {
 

@@ -9,8 +9,9 @@
 #include "egress/io/errors.hpp"
 #include "egress/io/load.hpp"
 #include "egress/io/output.hpp"
-#include "egress/io/sheet.hpp"
 #include "egress/sim/simulate.hpp"
+#include "io/sheet.hpp"
+#include "io/validate.hpp"
 
 int main(int argc, char** argv) {
   namespace io = egress::io;

@@ -6,7 +6,8 @@
 #include <iterator>
 #include <optional>
 
-#include "egress/io/readers.hpp"
+#include "io/readers.hpp"
+#include "io/validate.hpp"
 
 namespace egress::io {
 

@@ -1,4 +1,4 @@
-#include "egress/io/number.hpp"
+#include "io/number.hpp"
 
 #include <array>
 #include <charconv>

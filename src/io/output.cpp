@@ -9,8 +9,8 @@
 #include <string>
 
 #include "egress/io/errors.hpp"
-#include "egress/io/number.hpp"
-#include "egress/io/units.hpp"
+#include "io/number.hpp"
+#include "io/units.hpp"
 
 namespace egress::io {
 

@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "egress/io/load.hpp"
+#include "io/validate.hpp"
 
 namespace egress::io {
 

@@ -1,9 +1,10 @@
 // Soil and bank file readers (docs/input-spec.md, "soil file", "bank file").
 #include <optional>
 
-#include "egress/io/number.hpp"
-#include "egress/io/readers.hpp"
-#include "egress/io/units.hpp"
+#include "io/number.hpp"
+#include "io/readers.hpp"
+#include "io/units.hpp"
+#include "io/validate.hpp"
 
 namespace egress::io {
 

@@ -4,10 +4,11 @@
 #include <limits>
 #include <optional>
 
-#include "egress/io/number.hpp"
-#include "egress/io/readers.hpp"
-#include "egress/io/units.hpp"
-#include "egress/model/bank.hpp"
+#include "io/number.hpp"
+#include "io/readers.hpp"
+#include "io/units.hpp"
+#include "io/validate.hpp"
+#include "model/bank.hpp"
 
 namespace egress::io {
 

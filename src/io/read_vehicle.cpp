@@ -1,9 +1,10 @@
 // Vehicle file reader (docs/input-spec.md, "vehicle file").
 #include <optional>
 
-#include "egress/io/number.hpp"
-#include "egress/io/readers.hpp"
-#include "egress/io/units.hpp"
+#include "io/number.hpp"
+#include "io/readers.hpp"
+#include "io/units.hpp"
+#include "io/validate.hpp"
 
 namespace egress::io {
 

@@ -1,12 +1,12 @@
-// Vehicle sheet and warning text (see egress/io/sheet.hpp).
-#include "egress/io/sheet.hpp"
+// Vehicle sheet and warning text (see io/sheet.hpp).
+#include "io/sheet.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <sstream>
 
-#include "egress/io/validate.hpp"
+#include "io/validate.hpp"
 
 namespace egress::io {
 

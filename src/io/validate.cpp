@@ -1,10 +1,10 @@
-// Problem collection, pointer helpers and the object reader (see egress/io/validate.hpp).
-#include "egress/io/validate.hpp"
+// Problem collection, pointer helpers and the object reader (see io/validate.hpp).
+#include "io/validate.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "egress/io/number.hpp"
+#include "io/number.hpp"
 
 namespace egress::io {
 

@@ -1,4 +1,4 @@
-#include "egress/model/bank.hpp"
+#include "model/bank.hpp"
 
 #include <algorithm>
 #include <cmath>

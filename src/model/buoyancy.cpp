@@ -1,4 +1,4 @@
-#include "egress/model/buoyancy.hpp"
+#include "model/buoyancy.hpp"
 
 #include <algorithm>
 #include <cmath>

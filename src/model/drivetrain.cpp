@@ -1,4 +1,4 @@
-#include "egress/model/drivetrain.hpp"
+#include "model/drivetrain.hpp"
 
 #include <algorithm>
 

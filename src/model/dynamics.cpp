@@ -1,11 +1,11 @@
-#include "egress/model/dynamics.hpp"
+#include "model/dynamics.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "egress/model/buoyancy.hpp"
-#include "egress/model/drivetrain.hpp"
+#include "model/buoyancy.hpp"
+#include "model/drivetrain.hpp"
 
 namespace egress {
 

@@ -1,9 +1,9 @@
-#include "egress/model/rut.hpp"
+#include "model/rut.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "egress/model/soil_wheel.hpp"
+#include "model/soil_wheel.hpp"
 
 namespace egress {
 

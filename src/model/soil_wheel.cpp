@@ -1,4 +1,4 @@
-#include "egress/model/soil_wheel.hpp"
+#include "model/soil_wheel.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // Vehicle and scenario sheet and plausibility warnings (see egress/model/vehicle_sheet.hpp).
-#include "egress/model/vehicle_sheet.hpp"
+#include "model/vehicle_sheet.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "egress/model/bank.hpp"
+#include "model/bank.hpp"
 
 namespace egress {
 

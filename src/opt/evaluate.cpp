@@ -6,12 +6,12 @@
 #include <cmath>
 #include <limits>
 
-#include "egress/io/readers.hpp"
-#include "egress/io/validate.hpp"
 #include "egress/opt/search.hpp"
 #include "egress/sim/simulate.hpp"
 #include "egress/study/batch.hpp"
-#include "egress/study/support.hpp"
+#include "io/readers.hpp"
+#include "io/validate.hpp"
+#include "study/support.hpp"
 
 namespace egress::opt {
 

@@ -11,10 +11,10 @@
 #include <ostream>
 
 #include "egress/io/errors.hpp"
-#include "egress/io/number.hpp"
-#include "egress/study/csv.hpp"
-#include "egress/study/support.hpp"
 #include "egress/version.hpp"
+#include "io/number.hpp"
+#include "study/csv.hpp"
+#include "study/support.hpp"
 
 namespace egress::opt::detail {
 

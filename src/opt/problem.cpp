@@ -8,12 +8,12 @@
 
 #include "egress/io/errors.hpp"
 #include "egress/io/load.hpp"
-#include "egress/io/number.hpp"
-#include "egress/io/readers.hpp"
-#include "egress/io/units.hpp"
-#include "egress/io/validate.hpp"
 #include "egress/opt/search.hpp"
-#include "egress/study/support.hpp"
+#include "io/number.hpp"
+#include "io/readers.hpp"
+#include "io/units.hpp"
+#include "io/validate.hpp"
+#include "study/support.hpp"
 
 namespace egress::opt {
 

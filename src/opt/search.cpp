@@ -24,11 +24,11 @@
 #include <ostream>
 
 #include "egress/io/errors.hpp"
-#include "egress/io/number.hpp"
 #include "egress/study/batch.hpp"
-#include "egress/study/support.hpp"
+#include "io/number.hpp"
 #include "outputs.hpp"
 #include "space.hpp"
+#include "study/support.hpp"
 
 namespace egress::opt {
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "egress/io/number.hpp"
+#include "io/number.hpp"
 
 namespace egress::opt {
 

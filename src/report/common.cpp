@@ -17,9 +17,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "egress/io/number.hpp"
-#include "egress/study/csv.hpp"
-#include "egress/study/support.hpp"
+#include "io/number.hpp"
+#include "study/csv.hpp"
+#include "study/support.hpp"
 
 namespace egress::report {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "egress/study/support.hpp"
+#include "study/support.hpp"
 
 namespace egress::report {
 

@@ -6,7 +6,7 @@
 #include <ostream>
 
 #include "common.hpp"
-#include "egress/study/support.hpp"
+#include "study/support.hpp"
 
 namespace egress::report {
 

@@ -12,8 +12,8 @@
 
 #include "common.hpp"
 #include "egress/io/load.hpp"
-#include "egress/model/vehicle_sheet.hpp"
 #include "egress/report/report.hpp"
+#include "model/vehicle_sheet.hpp"
 
 namespace egress::report {
 

@@ -1,11 +1,11 @@
-#include "egress/sim/equilibrium.hpp"
+#include "sim/equilibrium.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <functional>
 
-#include "egress/model/dynamics.hpp"
+#include "model/dynamics.hpp"
 
 namespace egress {
 namespace {

@@ -1,4 +1,4 @@
-#include "egress/sim/history_recorder.hpp"
+#include "sim/history_recorder.hpp"
 
 #include <algorithm>
 

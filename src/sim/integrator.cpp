@@ -1,4 +1,4 @@
-#include "egress/sim/integrator.hpp"
+#include "sim/integrator.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "egress/sim/outcome_monitor.hpp"
+#include "sim/outcome_monitor.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "egress/sim/rest.hpp"
+#include "sim/rest.hpp"
 
 namespace egress {
 

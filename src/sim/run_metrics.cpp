@@ -1,4 +1,4 @@
-#include "egress/sim/run_metrics.hpp"
+#include "sim/run_metrics.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -11,18 +11,18 @@
 #include <stdexcept>
 #include <string>
 
-#include "egress/model/bank.hpp"
-#include "egress/model/drivetrain.hpp"
-#include "egress/model/dynamics.hpp"
-#include "egress/model/rut.hpp"
-#include "egress/model/soil_wheel.hpp"
-#include "egress/sim/equilibrium.hpp"
-#include "egress/sim/history_recorder.hpp"
-#include "egress/sim/integrator.hpp"
-#include "egress/sim/outcome_monitor.hpp"
-#include "egress/sim/rest.hpp"
-#include "egress/sim/run_metrics.hpp"
 #include "format.hpp"
+#include "model/bank.hpp"
+#include "model/drivetrain.hpp"
+#include "model/dynamics.hpp"
+#include "model/rut.hpp"
+#include "model/soil_wheel.hpp"
+#include "sim/equilibrium.hpp"
+#include "sim/history_recorder.hpp"
+#include "sim/integrator.hpp"
+#include "sim/outcome_monitor.hpp"
+#include "sim/rest.hpp"
+#include "sim/run_metrics.hpp"
 
 namespace egress {
 

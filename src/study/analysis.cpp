@@ -1,5 +1,5 @@
-// Limits, egress probability and Sobol' indices from summary rows (see egress/study/analysis.hpp).
-#include "egress/study/analysis.hpp"
+// Limits, egress probability and Sobol' indices from summary rows (see study/analysis.hpp).
+#include "study/analysis.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -7,10 +7,10 @@
 #include <map>
 #include <stdexcept>
 
-#include "egress/io/number.hpp"
-#include "egress/study/csv.hpp"
-#include "egress/study/estimators.hpp"
-#include "egress/study/progress.hpp"
+#include "io/number.hpp"
+#include "study/csv.hpp"
+#include "study/estimators.hpp"
+#include "study/progress.hpp"
 
 namespace egress::study {
 

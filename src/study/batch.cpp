@@ -5,7 +5,7 @@
 
 #include <exception>
 
-#include "egress/study/support.hpp"
+#include "study/support.hpp"
 
 namespace egress::study {
 

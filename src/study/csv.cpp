@@ -1,5 +1,5 @@
-// RFC 4180 fields and records (see egress/study/csv.hpp).
-#include "egress/study/csv.hpp"
+// RFC 4180 fields and records (see study/csv.hpp).
+#include "study/csv.hpp"
 
 namespace egress::study {
 

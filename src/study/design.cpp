@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "egress/study/estimators.hpp"
-#include "egress/study/sampling.hpp"
-#include "egress/study/support.hpp"
+#include "study/estimators.hpp"
+#include "study/sampling.hpp"
+#include "study/support.hpp"
 
 namespace egress::study {
 

@@ -7,9 +7,10 @@
 #include <stdexcept>
 
 #include "design_loader.hpp"
-#include "egress/io/number.hpp"
-#include "egress/study/csv.hpp"
-#include "egress/study/sampling.hpp"
+#include "io/number.hpp"
+#include "io/validate.hpp"
+#include "study/csv.hpp"
+#include "study/sampling.hpp"
 
 namespace egress::study::detail {
 

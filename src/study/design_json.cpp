@@ -1,5 +1,6 @@
 // A design file's JSON text, with the place of a number nlohmann cannot hold (design_loader.hpp).
 #include "design_loader.hpp"
+#include "io/validate.hpp"
 
 namespace egress::study::detail {
 

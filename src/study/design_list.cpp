@@ -2,7 +2,8 @@
 #include <sstream>
 
 #include "design_loader.hpp"
-#include "egress/study/csv.hpp"
+#include "io/validate.hpp"
+#include "study/csv.hpp"
 
 namespace egress::study::detail {
 

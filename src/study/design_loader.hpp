@@ -12,9 +12,9 @@
 
 #include "egress/io/errors.hpp"
 #include "egress/io/load.hpp"
-#include "egress/io/validate.hpp"
 #include "egress/study/design.hpp"
-#include "egress/study/support.hpp"
+#include "io/validate.hpp"
+#include "study/support.hpp"
 
 namespace egress::study::detail {
 

@@ -2,7 +2,8 @@
 #include <algorithm>
 
 #include "design_loader.hpp"
-#include "egress/study/support.hpp"
+#include "io/validate.hpp"
+#include "study/support.hpp"
 
 namespace egress::study::detail {
 

@@ -1,12 +1,13 @@
-// Statistics of a study (see egress/study/estimators.hpp).
-#include "egress/study/estimators.hpp"
+// Statistics of a study (see study/estimators.hpp).
+#include "study/estimators.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "egress/study/sampling.hpp"
+#include "egress/study/design.hpp"
+#include "study/sampling.hpp"
 
 namespace egress::study {
 

@@ -1,5 +1,5 @@
-// The study journal (see egress/study/journal.hpp).
-#include "egress/study/journal.hpp"
+// The study journal (see study/journal.hpp).
+#include "study/journal.hpp"
 
 #include <cerrno>
 #include <cstring>

@@ -11,7 +11,7 @@
 #include <algorithm>
 #include <iterator>
 
-#include "egress/study/support.hpp"
+#include "study/support.hpp"
 #include "study_state.hpp"
 
 namespace egress::study::detail {

@@ -1,5 +1,5 @@
-// Go/no-go maps (see egress/study/maps.hpp).
-#include "egress/study/maps.hpp"
+// Go/no-go maps (see study/maps.hpp).
+#include "study/maps.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -8,8 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "egress/io/number.hpp"
-#include "egress/study/csv.hpp"
+#include "io/number.hpp"
+#include "study/csv.hpp"
 
 namespace egress::study {
 

@@ -10,11 +10,11 @@
 #include <set>
 #include <stdexcept>
 
-#include "egress/study/csv.hpp"
 #include "egress/study/runner.hpp"
-#include "egress/study/support.hpp"
 #include "egress/version.hpp"
 #include "rows.hpp"
+#include "study/csv.hpp"
+#include "study/support.hpp"
 
 namespace egress::study {
 

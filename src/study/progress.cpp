@@ -1,5 +1,5 @@
-// Study progress on the log stream (see egress/study/progress.hpp).
-#include "egress/study/progress.hpp"
+// Study progress on the log stream (see study/progress.hpp).
+#include "study/progress.hpp"
 
 #include <cstdio>
 #include <ostream>

@@ -9,9 +9,9 @@
 #include <system_error>
 #include <utility>
 
-#include "egress/io/number.hpp"
-#include "egress/study/csv.hpp"
-#include "egress/study/support.hpp"
+#include "io/number.hpp"
+#include "study/csv.hpp"
+#include "study/support.hpp"
 
 namespace egress::study::detail {
 

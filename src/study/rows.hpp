@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "egress/study/analysis.hpp"
-#include "egress/study/maps.hpp"
-#include "egress/study/progress.hpp"
+#include "study/analysis.hpp"
+#include "study/maps.hpp"
+#include "study/progress.hpp"
 
 namespace egress::study::detail {
 

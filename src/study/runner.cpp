@@ -23,10 +23,10 @@
 #include "egress/io/output.hpp"
 #include "egress/sim/simulate.hpp"
 #include "egress/study/batch.hpp"
-#include "egress/study/journal.hpp"
-#include "egress/study/support.hpp"
 #include "egress/version.hpp"
 #include "rows.hpp"
+#include "study/journal.hpp"
+#include "study/support.hpp"
 #include "study_state.hpp"
 
 namespace egress::study {

@@ -1,5 +1,5 @@
-// Counter-based Latin hypercube and Sobol' points (see egress/study/sampling.hpp).
-#include "egress/study/sampling.hpp"
+// Counter-based Latin hypercube and Sobol' points (see study/sampling.hpp).
+#include "study/sampling.hpp"
 
 #include <algorithm>
 #include <array>

@@ -8,8 +8,8 @@
 #include <system_error>
 
 #include "egress/study/batch.hpp"
-#include "egress/study/support.hpp"
 #include "egress/version.hpp"
+#include "study/support.hpp"
 #include "study_state.hpp"
 
 namespace egress::study::detail {

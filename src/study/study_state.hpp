@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "egress/study/design.hpp"
-#include "egress/study/journal.hpp"
-#include "egress/study/progress.hpp"
 #include "egress/study/runner.hpp"
 #include "rows.hpp"
+#include "study/journal.hpp"
+#include "study/progress.hpp"
 
 namespace egress::study::detail {
 

@@ -1,5 +1,5 @@
-// Stop flag, atomic writes, timestamps, value text (see egress/study/support.hpp).
-#include "egress/study/support.hpp"
+// Stop flag, atomic writes, timestamps, value text (see study/support.hpp).
+#include "study/support.hpp"
 
 #include <atomic>
 #include <cerrno>
@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "egress/io/errors.hpp"
-#include "egress/io/number.hpp"
+#include "io/number.hpp"
 
 namespace egress::study {
 

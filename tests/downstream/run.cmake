@@ -37,6 +37,18 @@ foreach(f IN LISTS expected)
     message(FATAL_ERROR "not installed: ${prefix}/${f}")
   endif()
 endforeach()
+# The installed headers are exactly the public ones (docs/library.md, "Public and internal
+# headers"): an internal header (src/<layer>/*.hpp) is never installed, and a new public header
+# is a decision to be written here and in docs/library.md.
+set(public_headers
+  io/errors.hpp io/load.hpp io/output.hpp model/params.hpp opt/problem.hpp opt/search.hpp
+  report/report.hpp sim/result.hpp sim/simulate.hpp study/batch.hpp study/design.hpp
+  study/runner.hpp version.hpp)
+file(GLOB_RECURSE installed_headers RELATIVE ${prefix}/include/egress ${prefix}/include/egress/*)
+list(SORT installed_headers)
+if(NOT installed_headers STREQUAL public_headers)
+  message(FATAL_ERROR "installed headers: ${installed_headers}\nexpected the public ones: ${public_headers}")
+endif()
 file(GLOB_RECURSE configs ${prefix}/*/egressConfig.cmake ${prefix}/*/egressConfigVersion.cmake)
 list(LENGTH configs n_configs)
 if(NOT n_configs EQUAL 2)
@@ -61,7 +73,8 @@ endif()
 
 run_step("build tests/downstream" ${CMAKE_COMMAND} --build ${build} -j2)
 file(READ ${build}/compile_commands.json commands)
-foreach(tree IN ITEMS "${EGRESS_SOURCE_DIR}/include" "${EGRESS_BINARY_DIR}/generated")
+foreach(tree IN ITEMS "${EGRESS_SOURCE_DIR}/include" "${EGRESS_SOURCE_DIR}/src"
+    "${EGRESS_BINARY_DIR}/generated")
   string(FIND "${commands}" "${tree}" at)
   if(NOT at EQUAL -1)
     message(FATAL_ERROR "the downstream build uses ${tree}, not only the installed tree")

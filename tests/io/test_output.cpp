@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "egress/io/number.hpp"
 #include "egress/io/output.hpp"
+#include "io/number.hpp"
 
 namespace egress::io {
 namespace {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "egress/io/load.hpp"
+#include "io/validate.hpp"
 
 namespace egress::io {
 namespace {

@@ -12,6 +12,10 @@
 #   opt         no PLplot, CLI11, no report header
 #   report      no NLopt, CLI11, no opt header
 #   apps        anything
+# and a public header (include/egress/**) includes no internal one: its quoted includes all start
+# with "egress/" (internal headers are src/<layer>/*.hpp, included as "<layer>/name.hpp", and
+# are not installed: a public header including one would not compile for a downstream user).
+# A header of a layer is named "egress/<layer>/..." (public) or "<layer>/..." (internal).
 # nlohmann-json's headers are in a system include directory (/usr/include), so the compiler
 # would accept <nlohmann/json.hpp> in a model file: this scan is what rejects it.
 cmake_minimum_required(VERSION 3.25)
@@ -24,12 +28,12 @@ set(rule_plplot "plplot")
 set(rule_cli11 "^cli/")
 set(rule_filesystem "^filesystem$")
 set(rule_fstream "^fstream$")
-set(rule_above_model "^egress/(sim|io|study|opt|report)/")
-set(rule_above_sim "^egress/(io|study|opt|report)/")
-set(rule_above_io "^egress/(study|opt|report)/")
-set(rule_above_study "^egress/(opt|report)/")
-set(rule_above_opt "^egress/report/")
-set(rule_beside_report "^egress/opt/")
+set(rule_above_model "^(egress/)?(sim|io|study|opt|report)/")
+set(rule_above_sim "^(egress/)?(io|study|opt|report)/")
+set(rule_above_io "^(egress/)?(study|opt|report)/")
+set(rule_above_study "^(egress/)?(opt|report)/")
+set(rule_above_opt "^(egress/)?report/")
+set(rule_beside_report "^(egress/)?opt/")
 
 set(layers model sim io study opt report)
 set(rules_model json csv omp nlopt plplot cli11 filesystem fstream above_model)
@@ -55,6 +59,7 @@ function(scan_layers root out)
     list(SORT files)
     foreach(file IN LISTS files)
       file(RELATIVE_PATH rel "${root}" "${file}")
+      string(REGEX MATCH "^include/egress/" public "${rel}")
       file(STRINGS "${file}" lines REGEX "^[ \t]*#[ \t]*(include|pragma)")
       foreach(line IN LISTS lines)
         if(line MATCHES "^[ \t]*#[ \t]*pragma[ \t]+omp")
@@ -67,6 +72,9 @@ function(scan_layers root out)
           continue()
         endif()
         string(TOLOWER "${CMAKE_MATCH_1}" name)
+        if(public AND line MATCHES "\"" AND NOT name MATCHES "^egress/")
+          list(APPEND found "${rel}|internal_in_public|${line}")
+        endif()
         foreach(rule IN LISTS rules_${layer})
           if(name MATCHES "${rule_${rule}}")
             list(APPEND found "${rel}|${rule}|${line}")
@@ -97,10 +105,13 @@ if(DEFINED SELF_TEST_DIR)
   set(plant_include/egress/model/bad.hpp "#pragma once\n#include <nlopt.hpp>\n")
   set(plant_src/sim/bad_omp.cpp "#include <cmath>\n  #  include   <omp.h>\n")
   set(plant_src/sim/bad_pragma.cpp "void f() {\n#pragma omp parallel for\n  for (;;) {}\n}\n")
-  set(plant_src/sim/bad_csv.cpp "#include \"egress/study/csv.hpp\"\n")
+  set(plant_src/sim/bad_csv.cpp "#include \"study/csv.hpp\"\n")
   set(plant_src/sim/bad_files.cpp "#include <filesystem>\n#include<fstream>\n")
   set(plant_src/sim/bad_plot.cpp "#include <plplot/plplot.h>\n#include <CLI/CLI.hpp>\n")
-  set(plant_src/sim/clean.cpp "#include <Eigen/Dense>\n#include \"egress/model/bank.hpp\"\n#pragma once\n")
+  set(plant_src/sim/clean.cpp "#include <Eigen/Dense>\n#include \"model/bank.hpp\"\n#include \"egress/model/params.hpp\"\n#pragma once\n")
+  set(plant_src/sim/bad_internal_up.cpp "#include \"io/validate.hpp\"\n")
+  set(plant_include/egress/io/bad_public.hpp "#pragma once\n#include \"io/validate.hpp\"\n#include <vector>\n")
+  set(plant_include/egress/study/clean.hpp "#pragma once\n#include \"egress/io/load.hpp\"\n#include <nlohmann/json.hpp>\n")
   set(plant_src/io/clean.cpp "#include <nlohmann/json.hpp>\n#include <filesystem>\n#include <fstream>\n")
   set(plant_src/io/bad_omp.cpp "#include <omp.h>\n")
   set(plant_src/io/bad_up.cpp "#include \"egress/study/runner.hpp\"\n")
@@ -109,7 +120,7 @@ if(DEFINED SELF_TEST_DIR)
   set(plant_src/study/sub/bad.cc "#include \"egress/opt/search.hpp\"\n")
   set(plant_src/opt/clean.cpp "#include <nlopt.hpp>\n#include <omp.h>\n#include \"egress/study/runner.hpp\"\n")
   set(plant_src/report/bad.cpp "#include \"egress/opt/problem.hpp\"\n")
-  set(plant_src/report/clean.cpp "#include <plplot/plplot.h>\n#include \"egress/study/csv.hpp\"\n")
+  set(plant_src/report/clean.cpp "#include <plplot/plplot.h>\n#include \"study/csv.hpp\"\n")
   set(plant_src/apps/clean.cpp "#include <nlopt.hpp>\n#include <CLI/CLI.hpp>\n")
   set(expected
     "include/egress/model/bad.hpp|nlopt"
@@ -126,7 +137,9 @@ if(DEFINED SELF_TEST_DIR)
     "src/io/bad_up.cpp|above_io"
     "src/study/internal/bad.hpp|nlopt"
     "src/study/sub/bad.cc|above_study"
-    "src/report/bad.cpp|beside_report")
+    "src/report/bad.cpp|beside_report"
+    "src/sim/bad_internal_up.cpp|above_sim"
+    "include/egress/io/bad_public.hpp|internal_in_public")
   get_cmake_property(vars VARIABLES)
   foreach(var IN LISTS vars)
     if(var MATCHES "^plant_(.*)$")

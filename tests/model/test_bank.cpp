@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "egress/model/bank.hpp"
 #include "egress/model/params.hpp"
+#include "model/bank.hpp"
 
 namespace egress {
 namespace {

@@ -17,8 +17,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "egress/model/buoyancy.hpp"
 #include "egress/model/params.hpp"
+#include "model/buoyancy.hpp"
 
 namespace egress {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "egress/model/drivetrain.hpp"
 #include "egress/model/params.hpp"
+#include "model/drivetrain.hpp"
 
 namespace egress {
 namespace {

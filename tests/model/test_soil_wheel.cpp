@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "bank_fixture.hpp"
-#include "egress/model/bank.hpp"
-#include "egress/model/soil_wheel.hpp"
+#include "model/bank.hpp"
+#include "model/soil_wheel.hpp"
 
 namespace egress {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "egress/model/dynamics.hpp"
 #include "egress/model/params.hpp"
+#include "model/dynamics.hpp"
 
 namespace egress {
 namespace {

@@ -21,12 +21,12 @@
 
 #include "egress/io/errors.hpp"
 #include "egress/io/load.hpp"
-#include "egress/io/number.hpp"
 #include "egress/opt/problem.hpp"
 #include "egress/opt/search.hpp"
 #include "egress/sim/simulate.hpp"
-#include "egress/study/csv.hpp"
-#include "egress/study/support.hpp"
+#include "io/number.hpp"
+#include "study/csv.hpp"
+#include "study/support.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <functional>
 #include <vector>
 
-#include "egress/sim/integrator.hpp"
+#include "sim/integrator.hpp"
 
 namespace egress {
 namespace {

@@ -20,11 +20,11 @@
 #include "egress/io/load.hpp"
 #include "egress/study/batch.hpp"
 #include "egress/study/design.hpp"
-#include "egress/study/estimators.hpp"
-#include "egress/study/maps.hpp"
 #include "egress/study/runner.hpp"
-#include "egress/study/sampling.hpp"
-#include "egress/study/support.hpp"
+#include "study/estimators.hpp"
+#include "study/maps.hpp"
+#include "study/sampling.hpp"
+#include "study/support.hpp"
 #include "test_support.hpp"
 
 namespace {

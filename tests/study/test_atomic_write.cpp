@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "egress/io/errors.hpp"
-#include "egress/study/support.hpp"
+#include "study/support.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

@@ -13,7 +13,7 @@
 
 #include "egress/io/load.hpp"
 #include "egress/study/design.hpp"
-#include "egress/study/sampling.hpp"
+#include "study/sampling.hpp"
 
 namespace egress::study {
 namespace {

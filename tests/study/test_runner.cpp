@@ -20,13 +20,13 @@
 #include <vector>
 
 #include "egress/io/load.hpp"
-#include "egress/io/number.hpp"
 #include "egress/io/output.hpp"
 #include "egress/sim/simulate.hpp"
-#include "egress/study/csv.hpp"
 #include "egress/study/design.hpp"
 #include "egress/study/runner.hpp"
-#include "egress/study/support.hpp"
+#include "io/number.hpp"
+#include "study/csv.hpp"
+#include "study/support.hpp"
 #include "test_support.hpp"
 
 namespace {

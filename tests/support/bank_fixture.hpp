@@ -1,7 +1,7 @@
 // A bank model with one run's state, for tests that call the soil-wheel functions directly.
 #pragma once
 
-#include "egress/model/bank.hpp"
+#include "model/bank.hpp"
 
 namespace egress::test {
 

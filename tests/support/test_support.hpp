@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "egress/study/csv.hpp"
+#include "study/csv.hpp"
 
 namespace egress::test {
 

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "egress/io/load.hpp"
-#include "egress/model/dynamics.hpp"
-#include "egress/sim/equilibrium.hpp"
 #include "egress/sim/simulate.hpp"
+#include "model/dynamics.hpp"
+#include "sim/equilibrium.hpp"
 
 namespace egress {
 namespace {

@@ -9,13 +9,13 @@
 #include <vector>
 
 #include "egress/io/load.hpp"
-#include "egress/model/bank.hpp"
-#include "egress/model/drivetrain.hpp"
-#include "egress/model/dynamics.hpp"
-#include "egress/model/rut.hpp"
-#include "egress/model/soil_wheel.hpp"
-#include "egress/sim/equilibrium.hpp"
 #include "egress/sim/simulate.hpp"
+#include "model/bank.hpp"
+#include "model/drivetrain.hpp"
+#include "model/dynamics.hpp"
+#include "model/rut.hpp"
+#include "model/soil_wheel.hpp"
+#include "sim/equilibrium.hpp"
 #include "validation_page.hpp"
 
 namespace egress {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "egress/io/load.hpp"
-#include "egress/model/vehicle_sheet.hpp"
+#include "model/vehicle_sheet.hpp"
 #include "validation_page.hpp"
 
 namespace egress {

@@ -9,9 +9,14 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace egress::io {
+
+/// JSON pointer prefix in a resolved document -> the file the value there came from (the
+/// longest prefix of a problem's pointer names its file).
+using Origins = std::vector<std::pair<std::string, std::string>>;
 
 /// One broken rule of the input.
 struct InputProblem {

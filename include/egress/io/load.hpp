@@ -17,7 +17,6 @@
 #include <vector>
 
 #include "egress/io/errors.hpp"
-#include "egress/io/validate.hpp"
 #include "egress/model/params.hpp"
 
 namespace egress::io {
@@ -28,7 +27,7 @@ struct ResolvedRun {
   /// JSON pointer prefix in doc -> file it came from (the run file has prefix ""; "--set" for
   /// values set by apply_override). A problem at pointer P is reported against the file of the
   /// longest prefix of P, at P minus that prefix.
-  std::vector<std::pair<std::string, std::string>> origins;
+  Origins origins;
   std::filesystem::path run_file;
 };
 

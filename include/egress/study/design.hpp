@@ -12,9 +12,27 @@
 #include <vector>
 
 #include "egress/io/load.hpp"
-#include "egress/study/estimators.hpp"
 
 namespace egress::study {
+
+/// A distribution of an uncertain factor. Normal and lognormal are given by the mean and the
+/// standard deviation of the variable itself (for lognormal: of X, not of log X), optionally
+/// truncated to [lower, upper]; uniform by [lower, upper].
+struct Distribution {
+  enum class Type { uniform, normal, lognormal };
+  Type type = Type::uniform;
+  double mean = 0.0, sd = 0.0;      ///< normal, lognormal
+  double lower = 0.0, upper = 0.0;  ///< uniform bounds, or the truncation
+  bool truncated = false;           ///< normal, lognormal: lower/upper apply
+  /// The value at probability u in [0, 1): the inverse CDF (of the truncated distribution:
+  /// u is mapped to [F(lower), F(upper)) first).
+  double quantile(double u) const;
+  /// Probability mass kept by the truncation (1 if none), for validation: must be > 0.
+  double kept_mass() const;
+  /// "" if the parameters are valid, else the rule broken.
+  std::string check() const;
+  static const char* type_name(Type t);
+};
 
 /// One factor: a parameter of the resolved run (JSON Pointer, RFC 6901) and its levels.
 struct Factor {

@@ -6,9 +6,9 @@
 //                   egress-sim's summary (kResultColumns), error. No timings: byte-identical
 //                   whatever the thread count, the order of completion, resumes and shards.
 //   timings.csv     run_id, wall_time_s.
-//   journal.csv     finished runs as they complete (egress/study/journal.hpp); --resume reads it.
+//   journal.csv     finished runs as they complete (study/journal.hpp); --resume reads it.
 //   manifest.json   version, commit, hashes, threads, shard, times, counts by outcome.
-//   maps/           go/no-go maps (egress/study/maps.hpp) of the design's map pairs.
+//   maps/           go/no-go maps (study/maps.hpp) of the design's map pairs.
 //   runs/<run_id>/  per-run outputs of egress-sim (--histories).
 // An interrupted study writes summary.partial.csv (and timings.partial.csv) instead.
 #pragma once
@@ -54,7 +54,7 @@ extern const std::vector<std::string> kResultColumns;
 /// The summary.csv header: run_id, the factors' column names, kResultColumns, error.
 std::vector<std::string> summary_header(const Design& design);
 
-/// (A cell's text: study::value_text, egress/study/support.hpp.)
+/// (A cell's text: study::value_text, study/support.hpp.)
 
 /// Parses "K/N" (1 <= K <= N); false if malformed.
 bool parse_shard(const std::string& text, int& index, int& count);

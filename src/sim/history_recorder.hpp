@@ -5,8 +5,8 @@
 #include <functional>
 #include <vector>
 
-#include "egress/model/dynamics.hpp"
 #include "egress/sim/result.hpp"
+#include "model/dynamics.hpp"
 
 namespace egress {
 

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "egress/model/bank.hpp"
-#include "egress/model/dynamics.hpp"
+#include "model/bank.hpp"
+#include "model/dynamics.hpp"
 
 namespace egress {
 

@@ -12,8 +12,8 @@
 #include <optional>
 #include <string>
 
-#include "egress/io/validate.hpp"
 #include "egress/model/params.hpp"
+#include "io/validate.hpp"
 
 namespace egress::io {
 

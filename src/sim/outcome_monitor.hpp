@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "egress/model/bank.hpp"
-#include "egress/model/dynamics.hpp"
 #include "egress/sim/result.hpp"
+#include "model/bank.hpp"
+#include "model/dynamics.hpp"
 
 namespace egress {
 

@@ -20,7 +20,7 @@
 // The switch restarts the integrator at the step's end: no discontinuity enters the derivative.
 #pragma once
 
-#include "egress/model/dynamics.hpp"
+#include "model/dynamics.hpp"
 
 namespace egress {
 

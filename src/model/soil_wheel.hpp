@@ -24,8 +24,8 @@
 #include <limits>
 #include <vector>
 
-#include "egress/model/bank.hpp"
 #include "egress/model/params.hpp"
+#include "model/bank.hpp"
 
 namespace egress {
 

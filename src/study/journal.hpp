@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "egress/study/csv.hpp"
+#include "study/csv.hpp"
 
 namespace egress::study {
 

@@ -1,13 +1,13 @@
 // Printing the vehicle and scenario sheet (egress-sim --check) and the plausibility warnings
 // (every program, before it runs) with the file and JSON path of the value each is about.
-// The numbers come from egress/model/vehicle_sheet.hpp; this file only formats them.
+// The numbers come from model/vehicle_sheet.hpp; this file only formats them.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "egress/io/load.hpp"
-#include "egress/model/vehicle_sheet.hpp"
+#include "model/vehicle_sheet.hpp"
 
 namespace egress::io {
 

@@ -36,9 +36,9 @@
 
 #include <vector>
 
-#include "egress/model/bank.hpp"
 #include "egress/model/params.hpp"
-#include "egress/model/soil_wheel.hpp"
+#include "model/bank.hpp"
+#include "model/soil_wheel.hpp"
 
 namespace egress {
 

@@ -1,8 +1,8 @@
 // Summary metrics of a run, accumulated from the accepted step ends.
 #pragma once
 
-#include "egress/model/dynamics.hpp"
 #include "egress/sim/result.hpp"
+#include "model/dynamics.hpp"
 
 namespace egress {
 

@@ -1,7 +1,9 @@
 // Statistics of a study, apart from the simulator so that they can be tested on any function:
 // the Wilson score interval of a binomial proportion, sample quantiles, the inverse CDFs of the
 // distributions of uncertain factors, and Sobol' sensitivity indices from a Saltelli design
-// with bootstrap confidence intervals. References in docs/study.md.
+// with bootstrap confidence intervals. References in docs/study.md. (study::Distribution, the
+// distribution of an uncertain factor, is declared with the design in egress/study/design.hpp;
+// its quantiles are defined in estimators.cpp.)
 #pragma once
 
 #include <cstdint>
@@ -27,25 +29,6 @@ double normal_cdf(double x);
 /// Sample quantile of sorted values, linear interpolation between order statistics (Hyndman &
 /// Fan 1996, type 7: that of R and NumPy's default). NaN for no values.
 double quantile_sorted(const std::vector<double>& sorted, double p);
-
-/// A distribution of an uncertain factor. Normal and lognormal are given by the mean and the
-/// standard deviation of the variable itself (for lognormal: of X, not of log X), optionally
-/// truncated to [lower, upper]; uniform by [lower, upper].
-struct Distribution {
-  enum class Type { uniform, normal, lognormal };
-  Type type = Type::uniform;
-  double mean = 0.0, sd = 0.0;      ///< normal, lognormal
-  double lower = 0.0, upper = 0.0;  ///< uniform bounds, or the truncation
-  bool truncated = false;           ///< normal, lognormal: lower/upper apply
-  /// The value at probability u in [0, 1): the inverse CDF (of the truncated distribution:
-  /// u is mapped to [F(lower), F(upper)) first).
-  double quantile(double u) const;
-  /// Probability mass kept by the truncation (1 if none), for validation: must be > 0.
-  double kept_mass() const;
-  /// "" if the parameters are valid, else the rule broken.
-  std::string check() const;
-  static const char* type_name(Type t);
-};
 
 /// First-order and total Sobol' indices with bootstrap intervals.
 struct SobolIndex {

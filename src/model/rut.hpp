@@ -16,8 +16,8 @@
 // what it was and the derivative at the step's end does not change by rutting (2.18).
 #pragma once
 
-#include "egress/model/bank.hpp"
 #include "egress/model/params.hpp"
+#include "model/bank.hpp"
 
 namespace egress {
 

@@ -23,9 +23,6 @@
 
 namespace egress::io {
 
-/// JSON pointer prefix in a resolved document -> the file the value there came from.
-using Origins = std::vector<std::pair<std::string, std::string>>;
-
 /// File label used for values set on the command line (--set). Problems in such values are
 /// reported with the pointer into the resolved run.
 inline constexpr const char* kOverrideOrigin = "--set";
