@@ -289,7 +289,10 @@ class Search {
     for (double v : s.values) {
       std::uint64_t bits = 0;
       std::memcpy(&bits, &v, sizeof bits);
-      k += ":" + std::to_string(bits);
+      // Appended in two steps: `":" + std::to_string(...)` inlined here trips GCC 12's
+      // -Wrestrict false positive (an error with EGRESS_WERROR).
+      k += ':';
+      k += std::to_string(bits);
     }
     return k;
   }
