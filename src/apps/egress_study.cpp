@@ -30,13 +30,28 @@ int cannot_write(const std::string& program, const std::string& path, const std:
   return egress::io::kExitCannotWrite;
 }
 
+/// The exit code of a study's or a merge's status (the table of egress/io/errors.hpp).
+int exit_code(egress::study::StudyStatus status) {
+  switch (status) {
+    case egress::study::StudyStatus::complete:
+      return egress::io::kExitOk;
+    case egress::study::StudyStatus::refused:
+      return egress::io::kExitInvalidInput;
+    case egress::study::StudyStatus::interrupted:
+      return egress::io::kExitInterrupted;
+    case egress::study::StudyStatus::failed:
+      break;
+  }
+  return egress::io::kExitInternalError;
+}
+
 int parse_or_exit(CLI::App& app, int argc, char** argv, bool& done) {
   done = false;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     done = true;
-    return app.exit(e) == 0 ? 0 : egress::study::kExitInvalid;
+    return app.exit(e) == 0 ? egress::io::kExitOk : egress::io::kExitInvalidInput;
   }
   return 0;
 }
@@ -58,14 +73,14 @@ int merge_main(int argc, char** argv) {
   if (done) return code;
   std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
   try {
-    return egress::study::merge_shards(paths, out, std::cerr);
+    return exit_code(egress::study::merge_shards(paths, out, std::cerr));
   } catch (const egress::io::OutputError& e) {
     return cannot_write("egress-study merge", e.path(), e.reason());
   } catch (const std::filesystem::filesystem_error& e) {
     return cannot_write("egress-study merge", e.path1().string(), e.code().message());
   } catch (const std::exception& e) {
     std::cerr << "egress-study merge: internal error: " << e.what() << "\n";
-    return egress::study::kExitInternal;
+    return egress::io::kExitInternalError;
   }
 }
 
@@ -107,7 +122,7 @@ int main(int argc, char** argv) {
   if (done) return code;
   if (!egress::study::parse_shard(shard, options.shard_index, options.shard_count)) {
     std::cerr << "egress-study: --shard " << shard << ": must be K/N with 1 <= K <= N\n";
-    return egress::study::kExitInvalid;
+    return egress::io::kExitInvalidInput;
   }
   const std::map<std::string, egress::study::Histories> kHistories = {
       {"all", egress::study::Histories::all},
@@ -118,16 +133,16 @@ int main(int argc, char** argv) {
   try {
     const egress::study::Design design = egress::study::load_design(design_file);
     if (!no_warnings) egress::apps::print_design_warnings(design, "egress-study", std::cerr);
-    return egress::study::run_study(design, options, std::cerr);
+    return exit_code(egress::study::run_study(design, options, std::cerr));
   } catch (const egress::io::InputError& e) {
     std::cerr << "egress-study: invalid design:\n" << e.what() << "\n";
-    return egress::study::kExitInvalid;
+    return egress::io::kExitInvalidInput;
   } catch (const egress::io::OutputError& e) {
     return cannot_write("egress-study", e.path(), e.reason());
   } catch (const std::filesystem::filesystem_error& e) {
     return cannot_write("egress-study", e.path1().string(), e.code().message());
   } catch (const std::exception& e) {
     std::cerr << "egress-study: internal error: " << e.what() << "\n";
-    return egress::study::kExitInternal;
+    return egress::io::kExitInternalError;
   }
 }

@@ -198,12 +198,13 @@ ordered_json merge_manifest(const std::vector<fs::path>& shards,
 
 }  // namespace
 
-int merge_shards(const std::vector<fs::path>& shards, const fs::path& out, std::ostream& log) {
+StudyStatus merge_shards(const std::vector<fs::path>& shards, const fs::path& out,
+                         std::ostream& log) {
   const Clock::time_point t0 = Clock::now();
   const std::string start_time = utc_now();
   if (shards.empty()) {
     log << "egress-study merge: no shard folders given\n";
-    return kExitInvalid;
+    return StudyStatus::refused;
   }
   try {
     std::vector<ordered_json> manifests;
@@ -240,13 +241,13 @@ int merge_shards(const std::vector<fs::path>& shards, const fs::path& out, std::
     log << "Results: " << dir_text(out) << " (summary.csv, manifest.json"
         << (map_files.empty() ? "" : ", maps/") << ")\n";
     log << "Report: egress-report " << dir_text(out) << "\n";
-    return kExitOk;
+    return StudyStatus::complete;
   } catch (const Refused& e) {
     log << "egress-study merge: " << e.what() << "\n";
-    return kExitInvalid;
+    return StudyStatus::refused;
   } catch (const std::exception& e) {
     log << "egress-study merge: " << e.what() << "\n";
-    return kExitInvalid;
+    return StudyStatus::refused;
   }
 }
 

@@ -200,13 +200,13 @@ bool parse_shard(const std::string& text, int& index, int& count) {
   return true;
 }
 
-int run_study(const Design& design, const StudyOptions& options, std::ostream& log) {
+StudyStatus run_study(const Design& design, const StudyOptions& options, std::ostream& log) {
   StopSignalGuard signals;
   detail::StudyState s(design, options, log);
   try {
     return s.run();
   } catch (const detail::StudyExit& e) {
-    return e.code;
+    return e.status;
   }
 }
 

@@ -71,7 +71,7 @@ void StudyState::prepare() {
   const int K = shard_index, N = shard_count;
   if (N < 1 || K < 1 || K > N) {
     log << "egress-study: invalid shard " << K << "/" << N << ": need 1 <= K <= N\n";
-    throw StudyExit{kExitInvalid};
+    throw StudyExit{StudyStatus::refused};
   }
   total = run_count(design);
   slice = Slice(total, K, N);
@@ -91,7 +91,7 @@ void StudyState::prepare() {
   if (total > options.max_runs && !options.force) {
     log << "egress-study: refusing " << total << " runs, more than the limit of "
         << options.max_runs << "; add --force to run them\n";
-    throw StudyExit{kExitInvalid};
+    throw StudyExit{StudyStatus::refused};
   }
   threads = batch_threads(options.threads);
   dir = !options.out.empty() ? options.out
@@ -119,12 +119,12 @@ void StudyState::resume_from(const fs::path& path) {
         const std::string now = key_value(expected, name);
         if (was != now) log << "  " << name << ": journal " << was << ", now " << now << "\n";
       }
-      throw StudyExit{kExitInvalid};
+      throw StudyExit{StudyStatus::refused};
     }
     if (reader.columns() != columns) {
       log << "egress-study: refusing to resume from " << path.string()
           << ": its columns differ from this design's\n";
-      throw StudyExit{kExitInvalid};
+      throw StudyExit{StudyStatus::refused};
     }
     std::vector<std::string> f;
     while (reader.next(f)) {
@@ -133,7 +133,7 @@ void StudyState::resume_from(const fs::path& path) {
       if (pos < 0) {
         log << "egress-study: refusing to resume: " << path.string() << " has run id '" << f[0]
             << "', not one of this shard\n";
-        throw StudyExit{kExitInvalid};
+        throw StudyExit{StudyStatus::refused};
       }
       if (done[static_cast<std::size_t>(pos)]) continue;
       f.pop_back();  // wall time
@@ -162,7 +162,7 @@ void StudyState::open_journal() {
   fs::create_directories(dir, ec);
   if (ec) {
     log << "egress-study: cannot create " << dir.string() << ": " << ec.message() << "\n";
-    throw StudyExit{kExitInternal};
+    throw StudyExit{StudyStatus::failed};
   }
   journal_path = dir / "journal.csv";
   try {
@@ -186,7 +186,7 @@ void StudyState::open_journal() {
     throw;
   } catch (const std::exception& e) {
     log << "egress-study: " << e.what() << "\n";
-    throw StudyExit{options.resume ? kExitInvalid : kExitInternal};
+    throw StudyExit{options.resume ? StudyStatus::refused : StudyStatus::failed};
   }
 }
 
@@ -299,14 +299,14 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
   write_atomically(dir / "manifest.json", m.dump(2) + "\n");
 }
 
-int StudyState::run() {
+StudyStatus StudyState::run() {
   prepare();
   const bool limit = design.kind == DesignKind::limit;
   // 1. Validate every run of the shard before running any (a limit search: its scan).
-  if (!validate(limit ? limit_round(true) : pending_ids())) return kExitInvalid;
+  if (!validate(limit ? limit_round(true) : pending_ids())) return StudyStatus::refused;
   if (stop_requested()) {
     log << "egress-study: interrupted before the first run\n";
-    return kExitInterrupted;
+    return StudyStatus::interrupted;
   }
   // 2. The journal: continue it (--resume) or start a new one.
   open_journal();
@@ -338,15 +338,15 @@ int StudyState::run() {
     write_manifest(complete, map_files, analysis_files, figures);
   } catch (const std::exception& e) {
     log << "egress-study: " << e.what() << "\n";
-    return kExitInternal;
+    return StudyStatus::failed;
   }
   return finish(complete, map_files);
 }
 
-int StudyState::finish(bool complete, const std::vector<std::string>& map_files) {
+StudyStatus StudyState::finish(bool complete, const std::vector<std::string>& map_files) {
   if (!journal_error.empty()) {
     log << "egress-study: the journal could not be written: " << journal_error << "\n";
-    return kExitInternal;
+    return StudyStatus::failed;
   }
   const long done_count = resumed + session_done;
   if (!complete) {
@@ -354,7 +354,7 @@ int StudyState::finish(bool complete, const std::vector<std::string>& map_files)
         << (design.kind == DesignKind::limit ? "" : " of " + std::to_string(slice.size))
         << " (kept in " << journal_path.generic_string() << "); continue with --resume\n";
     log << "egress-study: partial results in " << dir_text(dir) << "summary.partial.csv\n";
-    return kExitInterrupted;
+    return StudyStatus::interrupted;
   }
   if (history_failures > 0) {
     log << "egress-study: per-run outputs of " << history_failures
@@ -364,7 +364,7 @@ int StudyState::finish(bool complete, const std::vector<std::string>& map_files)
   log << "Results: " << dir_text(dir) << " (summary.csv, manifest.json"
       << (map_files.empty() ? "" : ", maps/") << ")\n";
   log << "Report: egress-report " << dir_text(dir) << "\n";
-  return history_failures > 0 ? kExitInternal : kExitOk;
+  return history_failures > 0 ? StudyStatus::failed : StudyStatus::complete;
 }
 
 }  // namespace egress::study::detail

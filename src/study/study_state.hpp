@@ -36,9 +36,9 @@ Row error_row(const Design& design, long run_id, const std::string& message);
 /// axes of continuous sampled factors).
 std::vector<MapSpec> map_specs(const Design& design);
 
-/// run_study's early return with an exit code (after its message is logged).
+/// run_study's early return with its status (after its message is logged).
 struct StudyExit {
-  int code;
+  StudyStatus status;
 };
 
 class StudyState {
@@ -48,7 +48,7 @@ class StudyState {
   const StudyOptions& options;
   std::ostream& log;
 
-  int run();
+  StudyStatus run();
 
   // Used by the limit search.
   bool validate(const std::vector<long>& ids);
@@ -70,7 +70,7 @@ class StudyState {
                       const std::vector<std::string>& analysis_files,
                       const nlohmann::ordered_json& figures);
   std::vector<long> limit_round(bool first) const;
-  int finish(bool complete, const std::vector<std::string>& map_files);
+  StudyStatus finish(bool complete, const std::vector<std::string>& map_files);
 
   std::chrono::steady_clock::time_point t0_;
   std::string start_time_;

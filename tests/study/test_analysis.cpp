@@ -403,13 +403,13 @@ class AnalysisStudy : public ::testing::Test {
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(tmp_);
   }
-  int run(const Design& d, const fs::path& out, StudyOptions o = {}) {
+  StudyStatus run(const Design& d, const fs::path& out, StudyOptions o = {}) {
     o.out = out;
     o.quiet = true;
     std::ostringstream log;
-    const int code = run_study(d, o, log);
+    const StudyStatus status = run_study(d, o, log);
     log_ = log.str();
-    return code;
+    return status;
   }
   fs::path tmp_;
   std::string log_;
@@ -419,8 +419,8 @@ TEST_F(AnalysisStudy, LimitSearchAgreesWithThePlainScanAtItsToleranceWithFewerRu
   const Design limit = load_design(kData / "limit.json");
   const Design scan = load_design(kData / "scan.json");
   ASSERT_EQ(limit.limit.grid_points, 9);  // 2 bisections of 15 deg: 3.75 deg <= tolerance
-  ASSERT_EQ(run(limit, tmp_ / "limit", options(2)), 0) << log_;
-  ASSERT_EQ(run(scan, tmp_ / "scan", options(2)), 0) << log_;
+  ASSERT_EQ(run(limit, tmp_ / "limit", options(2)), StudyStatus::complete) << log_;
+  ASSERT_EQ(run(scan, tmp_ / "scan", options(2)), StudyStatus::complete) << log_;
   const auto scan_rows = read_csv(tmp_ / "scan" / "summary.csv");
   const auto limit_rows = read_csv(tmp_ / "limit" / "summary.csv");
   const auto limits = read_csv(tmp_ / "limit" / "limits.csv");
@@ -467,16 +467,16 @@ TEST_F(AnalysisStudy, LimitSearchAgreesWithThePlainScanAtItsToleranceWithFewerRu
 
 TEST_F(AnalysisStudy, LimitSearchIsTheSameOnOneOrTwoThreadsResumedAndSharded) {
   const Design d = load_design(kData / "limit.json");
-  ASSERT_EQ(run(d, tmp_ / "one", options(1)), 0) << log_;
-  ASSERT_EQ(run(d, tmp_ / "two", options(2)), 0) << log_;
+  ASSERT_EQ(run(d, tmp_ / "one", options(1)), StudyStatus::complete) << log_;
+  ASSERT_EQ(run(d, tmp_ / "two", options(2)), StudyStatus::complete) << log_;
   const std::string summary = read_text(tmp_ / "one" / "summary.csv");
   const std::string limits = read_text(tmp_ / "one" / "limits.csv");
   EXPECT_EQ(read_text(tmp_ / "two" / "summary.csv"), summary);
   EXPECT_EQ(read_text(tmp_ / "two" / "limits.csv"), limits);
   // Interrupted after 3 runs, then resumed.
-  EXPECT_EQ(run(d, tmp_ / "resumed", options(2, 3)), kExitInterrupted);
+  EXPECT_EQ(run(d, tmp_ / "resumed", options(2, 3)), StudyStatus::interrupted);
   clear_stop_request();
-  ASSERT_EQ(run(d, tmp_ / "resumed", options(2, 0, true)), 0) << log_;
+  ASSERT_EQ(run(d, tmp_ / "resumed", options(2, 0, true)), StudyStatus::complete) << log_;
   EXPECT_EQ(read_text(tmp_ / "resumed" / "summary.csv"), summary);
   EXPECT_EQ(read_text(tmp_ / "resumed" / "limits.csv"), limits);
   const auto m = nlohmann::json::parse(read_text(tmp_ / "resumed" / "manifest.json"));
@@ -488,15 +488,17 @@ TEST_F(AnalysisStudy, LimitSearchIsTheSameOnOneOrTwoThreadsResumedAndSharded) {
     StudyOptions o = options(1);
     o.shard_index = k;
     o.shard_count = 2;
-    ASSERT_EQ(run(d, tmp_ / ("shard" + std::to_string(k)), o), 0) << log_;
+    ASSERT_EQ(run(d, tmp_ / ("shard" + std::to_string(k)), o), StudyStatus::complete) << log_;
   }
   std::ostringstream log;
-  ASSERT_EQ(merge_shards({tmp_ / "shard1", tmp_ / "shard2"}, tmp_ / "merged", log), 0) << log.str();
+  ASSERT_EQ(merge_shards({tmp_ / "shard1", tmp_ / "shard2"}, tmp_ / "merged", log),
+            StudyStatus::complete)
+      << log.str();
   EXPECT_EQ(read_text(tmp_ / "merged" / "summary.csv"), summary);
   EXPECT_EQ(read_text(tmp_ / "merged" / "limits.csv"), limits);
   // A missing shard is refused.
   std::ostringstream log2;
-  EXPECT_EQ(merge_shards({tmp_ / "shard1"}, tmp_ / "merged2", log2), kExitInvalid);
+  EXPECT_EQ(merge_shards({tmp_ / "shard1"}, tmp_ / "merged2", log2), StudyStatus::refused);
   EXPECT_NE(log2.str().find("shard 2/2"), std::string::npos) << log2.str();
 }
 
@@ -506,7 +508,7 @@ TEST_F(AnalysisStudy, ProbabilityIsARecountOfTheSummaryWithWilsonIntervals) {
   // Replicate r takes the same sample in every combination (common random numbers).
   EXPECT_EQ(run_levels(d, 1)[1], run_levels(d, 5)[1]);
   EXPECT_NE(run_levels(d, 1)[1], run_levels(d, 2)[1]);
-  ASSERT_EQ(run(d, tmp_ / "p", options(2)), 0) << log_;
+  ASSERT_EQ(run(d, tmp_ / "p", options(2)), StudyStatus::complete) << log_;
   const auto rows = read_csv(tmp_ / "p" / "summary.csv");
   const auto prob = read_csv(tmp_ / "p" / "probability.csv");
   ASSERT_EQ(prob.size(), 3u);
@@ -538,7 +540,7 @@ TEST_F(AnalysisStudy, SensitivityDesignRunsNTimesKPlusTwoAndWritesOneRowPerFacto
     EXPECT_EQ(run_levels(d, j * 4 + 2), (std::vector<nlohmann::json>{b[0], a[1]}));
     EXPECT_EQ(run_levels(d, j * 4 + 3), (std::vector<nlohmann::json>{a[0], b[1]}));
   }
-  ASSERT_EQ(run(d, tmp_ / "s", options(2)), 0) << log_;
+  ASSERT_EQ(run(d, tmp_ / "s", options(2)), StudyStatus::complete) << log_;
   const auto s = read_csv(tmp_ / "s" / "sensitivity.csv");
   ASSERT_EQ(s.size(), 3u);
   EXPECT_EQ(s[1][0], "slope_deg");

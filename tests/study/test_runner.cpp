@@ -47,13 +47,13 @@ class RunnerTest : public ::testing::Test {
   }
 
   /// Runs the study quietly; returns the exit code and keeps the log.
-  int run(const Design& d, const fs::path& out, StudyOptions o = {}) {
+  StudyStatus run(const Design& d, const fs::path& out, StudyOptions o = {}) {
     o.out = out;
     o.quiet = true;
     std::ostringstream log;
-    const int code = run_study(d, o, log);
+    const StudyStatus status = run_study(d, o, log);
     log_ = log.str();
-    return code;
+    return status;
   }
 
   fs::path tmp_;
@@ -77,7 +77,7 @@ const std::string& reference_summary() {
     o.quiet = true;
     o.threads = 1;
     std::ostringstream log;
-    EXPECT_EQ(run_study(small_design(), o, log), kExitOk) << log.str();
+    EXPECT_EQ(run_study(small_design(), o, log), StudyStatus::complete) << log.str();
     std::string s = read_text(out / "summary.csv");
     fs::remove_all(out);
     return s;
@@ -144,7 +144,7 @@ TEST(RunnerParseShard, AcceptsKOverN) {
 TEST_F(RunnerTest, OneAndTwoThreadsGiveByteIdenticalSummary) {
   StudyOptions two;
   two.threads = 2;
-  ASSERT_EQ(run(small_design(), tmp_ / "j2", two), kExitOk) << log_;
+  ASSERT_EQ(run(small_design(), tmp_ / "j2", two), StudyStatus::complete) << log_;
   const std::string j2 = read_text(tmp_ / "j2/summary.csv");
   EXPECT_EQ(j2, reference_summary());
   const auto rows = read_csv(tmp_ / "j2/summary.csv");
@@ -175,7 +175,7 @@ TEST_F(RunnerTest, HistoriesDoNotChangeTheSummary) {
   StudyOptions o;
   o.threads = 2;
   o.histories = Histories::failed;
-  ASSERT_EQ(run(small_design(), tmp_ / "failed", o), kExitOk) << log_;
+  ASSERT_EQ(run(small_design(), tmp_ / "failed", o), StudyStatus::complete) << log_;
   EXPECT_EQ(read_text(tmp_ / "failed/summary.csv"), reference_summary());
   const auto rows = read_csv(tmp_ / "failed/summary.csv");
   for (std::size_t i = 1; i < rows.size(); ++i) {
@@ -183,7 +183,7 @@ TEST_F(RunnerTest, HistoriesDoNotChangeTheSummary) {
     EXPECT_EQ(fs::exists(d / "history.csv"), rows[i][4] != "egressed") << d;
   }
   o.histories = Histories::all;
-  ASSERT_EQ(run(small_design(), tmp_ / "all", o), kExitOk) << log_;
+  ASSERT_EQ(run(small_design(), tmp_ / "all", o), StudyStatus::complete) << log_;
   EXPECT_EQ(read_text(tmp_ / "all/summary.csv"), reference_summary());
   for (int id = 0; id < 16; ++id) {
     const fs::path d = tmp_ / "all/runs" / std::to_string(id);
@@ -198,7 +198,7 @@ TEST_F(RunnerTest, InterruptedThenResumedEqualsUninterrupted) {
   StudyOptions o;
   o.threads = 2;
   o.stop_after = 5;  // the SIGINT path: the stop flag set after 5 finished runs
-  ASSERT_EQ(run(small_design(), out, o), kExitInterrupted) << log_;
+  ASSERT_EQ(run(small_design(), out, o), StudyStatus::interrupted) << log_;
   EXPECT_FALSE(fs::exists(out / "summary.csv"));
   const auto partial = read_csv(out / "summary.partial.csv");
   const auto journal_rows = read_csv(out / "journal.csv").size() - 2;
@@ -215,7 +215,7 @@ TEST_F(RunnerTest, InterruptedThenResumedEqualsUninterrupted) {
   }
   o.stop_after = 0;
   o.resume = true;
-  ASSERT_EQ(run(small_design(), out, o), kExitOk) << log_;
+  ASSERT_EQ(run(small_design(), out, o), StudyStatus::complete) << log_;
   EXPECT_NE(log_.find("torn"), std::string::npos) << log_;
   EXPECT_EQ(read_text(out / "summary.csv"), reference_summary());
   EXPECT_FALSE(fs::exists(out / "summary.partial.csv"));
@@ -225,7 +225,7 @@ TEST_F(RunnerTest, InterruptedThenResumedEqualsUninterrupted) {
             journal_rows);
 
   // Resuming a complete study runs nothing and rewrites the same summary.
-  ASSERT_EQ(run(small_design(), out, o), kExitOk) << log_;
+  ASSERT_EQ(run(small_design(), out, o), StudyStatus::complete) << log_;
   EXPECT_EQ(read_text(out / "summary.csv"), reference_summary());
   EXPECT_EQ(read_csv(out / "journal.csv").size(), 18u);
 }
@@ -247,23 +247,23 @@ TEST_F(RunnerTest, ResumeRefusesAChangedDesignOrShard) {
   StudyOptions o;
   o.threads = 1;
   o.stop_after = 1;
-  ASSERT_EQ(run(a, out, o), kExitInterrupted) << log_;
+  ASSERT_EQ(run(a, out, o), StudyStatus::interrupted) << log_;
   const std::string journal = read_text(out / "journal.csv");
 
   o.stop_after = 0;
   o.resume = true;
-  EXPECT_EQ(run(b, out, o), kExitInvalid);
+  EXPECT_EQ(run(b, out, o), StudyStatus::refused);
   EXPECT_NE(log_.find("refusing to resume"), std::string::npos) << log_;
   EXPECT_NE(log_.find("design_hash"), std::string::npos) << log_;
   EXPECT_EQ(read_text(out / "journal.csv"), journal);  // untouched
 
   o.shard_count = 2;
-  EXPECT_EQ(run(a, out, o), kExitInvalid);
+  EXPECT_EQ(run(a, out, o), StudyStatus::refused);
   EXPECT_NE(log_.find("shard: journal 1/1, now 1/2"), std::string::npos) << log_;
   EXPECT_EQ(read_text(out / "journal.csv"), journal);
 
   o.shard_count = 1;
-  ASSERT_EQ(run(a, out, o), kExitOk) << log_;
+  ASSERT_EQ(run(a, out, o), StudyStatus::complete) << log_;
   EXPECT_EQ(read_csv(out / "summary.csv").size(), 4u);
 }
 
@@ -275,7 +275,7 @@ TEST_F(RunnerTest, ShardsMergedEqualTheUnshardedRun) {
   for (int k = 1; k <= 2; ++k) {
     o.shard_index = k;
     shards.push_back(tmp_ / ("shard" + std::to_string(k)));
-    ASSERT_EQ(run(small_design(), shards.back(), o), kExitOk) << log_;
+    ASSERT_EQ(run(small_design(), shards.back(), o), StudyStatus::complete) << log_;
     const auto rows = read_csv(shards.back() / "summary.csv");
     ASSERT_EQ(rows.size(), 9u);
     for (std::size_t i = 1; i < rows.size(); ++i) {
@@ -283,7 +283,7 @@ TEST_F(RunnerTest, ShardsMergedEqualTheUnshardedRun) {
     }
   }
   std::ostringstream log;
-  ASSERT_EQ(merge_shards(shards, tmp_ / "merged", log), kExitOk) << log.str();
+  ASSERT_EQ(merge_shards(shards, tmp_ / "merged", log), StudyStatus::complete) << log.str();
   EXPECT_EQ(read_text(tmp_ / "merged/summary.csv"), reference_summary());
   EXPECT_EQ(read_csv(tmp_ / "merged/timings.csv").size(), 17u);
   EXPECT_TRUE(fs::exists(tmp_ / "merged/maps/slope_deg__upshift_rpm.csv"));
@@ -292,7 +292,7 @@ TEST_F(RunnerTest, ShardsMergedEqualTheUnshardedRun) {
   EXPECT_EQ(m["shards"].size(), 2u);
 
   // The maps of the merged study equal those of the unsharded one.
-  ASSERT_EQ(run(small_design(), tmp_ / "whole", StudyOptions{}), kExitOk) << log_;
+  ASSERT_EQ(run(small_design(), tmp_ / "whole", StudyOptions{}), StudyStatus::complete) << log_;
   for (const char* f : {"maps/slope_deg__upshift_rpm.csv",
                         "maps/slope_deg__upshift_rpm.median_egress_time_s.csv"}) {
     EXPECT_EQ(read_text(tmp_ / "merged" / f), read_text(tmp_ / "whole" / f)) << f;
@@ -300,19 +300,19 @@ TEST_F(RunnerTest, ShardsMergedEqualTheUnshardedRun) {
 
   // Refusals: a missing shard, a shard given twice, a shard of another design.
   std::ostringstream l1, l2, l3;
-  EXPECT_EQ(merge_shards({shards[0]}, tmp_ / "m1", l1), kExitInvalid);
+  EXPECT_EQ(merge_shards({shards[0]}, tmp_ / "m1", l1), StudyStatus::refused);
   EXPECT_NE(l1.str().find("run 1 is missing"), std::string::npos) << l1.str();
-  EXPECT_EQ(merge_shards({shards[0], shards[1], shards[1]}, tmp_ / "m2", l2), kExitInvalid);
+  EXPECT_EQ(merge_shards({shards[0], shards[1], shards[1]}, tmp_ / "m2", l2), StudyStatus::refused);
   EXPECT_NE(l2.str().find("more than once"), std::string::npos) << l2.str();
   const Design failing = load_design(kData / "design_failing.json");
-  ASSERT_EQ(run(failing, tmp_ / "other", StudyOptions{}), kExitOk) << log_;
-  EXPECT_EQ(merge_shards({shards[0], tmp_ / "other"}, tmp_ / "m3", l3), kExitInvalid);
+  ASSERT_EQ(run(failing, tmp_ / "other", StudyOptions{}), StudyStatus::complete) << log_;
+  EXPECT_EQ(merge_shards({shards[0], tmp_ / "other"}, tmp_ / "m3", l3), StudyStatus::refused);
   EXPECT_NE(l3.str().find("another design"), std::string::npos) << l3.str();
   EXPECT_FALSE(fs::exists(tmp_ / "m1/summary.csv"));
 }
 
 TEST_F(RunnerTest, RowsEqualEgressSimSummariesOfTheSameRuns) {
-  ASSERT_EQ(run(small_design(), tmp_ / "study", StudyOptions{}), kExitOk) << log_;
+  ASSERT_EQ(run(small_design(), tmp_ / "study", StudyOptions{}), StudyStatus::complete) << log_;
   const auto rows = read_csv(tmp_ / "study/summary.csv");
   const std::size_t first = 1 + small_design().factors.size();
   for (long id = 0; id < 16; ++id) {
@@ -334,7 +334,7 @@ TEST_F(RunnerTest, RowsEqualEgressSimSummariesOfTheSameRuns) {
 
 TEST_F(RunnerTest, FailingRunIsARowNotAnAbort) {
   const Design d = load_design(kData / "design_failing.json");  // max_steps 1, then 2000000
-  ASSERT_EQ(run(d, tmp_ / "study", StudyOptions{}), kExitOk) << log_;
+  ASSERT_EQ(run(d, tmp_ / "study", StudyOptions{}), StudyStatus::complete) << log_;
   const auto rows = read_csv(tmp_ / "study/summary.csv");
   ASSERT_EQ(rows.size(), 3u);
   const std::size_t outcome = 2, reason = 3;
@@ -347,7 +347,7 @@ TEST_F(RunnerTest, FailingRunIsARowNotAnAbort) {
 }
 
 TEST_F(RunnerTest, MapValuesEqualARecountFromSummary) {
-  ASSERT_EQ(run(small_design(), tmp_ / "study", StudyOptions{}), kExitOk) << log_;
+  ASSERT_EQ(run(small_design(), tmp_ / "study", StudyOptions{}), StudyStatus::complete) << log_;
   const auto rows = read_csv(tmp_ / "study/summary.csv");
   const auto& h = rows[0];
   const auto col = [&](const std::string& name) {
@@ -395,7 +395,7 @@ TEST_F(RunnerTest, InvalidRunsAreAllReportedBeforeAnyRuns) {
                  " {\"path\": \"/driver/highest_gear\", \"values\": [2, 4]}]}");
   const Design d = load_design(tmp_ / "gears.json");  // run 2 = (3, 2) is invalid
   StudyOptions o;
-  EXPECT_EQ(run(d, tmp_ / "study", o), kExitInvalid);
+  EXPECT_EQ(run(d, tmp_ / "study", o), StudyStatus::refused);
   EXPECT_NE(log_.find("2 of 4 runs are invalid"), std::string::npos) << log_;
   EXPECT_NE(log_.find("run 2: "), std::string::npos) << log_;
   EXPECT_NE(log_.find("run 3: "), std::string::npos) << log_;  // lowest 3 > start gear 1
@@ -406,12 +406,12 @@ TEST_F(RunnerTest, InvalidRunsAreAllReportedBeforeAnyRuns) {
 TEST_F(RunnerTest, RefusesMoreThanMaxRunsUnlessForced) {
   StudyOptions o;
   o.max_runs = 10;
-  EXPECT_EQ(run(small_design(), tmp_ / "study", o), kExitInvalid);
+  EXPECT_EQ(run(small_design(), tmp_ / "study", o), StudyStatus::refused);
   EXPECT_NE(log_.find("16 runs"), std::string::npos) << log_;
   EXPECT_NE(log_.find("--force"), std::string::npos) << log_;
   EXPECT_FALSE(fs::exists(tmp_ / "study"));
   o.force = true;
-  EXPECT_EQ(run(small_design(), tmp_ / "study", o), kExitOk) << log_;
+  EXPECT_EQ(run(small_design(), tmp_ / "study", o), StudyStatus::complete) << log_;
 }
 
 }  // namespace

@@ -19,7 +19,6 @@
 #include <string>
 #include <vector>
 
-#include "egress/io/errors.hpp"
 #include "egress/study/design.hpp"
 
 namespace egress::study {
@@ -43,10 +42,15 @@ struct StudyOptions {
   long stop_after = 0;
 };
 
-/// What run_study and merge_shards return: codes of the one table (egress/io/errors.hpp,
-/// docs/formats.md "Exit codes"), under the names the study code uses.
-inline constexpr int kExitOk = io::kExitOk, kExitInternal = io::kExitInternalError,
-                     kExitInvalid = io::kExitInvalidInput, kExitInterrupted = io::kExitInterrupted;
+/// How a study or a merge ended. egress-study maps it to the exit codes of the one table
+/// (egress/io/errors.hpp, docs/formats.md "Exit codes"): complete 0, refused 2, interrupted 130,
+/// failed 1. Whatever the status, its message is already on the log.
+enum class StudyStatus {
+  complete,     ///< every run of the shard done and the outputs written
+  refused,      ///< invalid design, runs, options or shards, or a refused resume: nothing ran
+  interrupted,  ///< SIGINT/SIGTERM (or stop_after): partial outputs; --resume continues
+  failed,       ///< an output (journal, summary, manifest, per-run outputs) was not written
+};
 
 /// Columns after the factor columns, before "error": egress-sim's summary names, in order.
 extern const std::vector<std::string> kResultColumns;
@@ -62,15 +66,13 @@ bool parse_shard(const std::string& text, int& index, int& count);
 /// Validates every expanded run (all invalid ones reported with their run ids), runs the
 /// study and writes DIR/summary.csv, timings.csv, manifest.json, maps/*.csv, journal.csv.
 /// Progress and messages go to `log`; its last line names the output folder. Installs
-/// SIGINT/SIGTERM handlers for its duration (a signal stops scheduling: exit 130).
-/// Returns an exit code: 0 complete, 2 invalid design/options or refused resume, 130
-/// interrupted, 1 internal error (an output could not be written).
-int run_study(const Design& design, const StudyOptions& options, std::ostream& log);
+/// SIGINT/SIGTERM handlers for its duration (a signal stops scheduling: `interrupted`).
+StudyStatus run_study(const Design& design, const StudyOptions& options, std::ostream& log);
 
 /// Merges complete shard output folders into `out` (summary.csv byte-identical to the
-/// unsharded run, timings.csv, manifest.json, maps). Refuses (2) shards of different designs,
-/// incomplete shards, or shards that do not cover every run id exactly once.
-int merge_shards(const std::vector<std::filesystem::path>& shards, const std::filesystem::path& out,
-                 std::ostream& log);
+/// unsharded run, timings.csv, manifest.json, maps). Refuses (`refused`) shards of different
+/// designs, incomplete shards, or shards that do not cover every run id exactly once.
+StudyStatus merge_shards(const std::vector<std::filesystem::path>& shards,
+                         const std::filesystem::path& out, std::ostream& log);
 
 }  // namespace egress::study
