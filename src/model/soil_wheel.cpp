@@ -40,18 +40,24 @@ inline void sincos_small(double x, double& s, double& c) {
 }
 
 // Root X in [xa, xb] of g(X) = sqrt(r^2 - X^2) - (z(xc + X) - zc), the rim meeting the
-// profile, given g(xa) = ga and g(xb) = gb of opposite signs. Safeguarded Newton on the C1
-// profile, started from the secant root; ends within 1e-12 m.
+// profile, given g(xa) = ga and g(xb) = gb of opposite signs. [xa, xb] lies inside one grid
+// cell (contact_runs samples the grid points and the window's ends), so the profile there is
+// one cubic, taken once. Safeguarded Newton started from the secant root; ends within 1e-12 m.
 double rim_bank_crossing(const BankModel& model, const double* prof, double xc, double zc, double r,
                          double xa, double ga, double xb, double gb) {
   if (xb <= xa) return xa;
+  const BankModel::Cell cell = model.profile_cell(prof, xc + 0.5 * (xa + xb));
+  const double inv_dx = 1.0 / model.dx(), c1 = cell.c[1], c2 = cell.c[2], c3 = cell.c[3];
+  const double off = xc - cell.xk;  // f = (X + off) / dx
   double lo = xa, hi = xb, glo = ga;
   double x = xa + ga * (xb - xa) / (ga - gb);
   if (!(x > xa && x < xb)) x = 0.5 * (xa + xb);  // signs equal by round-off at a tangency
   for (int it = 0; it < 30; ++it) {
-    double slope = 0.0;
+    const double f = (x + off) * inv_dx;
+    const double zrel = cell.c[0] + f * (c1 + f * (c2 + f * c3)) - zc;
+    const double slope = (c1 + f * (2.0 * c2 + 3.0 * f * c3)) * inv_dx;
     const double root = std::sqrt(std::max(0.0, r * r - x * x));
-    const double g = root - (model.profile_z(prof, xc + x, &slope) - zc);
+    const double g = root - zrel;
     if (g == 0.0) return x;
     if ((g > 0.0) == (glo > 0.0)) {
       lo = x;
@@ -70,6 +76,58 @@ double rim_bank_crossing(const BankModel& model, const double* prof, double xc, 
     x = next;
   }
   return x;
+}
+
+// Between two samples X = xa < xb (one grid cell) that are both outside the rim (the bank
+// below it), the bank can still rise above the rim's bottom inside the cell: a rim that has
+// sunk less than the cell's sagitta, dx^2 / (8 r) (34 um for a 0.37 m rim on a 10 mm grid),
+// between two grid points. Missing that contact made it appear at a finite width when the rim
+// reached a grid point: on stiff soils (n = 0.2, sigma ~ z^0.2) a jump of ~150 N per wheel.
+// Here the squared distance D(X) = X^2 + (z(xc + X) - zc)^2 of the cell's cubic from the centre
+// is minimised; the cell hides a contact run iff D < r^2 there. Returns that minimiser
+// (and z' - zc at it), or false. The candidate test is generous: the profile in the cell stays
+// within its arc length of both samples, bounded by the cell width plus the rise plus half a
+// cell for the cubic's overshoot.
+bool hidden_contact(const BankModel& model, const double* prof, double xc, double zc, double r,
+                    double xa, double za, double xb, double zb, double& x_star, double& z_star) {
+  if (!(xb > xa)) return false;
+  const double reach = r + 1.5 * (xb - xa) + std::abs(zb - za);
+  if (std::min(xa * xa + za * za, xb * xb + zb * zb) >= reach * reach) return false;
+  const BankModel::Cell cell = model.profile_cell(prof, xc + 0.5 * (xa + xb));
+  const double inv_dx = 1.0 / model.dx(), c1 = cell.c[1], c2 = cell.c[2], c3 = cell.c[3];
+  const double off = xc - cell.xk;
+  auto eval = [&](double x, double& zr, double& dz, double& d2z) {
+    const double f = (x + off) * inv_dx;
+    zr = cell.c[0] + f * (c1 + f * (c2 + f * c3)) - zc;
+    dz = (c1 + f * (2.0 * c2 + 3.0 * f * c3)) * inv_dx;
+    d2z = (2.0 * c2 + 6.0 * f * c3) * inv_dx * inv_dx;
+  };
+  double zr, dz, d2z;
+  eval(xa, zr, dz, d2z);
+  if (xa + zr * dz >= 0.0) return false;  // D' >= 0 at xa: D grows from xa (D is convex here)
+  eval(xb, zr, dz, d2z);
+  if (xb + zr * dz <= 0.0) return false;  // D' <= 0 at xb: D falls to xb
+  // D'/2 = X + (z - zc) z' changes sign inside: its root by safeguarded Newton.
+  double lo = xa, hi = xb, x = 0.5 * (xa + xb);
+  for (int it = 0; it < 40; ++it) {
+    eval(x, zr, dz, d2z);
+    const double d1 = x + zr * dz;
+    if (d1 > 0.0)
+      hi = x;
+    else
+      lo = x;
+    const double d2 = 1.0 + dz * dz + zr * d2z;
+    double next = d2 > 0.0 ? x - d1 / d2 : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool done = std::abs(next - x) < 1e-14 || hi - lo < 1e-13;
+    x = next;
+    if (done) break;
+  }
+  eval(x, zr, dz, d2z);
+  if (!(zr < 0.0 || x * x + zr * zr < r * r)) return false;
+  x_star = x;
+  z_star = zr;
+  return true;
 }
 
 }  // namespace
@@ -133,11 +191,6 @@ ArcSet loading_arc(double psi) {
 }
 
 int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double zc, double r,
-                 double* run_lo, double* run_hi, int max_runs) {
-  return contact_runs(model, p, xc, zc, r, -r, r, run_lo, run_hi, max_runs);
-}
-
-int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double zc, double r,
                  double wa, double wb, double* run_lo, double* run_hi, int max_runs) {
   const double* z = p.z;
   int lo = 0, hi = -1;
@@ -149,11 +202,24 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
   // (zrel < 0) or inside the circle: no square root except at the few transitions.
   auto inside_of = [r2](double x, double zrel) { return zrel < 0.0 || x * x + zrel * zrel < r2; };
   auto g_of = [r2](double x, double zrel) { return std::sqrt(std::max(0.0, r2 - x * x)) - zrel; };
+  // Each sample also carries D'/2 = X + zrel z', half the derivative of its squared distance
+  // from the centre (z' of the C1 profile at a grid point is its central difference): a run
+  // hidden between two samples clear of the rim needs D to have a minimum between them.
+  const int last = model.size() - 1;
+  const double inv_dx = 1.0 / model.dx();
+  auto slope_at = [z, last, inv_dx](int k) {
+    if (last < 1) return 0.0;
+    if (k == 0) return (z[1] - z[0]) * inv_dx;
+    if (k == last) return (z[last] - z[last - 1]) * inv_dx;
+    return 0.5 * (z[k + 1] - z[k - 1]) * inv_dx;
+  };
+  double slope_end = 0.0;
   double x_prev = wa;
-  double z_prev = model.profile_z(z, xc + wa, nullptr) - zc;
+  double z_prev = model.profile_z(z, xc + wa, &slope_end) - zc;
+  double d_prev = wa + z_prev * slope_end;
   bool in_run = inside_of(x_prev, z_prev);
   if (in_run) run_lo[runs] = wa;
-  auto visit = [&](double x, double zrel) {
+  auto visit = [&](double x, double zrel, double d) {
     const bool inside = inside_of(x, zrel);
     if (inside != in_run) {
       const double cross =
@@ -166,9 +232,24 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
         run_hi[max_runs - 1] = cross;  // merge extra runs into the last
       }
       in_run = inside;
+    } else if (!inside && d_prev < 0.0 && d > 0.0) {
+      double xs, zs;
+      if (hidden_contact(model, z, xc, zc, r, x_prev, z_prev, x, zrel, xs, zs)) {
+        const double gs = g_of(xs, zs);  // > 0: the bank above the rim at xs
+        const double a =
+            rim_bank_crossing(model, z, xc, zc, r, x_prev, g_of(x_prev, z_prev), xs, gs);
+        const double b = rim_bank_crossing(model, z, xc, zc, r, xs, gs, x, g_of(x, zrel));
+        if (runs < max_runs) {
+          run_lo[runs] = a;
+          run_hi[runs++] = b;
+        } else {
+          run_hi[max_runs - 1] = b;
+        }
+      }
     }
     x_prev = x;
     z_prev = zrel;
+    d_prev = d;
   };
   const double x0 = model.x0(), dx = model.dx();
   constexpr int B = ProfileRef::kBlock;
@@ -184,16 +265,21 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
       const bool all_out = zlo >= 0.0 && zlo * zlo >= r2 - near2;
       const bool all_in = zhi < 0.0 || zhi * zhi < r2 - far2;
       if (all_out || all_in) {
-        visit(xa, z[k] - zc);
+        visit(xa, z[k] - zc, xa + (z[k] - zc) * slope_at(k));
         x_prev = xb;  // same side throughout: the block's last point continues the scan
         z_prev = z[k_end] - zc;
+        d_prev = xb + z_prev * slope_at(k_end);
         k = k_end + 1;
         continue;
       }
     }
-    for (; k <= k_end; ++k) visit(x0 + dx * k - xc, z[k] - zc);  // a mixed block, point by point
+    for (; k <= k_end; ++k) {  // a mixed block, point by point
+      const double x = x0 + dx * k - xc, zrel = z[k] - zc;
+      visit(x, zrel, x + zrel * slope_at(k));
+    }
   }
-  visit(wb, model.profile_z(z, xc + wb, nullptr) - zc);
+  const double z_end = model.profile_z(z, xc + wb, &slope_end) - zc;
+  visit(wb, z_end, wb + z_end * slope_end);
   if (in_run) {
     if (runs < max_runs) {
       run_hi[runs] = wb;
@@ -222,24 +308,30 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   // Where the bank under the wheel is untouched, the current runs are the original runs.
   // (margin: the C1 profile between two grid points reads the two points on either side)
   const double margin = 2.0 * bank.dx();
-  const bool untouched = xc + r + margin < state.rut_lo || xc - r - margin > state.rut_hi;
-  const int n_org = contact_runs(bank, bank.original_ref(), xc, zc, r, org_lo, org_hi, kMaxRuns);
-  int n_cur = 0;
-  if (untouched) {
-    n_cur = n_org;
-    std::copy(org_lo, org_lo + n_org, cur_lo);
-    std::copy(org_hi, org_hi + n_org, cur_hi);
-  }
+  const int n_org =
+      contact_runs(bank, bank.original_ref(), xc, zc, r, -r, r, org_lo, org_hi, kMaxRuns);
   const ArcSet arc = loading_arc(psi);
-  if (!untouched) {
-    // The current runs are used clipped to the loading arc only: scan its x range (behind a
-    // rolling wheel the current bank is its own rut, tangent to the rim, whose scan was the
-    // costliest part of the search and whose runs the arc clips away).
-    double wa = r, wb = -r;
-    for (int a = 0; a < arc.count; ++a) {
-      wa = std::min(wa, r * std::sin(arc.lo[a]));
-      wb = std::max(wb, r * std::sin(arc.hi[a]));
+  // The current runs are used clipped to the loading arc only: its x range [wa, wb] is all
+  // that is needed of them (behind a rolling wheel the current bank is its own rut, tangent to
+  // the rim, whose scan was the costliest part of the search and whose runs the arc clips away).
+  double wa = r, wb = -r;
+  for (int a = 0; a < arc.count; ++a) {
+    wa = std::min(wa, r * std::sin(arc.lo[a]));
+    wb = std::max(wb, r * std::sin(arc.hi[a]));
+  }
+  int n_cur = 0;
+  if (xc + wb + margin < state.rut_lo || xc + wa - margin > state.rut_hi) {
+    // The bank in [wa, wb] is untouched (a leading wheel ahead of its own rut, or no rut):
+    // the original runs clipped to it, the same runs a scan of the current profile finds
+    // there (ends to the crossings' 1e-12 m).
+    for (int m = 0; m < n_org; ++m) {
+      const double lo = std::max(org_lo[m], wa), hi = std::min(org_hi[m], wb);
+      if (hi > lo) {
+        cur_lo[n_cur] = lo;
+        cur_hi[n_cur++] = hi;
+      }
     }
+  } else {
     n_cur = contact_runs(bank, state.current_ref(), xc, zc, r, wa, wb, cur_lo, cur_hi, kMaxRuns);
   }
   if (n_cur == 0 || n_org == 0) return out;
@@ -253,6 +345,7 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
     double lo, hi;           // beta interval of the original run
     double arc_lo, arc_hi;   // hull of its parts inside the loading arc (arc_hi < arc_lo: none)
     double theta_g, px, pz;  // chord slope and its entry point
+    double ngx, ngz;         // sin and cos of theta_g: the ground normal, into the soil
   };
   Chord chords[kMaxRuns];
   for (int m = 0; m < n_org; ++m) {
@@ -268,15 +361,24 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         ch.arc_hi = std::max(ch.arc_hi, hi);
       }
     }
-    const double p2x = xc + r * std::sin(ch.lo), p2z = zc + r * std::cos(ch.lo);
-    ch.px = xc + r * std::sin(ch.hi);
-    ch.pz = zc + r * std::cos(ch.hi);
-    if (ch.px - p2x > 1e-9 * r) {
-      ch.theta_g = std::atan2(-(ch.pz - p2z), ch.px - p2x);
+    // The run ends on the rim: sin(beta) = X / r, cos(beta) >= 0 on the lower half.
+    const double s_lo = std::clamp(org_lo[m] / r, -1.0, 1.0);
+    const double s_hi = std::clamp(org_hi[m] / r, -1.0, 1.0);
+    const double p2x = xc + r * s_lo, p2z = zc + r * std::sqrt(1.0 - s_lo * s_lo);
+    ch.px = xc + r * s_hi;
+    ch.pz = zc + r * std::sqrt(1.0 - s_hi * s_hi);
+    double cx = ch.px - p2x, cz = ch.pz - p2z;
+    if (cx > 1e-9 * r) {
+      ch.theta_g = std::atan2(-cz, cx);
     } else {  // a run of zero length: the slope of the original profile there
       const double h = bank.dx(), xm = 0.5 * (ch.px + p2x);
-      ch.theta_g = std::atan2(-(bank.original_z(xm + h) - bank.original_z(xm - h)), 2.0 * h);
+      cx = 2.0 * h;
+      cz = bank.original_z(xm + h) - bank.original_z(xm - h);
+      ch.theta_g = std::atan2(-cz, cx);
     }
+    const double len = std::sqrt(cx * cx + cz * cz);
+    ch.ngx = -cz / len;
+    ch.ngz = cx / len;
   }
 
   // Each current run inside the loading arc is a contact patch [beta_2, beta_1] (eqs. 8-12).
@@ -288,6 +390,7 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   const double bw = wheel.width;
   const int npts = static_cast<int>(rule.nodes.size());
   double fx_sum = 0.0, fz_sum = 0.0, moment_sum = 0.0, best_normal = -1.0;
+  double best_ngx = 0.0, best_ngz = 1.0;  // ground normal of the patch the outputs describe
   for (int k = 0; k < n_cur; ++k) {
     const double c_lo = to_beta(cur_lo[k]), c_hi = to_beta(cur_hi[k]);
     for (int a = 0; a < arc.count; ++a) {
@@ -309,8 +412,8 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         sh_hi = std::max(sh_hi, ch.arc_hi);
       }
       const double theta_g = ch.theta_g;
-      const double ngx = std::sin(theta_g), ngz = std::cos(theta_g);   // ground normal, into soil
-      const double tgx = std::cos(theta_g), tgz = -std::sin(theta_g);  // ground tangent, forward
+      const double ngx = ch.ngx, ngz = ch.ngz;  // ground normal, into soil
+      const double tgx = ngz, tgz = -ngx;       // ground tangent, forward
       // Sinkage at the middle of the stress shape, normal to the chord (eq. 4).
       const double beta_m = 0.5 * (sh_lo + sh_hi);
       const double z_m = std::max(0.0, (xc + r * std::sin(beta_m) - ch.px) * ngx +
@@ -347,7 +450,7 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
       cuts[n_cuts++] = p_hi;
 
       double fx = 0.0, fz = 0.0, moment = 0.0;
-      const double cos_g = std::cos(theta_gm), sin_g = std::sin(theta_gm);
+      const double cos_g = ngz, sin_g = dir * ngx;  // cos, sin of theta_gm = dir theta_G
       for (int part = 0; part + 1 < n_cuts; ++part) {
         const double lo = cuts[part], hi = cuts[part + 1];
         const double half = 0.5 * (hi - lo), mid = 0.5 * (lo + hi);
@@ -393,6 +496,8 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         best_normal = normal;
         out.slip = dir * slip;
         out.ground_slope = theta_g;
+        best_ngx = ngx;
+        best_ngz = ngz;
         out.sinkage = std::max(0.0, (xc - ch.px) * ngx + (zc - ch.pz) * ngz + r);
         out.beta_exit = p_lo0;
         out.beta_entry = p_hi0;
@@ -405,9 +510,8 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   out.fx = fx_sum;
   out.fz = fz_sum;
   out.shear_moment = moment_sum;
-  const double ngx = std::sin(out.ground_slope), ngz = std::cos(out.ground_slope);
-  out.normal_force = -(out.fx * ngx + out.fz * ngz);
-  out.thrust = out.fx * ngz - out.fz * ngx;
+  out.normal_force = -(out.fx * best_ngx + out.fz * best_ngz);
+  out.thrust = out.fx * best_ngz - out.fz * best_ngx;
   return out;
 }
 

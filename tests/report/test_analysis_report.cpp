@@ -3,12 +3,15 @@
 // PNG, and its section in report.html; the numbers drawn are those of the files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "egress/report/report.hpp"
+#include "svg_checks.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -46,6 +49,9 @@ std::string svg_text(const std::string& svg) {
   return out;
 }
 
+/// A soil name longer than a legend line (wrapped onto two).
+const std::string kLongSoil = "Sandy loam, 23 % moisture (Michigan)";
+
 int report(const fs::path& d, std::string& log_text) {
   std::ostringstream log;
   const int code = egress::report::make_report(d, log);
@@ -59,9 +65,13 @@ TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
   write_text(d / "limits.csv",
              "soil,water_level_m,critical_lo,critical_hi,outcome_lo,outcome_hi,runs,monotone,"
              "status,transitions\n"
-             "a,0,28.28125,28.4375,egressed,stuck,13,true,ok,28.28125..28.4375 egressed>stuck\n"
-             "a,0.5,34.84375,35,egressed,stuck,13,true,ok,34.84375..35 egressed>stuck\n"
-             "b,0,,,egressed,egressed,8,true,no transition in range,\n");
+             "\"" +
+                 kLongSoil +
+                 "\",0,28.28125,28.4375,egressed,stuck,13,true,ok,"
+                 "28.28125..28.4375 egressed>stuck\n\"" +
+                 kLongSoil +
+                 "\",0.5,34.84375,35,egressed,stuck,13,true,ok,34.84375..35 egressed>stuck\n"
+                 "b,0,,,egressed,egressed,8,true,no transition in range,\n");
   write_text(d / "probability.csv",
              "slope_deg,water_level_m,runs,egressed,p_egress,p_lo,p_hi\n20,0,32,31,0.96875,0."
              "8425573617998744,0.9944621398359969\n"
@@ -83,13 +93,25 @@ TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
        {"id=\"limits\"", "id=\"probability\"", "id=\"sensitivity\"", "id=\"conditioned-maps\""}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
-  // The limit's y axis names the limit factor; the flagged combination is counted in the caption.
+  // The limit's y axis names the limit factor by its human label and unit, the x axis too; the
+  // series' long names are whole in the legend (over two lines); the flagged combination is
+  // counted in the caption.
   const std::string svg = svg_text(read_text(d / "figures" / "limit_curves.svg"));
-  EXPECT_NE(svg.find("critical slope_deg"), std::string::npos);
+  EXPECT_NE(svg.find("critical bank slope [deg]"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("water level [m]"), std::string::npos) << svg;
+  {
+    const std::vector<std::string> spans = svg_spans(read_text(d / "figures" / "limit_curves.svg"));
+    bool whole = false;
+    for (std::size_t i = 0; i + 1 < spans.size(); ++i)
+      whole = whole || spans[i] + " " + spans[i + 1] == kLongSoil;
+    EXPECT_TRUE(whole) << "legend entry not whole: " << kLongSoil;
+  }
   EXPECT_NE(html.find("1 flagged in the table"), std::string::npos);
   // The Wilson interval of a cell is printed with it (3 significant digits).
   EXPECT_NE(svg_text(read_text(d / "figures" / "probability_map.svg")).find("[0.18, 0.486]"),
             std::string::npos);
+  EXPECT_GT(expect_table_font_sizes(d / "figures"), 50u);
+  EXPECT_GT(expect_no_text_overlap(d / "figures", d / "measure"), 50u);
   fs::remove_all(d);
 }
 
@@ -100,6 +122,46 @@ TEST(AnalysisReport, NoAnalysisFilesNoSections) {
   const std::string html = read_text(d / "report.html");
   EXPECT_EQ(html.find("id=\"limits\""), std::string::npos);
   EXPECT_EQ(html.find("id=\"sensitivity\""), std::string::npos);
+  fs::remove_all(d);
+}
+
+// Rule: category labels of a map are shown whole, on rows as on columns: a long soil name
+// wraps onto two lines at a space (no cut, no "~"), and the rows' labels, the axis label beyond
+// them and the cells' text do not overlap as Chromium renders them.
+TEST(AnalysisReport, MapRowLabelsAreWholeSoilNames) {
+  const std::vector<std::string> soils = {"Sandy loam, 23 % moisture (Michigan)", "LETE sand",
+                                          "Clayey soil (Thailand), 55 % moisture",
+                                          "Heavy clay (Vicksburg), 40 % moisture"};
+  const fs::path d = fresh_test_dir("egress_analysis_report_");
+  std::string summary = "run_id,soil,water_level_m,outcome,egress_time_s\n";
+  int id = 0;
+  for (const std::string& soil : soils) {
+    for (const char* water : {"0", "0.5"}) {
+      summary += std::to_string(id) + ",\"" + soil + "\"," + water +
+                 (id % 3 == 2 ? ",stuck,\n" : ",egressed,5.5\n");
+      ++id;
+    }
+  }
+  write_text(d / "summary.csv", summary);
+  write_text(
+      d / "manifest.json",
+      R"({"design_name": "rows", "runs_total": 8, "maps": [{"a": "soil", "b": "water_level_m"}]})");
+  std::string log;
+  ASSERT_EQ(report(d, log), 0) << log;
+  const std::vector<std::string> spans = svg_spans(read_text(d / "figures/map_1.svg"));
+  for (const std::string& soil : soils) {
+    bool whole = false;
+    for (std::size_t i = 0; i < spans.size(); ++i) {
+      whole = whole || spans[i] == soil ||
+              (i + 1 < spans.size() && spans[i] + " " + spans[i + 1] == soil);
+    }
+    EXPECT_TRUE(whole) << "row label not shown whole: " << soil;
+  }
+  for (const std::string& s : spans) {
+    EXPECT_TRUE(s.empty() || s.back() != '~') << "a cut label: " << s;
+  }
+  EXPECT_NE(std::find(spans.begin(), spans.end(), "soil (category)"), spans.end());
+  EXPECT_GT(expect_no_text_overlap(d / "figures", d / "measure"), 20u);
   fs::remove_all(d);
 }
 
