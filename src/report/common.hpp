@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "egress/report/report.hpp"
-#include "egress/study/support.hpp"
+#include "study/support.hpp"
 
 namespace egress::report {
 

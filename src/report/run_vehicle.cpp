@@ -8,7 +8,7 @@
 
 #include "common.hpp"
 #include "egress/io/load.hpp"
-#include "egress/model/vehicle_sheet.hpp"
+#include "model/vehicle_sheet.hpp"
 
 namespace egress::report {
 

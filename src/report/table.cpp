@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "common.hpp"
-#include "egress/study/csv.hpp"
+#include "study/csv.hpp"
 
 namespace egress::report {
 

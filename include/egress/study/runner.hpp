@@ -6,9 +6,9 @@
 //                   egress-sim's summary (kResultColumns), error. No timings: byte-identical
 //                   whatever the thread count, the order of completion, resumes and shards.
 //   timings.csv     run_id, wall_time_s.
-//   journal.csv     finished runs as they complete (egress/study/journal.hpp); --resume reads it.
+//   journal.csv     finished runs as they complete (study/journal.hpp); --resume reads it.
 //   manifest.json   version, commit, hashes, threads, shard, times, counts by outcome.
-//   maps/           go/no-go maps (egress/study/maps.hpp) of the design's map pairs.
+//   maps/           go/no-go maps (study/maps.hpp) of the design's map pairs.
 //   runs/<run_id>/  per-run outputs of egress-sim (--histories).
 // An interrupted study writes summary.partial.csv (and timings.partial.csv) instead.
 #pragma once
@@ -42,8 +42,15 @@ struct StudyOptions {
   long stop_after = 0;
 };
 
-/// Exit codes of egress-study (documented in docs/study.md).
-inline constexpr int kExitOk = 0, kExitInternal = 1, kExitInvalid = 2, kExitInterrupted = 130;
+/// How a study or a merge ended. egress-study maps it to the exit codes of the one table
+/// (egress/io/errors.hpp, docs/formats.md "Exit codes"): complete 0, refused 2, interrupted 130,
+/// failed 1. Whatever the status, its message is already on the log.
+enum class StudyStatus {
+  complete,     ///< every run of the shard done and the outputs written
+  refused,      ///< invalid design, runs, options or shards, or a refused resume: nothing ran
+  interrupted,  ///< SIGINT/SIGTERM (or stop_after): partial outputs; --resume continues
+  failed,       ///< an output (journal, summary, manifest, per-run outputs) was not written
+};
 
 /// Columns after the factor columns, before "error": egress-sim's summary names, in order.
 extern const std::vector<std::string> kResultColumns;
@@ -51,7 +58,7 @@ extern const std::vector<std::string> kResultColumns;
 /// The summary.csv header: run_id, the factors' column names, kResultColumns, error.
 std::vector<std::string> summary_header(const Design& design);
 
-/// (A cell's text: study::value_text, egress/study/support.hpp.)
+/// (A cell's text: study::value_text, study/support.hpp.)
 
 /// Parses "K/N" (1 <= K <= N); false if malformed.
 bool parse_shard(const std::string& text, int& index, int& count);
@@ -59,15 +66,13 @@ bool parse_shard(const std::string& text, int& index, int& count);
 /// Validates every expanded run (all invalid ones reported with their run ids), runs the
 /// study and writes DIR/summary.csv, timings.csv, manifest.json, maps/*.csv, journal.csv.
 /// Progress and messages go to `log`; its last line names the output folder. Installs
-/// SIGINT/SIGTERM handlers for its duration (a signal stops scheduling: exit 130).
-/// Returns an exit code: 0 complete, 2 invalid design/options or refused resume, 130
-/// interrupted, 1 internal error (an output could not be written).
-int run_study(const Design& design, const StudyOptions& options, std::ostream& log);
+/// SIGINT/SIGTERM handlers for its duration (a signal stops scheduling: `interrupted`).
+StudyStatus run_study(const Design& design, const StudyOptions& options, std::ostream& log);
 
 /// Merges complete shard output folders into `out` (summary.csv byte-identical to the
-/// unsharded run, timings.csv, manifest.json, maps). Refuses (2) shards of different designs,
-/// incomplete shards, or shards that do not cover every run id exactly once.
-int merge_shards(const std::vector<std::filesystem::path>& shards, const std::filesystem::path& out,
-                 std::ostream& log);
+/// unsharded run, timings.csv, manifest.json, maps). Refuses (`refused`) shards of different
+/// designs, incomplete shards, or shards that do not cover every run id exactly once.
+StudyStatus merge_shards(const std::vector<std::filesystem::path>& shards,
+                         const std::filesystem::path& out, std::ostream& log);
 
 }  // namespace egress::study
