@@ -1,4 +1,4 @@
-// Vehicle and scenario sheet and plausibility warnings (see egress/model/vehicle_sheet.hpp).
+// Vehicle and scenario sheet and plausibility warnings (see model/vehicle_sheet.hpp).
 #include "model/vehicle_sheet.hpp"
 
 #include <algorithm>
