@@ -25,12 +25,20 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : egress::report::kExitInvalid;
+    return app.exit(e) == 0 ? egress::io::kExitOk : egress::io::kExitInvalidInput;
   }
+  namespace io = egress::io;
   try {
-    return egress::report::make_report(dir, out, std::cerr);
+    egress::report::make_report(dir, out, std::cerr);
+    return io::kExitOk;
+  } catch (const io::InputError& e) {
+    std::cerr << "egress-report: " << e.what() << "\n";
+    return io::kExitInvalidInput;
+  } catch (const io::OutputError& e) {
+    std::cerr << io::cannot_write_message("egress-report", e.path(), e.reason()) << "\n";
+    return io::kExitCannotWrite;
   } catch (const std::exception& e) {
     std::cerr << "egress-report: internal error: " << e.what() << "\n";
-    return egress::report::kExitInternal;
+    return io::kExitInternalError;
   }
 }

@@ -22,19 +22,22 @@ FolderKind detect(const fs::path& dir) {
   return FolderKind::unknown;
 }
 
-int make_report(const fs::path& dir, const fs::path& out_dir, std::ostream& log) {
+namespace {
+
+[[noreturn]] void bad_folder(const fs::path& dir, const std::string& rule) {
+  throw io::InputError({io::InputProblem{dir.generic_string(), "", "", rule}});
+}
+
+}  // namespace
+
+void make_report(const fs::path& dir, const fs::path& out_dir, std::ostream& log) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!fs::is_directory(dir)) {
-    log << "egress-report: " << dir.generic_string() << ": not a folder\n";
-    return kExitInvalid;
-  }
+  if (!fs::is_directory(dir)) bad_folder(dir, "not a folder");
   const FolderKind kind = detect(dir);
   if (kind == FolderKind::unknown) {
-    log << "egress-report: " << dir.generic_string()
-        << ": not an output folder of egress-sim (summary.json, history.csv), egress-study "
-           "(summary.csv, "
-           "journal.csv) or egress-optimize (best.json, evaluations.csv)\n";
-    return kExitInvalid;
+    bad_folder(dir,
+               "not an output folder of egress-sim (summary.json, history.csv), egress-study "
+               "(summary.csv, journal.csv) or egress-optimize (best.json, evaluations.csv)");
   }
   const fs::path out = out_dir.empty() ? dir : out_dir;
   const fs::path figs = out / "figures";
@@ -43,41 +46,33 @@ int make_report(const fs::path& dir, const fs::path& out_dir, std::ostream& log)
   const char* what = kind == FolderKind::run     ? "run"
                      : kind == FolderKind::study ? "study"
                                                  : "optimisation";
-  const auto cannot_write = [&](const std::string& path, const std::string& reason) {
-    log << "egress-report: cannot write " << path << ": " << reason
-        << "\n  (choose a folder you can write with --out DIR; exit code 3)\n";
-    return kExitCannotWrite;
-  };
   {
     std::error_code ec;
     fs::create_directories(figs, ec);
-    if (ec || !fs::is_directory(figs)) {
-      return cannot_write(figs.generic_string(), ec ? ec.message() : "not a folder");
-    }
+    if (ec || !fs::is_directory(figs))
+      throw io::OutputError(figs.generic_string(), ec ? ec.message() : "not a folder");
   }
   try {
     html = kind == FolderKind::run     ? run_report(dir, figs, notes)
            : kind == FolderKind::study ? study_report(dir, figs, notes)
                                        : optimisation_report(dir, figs, notes);
   } catch (const FigureWriteError& e) {
-    return cannot_write(e.path, e.what());
+    throw io::OutputError(e.path, e.what());
   } catch (const std::exception& e) {
-    log << "egress-report: " << dir.generic_string() << " (" << what << "): " << e.what() << "\n";
-    return kExitInvalid;
+    bad_folder(dir, std::string("(") + what + " folder) " + e.what());
   }
   try {
     study::write_atomically(out / "report.html", html);
   } catch (const std::exception& e) {
     std::error_code ec;
     fs::remove(out / "report.html.tmp", ec);
-    return cannot_write((out / "report.html").generic_string(), e.what());
+    throw io::OutputError((out / "report.html").generic_string(), e.what());
   }
   for (const std::string& n : notes) log << "egress-report: note: " << n << "\n";
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   log << "egress-report: " << what << " report in " << fmt(s, 3) << " s\n";
   log << "Report: " << (out / "report.html").generic_string() << " (figures in "
       << figs.generic_string() << "/)\n";
-  return kExitOk;
 }
 
 }  // namespace egress::report

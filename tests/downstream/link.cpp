@@ -10,8 +10,8 @@
 
 int main() {
   auto* volatile optimize = &egress::opt::optimize;
-  int (*volatile make_report)(const std::filesystem::path&, const std::filesystem::path&,
-                              std::ostream&) = &egress::report::make_report;
+  void (*volatile make_report)(const std::filesystem::path&, const std::filesystem::path&,
+                               std::ostream&) = &egress::report::make_report;
   if (optimize == nullptr || make_report == nullptr) return 1;
   std::puts("egress::opt and egress::report linked");
   return 0;

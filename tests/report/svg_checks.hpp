@@ -14,9 +14,27 @@
 #include <vector>
 
 #include "../../src/report/common.hpp"
+#include "egress/io/errors.hpp"
+#include "egress/report/report.hpp"
 #include "test_support.hpp"
 
 namespace egress::test {
+
+/// make_report's outcome as egress-report's exit code (0, 2 for an io::InputError, 3 for an
+/// io::OutputError), the error's message appended to `log` as main() prints it.
+inline int report_exit_code(const std::filesystem::path& dir, const std::filesystem::path& out,
+                            std::ostream& log) {
+  try {
+    egress::report::make_report(dir, out, log);
+    return egress::io::kExitOk;
+  } catch (const egress::io::InputError& e) {
+    log << "egress-report: " << e.what() << "\n";
+    return egress::io::kExitInvalidInput;
+  } catch (const egress::io::OutputError& e) {
+    log << egress::io::cannot_write_message("egress-report", e.path(), e.reason()) << "\n";
+    return egress::io::kExitCannotWrite;
+  }
+}
 
 /// The text of each <tspan> of an SVG, in order, PLplot's character references (&#xNN;)
 /// decoded (ASCII only).

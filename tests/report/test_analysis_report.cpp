@@ -54,7 +54,7 @@ const std::string kLongSoil = "Sandy loam, 23 % moisture (Michigan)";
 
 int report(const fs::path& d, std::string& log_text) {
   std::ostringstream log;
-  const int code = egress::report::make_report(d, log);
+  const int code = egress::test::report_exit_code(d, {}, log);
   log_text = log.str();
   return code;
 }

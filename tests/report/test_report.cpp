@@ -77,7 +77,7 @@ class ReportTest : public ::testing::Test {
   }
   int report(const fs::path& d) {
     std::ostringstream log;
-    const int code = make_report(d, log);
+    const int code = egress::test::report_exit_code(d, {}, log);
     log_ = log.str();
     return code;
   }
@@ -301,17 +301,20 @@ TEST_F(ReportTest, OutFolderReceivesTheReport) {
   const fs::path out = dir_ / "elsewhere";
   std::ostringstream log;
   const bool had_report = fs::exists(run / "report.html");
-  ASSERT_EQ(egress::report::make_report(run, out, log), 0) << log.str();
+  ASSERT_EQ(egress::test::report_exit_code(run, out, log), 0) << log.str();
   EXPECT_TRUE(fs::exists(out / "report.html"));
   EXPECT_TRUE(fs::exists(out / "figures/vehicle_on_bank.svg"));
   EXPECT_EQ(fs::exists(run / "report.html"), had_report);
-  // An --out that cannot be created: exit 3 naming it.
+  // An --out that cannot be created: an OutputError naming it (egress-report exits 3 and
+  // suggests --out: the CLI table's case "report --out under a file").
   std::ofstream(dir_ / "a_file") << "x";
   std::ostringstream log3;
-  EXPECT_EQ(egress::report::make_report(run, dir_ / "a_file" / "x", log3),
-            egress::report::kExitCannotWrite);
-  EXPECT_NE(log3.str().find("a_file"), std::string::npos) << log3.str();
-  EXPECT_NE(log3.str().find("--out"), std::string::npos) << log3.str();
+  try {
+    egress::report::make_report(run, dir_ / "a_file" / "x", log3);
+    ADD_FAILURE() << "no OutputError";
+  } catch (const egress::io::OutputError& e) {
+    EXPECT_NE(e.path().find("a_file"), std::string::npos) << e.what();
+  }
 }
 
 // The scene matches the files, and the SVG draws it there: each wheel outline is a circle

@@ -24,20 +24,16 @@ enum class FolderKind { run, study, optimisation, unknown };
 /// history.csv -> run.
 FolderKind detect(const std::filesystem::path& dir);
 
-/// What make_report returns: codes of the one table (egress/io/errors.hpp, docs/formats.md
-/// "Exit codes"), under the names the report code uses; 3 when report.html or a figure cannot
-/// be written (the message names the path and suggests --out).
-inline constexpr int kExitOk = io::kExitOk, kExitInternal = io::kExitInternalError,
-                     kExitInvalid = io::kExitInvalidInput, kExitCannotWrite = io::kExitCannotWrite;
-
 /// Writes the report of `dir` into `out` (report.html and figures/; empty: `dir` itself).
 /// Missing or partial inputs give a report of what is there with a note of what is missing
-/// (exit 0), or, when nothing usable is there, a message naming the missing files (exit 2).
-/// Log lines on `log`; the last names report.html.
-int make_report(const std::filesystem::path& dir, const std::filesystem::path& out,
-                std::ostream& log);
-inline int make_report(const std::filesystem::path& dir, std::ostream& log) {
-  return make_report(dir, {}, log);
+/// on `log`. Throws io::InputError when `dir` is not a folder, not an output folder, or holds
+/// nothing usable (the problem names the folder and what is missing), io::OutputError when
+/// report.html or a figure cannot be written (the path). Log lines on `log`; the last names
+/// report.html. (egress-report's main() maps the errors to the exit codes of io/errors.hpp.)
+void make_report(const std::filesystem::path& dir, const std::filesystem::path& out,
+                 std::ostream& log);
+inline void make_report(const std::filesystem::path& dir, std::ostream& log) {
+  make_report(dir, {}, log);
 }
 
 // ---- The vehicle-on-bank scene (exposed for tests: geometry is checked numerically).
