@@ -49,10 +49,23 @@ double bank_elevation(const Bank& bank, double x) {
 
 }  // namespace
 
-VehicleSheet vehicle_sheet(const RunInputs& run) {
+namespace {
+
+/// The vehicle standing on level ground: each wheel centre's depth below the CG (zc, z' in the
+/// vehicle frame) and the ground line under the tyres, depth h0 + slope x below the CG.
+struct Pose {
+  std::vector<double> zc;
+  double h0 = 0.0, slope = 0.0, cosp = 1.0;
+  /// Height above the ground of a vehicle-frame point (x, z').
+  double height(double x, double z) const { return (h0 + slope * x - z) * cosp; }
+};
+
+/// Masses, axle loads and static deflections (the lever rule on the springs), CG height and
+/// static pitch into `s`; returns the pose.
+Pose static_pose(const RunInputs& run, VehicleSheet& s) {
   const Vehicle& v = run.vehicle;
   const double g = run.numerics.gravity;
-  VehicleSheet s;
+  Pose pose;
   const std::size_t n = v.axles.size();
   double unsprung = 0.0;
   for (const Axle& a : v.axles) unsprung += a.unsprung_mass;
@@ -80,7 +93,9 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
   s.wheelbase = n > 0 ? xmax - xmin : 0.0;
 
   // Contact depths below the CG and the ground line c(x) = h0 + slope x (least squares).
-  std::vector<double> zc(n), cdepth(n);
+  std::vector<double>& zc = pose.zc;
+  zc.assign(n, 0.0);
+  std::vector<double> cdepth(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Axle& a = v.axles[i];
     AxleSheet as;
@@ -116,9 +131,18 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
   }
   s.cg_height = h0;
   s.static_pitch = std::atan(gs);
-  const double cosp = 1.0 / std::sqrt(1.0 + gs * gs);
-  const auto height = [&](double x, double z) { return (h0 + gs * x - z) * cosp; };
+  pose.h0 = h0;
+  pose.slope = gs;
+  pose.cosp = 1.0 / std::sqrt(1.0 + gs * gs);
+  return pose;
+}
 
+/// Height of the vehicle above the ground (body tops, tyre tops).
+void vehicle_height(const RunInputs& run, const Pose& pose, VehicleSheet& s) {
+  const Vehicle& v = run.vehicle;
+  const std::size_t n = v.axles.size();
+  const std::vector<double>& zc = pose.zc;
+  const auto height = [&pose](double x, double z) { return pose.height(x, z); };
   s.vehicle_height = 0.0;
   for (const BodyBox& b : v.boxes)
     s.vehicle_height = std::max(s.vehicle_height, height(b.x_front, b.z_top));
@@ -128,8 +152,14 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
     s.vehicle_height =
         std::max(s.vehicle_height, height(v.axles[i].x, zc[i]) + v.axles[i].wheel.radius);
   }
+}
 
-  // Approach, departure, break-over.
+/// Approach, departure and break-over angles against the ground line.
+void clearance_angles(const RunInputs& run, const Pose& pose, VehicleSheet& s) {
+  const Vehicle& v = run.vehicle;
+  const std::size_t n = v.axles.size();
+  const std::vector<double>& zc = pose.zc;
+  const auto height = [&pose](double x, double z) { return pose.height(x, z); };
   s.approach_angle = s.departure_angle = std::numbers::pi / 2;
   s.breakover_angle = std::numbers::pi;
   if (n > 0) {
@@ -173,8 +203,14 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
       }
     }
   }
+}
 
-  // Volume, float ratio, depth at which it floats.
+/// Displaced volume, float ratio and the water depth at which the vehicle floats.
+void flotation(const RunInputs& run, const Pose& pose, VehicleSheet& s) {
+  const Vehicle& v = run.vehicle;
+  const std::size_t n = v.axles.size();
+  const std::vector<double>& zc = pose.zc;
+  const auto height = [&pose](double x, double z) { return pose.height(x, z); };
   const double rho = run.numerics.water_density;
   for (const BodyBox& b : v.boxes)
     s.displaced_volume += (b.x_front - b.x_rear) * (b.z_bottom - b.z_top) * b.width;
@@ -209,8 +245,10 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
     }
     s.float_depth = hi;
   }
+}
 
-  // The bank.
+/// The bank's slope, top, toe and the water at the start.
+void bank_figures(const RunInputs& run, VehicleSheet& s) {
   const Bank& bank = run.bank;
   if (bank.parametric) {
     s.bank_slope = bank.shape.slope;
@@ -236,8 +274,12 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
   s.start_ground_elevation = bank_elevation(bank, run.initial.x);
   s.start_water_depth = bank.water_level - s.start_ground_elevation;
   s.grade_resistance = s.weight * std::sin(s.bank_slope);
+}
 
-  // Gears.
+/// Tractive effort, effort against the grade and top speed per gear.
+void gear_table(const RunInputs& run, VehicleSheet& s) {
+  const Vehicle& v = run.vehicle;
+  const std::size_t n = v.axles.size();
   const Drivetrain& d = v.drivetrain;
   double t_max = 0.0, w_max = 0.0;
   for (double t : d.map_torque) t_max = std::max(t_max, t);
@@ -254,6 +296,18 @@ VehicleSheet vehicle_sheet(const RunInputs& run) {
     gsh.top_speed = gsh.overall_ratio > 0 ? w_max / gsh.overall_ratio * r1 : kNaN;
     s.gears.push_back(gsh);
   }
+}
+
+}  // namespace
+
+VehicleSheet vehicle_sheet(const RunInputs& run) {
+  VehicleSheet s;
+  const Pose pose = static_pose(run, s);
+  vehicle_height(run, pose, s);
+  clearance_angles(run, pose, s);
+  flotation(run, pose, s);
+  bank_figures(run, s);
+  gear_table(run, s);
   return s;
 }
 
