@@ -300,21 +300,19 @@ double regularised_slip(double v_rim, double u_g, double floor) {
   return (v_rim - u_g) / std::max(u_g, floor);                      // skidding
 }
 
-WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel, double xc,
-                     double zc, double vx, double vz, double q_w, double psi, const GaussRule& rule,
-                     const SoilWheelSettings& settings) {
-  WheelSoil out;
-  const double r = wheel.radius;
-  constexpr int kMaxRuns = 8;
-  double cur_lo[kMaxRuns], cur_hi[kMaxRuns];
-  double org_lo[kMaxRuns], org_hi[kMaxRuns];
+namespace {
 
+constexpr int kMaxRuns = 8;
+
+/// The wheel's contact runs on the original profile (the whole lower rim) and on the current
+/// one inside the loading arc's x range; returns the number of current runs.
+int wheel_runs(const BankModel& bank, const BankState& state, double xc, double zc, double r,
+               const ArcSet& arc, double* org_lo, double* org_hi, int& n_org, double* cur_lo,
+               double* cur_hi) {
   // Where the bank under the wheel is untouched, the current runs are the original runs.
   // (margin: the C1 profile between two grid points reads the two points on either side)
   const double margin = 2.0 * bank.dx();
-  const int n_org =
-      contact_runs(bank, bank.original_ref(), xc, zc, r, -r, r, org_lo, org_hi, kMaxRuns);
-  const ArcSet arc = loading_arc(psi);
+  n_org = contact_runs(bank, bank.original_ref(), xc, zc, r, -r, r, org_lo, org_hi, kMaxRuns);
   // The current runs are used clipped to the loading arc only: its x range [wa, wb] is all
   // that is needed of them (behind a rolling wheel the current bank is its own rut, tangent to
   // the rim, whose scan was the costliest part of the search and whose runs the arc clips away).
@@ -323,80 +321,166 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
     wa = std::min(wa, r * std::sin(arc.lo[a]));
     wb = std::max(wb, r * std::sin(arc.hi[a]));
   }
+  if (!(xc + wb + margin < state.rut_lo || xc + wa - margin > state.rut_hi))
+    return contact_runs(bank, state.current_ref(), xc, zc, r, wa, wb, cur_lo, cur_hi, kMaxRuns);
+  // The bank in [wa, wb] is untouched (a leading wheel ahead of its own rut, or no rut): the
+  // original runs clipped to it, the same runs a scan of the current profile finds there (ends
+  // to the crossings' 1e-12 m).
   int n_cur = 0;
-  if (xc + wb + margin < state.rut_lo || xc + wa - margin > state.rut_hi) {
-    // The bank in [wa, wb] is untouched (a leading wheel ahead of its own rut, or no rut):
-    // the original runs clipped to it, the same runs a scan of the current profile finds
-    // there (ends to the crossings' 1e-12 m).
-    for (int m = 0; m < n_org; ++m) {
-      const double lo = std::max(org_lo[m], wa), hi = std::min(org_hi[m], wb);
-      if (hi > lo) {
-        cur_lo[n_cur] = lo;
-        cur_hi[n_cur++] = hi;
-      }
-    }
-  } else {
-    n_cur = contact_runs(bank, state.current_ref(), xc, zc, r, wa, wb, cur_lo, cur_hi, kMaxRuns);
-  }
-  if (n_cur == 0 || n_org == 0) return out;
-
-  const bool at_rest = std::isnan(psi);
-  auto to_beta = [r](double x) { return std::asin(std::clamp(x / r, -1.0, 1.0)); };
-
-  // Original runs: the ground chord of each (theta_G, eq. 4, fig. 8) and its part inside the
-  // loading arc (for the pre-compaction shape, fig. 6).
-  struct Chord {
-    double lo, hi;           // beta interval of the original run
-    double arc_lo, arc_hi;   // hull of its parts inside the loading arc (arc_hi < arc_lo: none)
-    double theta_g, px, pz;  // chord slope and its entry point
-    double ngx, ngz;         // sin and cos of theta_g: the ground normal, into the soil
-  };
-  Chord chords[kMaxRuns];
   for (int m = 0; m < n_org; ++m) {
-    Chord& ch = chords[m];
-    ch.lo = to_beta(org_lo[m]);
-    ch.hi = to_beta(org_hi[m]);
-    ch.arc_lo = 1.0;
-    ch.arc_hi = -1.0;
-    for (int a = 0; a < arc.count; ++a) {
-      const double lo = std::max(ch.lo, arc.lo[a]), hi = std::min(ch.hi, arc.hi[a]);
-      if (hi > lo) {
-        ch.arc_lo = ch.arc_hi < ch.arc_lo ? lo : std::min(ch.arc_lo, lo);
-        ch.arc_hi = std::max(ch.arc_hi, hi);
-      }
+    const double lo = std::max(org_lo[m], wa), hi = std::min(org_hi[m], wb);
+    if (hi > lo) {
+      cur_lo[n_cur] = lo;
+      cur_hi[n_cur++] = hi;
     }
-    // The run ends on the rim: sin(beta) = X / r, cos(beta) >= 0 on the lower half.
-    const double s_lo = std::clamp(org_lo[m] / r, -1.0, 1.0);
-    const double s_hi = std::clamp(org_hi[m] / r, -1.0, 1.0);
-    const double p2x = xc + r * s_lo, p2z = zc + r * std::sqrt(1.0 - s_lo * s_lo);
-    ch.px = xc + r * s_hi;
-    ch.pz = zc + r * std::sqrt(1.0 - s_hi * s_hi);
-    double cx = ch.px - p2x, cz = ch.pz - p2z;
-    if (cx > 1e-9 * r) {
-      ch.theta_g = std::atan2(-cz, cx);
-    } else {  // a run of zero length: the slope of the original profile there
-      const double h = bank.dx(), xm = 0.5 * (ch.px + p2x);
-      cx = 2.0 * h;
-      cz = bank.original_z(xm + h) - bank.original_z(xm - h);
-      ch.theta_g = std::atan2(-cz, cx);
-    }
-    const double len = std::sqrt(cx * cx + cz * cz);
-    ch.ngx = -cz / len;
-    ch.ngz = cx / len;
   }
+  return n_cur;
+}
+
+double to_beta(double x, double r) { return std::asin(std::clamp(x / r, -1.0, 1.0)); }
+
+/// An original run: the ground chord (theta_G, eq. 4, fig. 8) and its part inside the loading
+/// arc (for the pre-compaction shape, fig. 6).
+struct Chord {
+  double lo, hi;           // beta interval of the original run
+  double arc_lo, arc_hi;   // hull of its parts inside the loading arc (arc_hi < arc_lo: none)
+  double theta_g, px, pz;  // chord slope and its entry point
+  double ngx, ngz;         // sin and cos of theta_g: the ground normal, into the soil
+};
+
+Chord make_chord(const BankModel& bank, double xc, double zc, double r, const ArcSet& arc,
+                 double x_lo, double x_hi) {
+  Chord ch;
+  ch.lo = to_beta(x_lo, r);
+  ch.hi = to_beta(x_hi, r);
+  ch.arc_lo = 1.0;
+  ch.arc_hi = -1.0;
+  for (int a = 0; a < arc.count; ++a) {
+    const double lo = std::max(ch.lo, arc.lo[a]), hi = std::min(ch.hi, arc.hi[a]);
+    if (hi > lo) {
+      ch.arc_lo = ch.arc_hi < ch.arc_lo ? lo : std::min(ch.arc_lo, lo);
+      ch.arc_hi = std::max(ch.arc_hi, hi);
+    }
+  }
+  // The run ends on the rim: sin(beta) = X / r, cos(beta) >= 0 on the lower half.
+  const double s_lo = std::clamp(x_lo / r, -1.0, 1.0);
+  const double s_hi = std::clamp(x_hi / r, -1.0, 1.0);
+  const double p2x = xc + r * s_lo, p2z = zc + r * std::sqrt(1.0 - s_lo * s_lo);
+  ch.px = xc + r * s_hi;
+  ch.pz = zc + r * std::sqrt(1.0 - s_hi * s_hi);
+  double cx = ch.px - p2x, cz = ch.pz - p2z;
+  if (cx > 1e-9 * r) {
+    ch.theta_g = std::atan2(-cz, cx);
+  } else {  // a run of zero length: the slope of the original profile there
+    const double h = bank.dx(), xm = 0.5 * (ch.px + p2x);
+    cx = 2.0 * h;
+    cz = bank.original_z(xm + h) - bank.original_z(xm - h);
+    ch.theta_g = std::atan2(-cz, cx);
+  }
+  const double len = std::sqrt(cx * cx + cz * cz);
+  ch.ngx = -cz / len;
+  ch.ngz = cx / len;
+  return ch;
+}
+
+/// One contact patch in the rolling direction's mirror frame (dir = -1: x' -> -x', beta ->
+/// -beta): patch [p_lo, p_hi], stress shape [s_lo, s_hi] with sinkage z_m at its middle.
+struct Patch {
+  double dir, p_lo, p_hi, s_lo, s_hi, z_m, slip;
+  double theta_gm, cos_g, sin_g;  // dir theta_G, its cosine and sine
+};
+
+/// The integrals of eqs. 8-12 over a patch, split at soil-zone boundaries (MODEL-NOTES 2.7:
+/// each part with its own soil, so the forces stay continuous as a boundary passes): sums of
+/// weight x (stress components) and of weight x shear, before the factors b r (and b r^2).
+void integrate_patch(const BankModel& bank, double xc, double r, double bw, const Patch& pt,
+                     bool at_rest, const GaussRule& rule, double& fx, double& fz, double& moment) {
+  const auto& zones = bank.zones();
+  const double dir = pt.dir, p_lo = pt.p_lo, p_hi = pt.p_hi, s_lo = pt.s_lo, s_hi = pt.s_hi;
+  const double entry = p_hi;  // points enter the patch at its leading end (eq. 6: gamma_1)
+  const double shape_w = s_hi - s_lo;
+  const double shape_k = shape_w > 0.0 ? 4.0 / (shape_w * shape_w) : 0.0;  // eq. 2
+  const double cos_g = pt.cos_g, sin_g = pt.sin_g, slip = pt.slip;
+  const double sin_entry = std::sin(entry - pt.theta_gm);
+  double cuts[16];
+  int n_cuts = 0;
+  cuts[n_cuts++] = p_lo;
+  for (std::size_t i = 0; i + 1 < zones.size() && n_cuts < 15; ++i) {
+    const double xr = (zones[i].end_x - xc) / r;
+    if (xr > -1.0 && xr < 1.0) {
+      const double b = dir * std::asin(xr);
+      if (b > p_lo && b < p_hi) cuts[n_cuts++] = b;
+    }
+  }
+  for (int i = 2; i < n_cuts; ++i)  // insertion sort of the few interior cuts
+    for (int q = i; q > 1 && cuts[q - 1] > cuts[q]; --q) std::swap(cuts[q - 1], cuts[q]);
+  cuts[n_cuts++] = p_hi;
+
+  const int npts = static_cast<int>(rule.nodes.size());
+  fx = fz = moment = 0.0;
+  for (int part = 0; part + 1 < n_cuts; ++part) {
+    const double lo = cuts[part], hi = cuts[part + 1];
+    const double half = 0.5 * (hi - lo), mid = 0.5 * (lo + hi);
+    const ZoneSoil& zs = bank.zone_soil(bank.zone_at(xc + dir * r * std::sin(mid)));
+    const Soil& soil = zs.soil;
+    const double sigma_max = (soil.kc / bw + soil.kphi) * std::pow(pt.z_m, soil.n);  // eq. 3
+    const double shape_c = sigma_max * shape_k;
+    const double tan_phi = zs.tan_phi;
+    const double inv_k = zs.inv_shear_k;
+    const double sm = std::sin(mid), cm = std::cos(mid);
+    for (int q = 0; q < npts; ++q) {
+      const double d = half * rule.nodes[q];
+      const double beta = mid + d;
+      const double w = half * rule.weights[q];
+      double sd, cd;
+      sincos_small(d, sd, cd);
+      const double sb = sm * cd + cm * sd, cb = cm * cd - sm * sd;  // sin, cos of beta
+      const double sigma = std::max(0.0, shape_c * (beta - s_lo) * (s_hi - beta));  // eq. 1
+      const double limit = soil.cohesion + sigma * tan_phi;  // Mohr-Coulomb (eq. 5, j -> inf)
+      if (at_rest) {  // static equilibrium: nothing has moved, no shear displacement, no shear
+        fx -= w * sigma * sb;
+        fz -= w * sigma * cb;
+        continue;
+      }
+      const double sin_rel = sb * cos_g - cb * sin_g;  // sin(beta - theta_G)
+      const double j = r * ((entry - beta) - (1.0 - slip) * (sin_entry - sin_rel));       // eq. 6
+      const double tau = limit * std::copysign(1.0 - std::exp(-std::abs(j) * inv_k), j);  // eq. 5
+      // Normal stress pushes the rim inward (-n), shear drives it along t = (cos, -sin).
+      fx += w * (-sigma * sb + tau * cb);  // eqs. 8, 10
+      fz += w * (-sigma * cb - tau * sb);  // eqs. 9, 11
+      moment += w * tau;                   // eq. 12
+    }
+  }
+}
+
+}  // namespace
+
+WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel, double xc,
+                     double zc, double vx, double vz, double q_w, double psi, const GaussRule& rule,
+                     const SoilWheelSettings& settings) {
+  WheelSoil out;
+  const double r = wheel.radius;
+  double cur_lo[kMaxRuns], cur_hi[kMaxRuns];
+  double org_lo[kMaxRuns], org_hi[kMaxRuns];
+  const ArcSet arc = loading_arc(psi);
+  int n_org = 0;
+  const int n_cur = wheel_runs(bank, state, xc, zc, r, arc, org_lo, org_hi, n_org, cur_lo, cur_hi);
+  if (n_cur == 0 || n_org == 0) return out;
+  const bool at_rest = std::isnan(psi);
+  Chord chords[kMaxRuns];
+  for (int m = 0; m < n_org; ++m)
+    chords[m] = make_chord(bank, xc, zc, r, arc, org_lo[m], org_hi[m]);
 
   // Each current run inside the loading arc is a contact patch [beta_2, beta_1] (eqs. 8-12).
   // The report takes one patch from the first to the last interference point; with ruts and
   // toes that envelope jumps whenever a second contact appears (the rim re-touching its rut,
   // the front wheel reaching the ramp) and the force jumps with it. Patches integrated one by
   // one carry zero force when they are born with zero width: the force stays continuous.
-  const auto& zones = bank.zones();
   const double bw = wheel.width;
-  const int npts = static_cast<int>(rule.nodes.size());
   double fx_sum = 0.0, fz_sum = 0.0, moment_sum = 0.0, best_normal = -1.0;
   double best_ngx = 0.0, best_ngz = 1.0;  // ground normal of the patch the outputs describe
   for (int k = 0; k < n_cur; ++k) {
-    const double c_lo = to_beta(cur_lo[k]), c_hi = to_beta(cur_hi[k]);
+    const double c_lo = to_beta(cur_lo[k], r), c_hi = to_beta(cur_hi[k], r);
     for (int a = 0; a < arc.count; ++a) {
       const double p_lo0 = std::max(c_lo, arc.lo[a]), p_hi0 = std::min(c_hi, arc.hi[a]);
       if (!(p_hi0 > p_lo0)) continue;
@@ -415,80 +499,29 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         sh_lo = std::min(sh_lo, ch.arc_lo);
         sh_hi = std::max(sh_hi, ch.arc_hi);
       }
-      const double theta_g = ch.theta_g;
       const double ngx = ch.ngx, ngz = ch.ngz;  // ground normal, into soil
       const double tgx = ngz, tgz = -ngx;       // ground tangent, forward
       // Sinkage at the middle of the stress shape, normal to the chord (eq. 4).
       const double beta_m = 0.5 * (sh_lo + sh_hi);
-      const double z_m = std::max(0.0, (xc + r * std::sin(beta_m) - ch.px) * ngx +
-                                           (zc + r * std::cos(beta_m) - ch.pz) * ngz);
-
+      Patch pt;
+      pt.z_m = std::max(0.0, (xc + r * std::sin(beta_m) - ch.px) * ngx +
+                                 (zc + r * std::cos(beta_m) - ch.pz) * ngz);
       // Rolling direction: reverse rolling is the mirror image (x' -> -x', beta -> -beta).
       const double u_g = vx * tgx + vz * tgz;
       const double dir = (q_w > 0.0 || (q_w == 0.0 && u_g >= 0.0)) ? 1.0 : -1.0;
+      pt.dir = dir;
       // Slip saturates at +-1 (full spin, full skid): MODEL-NOTES 2.4 regularisation.
-      const double slip = std::clamp(
-          regularised_slip(dir * r * q_w, dir * u_g, settings.slip_speed_floor), -1.0, 1.0);
-      const double theta_gm = dir * theta_g;
-      const double s_lo = dir > 0 ? sh_lo : -sh_hi, s_hi = dir > 0 ? sh_hi : -sh_lo;
-      const double p_lo = dir > 0 ? p_lo0 : -p_hi0, p_hi = dir > 0 ? p_hi0 : -p_lo0;
-      const double entry = p_hi;  // points enter the patch at its leading end (eq. 6: gamma_1)
-      const double shape_w = s_hi - s_lo;
-      const double shape_k = shape_w > 0.0 ? 4.0 / (shape_w * shape_w) : 0.0;  // eq. 2
-      const double sin_entry = std::sin(entry - theta_gm);
-
-      // Split where the patch crosses soil-zone boundaries (MODEL-NOTES 2.7): each part is
-      // integrated with its own soil, so the forces stay continuous as a boundary passes.
-      double cuts[16];
-      int n_cuts = 0;
-      cuts[n_cuts++] = p_lo;
-      for (std::size_t i = 0; i + 1 < zones.size() && n_cuts < 15; ++i) {
-        const double xr = (zones[i].end_x - xc) / r;
-        if (xr > -1.0 && xr < 1.0) {
-          const double b = dir * std::asin(xr);
-          if (b > p_lo && b < p_hi) cuts[n_cuts++] = b;
-        }
-      }
-      for (int i = 2; i < n_cuts; ++i)  // insertion sort of the few interior cuts
-        for (int q = i; q > 1 && cuts[q - 1] > cuts[q]; --q) std::swap(cuts[q - 1], cuts[q]);
-      cuts[n_cuts++] = p_hi;
-
-      double fx = 0.0, fz = 0.0, moment = 0.0;
-      const double cos_g = ngz, sin_g = dir * ngx;  // cos, sin of theta_gm = dir theta_G
-      for (int part = 0; part + 1 < n_cuts; ++part) {
-        const double lo = cuts[part], hi = cuts[part + 1];
-        const double half = 0.5 * (hi - lo), mid = 0.5 * (lo + hi);
-        const ZoneSoil& zs = bank.zone_soil(bank.zone_at(xc + dir * r * std::sin(mid)));
-        const Soil& soil = zs.soil;
-        const double sigma_max = (soil.kc / bw + soil.kphi) * std::pow(z_m, soil.n);  // eq. 3
-        const double shape_c = sigma_max * shape_k;
-        const double tan_phi = zs.tan_phi;
-        const double inv_k = zs.inv_shear_k;
-        const double sm = std::sin(mid), cm = std::cos(mid);
-        for (int q = 0; q < npts; ++q) {
-          const double d = half * rule.nodes[q];
-          const double beta = mid + d;
-          const double w = half * rule.weights[q];
-          double sd, cd;
-          sincos_small(d, sd, cd);
-          const double sb = sm * cd + cm * sd, cb = cm * cd - sm * sd;  // sin, cos of beta
-          const double sigma = std::max(0.0, shape_c * (beta - s_lo) * (s_hi - beta));  // eq. 1
-          const double limit = soil.cohesion + sigma * tan_phi;  // Mohr-Coulomb (eq. 5, j -> inf)
-          if (at_rest) {  // static equilibrium: nothing has moved, no shear displacement, no shear
-            fx -= w * sigma * sb;
-            fz -= w * sigma * cb;
-            continue;
-          }
-          const double sin_rel = sb * cos_g - cb * sin_g;  // sin(beta - theta_G)
-          const double j = r * ((entry - beta) - (1.0 - slip) * (sin_entry - sin_rel));  // eq. 6
-          const double tau =
-              limit * std::copysign(1.0 - std::exp(-std::abs(j) * inv_k), j);  // eq. 5
-          // Normal stress pushes the rim inward (-n), shear drives it along t = (cos, -sin).
-          fx += w * (-sigma * sb + tau * cb);  // eqs. 8, 10
-          fz += w * (-sigma * cb - tau * sb);  // eqs. 9, 11
-          moment += w * tau;                   // eq. 12
-        }
-      }
+      pt.slip = std::clamp(regularised_slip(dir * r * q_w, dir * u_g, settings.slip_speed_floor),
+                           -1.0, 1.0);
+      pt.s_lo = dir > 0 ? sh_lo : -sh_hi;
+      pt.s_hi = dir > 0 ? sh_hi : -sh_lo;
+      pt.p_lo = dir > 0 ? p_lo0 : -p_hi0;
+      pt.p_hi = dir > 0 ? p_hi0 : -p_lo0;
+      pt.theta_gm = dir * ch.theta_g;
+      pt.cos_g = ngz;  // cos, sin of theta_gm = dir theta_G
+      pt.sin_g = dir * ngx;
+      double fx, fz, moment;
+      integrate_patch(bank, xc, r, bw, pt, at_rest, rule, fx, fz, moment);
       fx *= dir * bw * r;
       fz *= bw * r;
       fx_sum += fx;
@@ -498,14 +531,13 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
       const double normal = -(fx * ngx + fz * ngz);
       if (normal > best_normal) {
         best_normal = normal;
-        out.slip = dir * slip;
-        out.ground_slope = theta_g;
+        out.slip = dir * pt.slip;
+        out.ground_slope = ch.theta_g;
         best_ngx = ngx;
         best_ngz = ngz;
         out.sinkage = std::max(0.0, (xc - ch.px) * ngx + (zc - ch.pz) * ngz + r);
         out.beta_exit = p_lo0;
         out.beta_entry = p_hi0;
-        out.normal_force = 0.0;  // summed below over all patches
       }
       out.contact = true;
     }
