@@ -122,6 +122,8 @@ OutcomeRules read_outcome_rules(const json& node, const std::string& pointer, Pr
   o.stuck_window = r.number_or("stuck_window_s", d.stuck_window, Range::gt(0));
   o.slide_back_distance = r.number_or("slide_back_distance_m", d.slide_back_distance, Range::gt(0));
   o.pitch_limit =
+      // 60 deg, OutcomeRules::pitch_limit in the file's unit (a literal: the round trip through
+      // radians_to_degrees would not give 60 exactly).
       degrees_to_radians(r.number_or("pitch_limit_deg", 60.0, Range::open_closed(0, 90)));
   o.body_clearance = r.number_or("body_clearance_m", d.body_clearance, Range::ge(0));
   return o;

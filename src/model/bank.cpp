@@ -107,13 +107,19 @@ void update_blocks(const std::vector<double>& z, std::vector<double>& bmin,
   const int first = block < 0 ? 0 : block, last = block < 0 ? blocks - 1 : block;
   for (int b = first; b <= last; ++b) {
     const int k1 = std::min(n, (b + 1) * B);
-    double lo = z[b * B], hi = z[b * B];
-    for (int k = b * B + 1; k < k1; ++k) {
+    double lo = z[b * B], hi = z[b * B], d2 = 0.0;
+    for (int k = b * B; k < k1; ++k) {
       lo = std::min(lo, z[k]);
       hi = std::max(hi, z[k]);
+      // The C1 cubic between grid points departs from its chord by at most
+      // max(|z[k+1] - 2 z[k] + z[k-1]|) / 8 over the cell's two nodes (profile_z's central-
+      // difference slopes; one-sided at the grid ends, where the departure is 0): the block's
+      // range covers the curve, not only its grid points, so a block test that passes over
+      // the block also passes over a bulge of the curve between two of its points.
+      if (k > 0 && k + 1 < n) d2 = std::max(d2, std::abs(z[k + 1] - 2.0 * z[k] + z[k - 1]));
     }
-    bmin[b] = lo;
-    bmax[b] = hi;
+    bmin[b] = lo - 0.125 * d2;
+    bmax[b] = hi + 0.125 * d2;
   }
 }
 

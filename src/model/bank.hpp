@@ -20,13 +20,16 @@ namespace egress {
 /// so that a contact search can pass over blocks the rim cannot touch (soil_wheel.cpp).
 struct ProfileRef {
   static constexpr int kBlock = 8;
-  const double* z;          ///< z' per grid point
-  const double* block_min;  ///< per block b: min z' over points [b kBlock, (b + 1) kBlock)
-  const double* block_max;  ///< per block: max z'
+  const double* z;  ///< z' per grid point
+  const double*
+      block_min;  ///< per block b: a lower bound of z' over [x_(b kBlock), x_((b+1) kBlock - 1)]
+  const double* block_max;  ///< per block: an upper bound of z' there (both bound the cubic)
   int size;                 ///< grid points
 };
 
-/// Block minima and maxima of z (ProfileRef); `block` < 0 recomputes every block.
+/// Block minima and maxima of z (ProfileRef), widened to bound the interpolating cubic between
+/// the block's points (a change of z[k] moves the blocks of k - 1, k and k + 1); `block` < 0
+/// recomputes every block.
 void update_blocks(const std::vector<double>& z, std::vector<double>& block_min,
                    std::vector<double>& block_max, int block = -1);
 

@@ -88,8 +88,10 @@ bool rut_bank(const BankModel& model, BankState& state, double r, double xc, dou
       state.rut_hi = std::max(state.rut_hi, xk);
     }
   }
-  for (int b = changed_lo / ProfileRef::kBlock; changed && b <= changed_hi / ProfileRef::kBlock;
-       ++b)
+  // A changed point moves the curvature bound of its neighbours' blocks too.
+  const int last_block = (static_cast<int>(cur.size()) - 1) / ProfileRef::kBlock;
+  for (int b = std::max(0, changed_lo - 1) / ProfileRef::kBlock;
+       changed && b <= std::min(last_block, (changed_hi + 1) / ProfileRef::kBlock); ++b)
     update_blocks(cur, state.current_block_min, state.current_block_max, b);
   return changed;
 }

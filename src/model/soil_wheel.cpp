@@ -80,7 +80,7 @@ double rim_bank_crossing(const BankModel& model, const double* prof, double xc, 
 
 // Between two samples X = xa < xb (one grid cell) that are both outside the rim (the bank
 // below it), the bank can still rise above the rim's bottom inside the cell: a rim that has
-// sunk less than the cell's sagitta, dx^2 / (8 r) (34 um for a 0.37 m rim on a 10 mm grid),
+// sunk less than the cell's sagitta, dx^2 / (8 r) (33 um for a 0.375 m rim on a 10 mm grid),
 // between two grid points. Missing that contact made it appear at a finite width when the rim
 // reached a grid point: on stiff soils (n = 0.2, sigma ~ z^0.2) a jump of ~150 N per wheel.
 // Here the squared distance D(X) = X^2 + (z(xc + X) - zc)^2 of the cell's cubic from the centre
@@ -104,7 +104,10 @@ bool hidden_contact(const BankModel& model, const double* prof, double xc, doubl
   };
   double zr, dz, d2z;
   eval(xa, zr, dz, d2z);
-  if (xa + zr * dz >= 0.0) return false;  // D' >= 0 at xa: D grows from xa (D is convex here)
+  // D''/2 = 1 + z'^2 + (z - zc) z'' > 0 unless the profile curves tighter than its distance from
+  // the centre (a valley narrower than the rim, or a rut traced by a rim of this radius, where D
+  // is nearly flat): there a minimum below r^2 with D' >= 0 at xa can be missed (assumed away).
+  if (xa + zr * dz >= 0.0) return false;  // D' >= 0 at xa: D grows from xa
   eval(xb, zr, dz, d2z);
   if (xb + zr * dz <= 0.0) return false;  // D' <= 0 at xb: D falls to xb
   // D'/2 = X + (z - zc) z' changes sign inside: its root by safeguarded Newton.
@@ -161,7 +164,8 @@ double loading_direction(double vx, double vz, double hx, double hz, double phas
   const double s2 = (vx * vx + vz * vz) / (phase_speed * phase_speed);
   if (s2 >= 1.0) return std::atan2(vz, vx);
   // Below the phase speed: (v - f h) / v0 + f d_held with f = 1 - |v|^2 / v0^2, continuous in v
-  // (equal to the velocity's direction at |v| = v0, to the held one at rest) and smooth where v
+  // (equal to the velocity's direction at |v| = v0, to the held one at rest, v = h = 0; a wheel
+  // centre at rest on a heaving suspension, v = 0, h != 0, turns it by -h / v0) and smooth where v
   // passes through zero (a weight 1 - |v| / v0 has a cone there: the force's derivative jumped
   // every time a rocking wheel reversed, and the steps fell to 0.3 ms). The axle's heave rate h
   // enters with the weight 1 - f = |v|^2 / v0^2: at full weight the direction turned by h / v0

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "bank_fixture.hpp"
 #include "model/bank.hpp"
@@ -105,6 +107,59 @@ TEST(SoilWheel, ContactBetweenGridPointsStartsAtZeroForce) {
   EXPECT_FALSE(force(-1e-6).contact);  // above the bank: no contact
 }
 
+// contact_runs finds what the curve holds, wherever the grid and its 8-point blocks fall: on a
+// level current profile with a 45 deg drop after grid point k0 (a rut's lip, whose cubic bulges
+// up to 0.74 mm above the level in the cell before it), rims sunk 0.05-0.5 mm below the bulge's
+// top anywhere over the cell, the lip at each position inside a block. The runs agree with a
+// dense scan of the curve (0.02 mm samples): same count, ends within two samples. Before the
+// block ranges bounded the cubic, a run inside a skipped block was lost (0 runs for a 7 mm
+// contact) unless the lip sat at a block seam.
+TEST(SoilWheel, ContactRunsMatchADenseScanOfTheCurve) {
+  Bank b;
+  b.points_x = {-5.0, -2.0, 2.0, 5.0};
+  b.points_elevation = {-1.0, -1.0, -1.0, -1.0};
+  b.zones = {SoilZone{1e300, loam()}};
+  const double dx = 0.01, r = tyre().radius;
+  for (int j = 0; j < 8; ++j) {
+    BankFixture bank(b, dx);
+    const int k0 = 496 + j;  // grid x = -5 + 0.01 k: the lip near x = 0
+    for (int k = k0 + 1; k < bank.model.size(); ++k)
+      bank.state.current[k] = 1.0 + (k - k0) * dx;  // z' down: the bank falls away at 45 deg
+    update_blocks(bank.state.current, bank.state.current_block_min, bank.state.current_block_max);
+    const ProfileRef p = bank.state.current_ref();
+    // The bulge: the curve's highest point (least z') in the cell [k0 - 1, k0].
+    double top = 1e300, x_top = 0.0;
+    for (int i = 0; i <= 1000; ++i) {
+      const double x = bank.model.x_at(k0 - 1) + dx * i / 1000.0;
+      const double z = bank.model.profile_z(p.z, x, nullptr);
+      if (z < top) top = z, x_top = x;
+    }
+    ASSERT_LT(top, 1.0 - 5e-4);  // the cubic rises above the level by more than 0.5 mm
+    for (const double sink : {5e-5, 2e-4, 5e-4})
+      for (const double off : {-0.004, 0.0, 0.003}) {
+        const double xc = x_top + off, zc = top - r + sink;
+        double lo[8], hi[8];
+        const int n = contact_runs(bank.model, p, xc, zc, r, -r, r, lo, hi, 8);
+        std::vector<std::pair<double, double>> dense;  // inside: the curve above the rim
+        constexpr double h = 2e-5;
+        bool in = false;
+        for (double X = -r; X <= r; X += h) {
+          const double zrel = bank.model.profile_z(p.z, xc + X, nullptr) - zc;
+          const bool inside = zrel < std::sqrt(std::max(0.0, r * r - X * X));
+          if (inside && !in) dense.push_back({X, X});
+          if (inside) dense.back().second = X;
+          in = inside;
+        }
+        ASSERT_EQ(n, static_cast<int>(dense.size()))
+            << "k0 " << k0 << " sink " << sink << " off " << off;
+        for (int i = 0; i < n; ++i) {
+          EXPECT_NEAR(lo[i], dense[i].first, 2 * h) << k0 << " " << sink << " " << off;
+          EXPECT_NEAR(hi[i], dense[i].second, 2 * h) << k0 << " " << sink << " " << off;
+        }
+      }
+  }
+}
+
 TEST(SoilWheel, ZoneBoundaryAcrossThePatchKeepsForcesContinuous) {
   // Move the wheel across a loam -> clay boundary at x = 0 in 1 mm steps: far from it the
   // forces are those of the pure soils; across it they change without jumps.
@@ -166,6 +221,9 @@ TEST(SoilWheel, LoadingArcIsTheHalfFacingTheMotion) {
 // on the unsprung heave of a stalling wheel), while the body's own velocity turns it as before.
 TEST(SoilWheel, HeaveRatePhasesInBelowThePhaseSpeed) {
   const double v0 = 0.2, held = 0.0, e = 1e-6;
+  // A wheel centre at rest on a heaving suspension (v = 0, h != 0): the direction of
+  // -h / v0 + d_held, here h = 0.1 m/s down against d_held = 0 (forward).
+  EXPECT_NEAR(loading_direction(0.0, 0.0, 0.0, 0.1, v0, 0.0), std::atan2(-0.1 / v0, 1.0), 1e-15);
   for (const double u : {0.0, 0.02, 0.1, 0.19}) {
     // d psi / d vz for a vertical velocity that is heave rate, and one that is not.
     const double d_heave = (loading_direction(u, e, 0.0, e, v0, held) -
@@ -175,6 +233,8 @@ TEST(SoilWheel, HeaveRatePhasesInBelowThePhaseSpeed) {
                            loading_direction(u, 0.0, 0.0, 0.0, v0, held)) /
                           e;
     const double s2 = u * u / (v0 * v0);
+    // Forward differences with e = 1e-6 m/s: truncation ~ e |psi''| ~ 1e-6 / v0^2 relative to
+    // |d_body| ~ 5 rad s/m, far below 1e-4 of it; 1e-6 absolute covers d_heave = 0 at u = 0.
     EXPECT_NEAR(d_heave, s2 * d_body, 1e-4 * std::abs(d_body) + 1e-6) << u;
     EXPECT_GT(d_body, 0.7 / v0) << u;  // the body's velocity: gain 1 / (u + f v0) ~ 1 / v0
   }

@@ -59,6 +59,9 @@ TEST(Engine, DefaultRunNeedsFewEvaluations) {
   const RunResult r = run({});
   ASSERT_EQ(r.outcome, Outcome::egressed);
   EXPECT_LE(r.derivative_evaluations, 3500);
+  // And this round's step control holds: 1994 measured with max_step_s 0.02 s and the rate
+  // scale at 0.01 s (3272 with max_step_s 0.01 s); 2400 leaves 20 % for round-off drift.
+  EXPECT_LE(r.derivative_evaluations, 2400);
 }
 
 // The default quadrature (8 Gauss-Legendre points per patch part) is converged where runs go:
