@@ -52,12 +52,7 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
         for (const auto& [ij, r] : row_of) {
           const double x = static_cast<double>(ij.second), y = static_cast<double>(ij.first);
           const double p = t.num(r, c_p);
-          int rr = 221, g = 221, b = 221;
-          if (std::isfinite(p)) fraction_rgb(p, rr, g, b);
-          plscol0(kYellow, rr, g, b);
-          fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5},
-                    kYellow);
-          const int tc = std::isfinite(p) && p < 0.55 ? kWhite : kBlack;
+          const int tc = fill_fraction_cell(x, y, p);
           std::string interval;
           if (c_lo >= 0 && c_hi >= 0) {
             // Appended piece by piece: GCC 12 gives a false -Wrestrict for "[" + std::string.

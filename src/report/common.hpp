@@ -149,6 +149,9 @@ void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1,
 void line(const std::vector<double>& x, const std::vector<double>& y, int colour,
           double width = 1.5, int style = 1);
 void fill_area(const std::vector<double>& x, const std::vector<double>& y, int colour);
+/// A map cell centred on (x, y), 1 x 1, filled with the colour of fraction f (grey when f is
+/// not finite); returns the colour its text is readable in (white on the dark end).
+int fill_fraction_cell(double x, double y, double f);
 void text(double x, double y, const std::string& s, double just = 0.5, int colour = kBlack,
           Font font = Font::annotation);
 /// A legend entry, row k: in the margin right of the panel (outside the data) when the panel

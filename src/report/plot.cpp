@@ -246,6 +246,14 @@ void fill_area(const std::vector<double>& x, const std::vector<double>& y, int c
   plcol0(kBlack);
 }
 
+int fill_fraction_cell(double x, double y, double f) {
+  int r = 221, g = 221, b = 221;
+  if (std::isfinite(f)) fraction_rgb(f, r, g, b);
+  plscol0(kYellow, r, g, b);  // a scratch entry for the cell colour
+  fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5}, kYellow);
+  return std::isfinite(f) && f < 0.55 ? kWhite : kBlack;
+}
+
 void text(double x, double y, const std::string& s, double just, int colour, Font font) {
   plcol0(colour);
   use_font(font);

@@ -64,12 +64,7 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
           for (std::size_t j = 0; j < nb; ++j) {
             const double x = static_cast<double>(j), y = static_cast<double>(i);
             const double f = t.num(i, static_cast<int>(j + 1));
-            int r = 221, g = 221, b = 221;
-            if (std::isfinite(f)) fraction_rgb(f, r, g, b);
-            plscol0(kYellow, r, g, b);
-            fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5},
-                      kYellow);
-            const int tc = std::isfinite(f) && f < 0.55 ? kWhite : kBlack;
+            const int tc = fill_fraction_cell(x, y, f);
             const double med = i < m.rows.size() ? m.num(i, static_cast<int>(j + 1)) : kNaN;
             annotate_cell(x, y, cell_w, cell_h, std::isfinite(f) ? fmt(f, 2) : "no runs",
                           std::isfinite(med) ? fmt(med, 3) + " s" : "", tc);

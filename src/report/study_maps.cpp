@@ -57,13 +57,7 @@ void draw_cells(const MapCells& m, double cell_w, double cell_h) {
     for (std::size_t j = 0; j < m.lb.size(); ++j) {
       const double x = static_cast<double>(j), y = static_cast<double>(i);
       const double f = m.frac[i][j];
-      int r = 221, g = 221, bl = 221;
-      if (std::isfinite(f)) fraction_rgb(f, r, g, bl);
-      plscol0(kYellow, r, g, bl);  // a scratch entry for the cell colour
-      fill_area({x - 0.5, x + 0.5, x + 0.5, x - 0.5}, {y - 0.5, y - 0.5, y + 0.5, y + 0.5},
-                kYellow);
-      const bool dark = std::isfinite(f) && f < 0.55;
-      const int tc = dark ? kWhite : kBlack;
+      const int tc = fill_fraction_cell(x, y, f);
       annotate_cell(x, y, cell_w, cell_h, std::isfinite(f) ? fmt(f, 2) : "no runs",
                     std::isfinite(m.med[i][j]) ? fmt(m.med[i][j], 3) + " s" : "", tc);
     }
