@@ -93,11 +93,55 @@ double VehicleModel::axle_static_residual(const BankState& bank, const DiscreteS
   return fzi + af.suspension;
 }
 
+VehicleModel::BodyForces VehicleModel::body_forces(double zcg, double th, double s, double c,
+                                                   double u) const {
+  const Vehicle& veh = in_.vehicle;
+  const double g = in_.numerics.gravity;
+  // Body buoyancy, boxes (eqs. 28-38): force rho g A w upward (bank -z'), i.e. (F s, -F c)
+  // in the vehicle frame, at the centroid (x_FB, z_FB).
+  BodyForces b;
+  for (const BodyBox& box : veh.boxes) {
+    const BoxBuoyancy bb = clip_box(box, zcg, th);
+    const double f = rho_g_ * bb.area * box.width;
+    b.buoyancy += f;
+    b.buoyancy_moment += f * (bb.zc * s + bb.xc * c);  // z F_x - x F_z with F = (f s, -f c)
+  }
+  b.fx = veh.body_mass * (-g * s) + b.buoyancy * s;
+  b.fz = veh.body_mass * g * c - b.buoyancy * c;
+  if (veh.hull_drag.drag_coefficient > 0.0 && full_body_buoyancy_ > 0.0) {
+    // Optional hull drag (MODEL-NOTES 2.14), scaled by the immersed fraction of the boxes.
+    const double immersed = b.buoyancy / full_body_buoyancy_;
+    b.fx -= 0.5 * in_.numerics.water_density * veh.hull_drag.drag_coefficient *
+            veh.hull_drag.frontal_area * u * std::abs(u) * immersed;
+  }
+  return b;
+}
+
+void VehicleModel::write_rates(const double* y, double s, double c, double udot, double wdot,
+                               double qdot, double qw_dot, double* dy) const {
+  const double u = y[StateLayout::u], w = y[StateLayout::w], Q = y[StateLayout::q];
+  dy[StateLayout::u] = udot;
+  dy[StateLayout::w] = wdot;
+  dy[StateLayout::q] = qdot;
+  dy[StateLayout::qw] = qw_dot;         // eq. 47
+  dy[StateLayout::x] = u * c + w * s;   // eq. 49
+  dy[StateLayout::z] = -u * s + w * c;  // eq. 50
+  dy[StateLayout::theta] = Q;
+  for (int i = 0; i < layout_.n_axles; ++i) {
+    const Axle& ax = in_.vehicle.axles[i];
+    const double zi = y[layout_.zi(i)];
+    dy[layout_.zi(i)] = y[layout_.zdi(i)];  // eq. 63
+    // eq. 64 with the body's acceleration terms (MODEL-NOTES 2.19); dy[zdi] holds the axle's
+    // net force (set in evaluate).
+    dy[layout_.zdi(i)] =
+        dy[layout_.zdi(i)] / ax.unsprung_mass - wdot + ax.x * qdot + Q * u + Q * Q * zi;
+  }
+}
+
 void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete, const double* y,
                             double* dy, double* residual, Diagnostics* diag) const {
   const Vehicle& veh = in_.vehicle;
   const int na = layout_.n_axles;
-  const double g = in_.numerics.gravity;
   const double u = y[StateLayout::u], w = y[StateLayout::w], Q = y[StateLayout::q];
   const double qw = y[StateLayout::qw];
   const double zcg = y[StateLayout::z], th = y[StateLayout::theta];
@@ -109,23 +153,9 @@ void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete
   const int gear = discrete.gear;
   const double t_w = statics ? 0.0 : wheel_torque(veh.drivetrain, gear, qw);
 
-  // Body buoyancy, boxes (eqs. 28-38): force rho g A w upward (bank -z'), i.e. (F s, -F c)
-  // in the vehicle frame, at the centroid (x_FB, z_FB).
-  double fb_total = 0.0, fb_moment = 0.0;
-  for (const BodyBox& box : veh.boxes) {
-    const BoxBuoyancy bb = clip_box(box, zcg, th);
-    const double f = rho_g_ * bb.area * box.width;
-    fb_total += f;
-    fb_moment += f * (bb.zc * s + bb.xc * c);  // z F_x - x F_z with F = (f s, -f c)
-  }
-  double fx_body = veh.body_mass * (-g * s) + fb_total * s;
-  const double fz_body = veh.body_mass * g * c - fb_total * c;
-  if (veh.hull_drag.drag_coefficient > 0.0 && full_body_buoyancy_ > 0.0) {
-    // Optional hull drag (MODEL-NOTES 2.14), scaled by the immersed fraction of the boxes.
-    const double immersed = fb_total / full_body_buoyancy_;
-    fx_body -= 0.5 * in_.numerics.water_density * veh.hull_drag.drag_coefficient *
-               veh.hull_drag.frontal_area * u * std::abs(u) * immersed;
-  }
+  const BodyForces body = body_forces(zcg, th, s, c, u);
+  const double fb_total = body.buoyancy, fb_moment = body.buoyancy_moment;
+  const double fx_body = body.fx, fz_body = body.fz;
 
   // Per-axle forces.
   double sum_fx = 0.0;       // external x forces on the axles
@@ -195,21 +225,7 @@ void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete
     dy[StateLayout::qw] = (t_w - spin_resist) / spin_inertia_[gear - 1];
     return;
   }
-  dy[StateLayout::u] = udot;
-  dy[StateLayout::w] = wdot;
-  dy[StateLayout::q] = qdot;
-  dy[StateLayout::qw] = (t_w - spin_resist) / spin_inertia_[gear - 1];  // eq. 47
-  dy[StateLayout::x] = u * c + w * s;                                   // eq. 49
-  dy[StateLayout::z] = -u * s + w * c;                                  // eq. 50
-  dy[StateLayout::theta] = Q;
-  for (int i = 0; i < na; ++i) {
-    const Axle& ax = veh.axles[i];
-    const double zi = y[layout_.zi(i)];
-    dy[layout_.zi(i)] = y[layout_.zdi(i)];  // eq. 63
-    // eq. 64 with the body's acceleration terms (MODEL-NOTES 2.19).
-    dy[layout_.zdi(i)] =
-        dy[layout_.zdi(i)] / ax.unsprung_mass - wdot + ax.x * qdot + Q * u + Q * Q * zi;
-  }
+  write_rates(y, s, c, udot, wdot, qdot, (t_w - spin_resist) / spin_inertia_[gear - 1], dy);
 }
 
 }  // namespace egress

@@ -118,6 +118,16 @@ class VehicleModel {
   SoilWheelSettings soil_settings() const { return soil_settings_; }
 
  private:
+  /// Weight, buoyancy of the body boxes (eqs. 28-38) and the optional hull drag, in the
+  /// vehicle frame, with the buoyancy's moment about the CG.
+  struct BodyForces {
+    double fx = 0.0, fz = 0.0, buoyancy = 0.0, buoyancy_moment = 0.0;
+  };
+  BodyForces body_forces(double zcg, double th, double s, double c, double u) const;
+  /// The state rates from the accelerations (eqs. 47, 49-50, 63-64); dy[zdi] holds each axle's
+  /// net vertical force on entry.
+  void write_rates(const double* y, double s, double c, double udot, double wdot, double qdot,
+                   double qw_dot, double* dy) const;
   AxleForces axle_forces(const BankState& bank, const DiscreteState& discrete, int i,
                          const double* y, double s, double c, double& fxi, double& fzi) const;
   void evaluate(const BankState& bank, const DiscreteState& discrete, const double* y, double* dy,
