@@ -198,105 +198,134 @@ ArcSet loading_arc(double psi) {
   return set;
 }
 
-int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double zc, double r,
-                 double wa, double wb, double* run_lo, double* run_hi, int max_runs) {
-  const double* z = p.z;
-  int lo = 0, hi = -1;
-  model.index_range(xc + wa, xc + wb, lo, hi);
-  const double r2 = r * r;
+namespace {
+
+/// dz'/dx of the C1 profile at grid point k: its central difference (one-sided at the ends).
+double grid_slope(const double* z, int k, int last, double inv_dx) {
+  if (last < 1) return 0.0;
+  if (k == 0) return (z[1] - z[0]) * inv_dx;
+  if (k == last) return (z[last] - z[last - 1]) * inv_dx;
+  return 0.5 * (z[k + 1] - z[k - 1]) * inv_dx;
+}
+
+/// The scan of contact_runs: samples in increasing X, each with zrel = z' - zc and
+/// d = X + zrel z' (half the derivative of its squared distance D from the centre), turned
+/// into runs. The bank is above the lower rim (g = sqrt(r^2 - X^2) - zrel > 0) iff it is above
+/// the centre (zrel < 0) or inside the circle: no square root except at the few transitions.
+struct RunScan {
+  const BankModel& model;
+  const double* z;
+  double xc, zc, r, r2;
+  double* run_lo;
+  double* run_hi;
+  int max_runs;
   int runs = 0;
-  // Samples: the left edge of the rim's span, the grid points inside it, the right edge. The
-  // bank is above the lower rim (g = sqrt(r^2 - X^2) - zrel > 0) iff it is above the centre
-  // (zrel < 0) or inside the circle: no square root except at the few transitions.
-  auto inside_of = [r2](double x, double zrel) { return zrel < 0.0 || x * x + zrel * zrel < r2; };
-  auto g_of = [r2](double x, double zrel) { return std::sqrt(std::max(0.0, r2 - x * x)) - zrel; };
-  // Each sample also carries D'/2 = X + zrel z', half the derivative of its squared distance
-  // from the centre (z' of the C1 profile at a grid point is its central difference): a run
-  // hidden between two samples clear of the rim needs D to have a minimum between them.
-  const int last = model.size() - 1;
-  const double inv_dx = 1.0 / model.dx();
-  auto slope_at = [z, last, inv_dx](int k) {
-    if (last < 1) return 0.0;
-    if (k == 0) return (z[1] - z[0]) * inv_dx;
-    if (k == last) return (z[last] - z[last - 1]) * inv_dx;
-    return 0.5 * (z[k + 1] - z[k - 1]) * inv_dx;
-  };
-  double slope_end = 0.0;
-  double x_prev = wa;
-  double z_prev = model.profile_z(z, xc + wa, &slope_end) - zc;
-  double d_prev = wa + z_prev * slope_end;
-  bool in_run = inside_of(x_prev, z_prev);
-  if (in_run) run_lo[runs] = wa;
-  auto visit = [&](double x, double zrel, double d) {
+  bool in_run = false;
+  double x_prev = 0.0, z_prev = 0.0, d_prev = 0.0;
+
+  bool inside_of(double x, double zrel) const { return zrel < 0.0 || x * x + zrel * zrel < r2; }
+  double g_of(double x, double zrel) const { return std::sqrt(std::max(0.0, r2 - x * x)) - zrel; }
+
+  void start(double x, double zrel, double d) {
+    x_prev = x;
+    z_prev = zrel;
+    d_prev = d;
+    in_run = inside_of(x, zrel);
+    if (in_run) run_lo[runs] = x;
+  }
+  /// The next sample continues from (x, zrel, d) without a look between (a block on one side).
+  void resume_at(double x, double zrel, double d) {
+    x_prev = x;
+    z_prev = zrel;
+    d_prev = d;
+  }
+  void add_end(double x) {
+    if (runs < max_runs) {
+      run_hi[runs++] = x;
+    } else {
+      run_hi[max_runs - 1] = x;  // merge extra runs into the last
+    }
+  }
+  void visit(double x, double zrel, double d) {
     const bool inside = inside_of(x, zrel);
     if (inside != in_run) {
       const double cross =
           rim_bank_crossing(model, z, xc, zc, r, x_prev, g_of(x_prev, z_prev), x, g_of(x, zrel));
       if (inside) {
         if (runs < max_runs) run_lo[runs] = cross;
-      } else if (runs < max_runs) {
-        run_hi[runs++] = cross;
       } else {
-        run_hi[max_runs - 1] = cross;  // merge extra runs into the last
+        add_end(cross);
       }
       in_run = inside;
     } else if (!inside && d_prev < 0.0 && d > 0.0) {
+      // A run hidden between two samples clear of the rim needs D to have a minimum between.
       double xs, zs;
       if (hidden_contact(model, z, xc, zc, r, x_prev, z_prev, x, zrel, xs, zs)) {
         const double gs = g_of(xs, zs);  // > 0: the bank above the rim at xs
         const double a =
             rim_bank_crossing(model, z, xc, zc, r, x_prev, g_of(x_prev, z_prev), xs, gs);
         const double b = rim_bank_crossing(model, z, xc, zc, r, xs, gs, x, g_of(x, zrel));
-        if (runs < max_runs) {
-          run_lo[runs] = a;
-          run_hi[runs++] = b;
-        } else {
-          run_hi[max_runs - 1] = b;
-        }
+        if (runs < max_runs) run_lo[runs] = a;
+        add_end(b);
       }
     }
-    x_prev = x;
-    z_prev = zrel;
-    d_prev = d;
-  };
+    resume_at(x, zrel, d);
+  }
+  void finish(double wb) {
+    if (in_run) add_end(wb);
+  }
+};
+
+/// Whether grid points [k, k_end] of block b are all on one side of the rim, from the block's
+/// z' bounds and the rim's extent over its x range [xa, xb].
+bool block_one_sided(const ProfileRef& p, int b, double xa, double xb, double zc, double r2) {
+  const double near2 = (xa <= 0.0 && xb >= 0.0) ? 0.0 : std::min(xa * xa, xb * xb);
+  const double far2 = std::max(xa * xa, xb * xb);
+  const double zlo = p.block_min[b] - zc, zhi = p.block_max[b] - zc;
+  const bool all_out = zlo >= 0.0 && zlo * zlo >= r2 - near2;
+  const bool all_in = zhi < 0.0 || zhi * zhi < r2 - far2;
+  return all_out || all_in;
+}
+
+}  // namespace
+
+int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double zc, double r,
+                 double wa, double wb, double* run_lo, double* run_hi, int max_runs) {
+  const double* z = p.z;
+  int lo = 0, hi = -1;
+  model.index_range(xc + wa, xc + wb, lo, hi);
+  const int last = model.size() - 1;
+  const double inv_dx = 1.0 / model.dx();
+  RunScan scan{model, z, xc, zc, r, r * r, run_lo, run_hi, max_runs};
+  // Samples: the left edge of the rim's span, the grid points inside it, the right edge.
+  double slope_end = 0.0;
+  const double z_start = model.profile_z(z, xc + wa, &slope_end) - zc;
+  scan.start(wa, z_start, wa + z_start * slope_end);
   const double x0 = model.x0(), dx = model.dx();
   constexpr int B = ProfileRef::kBlock;
   for (int k = lo; k <= hi;) {
-    // A block whose points are all on one side of the rim (from its z' range and the rim's
-    // extent over its x range) is visited at its ends only: no run can start or end inside.
+    // A block whose points are all on one side of the rim is visited at its ends only: no run
+    // can start or end inside (its bounds cover the curve between its points too).
     const int b = k / B, k_end = std::min(hi, (b + 1) * B - 1);
     if (k_end - k >= 2) {
       const double xa = x0 + dx * k - xc, xb = x0 + dx * k_end - xc;
-      const double near2 = (xa <= 0.0 && xb >= 0.0) ? 0.0 : std::min(xa * xa, xb * xb);
-      const double far2 = std::max(xa * xa, xb * xb);
-      const double zlo = p.block_min[b] - zc, zhi = p.block_max[b] - zc;
-      const bool all_out = zlo >= 0.0 && zlo * zlo >= r2 - near2;
-      const bool all_in = zhi < 0.0 || zhi * zhi < r2 - far2;
-      if (all_out || all_in) {
-        visit(xa, z[k] - zc, xa + (z[k] - zc) * slope_at(k));
-        x_prev = xb;  // same side throughout: the block's last point continues the scan
-        z_prev = z[k_end] - zc;
-        d_prev = xb + z_prev * slope_at(k_end);
+      if (block_one_sided(p, b, xa, xb, zc, scan.r2)) {
+        scan.visit(xa, z[k] - zc, xa + (z[k] - zc) * grid_slope(z, k, last, inv_dx));
+        scan.resume_at(xb, z[k_end] - zc,
+                       xb + (z[k_end] - zc) * grid_slope(z, k_end, last, inv_dx));
         k = k_end + 1;
         continue;
       }
     }
     for (; k <= k_end; ++k) {  // a mixed block, point by point
       const double x = x0 + dx * k - xc, zrel = z[k] - zc;
-      visit(x, zrel, x + zrel * slope_at(k));
+      scan.visit(x, zrel, x + zrel * grid_slope(z, k, last, inv_dx));
     }
   }
   const double z_end = model.profile_z(z, xc + wb, &slope_end) - zc;
-  visit(wb, z_end, wb + z_end * slope_end);
-  if (in_run) {
-    if (runs < max_runs) {
-      run_hi[runs] = wb;
-      ++runs;
-    } else {
-      run_hi[max_runs - 1] = wb;
-    }
-  }
-  return runs;
+  scan.visit(wb, z_end, wb + z_end * slope_end);
+  scan.finish(wb);
+  return scan.runs;
 }
 
 double regularised_slip(double v_rim, double u_g, double floor) {
