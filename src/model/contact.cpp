@@ -1,0 +1,240 @@
+// The contact search of a rim with a profile on the bank grid (contact_runs, soil_wheel.hpp):
+// samples at the grid points under the rim, blocks wholly on one side passed over, run ends on
+// the cell's cubic, runs hidden between two samples found (docs/model.md, "Contact runs").
+#include <algorithm>
+#include <cmath>
+
+#include "model/bank.hpp"
+#include "model/soil_wheel.hpp"
+
+namespace egress {
+namespace {
+
+// Root X in [xa, xb] of g(X) = sqrt(r^2 - X^2) - (z(xc + X) - zc), the rim meeting the
+// profile, given g(xa) = ga and g(xb) = gb of opposite signs. [xa, xb] lies inside one grid
+// cell (contact_runs samples the grid points and the window's ends), so the profile there is
+// one cubic, taken once. Safeguarded Newton started from the secant root; ends within 1e-12 m.
+double rim_bank_crossing(const BankModel& model, const double* prof, double xc, double zc, double r,
+                         double xa, double ga, double xb, double gb) {
+  if (xb <= xa) return xa;
+  const BankModel::Cell cell = model.profile_cell(prof, xc + 0.5 * (xa + xb));
+  const double inv_dx = 1.0 / model.dx(), c1 = cell.c[1], c2 = cell.c[2], c3 = cell.c[3];
+  const double off = xc - cell.xk;  // f = (X + off) / dx
+  double lo = xa, hi = xb, glo = ga;
+  double x = xa + ga * (xb - xa) / (ga - gb);
+  if (!(x > xa && x < xb)) x = 0.5 * (xa + xb);  // signs equal by round-off at a tangency
+  for (int it = 0; it < 30; ++it) {
+    const double f = (x + off) * inv_dx;
+    const double zrel = cell.c[0] + f * (c1 + f * (c2 + f * c3)) - zc;
+    const double slope = (c1 + f * (2.0 * c2 + 3.0 * f * c3)) * inv_dx;
+    const double root = std::sqrt(std::max(0.0, r * r - x * x));
+    const double g = root - zrel;
+    if (g == 0.0) return x;
+    if ((g > 0.0) == (glo > 0.0)) {
+      lo = x;
+      glo = g;
+    } else {
+      hi = x;
+    }
+    if (hi - lo < 1e-12) break;
+    const double dg = (root > 1e-12 ? -x / root : 0.0) - slope;
+    double next = dg != 0.0 ? x - g / dg : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - x) < 1e-13) {
+      x = next;
+      break;
+    }
+    x = next;
+  }
+  return x;
+}
+
+// Between two samples X = xa < xb (one grid cell) that are both outside the rim (the bank
+// below it), the bank can still rise above the rim's bottom inside the cell: a rim that has
+// sunk less than the cell's sagitta, dx^2 / (8 r) (33 um for a 0.375 m rim on a 10 mm grid),
+// between two grid points. Missing that contact made it appear at a finite width when the rim
+// reached a grid point: on stiff soils (n = 0.2, sigma ~ z^0.2) a jump of ~150 N per wheel.
+// Here the squared distance D(X) = X^2 + (z(xc + X) - zc)^2 of the cell's cubic from the centre
+// is minimised; the cell hides a contact run iff D < r^2 there. Returns that minimiser
+// (and z' - zc at it), or false. The candidate test is generous: the profile in the cell stays
+// within its arc length of both samples, bounded by the cell width plus the rise plus half a
+// cell for the cubic's overshoot.
+bool hidden_contact(const BankModel& model, const double* prof, double xc, double zc, double r,
+                    double xa, double za, double xb, double zb, double& x_star, double& z_star) {
+  if (!(xb > xa)) return false;
+  const double reach = r + 1.5 * (xb - xa) + std::abs(zb - za);
+  if (std::min(xa * xa + za * za, xb * xb + zb * zb) >= reach * reach) return false;
+  const BankModel::Cell cell = model.profile_cell(prof, xc + 0.5 * (xa + xb));
+  const double inv_dx = 1.0 / model.dx(), c1 = cell.c[1], c2 = cell.c[2], c3 = cell.c[3];
+  const double off = xc - cell.xk;
+  auto eval = [&](double x, double& zr, double& dz, double& d2z) {
+    const double f = (x + off) * inv_dx;
+    zr = cell.c[0] + f * (c1 + f * (c2 + f * c3)) - zc;
+    dz = (c1 + f * (2.0 * c2 + 3.0 * f * c3)) * inv_dx;
+    d2z = (2.0 * c2 + 6.0 * f * c3) * inv_dx * inv_dx;
+  };
+  double zr, dz, d2z;
+  eval(xa, zr, dz, d2z);
+  // D''/2 = 1 + z'^2 + (z - zc) z'' > 0 unless the profile curves tighter than its distance from
+  // the centre (a valley narrower than the rim, or a rut traced by a rim of this radius, where D
+  // is nearly flat): there a minimum below r^2 with D' >= 0 at xa can be missed (assumed away).
+  if (xa + zr * dz >= 0.0) return false;  // D' >= 0 at xa: D grows from xa
+  eval(xb, zr, dz, d2z);
+  if (xb + zr * dz <= 0.0) return false;  // D' <= 0 at xb: D falls to xb
+  // D'/2 = X + (z - zc) z' changes sign inside: its root by safeguarded Newton.
+  double lo = xa, hi = xb, x = 0.5 * (xa + xb);
+  for (int it = 0; it < 40; ++it) {
+    eval(x, zr, dz, d2z);
+    const double d1 = x + zr * dz;
+    if (d1 > 0.0)
+      hi = x;
+    else
+      lo = x;
+    const double d2 = 1.0 + dz * dz + zr * d2z;
+    double next = d2 > 0.0 ? x - d1 / d2 : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool done = std::abs(next - x) < 1e-14 || hi - lo < 1e-13;
+    x = next;
+    if (done) break;
+  }
+  eval(x, zr, dz, d2z);
+  if (!(zr < 0.0 || x * x + zr * zr < r * r)) return false;
+  x_star = x;
+  z_star = zr;
+  return true;
+}
+
+
+}  // namespace
+
+namespace {
+
+/// dz'/dx of the C1 profile at grid point k: its central difference (one-sided at the ends).
+double grid_slope(const double* z, int k, int last, double inv_dx) {
+  if (last < 1) return 0.0;
+  if (k == 0) return (z[1] - z[0]) * inv_dx;
+  if (k == last) return (z[last] - z[last - 1]) * inv_dx;
+  return 0.5 * (z[k + 1] - z[k - 1]) * inv_dx;
+}
+
+/// The scan of contact_runs: samples in increasing X, each with zrel = z' - zc and
+/// d = X + zrel z' (half the derivative of its squared distance D from the centre), turned
+/// into runs. The bank is above the lower rim (g = sqrt(r^2 - X^2) - zrel > 0) iff it is above
+/// the centre (zrel < 0) or inside the circle: no square root except at the few transitions.
+struct RunScan {
+  const BankModel& model;
+  const double* z;
+  double xc, zc, r, r2;
+  double* run_lo;
+  double* run_hi;
+  int max_runs;
+  int runs = 0;
+  bool in_run = false;
+  double x_prev = 0.0, z_prev = 0.0, d_prev = 0.0;
+
+  bool inside_of(double x, double zrel) const { return zrel < 0.0 || x * x + zrel * zrel < r2; }
+  double g_of(double x, double zrel) const { return std::sqrt(std::max(0.0, r2 - x * x)) - zrel; }
+
+  void start(double x, double zrel, double d) {
+    x_prev = x;
+    z_prev = zrel;
+    d_prev = d;
+    in_run = inside_of(x, zrel);
+    if (in_run) run_lo[runs] = x;
+  }
+  /// The next sample continues from (x, zrel, d) without a look between (a block on one side).
+  void resume_at(double x, double zrel, double d) {
+    x_prev = x;
+    z_prev = zrel;
+    d_prev = d;
+  }
+  void add_end(double x) {
+    if (runs < max_runs) {
+      run_hi[runs++] = x;
+    } else {
+      run_hi[max_runs - 1] = x;  // merge extra runs into the last
+    }
+  }
+  void visit(double x, double zrel, double d) {
+    const bool inside = inside_of(x, zrel);
+    if (inside != in_run) {
+      const double cross =
+          rim_bank_crossing(model, z, xc, zc, r, x_prev, g_of(x_prev, z_prev), x, g_of(x, zrel));
+      if (inside) {
+        if (runs < max_runs) run_lo[runs] = cross;
+      } else {
+        add_end(cross);
+      }
+      in_run = inside;
+    } else if (!inside && d_prev < 0.0 && d > 0.0) {
+      // A run hidden between two samples clear of the rim needs D to have a minimum between.
+      double xs, zs;
+      if (hidden_contact(model, z, xc, zc, r, x_prev, z_prev, x, zrel, xs, zs)) {
+        const double gs = g_of(xs, zs);  // > 0: the bank above the rim at xs
+        const double a =
+            rim_bank_crossing(model, z, xc, zc, r, x_prev, g_of(x_prev, z_prev), xs, gs);
+        const double b = rim_bank_crossing(model, z, xc, zc, r, xs, gs, x, g_of(x, zrel));
+        if (runs < max_runs) run_lo[runs] = a;
+        add_end(b);
+      }
+    }
+    resume_at(x, zrel, d);
+  }
+  void finish(double wb) {
+    if (in_run) add_end(wb);
+  }
+};
+
+/// Whether grid points [k, k_end] of block b are all on one side of the rim, from the block's
+/// z' bounds and the rim's extent over its x range [xa, xb].
+bool block_one_sided(const ProfileRef& p, int b, double xa, double xb, double zc, double r2) {
+  const double near2 = (xa <= 0.0 && xb >= 0.0) ? 0.0 : std::min(xa * xa, xb * xb);
+  const double far2 = std::max(xa * xa, xb * xb);
+  const double zlo = p.block_min[b] - zc, zhi = p.block_max[b] - zc;
+  const bool all_out = zlo >= 0.0 && zlo * zlo >= r2 - near2;
+  const bool all_in = zhi < 0.0 || zhi * zhi < r2 - far2;
+  return all_out || all_in;
+}
+
+}  // namespace
+
+int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double zc, double r,
+                 double wa, double wb, double* run_lo, double* run_hi, int max_runs) {
+  const double* z = p.z;
+  int lo = 0, hi = -1;
+  model.index_range(xc + wa, xc + wb, lo, hi);
+  const int last = model.size() - 1;
+  const double inv_dx = 1.0 / model.dx();
+  RunScan scan{model, z, xc, zc, r, r * r, run_lo, run_hi, max_runs};
+  // Samples: the left edge of the rim's span, the grid points inside it, the right edge.
+  double slope_end = 0.0;
+  const double z_start = model.profile_z(z, xc + wa, &slope_end) - zc;
+  scan.start(wa, z_start, wa + z_start * slope_end);
+  const double x0 = model.x0(), dx = model.dx();
+  constexpr int B = ProfileRef::kBlock;
+  for (int k = lo; k <= hi;) {
+    // A block whose points are all on one side of the rim is visited at its ends only: no run
+    // can start or end inside (its bounds cover the curve between its points too).
+    const int b = k / B, k_end = std::min(hi, (b + 1) * B - 1);
+    if (k_end - k >= 2) {
+      const double xa = x0 + dx * k - xc, xb = x0 + dx * k_end - xc;
+      if (block_one_sided(p, b, xa, xb, zc, scan.r2)) {
+        scan.visit(xa, z[k] - zc, xa + (z[k] - zc) * grid_slope(z, k, last, inv_dx));
+        scan.resume_at(xb, z[k_end] - zc,
+                       xb + (z[k_end] - zc) * grid_slope(z, k_end, last, inv_dx));
+        k = k_end + 1;
+        continue;
+      }
+    }
+    for (; k <= k_end; ++k) {  // a mixed block, point by point
+      const double x = x0 + dx * k - xc, zrel = z[k] - zc;
+      scan.visit(x, zrel, x + zrel * grid_slope(z, k, last, inv_dx));
+    }
+  }
+  const double z_end = model.profile_z(z, xc + wb, &slope_end) - zc;
+  scan.visit(wb, z_end, wb + z_end * slope_end);
+  scan.finish(wb);
+  return scan.runs;
+}
+
+}  // namespace egress
