@@ -43,19 +43,7 @@ int main(int argc, char** argv) {
   }
   std::filesystem::path dir;
   try {
-    const io::ResolvedRun resolved = [&] {
-      io::ResolvedRun r = io::resolve_run_file(run_file);
-      std::vector<io::InputProblem> problems;
-      for (const std::string& s : overrides) {
-        try {
-          io::apply_override(r, s);
-        } catch (const io::InputError& e) {
-          problems.insert(problems.end(), e.problems().begin(), e.problems().end());
-        }
-      }
-      if (!problems.empty()) throw io::InputError(problems);
-      return r;
-    }();
+    const io::ResolvedRun resolved = io::resolve_run_file(run_file, overrides);
     const egress::RunInputs inputs = io::parse_run(resolved);
     if (out_dir.empty() && (inputs.name.empty() || inputs.name == "." || inputs.name == ".." ||
                             inputs.name.find_first_of("/\\") != std::string::npos)) {

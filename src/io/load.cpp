@@ -288,7 +288,7 @@ RunInputs parse_run(const ResolvedRun& run) {
   return inputs;
 }
 
-RunInputs load_run(const fs::path& run_file, const std::vector<std::string>& overrides) {
+ResolvedRun resolve_run_file(const fs::path& run_file, const std::vector<std::string>& overrides) {
   ResolvedRun run = resolve_run_file(run_file);
   std::vector<InputProblem> problems;
   for (const std::string& assignment : overrides) {
@@ -299,7 +299,11 @@ RunInputs load_run(const fs::path& run_file, const std::vector<std::string>& ove
     }
   }
   if (!problems.empty()) throw InputError(std::move(problems));
-  return parse_run(run);
+  return run;
+}
+
+RunInputs load_run(const fs::path& run_file, const std::vector<std::string>& overrides) {
+  return parse_run(resolve_run_file(run_file, overrides));
 }
 
 }  // namespace egress::io

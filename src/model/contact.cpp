@@ -104,7 +104,6 @@ bool hidden_contact(const BankModel& model, const double* prof, double xc, doubl
   return true;
 }
 
-
 }  // namespace
 
 namespace {

@@ -89,8 +89,12 @@ void apply_value(ResolvedRun& run, const std::string& pointer, const nlohmann::j
 /// included) and converts it to the engine's structs; InputError listing every problem.
 RunInputs parse_run(const ResolvedRun& run);
 
-/// resolve_run_file, apply_override for each assignment in order, parse_run. Problems of all
-/// overrides are reported together.
+/// resolve_run_file, then apply_override for each assignment in order; the problems of all
+/// overrides are reported together (InputError).
+ResolvedRun resolve_run_file(const std::filesystem::path& run_file,
+                             const std::vector<std::string>& overrides);
+
+/// resolve_run_file with the overrides, then parse_run.
 RunInputs load_run(const std::filesystem::path& run_file,
                    const std::vector<std::string>& overrides = {});
 
