@@ -36,27 +36,30 @@ inline int report_exit_code(const std::filesystem::path& dir, const std::filesys
   }
 }
 
-/// The text of each <tspan> of an SVG, in order, PLplot's character references (&#xNN;)
-/// decoded (ASCII only).
+/// SVG text with PLplot's character references (&#xNN;) decoded (ASCII only).
+inline std::string decoded(const std::string& svg) {
+  std::string o;
+  for (std::size_t i = 0; i < svg.size(); ++i) {
+    if (svg.compare(i, 3, "&#x") == 0) {
+      const std::size_t e = svg.find(';', i);
+      const long c = std::strtol(svg.substr(i + 3, e - i - 3).c_str(), nullptr, 16);
+      if (c > 0 && c < 128) {
+        o += static_cast<char>(c);
+        i = e;
+        continue;
+      }
+    }
+    o += svg[i];
+  }
+  return o;
+}
+
+/// The text of each <tspan> of an SVG, in order, decoded.
 inline std::vector<std::string> svg_spans(const std::string& svg) {
   std::vector<std::string> out;
   for (std::size_t p = svg.find("<tspan"); p != std::string::npos; p = svg.find("<tspan", p + 1)) {
     const std::size_t s0 = svg.find('>', p) + 1, s1 = svg.find("</tspan>", s0);
-    const std::string t = svg.substr(s0, s1 - s0);
-    std::string o;
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      if (t.compare(i, 3, "&#x") == 0) {
-        const std::size_t e = t.find(';', i);
-        const long c = std::strtol(t.substr(i + 3, e - i - 3).c_str(), nullptr, 16);
-        if (c > 0 && c < 128) {
-          o += static_cast<char>(c);
-          i = e;
-          continue;
-        }
-      }
-      o += t[i];
-    }
-    out.push_back(o);
+    out.push_back(decoded(svg.substr(s0, s1 - s0)));
   }
   return out;
 }

@@ -93,24 +93,6 @@ class ReportTest : public ::testing::Test {
   std::string log_;
 };
 
-/// SVG text with PLplot's character references (&#xNN;) decoded (ASCII only).
-std::string decoded(const std::string& svg) {
-  std::string o;
-  for (std::size_t i = 0; i < svg.size(); ++i) {
-    if (svg.compare(i, 3, "&#x") == 0) {
-      const std::size_t e = svg.find(';', i);
-      const long c = std::strtol(svg.substr(i + 3, e - i - 3).c_str(), nullptr, 16);
-      if (c > 0 && c < 128) {
-        o += static_cast<char>(c);
-        i = e;
-        continue;
-      }
-    }
-    o += svg[i];
-  }
-  return o;
-}
-
 /// The text of an SVG's <tspan> elements, concatenated and decoded.
 std::string svg_text(const std::string& svg) {
   std::string out;
