@@ -84,6 +84,10 @@ target_include_directories(egress_model PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(egress_model PUBLIC cxx_std_20)
+# The physics core never reads errno: without it sqrt is one instruction (and vectorises, as in
+# the rut sweep) and sin/cos of one angle are one sincos. Results are unchanged (IEEE results
+# do not depend on errno); no -ffast-math, which would.
+target_compile_options(egress_model PRIVATE -fno-math-errno)
 if(EGRESS_SANITIZE)
   # Instrumented static libraries need the sanitizer runtimes in whatever links them.
   target_link_options(egress_model INTERFACE -fsanitize=address,undefined)
@@ -93,6 +97,7 @@ egress_add_layer(sim)
 # $<BUILD_INTERFACE:...>: Eigen is header-only and private, so the installed egress::sim does not
 # ask its users for it.
 target_link_libraries(egress_sim PUBLIC egress_model PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
+target_compile_options(egress_sim PRIVATE -fno-math-errno)  # as egress_model
 
 egress_add_layer(io)
 target_link_libraries(egress_io PUBLIC egress_sim nlohmann_json::nlohmann_json)

@@ -54,7 +54,7 @@ double parametric_elevation(const ParametricBank& s, double x) {
 }
 
 BankModel::BankModel(const Bank& bank, double grid_spacing)
-    : dx_(grid_spacing), zones_(bank.zones) {
+    : dx_(grid_spacing), inv_dx_(1.0 / grid_spacing), zones_(bank.zones) {
   if (!(grid_spacing > 0.0)) throw std::invalid_argument("bank grid spacing must be > 0");
   if (zones_.empty()) throw std::invalid_argument("bank needs at least one soil zone");
   double x_min = 0.0, x_max = 0.0;
@@ -124,7 +124,7 @@ void update_blocks(const std::vector<double>& z, std::vector<double>& bmin,
 }
 
 double BankModel::profile_z(const double* z, double x, double* slope) const {
-  const double s = (x - x0_) / dx_;
+  const double s = (x - x0_) * inv_dx_;
   const int last = size() - 1;
   if (s <= 0.0 || s >= last) {  // level beyond the ends
     if (slope) *slope = 0.0;
@@ -138,15 +138,15 @@ double BankModel::profile_z(const double* z, double x, double* slope) const {
   const double f2 = f * f, f3 = f2 * f;
   if (slope) {
     *slope = ((6 * f2 - 6 * f) * z[k] + (3 * f2 - 4 * f + 1) * m0 + (-6 * f2 + 6 * f) * z[k + 1] +
-              (3 * f2 - 2 * f) * m1) /
-             dx_;
+              (3 * f2 - 2 * f) * m1) *
+             inv_dx_;
   }
   return (2 * f3 - 3 * f2 + 1) * z[k] + (f3 - 2 * f2 + f) * m0 + (-2 * f3 + 3 * f2) * z[k + 1] +
          (f3 - f2) * m1;
 }
 
 BankModel::Cell BankModel::profile_cell(const double* z, double x) const {
-  const double s = (x - x0_) / dx_;
+  const double s = (x - x0_) * inv_dx_;
   const int last = size() - 1;
   if (s <= 0.0 || s >= last) return {x, {s <= 0.0 ? z[0] : z[last], 0.0, 0.0, 0.0}};
   const int k = std::min(static_cast<int>(s), last - 1);
@@ -158,9 +158,12 @@ BankModel::Cell BankModel::profile_cell(const double* z, double x) const {
 }
 
 void BankModel::index_range(double xa, double xb, int& lo, int& hi) const {
-  lo = std::max(0, static_cast<int>(std::ceil((xa - x0_) / dx_)));
-  hi = std::min(size() - 1, static_cast<int>(std::floor((xb - x0_) / dx_)));
-  // (x - x0) / dx is not exactly k at grid points: correct the guesses against x_at itself.
+  // Guesses by truncation (within one point of the answer, or clamped), then corrected
+  // against x_at itself: (x - x0) / dx is not exactly k at grid points.
+  const double sa = std::clamp((xa - x0_) * inv_dx_, -1.0, double(size()));
+  const double sb = std::clamp((xb - x0_) * inv_dx_, -1.0, double(size()));
+  lo = std::max(0, static_cast<int>(sa));
+  hi = std::min(size() - 1, static_cast<int>(sb));
   while (lo > 0 && x_at(lo - 1) >= xa) --lo;
   while (lo < size() && x_at(lo) < xa) ++lo;
   while (hi < size() - 1 && x_at(hi + 1) <= xb) ++hi;

@@ -47,6 +47,7 @@ class BankModel {
 
   double x0() const { return x0_; }
   double dx() const { return dx_; }
+  double inv_dx() const { return inv_dx_; }  ///< 1 / dx, for grid lookups without a division
   int size() const { return static_cast<int>(original_.size()); }
   double x_at(int k) const { return x0_ + dx_ * k; }
 
@@ -91,6 +92,7 @@ class BankModel {
  private:
   double x0_ = 0.0;
   double dx_ = 0.01;
+  double inv_dx_ = 100.0;
   double crest_x_ = 0.0;
   std::vector<double> original_;
   std::vector<double> block_min_, block_max_;

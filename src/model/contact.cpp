@@ -10,34 +10,43 @@
 namespace egress {
 namespace {
 
-// Root X in [xa, xb] of g(X) = sqrt(r^2 - X^2) - (z(xc + X) - zc), the rim meeting the
-// profile, given g(xa) = ga and g(xb) = gb of opposite signs. [xa, xb] lies inside one grid
-// cell (contact_runs samples the grid points and the window's ends), so the profile there is
-// one cubic, taken once. Safeguarded Newton started from the secant root; ends within 1e-12 m.
+// The sign of the rim-bank gap without a square root: G(X, zrel) = r^2 - X^2 - zrel |zrel| is
+// positive iff the bank point (X, zrel = z' - zc) is above the lower rim (above the centre, or
+// inside the circle), for |X| <= r. It has the sign of g = sqrt(r^2 - X^2) - zrel, vanishes
+// where g does (there zrel >= 0 and G = r^2 - X^2 - zrel^2), and is C1, also at the rim's
+// equator X = +-r where g's slope is infinite.
+inline double rim_gap(double x, double zrel, double r2) {
+  return r2 - x * x - zrel * std::abs(zrel);
+}
+
+// Root X in [xa, xb] of G(X) = rim_gap(X, z(xc + X) - zc), the rim meeting the profile, given
+// G(xa) = ga and G(xb) = gb of opposite signs. [xa, xb] lies inside one grid cell
+// (contact_runs samples the grid points and the window's ends), so the profile there is one
+// cubic, taken once. Safeguarded Newton started from the secant root; ends within 1e-12 m.
 double rim_bank_crossing(const BankModel& model, const double* prof, double xc, double zc, double r,
                          double xa, double ga, double xb, double gb) {
   if (xb <= xa) return xa;
   const BankModel::Cell cell = model.profile_cell(prof, xc + 0.5 * (xa + xb));
-  const double inv_dx = 1.0 / model.dx(), c1 = cell.c[1], c2 = cell.c[2], c3 = cell.c[3];
+  const double inv_dx = model.inv_dx(), c1 = cell.c[1], c2 = cell.c[2], c3 = cell.c[3];
   const double off = xc - cell.xk;  // f = (X + off) / dx
-  double lo = xa, hi = xb, glo = ga;
+  const double r2 = r * r;
+  double lo = xa, hi = xb;
+  const bool lo_positive = ga > 0.0;
   double x = xa + ga * (xb - xa) / (ga - gb);
   if (!(x > xa && x < xb)) x = 0.5 * (xa + xb);  // signs equal by round-off at a tangency
   for (int it = 0; it < 30; ++it) {
     const double f = (x + off) * inv_dx;
     const double zrel = cell.c[0] + f * (c1 + f * (c2 + f * c3)) - zc;
     const double slope = (c1 + f * (2.0 * c2 + 3.0 * f * c3)) * inv_dx;
-    const double root = std::sqrt(std::max(0.0, r * r - x * x));
-    const double g = root - zrel;
+    const double g = rim_gap(x, zrel, r2);
     if (g == 0.0) return x;
-    if ((g > 0.0) == (glo > 0.0)) {
+    if ((g > 0.0) == lo_positive) {
       lo = x;
-      glo = g;
     } else {
       hi = x;
     }
     if (hi - lo < 1e-12) break;
-    const double dg = (root > 1e-12 ? -x / root : 0.0) - slope;
+    const double dg = -2.0 * (x + std::abs(zrel) * slope);
     double next = dg != 0.0 ? x - g / dg : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     if (std::abs(next - x) < 1e-13) {
@@ -65,7 +74,7 @@ bool hidden_contact(const BankModel& model, const double* prof, double xc, doubl
   const double reach = r + 1.5 * (xb - xa) + std::abs(zb - za);
   if (std::min(xa * xa + za * za, xb * xb + zb * zb) >= reach * reach) return false;
   const BankModel::Cell cell = model.profile_cell(prof, xc + 0.5 * (xa + xb));
-  const double inv_dx = 1.0 / model.dx(), c1 = cell.c[1], c2 = cell.c[2], c3 = cell.c[3];
+  const double inv_dx = model.inv_dx(), c1 = cell.c[1], c2 = cell.c[2], c3 = cell.c[3];
   const double off = xc - cell.xk;
   auto eval = [&](double x, double& zr, double& dz, double& d2z) {
     const double f = (x + off) * inv_dx;
@@ -116,10 +125,11 @@ double grid_slope(const double* z, int k, int last, double inv_dx) {
   return 0.5 * (z[k + 1] - z[k - 1]) * inv_dx;
 }
 
-/// The scan of contact_runs: samples in increasing X, each with zrel = z' - zc and
-/// d = X + zrel z' (half the derivative of its squared distance D from the centre), turned
-/// into runs. The bank is above the lower rim (g = sqrt(r^2 - X^2) - zrel > 0) iff it is above
-/// the centre (zrel < 0) or inside the circle: no square root except at the few transitions.
+/// The scan of contact_runs: samples in increasing X, each with zrel = z' - zc, turned into
+/// runs. A sample is inside (the bank above the lower rim) iff rim_gap > 0. Between two
+/// samples that are both outside, a run can hide only where the squared distance D of the
+/// profile from the centre has a minimum: where d = X + zrel z' (D' / 2) goes from < 0 to > 0.
+/// d is taken only there, lazily: a grid sample keeps its index until its d is asked for.
 struct RunScan {
   const BankModel& model;
   const double* z;
@@ -127,25 +137,38 @@ struct RunScan {
   double* run_lo;
   double* run_hi;
   int max_runs;
+  int last;       ///< last grid index
+  double inv_dx;  ///< 1 / dx
   int runs = 0;
   bool in_run = false;
   double x_prev = 0.0, z_prev = 0.0, d_prev = 0.0;
+  int k_prev = -1;  ///< grid index of the previous sample while its d is not taken (else -1)
 
-  bool inside_of(double x, double zrel) const { return zrel < 0.0 || x * x + zrel * zrel < r2; }
-  double g_of(double x, double zrel) const { return std::sqrt(std::max(0.0, r2 - x * x)) - zrel; }
+  bool inside_of(double x, double zrel) const { return rim_gap(x, zrel, r2) > 0.0; }
+  double d_grid(double x, double zrel, int k) const {
+    return x + zrel * grid_slope(z, k, last, inv_dx);
+  }
+  double previous_d() {
+    if (k_prev >= 0) {
+      d_prev = d_grid(x_prev, z_prev, k_prev);
+      k_prev = -1;
+    }
+    return d_prev;
+  }
 
   void start(double x, double zrel, double d) {
     x_prev = x;
     z_prev = zrel;
     d_prev = d;
+    k_prev = -1;
     in_run = inside_of(x, zrel);
     if (in_run) run_lo[runs] = x;
   }
-  /// The next sample continues from (x, zrel, d) without a look between (a block on one side).
-  void resume_at(double x, double zrel, double d) {
+  /// The next sample continues from grid point k at (x, zrel), its d not yet taken.
+  void resume_at_grid(double x, double zrel, int k) {
     x_prev = x;
     z_prev = zrel;
-    d_prev = d;
+    k_prev = k;
   }
   void add_end(double x) {
     if (runs < max_runs) {
@@ -154,30 +177,50 @@ struct RunScan {
       run_hi[max_runs - 1] = x;  // merge extra runs into the last
     }
   }
-  void visit(double x, double zrel, double d) {
-    const bool inside = inside_of(x, zrel);
+  /// The next sample: grid point k (d taken when needed) or, with k < 0, a sample with d given.
+  void visit(double x, double zrel, int k, double d_given = 0.0) {
+    const double g = rim_gap(x, zrel, r2);
+    const bool inside = g > 0.0;
     if (inside != in_run) {
-      const double cross =
-          rim_bank_crossing(model, z, xc, zc, r, x_prev, g_of(x_prev, z_prev), x, g_of(x, zrel));
+      const double cross = rim_bank_crossing(model, z, xc, zc, r, x_prev,
+                                             rim_gap(x_prev, z_prev, r2), x, g);
       if (inside) {
         if (runs < max_runs) run_lo[runs] = cross;
       } else {
         add_end(cross);
       }
       in_run = inside;
-    } else if (!inside && d_prev < 0.0 && d > 0.0) {
-      // A run hidden between two samples clear of the rim needs D to have a minimum between.
-      double xs, zs;
-      if (hidden_contact(model, z, xc, zc, r, x_prev, z_prev, x, zrel, xs, zs)) {
-        const double gs = g_of(xs, zs);  // > 0: the bank above the rim at xs
-        const double a =
-            rim_bank_crossing(model, z, xc, zc, r, x_prev, g_of(x_prev, z_prev), xs, gs);
-        const double b = rim_bank_crossing(model, z, xc, zc, r, xs, gs, x, g_of(x, zrel));
-        if (runs < max_runs) run_lo[runs] = a;
-        add_end(b);
-      }
+    } else if (!inside && may_hide(x, zrel)) {
+      const double d = k >= 0 ? d_grid(x, zrel, k) : d_given;
+      if (d > 0.0 && previous_d() < 0.0) hidden_between(x, zrel);
+      x_prev = x;
+      z_prev = zrel;
+      d_prev = d;
+      k_prev = -1;
+      return;
     }
-    resume_at(x, zrel, d);
+    x_prev = x;
+    z_prev = zrel;
+    d_prev = d_given;
+    k_prev = k;
+  }
+  /// Whether the cell from the previous sample to (x, zrel), both clear of the rim, comes
+  /// near enough to hide a run: hidden_contact's own candidate test, taken first so that the
+  /// samples far from the rim need no d.
+  bool may_hide(double x, double zrel) const {
+    const double reach = r + 1.5 * (x - x_prev) + std::abs(zrel - z_prev);
+    return std::min(x_prev * x_prev + z_prev * z_prev, x * x + zrel * zrel) < reach * reach;
+  }
+  /// A run hidden between the previous sample and (x, zrel), both clear of the rim.
+  void hidden_between(double x, double zrel) {
+    double xs, zs;
+    if (!hidden_contact(model, z, xc, zc, r, x_prev, z_prev, x, zrel, xs, zs)) return;
+    const double gs = rim_gap(xs, zs, r2);  // > 0: the bank above the rim at xs
+    const double a =
+        rim_bank_crossing(model, z, xc, zc, r, x_prev, rim_gap(x_prev, z_prev, r2), xs, gs);
+    const double b = rim_bank_crossing(model, z, xc, zc, r, xs, gs, x, rim_gap(x, zrel, r2));
+    if (runs < max_runs) run_lo[runs] = a;
+    add_end(b);
   }
   void finish(double wb) {
     if (in_run) add_end(wb);
@@ -202,9 +245,8 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
   const double* z = p.z;
   int lo = 0, hi = -1;
   model.index_range(xc + wa, xc + wb, lo, hi);
-  const int last = model.size() - 1;
-  const double inv_dx = 1.0 / model.dx();
-  RunScan scan{model, z, xc, zc, r, r * r, run_lo, run_hi, max_runs};
+  RunScan scan{model, z, xc, zc, r, r * r, run_lo, run_hi, max_runs, model.size() - 1,
+               model.inv_dx()};
   // Samples: the left edge of the rim's span, the grid points inside it, the right edge.
   double slope_end = 0.0;
   const double z_start = model.profile_z(z, xc + wa, &slope_end) - zc;
@@ -218,20 +260,23 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
     if (k_end - k >= 2) {
       const double xa = x0 + dx * k - xc, xb = x0 + dx * k_end - xc;
       if (block_one_sided(p, b, xa, xb, zc, scan.r2)) {
-        scan.visit(xa, z[k] - zc, xa + (z[k] - zc) * grid_slope(z, k, last, inv_dx));
-        scan.resume_at(xb, z[k_end] - zc,
-                       xb + (z[k_end] - zc) * grid_slope(z, k_end, last, inv_dx));
+        scan.visit(xa, z[k] - zc, k);
+        scan.resume_at_grid(xb, z[k_end] - zc, k_end);
         k = k_end + 1;
         continue;
       }
     }
     for (; k <= k_end; ++k) {  // a mixed block, point by point
       const double x = x0 + dx * k - xc, zrel = z[k] - zc;
-      scan.visit(x, zrel, x + zrel * grid_slope(z, k, last, inv_dx));
+      if (scan.in_run && scan.inside_of(x, zrel)) {  // inside a run: nothing to look at
+        scan.resume_at_grid(x, zrel, k);
+        continue;
+      }
+      scan.visit(x, zrel, k);
     }
   }
   const double z_end = model.profile_z(z, xc + wb, &slope_end) - zc;
-  scan.visit(wb, z_end, wb + z_end * slope_end);
+  scan.visit(wb, z_end, -1, wb + z_end * slope_end);
   scan.finish(wb);
   return scan.runs;
 }

@@ -14,24 +14,27 @@ void sweep_rim(const BankModel& model, BankState& state, double r, double xc, do
   const double r2 = r * r;
   double* env = state.envelope.data();
   const double* cur = state.current.data();
+  const double x0 = model.x0(), dx = model.dx();  // locals: the stores to env alias no member
   constexpr int B = ProfileRef::kBlock;
-  for (int k = lo; k <= hi; ++k) {
-    if (k % B == 0 && k + B - 1 <= hi) {  // a whole block clear below the rim: skip it
-      const double xa = model.x_at(k) - xc, xb = model.x_at(k + B - 1) - xc;
-      const double near2 = (xa <= 0.0 && xb >= 0.0) ? 0.0 : std::min(xa * xa, xb * xb);
-      const double zlo = state.current_block_min[k / B] - zc;
-      if (zlo >= 0.0 && zlo * zlo >= r2 - near2) {
-        k += B - 1;
-        continue;
+  for (int k = lo; k <= hi;) {
+    const int b = k / B, k_end = std::min(hi, (b + 1) * B - 1);
+    // The points of a block clear below the rim are passed over (the block's bound holds for
+    // any part of it).
+    const double xa = model.x_at(k) - xc, xb = model.x_at(k_end) - xc;
+    const double near2 = (xa <= 0.0 && xb >= 0.0) ? 0.0 : std::min(xa * xa, xb * xb);
+    const double zlo = state.current_block_min[b] - zc;
+    if (!(zlo >= 0.0 && zlo * zlo >= r2 - near2)) {
+      // The rim (depth zc + sqrt(r^2 - x^2)) is below the bank iff the bank point is above the
+      // centre or inside the circle. Branch-free, so that the loop vectorises.
+      for (int j = k; j <= k_end; ++j) {
+        const double x = (x0 + dx * j) - xc, t = r2 - x * x;  // x_at(j) - xc
+        const double above = cur[j] - zc;  // current bank below the centre by this much
+        const bool in_soil = (above < 0.0) | (above * above < t);
+        const double rim = zc + std::sqrt(std::max(0.0, t));
+        env[j] = in_soil & (rim > env[j]) ? rim : env[j];
       }
     }
-    const double x = model.x_at(k) - xc;
-    const double above = cur[k] - zc;  // current bank below the centre by this much
-    // The rim (depth zc + sqrt(r^2 - x^2)) is below the bank iff the bank point is above the
-    // centre or inside the circle: a square root only where the rim is in the soil.
-    if (above >= 0.0 && above * above >= r2 - x * x) continue;
-    const double rim = zc + std::sqrt(std::max(0.0, r2 - x * x));
-    if (rim > env[k]) env[k] = rim;
+    k = k_end + 1;
   }
 }
 

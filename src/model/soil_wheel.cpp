@@ -42,9 +42,12 @@ inline void sincos_small(double x, double& s, double& c) {
 }  // namespace
 
 GaussRule::GaussRule(int points) : nodes(points), weights(points) {
-  if (points < 1) throw std::invalid_argument("Gauss rule needs at least one point");
-  // Newton iteration on the Legendre polynomial from Chebyshev initial guesses.
-  for (int i = 0; i < points; ++i) {
+  if (points < 1 || points > kMaxPoints)
+    throw std::invalid_argument("Gauss rule needs 1 to 64 points");
+  // Newton iteration on the Legendre polynomial from Chebyshev initial guesses, for the
+  // nodes x > 0 (and x = 0 for odd counts); the rest mirrored, so that the rule is exactly
+  // symmetric (integrate_patch takes the sines of the node angles for one half only).
+  for (int i = 0; i < (points + 1) / 2; ++i) {
     double x = std::cos(kPi * (i + 0.75) / (points + 0.5));
     double dp = 1.0;
     for (int it = 0; it < 100; ++it) {
@@ -59,8 +62,11 @@ GaussRule::GaussRule(int points) : nodes(points), weights(points) {
       x -= step;
       if (std::abs(step) < 1e-16) break;
     }
+    if (2 * i + 1 == points) x = 0.0;  // the middle node of an odd rule
     nodes[i] = x;
     weights[i] = 2.0 / ((1.0 - x * x) * dp * dp);
+    nodes[points - 1 - i] = -x;
+    weights[points - 1 - i] = weights[i];
   }
 }
 
@@ -230,20 +236,25 @@ void integrate_patch(const BankModel& bank, double xc, double r, double bw, cons
   for (int part = 0; part + 1 < n_cuts; ++part) {
     const double lo = cuts[part], hi = cuts[part + 1];
     const double half = 0.5 * (hi - lo), mid = 0.5 * (lo + hi);
-    const ZoneSoil& zs = bank.zone_soil(bank.zone_at(xc + dir * r * std::sin(mid)));
+    const double sm = std::sin(mid), cm = std::cos(mid);
+    const ZoneSoil& zs = bank.zone_soil(bank.zone_at(xc + dir * r * sm));
     const Soil& soil = zs.soil;
     const double sigma_max = (soil.kc / bw + soil.kphi) * std::pow(pt.z_m, soil.n);  // eq. 3
     const double shape_c = sigma_max * shape_k;
     const double tan_phi = zs.tan_phi;
     const double inv_k = zs.inv_shear_k;
-    const double sm = std::sin(mid), cm = std::cos(mid);
+    // sin and cos of the nodes' offsets half * x_q from mid: the rule is symmetric
+    // (x_(n-1-q) = -x_q), so one half of them gives the other.
+    double sd[GaussRule::kMaxPoints], cd[GaussRule::kMaxPoints];
+    for (int q = 0; q < (npts + 1) / 2; ++q) {
+      sincos_small(half * rule.nodes[q], sd[q], cd[q]);
+      sd[npts - 1 - q] = -sd[q];
+      cd[npts - 1 - q] = cd[q];
+    }
     for (int q = 0; q < npts; ++q) {
-      const double d = half * rule.nodes[q];
-      const double beta = mid + d;
+      const double beta = mid + half * rule.nodes[q];
       const double w = half * rule.weights[q];
-      double sd, cd;
-      sincos_small(d, sd, cd);
-      const double sb = sm * cd + cm * sd, cb = cm * cd - sm * sd;  // sin, cos of beta
+      const double sb = sm * cd[q] + cm * sd[q], cb = cm * cd[q] - sm * sd[q];  // of beta
       const double sigma = std::max(0.0, shape_c * (beta - s_lo) * (s_hi - beta));  // eq. 1
       const double limit = soil.cohesion + sigma * tan_phi;  // Mohr-Coulomb (eq. 5, j -> inf)
       if (at_rest) {  // static equilibrium: nothing has moved, no shear displacement, no shear

@@ -31,6 +31,7 @@ namespace egress {
 
 /// Gauss-Legendre rule on [-1, 1].
 struct GaussRule {
+  static constexpr int kMaxPoints = 64;  ///< the most a run file may ask for
   explicit GaussRule(int points);
   std::vector<double> nodes;
   std::vector<double> weights;
