@@ -22,7 +22,7 @@ inline double rim_gap(double x, double zrel, double r2) {
 // Root X in [xa, xb] of G(X) = rim_gap(X, z(xc + X) - zc), the rim meeting the profile, given
 // G(xa) = ga and G(xb) = gb of opposite signs. [xa, xb] lies inside one grid cell
 // (contact_runs samples the grid points and the window's ends), so the profile there is one
-// cubic, taken once. Safeguarded Newton started from the secant root; ends within 1e-12 m.
+// cubic, taken once. Safeguarded Newton started from the secant root; ends within ~1e-12 m.
 double rim_bank_crossing(const BankModel& model, const double* prof, double xc, double zc, double r,
                          double xa, double ga, double xb, double gb) {
   if (xb <= xa) return xa;
@@ -48,11 +48,13 @@ double rim_bank_crossing(const BankModel& model, const double* prof, double xc, 
     if (hi - lo < 1e-12) break;
     const double dg = -2.0 * (x + std::abs(zrel) * slope);
     double next = dg != 0.0 ? x - g / dg : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - x) < 1e-13) {
-      x = next;
-      break;
-    }
+    const bool newton = next > lo && next < hi;
+    if (!newton) next = 0.5 * (lo + hi);
+    // Converged when a Newton step is below 1e-8 m: the error after it is ~ c delta^2, c =
+    // |G'' / 2 G'| ~ 1 / (2 r sin a) for bank and rim crossing at an angle a, so below 1e-12 m
+    // for a > 1e-4 rad (nearer a tangency the crossing is ill-conditioned anyway and the gap,
+    // hence the stress, vanishes there). One evaluation fewer than testing the next step.
+    if (newton && std::abs(next - x) < 1e-8) return next;
     x = next;
   }
   return x;
@@ -178,31 +180,40 @@ struct RunScan {
     }
   }
   /// The next sample: grid point k (d taken when needed) or, with k < 0, a sample with d given.
+  /// Small, to be inlined: the rare cases (a run end, a near miss) are out of line.
   void visit(double x, double zrel, int k, double d_given = 0.0) {
     const double g = rim_gap(x, zrel, r2);
     const bool inside = g > 0.0;
-    if (inside != in_run) {
-      const double cross = rim_bank_crossing(model, z, xc, zc, r, x_prev,
-                                             rim_gap(x_prev, z_prev, r2), x, g);
-      if (inside) {
-        if (runs < max_runs) run_lo[runs] = cross;
-      } else {
-        add_end(cross);
-      }
-      in_run = inside;
-    } else if (!inside && may_hide(x, zrel)) {
-      const double d = k >= 0 ? d_grid(x, zrel, k) : d_given;
-      if (d > 0.0 && previous_d() < 0.0) hidden_between(x, zrel);
-      x_prev = x;
-      z_prev = zrel;
-      d_prev = d;
-      k_prev = -1;
+    if (inside != in_run) [[unlikely]] {
+      run_end(x, g, inside);
+    } else if (!inside && may_hide(x, zrel)) [[unlikely]] {
+      near_miss(x, zrel, k, d_given);
       return;
     }
     x_prev = x;
     z_prev = zrel;
     d_prev = d_given;
     k_prev = k;
+  }
+  /// A run starts (inside) or ends between the previous sample and X = x (gap g there).
+  [[gnu::noinline]] void run_end(double x, double g, bool inside) {
+    const double cross =
+        rim_bank_crossing(model, z, xc, zc, r, x_prev, rim_gap(x_prev, z_prev, r2), x, g);
+    if (inside) {
+      if (runs < max_runs) run_lo[runs] = cross;
+    } else {
+      add_end(cross);
+    }
+    in_run = inside;
+  }
+  /// Two samples clear of the rim, near enough to it to hide a run between them.
+  [[gnu::noinline]] void near_miss(double x, double zrel, int k, double d_given) {
+    const double d = k >= 0 ? d_grid(x, zrel, k) : d_given;
+    if (d > 0.0 && previous_d() < 0.0) hidden_between(x, zrel);
+    x_prev = x;
+    z_prev = zrel;
+    d_prev = d;
+    k_prev = -1;
   }
   /// Whether the cell from the previous sample to (x, zrel), both clear of the rim, comes
   /// near enough to hide a run: hidden_contact's own candidate test, taken first so that the
@@ -245,6 +256,15 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
   const double* z = p.z;
   int lo = 0, hi = -1;
   model.index_range(xc + wa, xc + wb, lo, hi);
+  constexpr int B = ProfileRef::kBlock;
+  {
+    // The whole window below the rim's lowest point (a wheel clear of the ground): no run.
+    // The blocks of lo - 1 and hi + 1 hold the cells of the window's ends.
+    const int b_lo = std::max(0, lo - 1) / B, b_hi = std::min(model.size() - 1, hi + 1) / B;
+    double z_min = p.block_min[b_lo];
+    for (int b = b_lo + 1; b <= b_hi; ++b) z_min = std::min(z_min, p.block_min[b]);
+    if (z_min - zc >= r) return 0;
+  }
   RunScan scan{model, z, xc, zc, r, r * r, run_lo, run_hi, max_runs, model.size() - 1,
                model.inv_dx()};
   // Samples: the left edge of the rim's span, the grid points inside it, the right edge.
@@ -252,7 +272,6 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
   const double z_start = model.profile_z(z, xc + wa, &slope_end) - zc;
   scan.start(wa, z_start, wa + z_start * slope_end);
   const double x0 = model.x0(), dx = model.dx();
-  constexpr int B = ProfileRef::kBlock;
   for (int k = lo; k <= hi;) {
     // A block whose points are all on one side of the rim is visited at its ends only: no run
     // can start or end inside (its bounds cover the curve between its points too).
