@@ -84,6 +84,9 @@ Numerics read_numerics(const json& node, const std::string& pointer, Problems& p
   ObjectReader r(node, pointer, problems);
   if (!r.is_object()) return n;
   const Range positive = Range::gt(0);
+  n.integrator = r.choice_or("integrator", "bs3", {"bs3", "dopri5"}) == "dopri5"
+                     ? Integrator::dopri5
+                     : Integrator::bs3;
   n.time_limit = r.number_or("time_limit_s", d.time_limit, positive);
   n.output_interval = r.number_or("output_interval_s", d.output_interval, positive);
   n.rel_tol = r.number_or("rel_tol", d.rel_tol, positive);

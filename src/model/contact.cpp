@@ -265,7 +265,7 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
     for (int b = b_lo + 1; b <= b_hi; ++b) z_min = std::min(z_min, p.block_min[b]);
     if (z_min - zc >= r) return 0;
   }
-  RunScan scan{model, z, xc, zc, r, r * r, run_lo, run_hi, max_runs, model.size() - 1,
+  RunScan scan{model,         z, xc, zc, r, r * r, run_lo, run_hi, max_runs, model.size() - 1,
                model.inv_dx()};
   // Samples: the left edge of the rim's span, the grid points inside it, the right edge.
   double slope_end = 0.0;

@@ -254,7 +254,7 @@ void integrate_patch(const BankModel& bank, double xc, double r, double bw, cons
     for (int q = 0; q < npts; ++q) {
       const double beta = mid + half * rule.nodes[q];
       const double w = half * rule.weights[q];
-      const double sb = sm * cd[q] + cm * sd[q], cb = cm * cd[q] - sm * sd[q];  // of beta
+      const double sb = sm * cd[q] + cm * sd[q], cb = cm * cd[q] - sm * sd[q];      // of beta
       const double sigma = std::max(0.0, shape_c * (beta - s_lo) * (s_hi - beta));  // eq. 1
       const double limit = soil.cohesion + sigma * tan_phi;  // Mohr-Coulomb (eq. 5, j -> inf)
       if (at_rest) {  // static equilibrium: nothing has moved, no shear displacement, no shear

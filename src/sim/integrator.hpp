@@ -1,12 +1,26 @@
-// Dormand-Prince 5(4) explicit Runge-Kutta pair with FSAL and a PI step-size controller.
+// Embedded explicit Runge-Kutta pairs with FSAL and a PI step-size controller:
+//   bs3     Bogacki-Shampine 3(2): 3 evaluations per step, cubic Hermite dense output
+//           (P. Bogacki, L. F. Shampine, "A 3(2) pair of Runge-Kutta formulas", Appl. Math.
+//           Lett. 2 (1989) 321-325; MATLAB's ode23). The default: see below.
+//   dopri5  Dormand-Prince 5(4): 6 evaluations per step, DOPRI5's 4th-order dense output
+//           (E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary Differential Equations I",
+//           2nd ed., Springer 1993: the tableau of Table 5.2, p. 178, dense output II.6).
+// Both: the error norm of Hairer eq. (4.11) (p. 168) and the PI controller of section IV.2
+// (beta = 0.04, as in DOPRI5), local extrapolation (the higher-order solution propagates).
 //
-// E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary Differential Equations I",
-// 2nd ed., Springer 1993: the tableau of Table 5.2 (p. 178), the error norm of eq. (4.11)
-// (p. 168) and the PI controller of section IV.2 (beta = 0.04, as in DOPRI5). Written here
-// rather than taken from boost.odeint because the egress loop must act between accepted
-// steps (rut the bank, change gear, decide the outcome) and reuse the last stage's
-// diagnostics, and because the engine avoids a Boost dependency; the tests check its order
-// and its error control against closed forms.
+// Why bs3 by default: egress runs at engineering tolerances take steps bounded by the
+// stability of the fast soil-heave modes (~20 ms), not by accuracy; a 3-stage FSAL pair pays 3
+// evaluations for such a step where Dormand-Prince pays 6. On the default run bs3 at
+// rel_tol 1e-4 needs 1562 evaluations against 1994 and lands within 4e-4 % of a 100x tighter
+// run (Dormand-Prince: 0.024 %); on studies/grid.json 0.70 M evaluations against 0.98 M, with
+// every outcome equal to a Dormand-Prince run at rel_tol 1e-6 and 5 ms steps (docs/model.md).
+// At tight tolerances (rel_tol 1e-8) Dormand-Prince is the cheaper: 11 400 evaluations
+// against 20 000.
+//
+// Written here rather than taken from boost.odeint because the egress loop must act between
+// accepted steps (rut the bank, change gear, decide the outcome) and reuse the last stage's
+// diagnostics, and because the engine avoids a Boost dependency; the tests check orders, dense
+// output and error control against closed forms.
 #pragma once
 
 #include <functional>
@@ -14,7 +28,10 @@
 
 namespace egress {
 
+enum class RkMethod { bs3, dopri5 };
+
 struct StepControl {
+  RkMethod method = RkMethod::bs3;
   double rel_tol = 1e-6;
   double abs_tol = 1e-8;
   double min_step = 1e-9;
@@ -25,13 +42,13 @@ struct StepControl {
   std::vector<double> abs_scale;
 };
 
-class Dopri5 {
+class ExplicitRk {
  public:
   /// f(y, dydt, last): derivative at y; `last` is true for the stage evaluated at the
-  /// candidate end point (stage 7, reused as stage 1 of the next step when accepted).
+  /// candidate end point (reused as stage 1 of the next step when accepted: FSAL).
   using Rhs = std::function<void(const double* y, double* dydt, bool last)>;
 
-  Dopri5(int n, StepControl control);
+  ExplicitRk(int n, StepControl control);
 
   /// Initialises at y0 (evaluates f once).
   void start(const Rhs& f, const double* y0);
@@ -58,16 +75,26 @@ class Dopri5 {
   const std::vector<double>& y_previous() const { return y_prev_; }
   const std::vector<double>& dydt_previous() const { return k1_prev_; }
   /// Dense output inside the last accepted step of length h at fraction theta in [0, 1]:
-  /// the continuous extension of Dormand-Prince of order 4 (Hairer, Norsett, Wanner, II.6,
-  /// p. 192, coefficients of DOPRI5's CONTD5). Exact at both ends. Valid until the next
+  /// bs3 the cubic Hermite interpolant of the step's end values and derivatives (order 3,
+  /// the method's own); dopri5 its continuous extension of order 4 (Hairer, Norsett, Wanner,
+  /// II.6, p. 192, coefficients of DOPRI5's CONTD5). Exact at both ends. Valid until the next
   /// try_step, refresh or reset.
   void interpolate(double h, double theta, double* out) const;
   /// Component i of the dense output only (for event location: egress instant, rut path).
   double interpolate_component(double h, double theta, int i) const;
 
   long evaluations() const { return evaluations_; }
+  RkMethod method() const { return ctl_.method; }
 
  private:
+  /// The stages of one step of size h: the candidate into ynew_, its derivative (the FSAL
+  /// stage) into k7_, the embedded error estimate into ytmp_.
+  void stages_bs3(const Rhs& f, double h);
+  void stages_dopri5(const Rhs& f, double h);
+  /// Accepts or rejects the candidate in ynew_ / k7_ with scaled error `error`, order of the
+  /// error estimate `q` (the controller's exponent 1 / (q + 1)).
+  bool control_step(double h, double error, int q);
+
   int n_;
   StepControl ctl_;
   std::vector<double> y_, y_prev_, k1_, k1_prev_, k2_, k3_, k4_, k5_, k6_, k7_, ytmp_, ynew_;

@@ -89,7 +89,9 @@ class Run {
         bank_(model_.bank()),
         y_(L_.size(), 0.0),
         scratch_(L_.size(), 0.0),
-        ode_(L_.size(), StepControl{in.numerics.rel_tol, in.numerics.abs_tol, in.numerics.min_step,
+        ode_(L_.size(), StepControl{in.numerics.integrator == Integrator::dopri5 ? RkMethod::dopri5
+                                                                                 : RkMethod::bs3,
+                                    in.numerics.rel_tol, in.numerics.abs_tol, in.numerics.min_step,
                                     in.numerics.max_step, abs_scale(L_)}),
         monitor_(in, L_,
                  std::isnan(in.outcome.goal_x) ? model_.bank().crest_x() : in.outcome.goal_x,
@@ -452,8 +454,8 @@ class Run {
   DiscreteState rolling_;  ///< disc_ rolling (not resting), for the forces at rest
   Diagnostics diag_, probe_rest_;
   std::vector<double> y_, scratch_;
-  Dopri5 ode_;
-  Dopri5::Rhs rhs_;
+  ExplicitRk ode_;
+  ExplicitRk::Rhs rhs_;
   HistoryRecorder::Probe probe_;
   OutcomeMonitor monitor_;
   HistoryRecorder recorder_;

@@ -188,6 +188,7 @@ TEST(LoadRun, AbsentSectionsTakeTheDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(in.initial.speed, 1.0);
   EXPECT_TRUE(in.initial.settle);
   const Numerics n = in.numerics;
+  EXPECT_EQ(n.integrator, Integrator::bs3);
   EXPECT_DOUBLE_EQ(n.time_limit, 60.0);
   EXPECT_DOUBLE_EQ(n.output_interval, 0.05);
   EXPECT_DOUBLE_EQ(n.rel_tol, 1e-4);
@@ -200,6 +201,8 @@ TEST(LoadRun, AbsentSectionsTakeTheDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(n.slip_speed_floor, 0.05);
   EXPECT_DOUBLE_EQ(n.loading_arc_speed, 0.2);
   EXPECT_DOUBLE_EQ(n.rut_recovery, 0.0);
+  EXPECT_DOUBLE_EQ(n.rest_speed, 0.02);
+  EXPECT_DOUBLE_EQ(n.rest_max_step, 0.1);
   EXPECT_DOUBLE_EQ(n.gravity, 9.80665);
   EXPECT_DOUBLE_EQ(n.water_density, 1000.0);
   EXPECT_TRUE(std::isnan(in.outcome.goal_x));  // the engine uses the bank's crest
@@ -363,6 +366,7 @@ TEST(LoadRunErrors, CrossKeyRules) {
   run.doc["simulation"]["max_step_s"] = 1e-9;  // below min_step_s
   run.doc["driver"]["start_gear"] = 4;         // beyond highest_gear
   run.doc["driver"]["logic"] = "clever";
+  run.doc["simulation"]["integrator"] = "rk4";
   run.doc["description"] = 7;
   const auto p = problems_of([&] { parse_run(run); });
   const std::vector<std::pair<std::string, std::string>> expected = {
@@ -379,6 +383,7 @@ TEST(LoadRunErrors, CrossKeyRules) {
       {"/simulation/max_step_s", "must be >= min_step_s (1e-08)"},
       {"/driver/start_gear", "must be in [lowest_gear, highest_gear] = [1, 3]"},
       {"/driver/logic", "must be one of \"hysteresis\", \"report_rule\""},
+      {"/simulation/integrator", "must be one of \"bs3\", \"dopri5\""},
       {"/description", "must be a string (is number)"},
   };
   EXPECT_EQ(p.size(), expected.size());

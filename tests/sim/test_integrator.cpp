@@ -1,6 +1,7 @@
-// Dormand-Prince 5(4) with PI step control: error control, convergence with the tolerance,
-// fifth order at fixed steps, the dense-output interpolant, and non-finite derivatives.
-// Test problems with closed-form solutions: y' = -y and the harmonic oscillator x'' = -x.
+// The embedded Runge-Kutta pairs with PI step control, Bogacki-Shampine 3(2) and Dormand-Prince
+// 5(4): error control, convergence with the tolerance, the order at fixed steps, the dense
+// output, and non-finite derivatives. Test problems with closed-form solutions: y' = -y and the
+// harmonic oscillator x'' = -x.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,7 +17,7 @@ namespace {
 // A linear test problem: the right-hand side and its exact flow over a time h.
 struct Problem {
   int n;
-  Dopri5::Rhs rhs;
+  ExplicitRk::Rhs rhs;
   std::function<void(const double* y0, double h, double* out)> flow;
   std::vector<double> y0;
 };
@@ -68,7 +69,7 @@ struct AdaptiveRun {
 // t_end). For each accepted step, the true local error (against the exact flow from the
 // step's start) is measured in the integrator's own scaled norm.
 AdaptiveRun run_adaptive(const Problem& p, StepControl ctl, double t_end) {
-  Dopri5 ode(p.n, ctl);
+  ExplicitRk ode(p.n, ctl);
   ode.start(p.rhs, p.y0.data());
   AdaptiveRun r;
   double t = 0.0;
@@ -95,8 +96,12 @@ AdaptiveRun run_adaptive(const Problem& p, StepControl ctl, double t_end) {
   return r;
 }
 
-StepControl control(double tol) {
+constexpr RkMethod kMethods[] = {RkMethod::bs3, RkMethod::dopri5};
+const char* name(RkMethod m) { return m == RkMethod::bs3 ? "bs3" : "dopri5"; }
+
+StepControl control(double tol, RkMethod method) {
   StepControl c;
+  c.method = method;
   c.rel_tol = tol;
   c.abs_tol = tol;
   c.min_step = 1e-12;
@@ -104,40 +109,50 @@ StepControl control(double tol) {
   return c;
 }
 
-// Accepted steps keep the true local error of the propagated (5th-order) solution within the
-// tolerance: the controller accepts when the embedded estimate (the 4th-order solution's
-// error, which overestimates the 5th-order one: local extrapolation) is <= 1 in the scaled
-// norm. So the true scaled local error of every accepted step must be <= 1 (seen: <= 0.15,
-// at the loosest tolerance); a controller bug (wrong norm, wrong error weights, accepting on
-// the wrong side) gives errors of several tolerances.
-TEST(Dopri5, AcceptedStepsRespectTheTolerance) {
-  for (const Problem& p : {decay(), oscillator()}) {
-    for (double tol : {1e-4, 1e-6, 1e-8, 1e-10}) {
-      SCOPED_TRACE(::testing::Message() << "n " << p.n << ", tol " << tol);
-      const AdaptiveRun r = run_adaptive(p, control(tol), 10.0);
-      EXPECT_LE(r.worst_local, 1.0);
-      EXPECT_GT(r.accepted, 3);
+// Accepted steps keep the true local error of the propagated (higher-order) solution within
+// the tolerance: the controller accepts when the embedded estimate (the lower-order solution's
+// error, which overestimates the propagated one: local extrapolation) is <= 1 in the scaled
+// norm. So the true scaled local error of every accepted step must be <= 1 (seen: <= 0.15
+// for Dormand-Prince, at the loosest tolerance); a controller bug (wrong norm, wrong error
+// weights, accepting on the wrong side) gives errors of several tolerances.
+// Where the estimate overestimates: for y' = lambda y, z = h lambda, Bogacki-Shampine's
+// estimate is -(z^3 + z^4) y / 48 and its true error z^4 y / 24 + O(z^5), larger than the
+// estimate once |z| > ~0.5. The decay problem reaches that only once y has fallen below abs_tol
+// (then the step grows towards the stability limit, |z| ~ 2.5, and the true error was measured
+// at 1.6 tolerances at t ~ 10): for bs3 the decay runs to t = 4 (y = 0.018, above every
+// abs_tol here), the oscillator (|y| ~ 1) to t = 10 as for Dormand-Prince.
+TEST(ExplicitRk, AcceptedStepsRespectTheTolerance) {
+  for (RkMethod m : kMethods) {
+    for (const Problem& p : {decay(), oscillator()}) {
+      const double t_end = m == RkMethod::bs3 && p.n == 1 ? 4.0 : 10.0;
+      for (double tol : {1e-4, 1e-6, 1e-8, 1e-10}) {
+        SCOPED_TRACE(::testing::Message() << name(m) << ", n " << p.n << ", tol " << tol);
+        const AdaptiveRun r = run_adaptive(p, control(tol, m), t_end);
+        EXPECT_LE(r.worst_local, 1.0);
+        EXPECT_GT(r.accepted, 3);
+      }
     }
   }
 }
 
 // The global error falls as the tolerance falls: monotonically over four decades, and by at
-// least 100x over three (an error-per-step controller of a 5th-order pair gives about
-// tol^(5/5) = tol per decade of tolerance up to a slowly varying factor; 100x over 1000x is
+// least 100x over three (an error-per-step controller of a pair of order p gives about
+// tol^(p/p) = tol per decade of tolerance up to a slowly varying factor; 100x over 1000x is
 // the brief's floor, far from a controller that ignored the tolerance).
-TEST(Dopri5, GlobalErrorFallsWithTheTolerance) {
-  for (const Problem& p : {decay(), oscillator()}) {
-    SCOPED_TRACE(::testing::Message() << "n " << p.n);
-    std::vector<double> errors;
-    for (double tol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9})
-      errors.push_back(run_adaptive(p, control(tol), 10.0).global_error);
-    for (std::size_t k = 1; k < errors.size(); ++k) EXPECT_LT(errors[k], errors[k - 1]) << k;
-    EXPECT_LE(errors[3], errors[0] / 100.0);
-    // The error stays of the order of the tolerance times the length of the run (10 time
-    // constants): no more than 100x the tolerance at any setting.
-    const double tols[] = {1e-5, 1e-6, 1e-7, 1e-8, 1e-9};
-    for (std::size_t k = 0; k < errors.size(); ++k) EXPECT_LT(errors[k], 100.0 * tols[k]) << k;
-  }
+TEST(ExplicitRk, GlobalErrorFallsWithTheTolerance) {
+  for (RkMethod m : kMethods)
+    for (const Problem& p : {decay(), oscillator()}) {
+      SCOPED_TRACE(::testing::Message() << name(m) << ", n " << p.n);
+      std::vector<double> errors;
+      for (double tol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9})
+        errors.push_back(run_adaptive(p, control(tol, m), 10.0).global_error);
+      for (std::size_t k = 1; k < errors.size(); ++k) EXPECT_LT(errors[k], errors[k - 1]) << k;
+      EXPECT_LE(errors[3], errors[0] / 100.0);
+      // The error stays of the order of the tolerance times the length of the run (10 time
+      // constants): no more than 100x the tolerance at any setting.
+      const double tols[] = {1e-5, 1e-6, 1e-7, 1e-8, 1e-9};
+      for (std::size_t k = 0; k < errors.size(); ++k) EXPECT_LT(errors[k], 100.0 * tols[k]) << k;
+    }
 }
 
 // Fixed steps (every step accepted: tolerances so loose that the scaled error is ~0): the
@@ -146,6 +161,7 @@ TEST(Dopri5, GlobalErrorFallsWithTheTolerance) {
 // first halving (h = 0.2 to 0.1). The finest error (~1e-12) stays far above round-off (~1e-15).
 TEST(Dopri5, FixedStepIsFifthOrder) {
   StepControl loose;
+  loose.method = RkMethod::dopri5;
   loose.rel_tol = 1e30;
   loose.abs_tol = 1e30;
   loose.max_step = 10.0;
@@ -156,7 +172,7 @@ TEST(Dopri5, FixedStepIsFifthOrder) {
     p.flow(p.y0.data(), t_end, exact.data());
     std::vector<double> errors;
     for (int steps : {10, 20, 40, 80}) {
-      Dopri5 ode(p.n, loose);
+      ExplicitRk ode(p.n, loose);
       ode.start(p.rhs, p.y0.data());
       const double h = t_end / steps;
       for (int k = 0; k < steps; ++k) {
@@ -179,27 +195,31 @@ TEST(Dopri5, FixedStepIsFifthOrder) {
 // 5th-order pair integrates polynomial right-hand sides of degree <= 4 exactly, so the step's
 // end values and derivatives are exact and the fourth-order dense output must reproduce the
 // cubic exactly (round-off: values O(4), 1e-13).
-TEST(Dopri5, InterpolantReproducesACubic) {
-  const Dopri5::Rhs rhs = [](const double* y, double* dy, bool) {
-    dy[0] = 1.0;
-    dy[1] = 3 * y[0] * y[0] - 2 * y[0] + 1;
-  };
-  auto exact = [](double t) { return t * t * t - t * t + t + 2.0; };
-  StepControl loose;
-  loose.rel_tol = 1e30;
-  loose.abs_tol = 1e30;
-  Dopri5 ode(2, loose);
-  const double t0 = 0.3, h = 0.7;
-  const double y0[2] = {t0, exact(t0)};
-  ode.start(rhs, y0);
-  double err = 0.0;
-  ASSERT_TRUE(ode.try_step(rhs, h, err));
-  ASSERT_NEAR(ode.y()[1], exact(t0 + h), 1e-13);
-  for (double th = 0.0; th <= 1.0 + 1e-12; th += 0.05) {
-    double out[2];
-    ode.interpolate(h, th, out);
-    EXPECT_NEAR(out[0], t0 + th * h, 1e-13) << th;
-    EXPECT_NEAR(out[1], exact(t0 + th * h), 1e-13) << th;
+TEST(ExplicitRk, InterpolantReproducesACubic) {
+  for (RkMethod m : kMethods) {
+    SCOPED_TRACE(name(m));
+    const ExplicitRk::Rhs rhs = [](const double* y, double* dy, bool) {
+      dy[0] = 1.0;
+      dy[1] = 3 * y[0] * y[0] - 2 * y[0] + 1;
+    };
+    auto exact = [](double t) { return t * t * t - t * t + t + 2.0; };
+    StepControl loose;
+    loose.method = m;
+    loose.rel_tol = 1e30;
+    loose.abs_tol = 1e30;
+    ExplicitRk ode(2, loose);
+    const double t0 = 0.3, h = 0.7;
+    const double y0[2] = {t0, exact(t0)};
+    ode.start(rhs, y0);
+    double err = 0.0;
+    ASSERT_TRUE(ode.try_step(rhs, h, err));
+    ASSERT_NEAR(ode.y()[1], exact(t0 + h), 1e-13);
+    for (double th = 0.0; th <= 1.0 + 1e-12; th += 0.05) {
+      double out[2];
+      ode.interpolate(h, th, out);
+      EXPECT_NEAR(out[0], t0 + th * h, 1e-13) << th;
+      EXPECT_NEAR(out[1], exact(t0 + th * h), 1e-13) << th;
+    }
   }
 }
 
@@ -209,12 +229,13 @@ TEST(Dopri5, InterpolantReproducesACubic) {
 TEST(Dopri5, InterpolantIsFourthOrder) {
   const Problem p = decay();
   StepControl loose;
+  loose.method = RkMethod::dopri5;
   loose.rel_tol = 1e30;
   loose.abs_tol = 1e30;
   loose.max_step = 10.0;
   std::vector<double> errors;
   for (double h : {0.2, 0.1, 0.05, 0.025}) {
-    Dopri5 ode(1, loose);
+    ExplicitRk ode(1, loose);
     ode.start(p.rhs, p.y0.data());
     double err = 0.0;
     ASSERT_TRUE(ode.try_step(p.rhs, h, err));
@@ -239,37 +260,113 @@ TEST(Dopri5, InterpolantIsFourthOrder) {
   }
 }
 
+// Bogacki-Shampine at fixed steps (every step accepted): the 3rd-order solution converges as
+// h^3, halving h divides the error by 8; accepted 5.66..11.3 (order 3 +- 0.5, 2^2.5 and
+// 2^3.5), as for Dormand-Prince's test above. Finest error ~1e-7, far above round-off.
+TEST(Bs3, FixedStepIsThirdOrder) {
+  StepControl loose;
+  loose.method = RkMethod::bs3;
+  loose.rel_tol = 1e30;
+  loose.abs_tol = 1e30;
+  loose.max_step = 10.0;
+  for (const Problem& p : {decay(), oscillator()}) {
+    SCOPED_TRACE(::testing::Message() << "n " << p.n);
+    const double t_end = 2.0;
+    std::vector<double> exact(p.n);
+    p.flow(p.y0.data(), t_end, exact.data());
+    std::vector<double> errors;
+    for (int steps : {10, 20, 40, 80}) {
+      ExplicitRk ode(p.n, loose);
+      ode.start(p.rhs, p.y0.data());
+      const double h = t_end / steps;
+      for (int k = 0; k < steps; ++k) {
+        double err = 0.0;
+        ASSERT_TRUE(ode.try_step(p.rhs, h, err));
+      }
+      EXPECT_EQ(ode.evaluations(), 1 + 3 * steps);  // FSAL: 3 evaluations per step
+      double e = 0.0;
+      for (int i = 0; i < p.n; ++i) e = std::max(e, std::abs(ode.y()[i] - exact[i]));
+      errors.push_back(e);
+    }
+    for (std::size_t k = 1; k < errors.size(); ++k) {
+      const double ratio = errors[k - 1] / errors[k];
+      EXPECT_GT(ratio, 5.66) << "halving " << k;
+      EXPECT_LT(ratio, 11.3) << "halving " << k;
+    }
+  }
+}
+
+// The cubic Hermite dense output of Bogacki-Shampine: inside one step its error is O(h^4)
+// (the interpolation error, h^4 max|y^(4)| / 384, plus the step's own O(h^4) end-point error),
+// so halving h divides it by 16; accepted 2^3.7..2^4.3 = 13..19.7 (order 4 +- 0.3, the band of
+// the Dormand-Prince test above). At the ends the interpolant is the step itself.
+TEST(Bs3, InterpolantIsThirdOrder) {
+  const Problem p = decay();
+  StepControl loose;
+  loose.method = RkMethod::bs3;
+  loose.rel_tol = 1e30;
+  loose.abs_tol = 1e30;
+  loose.max_step = 10.0;
+  std::vector<double> errors;
+  for (double h : {0.2, 0.1, 0.05, 0.025}) {
+    ExplicitRk ode(1, loose);
+    ode.start(p.rhs, p.y0.data());
+    double err = 0.0;
+    ASSERT_TRUE(ode.try_step(p.rhs, h, err));
+    double e = 0.0;
+    for (double th : {0.25, 0.5, 0.75}) {
+      double out = 0.0;
+      ode.interpolate(h, th, &out);
+      e = std::max(e, std::abs(out - std::exp(-th * h)));
+    }
+    double a = 0.0, b = 0.0;
+    ode.interpolate(h, 0.0, &a);
+    ode.interpolate(h, 1.0, &b);
+    EXPECT_EQ(a, 1.0);
+    EXPECT_EQ(b, ode.y()[0]);
+    errors.push_back(e);
+  }
+  for (std::size_t k = 1; k < errors.size(); ++k) {
+    const double ratio = errors[k - 1] / errors[k];
+    EXPECT_GT(ratio, 13.0) << k;
+    EXPECT_LT(ratio, 19.7) << k;
+  }
+}
+
 // Non-finite derivatives (here: the model is undefined beyond a barrier y > 1, as a model can
 // be beyond its valid range) reject the step, leave the state unchanged, and shrink the step
 // proposal, so that retrying converges to a step that stays inside.
-TEST(Dopri5, NonFiniteDerivativeIsRejectedAndTheStepShrinks) {
-  const Dopri5::Rhs rhs = [](const double* y, double* dy, bool) {
-    dy[0] = y[0] > 1.0 ? std::nan("") : 1.0;
-  };
-  StepControl ctl = control(1e-8);
-  Dopri5 ode(1, ctl);
-  const double y0 = 0.9;
-  ode.start(rhs, &y0);
-  double h = 1.0;  // stage 2 is at y = 0.9 + 0.2 h = 1.1: non-finite
-  double err = 0.0;
-  EXPECT_FALSE(ode.try_step(rhs, h, err));
-  EXPECT_FALSE(std::isfinite(err));
-  EXPECT_EQ(ode.y()[0], y0);
-  EXPECT_LT(ode.proposed_step(), h);
-  // Retrying with the proposals: every rejection shrinks the step; the first accepted step keeps
-  // all stages (at y0 + c_i h, c_i <= 1) inside the barrier, so h <= 0.1.
-  int tries = 0;
-  bool accepted = false;
-  while (!accepted && tries < 100) {
-    const double next = ode.proposed_step();
-    EXPECT_LT(next, h);
-    h = next;
-    accepted = ode.try_step(rhs, h, err);
-    ++tries;
+TEST(ExplicitRk, NonFiniteDerivativeIsRejectedAndTheStepShrinks) {
+  for (RkMethod m : kMethods) {
+    SCOPED_TRACE(name(m));
+    const ExplicitRk::Rhs rhs = [](const double* y, double* dy, bool) {
+      dy[0] = y[0] > 1.0 ? std::nan("") : 1.0;
+    };
+    StepControl ctl = control(1e-8, m);
+    ExplicitRk ode(1, ctl);
+    const double y0 = 0.9;
+    ode.start(rhs, &y0);
+    double h = 1.0;  // stage 2 is at y = 0.9 + c2 h = 1.1 (dopri5) or 1.4 (bs3): non-finite
+    double err = 0.0;
+    EXPECT_FALSE(ode.try_step(rhs, h, err));
+    EXPECT_FALSE(std::isfinite(err));
+    EXPECT_EQ(ode.y()[0], y0);
+    EXPECT_LT(ode.proposed_step(), h);
+    // Retrying with the proposals: every rejection shrinks the step; the first accepted step keeps
+    // all stages (at y0 + c_i h, c_i <= 1) inside the barrier, so h <= 0.1.
+    int tries = 0;
+    bool accepted = false;
+    while (!accepted && tries < 100) {
+      const double next = ode.proposed_step();
+      EXPECT_LT(next, h);
+      h = next;
+      accepted = ode.try_step(rhs, h, err);
+      ++tries;
+    }
+    ASSERT_TRUE(accepted);
+    EXPECT_LE(h, 0.1);
+    EXPECT_NEAR(ode.y()[0], y0 + h, 1e-15);  // y' = 1 is integrated exactly
   }
-  ASSERT_TRUE(accepted);
-  EXPECT_LE(h, 0.1);
-  EXPECT_NEAR(ode.y()[0], y0 + h, 1e-15);  // y' = 1 is integrated exactly
 }
 
 }  // namespace

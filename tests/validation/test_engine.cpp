@@ -30,20 +30,27 @@ double egress_time(const std::vector<std::string>& overrides) {
 }
 
 // Tolerance convergence of the default run: between rel_tol 1e-6 / abs_tol 1e-8 and 100x
-// tighter the egress time moves < 0.02 % (the engine issue's figure; measured 5e-4 %). Before
-// the rut was traced from the dense path and the shifts and the egress were located inside the
-// step, it moved 0.16 %.
+// tighter the egress time moves < 0.02 % (the engine issue's figure; measured 1.6e-4 % with
+// the default Bogacki-Shampine pair, 2e-4 % with Dormand-Prince). Before the rut was traced
+// from the dense path and the shifts and the egress were located inside the step, it moved
+// 0.16 %. The same holds for either integrator.
 TEST(Engine, EgressTimeConvergesWithTheTolerance) {
-  const double a = egress_time({"/simulation/rel_tol=1e-6", "/simulation/abs_tol=1e-8"});
-  const double b = egress_time({"/simulation/rel_tol=1e-8", "/simulation/abs_tol=1e-10"});
-  EXPECT_NEAR(a / b, 1.0, 2e-4) << a << " " << b;
-  // The default tolerance is converged: within 0.5 % of the 100x tighter run (measured 0.024 %).
-  const double d = egress_time({});
-  EXPECT_NEAR(d / a, 1.0, 5e-3) << d << " " << a;
+  for (const std::string method : {"bs3", "dopri5"}) {
+    SCOPED_TRACE(method);
+    const std::string m = "/simulation/integrator=" + method;
+    const double a = egress_time({m, "/simulation/rel_tol=1e-6", "/simulation/abs_tol=1e-8"});
+    const double b = egress_time({m, "/simulation/rel_tol=1e-8", "/simulation/abs_tol=1e-10"});
+    EXPECT_NEAR(a / b, 1.0, 2e-4) << a << " " << b;
+    // The default tolerance is converged: within 0.5 % of the 100x tighter run (measured
+    // 3.6e-4 % with bs3, the default; 0.024 % with dopri5).
+    const double d = egress_time({m});
+    EXPECT_NEAR(d / a, 1.0, 5e-3) << d << " " << a;
+  }
 }
 
 // Grid convergence: halving the bank grid to 5 mm moves the egress time < 0.3 % (issue figure;
-// measured 0.002 %), at the default tolerance and at a tight one.
+// measured 0.006 % at the default tolerance, 7e-4 % at rel_tol 1e-6), at the default tolerance
+// and at a tight one.
 TEST(Engine, EgressTimeConvergesWithTheBankGrid) {
   for (const std::string tol : {"1e-4", "1e-6"}) {
     const std::vector<std::string> t = {"/simulation/rel_tol=" + tol};
@@ -59,9 +66,10 @@ TEST(Engine, DefaultRunNeedsFewEvaluations) {
   const RunResult r = run({});
   ASSERT_EQ(r.outcome, Outcome::egressed);
   EXPECT_LE(r.derivative_evaluations, 3500);
-  // And this round's step control holds: 1994 measured with max_step_s 0.02 s and the rate
-  // scale at 0.01 s (3272 with max_step_s 0.01 s); 2400 leaves 20 % for round-off drift.
-  EXPECT_LE(r.derivative_evaluations, 2400);
+  // And this round's integration holds: 1562 measured with the Bogacki-Shampine pair (1994
+  // with Dormand-Prince, max_step_s 0.02 s and the rate scale at 0.01 s; 3272 with max_step_s
+  // 0.01 s); 1900 leaves 20 % for round-off drift.
+  EXPECT_LE(r.derivative_evaluations, 1900);
 }
 
 // The default quadrature (8 Gauss-Legendre points per patch part) is converged where runs go:

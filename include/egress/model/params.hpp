@@ -147,10 +147,16 @@ struct InitialState {
   double pitch = 0.0;  ///< [rad] when settle == false
 };
 
+/// The integrator's embedded Runge-Kutta pair (src/sim/integrator.hpp): Bogacki-Shampine 3(2)
+/// (3 evaluations per step; the default: cheapest at engineering tolerances) or
+/// Dormand-Prince 5(4) (6 per step; cheaper at tight ones, rel_tol ~1e-8).
+enum class Integrator { bs3, dopri5 };
+
 struct Numerics {
+  Integrator integrator = Integrator::bs3;
   double time_limit = 60.0;       ///< [s]
   double output_interval = 0.05;  ///< history row spacing [s]
-  double rel_tol = 1e-4;          // converged: 100x tighter moves the default egress time 0.024 %
+  double rel_tol = 1e-4;          // converged: 100x tighter moves the default egress time 4e-4 %
   double abs_tol = 1e-6;          // state units (m, rad, m/s, rad/s)
   double min_step = 1e-9;         ///< [s]
   double max_step = 0.02;         ///< [s] (grid study: same outcomes as 0.005 s, 100x tighter)
