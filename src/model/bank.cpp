@@ -157,19 +157,6 @@ BankModel::Cell BankModel::profile_cell(const double* z, double x) const {
           {z[k], m0, 3.0 * (z[k + 1] - z[k]) - 2.0 * m0 - m1, 2.0 * (z[k] - z[k + 1]) + m0 + m1}};
 }
 
-void BankModel::index_range(double xa, double xb, int& lo, int& hi) const {
-  // Guesses by truncation (within one point of the answer, or clamped), then corrected
-  // against x_at itself: (x - x0) / dx is not exactly k at grid points.
-  const double sa = std::clamp((xa - x0_) * inv_dx_, -1.0, double(size()));
-  const double sb = std::clamp((xb - x0_) * inv_dx_, -1.0, double(size()));
-  lo = std::max(0, static_cast<int>(sa));
-  hi = std::min(size() - 1, static_cast<int>(sb));
-  while (lo > 0 && x_at(lo - 1) >= xa) --lo;
-  while (lo < size() && x_at(lo) < xa) ++lo;
-  while (hi < size() - 1 && x_at(hi + 1) <= xb) ++hi;
-  while (hi >= 0 && x_at(hi) > xb) --hi;
-}
-
 int BankModel::zone_at(double x) const {
   const int n = static_cast<int>(zones_.size());
   for (int i = 0; i < n - 1; ++i)

@@ -79,7 +79,19 @@ class BankModel {
 
   /// Index range [lo, hi] of the grid points with x in [xa, xb], clamped to the grid;
   /// lo > hi when empty.
-  void index_range(double xa, double xb, int& lo, int& hi) const;
+  void index_range(double xa, double xb, int& lo, int& hi) const {
+    // Guesses by truncation (within one point of the answer, or clamped), then corrected
+    // against x_at itself: (x - x0) / dx is not exactly k at grid points. Inline: the contact
+    // search, the rut sweep and the body check call it several times per evaluation.
+    const int n = size();
+    const double sa = (xa - x0_) * inv_dx_, sb = (xb - x0_) * inv_dx_;
+    lo = !(sa > 0.0) ? 0 : (sa >= n ? n : static_cast<int>(sa));  // (NaN: an empty range)
+    hi = !(sb >= 0.0) ? -1 : (sb >= n - 1 ? n - 1 : static_cast<int>(sb));
+    while (lo > 0 && x_at(lo - 1) >= xa) --lo;
+    while (lo < n && x_at(lo) < xa) ++lo;
+    while (hi < n - 1 && x_at(hi + 1) <= xb) ++hi;
+    while (hi >= 0 && x_at(hi) > xb) --hi;
+  }
 
   /// Soil zone index that applies at x' (zones apply below their end_x).
   int zone_at(double x) const;

@@ -76,6 +76,28 @@ double body_penetration(const Vehicle& v, const BankModel& model, const BankStat
   return worst;
 }
 
+double body_penetration_bound(const Vehicle& v, const BankModel& model, const BankState& bank,
+                              const double* y) {
+  constexpr int B = ProfileRef::kBlock;
+  double worst = -1e300;
+  for (const BodyBox& box : v.boxes) {
+    double cx[4], cz[4];
+    box_corners(box, y[StateLayout::x], y[StateLayout::z], y[StateLayout::theta], cx, cz);
+    const double xa = *std::min_element(cx, cx + 4), xb = *std::max_element(cx, cx + 4);
+    const double low = *std::max_element(cz, cz + 4);  // the lowest box point, z' down
+    int lo = 0, hi = -1;
+    model.index_range(xa, xb, lo, hi);
+    // The blocks of lo - 1 and hi + 1 hold the cells of the range's ends; beyond the grid the
+    // bank is level with its end values, which the end blocks hold.
+    const int last = model.size() - 1;
+    const int b_lo = std::clamp(lo - 1, 0, last) / B, b_hi = std::clamp(hi + 1, 0, last) / B;
+    double high = bank.current_block_min[b_lo];  // the highest bank point, z' down
+    for (int b = b_lo + 1; b <= b_hi; ++b) high = std::min(high, bank.current_block_min[b]);
+    worst = std::max(worst, low - high);
+  }
+  return worst;
+}
+
 OutcomeMonitor::OutcomeMonitor(const RunInputs& inputs, const StateLayout& layout, double goal_x,
                                double x0)
     : in_(inputs),
@@ -108,7 +130,9 @@ OutcomeMonitor::Verdict OutcomeMonitor::check(double t, const double* y, const B
   } else if (rearmost_x(veh, layout_, y) > goal_x_) {
     finish(Outcome::egressed,
            fmt("the whole vehicle passed the goal x = %.2f m at t = %.2f s", goal_x_, t));
-  } else if (const double pen = body_penetration(veh, model, bank, y, pen_x, pen_box);
+  } else if (const double pen = body_penetration_bound(veh, model, bank, y) > rules.body_clearance
+                                    ? body_penetration(veh, model, bank, y, pen_x, pen_box)
+                                    : -1e300;
              pen > rules.body_clearance) {
     finish(Outcome::high_centred,
            fmt("body box %.0f is %.3f m into the bank at x = %.2f m", pen_box + 1.0, pen, pen_x) +

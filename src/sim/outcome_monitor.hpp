@@ -20,6 +20,12 @@ double rearmost_x(const Vehicle& vehicle, const StateLayout& layout, const doubl
 double body_penetration(const Vehicle& vehicle, const BankModel& model, const BankState& bank,
                         const double* y, double& at_x, int& box_index);
 
+/// An upper bound of body_penetration, from the box corners and the bank's block bounds: the
+/// lowest corner against the highest bank point under the box's x range (cheap; the monitor
+/// takes body_penetration only where this bound exceeds the clearance).
+double body_penetration_bound(const Vehicle& vehicle, const BankModel& model, const BankState& bank,
+                              const double* y);
+
 class OutcomeMonitor {
  public:
   OutcomeMonitor(const RunInputs& inputs, const StateLayout& layout, double goal_x, double x0);
