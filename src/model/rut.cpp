@@ -39,13 +39,7 @@ void sweep_rim(const BankModel& model, BankState& state, double r, double xc, do
 }
 
 void cutting_window(double r, double psi, double grid_spacing, double& wa, double& wb) {
-  const ArcSet arc = loading_arc(psi);
-  wa = r;
-  wb = -r;
-  for (int a = 0; a < arc.count; ++a) {
-    wa = std::min(wa, r * std::sin(arc.lo[a]));
-    wb = std::max(wb, r * std::sin(arc.hi[a]));
-  }
+  loading_window(loading_arc(psi), r, wa, wb);
   const double guard = 2.5 * grid_spacing;
   wa -= guard;
   wb += guard;
@@ -67,8 +61,8 @@ bool rut_bank(const BankModel& model, BankState& state, double r, double xc, dou
   const double guard = 2.5 * model.dx();
   double keep_lo[2], keep_hi[2];
   for (int a = 0; a < arc.count; ++a) {
-    keep_lo[a] = xc + r * std::sin(arc.lo[a]) - guard;
-    keep_hi[a] = xc + r * std::sin(arc.hi[a]) + guard;
+    keep_lo[a] = xc + r * arc.sin_lo[a] - guard;
+    keep_hi[a] = xc + r * arc.sin_hi[a] + guard;
   }
   std::vector<double>& cur = state.current;
   const std::vector<double>& org = model.original();

@@ -93,21 +93,36 @@ ArcSet loading_arc(double psi) {
     set.count = 1;
     set.lo[0] = -kHalfPi;
     set.hi[0] = kHalfPi;
+    set.sin_lo[0] = -1.0;
+    set.sin_hi[0] = 1.0;
     return set;
   }
   // Rim angle whose outward normal n(beta) = (sin beta, cos beta) points along psi; the arc
-  // is the half circle around it, cut to the lower half of the rim.
+  // is the half circle around it, cut to the lower half of the rim. Its ends beta_v -+ pi/2
+  // (+ 2 pi k) have the sines -sin(psi) and sin(psi); a cut end, -+1.
   const double beta_v = kHalfPi - psi;
+  const double sp = std::sin(psi);
   for (int k = -1; k <= 1 && set.count < 2; ++k) {
-    const double lo = std::max(beta_v - kHalfPi + 2.0 * kPi * k, -kHalfPi);
-    const double hi = std::min(beta_v + kHalfPi + 2.0 * kPi * k, kHalfPi);
+    const double lo_v = beta_v - kHalfPi + 2.0 * kPi * k, hi_v = beta_v + kHalfPi + 2.0 * kPi * k;
+    const double lo = std::max(lo_v, -kHalfPi), hi = std::min(hi_v, kHalfPi);
     if (hi > lo) {
       set.lo[set.count] = lo;
       set.hi[set.count] = hi;
+      set.sin_lo[set.count] = lo_v > -kHalfPi ? -sp : -1.0;
+      set.sin_hi[set.count] = hi_v < kHalfPi ? sp : 1.0;
       ++set.count;
     }
   }
   return set;
+}
+
+void loading_window(const ArcSet& arc, double r, double& wa, double& wb) {
+  wa = r;
+  wb = -r;
+  for (int a = 0; a < arc.count; ++a) {
+    wa = std::min(wa, r * arc.sin_lo[a]);
+    wb = std::max(wb, r * arc.sin_hi[a]);
+  }
 }
 
 double regularised_slip(double v_rim, double u_g, double floor) {
@@ -131,11 +146,8 @@ int wheel_runs(const BankModel& bank, const BankState& state, double xc, double 
   // The current runs are used clipped to the loading arc only: its x range [wa, wb] is all
   // that is needed of them (behind a rolling wheel the current bank is its own rut, tangent to
   // the rim, whose scan was the costliest part of the search and whose runs the arc clips away).
-  double wa = r, wb = -r;
-  for (int a = 0; a < arc.count; ++a) {
-    wa = std::min(wa, r * std::sin(arc.lo[a]));
-    wb = std::max(wb, r * std::sin(arc.hi[a]));
-  }
+  double wa, wb;
+  loading_window(arc, r, wa, wb);
   if (!(xc + wb + margin < state.rut_lo || xc + wa - margin > state.rut_hi))
     return contact_runs(bank, state.current_ref(), xc, zc, r, wa, wb, cur_lo, cur_hi, kMaxRuns);
   // The bank in [wa, wb] is untouched (a leading wheel ahead of its own rut, or no rut): the

@@ -42,6 +42,8 @@ struct ArcSet {
   int count = 0;
   double lo[2] = {0.0, 0.0};
   double hi[2] = {0.0, 0.0};
+  double sin_lo[2] = {0.0, 0.0};  ///< sin(lo[a]), sin(hi[a]): the pieces' x extents / r
+  double sin_hi[2] = {0.0, 0.0};
 };
 
 /// Direction that sets the loading arc from the wheel centre's velocity v = (vx, vz), of which
@@ -57,6 +59,10 @@ double loading_direction(double vx, double vz, double hx, double hz, double phas
 /// intersected with the lower half of the rim: the half of the rim facing the direction.
 /// NaN psi: the whole lower half (a wheel at rest, for the static equilibrium).
 ArcSet loading_arc(double psi);
+
+/// The x range [wa, wb] (relative to the wheel centre) of a loading arc on a rim of radius r:
+/// on the lower half x = r sin(beta) is monotone, so the arc's pieces span r sin(lo)..r sin(hi).
+void loading_window(const ArcSet& arc, double r, double& wa, double& wb);
 
 /// Loading direction of a wheel at rest: every rim point may be loaded.
 inline constexpr double kRestDirection = std::numeric_limits<double>::quiet_NaN();

@@ -190,6 +190,23 @@ TEST(SoilWheel, ShearResistsADrivenWheelAndThrustsForward) {
   EXPECT_GT(s.normal_force, 0.0);
 }
 
+// The arc carries the sines of its ends (its x extent / r, for the contact and rut windows)
+// without a sine per end: they must be those of its ends, to round-off (a few ulps of sin(psi)),
+// for directions all round the circle, at rest, and where a piece is cut at +-pi/2.
+TEST(SoilWheel, LoadingArcSinesAreThoseOfItsEnds) {
+  for (int i = -64; i <= 64; ++i) {
+    const double psi = M_PI * i / 64.0;
+    const ArcSet arc = loading_arc(psi);  // (empty for psi = -pi/2: moving straight up)
+    for (int a = 0; a < arc.count; ++a) {
+      EXPECT_NEAR(arc.sin_lo[a], std::sin(arc.lo[a]), 1e-15) << psi;
+      EXPECT_NEAR(arc.sin_hi[a], std::sin(arc.hi[a]), 1e-15) << psi;
+    }
+  }
+  const ArcSet rest = loading_arc(kRestDirection);
+  EXPECT_EQ(rest.sin_lo[0], -1.0);
+  EXPECT_EQ(rest.sin_hi[0], 1.0);
+}
+
 TEST(SoilWheel, LoadingArcIsTheHalfFacingTheMotion) {
   const ArcSet fwd = loading_arc(0.0);  // moving along +x'
   ASSERT_EQ(fwd.count, 1);
