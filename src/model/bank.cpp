@@ -76,7 +76,7 @@ BankModel::BankModel(const Bank& bank, double grid_spacing)
                         : smooth_profile_elevation(bank.points_x, bank.points_elevation, x);
     original_[k] = bank.water_level - elevation;  // z' down from the water surface
   }
-  update_blocks(original_, block_min_, block_max_);
+  blocks_.update(original_);
   const auto it = std::min_element(original_.begin(), original_.end());
   crest_x_ = x_at(static_cast<int>(it - original_.begin()));
   for (const SoilZone& z : zones_) {
@@ -91,26 +91,28 @@ BankModel::BankModel(const Bank& bank, double grid_spacing)
 BankState::BankState(const BankModel& model)
     : current(model.original()),
       envelope(model.original().size(), -std::numeric_limits<double>::infinity()) {
-  update_blocks(current, current_block_min, current_block_max);
+  current_blocks.update(current);
 }
 
-void update_blocks(const std::vector<double>& z, std::vector<double>& bmin,
-                   std::vector<double>& bmax, int block) {
+void ProfileBlocks::update(const std::vector<double>& z, int block) {
   constexpr int B = ProfileRef::kBlock;
   const int n = static_cast<int>(z.size());
   const int blocks = (n + B - 1) / B;
-  if (static_cast<int>(bmin.size()) != blocks) {
-    bmin.assign(blocks, 0.0);
-    bmax.assign(blocks, 0.0);
+  if (static_cast<int>(min.size()) != blocks) {
+    min.assign(blocks, 0.0);
+    max.assign(blocks, 0.0);
+    dev.assign(blocks, 0.0);
     block = -1;
   }
   const int first = block < 0 ? 0 : block, last = block < 0 ? blocks - 1 : block;
   for (int b = first; b <= last; ++b) {
-    const int k1 = std::min(n, (b + 1) * B);
-    double lo = z[b * B], hi = z[b * B], d2 = 0.0;
-    for (int k = b * B; k < k1; ++k) {
+    const int k0 = b * B, k1 = std::min(n, (b + 1) * B);  // points [k0, k1)
+    const double z0 = z[k0], rise = k1 - 1 > k0 ? (z[k1 - 1] - z0) / (k1 - 1 - k0) : 0.0;
+    double lo = z0, hi = z0, d2 = 0.0, off = 0.0;
+    for (int k = k0; k < k1; ++k) {
       lo = std::min(lo, z[k]);
       hi = std::max(hi, z[k]);
+      off = std::max(off, std::abs(z[k] - (z0 + rise * (k - k0))));
       // The C1 cubic between grid points departs from its chord by at most
       // max(|z[k+1] - 2 z[k] + z[k-1]|) / 8 over the cell's two nodes (profile_z's central-
       // difference slopes; one-sided at the grid ends, where the departure is 0): the block's
@@ -118,8 +120,11 @@ void update_blocks(const std::vector<double>& z, std::vector<double>& bmin,
       // the block also passes over a bulge of the curve between two of its points.
       if (k > 0 && k + 1 < n) d2 = std::max(d2, std::abs(z[k + 1] - 2.0 * z[k] + z[k - 1]));
     }
-    bmin[b] = lo - 0.125 * d2;
-    bmax[b] = hi + 0.125 * d2;
+    min[b] = lo - 0.125 * d2;
+    max[b] = hi + 0.125 * d2;
+    // The points lie within `off` of the block's chord, the polyline through them too, and the
+    // cubic within d2 / 8 of the polyline.
+    dev[b] = off + 0.125 * d2;
   }
 }
 

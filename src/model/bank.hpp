@@ -16,22 +16,35 @@
 
 namespace egress {
 
-/// A profile on the bank grid with the range of its values per block of kBlock grid points,
-/// so that a contact search can pass over blocks the rim cannot touch (soil_wheel.cpp).
-struct ProfileRef {
-  static constexpr int kBlock = 8;
-  const double* z;  ///< z' per grid point
-  const double*
-      block_min;  ///< per block b: a lower bound of z' over [x_(b kBlock), x_((b+1) kBlock - 1)]
-  const double* block_max;  ///< per block: an upper bound of z' there (both bound the cubic)
-  int size;                 ///< grid points
+/// Per block of ProfileRef::kBlock grid points of a profile z: bounds that let a contact search
+/// pass over the blocks a rim cannot touch (contact.cpp), each covering the interpolating cubic
+/// between the block's points, not only the points (a change of z[k] moves the blocks of k - 1,
+/// k and k + 1).
+struct ProfileBlocks {
+  std::vector<double> min;  ///< a lower bound of z' over the block
+  std::vector<double> max;  ///< an upper bound of z' over the block
+  /// The largest distance (in z') of the curve from the block's chord, the line through its
+  /// first and last points: the curve lies in that line's band +- dev (0 on a straight bank).
+  std::vector<double> dev;
+  /// Recomputes block `block`, or every block when `block` < 0 (or the sizes changed).
+  void update(const std::vector<double>& z, int block = -1);
 };
 
-/// Block minima and maxima of z (ProfileRef), widened to bound the interpolating cubic between
-/// the block's points (a change of z[k] moves the blocks of k - 1, k and k + 1); `block` < 0
-/// recomputes every block.
-void update_blocks(const std::vector<double>& z, std::vector<double>& block_min,
-                   std::vector<double>& block_max, int block = -1);
+/// A profile on the bank grid with its block bounds (ProfileBlocks).
+struct ProfileRef {
+  static constexpr int kBlock = 8;
+  const double* z;          ///< z' per grid point
+  const double* block_min;  ///< ProfileBlocks::min
+  const double* block_max;  ///< ProfileBlocks::max
+  const double* block_dev;  ///< ProfileBlocks::dev
+  int size;                 ///< grid points
+  ProfileRef(const std::vector<double>& z_, const ProfileBlocks& b)
+      : z(z_.data()),
+        block_min(b.min.data()),
+        block_max(b.max.data()),
+        block_dev(b.dev.data()),
+        size(static_cast<int>(z_.size())) {}
+};
 
 /// Soil constants derived once per zone for the soil-wheel integrals.
 struct ZoneSoil {
@@ -52,9 +65,7 @@ class BankModel {
   double x_at(int k) const { return x0_ + dx_ * k; }
 
   const std::vector<double>& original() const { return original_; }
-  ProfileRef original_ref() const {
-    return {original_.data(), block_min_.data(), block_max_.data(), size()};
-  }
+  ProfileRef original_ref() const { return {original_, blocks_}; }
   /// z' of the original profile at x (C1 cubic Hermite, see profile_z).
   double original_z(double x) const { return profile_z(original_, x, nullptr); }
 
@@ -107,7 +118,7 @@ class BankModel {
   double inv_dx_ = 100.0;
   double crest_x_ = 0.0;
   std::vector<double> original_;
-  std::vector<double> block_min_, block_max_;
+  ProfileBlocks blocks_;
   std::vector<SoilZone> zones_;
   std::vector<ZoneSoil> zone_soil_;
 };
@@ -116,14 +127,11 @@ class BankModel {
 struct BankState {
   explicit BankState(const BankModel& model);
 
-  /// Current (rutted) profile z' per grid point. Whoever changes it calls update_blocks for
+  /// Current (rutted) profile z' per grid point. Whoever changes it updates current_blocks for
   /// the blocks changed (rut.cpp does).
   std::vector<double> current;
-  std::vector<double> current_block_min, current_block_max;
-  ProfileRef current_ref() const {
-    return {current.data(), current_block_min.data(), current_block_max.data(),
-            static_cast<int>(current.size())};
-  }
+  ProfileBlocks current_blocks;
+  ProfileRef current_ref() const { return {current, current_blocks}; }
   /// Per grid point: z' of the lowest rim point that has passed over it, the lower envelope of
   /// the wheels' swept rims (MODEL-NOTES 2.22); -inf where none has.
   std::vector<double> envelope;

@@ -238,15 +238,36 @@ struct RunScan {
   }
 };
 
-/// Whether grid points [k, k_end] of block b are all on one side of the rim, from the block's
-/// z' bounds and the rim's extent over its x range [xa, xb].
-bool block_one_sided(const ProfileRef& p, int b, double xa, double xb, double zc, double r2) {
+/// Whether grid points [k, k_end] of block b, at X in [xa, xb] (|X| <= r), are all on one side
+/// of the rim, and the curve between them too: from the block's z' bounds and the rim's extent
+/// over [xa, xb], or else from the band of the block's chord (ProfileBlocks::dev), which on a
+/// straight or gently curved bank decides all but the blocks a run ends in.
+bool block_one_sided(const BankModel& model, const ProfileRef& p, int b, double xa, double xb,
+                     double xc, double zc, double r2) {
   const double near2 = (xa <= 0.0 && xb >= 0.0) ? 0.0 : std::min(xa * xa, xb * xb);
   const double far2 = std::max(xa * xa, xb * xb);
   const double zlo = p.block_min[b] - zc, zhi = p.block_max[b] - zc;
   const bool all_out = zlo >= 0.0 && zlo * zlo >= r2 - near2;
   const bool all_in = zhi < 0.0 || zhi * zhi < r2 - far2;
-  return all_out || all_in;
+  if (all_out || all_in) return true;
+  // The chord of the block, z' = z[k0] + rise (X - X_k0) / dx (as ProfileBlocks::update has it).
+  constexpr int B = ProfileRef::kBlock;
+  const int k0 = b * B, kl = std::min(p.size, (b + 1) * B) - 1;
+  const double rise = kl > k0 ? (p.z[kl] - p.z[k0]) / (kl - k0) : 0.0;
+  const double xk0 = model.x_at(k0) - xc, inv_dx = model.inv_dx(), dev = p.block_dev[b];
+  const double la = p.z[k0] - zc + rise * (xa - xk0) * inv_dx;
+  const double lb = p.z[k0] - zc + rise * (xb - xk0) * inv_dx;
+  // All inside: the band's deep edge (largest z') is inside at both ends; for |X| <= r the
+  // region inside (the half-plane above the centre with the lower half-disc) is convex.
+  auto inside = [r2](double x, double zr) { return zr < 0.0 || x * x + zr * zr < r2; };
+  if (inside(xa, la + dev) && inside(xb, lb + dev)) return true;
+  // All outside: the band's shallow edge is below the centre and nowhere nearer to it than r.
+  const double ua = la - dev, ub = lb - dev;
+  if (!(ua >= 0.0 && ub >= 0.0)) return false;
+  const double sx = xb - xa, sz = ub - ua, len2 = sx * sx + sz * sz;
+  const double t = len2 > 0.0 ? std::clamp(-(xa * sx + ua * sz) / len2, 0.0, 1.0) : 0.0;
+  const double qx = xa + t * sx, qz = ua + t * sz;
+  return qx * qx + qz * qz >= r2;
 }
 
 }  // namespace
@@ -278,7 +299,7 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
     const int b = k / B, k_end = std::min(hi, (b + 1) * B - 1);
     if (k_end - k >= 2) {
       const double xa = x0 + dx * k - xc, xb = x0 + dx * k_end - xc;
-      if (block_one_sided(p, b, xa, xb, zc, scan.r2)) {
+      if (block_one_sided(model, p, b, xa, xb, xc, zc, scan.r2)) {
         scan.visit(xa, z[k] - zc, k);
         scan.resume_at_grid(xb, z[k_end] - zc, k_end);
         k = k_end + 1;

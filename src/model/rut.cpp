@@ -22,7 +22,7 @@ void sweep_rim(const BankModel& model, BankState& state, double r, double xc, do
     // any part of it).
     const double xa = model.x_at(k) - xc, xb = model.x_at(k_end) - xc;
     const double near2 = (xa <= 0.0 && xb >= 0.0) ? 0.0 : std::min(xa * xa, xb * xb);
-    const double zlo = state.current_block_min[b] - zc;
+    const double zlo = state.current_blocks.min[b] - zc;
     if (!(zlo >= 0.0 && zlo * zlo >= r2 - near2)) {
       // The rim (depth zc + sqrt(r^2 - x^2)) is below the bank iff the bank point is above the
       // centre or inside the circle. Branch-free, so that the loop vectorises.
@@ -89,7 +89,7 @@ bool rut_bank(const BankModel& model, BankState& state, double r, double xc, dou
   const int last_block = (static_cast<int>(cur.size()) - 1) / ProfileRef::kBlock;
   for (int b = std::max(0, changed_lo - 1) / ProfileRef::kBlock;
        changed && b <= std::min(last_block, (changed_hi + 1) / ProfileRef::kBlock); ++b)
-    update_blocks(cur, state.current_block_min, state.current_block_max, b);
+    state.current_blocks.update(cur, b);
   return changed;
 }
 

@@ -91,8 +91,8 @@ double body_penetration_bound(const Vehicle& v, const BankModel& model, const Ba
     // bank is level with its end values, which the end blocks hold.
     const int last = model.size() - 1;
     const int b_lo = std::clamp(lo - 1, 0, last) / B, b_hi = std::clamp(hi + 1, 0, last) / B;
-    double high = bank.current_block_min[b_lo];  // the highest bank point, z' down
-    for (int b = b_lo + 1; b <= b_hi; ++b) high = std::min(high, bank.current_block_min[b]);
+    double high = bank.current_blocks.min[b_lo];  // the highest bank point, z' down
+    for (int b = b_lo + 1; b <= b_hi; ++b) high = std::min(high, bank.current_blocks.min[b]);
     worst = std::max(worst, low - high);
   }
   return worst;

@@ -125,7 +125,7 @@ TEST(SoilWheel, ContactRunsMatchADenseScanOfTheCurve) {
     const int k0 = 496 + j;  // grid x = -5 + 0.01 k: the lip near x = 0
     for (int k = k0 + 1; k < bank.model.size(); ++k)
       bank.state.current[k] = 1.0 + (k - k0) * dx;  // z' down: the bank falls away at 45 deg
-    update_blocks(bank.state.current, bank.state.current_block_min, bank.state.current_block_max);
+    bank.state.current_blocks.update(bank.state.current);
     const ProfileRef p = bank.state.current_ref();
     // The bulge: the curve's highest point (least z') in the cell [k0 - 1, k0].
     double top = 1e300, x_top = 0.0;
