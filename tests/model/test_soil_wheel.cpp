@@ -160,6 +160,64 @@ TEST(SoilWheel, ContactRunsMatchADenseScanOfTheCurve) {
   }
 }
 
+// The same on a ramp and on washboard (where the blocks are passed over by the band of their
+// chord, ProfileBlocks::dev, as much as by their bounds): a bed with a 20 deg ramp from x = 0,
+// with and without 4 mm ripples of 0.3 m wavelength, rims at 41 positions over 0.3 m either side
+// of the toe, from 1 mm clear of the bank to 30 mm into it. Same count as the dense scan (0.02 mm
+// samples) and ends within two samples; the scan finds contact in most of the cases (checked, so
+// that the test cannot pass on clear rims alone).
+TEST(SoilWheel, ContactRunsMatchADenseScanOnRampsAndWashboard) {
+  Bank b;
+  b.points_x = {-5.0, -2.0, 2.0, 5.0};
+  b.points_elevation = {-1.0, -1.0, -1.0, -1.0};
+  b.zones = {SoilZone{1e300, loam()}};
+  const double dx = 0.01, r = tyre().radius, slope = std::tan(20.0 * M_PI / 180.0);
+  int with_contact = 0, cases = 0;
+  for (const double ripple : {0.0, 0.004}) {
+    BankFixture bank(b, dx);
+    for (int k = 0; k < bank.model.size(); ++k) {
+      const double x = bank.model.x_at(k);
+      bank.state.current[k] =
+          1.0 - slope * std::max(0.0, x) + ripple * std::sin(2.0 * M_PI * x / 0.3);
+    }
+    bank.state.current_blocks.update(bank.state.current);
+    const ProfileRef p = bank.state.current_ref();
+    for (int i = 0; i <= 40; ++i) {
+      const double xc = -0.3 + 0.6 * i / 40.0;
+      // The rim's lowest reach over the bank under it, for sinkages relative to it.
+      double top = 1e300;
+      for (double X = -r; X <= r; X += 1e-3) {
+        const double z = bank.model.profile_z(p.z, xc + X, nullptr);
+        top = std::min(top, z - std::sqrt(r * r - X * X));
+      }
+      for (const double sink : {-1e-3, 1e-4, 3e-3, 0.01, 0.03}) {
+        const double zc = top + sink;
+        double lo[8], hi[8];
+        const int n = contact_runs(bank.model, p, xc, zc, r, -r, r, lo, hi, 8);
+        std::vector<std::pair<double, double>> dense;
+        constexpr double h = 2e-5;
+        bool in = false;
+        for (double X = -r; X <= r; X += h) {
+          const double zrel = bank.model.profile_z(p.z, xc + X, nullptr) - zc;
+          const bool inside = zrel < std::sqrt(std::max(0.0, r * r - X * X));
+          if (inside && !in) dense.push_back({X, X});
+          if (inside) dense.back().second = X;
+          in = inside;
+        }
+        ++cases;
+        with_contact += n > 0;
+        ASSERT_EQ(n, static_cast<int>(dense.size()))
+            << "ripple " << ripple << " xc " << xc << " sink " << sink;
+        for (int m = 0; m < n; ++m) {
+          EXPECT_NEAR(lo[m], dense[m].first, 2 * h) << ripple << " " << xc << " " << sink;
+          EXPECT_NEAR(hi[m], dense[m].second, 2 * h) << ripple << " " << xc << " " << sink;
+        }
+      }
+    }
+  }
+  EXPECT_GT(with_contact, cases / 2);
+}
+
 TEST(SoilWheel, ZoneBoundaryAcrossThePatchKeepsForcesContinuous) {
   // Move the wheel across a loam -> clay boundary at x = 0 in 1 mm steps: far from it the
   // forces are those of the pure soils; across it they change without jumps.
