@@ -75,6 +75,12 @@ void ExplicitRk::reset(const Rhs& f, const double* y) {
   k1_prev_ = k1_;
 }
 
+void ExplicitRk::set_abs_scale(const std::vector<double>& scale) {
+  if (scale.size() != scale_.size())
+    throw std::invalid_argument("ExplicitRk: abs_scale must have one entry per component");
+  std::copy(scale.begin(), scale.end(), scale_.begin());
+}
+
 void ExplicitRk::set_max_step(double h_max) {
   ctl_.max_step = h_max;
   h_next_ = std::min(h_next_, h_max);

@@ -67,6 +67,9 @@ class ExplicitRk {
   void reset(const Rhs& f, const double* y);
   /// Caps the step size from now on (the proposal is clipped at once).
   void set_max_step(double h_max);
+  /// Replaces the per-component abs_tol multipliers (StepControl::abs_scale; the same size):
+  /// the next step's error is measured with them.
+  void set_abs_scale(const std::vector<double>& scale);
   double max_step() const { return ctl_.max_step; }
 
   const std::vector<double>& y() const { return y_; }

@@ -61,11 +61,21 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 // 2192 at 1 / max_step_s (looser rates, more rejected steps: 24 vs 42).
 constexpr double kRateTime = 0.01;  // [s]
 
-std::vector<double> abs_scale(const StateLayout& L) {
+// While a wheel centre moves slower than the loading-arc speed and the vehicle is not at rest
+// (the rocking of a stalling vehicle), the axle heave rates are held to kSlowHeaveFactor times
+// their scale: there they dominate the error norm in most steps (each reversal of a rocking
+// wheel turns its loading arc and jolts its unsprung mass), of no consequence for the outcome.
+// 3 is the largest of 3, 5 and 10 that keeps every outcome of studies/grid.json equal to the
+// converged reference (Dormand-Prince at rel_tol 1e-6, 5 ms steps): stuck runs 440 -> 359
+// evaluations per simulated second, egressed runs unchanged (298); 5 and 10 tip runs 270-271,
+// where the stuck and slide-back rules fire in the same 0.05 s, over to slid_back.
+constexpr double kSlowHeaveFactor = 3.0;
+
+std::vector<double> abs_scale(const StateLayout& L, double heave_factor = 1.0) {
   std::vector<double> s(L.size(), 1.0);
   const double rate = 1.0 / kRateTime;
   s[StateLayout::u] = s[StateLayout::w] = s[StateLayout::q] = s[StateLayout::qw] = rate;
-  for (int i = 0; i < L.n_axles; ++i) s[L.zdi(i)] = rate;
+  for (int i = 0; i < L.n_axles; ++i) s[L.zdi(i)] = rate * heave_factor;
   return s;
 }
 
@@ -89,10 +99,12 @@ class Run {
         bank_(model_.bank()),
         y_(L_.size(), 0.0),
         scratch_(L_.size(), 0.0),
+        scale_rolling_(abs_scale(L_)),
+        scale_slow_(abs_scale(L_, kSlowHeaveFactor)),
         ode_(L_.size(), StepControl{in.numerics.integrator == Integrator::dopri5 ? RkMethod::dopri5
                                                                                  : RkMethod::bs3,
                                     in.numerics.rel_tol, in.numerics.abs_tol, in.numerics.min_step,
-                                    in.numerics.max_step, abs_scale(L_)}),
+                                    in.numerics.max_step, scale_rolling_}),
         monitor_(in, L_,
                  std::isnan(in.outcome.goal_x) ? model_.bank().crest_x() : in.outcome.goal_x,
                  in.initial.x),
@@ -379,6 +391,17 @@ class Run {
       ++res_.gear_changes;
       restart = true;
     }
+    // The error scale: the slow-rocking one while a wheel centre is slower than the
+    // loading-arc speed and the vehicle is not at rest (kSlowHeaveFactor).
+    bool slow = false;
+    for (int i = 0; i < L_.n_axles; ++i)
+      slow =
+          slow || std::hypot(diag_.axles[i].vx, diag_.axles[i].vz) < in_.numerics.loading_arc_speed;
+    slow = slow && !disc_.resting;
+    if (slow != slow_scale_) {
+      ode_.set_abs_scale(slow ? scale_slow_ : scale_rolling_);
+      slow_scale_ = slow;
+    }
     // The derivative jumps (or the step was cut at a shift, or the state changed): restart
     // the integrator at the step's effective end.
     if (truncated || restart) ode_.reset(rhs_, y_end_.data());
@@ -454,6 +477,8 @@ class Run {
   DiscreteState rolling_;  ///< disc_ rolling (not resting), for the forces at rest
   Diagnostics diag_, probe_rest_;
   std::vector<double> y_, scratch_;
+  std::vector<double> scale_rolling_, scale_slow_;  ///< error scales (abs_scale)
+  bool slow_scale_ = false;                         ///< scale_slow_ in use
   ExplicitRk ode_;
   ExplicitRk::Rhs rhs_;
   HistoryRecorder::Probe probe_;

@@ -158,6 +158,27 @@ TEST(Engine, StalledVehicleIsStuckOneWindowAfterTheStall) {
   EXPECT_LE(r.end_time, stall + 3.0 + 1.0) << r.reason;  // the window plus the 1 s to rest
 }
 
+// A run that rolls slowly into a stall costs at most 3 times the default run's evaluations per
+// simulated second: studies/grid.json's run 254 (35 deg LETE sand, no water, gears 1-3, upshift
+// at 3000 rpm), which slows from 1.2 m/s, rocks at 0-0.27 m/s with its wheels spinning and is
+// stuck at ~6.3 s. Its slow rolling is stiff (the soil on the axle heave: Jacobian eigenvalues
+// from -400 1/s at 0.9 m/s to -2100 1/s at 0.22 m/s), its rocking accuracy-limited on the axle
+// heave rates. Bound 3: with Dormand-Prince steps it took 3.9 times the default run's rate (9407
+// evaluations in 6.33 s against 1994 in 5.28 s); with the Bogacki-Shampine pair and the
+// slow-rocking heave scale, 2.2 (4139 in 6.32 s against 1562 in 5.28 s).
+TEST(Engine, SlowStallCostsFewEvaluationsPerSecond) {
+  const RunResult stall =
+      run({"/bank/parametric/slope_deg=35",
+           "/bank/soil_zones/0/soil=" + kStudies + "soils/lete_sand.json", "/bank/water_level_m=0",
+           "/driver/highest_gear=3", "/driver/upshift_rpm=3000"});
+  ASSERT_EQ(stall.outcome, Outcome::stuck) << stall.reason;
+  const RunResult roll = run({});
+  ASSERT_EQ(roll.outcome, Outcome::egressed) << roll.reason;
+  const double rate_stall = stall.derivative_evaluations / stall.end_time;
+  const double rate_roll = roll.derivative_evaluations / roll.end_time;
+  EXPECT_LE(rate_stall, 3.0 * rate_roll) << rate_stall << " vs " << rate_roll;
+}
+
 // Settle at the start: bed depths from 0.3 to 20 m. The M151 (which does not float) stands on the
 // bed; the amphibian floats at its Archimedes draft with its wheels clear of the bed from 3.5 m
 // on, at the same pose whatever the depth below it. Before, no equilibrium was found below ~3.5 m.
