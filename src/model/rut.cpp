@@ -45,6 +45,18 @@ void cutting_window(double r, double psi, double grid_spacing, double& wa, doubl
   wb += guard;
 }
 
+void intermediate_window(double r, double xc, double zc, double x1, double z1, double wa, double wb,
+                         double margin, double& lo, double& hi) {
+  const double d = x1 - xc, excess = std::max(0.0, zc - z1);  // z' down: the sample deeper
+  lo = wa;
+  hi = wb;
+  if (d > 0.0) {
+    hi = std::min(wb, std::max(0.5 * d + r * excess / d, wa + d) + margin);
+  } else if (d < 0.0) {
+    lo = std::max(wa, std::min(0.5 * d - r * excess / -d, wb + d) - margin);
+  }
+}
+
 int path_samples(double dx, double dz, double grid_spacing) {
   const double spacing = 0.25 * grid_spacing;
   const double m = std::ceil(std::max(std::abs(dx), std::abs(dz)) / spacing);

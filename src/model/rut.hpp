@@ -32,6 +32,16 @@ void sweep_rim(const BankModel& model, BankState& state, double r, double xc, do
 /// moves into the soil only there; behind it the rim leaves its rut).
 void cutting_window(double r, double psi, double grid_spacing, double& wa, double& wb);
 
+/// The part [lo, hi] of a sweep window [wa, wb] (x - xc) that an intermediate path sample at
+/// (xc, zc) must sweep, when the path's end (x1, z1) is swept with the same window after it:
+/// beyond it the end's rim is at least as deep. For the end ahead by d = x1 - xc > 0, at
+/// X = x - xc the two rim depths differ by sqrt(r^2 - (X - d)^2) - sqrt(r^2 - X^2) >=
+/// d (X - d / 2) / r (for X >= d / 2), which covers the sample's excess depth zc - z1 once
+/// X >= d / 2 + r max(0, zc - z1) / d; the point must lie in the end's window too (X - d >= wa).
+/// Mirrored for d < 0; the whole window for d = 0. `margin` widens the part (round-off).
+void intermediate_window(double r, double xc, double zc, double x1, double z1, double wa, double wb,
+                         double margin, double& lo, double& hi);
+
 /// Number of path samples for a wheel centre that moved by (dx, dz) over a step: spacing at
 /// most grid_spacing / 4 in x and in z, at least one sample, at most 256.
 int path_samples(double dx, double dz, double grid_spacing);

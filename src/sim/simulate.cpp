@@ -427,7 +427,10 @@ class Run {
           scratch_[k] = ode_.interpolate_component(h, th, k);
         double xc, zc;
         wheel_centre(veh, L_, scratch_.data(), i, xc, zc);
-        sweep_rim(bank_, bank_state_, r, xc, zc, wa, wb);
+        // Only where the step end's rim (swept below) is not as deep (rut.hpp).
+        double lo, hi;
+        intermediate_window(r, xc, zc, x1, z1, wa, wb, bank_.dx(), lo, hi);
+        sweep_rim(bank_, bank_state_, r, xc, zc, lo, hi);
       }
       sweep_rim(bank_, bank_state_, r, x1, z1, wa, wb);
       rut_bank(bank_, bank_state_, r, x1, diag_.axles[i].direction, in_.numerics.rut_recovery);
