@@ -35,10 +35,10 @@ TEST(Rut, IntermediateSamplesSweepOnlyWhereTheStepEndDoesNotReach) {
   struct Path {
     double x0, dxs, z_of_x_slope, dz_extra;  // x per sample, z' = 1 - slope max(x, 0) - r + sink
   };
-  const std::vector<Path> paths = {{-1.0, 0.0025, 0.0, 0.0},     // level, forward
-                                   {-0.5, 0.0025, 0.364, 0.0},   // climbing
-                                   {0.8, -0.0025, 0.364, 0.0},   // descending, backwards
-                                   {-0.2, -0.002, 0.0, 0.0},     // backing on the level
+  const std::vector<Path> paths = {{-1.0, 0.0025, 0.0, 0.0},      // level, forward
+                                   {-0.5, 0.0025, 0.364, 0.0},    // climbing
+                                   {0.8, -0.0025, 0.364, 0.0},    // descending, backwards
+                                   {-0.2, -0.002, 0.0, 0.0},      // backing on the level
                                    {-1.0, 0.0008, 0.0, 0.0002},   // creeping forward, sinking
                                    {0.3, -0.0025, 0.0, -0.0003},  // backing, rising at 12 %
                                    {-1.0, 0.005, 0.0, 0.0},       // fast: 6 cm a step

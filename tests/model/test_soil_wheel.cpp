@@ -107,6 +107,22 @@ TEST(SoilWheel, ContactBetweenGridPointsStartsAtZeroForce) {
   EXPECT_FALSE(force(-1e-6).contact);  // above the bank: no contact
 }
 
+// The contact runs of a rim (centre xc, zc; radius r) by a dense scan of the curve, samples h
+// apart over [-r, r]: where the curve is above the lower rim.
+std::vector<std::pair<double, double>> dense_runs(const BankModel& model, const ProfileRef& p,
+                                                  double xc, double zc, double r, double h) {
+  std::vector<std::pair<double, double>> dense;
+  bool in = false;
+  for (double X = -r; X <= r; X += h) {
+    const double zrel = model.profile_z(p.z, xc + X, nullptr) - zc;
+    const bool inside = zrel < std::sqrt(std::max(0.0, r * r - X * X));
+    if (inside && !in) dense.push_back({X, X});
+    if (inside) dense.back().second = X;
+    in = inside;
+  }
+  return dense;
+}
+
 // contact_runs finds what the curve holds, wherever the grid and its 8-point blocks fall: on a
 // level current profile with a 45 deg drop after grid point k0 (a rut's lip, whose cubic bulges
 // up to 0.74 mm above the level in the cell before it), rims sunk 0.05-0.5 mm below the bulge's
@@ -140,16 +156,8 @@ TEST(SoilWheel, ContactRunsMatchADenseScanOfTheCurve) {
         const double xc = x_top + off, zc = top - r + sink;
         double lo[8], hi[8];
         const int n = contact_runs(bank.model, p, xc, zc, r, -r, r, lo, hi, 8);
-        std::vector<std::pair<double, double>> dense;  // inside: the curve above the rim
         constexpr double h = 2e-5;
-        bool in = false;
-        for (double X = -r; X <= r; X += h) {
-          const double zrel = bank.model.profile_z(p.z, xc + X, nullptr) - zc;
-          const bool inside = zrel < std::sqrt(std::max(0.0, r * r - X * X));
-          if (inside && !in) dense.push_back({X, X});
-          if (inside) dense.back().second = X;
-          in = inside;
-        }
+        const auto dense = dense_runs(bank.model, p, xc, zc, r, h);
         ASSERT_EQ(n, static_cast<int>(dense.size()))
             << "k0 " << k0 << " sink " << sink << " off " << off;
         for (int i = 0; i < n; ++i) {
@@ -194,16 +202,8 @@ TEST(SoilWheel, ContactRunsMatchADenseScanOnRampsAndWashboard) {
         const double zc = top + sink;
         double lo[8], hi[8];
         const int n = contact_runs(bank.model, p, xc, zc, r, -r, r, lo, hi, 8);
-        std::vector<std::pair<double, double>> dense;
         constexpr double h = 2e-5;
-        bool in = false;
-        for (double X = -r; X <= r; X += h) {
-          const double zrel = bank.model.profile_z(p.z, xc + X, nullptr) - zc;
-          const bool inside = zrel < std::sqrt(std::max(0.0, r * r - X * X));
-          if (inside && !in) dense.push_back({X, X});
-          if (inside) dense.back().second = X;
-          in = inside;
-        }
+        const auto dense = dense_runs(bank.model, p, xc, zc, r, h);
         ++cases;
         with_contact += n > 0;
         ASSERT_EQ(n, static_cast<int>(dense.size()))

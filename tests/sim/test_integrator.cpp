@@ -155,46 +155,91 @@ TEST(ExplicitRk, GlobalErrorFallsWithTheTolerance) {
     }
 }
 
+// Fixed steps (tolerances so loose that every step is accepted): the largest error at t = 2
+// after 10, 20, 40 and 80 steps.
+std::vector<double> fixed_step_errors(const Problem& p, RkMethod method) {
+  StepControl loose;
+  loose.method = method;
+  loose.rel_tol = 1e30;
+  loose.abs_tol = 1e30;
+  loose.max_step = 10.0;
+  const double t_end = 2.0;
+  std::vector<double> exact(p.n);
+  p.flow(p.y0.data(), t_end, exact.data());
+  std::vector<double> errors;
+  for (int steps : {10, 20, 40, 80}) {
+    ExplicitRk ode(p.n, loose);
+    ode.start(p.rhs, p.y0.data());
+    const double h = t_end / steps;
+    for (int k = 0; k < steps; ++k) {
+      double err = 0.0;
+      EXPECT_TRUE(ode.try_step(p.rhs, h, err));
+    }
+    const long per_step = method == RkMethod::bs3 ? 3 : 6;  // FSAL
+    EXPECT_EQ(ode.evaluations(), 1 + per_step * steps);
+    double e = 0.0;
+    for (int i = 0; i < p.n; ++i) e = std::max(e, std::abs(ode.y()[i] - exact[i]));
+    errors.push_back(e);
+  }
+  return errors;
+}
+
+// The dense output inside one step of y' = -y from y = 1, h = 0.2, 0.1, 0.05, 0.025: the largest
+// error at theta = 0.25, 0.5, 0.75. At the ends the interpolant must be the step itself.
+std::vector<double> interpolant_errors(RkMethod method) {
+  const Problem p = decay();
+  StepControl loose;
+  loose.method = method;
+  loose.rel_tol = 1e30;
+  loose.abs_tol = 1e30;
+  loose.max_step = 10.0;
+  std::vector<double> errors;
+  for (double h : {0.2, 0.1, 0.05, 0.025}) {
+    ExplicitRk ode(1, loose);
+    ode.start(p.rhs, p.y0.data());
+    double err = 0.0;
+    EXPECT_TRUE(ode.try_step(p.rhs, h, err));
+    double e = 0.0;
+    for (double th : {0.25, 0.5, 0.75}) {
+      double out = 0.0;
+      ode.interpolate(h, th, &out);
+      e = std::max(e, std::abs(out - std::exp(-th * h)));
+    }
+    double a = 0.0, b = 0.0;
+    ode.interpolate(h, 0.0, &a);
+    ode.interpolate(h, 1.0, &b);
+    EXPECT_EQ(a, 1.0);
+    EXPECT_EQ(b, ode.y()[0]);
+    errors.push_back(e);
+  }
+  return errors;
+}
+
+// Each halving divides the error by a factor in (lo, hi).
+void expect_halving_ratios(const std::vector<double>& errors, double lo, double hi) {
+  for (std::size_t k = 1; k < errors.size(); ++k) {
+    const double ratio = errors[k - 1] / errors[k];
+    EXPECT_GT(ratio, lo) << "halving " << k;
+    EXPECT_LT(ratio, hi) << "halving " << k;
+  }
+}
+
 // Fixed steps (every step accepted: tolerances so loose that the scaled error is ~0): the
 // 5th-order solution converges as h^5, so halving h divides the error by 2^5 = 32. Accepted
 // range 20..45 is order 5 +- 0.5 (2^4.3 = 19.7, 2^5.5 = 45.3), allowing for the pre-asymptotic
 // first halving (h = 0.2 to 0.1). The finest error (~1e-12) stays far above round-off (~1e-15).
 TEST(Dopri5, FixedStepIsFifthOrder) {
-  StepControl loose;
-  loose.method = RkMethod::dopri5;
-  loose.rel_tol = 1e30;
-  loose.abs_tol = 1e30;
-  loose.max_step = 10.0;
   for (const Problem& p : {decay(), oscillator()}) {
     SCOPED_TRACE(::testing::Message() << "n " << p.n);
-    const double t_end = 2.0;
-    std::vector<double> exact(p.n);
-    p.flow(p.y0.data(), t_end, exact.data());
-    std::vector<double> errors;
-    for (int steps : {10, 20, 40, 80}) {
-      ExplicitRk ode(p.n, loose);
-      ode.start(p.rhs, p.y0.data());
-      const double h = t_end / steps;
-      for (int k = 0; k < steps; ++k) {
-        double err = 0.0;
-        ASSERT_TRUE(ode.try_step(p.rhs, h, err));
-      }
-      double e = 0.0;
-      for (int i = 0; i < p.n; ++i) e = std::max(e, std::abs(ode.y()[i] - exact[i]));
-      errors.push_back(e);
-    }
-    for (std::size_t k = 1; k < errors.size(); ++k) {
-      const double ratio = errors[k - 1] / errors[k];
-      EXPECT_GT(ratio, 20.0) << "halving " << k;
-      EXPECT_LT(ratio, 45.0) << "halving " << k;
-    }
+    expect_halving_ratios(fixed_step_errors(p, RkMethod::dopri5), 20.0, 45.0);
   }
 }
 
-// A cubic y(t) = t^3 - t^2 + t + 2 as the solution of an autonomous system (y_0 = t). The
-// 5th-order pair integrates polynomial right-hand sides of degree <= 4 exactly, so the step's
-// end values and derivatives are exact and the fourth-order dense output must reproduce the
-// cubic exactly (round-off: values O(4), 1e-13).
+// A cubic y(t) = t^3 - t^2 + t + 2 as the solution of an autonomous system (y_0 = t). A pair of
+// order p integrates right-hand sides polynomial in t of degree < p exactly (the quadrature order
+// of its weights), here degree 2 < 3 <= p, so the step's end values and derivatives are exact and
+// the dense output, cubic Hermite (bs3) or of fourth order (dopri5), must reproduce the cubic
+// exactly (round-off: values O(4), 1e-13).
 TEST(ExplicitRk, InterpolantReproducesACubic) {
   for (RkMethod m : kMethods) {
     SCOPED_TRACE(name(m));
@@ -227,72 +272,17 @@ TEST(ExplicitRk, InterpolantReproducesACubic) {
 // O(h^5), so halving h divides it by 32; accepted 2^4.7..2^5.3 = 26..39.4 (order 5 +- 0.3).
 // The step's own end-point error is O(h^6) and does not disturb this.
 TEST(Dopri5, InterpolantIsFourthOrder) {
-  const Problem p = decay();
-  StepControl loose;
-  loose.method = RkMethod::dopri5;
-  loose.rel_tol = 1e30;
-  loose.abs_tol = 1e30;
-  loose.max_step = 10.0;
-  std::vector<double> errors;
-  for (double h : {0.2, 0.1, 0.05, 0.025}) {
-    ExplicitRk ode(1, loose);
-    ode.start(p.rhs, p.y0.data());
-    double err = 0.0;
-    ASSERT_TRUE(ode.try_step(p.rhs, h, err));
-    double e = 0.0;
-    for (double th : {0.25, 0.5, 0.75}) {
-      double out = 0.0;
-      ode.interpolate(h, th, &out);
-      e = std::max(e, std::abs(out - std::exp(-th * h)));
-    }
-    // At the ends the interpolant is the step itself.
-    double a = 0.0, b = 0.0;
-    ode.interpolate(h, 0.0, &a);
-    ode.interpolate(h, 1.0, &b);
-    EXPECT_EQ(a, 1.0);
-    EXPECT_NEAR(b, ode.y()[0], 1e-15);
-    errors.push_back(e);
-  }
-  for (std::size_t k = 1; k < errors.size(); ++k) {
-    const double ratio = errors[k - 1] / errors[k];
-    EXPECT_GT(ratio, 26.0) << k;
-    EXPECT_LT(ratio, 39.4) << k;
-  }
+  expect_halving_ratios(interpolant_errors(RkMethod::dopri5), 26.0, 39.4);
 }
 
-// Bogacki-Shampine at fixed steps (every step accepted): the 3rd-order solution converges as
-// h^3, halving h divides the error by 8; accepted 5.66..11.3 (order 3 +- 0.5, 2^2.5 and
-// 2^3.5), as for Dormand-Prince's test above. Finest error ~1e-7, far above round-off.
+// Bogacki-Shampine at fixed steps (every step accepted, 3 evaluations each): the 3rd-order
+// solution converges as h^3, halving h divides the error by 8; accepted 5.66..11.3 (order 3 +-
+// 0.5, 2^2.5 and 2^3.5), as for Dormand-Prince's test above. Finest error ~1e-7, far above
+// round-off.
 TEST(Bs3, FixedStepIsThirdOrder) {
-  StepControl loose;
-  loose.method = RkMethod::bs3;
-  loose.rel_tol = 1e30;
-  loose.abs_tol = 1e30;
-  loose.max_step = 10.0;
   for (const Problem& p : {decay(), oscillator()}) {
     SCOPED_TRACE(::testing::Message() << "n " << p.n);
-    const double t_end = 2.0;
-    std::vector<double> exact(p.n);
-    p.flow(p.y0.data(), t_end, exact.data());
-    std::vector<double> errors;
-    for (int steps : {10, 20, 40, 80}) {
-      ExplicitRk ode(p.n, loose);
-      ode.start(p.rhs, p.y0.data());
-      const double h = t_end / steps;
-      for (int k = 0; k < steps; ++k) {
-        double err = 0.0;
-        ASSERT_TRUE(ode.try_step(p.rhs, h, err));
-      }
-      EXPECT_EQ(ode.evaluations(), 1 + 3 * steps);  // FSAL: 3 evaluations per step
-      double e = 0.0;
-      for (int i = 0; i < p.n; ++i) e = std::max(e, std::abs(ode.y()[i] - exact[i]));
-      errors.push_back(e);
-    }
-    for (std::size_t k = 1; k < errors.size(); ++k) {
-      const double ratio = errors[k - 1] / errors[k];
-      EXPECT_GT(ratio, 5.66) << "halving " << k;
-      EXPECT_LT(ratio, 11.3) << "halving " << k;
-    }
+    expect_halving_ratios(fixed_step_errors(p, RkMethod::bs3), 5.66, 11.3);
   }
 }
 
@@ -301,36 +291,7 @@ TEST(Bs3, FixedStepIsThirdOrder) {
 // so halving h divides it by 16; accepted 2^3.7..2^4.3 = 13..19.7 (order 4 +- 0.3, the band of
 // the Dormand-Prince test above). At the ends the interpolant is the step itself.
 TEST(Bs3, InterpolantIsThirdOrder) {
-  const Problem p = decay();
-  StepControl loose;
-  loose.method = RkMethod::bs3;
-  loose.rel_tol = 1e30;
-  loose.abs_tol = 1e30;
-  loose.max_step = 10.0;
-  std::vector<double> errors;
-  for (double h : {0.2, 0.1, 0.05, 0.025}) {
-    ExplicitRk ode(1, loose);
-    ode.start(p.rhs, p.y0.data());
-    double err = 0.0;
-    ASSERT_TRUE(ode.try_step(p.rhs, h, err));
-    double e = 0.0;
-    for (double th : {0.25, 0.5, 0.75}) {
-      double out = 0.0;
-      ode.interpolate(h, th, &out);
-      e = std::max(e, std::abs(out - std::exp(-th * h)));
-    }
-    double a = 0.0, b = 0.0;
-    ode.interpolate(h, 0.0, &a);
-    ode.interpolate(h, 1.0, &b);
-    EXPECT_EQ(a, 1.0);
-    EXPECT_EQ(b, ode.y()[0]);
-    errors.push_back(e);
-  }
-  for (std::size_t k = 1; k < errors.size(); ++k) {
-    const double ratio = errors[k - 1] / errors[k];
-    EXPECT_GT(ratio, 13.0) << k;
-    EXPECT_LT(ratio, 19.7) << k;
-  }
+  expect_halving_ratios(interpolant_errors(RkMethod::bs3), 13.0, 19.7);
 }
 
 // Non-finite derivatives (here: the model is undefined beyond a barrier y > 1, as a model can
