@@ -5,39 +5,13 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "model/small_angle.hpp"
+
 namespace egress {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
-
-// sin and cos of |x| <= pi/2 by their Taylor series to degree 17 and 18 (truncation below
-// 2.2e-14 at pi/2, below 1e-17 for the quarter-circle patches that are the rule): the quadrature
-// nodes' angles are mid + half * node, whose sines and cosines follow from those of mid (one
-// library call per patch part) and of half * node (these polynomials), instead of one library
-// sincos per node.
-inline void sincos_small(double x, double& s, double& c) {
-  const double x2 = x * x;
-  s = x *
-      (1 -
-       x2 / 6 *
-           (1 -
-            x2 / 20 *
-                (1 -
-                 x2 / 42 *
-                     (1 - x2 / 72 *
-                              (1 - x2 / 110 * (1 - x2 / 156 * (1 - x2 / 210 * (1 - x2 / 272))))))));
-  c = 1 -
-      x2 / 2 *
-          (1 -
-           x2 / 12 *
-               (1 - x2 / 30 *
-                        (1 - x2 / 56 *
-                                 (1 - x2 / 90 *
-                                          (1 - x2 / 132 *
-                                                   (1 - x2 / 182 *
-                                                            (1 - x2 / 240 * (1 - x2 / 306))))))));
-}
 
 }  // namespace
 

@@ -16,6 +16,7 @@
 #include "model/drivetrain.hpp"
 #include "model/dynamics.hpp"
 #include "model/rut.hpp"
+#include "model/small_angle.hpp"
 #include "model/soil_wheel.hpp"
 #include "sim/equilibrium.hpp"
 #include "sim/history_recorder.hpp"
@@ -80,12 +81,17 @@ std::vector<double> abs_scale(const StateLayout& L, double heave_factor = 1.0) {
 }
 
 // Wheel centre of axle i in the bank frame for state y (eq. 29).
-void wheel_centre(const Vehicle& v, const StateLayout& L, const double* y, int i, double& x,
-                  double& z) {
-  const double th = y[StateLayout::theta], s = std::sin(th), c = std::cos(th);
+// The same with sin and cos of the pitch given.
+void wheel_centre(const Vehicle& v, const StateLayout& L, const double* y, int i, double s,
+                  double c, double& x, double& z) {
   const double xi = v.axles[i].x, zi = y[L.zi(i)];
   x = y[StateLayout::x] + xi * c + zi * s;
   z = y[StateLayout::z] - xi * s + zi * c;
+}
+void wheel_centre(const Vehicle& v, const StateLayout& L, const double* y, int i, double& x,
+                  double& z) {
+  const double th = y[StateLayout::theta];
+  wheel_centre(v, L, y, i, std::sin(th), std::cos(th), x, z);
 }
 
 class Run {
@@ -413,6 +419,8 @@ class Run {
     const Vehicle& veh = in_.vehicle;
     const double* y1 = y_end_.data();
     const double* y0 = ode_.y_previous().data();
+    // The pitch along the path from its start's sine and cosine and the small change since.
+    const double th0 = y0[StateLayout::theta], s0 = std::sin(th0), c0 = std::cos(th0);
     for (int i = 0; i < L_.n_axles; ++i) {
       const double r = veh.axles[i].wheel.radius;
       double x0, z0, x1, z1;
@@ -425,8 +433,9 @@ class Run {
         const double th = theta_end_ * j / m;
         for (int k : {StateLayout::x, StateLayout::z, StateLayout::theta, L_.zi(i)})
           scratch_[k] = ode_.interpolate_component(h, th, k);
-        double xc, zc;
-        wheel_centre(veh, L_, scratch_.data(), i, xc, zc);
+        double sd, cd, xc, zc;
+        sincos_small(scratch_[StateLayout::theta] - th0, sd, cd);
+        wheel_centre(veh, L_, scratch_.data(), i, s0 * cd + c0 * sd, c0 * cd - s0 * sd, xc, zc);
         // Only where the step end's rim (swept below) is not as deep (rut.hpp).
         double lo, hi;
         intermediate_window(r, xc, zc, x1, z1, wa, wb, bank_.dx(), lo, hi);
