@@ -60,6 +60,15 @@ double rim_bank_crossing(const BankModel& model, const double* prof, double xc, 
   return x;
 }
 
+// Whether the cell between samples (xa, za) and (xb, zb) (X and z' - zc), both clear of the
+// rim, can come within r of the centre, so that a run may hide in it: the profile in the cell
+// stays within its arc length of both samples, bounded by the cell width plus the rise plus half
+// a cell for the cubic's overshoot (generous, and cheap: taken before any slope).
+bool cell_near_rim(double xa, double za, double xb, double zb, double r) {
+  const double reach = r + 1.5 * (xb - xa) + std::abs(zb - za);
+  return std::min(xa * xa + za * za, xb * xb + zb * zb) < reach * reach;
+}
+
 // Between two samples X = xa < xb (one grid cell) that are both outside the rim (the bank
 // below it), the bank can still rise above the rim's bottom inside the cell: a rim that has
 // sunk less than the cell's sagitta, dx^2 / (8 r) (33 um for a 0.375 m rim on a 10 mm grid),
@@ -67,14 +76,10 @@ double rim_bank_crossing(const BankModel& model, const double* prof, double xc, 
 // reached a grid point: on stiff soils (n = 0.2, sigma ~ z^0.2) a jump of ~150 N per wheel.
 // Here the squared distance D(X) = X^2 + (z(xc + X) - zc)^2 of the cell's cubic from the centre
 // is minimised; the cell hides a contact run iff D < r^2 there. Returns that minimiser
-// (and z' - zc at it), or false. The candidate test is generous: the profile in the cell stays
-// within its arc length of both samples, bounded by the cell width plus the rise plus half a
-// cell for the cubic's overshoot.
+// (and z' - zc at it), or false. The caller has passed the cell through cell_near_rim.
 bool hidden_contact(const BankModel& model, const double* prof, double xc, double zc, double r,
-                    double xa, double za, double xb, double zb, double& x_star, double& z_star) {
+                    double xa, double xb, double& x_star, double& z_star) {
   if (!(xb > xa)) return false;
-  const double reach = r + 1.5 * (xb - xa) + std::abs(zb - za);
-  if (std::min(xa * xa + za * za, xb * xb + zb * zb) >= reach * reach) return false;
   const BankModel::Cell cell = model.profile_cell(prof, xc + 0.5 * (xa + xb));
   const double inv_dx = model.inv_dx(), c1 = cell.c[1], c2 = cell.c[2], c3 = cell.c[3];
   const double off = xc - cell.xk;
@@ -216,16 +221,13 @@ struct RunScan {
     k_prev = -1;
   }
   /// Whether the cell from the previous sample to (x, zrel), both clear of the rim, comes
-  /// near enough to hide a run: hidden_contact's own candidate test, taken first so that the
-  /// samples far from the rim need no d.
-  bool may_hide(double x, double zrel) const {
-    const double reach = r + 1.5 * (x - x_prev) + std::abs(zrel - z_prev);
-    return std::min(x_prev * x_prev + z_prev * z_prev, x * x + zrel * zrel) < reach * reach;
-  }
+  /// near enough to hide a run (cell_near_rim), taken first so that the samples far from the
+  /// rim need no d.
+  bool may_hide(double x, double zrel) const { return cell_near_rim(x_prev, z_prev, x, zrel, r); }
   /// A run hidden between the previous sample and (x, zrel), both clear of the rim.
   void hidden_between(double x, double zrel) {
     double xs, zs;
-    if (!hidden_contact(model, z, xc, zc, r, x_prev, z_prev, x, zrel, xs, zs)) return;
+    if (!hidden_contact(model, z, xc, zc, r, x_prev, x, xs, zs)) return;
     const double gs = rim_gap(xs, zs, r2);  // > 0: the bank above the rim at xs
     const double a =
         rim_bank_crossing(model, z, xc, zc, r, x_prev, rim_gap(x_prev, z_prev, r2), xs, gs);

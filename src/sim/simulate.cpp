@@ -80,8 +80,8 @@ std::vector<double> abs_scale(const StateLayout& L, double heave_factor = 1.0) {
   return s;
 }
 
-// Wheel centre of axle i in the bank frame for state y (eq. 29).
-// The same with sin and cos of the pitch given.
+// Wheel centre of axle i in the bank frame for state y (eq. 29), given s, c = sin, cos of the
+// pitch; the overload below takes them from y.
 void wheel_centre(const Vehicle& v, const StateLayout& L, const double* y, int i, double s,
                   double c, double& x, double& z) {
   const double xi = v.axles[i].x, zi = y[L.zi(i)];
