@@ -102,6 +102,7 @@ void ProfileBlocks::update(const std::vector<double>& z, int block) {
     min.assign(blocks, 0.0);
     max.assign(blocks, 0.0);
     dev.assign(blocks, 0.0);
+    linear.assign(blocks, 0);
     block = -1;
   }
   const int first = block < 0 ? 0 : block, last = block < 0 ? blocks - 1 : block;
@@ -125,6 +126,16 @@ void ProfileBlocks::update(const std::vector<double>& z, int block) {
     // The points lie within `off` of the block's chord, the polyline through them too, and the
     // cubic within d2 / 8 of the polyline.
     dev[b] = off + 0.125 * d2;
+    // Straight: points k0 - 2 .. k1 + 1 (k1 exclusive here) on the line through z[k0 - 2] and
+    // z[k1 + 1].
+    const int ka = k0 - 2, kb = k1 + 1;
+    bool straight = ka >= 0 && kb < n;
+    if (straight) {
+      const double za = z[ka], step = (z[kb] - za) / (kb - ka);
+      for (int k = ka + 1; straight && k < kb; ++k)
+        straight = std::abs(z[k] - (za + step * (k - ka))) <= kLinearTol;
+    }
+    linear[b] = straight ? 1 : 0;
   }
 }
 

@@ -26,23 +26,35 @@ struct ProfileBlocks {
   /// The largest distance (in z') of the curve from the block's chord, the line through its
   /// first and last points: the curve lies in that line's band +- dev (0 on a straight bank).
   std::vector<double> dev;
-  /// Recomputes block `block`, or every block when `block` < 0 (or the sizes changed).
+  /// 1 where the profile is straight over every cell that meets the block, (k0 - 1, k0) to
+  /// (k1, k1 + 1) for the block's points k0..k1: points k0 - 2 .. k1 + 2 on one line (to
+  /// kLinearTol; the C1 cubic of a cell reads the two points on either side). There the contact
+  /// search meets the rim in closed form (contact.cpp). Blocks within two points of the grid's
+  /// ends are not marked.
+  std::vector<unsigned char> linear;
+  /// Departure from the line [m] below which points count as on it: round-off of a plane bank
+  /// (~1e-16 m), far below the crossings' own 1e-12 m.
+  static constexpr double kLinearTol = 1e-13;
+  /// Recomputes block `block`, or every block when `block` < 0 (or the sizes changed). A change
+  /// of z[k] moves the bounds of the blocks of k - 1 .. k + 1 and the flag of k - 2 .. k + 2.
   void update(const std::vector<double>& z, int block = -1);
 };
 
 /// A profile on the bank grid with its block bounds (ProfileBlocks).
 struct ProfileRef {
   static constexpr int kBlock = 8;
-  const double* z;          ///< z' per grid point
-  const double* block_min;  ///< ProfileBlocks::min
-  const double* block_max;  ///< ProfileBlocks::max
-  const double* block_dev;  ///< ProfileBlocks::dev
-  int size;                 ///< grid points
+  const double* z;                    ///< z' per grid point
+  const double* block_min;            ///< ProfileBlocks::min
+  const double* block_max;            ///< ProfileBlocks::max
+  const double* block_dev;            ///< ProfileBlocks::dev
+  const unsigned char* block_linear;  ///< ProfileBlocks::linear
+  int size;                           ///< grid points
   ProfileRef(const std::vector<double>& z_, const ProfileBlocks& b)
       : z(z_.data()),
         block_min(b.min.data()),
         block_max(b.max.data()),
         block_dev(b.dev.data()),
+        block_linear(b.linear.data()),
         size(static_cast<int>(z_.size())) {}
 };
 

@@ -3,6 +3,7 @@
 // the cell's cubic, runs hidden between two samples found (docs/model.md, "Contact runs").
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "model/bank.hpp"
 #include "model/soil_wheel.hpp"
@@ -238,6 +239,30 @@ struct RunScan {
   void finish(double wb) {
     if (in_run) add_end(wb);
   }
+
+  /// The scan from the previous sample to grid point k at X = x, zrel, where the profile is a
+  /// straight line (ProfileBlocks::linear): the rim meets it in closed form, every run end on
+  /// the piece at once, hidden runs included. Returns false, changing nothing, where the
+  /// closed form and the samples' own inside tests disagree (round-off at a tangency): the
+  /// caller then visits the points one by one.
+  bool straight_piece(double x, double zrel, int k) {
+    if (!(x > x_prev)) return false;
+    double lo, hi;  // the piece's inside set, one interval for |X| <= r
+    rim_line_interval(r, x_prev, z_prev, x, zrel, lo, hi);
+    const bool inside_end = inside_of(x, zrel);
+    if ((lo < x_prev && x_prev < hi) != in_run || (lo < x && x < hi) != inside_end) return false;
+    // Outside at the previous sample, so lo >= x_prev unless the interval ended before it.
+    if (!in_run && hi > x_prev && lo < x && hi > lo) {
+      if (runs < max_runs) run_lo[runs] = lo;
+      in_run = true;
+    }
+    if (in_run && !inside_end) {  // then hi <= x
+      add_end(hi);
+      in_run = false;
+    }
+    resume_at_grid(x, zrel, k);
+    return true;
+  }
 };
 
 /// Whether grid points [k, k_end] of block b, at X in [xa, xb] (|X| <= r), are all on one side
@@ -274,6 +299,41 @@ bool block_one_sided(const BankModel& model, const ProfileRef& p, int b, double 
 
 }  // namespace
 
+// Within |X| <= r the union of the half-line above the centre and the disc's chord is one
+// interval: where the line crosses zrel = 0 inside |X| < r that point lies in both; elsewhere
+// the half-line covers all of |X| <= r or none of it.
+void rim_line_interval(double r, double xa, double za, double xb, double zb, double& lo,
+                       double& hi) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double beta = (zb - za) / (xb - xa);  // zrel = alpha + beta X
+  const double alpha = za - beta * xa;
+  // The disc's chord: (1 + beta^2) X^2 + 2 alpha beta X + alpha^2 - r^2 = 0.
+  const double a = 1.0 + beta * beta, bh = alpha * beta, c = alpha * alpha - r * r;
+  const double disc = bh * bh - a * c;  // = a r^2 - alpha^2
+  double x1 = kInf, x2 = -kInf;         // empty chord
+  if (disc > 0.0) {
+    const double q = -(bh + std::copysign(std::sqrt(disc), bh));  // no cancellation; != 0
+    x1 = q / a;
+    x2 = c / q;  // x1 x2 = c / a
+    if (x1 > x2) std::swap(x1, x2);
+  }
+  if (beta > 0.0) {  // above the centre for X < X0 = -alpha / beta
+    const double x0 = -alpha / beta;
+    lo = x0 <= -r ? x1 : -kInf;
+    hi = x0 <= -r ? x2 : std::max(x2, x0);
+  } else if (beta < 0.0) {  // above the centre for X > X0
+    const double x0 = -alpha / beta;
+    lo = x0 >= r ? x1 : std::min(x1, x0);
+    hi = x0 >= r ? x2 : kInf;
+  } else if (alpha < 0.0) {  // level, above the centre
+    lo = -kInf;
+    hi = kInf;
+  } else {
+    lo = x1;
+    hi = x2;
+  }
+}
+
 int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double zc, double r,
                  double wa, double wb, double* run_lo, double* run_hi, int max_runs) {
   const double* z = p.z;
@@ -299,12 +359,23 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
     // A block whose points are all on one side of the rim is visited at its ends only: no run
     // can start or end inside (its bounds cover the curve between its points too).
     const int b = k / B, k_end = std::min(hi, (b + 1) * B - 1);
-    if (k_end - k >= 2) {
+    if (k_end - k >= 2 && !p.block_linear[b]) {
       const double xa = x0 + dx * k - xc, xb = x0 + dx * k_end - xc;
       if (block_one_sided(model, p, b, xa, xb, xc, zc, scan.r2)) {
         scan.visit(xa, z[k] - zc, k);
         scan.resume_at_grid(xb, z[k_end] - zc, k_end);
         k = k_end + 1;
+        continue;
+      }
+    }
+    // A straight stretch of blocks (the cell before it straight too; two straight neighbours
+    // share four points, so one line): in closed form from the previous sample to its last
+    // point.
+    if (p.block_linear[b]) {
+      int b_end = b, k_str = k_end;
+      while (k_str < hi && p.block_linear[b_end + 1]) k_str = std::min(hi, (++b_end + 1) * B - 1);
+      if (scan.straight_piece(x0 + dx * k_str - xc, z[k_str] - zc, k_str)) {
+        k = k_str + 1;
         continue;
       }
     }

@@ -97,10 +97,11 @@ bool rut_bank(const BankModel& model, BankState& state, double r, double xc, dou
       state.rut_hi = std::max(state.rut_hi, xk);
     }
   }
-  // A changed point moves the curvature bound of its neighbours' blocks too.
+  // A changed point moves the curvature bound of its neighbours' blocks and the straightness
+  // of the blocks two points away (ProfileBlocks::update).
   const int last_block = (static_cast<int>(cur.size()) - 1) / ProfileRef::kBlock;
-  for (int b = std::max(0, changed_lo - 1) / ProfileRef::kBlock;
-       changed && b <= std::min(last_block, (changed_hi + 1) / ProfileRef::kBlock); ++b)
+  for (int b = std::max(0, changed_lo - 2) / ProfileRef::kBlock;
+       changed && b <= std::min(last_block, (changed_hi + 2) / ProfileRef::kBlock); ++b)
     state.current_blocks.update(cur, b);
   return changed;
 }

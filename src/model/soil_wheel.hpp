@@ -94,6 +94,14 @@ struct SoilWheelSettings {
 int contact_runs(const BankModel& model, const ProfileRef& profile, double xc, double zc, double r,
                  double wa, double wb, double* run_lo, double* run_hi, int max_runs);
 
+/// Where a straight profile is inside a circle of radius r (the bank above the lower rim, as
+/// contact_runs counts it): for the line through (xa, za) and (xb, zb), xa < xb (X relative to
+/// the centre, zrel = z' - zc, down positive), the open interval (lo, hi) of X in which zrel < 0
+/// or X^2 + zrel^2 < r^2; one interval within |X| <= r (infinite ends where unbounded, lo >= hi
+/// where empty). contact_runs solves straight blocks with it.
+void rim_line_interval(double r, double xa, double za, double xb, double zb, double& lo,
+                       double& hi);
+
 /// Soil forces on one wheel whose centre is at (xc, zc) moving with (vx, vz), spinning at
 /// q_w (positive forward), loading direction psi (see loading_direction). Pure: reads the
 /// bank as it stands.

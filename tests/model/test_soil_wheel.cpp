@@ -218,6 +218,92 @@ TEST(SoilWheel, ContactRunsMatchADenseScanOnRampsAndWashboard) {
   EXPECT_GT(with_contact, cases / 2);
 }
 
+// rim_line_interval against the inside test itself at 4001 points over |X| <= r, for lines
+// of slopes -3..3 (and level) at heights from above the centre to below the rim: the sampled
+// inside set is one interval and its ends agree with (lo, hi) to a sample spacing.
+TEST(SoilWheel, RimLineIntervalIsTheInsideSetOfTheLine) {
+  const double r = 0.4, h = 2.0 * r / 4000;
+  int nonempty = 0, partial = 0;
+  for (const double beta : {-3.0, -1.0, -0.36, -0.05, 0.0, 0.05, 0.36, 1.0, 3.0})
+    for (double alpha = -1.5; alpha <= 1.5; alpha += 0.0375) {
+      double lo, hi;
+      rim_line_interval(r, -0.1, alpha - 0.1 * beta, 0.2, alpha + 0.2 * beta, lo, hi);
+      double first = NAN, last = NAN;
+      int pieces = 0;
+      bool prev = false;
+      for (int i = 0; i <= 4000; ++i) {
+        const double X = -r + h * i, zrel = alpha + beta * X;
+        const bool inside = zrel < 0.0 || X * X + zrel * zrel < r * r;
+        if (inside && !prev) ++pieces, first = X;
+        if (inside) last = X;
+        prev = inside;
+      }
+      ASSERT_LE(pieces, 1) << beta << " " << alpha;
+      if (pieces == 0) {
+        EXPECT_TRUE(!(hi > lo) || hi < -r + h || lo > r - h) << beta << " " << alpha;
+        continue;
+      }
+      ++nonempty;
+      partial += first > -r + h || last < r - h;
+      EXPECT_NEAR(std::max(lo, -r), first, h) << beta << " " << alpha;
+      EXPECT_NEAR(std::min(hi, r), last, h) << beta << " " << alpha;
+    }
+  EXPECT_GT(nonempty, 100);
+  EXPECT_GT(partial, 50);  // ends inside |X| < r, not only all-or-nothing lines
+}
+
+// On straight blocks (ProfileBlocks::linear) the scan meets the rim in closed form; with the
+// flags cleared the same profile is scanned point by point (crossings by Newton on each cell's
+// cubic, which is the same line). Both give the same runs: same count, ends within 1e-9 m
+// (the Newton crossings stop within ~1e-12 m; 1e-9 leaves room for the ill-conditioning of a
+// crossing at a shallow angle, ~ sqrt(2 r eps)). Cases: the 20 deg ramp with its toe (a curved
+// cell between straight stretches), a level bed, rims from 1 mm clear to 30 mm deep and one
+// sunk 1e-7 m (its run hides between two grid points), windows of the whole lower rim and of
+// part of it (a loading arc), at 61 positions over a few grid cells.
+TEST(SoilWheel, StraightBlocksInClosedFormMatchThePointByPointScan) {
+  Bank b;
+  b.points_x = {-5.0, -2.0, 2.0, 5.0};
+  b.points_elevation = {-1.0, -1.0, -1.0, -1.0};
+  b.zones = {SoilZone{1e300, loam()}};
+  const double dx = 0.01, r = tyre().radius, slope = std::tan(20.0 * M_PI / 180.0);
+  int straight_blocks = 0, with_contact = 0, cases = 0;
+  for (const double ramp : {slope, 0.0}) {
+    BankFixture bank(b, dx);
+    for (int k = 0; k < bank.model.size(); ++k)
+      bank.state.current[k] = 1.0 - ramp * std::max(0.0, bank.model.x_at(k));
+    bank.state.current_blocks.update(bank.state.current);
+    ProfileBlocks scalar = bank.state.current_blocks;
+    for (unsigned char f : scalar.linear) straight_blocks += f;
+    std::fill(scalar.linear.begin(), scalar.linear.end(), 0);
+    const ProfileRef fast = bank.state.current_ref();
+    const ProfileRef slow(bank.state.current, scalar);
+    for (int i = 0; i <= 60; ++i) {
+      const double xc = -0.45 + 0.9 * i / 60.0 + 1e-4 * i;  // off the grid's phase
+      double top = 1e300;
+      for (double X = -r; X <= r; X += 1e-3) {
+        const double z = bank.model.profile_z(fast.z, xc + X, nullptr);
+        top = std::min(top, z - std::sqrt(r * r - X * X));
+      }
+      for (const double sink : {-1e-3, 1e-7, 1e-4, 3e-3, 0.01, 0.03})
+        for (const double wa : {-r, -0.2 * r}) {
+          const double zc = top + sink;
+          double lo_f[8], hi_f[8], lo_s[8], hi_s[8];
+          const int n_f = contact_runs(bank.model, fast, xc, zc, r, wa, r, lo_f, hi_f, 8);
+          const int n_s = contact_runs(bank.model, slow, xc, zc, r, wa, r, lo_s, hi_s, 8);
+          ++cases;
+          with_contact += n_f > 0;
+          ASSERT_EQ(n_f, n_s) << "ramp " << ramp << " xc " << xc << " sink " << sink;
+          for (int m = 0; m < n_f; ++m) {
+            EXPECT_NEAR(lo_f[m], lo_s[m], 1e-9) << ramp << " " << xc << " " << sink << " " << wa;
+            EXPECT_NEAR(hi_f[m], hi_s[m], 1e-9) << ramp << " " << xc << " " << sink << " " << wa;
+          }
+        }
+    }
+  }
+  EXPECT_GT(straight_blocks, 100);  // the closed form is taken, not only the scan
+  EXPECT_GT(with_contact, cases / 2);
+}
+
 TEST(SoilWheel, ZoneBoundaryAcrossThePatchKeepsForcesContinuous) {
   // Move the wheel across a loam -> clay boundary at x = 0 in 1 mm steps: far from it the
   // forces are those of the pure soils; across it they change without jumps.
