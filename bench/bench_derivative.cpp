@@ -78,10 +78,10 @@ std::unique_ptr<Setup> prepare(Place place) {
       s->error = "axle " + std::to_string(i + 1) + " in contact";
     if (place != Place::no_contact && !contact)
       s->error = "axle " + std::to_string(i + 1) + " not in contact";
-    if (place == Place::ramp && !(s->diag.axles[i].soil.ground_slope > 0.2)) {
+    if (place == Place::ramp && !(s->diag.axles[i].soil.ground_slope() > 0.2)) {
       s->error = "axle " + std::to_string(i + 1) + " not on the ramp";
     }
-    if (place == Place::bed && std::abs(s->diag.axles[i].soil.ground_slope) > 1e-6) {
+    if (place == Place::bed && std::abs(s->diag.axles[i].soil.ground_slope()) > 1e-6) {
       s->error = "axle " + std::to_string(i + 1) + " not on the flat bed";
     }
   }

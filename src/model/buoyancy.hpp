@@ -17,6 +17,8 @@ struct BoxBuoyancy {
 /// cases are its special cases and the tests compare the two. Unlike the report, no
 /// |theta| < 0.01 shortcut: the clip is exact at every attitude.
 BoxBuoyancy clip_box(const BodyBox& box, double z_cg, double theta);
+/// The same given s, c = sin, cos of the pitch (the derivative has them already).
+BoxBuoyancy clip_box(const BodyBox& box, double z_cg, double s, double c);
 
 /// Submerged area of a disc of radius r whose centre is at depth d below the surface
 /// (eq. 20): r^2 acos(-d/r) + d sqrt(r^2 - d^2), 0 above, pi r^2 below.
@@ -27,5 +29,13 @@ double wheel_buoyancy(const Wheel& wheel, double depth, double rho_g);
 
 /// Fraction of the tyre circumference under water, for the spin drag (eq. 22, UPDATE).
 double submerged_circumference_fraction(double r, double depth);
+
+/// One wheel in the water: wheel_buoyancy and submerged_circumference_fraction together, the
+/// tyre's acos(-depth / r) taken once.
+struct WheelWater {
+  double buoyancy = 0.0;  ///< [N], up
+  double circumference_fraction = 0.0;
+};
+WheelWater wheel_water(const Wheel& wheel, double depth, double rho_g);
 
 }  // namespace egress

@@ -71,10 +71,13 @@ AxleForces VehicleModel::axle_forces(const BankState& bank, const DiscreteState&
                                    discrete.held_direction[i]);
   af.soil = soil_wheel(bank_, bank, ax.wheel, af.x, af.z, af.vx, af.vz, qw, af.direction, gauss_,
                        soil_settings_);
-  af.buoyancy = n * wheel_buoyancy(ax.wheel, af.z, rho_g_);  // eqs. 20-21, up
-  const double frac = submerged_circumference_fraction(ax.wheel.radius, af.z);
-  af.spin_drag = n * frac * ax.wheel.spin_drag_coefficient *
-                 std::copysign(std::pow(std::abs(qw), ax.wheel.spin_drag_exponent), qw);  // eq. 22
+  const WheelWater water = wheel_water(ax.wheel, af.z, rho_g_);
+  af.buoyancy = n * water.buoyancy;  // eqs. 20-21, up
+  const double frac = water.circumference_fraction;
+  af.spin_drag = frac > 0.0 ? n * frac * ax.wheel.spin_drag_coefficient *
+                                  std::copysign(std::pow(std::abs(qw), ax.wheel.spin_drag_exponent),
+                                                qw)  // eq. 22
+                            : 0.0;
   // External forces on the axle in the vehicle frame: soil (bank -> vehicle rotation),
   // wheel buoyancy (F s, -F c), weight (-M g s, M g c).
   const double fsx = n * (af.soil.fx * c - af.soil.fz * s);
@@ -93,15 +96,14 @@ double VehicleModel::axle_static_residual(const BankState& bank, const DiscreteS
   return fzi + af.suspension;
 }
 
-VehicleModel::BodyForces VehicleModel::body_forces(double zcg, double th, double s, double c,
-                                                   double u) const {
+VehicleModel::BodyForces VehicleModel::body_forces(double zcg, double s, double c, double u) const {
   const Vehicle& veh = in_.vehicle;
   const double g = in_.numerics.gravity;
   // Body buoyancy, boxes (eqs. 28-38): force rho g A w upward (bank -z'), i.e. (F s, -F c)
   // in the vehicle frame, at the centroid (x_FB, z_FB).
   BodyForces b;
   for (const BodyBox& box : veh.boxes) {
-    const BoxBuoyancy bb = clip_box(box, zcg, th);
+    const BoxBuoyancy bb = clip_box(box, zcg, s, c);
     const double f = rho_g_ * bb.area * box.width;
     b.buoyancy += f;
     b.buoyancy_moment += f * (bb.zc * s + bb.xc * c);  // z F_x - x F_z with F = (f s, -f c)
@@ -153,7 +155,7 @@ void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete
   const int gear = discrete.gear;
   const double t_w = statics ? 0.0 : wheel_torque(veh.drivetrain, gear, qw);
 
-  const BodyForces body = body_forces(zcg, th, s, c, u);
+  const BodyForces body = body_forces(zcg, s, c, u);
   const double fb_total = body.buoyancy, fb_moment = body.buoyancy_moment;
   const double fx_body = body.fx, fz_body = body.fz;
 

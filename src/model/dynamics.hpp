@@ -123,7 +123,7 @@ class VehicleModel {
   struct BodyForces {
     double fx = 0.0, fz = 0.0, buoyancy = 0.0, buoyancy_moment = 0.0;
   };
-  BodyForces body_forces(double zcg, double th, double s, double c, double u) const;
+  BodyForces body_forces(double zcg, double s, double c, double u) const;
   /// The state rates from the accelerations (eqs. 47, 49-50, 63-64); dy[zdi] holds each axle's
   /// net vertical force on entry.
   void write_rates(const double* y, double s, double c, double udot, double wdot, double qdot,

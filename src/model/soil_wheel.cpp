@@ -99,6 +99,8 @@ void loading_window(const ArcSet& arc, double r, double& wa, double& wb) {
   }
 }
 
+double WheelSoil::ground_slope() const { return std::atan2(ground_nx, ground_nz); }
+
 double regularised_slip(double v_rim, double u_g, double floor) {
   if (v_rim >= u_g) return (v_rim - u_g) / std::max(v_rim, floor);  // driving (eq. 7)
   return (v_rim - u_g) / std::max(u_g, floor);                      // skidding
@@ -143,10 +145,10 @@ double to_beta(double x, double r) { return std::asin(std::clamp(x / r, -1.0, 1.
 /// An original run: the ground chord (theta_G, eq. 4, fig. 8) and its part inside the loading
 /// arc (for the pre-compaction shape, fig. 6).
 struct Chord {
-  double lo, hi;           // beta interval of the original run
-  double arc_lo, arc_hi;   // hull of its parts inside the loading arc (arc_hi < arc_lo: none)
-  double theta_g, px, pz;  // chord slope and its entry point
-  double ngx, ngz;         // sin and cos of theta_g: the ground normal, into the soil
+  double lo, hi;          // beta interval of the original run
+  double arc_lo, arc_hi;  // hull of its parts inside the loading arc (arc_hi < arc_lo: none)
+  double px, pz;          // the chord's entry point
+  double ngx, ngz;  // sin and cos of the chord slope theta_G: the ground normal, into the soil
 };
 
 Chord make_chord(const BankModel& bank, double xc, double zc, double r, const ArcSet& arc,
@@ -169,14 +171,11 @@ Chord make_chord(const BankModel& bank, double xc, double zc, double r, const Ar
   const double p2x = xc + r * s_lo, p2z = zc + r * std::sqrt(1.0 - s_lo * s_lo);
   ch.px = xc + r * s_hi;
   ch.pz = zc + r * std::sqrt(1.0 - s_hi * s_hi);
-  double cx = ch.px - p2x, cz = ch.pz - p2z;
-  if (cx > 1e-9 * r) {
-    ch.theta_g = std::atan2(-cz, cx);
-  } else {  // a run of zero length: the slope of the original profile there
+  double cx = ch.px - p2x, cz = ch.pz - p2z;  // theta_G = atan2(-cz, cx) (eq. 4)
+  if (!(cx > 1e-9 * r)) {  // a run of zero length: the slope of the original profile there
     const double h = bank.dx(), xm = 0.5 * (ch.px + p2x);
     cx = 2.0 * h;
     cz = bank.original_z(xm + h) - bank.original_z(xm - h);
-    ch.theta_g = std::atan2(-cz, cx);
   }
   const double len = std::sqrt(cx * cx + cz * cz);
   ch.ngx = -cz / len;
@@ -188,7 +187,8 @@ Chord make_chord(const BankModel& bank, double xc, double zc, double r, const Ar
 /// -beta): patch [p_lo, p_hi], stress shape [s_lo, s_hi] with sinkage z_m at its middle.
 struct Patch {
   double dir, p_lo, p_hi, s_lo, s_hi, z_m, slip;
-  double theta_gm, cos_g, sin_g;  // dir theta_G, its cosine and sine
+  double cos_g, sin_g;  // cosine and sine of dir theta_G
+  double sin_entry;     // sin(p_hi - dir theta_G), for eq. 6
 };
 
 /// The integrals of eqs. 8-12 over a patch, split at soil-zone boundaries (MODEL-NOTES 2.7:
@@ -202,7 +202,7 @@ void integrate_patch(const BankModel& bank, double xc, double r, double bw, cons
   const double shape_w = s_hi - s_lo;
   const double shape_k = shape_w > 0.0 ? 4.0 / (shape_w * shape_w) : 0.0;  // eq. 2
   const double cos_g = pt.cos_g, sin_g = pt.sin_g, slip = pt.slip;
-  const double sin_entry = std::sin(entry - pt.theta_gm);
+  const double sin_entry = pt.sin_entry;
   double cuts[16];
   int n_cuts = 0;
   cuts[n_cuts++] = p_lo;
@@ -262,8 +262,9 @@ void integrate_patch(const BankModel& bank, double xc, double r, double bw, cons
 /// The patch [p_lo0, p_hi0] of a current run inside the loading arc, on the original run
 /// `ch` holding it: stress shape from the patch exit to the original entry inside the arc
 /// (fig. 6), sinkage at its middle normal to the chord (eq. 4), rolling direction and slip.
-Patch make_patch(const Chord& ch, double p_lo0, double p_hi0, double xc, double zc, double r,
-                 double vx, double vz, double q_w, const SoilWheelSettings& settings) {
+Patch make_patch(const Chord& ch, double p_lo0, double p_hi0, double sin_lo0, double sin_hi0,
+                 double xc, double zc, double r, double vx, double vz, double q_w,
+                 const SoilWheelSettings& settings) {
   // Stress shape: from the patch exit to the original entry inside the arc (fig. 6).
   double sh_lo = p_lo0, sh_hi = p_hi0;
   if (ch.arc_hi > ch.arc_lo) {
@@ -288,9 +289,13 @@ Patch make_patch(const Chord& ch, double p_lo0, double p_hi0, double xc, double 
   pt.s_hi = dir > 0 ? sh_hi : -sh_lo;
   pt.p_lo = dir > 0 ? p_lo0 : -p_hi0;
   pt.p_hi = dir > 0 ? p_hi0 : -p_lo0;
-  pt.theta_gm = dir * ch.theta_g;
-  pt.cos_g = ngz;  // cos, sin of theta_gm = dir theta_G
+  pt.cos_g = ngz;  // cos, sin of dir theta_G
   pt.sin_g = dir * ngx;
+  // sin(entry - dir theta_G) from the entry's sine (given: the patch ends are run ends or arc
+  // ends, whose sines are known) and its cosine, >= 0 on the lower half of the rim.
+  const double sin_e = dir > 0 ? sin_hi0 : -sin_lo0;
+  const double cos_e = std::sqrt(std::max(0.0, 1.0 - sin_e * sin_e));
+  pt.sin_entry = sin_e * pt.cos_g - cos_e * pt.sin_g;
   return pt;
 }
 
@@ -320,11 +325,23 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   const double bw = wheel.width;
   double fx_sum = 0.0, fz_sum = 0.0, moment_sum = 0.0, best_normal = -1.0;
   double best_ngx = 0.0, best_ngz = 1.0;  // ground normal of the patch the outputs describe
+  // beta of a current run end: an original run's where they coincide (an untouched bank).
+  auto run_beta = [&](double x) {
+    for (int m = 0; m < n_org; ++m) {
+      if (x == org_lo[m]) return chords[m].lo;
+      if (x == org_hi[m]) return chords[m].hi;
+    }
+    return to_beta(x, r);
+  };
   for (int k = 0; k < n_cur; ++k) {
-    const double c_lo = to_beta(cur_lo[k], r), c_hi = to_beta(cur_hi[k], r);
+    const double c_lo = run_beta(cur_lo[k]), c_hi = run_beta(cur_hi[k]);
     for (int a = 0; a < arc.count; ++a) {
       const double p_lo0 = std::max(c_lo, arc.lo[a]), p_hi0 = std::min(c_hi, arc.hi[a]);
       if (!(p_hi0 > p_lo0)) continue;
+      const double sin_lo0 =
+          c_lo >= arc.lo[a] ? std::clamp(cur_lo[k] / r, -1.0, 1.0) : arc.sin_lo[a];
+      const double sin_hi0 =
+          c_hi <= arc.hi[a] ? std::clamp(cur_hi[k] / r, -1.0, 1.0) : arc.sin_hi[a];
       // The original run holding this patch (the current bank lies below the original).
       const double mid0 = 0.5 * (p_lo0 + p_hi0);
       int m = 0;
@@ -334,7 +351,8 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         if (dist < best) m = q;
       }
       const Chord& ch = chords[m];
-      const Patch pt = make_patch(ch, p_lo0, p_hi0, xc, zc, r, vx, vz, q_w, settings);
+      const Patch pt =
+          make_patch(ch, p_lo0, p_hi0, sin_lo0, sin_hi0, xc, zc, r, vx, vz, q_w, settings);
       const double ngx = ch.ngx, ngz = ch.ngz;  // ground normal, into soil
       const double dir = pt.dir;
       double fx, fz, moment;
@@ -349,7 +367,6 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
       if (normal > best_normal) {
         best_normal = normal;
         out.slip = dir * pt.slip;
-        out.ground_slope = ch.theta_g;
         best_ngx = ngx;
         best_ngz = ngz;
         out.sinkage = std::max(0.0, (xc - ch.px) * ngx + (zc - ch.pz) * ngz + r);
@@ -363,6 +380,8 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   out.fx = fx_sum;
   out.fz = fz_sum;
   out.shear_moment = moment_sum;
+  out.ground_nx = best_ngx;
+  out.ground_nz = best_ngz;
   out.normal_force = -(out.fx * best_ngx + out.fz * best_ngz);
   out.thrust = out.fx * best_ngz - out.fz * best_ngx;
   return out;

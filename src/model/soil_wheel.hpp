@@ -75,7 +75,11 @@ struct WheelSoil {
   double shear_moment = 0.0;  ///< T_tau = b r^2 int tau (eq. 12), opposing forward spin [N m]
   double slip = 0.0;          ///< regularised slip (MODEL-NOTES 2.4) [-]
   double sinkage = 0.0;       ///< deepest rim point below the original ground chord [m]
-  double ground_slope = 0.0;  ///< theta_G, uphill positive [rad]
+  /// The ground normal (into the soil, bank frame) of the patch the outputs describe: (sin,
+  /// cos) of theta_G. Kept rather than the angle, which only outputs need.
+  double ground_nx = 0.0, ground_nz = 1.0;
+  /// theta_G, uphill positive [rad]
+  double ground_slope() const;
   double normal_force = 0.0;  ///< force component along the ground normal (up) [N]
   double thrust = 0.0;        ///< force component along the ground, forward [N]
   double beta_exit = 0.0;     ///< patch [beta_2, beta_1] (valid with contact) [rad]

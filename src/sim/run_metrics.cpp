@@ -18,7 +18,7 @@ void RunMetrics::update(double t, const double* y, const Diagnostics& diag) {
     if (!s.contact) continue;
     max_slip_ = std::max(max_slip_, std::abs(s.slip));
     max_sinkage_ = std::max(max_sinkage_, s.sinkage);
-    if (first_contact_time_ < 0.0 && s.ground_slope > kBankContactSlope) first_contact_time_ = t;
+    if (first_contact_time_ < 0.0 && s.ground_slope() > kBankContactSlope) first_contact_time_ = t;
   }
 }
 

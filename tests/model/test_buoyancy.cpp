@@ -487,5 +487,23 @@ TEST(WheelBuoyancy, SubmergedCircumferenceFraction) {
   EXPECT_NEAR(submerged_circumference_fraction(r, -0.5 * r), 1.0 / 3.0, 1e-15);
 }
 
+// wheel_water (one acos for both) against wheel_buoyancy and submerged_circumference_fraction
+// at depths from clear of the water to fully under, both edges of the rim included: the same
+// numbers to round-off (1e-12 relative: the same formulas, the acos shared).
+TEST(WheelBuoyancy, WheelWaterIsBuoyancyAndFractionTogether) {
+  Wheel w;
+  w.radius = 0.375;
+  w.rim_radius = 0.2;
+  w.width = 0.2;
+  const double rho_g = 1000.0 * 9.81;
+  for (int i = 0; i <= 400; ++i) {
+    const double d = -0.5 + 1.0 * i / 400.0;
+    const WheelWater ww = wheel_water(w, d, rho_g);
+    const double b = wheel_buoyancy(w, d, rho_g), f = submerged_circumference_fraction(w.radius, d);
+    EXPECT_NEAR(ww.buoyancy, b, 1e-12 * std::max(1.0, b)) << d;
+    EXPECT_NEAR(ww.circumference_fraction, f, 1e-12) << d;
+  }
+}
+
 }  // namespace
 }  // namespace egress
