@@ -197,7 +197,7 @@ TEST(LoadRun, AbsentSectionsTakeTheDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(n.max_step, 0.02);
   EXPECT_EQ(n.max_steps, 2000000);
   EXPECT_DOUBLE_EQ(n.bank_grid_spacing, 0.01);
-  EXPECT_EQ(n.soil_quadrature_points, 8);
+  EXPECT_EQ(n.soil_quadrature_points, 6);
   EXPECT_DOUBLE_EQ(n.slip_speed_floor, 0.05);
   EXPECT_DOUBLE_EQ(n.loading_arc_speed, 0.2);
   EXPECT_DOUBLE_EQ(n.rut_recovery, 0.0);

@@ -72,23 +72,24 @@ TEST(Engine, DefaultRunNeedsFewEvaluations) {
   EXPECT_LE(r.derivative_evaluations, 1900);
 }
 
-// The default quadrature (8 Gauss-Legendre points per patch part) is converged where runs go:
+// The default quadrature (6 Gauss-Legendre points per patch part) is converged where runs go:
 // at the settled poses on the bed (x' = -6 m, in 1 m of water) and on the ramp (x' = +1 m),
 // at 2 m/s and slips from -0.3 (skidding) to 0.5, each axle's soil forces and shear moment
-// agree with 48 points to 1e-12 relative (measured: 2e-15; 6 points: 1e-10, 4 points: 2e-6).
-// The tolerance is far below the 1e-4 an independent implementation is compared at and far
-// above round-off.
+// agree with 48 points to 1e-9 relative (measured: 9e-11; 8 points: 7e-14, 4 points: 4e-6).
+// The tolerance is five orders below the integrator's rel_tol (1e-4) and the 1e-4 an
+// independent implementation is compared at: 6 points move the default run's egress time by
+// less than 1e-7 (5.265869 s with 6, 8 and 48 points).
 TEST(Engine, DefaultQuadratureIsConverged) {
   for (const double x : {-6.0, 1.0}) {
     RunInputs in = io::load_run(kStudies + "run.json");
-    ASSERT_EQ(in.numerics.soil_quadrature_points, 8);
+    ASSERT_EQ(in.numerics.soil_quadrature_points, 6);
     in.initial.x = x;
     std::vector<double> settled;
     for (const double slip : {-0.3, -0.05, 0.0, 0.01, 0.5}) {
       Diagnostics diag[2];
       for (int pass = 0; pass < 2; ++pass) {
         RunInputs p = in;
-        p.numerics.soil_quadrature_points = pass == 0 ? 8 : 48;
+        p.numerics.soil_quadrature_points = pass == 0 ? 6 : 48;
         const VehicleModel model(p);
         const BankState bank(model.bank());
         const StateLayout& L = model.layout();
@@ -112,9 +113,9 @@ TEST(Engine, DefaultQuadratureIsConverged) {
         const WheelSoil& b = diag[1].axles[i].soil;
         ASSERT_TRUE(b.contact) << x << " axle " << i;
         const double scale = std::hypot(b.fx, b.fz);
-        EXPECT_NEAR(a.fx, b.fx, 1e-12 * scale) << x << " " << slip << " axle " << i;
-        EXPECT_NEAR(a.fz, b.fz, 1e-12 * scale) << x << " " << slip << " axle " << i;
-        EXPECT_NEAR(a.shear_moment, b.shear_moment, 1e-12 * std::abs(b.shear_moment) + 1e-9)
+        EXPECT_NEAR(a.fx, b.fx, 1e-9 * scale) << x << " " << slip << " axle " << i;
+        EXPECT_NEAR(a.fz, b.fz, 1e-9 * scale) << x << " " << slip << " axle " << i;
+        EXPECT_NEAR(a.shear_moment, b.shear_moment, 1e-9 * std::abs(b.shear_moment) + 1e-9)
             << x << " " << slip << " axle " << i;
       }
     }

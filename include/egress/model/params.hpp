@@ -162,7 +162,7 @@ struct Numerics {
   double max_step = 0.02;         ///< [s] (grid study: same outcomes as 0.005 s, 100x tighter)
   long max_steps = 2000000;
   double bank_grid_spacing = 0.01;  ///< [m]
-  int soil_quadrature_points = 8;   ///< Gauss-Legendre points per patch part (8: forces to 2e-15)
+  int soil_quadrature_points = 6;   ///< Gauss-Legendre points per patch part (6: forces to 1e-10)
   double slip_speed_floor = 0.05;   ///< denominator floor of the regularised slip [m/s]
   double loading_arc_speed = 0.2;   ///< below this wheel speed the loading direction is held [m/s]
   double rut_recovery = 0.0;        ///< elastic recovery, fraction of rut depth [-]
