@@ -33,25 +33,37 @@ void parametric_extent(const ParametricBank& s, double& x_min, double& x_max) {
   x_max = s.bank_height / t + s.top_length;
 }
 
-double parametric_elevation(const ParametricBank& s, double x) {
-  const double t = std::tan(s.slope);
-  const double x_toe = -s.bed_depth / t;
-  const double x_top = s.bank_height / t;
-  if (s.crest_radius > 0.0) {
-    // Circular fillet tangent to the ramp and the top: tangent length R tan(slope/2).
-    const double tangent = s.crest_radius * std::tan(0.5 * s.slope);
-    const double xc = x_top + tangent;
-    const double x_start = xc - s.crest_radius * std::sin(s.slope);
-    if (x >= x_start && x <= xc) {
+namespace {
+
+// A parametric bank's break points, computed once: the grid evaluates the shape at every point.
+struct ParametricProfile {
+  explicit ParametricProfile(const ParametricBank& s)
+      : shape(s), t(std::tan(s.slope)), x_toe(-s.bed_depth / t), x_top(s.bank_height / t) {
+    if (s.crest_radius > 0.0) {
+      // Circular fillet tangent to the ramp and the top: tangent length R tan(slope/2).
+      const double tangent = s.crest_radius * std::tan(0.5 * s.slope);
+      xc = x_top + tangent;
+      x_start = xc - s.crest_radius * std::sin(s.slope);
+    }
+  }
+  double operator()(double x) const {
+    const ParametricBank& s = shape;
+    if (s.crest_radius > 0.0 && x >= x_start && x <= xc) {
       const double dxc = x - xc;
       return s.bank_height - s.crest_radius +
              std::sqrt(std::max(0.0, s.crest_radius * s.crest_radius - dxc * dxc));
     }
+    if (x <= x_toe) return -s.bed_depth;
+    if (x >= x_top) return s.bank_height;
+    return x * t;
   }
-  if (x <= x_toe) return -s.bed_depth;
-  if (x >= x_top) return s.bank_height;
-  return x * t;
-}
+  const ParametricBank& shape;
+  double t, x_toe, x_top, xc = 0.0, x_start = 0.0;
+};
+
+}  // namespace
+
+double parametric_elevation(const ParametricBank& s, double x) { return ParametricProfile(s)(x); }
 
 BankModel::BankModel(const Bank& bank, double grid_spacing)
     : dx_(grid_spacing), inv_dx_(1.0 / grid_spacing), zones_(bank.zones) {
@@ -69,10 +81,11 @@ BankModel::BankModel(const Bank& bank, double grid_spacing)
   const int n = static_cast<int>(std::ceil((x_max - x_min) / dx_ - 1e-9)) + 1;
   x0_ = x_min;
   original_.resize(n);
+  const ParametricProfile parametric(bank.shape);
   for (int k = 0; k < n; ++k) {
     const double x = x_at(k);
     const double elevation =
-        bank.parametric ? parametric_elevation(bank.shape, x)
+        bank.parametric ? parametric(x)
                         : smooth_profile_elevation(bank.points_x, bank.points_elevation, x);
     original_[k] = bank.water_level - elevation;  // z' down from the water surface
   }

@@ -350,9 +350,19 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
   }
   RunScan scan{model,         z, xc, zc, r, r * r, run_lo, run_hi, max_runs, model.size() - 1,
                model.inv_dx()};
-  // Samples: the left edge of the rim's span, the grid points inside it, the right edge.
+  // Samples: the left edge of the rim's span, the grid points inside it, the right edge. The
+  // edges lie in cells (lo - 1, lo) and (hi, hi + 1); on a straight one the profile there is the
+  // line through its points (ProfileBlocks::linear marks no block at the grid's ends).
+  const int n_blocks = (p.size + B - 1) / B;
+  auto edge_z = [&](double x, int k, int b, double& slope) {
+    if (b >= 0 && b < n_blocks && p.block_linear[b]) {
+      slope = (z[k + 1] - z[k]) * model.inv_dx();
+      return z[k] + slope * (x - model.x_at(k));
+    }
+    return model.profile_z(z, x, &slope);
+  };
   double slope_end = 0.0;
-  const double z_start = model.profile_z(z, xc + wa, &slope_end) - zc;
+  const double z_start = edge_z(xc + wa, lo - 1, lo / B, slope_end) - zc;
   scan.start(wa, z_start, wa + z_start * slope_end);
   const double x0 = model.x0(), dx = model.dx();
   for (int k = lo; k <= hi;) {
@@ -388,7 +398,7 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
       scan.visit(x, zrel, k);
     }
   }
-  const double z_end = model.profile_z(z, xc + wb, &slope_end) - zc;
+  const double z_end = edge_z(xc + wb, hi, hi / B, slope_end) - zc;
   scan.visit(wb, z_end, -1, wb + z_end * slope_end);
   scan.finish(wb);
   return scan.runs;
