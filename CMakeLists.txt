@@ -86,8 +86,11 @@ target_include_directories(egress_model PUBLIC
 target_compile_features(egress_model PUBLIC cxx_std_20)
 # The physics core never reads errno: without it sqrt is one instruction (and vectorises, as in
 # the rut sweep) and sin/cos of one angle are one sincos. Results are unchanged (IEEE results
-# do not depend on errno); no -ffast-math, which would.
-target_compile_options(egress_model PRIVATE -fno-math-errno)
+# do not depend on errno); no -ffast-math, which would. -fno-trapping-math: the core installs no
+# floating-point trap handlers, and without the flag GCC keeps a branch for every std::max whose
+# comparison could trap, which stops the quadrature loop (with its inline exp) from vectorising;
+# every result is the same IEEE value with or without it.
+target_compile_options(egress_model PRIVATE -fno-math-errno -fno-trapping-math)
 if(EGRESS_SANITIZE)
   # Instrumented static libraries need the sanitizer runtimes in whatever links them.
   target_link_options(egress_model INTERFACE -fsanitize=address,undefined)

@@ -5,10 +5,11 @@
 namespace egress {
 
 // sin and cos of |x| <= pi/2 by their Taylor series to degree 17 and 18 in Horner form with the
-// coefficients rounded once at compile time (truncation below 2.2e-14 at pi/2, below 1e-17 for
-// |x| <= pi/4, the quarter-circle patches that are the rule, and below 1e-30 for the pitch
-// change over a step): the quadrature nodes' angles are mid + half * node, whose sines and
-// cosines follow from those of mid (one library call per patch part) and of half * node.
+// coefficients rounded once at compile time (truncation below 4.4e-14 at pi/2, the first term left
+// out of the sine, (pi/2)^19 / 19!; below 1e-17 for |x| <= pi/4, the quarter-circle patches that
+// are the rule, and below 1e-30 for the pitch change over a step): the quadrature nodes' angles are
+// mid + half * node, whose sines and cosines follow from those of mid (one library call per patch
+// part) and of half * node.
 inline void sincos_small(double x, double& s, double& c) {
   constexpr double s1 = -1.0 / 6, s2 = 1.0 / 120, s3 = -1.0 / 5040, s4 = 1.0 / 362880,
                    s5 = -1.0 / 39916800, s6 = 1.0 / 6227020800, s7 = -1.0 / 1307674368000,

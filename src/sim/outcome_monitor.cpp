@@ -12,9 +12,9 @@ namespace {
 constexpr double kRadToDeg = 57.29577951308232;
 constexpr int kStuckSamples = 32;  // stuck test resolution: window / 32
 
-// Bank-frame corners of a body box (eq. 29).
-void box_corners(const BodyBox& b, double xcg, double zcg, double th, double* cx, double* cz) {
-  const double s = std::sin(th), c = std::cos(th);
+// Bank-frame corners of a body box (eq. 29); s, c = sin, cos of the pitch.
+void box_corners(const BodyBox& b, double xcg, double zcg, double s, double c, double* cx,
+                 double* cz) {
   const double px[4] = {b.x_front, b.x_rear, b.x_rear, b.x_front};
   const double pz[4] = {b.z_bottom, b.z_bottom, b.z_top, b.z_top};
   for (int j = 0; j < 4; ++j) {
@@ -36,7 +36,7 @@ double rearmost_x(const Vehicle& v, const StateLayout& L, const double* y) {
   }
   for (const BodyBox& b : v.boxes) {
     double cx[4], cz[4];
-    box_corners(b, y[StateLayout::x], y[StateLayout::z], th, cx, cz);
+    box_corners(b, y[StateLayout::x], y[StateLayout::z], s, c, cx, cz);
     x = std::min(x, *std::min_element(cx, cx + 4));
   }
   return x;
@@ -46,9 +46,10 @@ double body_penetration(const Vehicle& v, const BankModel& model, const BankStat
                         const double* y, double& at_x, int& box_index) {
   double worst = -1e300;
   const int stride = std::max(1, static_cast<int>(std::lround(0.05 / model.dx())));
+  const double s = std::sin(y[StateLayout::theta]), c = std::cos(y[StateLayout::theta]);
   for (std::size_t b = 0; b < v.boxes.size(); ++b) {
     double cx[4], cz[4];
-    box_corners(v.boxes[b], y[StateLayout::x], y[StateLayout::z], y[StateLayout::theta], cx, cz);
+    box_corners(v.boxes[b], y[StateLayout::x], y[StateLayout::z], s, c, cx, cz);
     auto probe = [&](double x, double bank_z) {
       double low = -1e300;  // lowest box point (largest z') on the vertical through x
       for (int j = 0; j < 4; ++j) {
@@ -80,9 +81,10 @@ double body_penetration_bound(const Vehicle& v, const BankModel& model, const Ba
                               const double* y) {
   constexpr int B = ProfileRef::kBlock;
   double worst = -1e300;
+  const double s = std::sin(y[StateLayout::theta]), c = std::cos(y[StateLayout::theta]);
   for (const BodyBox& box : v.boxes) {
     double cx[4], cz[4];
-    box_corners(box, y[StateLayout::x], y[StateLayout::z], y[StateLayout::theta], cx, cz);
+    box_corners(box, y[StateLayout::x], y[StateLayout::z], s, c, cx, cz);
     const double xa = *std::min_element(cx, cx + 4), xb = *std::max_element(cx, cx + 4);
     const double low = *std::max_element(cz, cz + 4);  // the lowest box point, z' down
     int lo = 0, hi = -1;
