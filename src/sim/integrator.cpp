@@ -194,6 +194,24 @@ double ExplicitRk::interpolate_component(double h, double theta, int i) const {
   return y0 + theta * (r2 + u * (r3 + theta * (r4 + u * r5)));
 }
 
+void ExplicitRk::interpolate_components(double h, double theta, const int* idx, int m,
+                                        double* out) const {
+  if (ctl_.method != RkMethod::bs3) {
+    for (int j = 0; j < m; ++j) out[idx[j]] = interpolate_component(h, theta, idx[j]);
+    return;
+  }
+  // interpolate_component's cubic Hermite, regrouped by its weights: y0 + a (y1 - y0) + b h f0
+  // + c h f1 with a = theta + theta u (1 - 2 theta), b = theta u^2, c = theta^2 u (u = theta - 1).
+  const double u = theta - 1.0;
+  const double a = theta + theta * u * (1.0 - 2.0 * theta), b = theta * u * u * h,
+               c = theta * theta * u * h;
+  for (int j = 0; j < m; ++j) {
+    const int i = idx[j];
+    const double y0 = y_prev_[i];
+    out[i] = y0 + a * (y_[i] - y0) + b * k1_prev_[i] + c * k1_[i];
+  }
+}
+
 void ExplicitRk::interpolate(double h, double theta, double* out) const {
   if (theta == 1.0) {  // exactly the step's end (the polynomial gives it only to round-off)
     std::copy(y_.begin(), y_.end(), out);

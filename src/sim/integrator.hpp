@@ -85,6 +85,9 @@ class ExplicitRk {
   void interpolate(double h, double theta, double* out) const;
   /// Component i of the dense output only (for event location: egress instant, rut path).
   double interpolate_component(double h, double theta, int i) const;
+  /// The same for the m components idx[0..m) into out[idx[j]], the polynomial's weights taken
+  /// once (the rut path's four components per sample).
+  void interpolate_components(double h, double theta, const int* idx, int m, double* out) const;
 
   long evaluations() const { return evaluations_; }
   RkMethod method() const { return ctl_.method; }

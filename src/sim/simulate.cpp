@@ -431,8 +431,8 @@ class Run {
       cutting_window(r, diag_.axles[i].direction, bank_.dx(), wa, wb);
       for (int j = 1; j < m; ++j) {
         const double th = theta_end_ * j / m;
-        for (int k : {StateLayout::x, StateLayout::z, StateLayout::theta, L_.zi(i)})
-          scratch_[k] = ode_.interpolate_component(h, th, k);
+        const int path[4] = {StateLayout::x, StateLayout::z, StateLayout::theta, L_.zi(i)};
+        ode_.interpolate_components(h, th, path, 4, scratch_.data());
         double sd, cd, xc, zc;
         sincos_small(scratch_[StateLayout::theta] - th0, sd, cd);
         wheel_centre(veh, L_, scratch_.data(), i, s0 * cd + c0 * sd, c0 * cd - s0 * sd, xc, zc);

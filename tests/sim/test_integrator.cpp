@@ -264,6 +264,15 @@ TEST(ExplicitRk, InterpolantReproducesACubic) {
       ode.interpolate(h, th, out);
       EXPECT_NEAR(out[0], t0 + th * h, 1e-13) << th;
       EXPECT_NEAR(out[1], exact(t0 + th * h), 1e-13) << th;
+      // The same from interpolate_components (one component, then both, in either order).
+      const int one[1] = {1}, both[2] = {1, 0};
+      double part[2] = {NAN, NAN};
+      ode.interpolate_components(h, th, one, 1, part);
+      EXPECT_NEAR(part[1], exact(t0 + th * h), 1e-13) << th;
+      EXPECT_TRUE(std::isnan(part[0]));  // only the components asked for are written
+      ode.interpolate_components(h, th, both, 2, part);
+      EXPECT_NEAR(part[0], t0 + th * h, 1e-13) << th;
+      EXPECT_NEAR(part[1], out[1], 1e-14) << th;
     }
   }
 }
