@@ -43,23 +43,34 @@ double rearmost_x(const Vehicle& v, const StateLayout& L, const double* y) {
 }
 
 double body_penetration(const Vehicle& v, const BankModel& model, const BankState& bank,
-                        const double* y, double& at_x, int& box_index) {
+                        const double* y, double& at_x, int& box_index, double floor) {
+  constexpr int B = ProfileRef::kBlock;
   double worst = -1e300;
   const int stride = std::max(1, static_cast<int>(std::lround(0.05 / model.dx())));
   const double s = std::sin(y[StateLayout::theta]), c = std::cos(y[StateLayout::theta]);
+  const int last = model.size() - 1;
   for (std::size_t b = 0; b < v.boxes.size(); ++b) {
     double cx[4], cz[4];
     box_corners(v.boxes[b], y[StateLayout::x], y[StateLayout::z], s, c, cx, cz);
+    // The box's lowest point on the vertical through x (largest z'), from its edges: x ranges
+    // and slopes taken once.
+    double ex0[4], ex1[4], ez0[4], eslope[4];
+    for (int j = 0; j < 4; ++j) {
+      const int k = (j + 1) % 4;
+      ex0[j] = std::min(cx[j], cx[k]);
+      ex1[j] = std::max(cx[j], cx[k]);
+      const bool flat = !(ex1[j] > ex0[j]);  // vertical: its lower end
+      eslope[j] = flat ? 0.0 : (cz[k] - cz[j]) / (cx[k] - cx[j]);
+      ez0[j] = flat ? std::max(cz[j], cz[k]) : cz[j] - eslope[j] * cx[j];
+    }
+    auto lowest = [&](double x) {
+      double low = -1e300;
+      for (int j = 0; j < 4; ++j)
+        if (x >= ex0[j] && x <= ex1[j]) low = std::max(low, ez0[j] + eslope[j] * x);
+      return low;
+    };
     auto probe = [&](double x, double bank_z) {
-      double low = -1e300;  // lowest box point (largest z') on the vertical through x
-      for (int j = 0; j < 4; ++j) {
-        const int k = (j + 1) % 4;
-        const double x0 = std::min(cx[j], cx[k]), x1 = std::max(cx[j], cx[k]);
-        if (x < x0 || x > x1) continue;
-        const double zz = x1 > x0 ? cz[j] + (cz[k] - cz[j]) * (x - cx[j]) / (cx[k] - cx[j])
-                                  : std::max(cz[j], cz[k]);
-        low = std::max(low, zz);
-      }
+      const double low = lowest(x);
       if (low < -1e299) return;
       const double pen = low - bank_z;
       if (pen > worst) {
@@ -68,11 +79,37 @@ double body_penetration(const Vehicle& v, const BankModel& model, const BankStat
         box_index = static_cast<int>(b);
       }
     };
-    for (int j = 0; j < 4; ++j) probe(cx[j], bank.current_z(model, cx[j]));
+    // The lowest point over [xa, xb]: that function is concave (the box is convex), so its
+    // largest value on an interval is at the x of the lowest corner, or the interval's end
+    // nearest to it.
+    const int j_low = static_cast<int>(std::max_element(cz, cz + 4) - cz);
+    auto lowest_over = [&](double xa, double xb) { return lowest(std::clamp(cx[j_low], xa, xb)); };
+    // A block whose highest bank point (its bound, which covers the curve too) lies more than
+    // `floor` below the box over the block's x range cannot hold the worst penetration above
+    // `floor`: its probes are passed over.
+    auto block_may_exceed = [&](int k) {
+      const int blk = std::clamp(k, 0, last) / B;
+      const double xa = model.x_at(std::clamp(blk * B - 1, 0, last));
+      const double xb = model.x_at(std::clamp((blk + 1) * B, 0, last));
+      return lowest_over(xa, xb) - bank.current_blocks.min[blk] > floor;
+    };
+    for (int j = 0; j < 4; ++j) {
+      int k_lo = 0, k_hi = -1;
+      model.index_range(cx[j], cx[j], k_lo, k_hi);  // the corner's cell: blocks of k_lo - 1, k_lo
+      if (block_may_exceed(k_lo - 1) || block_may_exceed(k_lo))
+        probe(cx[j], bank.current_z(model, cx[j]));
+    }
     const double xa = *std::min_element(cx, cx + 4), xb = *std::max_element(cx, cx + 4);
     int lo = 0, hi = -1;
     model.index_range(xa, xb, lo, hi);
-    for (int k = lo; k <= hi; k += stride) probe(model.x_at(k), bank.current[k]);
+    for (int k = lo; k <= hi;) {
+      const int blk = k / B, k_next = (blk + 1) * B;
+      if (!block_may_exceed(k)) {  // to the first stride point in the next block
+        k += ((k_next - k + stride - 1) / stride) * stride;
+        continue;
+      }
+      for (; k <= hi && k < k_next; k += stride) probe(model.x_at(k), bank.current[k]);
+    }
   }
   return worst;
 }
@@ -132,9 +169,10 @@ OutcomeMonitor::Verdict OutcomeMonitor::check(double t, const double* y, const B
   } else if (rearmost_x(veh, layout_, y) > goal_x_) {
     finish(Outcome::egressed,
            fmt("the whole vehicle passed the goal x = %.2f m at t = %.2f s", goal_x_, t));
-  } else if (const double pen = body_penetration_bound(veh, model, bank, y) > rules.body_clearance
-                                    ? body_penetration(veh, model, bank, y, pen_x, pen_box)
-                                    : -1e300;
+  } else if (const double pen =
+                 body_penetration_bound(veh, model, bank, y) > rules.body_clearance
+                     ? body_penetration(veh, model, bank, y, pen_x, pen_box, rules.body_clearance)
+                     : -1e300;
              pen > rules.body_clearance) {
     finish(Outcome::high_centred,
            fmt("body box %.0f is %.3f m into the bank at x = %.2f m", pen_box + 1.0, pen, pen_x) +

@@ -16,9 +16,11 @@ double rearmost_x(const Vehicle& vehicle, const StateLayout& layout, const doubl
 
 /// Deepest penetration of the body boxes into the current bank [m] (MODEL-NOTES 2.9: the
 /// report ignores body-bank contact; here it is detected), sampled every ~5 cm and at the
-/// corners; `at_x` and `box_index` tell where.
+/// corners; `at_x` and `box_index` tell where. Only a penetration above `floor` is looked for:
+/// samples in bank blocks that cannot give one are passed over, so below `floor` the value
+/// returned is only some value below it (-1e300 if every sample was passed over).
 double body_penetration(const Vehicle& vehicle, const BankModel& model, const BankState& bank,
-                        const double* y, double& at_x, int& box_index);
+                        const double* y, double& at_x, int& box_index, double floor = -1e300);
 
 /// An upper bound of body_penetration, from the box corners and the bank's block bounds: the
 /// lowest corner against the highest bank point under the box's x range (cheap; the monitor

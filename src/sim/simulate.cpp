@@ -66,11 +66,14 @@ constexpr double kRateTime = 0.01;  // [s]
 // (the rocking of a stalling vehicle), the axle heave rates are held to kSlowHeaveFactor times
 // their scale: there they dominate the error norm in most steps (each reversal of a rocking
 // wheel turns its loading arc and jolts its unsprung mass), of no consequence for the outcome.
-// 3 is the largest of 3, 5 and 10 that keeps every outcome of studies/grid.json equal to the
-// converged reference (Dormand-Prince at rel_tol 1e-6, 5 ms steps): stuck runs 440 -> 359
-// evaluations per simulated second, egressed runs unchanged (298); 5 and 10 tip runs 270-271,
-// where the stuck and slide-back rules fire in the same 0.05 s, over to slid_back.
-constexpr double kSlowHeaveFactor = 3.0;
+// On studies/grid.json against the converged reference (Dormand-Prince at rel_tol 1e-6, 5 ms
+// steps), factors 3, 5 and 10 give the same outcomes (all but runs 270-271, the slide-back tie:
+// the 0.5 m rule against a converged 0.49 m slide, which tip to slid_back on round-off alone)
+// and the same egress times (within 0.016 %: only stalling runs are slow); stuck runs stop
+// within a median 3.7, 3.7 and 4.8 mm of the reference's place (at most 6.0, 7.6 and 8.3 cm)
+// for 362, 347 and 333 evaluations per simulated second (egressed runs 297 throughout). 10: the
+// place of a stall is not known to better than the centimetres of its rocking anyway.
+constexpr double kSlowHeaveFactor = 10.0;
 
 std::vector<double> abs_scale(const StateLayout& L, double heave_factor = 1.0) {
   std::vector<double> s(L.size(), 1.0);
@@ -143,7 +146,8 @@ class Run {
         // high-centred from the start. Otherwise a numerical failure.
         double pen_x = 0.0;
         int box = 0;
-        const double pen = body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box);
+        const double pen =
+            body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box, -kBodyReach);
         if (pen > -kBodyReach)
           return end_before_start(
               Outcome::high_centred,
@@ -183,7 +187,8 @@ class Run {
     if (opt_.record_history) recorder_.start(y_.data(), disc_, probe_);
     double pen_x = 0.0;
     int box = 0;
-    const double pen = body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box);
+    const double pen = body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box,
+                                        in_.outcome.body_clearance);
     if (pen > in_.outcome.body_clearance) {
       finish(Outcome::high_centred, fmt("started high-centred: at the settled start body box %.0f "
                                         "is %.3f m into the bank at x = %.2f m",
