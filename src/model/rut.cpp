@@ -16,6 +16,23 @@ void sweep_rim(const BankModel& model, BankState& state, double r, double xc, do
   const double* cur = state.current.data();
   const double x0 = model.x0(), dx = model.dx();  // locals: the stores to env alias no member
   constexpr int B = ProfileRef::kBlock;
+  // The rim (depth zc + sqrt(r^2 - x^2)) is below the bank iff the bank point is above the
+  // centre or inside the circle. Branch-free, so that the loop vectorises.
+  auto sweep = [&](int k, int k_end) {
+    for (int j = k; j <= k_end; ++j) {
+      const double x = (x0 + dx * j) - xc, t = r2 - x * x;  // x_at(j) - xc
+      const double above = cur[j] - zc;  // current bank below the centre by this much
+      const bool in_soil = (above < 0.0) | (above * above < t);
+      const double rim = zc + std::sqrt(std::max(0.0, t));
+      env[j] = in_soil & (rim > env[j]) ? rim : env[j];
+    }
+  };
+  // A short window (most of a step's inner path samples: a few points each) is swept at once:
+  // there the block tests below cost more than the points they could pass over.
+  if (hi - lo < 2 * B) {
+    sweep(lo, hi);
+    return;
+  }
   for (int k = lo; k <= hi;) {
     const int b = k / B, k_end = std::min(hi, (b + 1) * B - 1);
     // The points of a block clear below the rim are passed over (the block's bound holds for
@@ -23,17 +40,7 @@ void sweep_rim(const BankModel& model, BankState& state, double r, double xc, do
     const double xa = model.x_at(k) - xc, xb = model.x_at(k_end) - xc;
     const double near2 = (xa <= 0.0 && xb >= 0.0) ? 0.0 : std::min(xa * xa, xb * xb);
     const double zlo = state.current_blocks.min[b] - zc;
-    if (!(zlo >= 0.0 && zlo * zlo >= r2 - near2)) {
-      // The rim (depth zc + sqrt(r^2 - x^2)) is below the bank iff the bank point is above the
-      // centre or inside the circle. Branch-free, so that the loop vectorises.
-      for (int j = k; j <= k_end; ++j) {
-        const double x = (x0 + dx * j) - xc, t = r2 - x * x;  // x_at(j) - xc
-        const double above = cur[j] - zc;  // current bank below the centre by this much
-        const bool in_soil = (above < 0.0) | (above * above < t);
-        const double rim = zc + std::sqrt(std::max(0.0, t));
-        env[j] = in_soil & (rim > env[j]) ? rim : env[j];
-      }
-    }
+    if (!(zlo >= 0.0 && zlo * zlo >= r2 - near2)) sweep(k, k_end);
     k = k_end + 1;
   }
 }
