@@ -157,14 +157,17 @@ Chord make_chord(const BankModel& bank, double xc, double zc, double r, const Ar
   Chord ch;
   ch.lo = to_beta(x_lo, r);
   ch.hi = to_beta(x_hi, r);
-  ch.arc_lo = 1.0;
+  ch.arc_lo = 1.0;  // none (arc_hi < arc_lo) until a part is found
   ch.arc_hi = -1.0;
+  bool any = false;
   for (int a = 0; a < arc.count; ++a) {
     const double lo = std::max(ch.lo, arc.lo[a]), hi = std::min(ch.hi, arc.hi[a]);
-    if (hi > lo) {
-      ch.arc_lo = ch.arc_hi < ch.arc_lo ? lo : std::min(ch.arc_lo, lo);
-      ch.arc_hi = std::max(ch.arc_hi, hi);
-    }
+    if (!(hi > lo)) continue;
+    // (The sentinel -1 is not a bound: a part can end below beta = -1 rad, behind the rim's
+    // bottom.)
+    ch.arc_lo = any ? std::min(ch.arc_lo, lo) : lo;
+    ch.arc_hi = any ? std::max(ch.arc_hi, hi) : hi;
+    any = true;
   }
   // The run ends on the rim: sin(beta) = X / r, cos(beta) >= 0 on the lower half.
   const double s_lo = std::clamp(x_lo / r, -1.0, 1.0);
