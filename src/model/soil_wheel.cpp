@@ -75,18 +75,23 @@ ArcSet loading_arc(double psi) {
   // Rim angle whose outward normal n(beta) = (sin beta, cos beta) points along psi; the arc
   // is the half circle around it, cut to the lower half of the rim. Its ends beta_v -+ pi/2
   // (+ 2 pi k) have the sines -sin(psi) and sin(psi); a cut end, -+1.
-  const double beta_v = kHalfPi - psi;
+  // With beta_v taken into (-pi, pi], the half circle around it meets the lower half of the rim
+  // in one piece (its shifts by 2 pi do not reach it), empty only for psi = -pi/2 (moving
+  // straight up).
+  double beta_v = kHalfPi - psi;  // in [-pi/2, 3 pi/2] for psi = atan2(...) in [-pi, pi]
+  if (beta_v > kPi || beta_v <= -kPi) {
+    beta_v = std::remainder(beta_v, 2.0 * kPi);  // [-pi, pi]
+    if (beta_v <= -kPi) beta_v += 2.0 * kPi;
+  }
   const double sp = std::sin(psi);
-  for (int k = -1; k <= 1 && set.count < 2; ++k) {
-    const double lo_v = beta_v - kHalfPi + 2.0 * kPi * k, hi_v = beta_v + kHalfPi + 2.0 * kPi * k;
-    const double lo = std::max(lo_v, -kHalfPi), hi = std::min(hi_v, kHalfPi);
-    if (hi > lo) {
-      set.lo[set.count] = lo;
-      set.hi[set.count] = hi;
-      set.sin_lo[set.count] = lo_v > -kHalfPi ? -sp : -1.0;
-      set.sin_hi[set.count] = hi_v < kHalfPi ? sp : 1.0;
-      ++set.count;
-    }
+  const double lo_v = beta_v - kHalfPi, hi_v = beta_v + kHalfPi;
+  const double lo = std::max(lo_v, -kHalfPi), hi = std::min(hi_v, kHalfPi);
+  if (hi > lo) {
+    set.count = 1;
+    set.lo[0] = lo;
+    set.hi[0] = hi;
+    set.sin_lo[0] = lo_v > -kHalfPi ? -sp : -1.0;
+    set.sin_hi[0] = hi_v < kHalfPi ? sp : 1.0;
   }
   return set;
 }

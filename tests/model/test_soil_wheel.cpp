@@ -351,6 +351,32 @@ TEST(SoilWheel, LoadingArcSinesAreThoseOfItsEnds) {
   EXPECT_EQ(rest.sin_hi[0], 1.0);
 }
 
+// The loading arc against its definition, sampled: the rim points of the lower half whose outward
+// normal n(beta) = (sin beta, cos beta) has n . d > 0 for d = (cos psi, sin psi), for psi over
+// three turns (directions from atan2 lie in [-pi, pi]; a held direction is one of them). The
+// arc's ends agree with the sampled set to a sample spacing (1e-4 rad).
+TEST(SoilWheel, LoadingArcIsWhereTheNormalFacesTheMotion) {
+  constexpr double h = 1e-4;
+  for (int i = -300; i <= 300; ++i) {
+    const double psi = 3.0 * M_PI * i / 300.0 + 1e-3;
+    const ArcSet arc = loading_arc(psi);
+    double first = NAN, last = NAN;
+    int pieces = 0;
+    bool prev = false;
+    for (double b = -0.5 * M_PI; b <= 0.5 * M_PI; b += h) {
+      const bool in = std::sin(b) * std::cos(psi) + std::cos(b) * std::sin(psi) > 0.0;
+      if (in && !prev) ++pieces, first = b;
+      if (in) last = b;
+      prev = in;
+    }
+    ASSERT_EQ(arc.count, pieces) << psi;
+    if (pieces == 1) {
+      EXPECT_NEAR(arc.lo[0], first, 1.01 * h) << psi;
+      EXPECT_NEAR(arc.hi[0], last, 1.01 * h) << psi;
+    }
+  }
+}
+
 TEST(SoilWheel, LoadingArcIsTheHalfFacingTheMotion) {
   const ArcSet fwd = loading_arc(0.0);  // moving along +x'
   ASSERT_EQ(fwd.count, 1);
