@@ -67,10 +67,11 @@ AxleForces VehicleModel::axle_forces(const BankState& bank, const DiscreteState&
   af.vx = vbx * c + vbz * s;
   af.vz = -vbx * s + vbz * c;
   // The axle's heave rate zdi in the bank frame: (zdi s, zdi c) of (vx, vz).
+  double sin_direction = 0.0;
   af.direction = loading_direction(af.vx, af.vz, zdi * s, zdi * c, in_.numerics.loading_arc_speed,
-                                   discrete.held_direction[i]);
-  af.soil = soil_wheel(bank_, bank, ax.wheel, af.x, af.z, af.vx, af.vz, qw, af.direction, gauss_,
-                       soil_settings_);
+                                   discrete.held_direction[i], &sin_direction);
+  af.soil = soil_wheel(bank_, bank, ax.wheel, af.x, af.z, af.vx, af.vz, qw, af.direction,
+                       loading_arc(af.direction, sin_direction), gauss_, soil_settings_);
   const WheelWater water = wheel_water(ax.wheel, af.z, rho_g_);
   af.buoyancy = n * water.buoyancy;  // eqs. 20-21, up
   const double frac = water.circumference_fraction;

@@ -46,10 +46,16 @@ GaussRule::GaussRule(int points) : nodes(points), weights(points) {
 }
 
 double loading_direction(double vx, double vz, double hx, double hz, double phase_speed,
-                         double held) {
-  if (std::isnan(held)) return held;  // at rest: the whole rim
+                         double held, double* sin_psi) {
+  if (std::isnan(held)) {  // at rest: the whole rim
+    if (sin_psi) *sin_psi = held;
+    return held;
+  }
   const double s2 = (vx * vx + vz * vz) / (phase_speed * phase_speed);
-  if (s2 >= 1.0) return std::atan2(vz, vx);
+  if (s2 >= 1.0) {
+    if (sin_psi) *sin_psi = vz / std::sqrt(vx * vx + vz * vz);
+    return std::atan2(vz, vx);
+  }
   // Below the phase speed: (v - f h) / v0 + f d_held with f = 1 - |v|^2 / v0^2, continuous in v
   // (equal to the velocity's direction at |v| = v0, to the held one at rest, v = h = 0; a wheel
   // centre at rest on a heaving suspension, v = 0, h != 0, turns it by -h / v0) and smooth where v
@@ -58,11 +64,18 @@ double loading_direction(double vx, double vz, double hx, double hz, double phas
   // enters with the weight 1 - f = |v|^2 / v0^2: at full weight the direction turned by h / v0
   // per unit heave rate, a damper on the unsprung mass that held stalled runs at ~1 ms steps.
   const double f = 1.0 - s2;
-  return std::atan2((vz - f * hz) / phase_speed + f * std::sin(held),
-                    (vx - f * hx) / phase_speed + f * std::cos(held));
+  const double dz = (vz - f * hz) / phase_speed + f * std::sin(held);
+  const double dx = (vx - f * hx) / phase_speed + f * std::cos(held);
+  if (sin_psi) {
+    const double len = std::sqrt(dx * dx + dz * dz);
+    *sin_psi = len > 0.0 ? dz / len : 0.0;  // atan2(0, 0) = 0
+  }
+  return std::atan2(dz, dx);
 }
 
-ArcSet loading_arc(double psi) {
+ArcSet loading_arc(double psi) { return loading_arc(psi, std::sin(psi)); }
+
+ArcSet loading_arc(double psi, double sin_psi) {
   ArcSet set;
   if (std::isnan(psi)) {
     set.count = 1;
@@ -83,7 +96,7 @@ ArcSet loading_arc(double psi) {
     beta_v = std::remainder(beta_v, 2.0 * kPi);  // [-pi, pi]
     if (beta_v <= -kPi) beta_v += 2.0 * kPi;
   }
-  const double sp = std::sin(psi);
+  const double sp = sin_psi;
   const double lo_v = beta_v - kHalfPi, hi_v = beta_v + kHalfPi;
   const double lo = std::max(lo_v, -kHalfPi), hi = std::min(hi_v, kHalfPi);
   if (hi > lo) {
@@ -328,11 +341,16 @@ Patch make_patch(const Chord& ch, double p_lo0, double p_hi0, double sin_lo0, do
 WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel, double xc,
                      double zc, double vx, double vz, double q_w, double psi, const GaussRule& rule,
                      const SoilWheelSettings& settings) {
+  return soil_wheel(bank, state, wheel, xc, zc, vx, vz, q_w, psi, loading_arc(psi), rule, settings);
+}
+
+WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel, double xc,
+                     double zc, double vx, double vz, double q_w, double psi, const ArcSet& arc,
+                     const GaussRule& rule, const SoilWheelSettings& settings) {
   WheelSoil out;
   const double r = wheel.radius;
   double cur_lo[kMaxRuns], cur_hi[kMaxRuns];
   double org_lo[kMaxRuns], org_hi[kMaxRuns];
-  const ArcSet arc = loading_arc(psi);
   int n_org = 0;
   const int n_cur = wheel_runs(bank, state, xc, zc, r, arc, org_lo, org_hi, n_org, cur_lo, cur_hi);
   if (n_cur == 0 || n_org == 0) return out;

@@ -52,13 +52,16 @@ struct ArcSet {
 /// v0 the held direction phases out and the heave rate phases in with the same weight (a heave
 /// rate at full weight made the soil an unsprung damper ~ 2 F / |v| and held slow rolling at the
 /// explicit stability limit, docs/model.md). NaN held gives NaN (the whole rim).
+/// `sin_psi` (may be null) gets sin of the direction, from the direction's vector (no sine).
 double loading_direction(double vx, double vz, double hx, double hz, double phase_speed,
-                         double held);
+                         double held, double* sin_psi = nullptr);
 
 /// The loading arc for a loading direction psi (angle of v in the bank frame, atan2(vz, vx)),
 /// intersected with the lower half of the rim: the half of the rim facing the direction.
 /// NaN psi: the whole lower half (a wheel at rest, for the static equilibrium).
 ArcSet loading_arc(double psi);
+/// The same given sin(psi) (loading_direction's).
+ArcSet loading_arc(double psi, double sin_psi);
 
 /// The x range [wa, wb] (relative to the wheel centre) of a loading arc on a rim of radius r:
 /// on the lower half x = r sin(beta) is monotone, so the arc's pieces span r sin(lo)..r sin(hi).
@@ -112,6 +115,11 @@ void rim_line_interval(double r, double xa, double za, double xb, double zb, dou
 WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel, double xc,
                      double zc, double vx, double vz, double q_w, double psi, const GaussRule& rule,
                      const SoilWheelSettings& settings);
+/// The same with the loading arc of psi given (loading_arc(psi, sin psi): the derivative has the
+/// direction's sine without a library call).
+WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel, double xc,
+                     double zc, double vx, double vz, double q_w, double psi, const ArcSet& arc,
+                     const GaussRule& rule, const SoilWheelSettings& settings);
 
 /// Regularised longitudinal slip (eq. 7 and MODEL-NOTES 2.4) for rim speed v_rim = r q_w and
 /// ground-parallel centre speed u_g, both for forward rolling: driving (v_rim >= u_g)

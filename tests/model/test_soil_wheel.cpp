@@ -351,6 +351,27 @@ TEST(SoilWheel, LoadingArcSinesAreThoseOfItsEnds) {
   EXPECT_EQ(rest.sin_hi[0], 1.0);
 }
 
+// loading_direction's sine (from the direction's vector, no library sine) is the sine of the
+// direction it returns, above the phase speed and in the blend below it, to round-off (1e-15);
+// at rest both are NaN.
+TEST(SoilWheel, LoadingDirectionSineIsThatOfTheDirection) {
+  int cases = 0;
+  for (const double speed : {0.0, 0.01, 0.1, 0.19, 0.2, 0.5, 3.0})
+    for (int i = 0; i < 24; ++i)
+      for (const double held : {0.0, 1.0, -2.5}) {
+        const double a = 2.0 * M_PI * i / 24.0 + 0.1;
+        double sp = NAN;
+        const double psi = loading_direction(speed * std::cos(a), speed * std::sin(a), 0.03, -0.02,
+                                             0.2, held, &sp);
+        EXPECT_NEAR(sp, std::sin(psi), 1e-15) << speed << " " << a << " " << held;
+        ++cases;
+      }
+  double sp = 0.0;
+  EXPECT_TRUE(std::isnan(loading_direction(1.0, 0.0, 0.0, 0.0, 0.2, kRestDirection, &sp)));
+  EXPECT_TRUE(std::isnan(sp));
+  EXPECT_EQ(cases, 7 * 24 * 3);
+}
+
 // The loading arc against its definition, sampled: the rim points of the lower half whose outward
 // normal n(beta) = (sin beta, cos beta) has n . d > 0 for d = (cos psi, sin psi), for psi over
 // three turns (directions from atan2 lie in [-pi, pi]; a held direction is one of them). The
