@@ -103,9 +103,8 @@ BankModel::BankModel(const Bank& bank, double grid_spacing)
 
 BankState::BankState(const BankModel& model)
     : current(model.original()),
-      envelope(model.original().size(), -std::numeric_limits<double>::infinity()) {
-  current_blocks.update(current);
-}
+      current_blocks(model.original_blocks()),  // the current profile starts as the original
+      envelope(model.original().size(), -std::numeric_limits<double>::infinity()) {}
 
 void ProfileBlocks::update(const std::vector<double>& z, int block) {
   constexpr int B = ProfileRef::kBlock;

@@ -78,6 +78,7 @@ class BankModel {
 
   const std::vector<double>& original() const { return original_; }
   ProfileRef original_ref() const { return {original_, blocks_}; }
+  const ProfileBlocks& original_blocks() const { return blocks_; }
   /// z' of the original profile at x (C1 cubic Hermite, see profile_z).
   double original_z(double x) const { return profile_z(original_, x, nullptr); }
 
