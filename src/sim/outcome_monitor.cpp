@@ -84,57 +84,45 @@ double body_penetration(const Vehicle& v, const BankModel& model, const BankStat
     // nearest to it.
     const int j_low = static_cast<int>(std::max_element(cz, cz + 4) - cz);
     auto lowest_over = [&](double xa, double xb) { return lowest(std::clamp(cx[j_low], xa, xb)); };
-    // A block whose highest bank point (its bound, which covers the curve too) lies more than
-    // `floor` below the box over the block's x range cannot hold the worst penetration above
-    // `floor`: its probes are passed over.
-    auto block_may_exceed = [&](int k) {
-      const int blk = std::clamp(k, 0, last) / B;
-      const double xa = model.x_at(std::clamp(blk * B - 1, 0, last));
-      const double xb = model.x_at(std::clamp((blk + 1) * B, 0, last));
-      return lowest_over(xa, xb) - bank.current_blocks.min[blk] > floor;
-    };
-    const double xa = *std::min_element(cx, cx + 4), xb = *std::max_element(cx, cx + 4);
-    int lo = 0, hi = -1;
-    model.index_range(xa, xb, lo, hi);
-    {
-      // The whole box first: its lowest corner against the highest bank point under it.
-      const int b_lo = std::clamp(lo - 1, 0, last) / B, b_hi = std::clamp(hi + 1, 0, last) / B;
-      double high = bank.current_blocks.min[b_lo];
-      for (int blk = b_lo + 1; blk <= b_hi; ++blk)
-        high = std::min(high, bank.current_blocks.min[blk]);
-      if (cz[j_low] - high <= floor) continue;
-    }
-    for (int j = 0; j < 4; ++j) {
-      int k_lo = 0, k_hi = -1;
-      model.index_range(cx[j], cx[j], k_lo, k_hi);  // the corner's cell: blocks of k_lo - 1, k_lo
-      if (block_may_exceed(k_lo - 1) || block_may_exceed(k_lo))
-        probe(cx[j], bank.current_z(model, cx[j]));
-    }
-    // The same test over chunks of kChunk blocks first: on a bank well clear of the body
-    // (the rule) one test passes over a chunk.
-    constexpr int kChunk = 4;
-    auto chunk_may_exceed = [&](int k) {
-      const int b0 = std::clamp(k, 0, last) / B, b1 = std::min(b0 + kChunk - 1, last / B);
+    // Blocks b0..b1 (clamped to the grid) whose highest bank point (their bound, which covers
+    // the curve too) lies more than `floor` below the box over their x range (with the cells
+    // either side) cannot hold a penetration above `floor`: their samples are passed over.
+    auto blocks_may_exceed = [&](int b0, int b1) {
+      b0 = std::clamp(b0, 0, last / B);
+      b1 = std::clamp(b1, b0, last / B);
       double high = bank.current_blocks.min[b0];
       for (int blk = b0 + 1; blk <= b1; ++blk) high = std::min(high, bank.current_blocks.min[blk]);
       const double xa = model.x_at(std::clamp(b0 * B - 1, 0, last));
       const double xb = model.x_at(std::clamp((b1 + 1) * B, 0, last));
       return lowest_over(xa, xb) - high > floor;
     };
+    auto block_of = [&](int k) { return std::clamp(k, 0, last) / B; };
+    const double xa = *std::min_element(cx, cx + 4), xb = *std::max_element(cx, cx + 4);
+    int lo = 0, hi = -1;
+    model.index_range(xa, xb, lo, hi);
+    // The whole box first, then its corners (each in the cell of grid points k_lo - 1, k_lo),
+    // then the grid samples by chunks of kChunk blocks and by blocks.
+    if (!blocks_may_exceed(block_of(lo - 1), block_of(hi + 1))) continue;
+    for (int j = 0; j < 4; ++j) {
+      int k_lo = 0, k_hi = -1;
+      model.index_range(cx[j], cx[j], k_lo, k_hi);
+      if (blocks_may_exceed(block_of(k_lo - 1), block_of(k_lo)))
+        probe(cx[j], bank.current_z(model, cx[j]));
+    }
+    constexpr int kChunk = 4;
     // To the first stride point at or after grid index `next`.
     auto skip_to = [&](int k, int next) { return k + ((next - k + stride - 1) / stride) * stride; };
     for (int k = lo; k <= hi;) {
       const int blk = k / B;
       if (blk % kChunk == 0 || k == lo) {
-        const int chunk_next =
-            (blk + kChunk) / kChunk * kChunk * B;  // first point of the next chunk
-        if (!chunk_may_exceed(k)) {
+        const int chunk_next = (blk / kChunk + 1) * kChunk * B;  // first point of the next chunk
+        if (!blocks_may_exceed(blk, blk + kChunk - 1)) {
           k = skip_to(k, chunk_next);
           continue;
         }
       }
       const int k_next = (blk + 1) * B;
-      if (!block_may_exceed(k)) {
+      if (!blocks_may_exceed(blk, blk)) {
         k = skip_to(k, k_next);
         continue;
       }
