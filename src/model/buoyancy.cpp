@@ -63,10 +63,17 @@ BoxBuoyancy clip_box(const BodyBox& box, double z_cg, double s, double c) {
   return out;
 }
 
+namespace {
+// eq. 20 for a disc cut by the surface (|d| < r), given a = acos(-d / r).
+double cut_disc_area(double r, double d, double a) {
+  return r * r * a + d * std::sqrt(r * r - d * d);
+}
+}  // namespace
+
 double submerged_disc_area(double r, double d) {
   if (r <= 0.0 || d <= -r) return 0.0;
   if (d >= r) return std::numbers::pi * r * r;
-  return r * r * std::acos(-d / r) + d * std::sqrt(r * r - d * d);  // eq. 20
+  return cut_disc_area(r, d, std::acos(-d / r));  // eq. 20
 }
 
 double wheel_buoyancy(const Wheel& wheel, double depth, double rho_g) {
@@ -92,8 +99,9 @@ WheelWater wheel_water(const Wheel& wheel, double depth, double rho_g) {
   }
   const double a = std::acos(-depth / r);  // eqs. 20 and 22 share it
   w.circumference_fraction = a / std::numbers::pi;
-  const double tyre = r * r * a + depth * std::sqrt(r * r - depth * depth);  // eq. 20
-  w.buoyancy = rho_g * wheel.width * (tyre - submerged_disc_area(wheel.rim_radius, depth));
+  w.buoyancy =
+      rho_g * wheel.width *
+      (cut_disc_area(r, depth, a) - submerged_disc_area(wheel.rim_radius, depth));  // eq. 21
   return w;
 }
 

@@ -259,19 +259,9 @@ void integrate_patch(const BankModel& bank, double xc, double r, double bw, cons
       sd[npts - 1 - q] = -sd[q];
       cd[npts - 1 - q] = cd[q];
     }
-    if (at_rest) {  // static equilibrium: nothing has moved, no shear displacement, no shear
-      for (int q = 0; q < npts; ++q) {
-        const double beta = mid + half * rule.nodes[q];
-        const double w = half * rule.weights[q];
-        const double sb = sm * cd[q] + cm * sd[q], cb = cm * cd[q] - sm * sd[q];      // of beta
-        const double sigma = std::max(0.0, shape_c * (beta - s_lo) * (s_hi - beta));  // eq. 1
-        fx -= w * sigma * sb;
-        fz -= w * sigma * cb;
-      }
-      continue;
-    }
     // The nodes' terms in a loop without branches or sums (it vectorises), then summed in node
-    // order.
+    // order. At rest (static equilibrium) nothing has moved: no shear displacement, no shear.
+    const double shear_on = at_rest ? 0.0 : 1.0;
     double tx[GaussRule::kMaxPoints], tz[GaussRule::kMaxPoints], tm[GaussRule::kMaxPoints];
     for (int q = 0; q < npts; ++q) {
       const double beta = mid + half * rule.nodes[q];
@@ -281,8 +271,8 @@ void integrate_patch(const BankModel& bank, double xc, double r, double bw, cons
       const double limit = soil.cohesion + sigma * tan_phi;  // Mohr-Coulomb (eq. 5, j -> inf)
       const double sin_rel = sb * cos_g - cb * sin_g;        // sin(beta - theta_G)
       const double j = r * ((entry - beta) - (1.0 - slip) * (sin_entry - sin_rel));  // eq. 6
-      const double tau =
-          limit * std::copysign(1.0 - exp_nonpositive(-std::abs(j) * inv_k), j);  // eq. 5
+      const double tau = shear_on * limit *
+                         std::copysign(1.0 - exp_nonpositive(-std::abs(j) * inv_k), j);  // eq. 5
       // Normal stress pushes the rim inward (-n), shear drives it along t = (cos, -sin).
       tx[q] = w * (-sigma * sb + tau * cb);  // eqs. 8, 10
       tz[q] = w * (-sigma * cb - tau * sb);  // eqs. 9, 11

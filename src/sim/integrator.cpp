@@ -30,6 +30,21 @@ constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700
                  d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
 // PI controller (Hairer II.4 / DOPRI5): alpha = 1 / (q + 1) - 0.75 beta for an error estimate
 // of order q (4 for Dormand-Prince, 2 for Bogacki-Shampine), beta = 0.04.
+// Cubic Hermite on a step's ends and slopes (bs3's dense output), y0 + theta (y1 - y0) + theta u
+// ((1 - 2 theta) (y1 - y0) + u h f0 + theta h f1), u = theta - 1, grouped by its weights:
+// y0 + a (y1 - y0) + b f0 + c f1 with a = theta + theta u (1 - 2 theta), b = theta u^2 h,
+// c = theta^2 u h.
+struct HermiteWeights {
+  double a, b, c;
+};
+HermiteWeights hermite_weights(double h, double theta) {
+  const double u = theta - 1.0;
+  return {theta + theta * u * (1.0 - 2.0 * theta), theta * u * u * h, theta * theta * u * h};
+}
+double hermite(const HermiteWeights& w, double y0, double y1, double f0, double f1) {
+  return y0 + w.a * (y1 - y0) + w.b * f0 + w.c * f1;
+}
+
 constexpr double kBeta = 0.04, kSafety = 0.9;
 constexpr double kMinFactor = 0.2, kMaxFactor = 10.0;
 }  // namespace
@@ -177,11 +192,8 @@ double ExplicitRk::interpolate_component(double h, double theta, int i) const {
   // After acceptance k1_prev_ is the step's k1, k1_ its last stage (FSAL), k2_.. its stages.
   const double y0 = y_prev_[i], y1 = y_[i];
   if (ctl_.method == RkMethod::bs3) {
-    // Cubic Hermite: y0 + theta (y1 - y0) + theta (theta - 1) ((1 - 2 theta) (y1 - y0)
-    // + (theta - 1) h f0 + theta h f1).
-    const double d = y1 - y0, u = theta - 1.0;
-    return y0 + theta * d +
-           theta * u * ((1.0 - 2.0 * theta) * d + u * h * k1_prev_[i] + theta * h * k1_[i]);
+    const HermiteWeights w = hermite_weights(h, theta);
+    return hermite(w, y0, y1, k1_prev_[i], k1_[i]);
   }
   // y(t0 + theta h) = r1 + theta (r2 + (1 - theta) (r3 + theta (r4 + (1 - theta) r5))) with
   // r1 = y0, r2 = y1 - y0, r3 = h k1 - r2, r4 = r2 - h k7 - r3, r5 = h sum d_j k_j.
@@ -200,15 +212,10 @@ void ExplicitRk::interpolate_components(double h, double theta, const int* idx, 
     for (int j = 0; j < m; ++j) out[idx[j]] = interpolate_component(h, theta, idx[j]);
     return;
   }
-  // interpolate_component's cubic Hermite, regrouped by its weights: y0 + a (y1 - y0) + b h f0
-  // + c h f1 with a = theta + theta u (1 - 2 theta), b = theta u^2, c = theta^2 u (u = theta - 1).
-  const double u = theta - 1.0;
-  const double a = theta + theta * u * (1.0 - 2.0 * theta), b = theta * u * u * h,
-               c = theta * theta * u * h;
+  const HermiteWeights w = hermite_weights(h, theta);  // once for the m components
   for (int j = 0; j < m; ++j) {
     const int i = idx[j];
-    const double y0 = y_prev_[i];
-    out[i] = y0 + a * (y_[i] - y0) + b * k1_prev_[i] + c * k1_[i];
+    out[i] = hermite(w, y_prev_[i], y_[i], k1_prev_[i], k1_[i]);
   }
 }
 

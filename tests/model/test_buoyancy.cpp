@@ -449,12 +449,19 @@ TEST(WheelBuoyancy, DiscAreaMatchesEq20AndIntegral) {
                 1e-14);
 }
 
-TEST(WheelBuoyancy, AnnulusForceEq21) {
+// A tyre of 0.4 m on a 0.2 m rim, 0.25 m wide, and rho g of fresh water.
+Wheel annulus_wheel() {
   Wheel w;
   w.radius = 0.4;
   w.rim_radius = 0.2;
   w.width = 0.25;
-  const double rho_g = 1000.0 * 9.80665;
+  return w;
+}
+constexpr double kRhoG = 1000.0 * 9.80665;
+
+TEST(WheelBuoyancy, AnnulusForceEq21) {
+  const Wheel w = annulus_wheel();
+  const double rho_g = kRhoG;
   const double full =
       rho_g * w.width * std::numbers::pi * (w.radius * w.radius - w.rim_radius * w.rim_radius);
   for (double d : {-0.4, -0.3, -0.2, -0.1, 0.0, 0.1, 0.133, 0.2, 0.3, 0.4, 0.8}) {
@@ -491,11 +498,8 @@ TEST(WheelBuoyancy, SubmergedCircumferenceFraction) {
 // at depths from clear of the water to fully under, both edges of the rim included: the same
 // numbers to round-off (1e-12 relative: the same formulas, the acos shared).
 TEST(WheelBuoyancy, WheelWaterIsBuoyancyAndFractionTogether) {
-  Wheel w;
-  w.radius = 0.375;
-  w.rim_radius = 0.2;
-  w.width = 0.2;
-  const double rho_g = 1000.0 * 9.81;
+  const Wheel w = annulus_wheel();
+  const double rho_g = kRhoG;
   for (int i = 0; i <= 400; ++i) {
     const double d = -0.5 + 1.0 * i / 400.0;
     const WheelWater ww = wheel_water(w, d, rho_g);

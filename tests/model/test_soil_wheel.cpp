@@ -22,15 +22,19 @@ Soil clay() {  // clayey soil Thailand 38 % (Wong), SI
   return Soil{"clay", 0.5, 13190.0, 692150.0, 4140.0, 13.0 * M_PI / 180.0, 0.025};
 }
 
-// Flat bank at z' = 1 from x = -5 to 5; one zone or two split at `boundary`.
-BankFixture flat(double boundary, double dx = 0.005) {
+// The level bank z' = 1 from x = -5 to 5, all loam (the description; BankFixture builds it).
+Bank level_loam() {
   Bank b;
   b.points_x = {-5.0, -2.0, 2.0, 5.0};
   b.points_elevation = {-1.0, -1.0, -1.0, -1.0};
-  if (std::isfinite(boundary))
-    b.zones = {SoilZone{boundary, loam()}, SoilZone{1e300, clay()}};
-  else
-    b.zones = {SoilZone{1e300, loam()}};
+  b.zones = {SoilZone{1e300, loam()}};
+  return b;
+}
+
+// Flat bank at z' = 1 from x = -5 to 5; one zone or two split at `boundary`.
+BankFixture flat(double boundary, double dx = 0.005) {
+  Bank b = level_loam();
+  if (std::isfinite(boundary)) b.zones = {SoilZone{boundary, loam()}, SoilZone{1e300, clay()}};
   return BankFixture(b, dx);
 }
 
@@ -131,10 +135,7 @@ std::vector<std::pair<double, double>> dense_runs(const BankModel& model, const 
 // block ranges bounded the cubic, a run inside a skipped block was lost (0 runs for a 7 mm
 // contact) unless the lip sat at a block seam.
 TEST(SoilWheel, ContactRunsMatchADenseScanOfTheCurve) {
-  Bank b;
-  b.points_x = {-5.0, -2.0, 2.0, 5.0};
-  b.points_elevation = {-1.0, -1.0, -1.0, -1.0};
-  b.zones = {SoilZone{1e300, loam()}};
+  const Bank b = level_loam();
   const double dx = 0.01, r = tyre().radius;
   for (int j = 0; j < 8; ++j) {
     BankFixture bank(b, dx);
@@ -175,10 +176,7 @@ TEST(SoilWheel, ContactRunsMatchADenseScanOfTheCurve) {
 // samples) and ends within two samples; the scan finds contact in most of the cases (checked, so
 // that the test cannot pass on clear rims alone).
 TEST(SoilWheel, ContactRunsMatchADenseScanOnRampsAndWashboard) {
-  Bank b;
-  b.points_x = {-5.0, -2.0, 2.0, 5.0};
-  b.points_elevation = {-1.0, -1.0, -1.0, -1.0};
-  b.zones = {SoilZone{1e300, loam()}};
+  const Bank b = level_loam();
   const double dx = 0.01, r = tyre().radius, slope = std::tan(20.0 * M_PI / 180.0);
   int with_contact = 0, cases = 0;
   for (const double ripple : {0.0, 0.004}) {
@@ -261,10 +259,7 @@ TEST(SoilWheel, RimLineIntervalIsTheInsideSetOfTheLine) {
 // sunk 1e-7 m (its run hides between two grid points), windows of the whole lower rim and of
 // part of it (a loading arc), at 61 positions over a few grid cells.
 TEST(SoilWheel, StraightBlocksInClosedFormMatchThePointByPointScan) {
-  Bank b;
-  b.points_x = {-5.0, -2.0, 2.0, 5.0};
-  b.points_elevation = {-1.0, -1.0, -1.0, -1.0};
-  b.zones = {SoilZone{1e300, loam()}};
+  const Bank b = level_loam();
   const double dx = 0.01, r = tyre().radius, slope = std::tan(20.0 * M_PI / 180.0);
   int straight_blocks = 0, with_contact = 0, cases = 0;
   for (const double ramp : {slope, 0.0}) {
