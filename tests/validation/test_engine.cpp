@@ -3,7 +3,9 @@
 // on any soil and is in balance (MODEL-NOTES 2.22-2.24).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -13,6 +15,7 @@
 #include "egress/sim/simulate.hpp"
 #include "model/dynamics.hpp"
 #include "sim/equilibrium.hpp"
+#include "sim/integrator.hpp"
 
 namespace egress {
 namespace {
@@ -119,6 +122,96 @@ TEST(Engine, DefaultQuadratureIsConverged) {
             << x << " " << slip << " axle " << i;
       }
     }
+  }
+}
+
+// The integrator's error control on the vehicle itself: the default run's start (settled on the
+// bed, 1 m/s) on its 20 deg ramp and on a 35 deg ramp of LLL sandy loam (grid run 264's bank,
+// where the M151 stalls and slides back with its wheels spinning: bs3's steps there are bound by
+// the stability of the axle heave, docs/model.md), integrated for 6 s with bs3 at the run's
+// tolerances and error scale (rates against abs_tol / 0.01 s, as simulate.cpp), the bank and
+// the discrete state held (no ruts, gear 1). Each accepted step is compared with a 64-substep
+// Dormand-Prince integration of the same step from the same state (converged: 256 substeps give
+// the same to the digits shown), in the integrator's own scaled norm. An accepted step has an
+// estimate <= 1; bounds: a median of 2 and a 90th percentile of 3 tolerances, i.e. an estimate
+// that under-reads the true error by at most about 2 (the factor measured at this model's
+// contact kinks and at the stability bound: medians 0.44 and 1.43, 90th percentiles 1.69 and
+// 1.53; through simulate on the default run 0.98 and 1.8). The IMEX pair tried for the stalls
+// (branch imex-attempt, docs/model.md) fails it: on the 35 deg bank a 90th percentile of 7.1
+// tolerances, the worst step 122.
+TEST(Engine, AcceptedStepsKeepTheTrueLocalErrorNearTheTolerance) {
+  for (const std::vector<std::string>& overrides :
+       {std::vector<std::string>{}, std::vector<std::string>{"/bank/parametric/slope_deg=35",
+                                                             "/bank/soil_zones/0/soil=" + kStudies +
+                                                                 "soils/sandy_loam_lll_15.json"}}) {
+    SCOPED_TRACE(overrides.empty() ? "default run" : "35 deg, sandy loam LLL 15 %");
+    const RunInputs in = io::load_run(kStudies + "run.json", overrides);
+    const VehicleModel model(in);
+    const BankState bank(model.bank());
+    const StateLayout& L = model.layout();
+    DiscreteState disc;
+    disc.gear = in.driver.start_gear;
+    disc.held_direction.assign(L.n_axles, 0.0);
+    std::vector<double> y(L.size(), 0.0);
+    y[StateLayout::x] = in.initial.x;
+    y[StateLayout::u] = in.initial.speed;
+    y[StateLayout::qw] = in.initial.speed / in.vehicle.axles[0].wheel.radius;
+    ASSERT_TRUE(settle(model, bank, disc, y).converged);
+    StepControl ctl;
+    ctl.method = RkMethod::bs3;
+    ctl.rel_tol = in.numerics.rel_tol;
+    ctl.abs_tol = in.numerics.abs_tol;
+    ctl.min_step = in.numerics.min_step;
+    ctl.max_step = in.numerics.max_step;
+    ctl.abs_scale.assign(L.size(), 1.0);
+    for (int k : {StateLayout::u, StateLayout::w, StateLayout::q, StateLayout::qw})
+      ctl.abs_scale[k] = 100.0;
+    for (int i = 0; i < L.n_axles; ++i) ctl.abs_scale[L.zdi(i)] = 100.0;
+    const ExplicitRk::Rhs f = [&](const double* yy, double* dy, bool) {
+      model.derivatives(bank, disc, yy, dy, nullptr);
+    };
+    StepControl fine_ctl;
+    fine_ctl.method = RkMethod::dopri5;
+    fine_ctl.rel_tol = fine_ctl.abs_tol = 1e30;  // fixed steps
+    fine_ctl.max_step = 1.0;
+    ExplicitRk ode(L.size(), ctl);
+    ode.start(f, y.data());
+    std::vector<double> errors;
+    double t = 0.0;
+    while (t < 6.0 && errors.size() < 5000) {
+      const double h = ode.proposed_step();
+      double est = 0.0;
+      if (!ode.try_step(f, h, est)) continue;
+      t += h;
+      ExplicitRk fine(L.size(), fine_ctl);
+      fine.start(f, ode.y_previous().data());
+      for (int k = 0; k < 64; ++k) {
+        double e = 0.0;
+        fine.try_step(f, h / 64, e);
+      }
+      double sum = 0.0;
+      for (int i = 0; i < L.size(); ++i) {
+        const double start = ode.y_previous()[i], end = ode.y()[i];
+        const double scale =
+            ctl.abs_tol * ctl.abs_scale[i] + ctl.rel_tol * std::max(std::abs(start), std::abs(end));
+        const double e = (end - fine.y()[i]) / scale;
+        sum += e * e;
+      }
+      errors.push_back(std::sqrt(sum / L.size()));
+    }
+    ASSERT_GE(t, 6.0);
+    ASSERT_GT(errors.size(), 100u);
+    std::sort(errors.begin(), errors.end());
+    const double median = errors[errors.size() / 2];
+    const double p90 = errors[errors.size() * 9 / 10];
+    EXPECT_LE(median, 2.0);
+    EXPECT_LE(p90, 3.0);
+    RecordProperty("median", std::to_string(median));
+    RecordProperty("p90", std::to_string(p90));
+    std::printf(
+        "accepted %zu steps: true local error median %.2f, 90th percentile %.2f, worst %.2f "
+        "tolerances\n",
+        errors.size(), median, p90, errors.back());
   }
 }
 
