@@ -32,6 +32,18 @@ double egress_time(const std::vector<std::string>& overrides) {
   return r.egress_time;
 }
 
+// A run's model, its untouched bank and its discrete state at the start (the start gear, the
+// loading direction held forward), as simulate starts them.
+struct StartOf {
+  explicit StartOf(const RunInputs& in) : model(in), bank(model.bank()) {
+    disc.gear = in.driver.start_gear;
+    disc.held_direction.assign(model.layout().n_axles, 0.0);
+  }
+  VehicleModel model;
+  BankState bank;
+  DiscreteState disc;
+};
+
 // Tolerance convergence of the default run: between rel_tol 1e-6 / abs_tol 1e-8 and 100x
 // tighter the egress time moves < 0.02 % (the engine issue's figure; measured 1.6e-4 % with
 // the default Bogacki-Shampine pair, 2e-4 % with Dormand-Prince). Before the rut was traced
@@ -93,12 +105,11 @@ TEST(Engine, DefaultQuadratureIsConverged) {
       for (int pass = 0; pass < 2; ++pass) {
         RunInputs p = in;
         p.numerics.soil_quadrature_points = pass == 0 ? 6 : 48;
-        const VehicleModel model(p);
-        const BankState bank(model.bank());
+        const StartOf start(p);
+        const VehicleModel& model = start.model;
+        const BankState& bank = start.bank;
+        const DiscreteState& disc = start.disc;
         const StateLayout& L = model.layout();
-        DiscreteState disc;
-        disc.gear = p.driver.start_gear;
-        disc.held_direction.assign(L.n_axles, 0.0);
         std::vector<double> y(L.size(), 0.0), dy(L.size(), 0.0);
         if (settled.empty()) {
           y[StateLayout::x] = x;
@@ -146,12 +157,11 @@ TEST(Engine, AcceptedStepsKeepTheTrueLocalErrorNearTheTolerance) {
                                                                  "soils/sandy_loam_lll_15.json"}}) {
     SCOPED_TRACE(overrides.empty() ? "default run" : "35 deg, sandy loam LLL 15 %");
     const RunInputs in = io::load_run(kStudies + "run.json", overrides);
-    const VehicleModel model(in);
-    const BankState bank(model.bank());
+    const StartOf start(in);
+    const VehicleModel& model = start.model;
+    const BankState& bank = start.bank;
+    const DiscreteState& disc = start.disc;
     const StateLayout& L = model.layout();
-    DiscreteState disc;
-    disc.gear = in.driver.start_gear;
-    disc.held_direction.assign(L.n_axles, 0.0);
     std::vector<double> y(L.size(), 0.0);
     y[StateLayout::x] = in.initial.x;
     y[StateLayout::u] = in.initial.speed;
@@ -163,10 +173,11 @@ TEST(Engine, AcceptedStepsKeepTheTrueLocalErrorNearTheTolerance) {
     ctl.abs_tol = in.numerics.abs_tol;
     ctl.min_step = in.numerics.min_step;
     ctl.max_step = in.numerics.max_step;
+    constexpr double kRateScale = 1.0 / 0.01;  // [1/s]: rates against abs_tol / (0.01 s)
     ctl.abs_scale.assign(L.size(), 1.0);
     for (int k : {StateLayout::u, StateLayout::w, StateLayout::q, StateLayout::qw})
-      ctl.abs_scale[k] = 100.0;
-    for (int i = 0; i < L.n_axles; ++i) ctl.abs_scale[L.zdi(i)] = 100.0;
+      ctl.abs_scale[k] = kRateScale;
+    for (int i = 0; i < L.n_axles; ++i) ctl.abs_scale[L.zdi(i)] = kRateScale;
     const ExplicitRk::Rhs f = [&](const double* yy, double* dy, bool) {
       model.derivatives(bank, disc, yy, dy, nullptr);
     };
@@ -178,7 +189,7 @@ TEST(Engine, AcceptedStepsKeepTheTrueLocalErrorNearTheTolerance) {
     ode.start(f, y.data());
     std::vector<double> errors;
     double t = 0.0;
-    while (t < 6.0 && errors.size() < 5000) {
+    for (int attempts = 0; t < 6.0 && attempts < 20000; ++attempts) {
       const double h = ode.proposed_step();
       double est = 0.0;
       if (!ode.try_step(f, h, est)) continue;
@@ -206,8 +217,6 @@ TEST(Engine, AcceptedStepsKeepTheTrueLocalErrorNearTheTolerance) {
     const double p90 = errors[errors.size() * 9 / 10];
     EXPECT_LE(median, 2.0);
     EXPECT_LE(p90, 3.0);
-    RecordProperty("median", std::to_string(median));
-    RecordProperty("p90", std::to_string(p90));
     std::printf(
         "accepted %zu steps: true local error median %.2f, 90th percentile %.2f, worst %.2f "
         "tolerances\n",
