@@ -1,4 +1,6 @@
-// Cost per simulated second by outcome over studies/grid.json (the README's main job): is a
+// Cost per simulated second by outcome over studies/grid.json (the README's main job;
+// BM_GridCostByOutcome) and over studies/scenario_sample.json (1150 scenarios over every bundled
+// soil, slopes, water levels, bed depths, speeds and gears; BM_SampleCostByOutcome): is a
 // stuck run dearer than an egressed one? Every run of the design is simulated on one thread
 // (egress::simulate as the study runs it: no history kept), `kRepeats` times each, and its
 // fastest process-CPU time kept (the least disturbed by a shared machine); the times and the
@@ -31,9 +33,9 @@ struct Totals {
   int runs = 0;
 };
 
-void BM_GridCostByOutcome(benchmark::State& state) {
+void cost_by_outcome(benchmark::State& state, const char* design_file) {
   const egress::study::Design design =
-      egress::study::load_design(std::filesystem::path(EGRESS_SOURCE_DIR) / "studies/grid.json");
+      egress::study::load_design(std::filesystem::path(EGRESS_SOURCE_DIR) / design_file);
   const long n = egress::study::run_count(design);
   std::vector<egress::RunInputs> runs;
   runs.reserve(static_cast<std::size_t>(n));
@@ -75,6 +77,12 @@ void BM_GridCostByOutcome(benchmark::State& state) {
   }
 }
 
+void BM_GridCostByOutcome(benchmark::State& state) { cost_by_outcome(state, "studies/grid.json"); }
+void BM_SampleCostByOutcome(benchmark::State& state) {
+  cost_by_outcome(state, "studies/scenario_sample.json");
+}
+
 }  // namespace
 
 BENCHMARK(BM_GridCostByOutcome)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_SampleCostByOutcome)->Unit(benchmark::kSecond)->Iterations(1);

@@ -153,12 +153,15 @@ class Settler {
     return r.norm();
   }
 
+  // State index of unknown k of the pose: z'_CG, theta, then each axle's z_i.
+  int unknown(int k) const {
+    return k == 0 ? StateLayout::z : k == 1 ? StateLayout::theta : L_.zi(k - 2);
+  }
+
   // Newton on (z, theta, z_i) from the pose in y_. Returns the final scaled norm.
   double newton(int& iterations, double tol) {
     const int n = 2 + L_.n_axles;
-    auto index = [&](int k) {
-      return k == 0 ? StateLayout::z : k == 1 ? StateLayout::theta : L_.zi(k - 2);
-    };
+    auto index = [&](int k) { return unknown(k); };
     Eigen::VectorXd r(n), r2(n), v(n), dv(n);
     Eigen::MatrixXd J(n, n);
     residuals(r.data());
@@ -231,6 +234,43 @@ class Settler {
     body_heave(z, th, axle_tol(tol));
   }
 
+  // The unknowns (z'_CG, theta, z_i) of the pose.
+  std::vector<double> pose() const {
+    std::vector<double> p(full_.size());
+    for (int k = 0; k < static_cast<int>(p.size()); ++k) p[k] = y_[unknown(k)];
+    return p;
+  }
+  void set_pose(const std::vector<double>& p) {
+    for (int k = 0; k < static_cast<int>(p.size()); ++k) y_[unknown(k)] = p[k];
+  }
+
+  // Whether every scaled residual above `accept` changes sign within `reach` of its own
+  // unknown, the others held (its values at v - reach, v and v + reach not all of one sign).
+  // A continuous residual of the size left (>= 1e-6 of the weight) cannot do that within
+  // 1e-6 m or rad unless its slope exceeds the weight per mm a thousand times over, far beyond
+  // any soil or stop stiffness: a jump. (Held fixed, the others do not make the pitch moment
+  // decreasing in the pitch, as the nested solve's re-settled one is: either sign of change.)
+  bool residuals_jump_here(double accept, double reach) {
+    const int n = static_cast<int>(full_.size());
+    Eigen::VectorXd r(n), rp(n);
+    residuals(r.data());
+    for (int k = 0; k < n; ++k) {
+      if (std::abs(r[k]) <= accept) continue;
+      double& v = y_[unknown(k)];
+      const double v0 = v;
+      v = v0 - reach;
+      residuals(rp.data());
+      const double below = rp[k];
+      v = v0 + reach;
+      residuals(rp.data());
+      const double above = rp[k];
+      v = v0;
+      if (!(std::min({below, r[k], above}) < 0.0 && std::max({below, r[k], above}) > 0.0))
+        return false;
+    }
+    return true;
+  }
+
   static double axle_tol(double tol) { return std::max(1e-12, 0.1 * tol); }
   // The pitch searched: within kPitchRange of the bank's slope under the axles (a start standing
   // on its nose or tail is not a start; such a pose leaves a residual and is reported).
@@ -273,17 +313,36 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
 
   constexpr double kNewtonTol = 1e-10;  // of the weight: about 1 mN for the M151
   constexpr double kAccept = 1e-6;      // accepted: 1e-6 of the weight (and of weight x span)
+  // A jump of the residuals within this of the nested solve's pose [m or rad]: that solve
+  // brackets each root to 1e-10 or less, so a jump it ends at lies well inside.
+  constexpr double kJumpReach = 1e-6;
   EquilibriumResult out;
   out.residual = s.newton(out.iterations, kNewtonTol);
   if (!(out.residual <= kAccept)) {
     out.bracketed = true;
     s.nested(y[StateLayout::theta], 1e-10);
+    const std::vector<double> nested_pose = s.pose();
+    const double nested_residual = s.norm();
     int more = 0;
     s.newton(more, kNewtonTol);  // polish (keeps the pose unless the norm falls)
     out.residual = s.norm();
     out.iterations += more;
+    // No root: where a wheel's two contact patches merge, the ground chord (eq. 4) changes at
+    // once and so does the soil force (by up to a third of the weight, seen at a bank's toe
+    // with the vehicle nearly afloat). The nested solve ends at the jump; Newton's polish only
+    // spreads its residual over the other unknowns. The start is that pose, inside the jump.
+    if (!(out.residual <= kAccept)) {
+      const std::vector<double> polished = s.pose();
+      s.set_pose(nested_pose);
+      if (s.residuals_jump_here(kAccept, kJumpReach)) {
+        out.at_jump = true;
+        out.residual = nested_residual;
+      } else {
+        s.set_pose(polished);
+      }
+    }
   }
-  out.converged = out.residual <= kAccept;
+  out.converged = out.residual <= kAccept || out.at_jump;
   if (!out.converged)
     out.message = "static equilibrium not found (residual " + std::to_string(out.residual) +
                   " of the weight after " + std::to_string(out.iterations) +

@@ -14,6 +14,11 @@ struct EquilibriumResult {
   int iterations = 0;      ///< Newton iterations (after the bracketing start)
   bool bracketed = false;  ///< the nested bracketing solve was needed (Newton alone stalled)
   double residual = 0.0;   ///< scaled residual norm at the end [-]
+  /// Settled where the soil force jumps: the residual left is a jump's. At the nested solve's
+  /// pose every residual above the acceptance changes sign within kJumpReach of its own unknown
+  /// (a wheel's two contact patches merging, whose ground chord changes at once, eq. 4): the
+  /// balance lies inside the jump, as a rigid contact's does (converged is then true).
+  bool at_jump = false;
   std::string message;
 };
 
@@ -30,7 +35,9 @@ struct EquilibriumResult {
 /// 2 + n_A unknowns with a finite-difference Jacobian solved by Eigen (column-pivoting QR),
 /// steps limited to the bracket and backtracked on the residual norm; (4) if Newton stalls
 /// (non-smooth soil terms near zero sinkage), the nested bracketed solve: pitch bracketed, and
-/// for each pitch the heave bracketed, each axle bracketed, to the acceptance tolerance.
+/// for each pitch the heave bracketed, each axle bracketed, to the acceptance tolerance;
+/// (5) where that leaves residuals, each across a jump of the soil force (EquilibriumResult::
+/// at_jump), the pose inside the jumps.
 /// `y` (size layout().size()) holds x'_CG and the velocities on entry; on return also the pose.
 EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
                          const DiscreteState& start, std::vector<double>& y);

@@ -363,6 +363,57 @@ TEST(Engine, StartIsInBalanceOnEverySoil) {
   EXPECT_GE(balanced, 2 * soils);
 }
 
+// A start where the soil force jumps (run 183 of studies/scenario_sample.json, a numerical_failure
+// before): the M151 nearly afloat (1.74 m of water over a 2.08 m bed and over the 1.5 m bank top:
+// 74 % of its weight buoyed) at the toe of a 22.8 deg ramp of soft clay, its front wheel on bed
+// and ramp. Where its two contact patches merge the ground chord (eq. 4) changes at once and the
+// front axle's soil force jumps by about a third of the weight, so the balance has no root. The
+// settle ends inside the jump and the run starts. Checked here from outside the settle: the
+// front axle's residual changes sign, by more than 1 % of the weight, within +-1 um of its
+// travel (a continuous residual there moves 3e-5 of the weight in 2 um: its slope measured over
+// +-2 mm is 0.015 of the weight per mm), and the other residuals meet the settle's acceptance
+// (1e-6 of the weight, of weight x span for the pitch) except the pitch moment, which the jump
+// also moves (the front axle's force acts on the body through its spring and the pose).
+TEST(Engine, StartsInsideAJumpOfTheSoilForce) {
+  const RunInputs in = io::load_run(
+      kStudies + "run.json",
+      {"/bank/soil_zones/0/soil=" + kStudies + "soils/clayey_soil_thailand_55.json",
+       "/bank/parametric/slope_deg=22.82305023880816", "/bank/water_level_m=1.743784619091627",
+       "/bank/parametric/bed_depth_m=2.08217633459725", "/initial/speed_m_s=1.6136078517229688",
+       "/simulation/time_limit_s=0.2"});
+  StartOf s(in);
+  const StateLayout& L = s.model.layout();
+  std::vector<double> y(L.size(), 0.0);  // as simulate starts it
+  y[StateLayout::x] = in.initial.x;
+  y[StateLayout::u] = in.initial.speed;
+  y[StateLayout::qw] = in.initial.speed / in.vehicle.axles[0].wheel.radius;
+  const EquilibriumResult eq = settle(s.model, s.bank, s.disc, y);
+  ASSERT_TRUE(eq.converged) << eq.message;
+  EXPECT_TRUE(eq.at_jump) << eq.residual;
+
+  double mass = in.vehicle.body_mass;
+  for (const Axle& a : in.vehicle.axles) mass += a.unsprung_mass;
+  const double weight = mass * in.numerics.gravity;
+  std::vector<double> r(2 + L.n_axles);
+  auto residuals_with_front_at = [&](double dz) {
+    std::vector<double> p = y;
+    p[L.zi(0)] += dz;
+    s.model.static_residuals(s.bank, s.disc, p.data(), r.data());
+    return r;
+  };
+  const double below = residuals_with_front_at(-1e-6)[2] / weight;
+  const double above = residuals_with_front_at(1e-6)[2] / weight;
+  EXPECT_LT(below * above, 0.0) << below << " " << above;
+  EXPECT_GT(std::abs(above - below), 0.01) << below << " " << above;
+  const std::vector<double> at = residuals_with_front_at(0.0);
+  EXPECT_LE(std::abs(at[0]) / weight, 1e-6);  // body heave
+  EXPECT_LE(std::abs(at[3]) / weight, 1e-6);  // rear axle
+
+  const RunResult started = simulate(in);
+  EXPECT_NE(started.outcome, Outcome::numerical_failure) << started.reason;
+  EXPECT_GT(started.end_time, 0.0) << started.reason;
+}
+
 // A settled pose with a body box in the soil ends at once as high_centred and says it started so:
 // the M151 on very soft ground (moduli a few per mille of the loam's) sinks to its belly.
 TEST(Engine, BelliedStartIsHighCentred) {
