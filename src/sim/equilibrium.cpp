@@ -161,24 +161,23 @@ class Settler {
   // Newton on (z, theta, z_i) from the pose in y_. Returns the final scaled norm.
   double newton(int& iterations, double tol) {
     const int n = 2 + L_.n_axles;
-    auto index = [&](int k) { return unknown(k); };
     Eigen::VectorXd r(n), r2(n), v(n), dv(n);
     Eigen::MatrixXd J(n, n);
     residuals(r.data());
     double nrm = r.norm();
     for (int it = 0; it < 100 && nrm > tol; ++it) {
       iterations = it + 1;
-      for (int k = 0; k < n; ++k) v[k] = y_[index(k)];
+      for (int k = 0; k < n; ++k) v[k] = y_[unknown(k)];
       // Forward differences over 1 mm (or 1 mrad): a secant slope wide enough to see across the
       // kink where a lightly loaded wheel's contact begins (the soil force starts from zero with
       // a finite stiffness); with 1e-7 steps Newton stalled at 1e-2 of the weight on the
       // default run's start, whose rear wheels carry 1 % of the weight in the water.
       for (int k = 0; k < n; ++k) {
         const double h = 1e-3;
-        y_[index(k)] = v[k] + h;
+        y_[unknown(k)] = v[k] + h;
         residuals(r2.data());
         J.col(k) = (r2 - r) / h;
-        y_[index(k)] = v[k];
+        y_[unknown(k)] = v[k];
       }
       // The Newton step first; if no step along it lowers the residual (a nearly singular
       // Jacobian: a wheel that barely touches carries a load that hardly changes with the
@@ -200,7 +199,7 @@ class Settler {
         const double big = dv.cwiseAbs().maxCoeff();
         if (big > 0.05) dv *= 0.05 / big;
         for (int ls = 0; ls < (attempt == 0 ? 30 : 4); ++ls) {
-          for (int k = 0; k < n; ++k) y_[index(k)] = v[k] + dv[k];
+          for (int k = 0; k < n; ++k) y_[unknown(k)] = v[k] + dv[k];
           y_[StateLayout::z] = std::clamp(y_[StateLayout::z], z_clear_, z_deep_ + 10.0);
           y_[StateLayout::theta] =
               std::clamp(y_[StateLayout::theta], th0_ - kPitchRange, th0_ + kPitchRange);
@@ -216,7 +215,7 @@ class Settler {
         }
       }
       if (!improved) {
-        for (int k = 0; k < n; ++k) y_[index(k)] = v[k];
+        for (int k = 0; k < n; ++k) y_[unknown(k)] = v[k];
         return nrm;
       }
     }
@@ -244,13 +243,19 @@ class Settler {
     for (int k = 0; k < static_cast<int>(p.size()); ++k) y_[unknown(k)] = p[k];
   }
 
-  // Whether every scaled residual above `accept` changes sign within `reach` of its own
-  // unknown, the others held (its values at v - reach, v and v + reach not all of one sign).
-  // A continuous residual of the size left (>= 1e-6 of the weight) cannot do that within
-  // 1e-6 m or rad unless its slope exceeds the weight per mm a thousand times over, far beyond
-  // any soil or stop stiffness: a jump. (Held fixed, the others do not make the pitch moment
-  // decreasing in the pitch, as the nested solve's re-settled one is: either sign of change.)
-  bool residuals_jump_here(double accept, double reach) {
+  // Whether the pose sits at a jump of the residuals: every scaled residual above `accept`
+  // changes sign within kJumpReach of its own unknown, the others held (its values at
+  // v - reach, v and v + reach not all of one sign), by more than 10 x `accept`, and by about
+  // as much (at least half) as within 100 x that reach: a jump does not shrink with the step,
+  // a slope does. A continuous residual would need a slope of 5000 weights per m (or per rad)
+  // to pass; the axle residuals' slopes on the bundled soils are 5-90 weights per m. The
+  // nested solve ends within 1e-11 of a jump it meets. The pitch must not sit at the edge of
+  // its search range (a pose clamped there is no balance). Held fixed, the other unknowns do
+  // not make the pitch moment decrease with the pitch, as the nested solve's re-settled one
+  // does: either sign of change counts.
+  bool at_a_jump(double accept) {
+    constexpr double kJumpReach = 1e-9;  // [m or rad]
+    if (std::abs(y_[StateLayout::theta] - th0_) >= kPitchRange * (1.0 - 1e-9)) return false;
     const int n = static_cast<int>(full_.size());
     Eigen::VectorXd r(n), rp(n);
     residuals(r.data());
@@ -258,15 +263,22 @@ class Settler {
       if (std::abs(r[k]) <= accept) continue;
       double& v = y_[unknown(k)];
       const double v0 = v;
-      v = v0 - reach;
-      residuals(rp.data());
-      const double below = rp[k];
-      v = v0 + reach;
-      residuals(rp.data());
-      const double above = rp[k];
-      v = v0;
-      if (!(std::min({below, r[k], above}) < 0.0 && std::max({below, r[k], above}) > 0.0))
-        return false;
+      auto spread = [&](double reach, bool& sign_change) {
+        double lo = r[k], hi = r[k];
+        for (double d : {-reach, reach}) {
+          v = v0 + d;
+          residuals(rp.data());
+          lo = std::min(lo, rp[k]);
+          hi = std::max(hi, rp[k]);
+        }
+        v = v0;
+        sign_change = lo < 0.0 && hi > 0.0;
+        return hi - lo;
+      };
+      bool sign_change = false, unused = false;
+      const double near = spread(kJumpReach, sign_change);
+      const double wide = spread(100.0 * kJumpReach, unused);
+      if (!(sign_change && near > 10.0 * accept && near >= 0.5 * wide)) return false;
     }
     return true;
   }
@@ -313,9 +325,6 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
 
   constexpr double kNewtonTol = 1e-10;  // of the weight: about 1 mN for the M151
   constexpr double kAccept = 1e-6;      // accepted: 1e-6 of the weight (and of weight x span)
-  // A jump of the residuals within this of the nested solve's pose [m or rad]: that solve
-  // brackets each root to 1e-10 or less, so a jump it ends at lies well inside.
-  constexpr double kJumpReach = 1e-6;
   EquilibriumResult out;
   out.residual = s.newton(out.iterations, kNewtonTol);
   if (!(out.residual <= kAccept)) {
@@ -334,7 +343,7 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
     if (!(out.residual <= kAccept)) {
       const std::vector<double> polished = s.pose();
       s.set_pose(nested_pose);
-      if (s.residuals_jump_here(kAccept, kJumpReach)) {
+      if (s.at_a_jump(kAccept)) {
         out.at_jump = true;
         out.residual = nested_residual;
       } else {

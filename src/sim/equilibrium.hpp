@@ -14,10 +14,12 @@ struct EquilibriumResult {
   int iterations = 0;      ///< Newton iterations (after the bracketing start)
   bool bracketed = false;  ///< the nested bracketing solve was needed (Newton alone stalled)
   double residual = 0.0;   ///< scaled residual norm at the end [-]
-  /// Settled where the soil force jumps: the residual left is a jump's. At the nested solve's
-  /// pose every residual above the acceptance changes sign within kJumpReach of its own unknown
-  /// (a wheel's two contact patches merging, whose ground chord changes at once, eq. 4): the
-  /// balance lies inside the jump, as a rigid contact's does (converged is then true).
+  /// Settled at a jump of the soil force (a wheel's two contact patches merging, whose ground
+  /// chord, eq. 4, changes at once), where the balance has no root: at the nested solve's pose
+  /// every residual above the acceptance changes sign, by more than 10 times the acceptance,
+  /// within 1e-9 m (or rad) of its own unknown. The pose is then that one, `residual` its
+  /// residual (the part of the jump that no side of it balances), and `converged` true. Each
+  /// residual's own sign change is checked, not that one split of the jump balances them all.
   bool at_jump = false;
   std::string message;
 };
@@ -38,7 +40,9 @@ struct EquilibriumResult {
 /// for each pitch the heave bracketed, each axle bracketed, to the acceptance tolerance;
 /// (5) where that leaves residuals, each across a jump of the soil force (EquilibriumResult::
 /// at_jump), the pose inside the jumps.
-/// `y` (size layout().size()) holds x'_CG and the velocities on entry; on return also the pose.
+/// `y` (size layout().size()) holds x'_CG and the velocities on entry; on return also the pose:
+/// Newton's or the polished one where they converge, the nested solve's at a jump, otherwise
+/// the best found (polished).
 EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
                          const DiscreteState& start, std::vector<double>& y);
 

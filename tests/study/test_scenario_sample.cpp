@@ -2,7 +2,7 @@
 // levels from below the toe to over the bank top, bed depths, entry speeds, gears) as a
 // robustness check of the engine: every run starts and ends in one of the vehicle's outcomes,
 // none in numerical_failure (3 of its 1150 runs did before the settle took a start inside a
-// jump of the soil force: test Engine.StartsInsideAJumpOfTheSoilForce).
+// jump of the soil force: test Engine.StartsAtAJumpOfTheSoilForce).
 #include <gtest/gtest.h>
 
 #include <filesystem>

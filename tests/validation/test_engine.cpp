@@ -363,55 +363,102 @@ TEST(Engine, StartIsInBalanceOnEverySoil) {
   EXPECT_GE(balanced, 2 * soils);
 }
 
-// A start where the soil force jumps (run 183 of studies/scenario_sample.json, a numerical_failure
-// before): the M151 nearly afloat (1.74 m of water over a 2.08 m bed and over the 1.5 m bank top:
-// 74 % of its weight buoyed) at the toe of a 22.8 deg ramp of soft clay, its front wheel on bed
-// and ramp. Where its two contact patches merge the ground chord (eq. 4) changes at once and the
-// front axle's soil force jumps by about a third of the weight, so the balance has no root. The
-// settle ends inside the jump and the run starts. Checked here from outside the settle: the
-// front axle's residual changes sign, by more than 1 % of the weight, within +-1 um of its
-// travel (a continuous residual there moves 3e-5 of the weight in 2 um: its slope measured over
-// +-2 mm is 0.015 of the weight per mm), and the other residuals meet the settle's acceptance
-// (1e-6 of the weight, of weight x span for the pitch) except the pitch moment, which the jump
-// also moves (the front axle's force acts on the body through its spring and the pose).
-TEST(Engine, StartsInsideAJumpOfTheSoilForce) {
-  const RunInputs in = io::load_run(
-      kStudies + "run.json",
-      {"/bank/soil_zones/0/soil=" + kStudies + "soils/clayey_soil_thailand_55.json",
-       "/bank/parametric/slope_deg=22.82305023880816", "/bank/water_level_m=1.743784619091627",
-       "/bank/parametric/bed_depth_m=2.08217633459725", "/initial/speed_m_s=1.6136078517229688",
-       "/simulation/time_limit_s=0.2"});
-  StartOf s(in);
-  const StateLayout& L = s.model.layout();
-  std::vector<double> y(L.size(), 0.0);  // as simulate starts it
+// The settle of a run as simulate starts it (x'_CG and the velocities of the inputs).
+EquilibriumResult settle_start(const RunInputs& in, StartOf& s, std::vector<double>& y) {
+  y.assign(s.model.layout().size(), 0.0);
   y[StateLayout::x] = in.initial.x;
   y[StateLayout::u] = in.initial.speed;
   y[StateLayout::qw] = in.initial.speed / in.vehicle.axles[0].wheel.radius;
-  const EquilibriumResult eq = settle(s.model, s.bank, s.disc, y);
-  ASSERT_TRUE(eq.converged) << eq.message;
-  EXPECT_TRUE(eq.at_jump) << eq.residual;
+  return settle(s.model, s.bank, s.disc, y);
+}
 
+double weight_of(const RunInputs& in) {
   double mass = in.vehicle.body_mass;
   for (const Axle& a : in.vehicle.axles) mass += a.unsprung_mass;
-  const double weight = mass * in.numerics.gravity;
-  std::vector<double> r(2 + L.n_axles);
-  auto residuals_with_front_at = [&](double dz) {
-    std::vector<double> p = y;
-    p[L.zi(0)] += dz;
-    s.model.static_residuals(s.bank, s.disc, p.data(), r.data());
-    return r;
-  };
-  const double below = residuals_with_front_at(-1e-6)[2] / weight;
-  const double above = residuals_with_front_at(1e-6)[2] / weight;
-  EXPECT_LT(below * above, 0.0) << below << " " << above;
-  EXPECT_GT(std::abs(above - below), 0.01) << below << " " << above;
-  const std::vector<double> at = residuals_with_front_at(0.0);
-  EXPECT_LE(std::abs(at[0]) / weight, 1e-6);  // body heave
-  EXPECT_LE(std::abs(at[3]) / weight, 1e-6);  // rear axle
+  return mass * in.numerics.gravity;
+}
 
-  const RunResult started = simulate(in);
-  EXPECT_NE(started.outcome, Outcome::numerical_failure) << started.reason;
-  EXPECT_GT(started.end_time, 0.0) << started.reason;
+// Starts where the soil force jumps (runs 183 and 630 of studies/scenario_sample.json, both a
+// numerical_failure before): the M151 nearly afloat (water over the 1.5 m bank top, ~74 % of
+// its weight buoyed) at the toe of a ramp of soft clay, its front wheel on bed and ramp. Where
+// its two contact patches merge the ground chord (eq. 4) changes at once and the front axle's
+// soil force jumps (by ~0.34 and ~0.05 of the weight), so the balance has no root. The settle
+// takes the nested solve's pose at the jump and the run starts. Checked from outside the
+// settle: the front axle's residual changes sign, by more than 1 % of the weight, within
+// +-1e-9 m of its travel (its smooth slope there, ~0.05 of the weight per mm, gives 1e-7 of
+// the weight over 2e-9 m), and the body heave and the rear axle meet the settle's acceptance
+// (1e-6 of the weight). In run 630 Newton's polish after the nested solve spreads the jump's
+// residual over the rear axle (to ~5e-3 of the weight): the rear axle's balance shows that the
+// pose returned is the nested one.
+TEST(Engine, StartsAtAJumpOfTheSoilForce) {
+  struct Case {
+    const char* soil;
+    const char *slope, *water, *bed, *speed;
+  };
+  const Case cases[] = {{"clayey_soil_thailand_55", "22.82305023880816", "1.743784619091627",
+                         "2.08217633459725", "1.6136078517229688"},
+                        {"heavy_clay_wes_40", "16.93629421810735", "2.2509549667212796",
+                         "1.5259123103899592", "0.8156356603201691"}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.soil);
+    const RunInputs in = io::load_run(
+        kStudies + "run.json",
+        {"/bank/soil_zones/0/soil=" + kStudies + "soils/" + c.soil + ".json",
+         std::string("/bank/parametric/slope_deg=") + c.slope,
+         std::string("/bank/water_level_m=") + c.water,
+         std::string("/bank/parametric/bed_depth_m=") + c.bed,
+         std::string("/initial/speed_m_s=") + c.speed, "/simulation/time_limit_s=0.2"});
+    StartOf s(in);
+    std::vector<double> y;
+    const EquilibriumResult eq = settle_start(in, s, y);
+    ASSERT_TRUE(eq.converged) << eq.message;
+    EXPECT_TRUE(eq.at_jump) << eq.residual;
+
+    const StateLayout& L = s.model.layout();
+    const double weight = weight_of(in);
+    std::vector<double> r(2 + L.n_axles);
+    auto residuals_with_front_at = [&](double dz) {
+      std::vector<double> p = y;
+      p[L.zi(0)] += dz;
+      s.model.static_residuals(s.bank, s.disc, p.data(), r.data());
+      return r;
+    };
+    const double below = residuals_with_front_at(-1e-9)[2] / weight;
+    const double above = residuals_with_front_at(1e-9)[2] / weight;
+    EXPECT_LT(below * above, 0.0) << below << " " << above;
+    EXPECT_GT(std::abs(above - below), 0.01) << below << " " << above;
+    const std::vector<double> at = residuals_with_front_at(0.0);
+    EXPECT_LE(std::abs(at[0]) / weight, 1e-6);  // body heave
+    EXPECT_LE(std::abs(at[3]) / weight, 1e-6);  // rear axle
+
+    const RunResult started = simulate(in);
+    EXPECT_NE(started.outcome, Outcome::numerical_failure) << started.reason;
+    EXPECT_GT(started.end_time, 0.0) << started.reason;
+  }
+}
+
+// A settle that fails without a jump stays failed: on snow under 3 m of water (Harrison) and
+// dry (US) the M151 finds no balance on its wheels (its buoyant tub tips it, or it sinks to its
+// body), no residual left changes sign within 1e-9 of its unknown, and the run ends at t = 0 as
+// high_centred, as before. (Taking every failed settle as a jump turns the first into a run
+// that times out with its pitch held at the search's edge.)
+TEST(Engine, FailedSettleWithoutAJumpStaysFailed) {
+  for (const auto& [soil, water] : {std::pair{"snow_harrison", "3"}, std::pair{"snow_us", "-2"}}) {
+    SCOPED_TRACE(soil);
+    const RunInputs in =
+        io::load_run(kStudies + "run.json",
+                     {"/bank/soil_zones/0/soil=" + kStudies + "soils/" + soil + ".json",
+                      std::string("/bank/water_level_m=") + water, "/simulation/time_limit_s=0.2"});
+    StartOf s(in);
+    std::vector<double> y;
+    const EquilibriumResult eq = settle_start(in, s, y);
+    EXPECT_FALSE(eq.converged) << eq.residual;
+    EXPECT_FALSE(eq.at_jump);
+    const RunResult r = simulate(in);
+    EXPECT_EQ(r.outcome, Outcome::high_centred) << r.reason;
+    EXPECT_EQ(r.reason.rfind("started high-centred: no static equilibrium", 0), 0u) << r.reason;
+    EXPECT_EQ(r.end_time, 0.0);
+  }
 }
 
 // A settled pose with a body box in the soil ends at once as high_centred and says it started so:
