@@ -140,6 +140,11 @@ class Run {
     y_[StateLayout::qw] = in_.initial.speed / veh.axles[0].wheel.radius;
     if (in_.initial.settle) {
       const EquilibriumResult eq = settle(model_, bank_state_, disc_, y_);
+      if (eq.at_jump)  // said in the reason, since the t = 0 row is not in balance
+        start_note_ =
+            fmt("; started at a jump of the soil force, out of balance by %.2g of the "
+                "weight",
+                eq.residual);
       if (!eq.converged) {
         // No equilibrium on the wheels. If the body has reached the bank on the way (a vehicle
         // sinking to its belly, or tipping onto its nose under water), it rests on its body:
@@ -305,6 +310,7 @@ class Run {
       res_.final_x = yf[StateLayout::x];
       metrics_->write(res_);
       if (opt_.record_history) recorder_.finish(t_, yf, disc_, probe_);
+      res_.reason += start_note_;
     }
     // The integration's own evaluations: the same whether or not history rows are recorded.
     res_.derivative_evaluations = ode_.evaluations();
@@ -504,6 +510,7 @@ class Run {
   std::optional<RunMetrics> metrics_;
   double t_ = 0.0;
   double released_at_ = -1e300;
+  std::string start_note_;            ///< appended to the reason: a start settled at a jump
   double a_stuck_ = 0.0;              ///< surge acceleration at rest when the vehicle stuck
   std::array<double, 11> stall_x_{};  ///< CG x' over the last stall window (ring)
   long stall_next_ = 0;

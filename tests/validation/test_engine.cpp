@@ -347,6 +347,7 @@ TEST(Engine, StartIsInBalanceOnEverySoil) {
         EXPECT_EQ(r.outcome, Outcome::high_centred) << key << ": " << r.reason;
         continue;
       }
+      EXPECT_EQ(r.reason.find("started at a jump"), std::string::npos) << key << ": " << r.reason;
       const HistoryRow& h = r.history[0];
       if (std::abs(h.pitch) > 5.0 * M_PI / 180.0) continue;
       double mass = in.vehicle.body_mass;
@@ -434,6 +435,9 @@ TEST(Engine, StartsAtAJumpOfTheSoilForce) {
     const RunResult started = simulate(in);
     EXPECT_NE(started.outcome, Outcome::numerical_failure) << started.reason;
     EXPECT_GT(started.end_time, 0.0) << started.reason;
+    // The reason says so (the t = 0 row is out of balance by the jump's residual).
+    EXPECT_NE(started.reason.find("; started at a jump of the soil force"), std::string::npos)
+        << started.reason;
   }
 }
 
