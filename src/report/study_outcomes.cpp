@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "common.hpp"
 
@@ -18,51 +19,90 @@ namespace {
 
 const int kOutcomeColour[] = {kBlue, kOrange, kPurple, kVermillion, kGreen, kSky, kDarkGrey};
 
+// The panels' horizontal extent (page fractions) on the 1000 points wide figure.
+constexpr double kPanelX0 = 0.1, kPanelX1 = 0.80, kFigureWidth = 1000.0;
+
 std::size_t outcome_index(const std::string& outcome) {
   return static_cast<std::size_t>(std::find(kOutcomes.begin(), kOutcomes.end(), outcome) -
                                   kOutcomes.begin());
 }
 
-/// The bars of one factor: level names and each row's bar (names.size(): none).
+/// The bars of one factor: level names, each row's bar (names.size(): none), and the labels
+/// drawn under the bars (the names, or their numbers 1..n when the names do not fit).
 struct LevelBins {
   std::vector<std::string> names;
   std::vector<std::size_t> bin;
+  std::vector<std::string> labels;
+  std::size_t levels = 0;  ///< distinct levels in the rows (more than names when cut)
 };
 
-/// Few levels: one bar each (at most 12, rows of further levels left out). Many levels of a
-/// numeric factor (sampled): 10 equal bins of its range, named by their middles.
-LevelBins bin_levels(const Table& t, int c) {
+constexpr std::size_t kMaxNumericBars = 12;  // more numeric levels: 10 bins of the range
+constexpr std::size_t kMaxCategoryBars = 24;
+
+/// Whether the names fit under bars `pitch` page points apart (as category_axis_labels draws
+/// them: names longer than 22 characters on two lines, shorter ones staggered over two rows).
+bool names_fit(const std::vector<std::string>& names, double pitch) {
+  bool wrap = false;
+  std::size_t chars = 0;
+  for (const std::string& l : names) {
+    wrap |= l.size() > 22;
+    const auto [first, second] = wrap_label(l);
+    chars = std::max({chars, first.size(), second.size()});
+  }
+  return text_width_bound(Font::tick_label, chars) <= 0.95 * pitch * (wrap ? 1.0 : 2.0);
+}
+
+/// Few numeric levels: one bar each, in increasing order. Many numeric levels (sampled): 10
+/// equal bins of the range, named by their middles. Categories: one bar each in the order met,
+/// at most kMaxCategoryBars (rows of further levels left out); numbered when their names do
+/// not fit under the bars. `pitch`: the bars' spacing for n bars [page points].
+LevelBins bin_levels(const Table& t, int c, const std::function<double(std::size_t)>& pitch) {
   std::vector<std::string> lv = levels(t, c);
-  LevelBins b{{}, std::vector<std::size_t>(t.rows.size(), 0)};
+  LevelBins b{{}, std::vector<std::size_t>(t.rows.size(), 0), {}, lv.size()};
   bool numeric = true;
   for (std::size_t r = 0; r < t.rows.size(); ++r) numeric = numeric && std::isfinite(t.num(r, c));
-  if (lv.size() > 12 && numeric) {
+  if (lv.size() > kMaxNumericBars && numeric) {
     std::vector<double> v;
     for (std::size_t r = 0; r < t.rows.size(); ++r) v.push_back(t.num(r, c));
     const auto rg = range_of(v);
     const double width = (rg.second - rg.first) / 10.0;
-    for (int bIdx = 0; bIdx < 10; ++bIdx)
-      b.names.push_back(fmt(rg.first + width * (bIdx + 0.5), 3));
+    for (int bIdx = 0; bIdx < 10; ++bIdx) {
+      // 3 significant figures, more for the integer digits of a large value (2590, not 2.59e3)
+      const double mid = rg.first + width * (bIdx + 0.5);
+      const int digits =
+          std::abs(mid) >= 1000.0 ? 1 + static_cast<int>(std::log10(std::abs(mid))) : 3;
+      b.names.push_back(fmt(mid, digits));
+    }
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       b.bin[r] = width > 0
                      ? std::min<std::size_t>(9, static_cast<std::size_t>((v[r] - rg.first) / width))
                      : 0;
     }
+    b.levels = b.names.size();
   } else {
-    if (lv.size() > 12) lv.resize(12);
+    if (numeric) {
+      std::sort(lv.begin(), lv.end(), [](const std::string& a, const std::string& z) {
+        return std::stod(a) < std::stod(z);
+      });
+    } else if (lv.size() > kMaxCategoryBars) {
+      lv.resize(kMaxCategoryBars);
+    }
     b.names = lv;
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       const auto it = std::find(lv.begin(), lv.end(), t.cell(r, c));
       b.bin[r] = it == lv.end() ? lv.size() : static_cast<std::size_t>(it - lv.begin());
     }
   }
+  b.labels = b.names;
+  if (!names_fit(b.names, pitch(b.names.size()))) {
+    for (std::size_t i = 0; i < b.labels.size(); ++i) b.labels[i] = std::to_string(i + 1);
+  }
   return b;
 }
 
 /// Panel k: the stacked bars of one factor, top and height as page fractions.
-void level_panel(const StudyRows& s, std::size_t k, double top, double hgt) {
+void level_panel(const StudyRows& s, std::size_t k, const LevelBins& b, double top, double hgt) {
   const Table& t = s.t;
-  const LevelBins b = bin_levels(t, t.col(s.factors[k]));
   const std::vector<std::string>& names = b.names;
   std::vector<std::vector<long>> n(names.size(), std::vector<long>(kOutcomes.size(), 0));
   long maxn = 1;
@@ -76,7 +116,7 @@ void level_panel(const StudyRows& s, std::size_t k, double top, double hgt) {
     for (long x : row) sum += x;
     maxn = std::max(maxn, sum);
   }
-  panel(0.1, 0.80, top - hgt + 0.35 * hgt, top - 0.08 * hgt, -0.5,
+  panel(kPanelX0, kPanelX1, top - hgt + 0.35 * hgt, top - 0.08 * hgt, -0.5,
         static_cast<double>(names.size()) - 0.5, 0, static_cast<double>(maxn) * 1.1, "", "runs [-]",
         human_label(s.factors[k]), false);
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -89,7 +129,7 @@ void level_panel(const StudyRows& s, std::size_t k, double top, double hgt) {
       y = y2;
     }
   }
-  category_axis_labels(names, true);
+  category_axis_labels(b.labels, true);
 }
 
 /// The outcomes' key, right of the first panel (outside the data).
@@ -128,18 +168,55 @@ std::string outcome_table(const std::vector<long>& counts) {
 std::string outcomes_by_level(const StudyRows& s, const std::vector<long>& counts,
                               const fs::path& figs) {
   if (s.factors.empty()) return "";
-  // One panel per factor, at most 6.
-  const std::size_t nf = std::min<std::size_t>(s.factors.size(), 6);
+  // One panel per factor, at most kMaxPanels; the bars' labels and any numbering's key first,
+  // for the caption.
+  constexpr std::size_t kMaxPanels = 10;
+  const std::size_t nf = std::min<std::size_t>(s.factors.size(), kMaxPanels);
+  const auto pitch = [](std::size_t bars) {
+    return (kPanelX1 - kPanelX0) * kFigureWidth /
+           static_cast<double>(std::max<std::size_t>(1, bars));
+  };
+  std::vector<LevelBins> bins;
+  std::string caption =
+      "Outcome counts by factor level (stacked); numeric factors with more than " +
+      std::to_string(kMaxNumericBars) + " levels are binned";
+  if (nf < s.factors.size())
+    caption += "; the first " + std::to_string(nf) + " of " + std::to_string(s.factors.size()) +
+               " factors";
+  caption += ".";
+  for (std::size_t k = 0; k < nf; ++k) {
+    bins.push_back(bin_levels(s.t, s.t.col(s.factors[k]), pitch));
+    const LevelBins& b = bins.back();
+    // Appended piece by piece (GCC 12 warns, wrongly, on a chain of string + string here).
+    const std::string label = human_label(s.factors[k]);
+    if (b.names.size() < b.levels) {
+      caption += ' ';
+      caption += label;
+      caption += ": the first " + std::to_string(b.names.size());
+      caption += " of " + std::to_string(b.levels);
+      caption += " levels.";
+    }
+    if (b.labels != b.names) {  // names may hold commas: entries apart by semicolons
+      caption += ' ';
+      caption += label;
+      caption += " by bar:";
+      for (std::size_t i = 0; i < b.names.size(); ++i) {
+        caption += i == 0 ? " " : "; ";
+        caption += b.labels[i];
+        caption += ' ';
+        caption += b.names[i];
+      }
+      caption += '.';
+    }
+  }
   const FigureFiles f = render(
-      figs, "outcomes_by_level",
-      "Outcome counts by factor level (stacked); factors with more than 12 levels are binned.",
-      1000, 200.0 * static_cast<double>(nf) + 60, [&] {
+      figs, "outcomes_by_level", caption, kFigureWidth, 200.0 * static_cast<double>(nf) + 60, [&] {
         for (std::size_t k = 0; k < nf; ++k) {
           const double top =
               1.0 - 30.0 / (200.0 * nf + 60) -
               static_cast<double>(k) / static_cast<double>(nf) * (1.0 - 60.0 / (200.0 * nf + 60));
           const double hgt = (1.0 - 60.0 / (200.0 * nf + 60)) / static_cast<double>(nf);
-          level_panel(s, k, top, hgt);
+          level_panel(s, k, bins[k], top, hgt);
           if (k == 0) outcome_key(counts, top, hgt);
         }
       });

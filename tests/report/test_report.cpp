@@ -498,6 +498,54 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
 }
 
 // The default optimisation (studies/driver.json) with a budget of 12 evaluations.
+// A study over every bundled soil (23 categories with long names) and gears given as 4, 2, 3:
+// the outcome-by-level panels number the soils' bars (their names would overlap: 1000 points
+// hold 23 of them only as numbers) and give the key in the caption, sort the numeric levels,
+// and no text of any figure overlaps another as Chromium lays them out. Before, the panel
+// showed the first 12 soils with overlapping names and the gears as 4, 2, 3.
+TEST_F(ReportTest, StudyReportNumbersManyCategoriesAndSortsNumericLevels) {
+  json soils = json::array();
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(kSource / "studies/soils")) {
+    soils.push_back(e.path().string());
+    names.push_back(json::parse(read_text(e.path()))["name"].get<std::string>());
+  }
+  ASSERT_GE(soils.size(), 20u);
+  const json design = {
+      {"name", "many_soils"},
+      {"base", (kSource / "studies/run.json").string()},
+      {"factors",
+       {{{"name", "soil"}, {"path", "/bank/soil_zones/0/soil"}, {"values", soils}},
+        {{"name", "highest_gear"}, {"path", "/driver/highest_gear"}, {"values", {4, 2, 3}}},
+        {{"name", "time_limit_s"}, {"path", "/simulation/time_limit_s"}, {"values", {1.0}}}}}};
+  const fs::path file = dir_ / "many_soils.json", out = dir_ / "many_soils";
+  std::ofstream(file) << design.dump(1);
+  ASSERT_EQ(sh(quote((kBuild / "egress-study").string()) + " " + quote(file.string()) +
+               " --quiet --no-warnings --out " + quote(out.string()) + " >/dev/null 2>&1"),
+            0);
+  ASSERT_EQ(report(out), 0) << log_;
+
+  std::vector<std::string> spans;
+  const std::string svg = read_text(out / "figures/outcomes_by_level.svg");
+  for (std::size_t p = svg.find("<tspan"); p != std::string::npos; p = svg.find("<tspan", p + 1)) {
+    const std::size_t s0 = svg.find('>', p) + 1;
+    spans.push_back(decoded(svg.substr(s0, svg.find("</tspan>", s0) - s0)));
+  }
+  // Every soil's bar is numbered 1..n, and the caption names them in that order.
+  for (std::size_t i = 1; i <= soils.size(); ++i)
+    EXPECT_NE(std::find(spans.begin(), spans.end(), std::to_string(i)), spans.end()) << i;
+  const std::string html = read_text(out / "report.html");
+  const std::size_t key = html.find("soil (category) by bar: 1 ");
+  ASSERT_NE(key, std::string::npos);
+  for (const std::string& n : names) EXPECT_NE(html.find(n, key), std::string::npos) << n;
+  // The gears' bars in increasing order: the panel's labels follow its axis label.
+  const auto g = std::find(spans.begin(), spans.end(), "highest gear [-]");
+  ASSERT_TRUE(g != spans.end() && spans.end() - g > 3);
+  EXPECT_EQ((std::vector<std::string>(g + 1, g + 4)), (std::vector<std::string>{"2", "3", "4"}));
+
+  EXPECT_GT(expect_no_text_overlap(out / "figures", dir_ / "measure"), 40u);
+}
+
 TEST_F(ReportTest, DefaultOptimisationReport) {
   const fs::path out = dir_ / "opt";
   ASSERT_EQ(sh(quote((kBuild / "egress-optimize").string()) + " " +
