@@ -124,6 +124,14 @@ double char_height_pt(Font f);
 void annotate_cell(double x, double y, double cell_w, double cell_h, const std::string& upper,
                    const std::string& lower, int colour);
 
+/// The labels category_axis_labels is to draw for categories `names` on an axis `pitch` page
+/// points per category: the names where they fit (as it draws them: longer than 22 characters
+/// on two lines, shorter ones staggered over two rows when `stagger`), else the numbers 1..n,
+/// with " <axis> by <what>: 1 name; 2 name; ..." appended to `key` for the figure's caption
+/// (names may hold commas: entries apart by semicolons).
+std::vector<std::string> category_labels(const std::vector<std::string>& names, double pitch,
+                                         bool stagger, const std::string& axis,
+                                         const std::string& what, std::string& key);
 /// A label split at the space nearest its middle when longer than 22 characters (the second
 /// part empty if it is short or has no space), so that a long category name (a soil) is shown
 /// whole on two lines.

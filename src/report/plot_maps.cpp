@@ -58,6 +58,36 @@ void map_row_labels(const std::vector<std::string>& rows, double plot_h) {
   use_font(Font::axis_label);
 }
 
+std::vector<std::string> category_labels(const std::vector<std::string>& names, double pitch,
+                                         bool stagger, const std::string& axis,
+                                         const std::string& what, std::string& key) {
+  bool wrap = false;
+  std::size_t chars = 0;
+  for (const std::string& l : names) {
+    wrap |= l.size() > 22;
+    const auto [first, second] = wrap_label(l);
+    chars = std::max({chars, first.size(), second.size()});
+  }
+  const double room = 0.95 * pitch * (wrap || !stagger ? 1.0 : 2.0);
+  if (text_width_bound(Font::tick_label, chars) <= room) return names;
+  std::vector<std::string> numbers;
+  // Appended piece by piece (GCC 12 warns, wrongly, on a chain of string + string here).
+  key += ' ';
+  key += axis;
+  key += " by ";
+  key += what;
+  key += ':';
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    numbers.push_back(std::to_string(i + 1));
+    key += i == 0 ? " " : "; ";
+    key += numbers.back();
+    key += ' ';
+    key += names[i];
+  }
+  key += '.';
+  return numbers;
+}
+
 void category_axis_labels(const std::vector<std::string>& cols, bool stagger) {
   use_font(Font::tick_label);
   bool wrap = false;

@@ -52,11 +52,15 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
   const MapMargin margin = map_margin(rows_l, 1000, 0.16);
   const double cell_w = 1000.0 * (0.96 - margin.vx0) / static_cast<double>(nb),
                cell_h = h * (0.93 - 0.2) / static_cast<double>(na);
+  std::string key;
+  const std::vector<std::string> cols_shown =
+      category_labels(cols_l, cell_w, true, human_label(bn), "column", key);
   return render(
       figs, "conditioned_map_" + std::to_string(k),
       "Go/no-go map " + stem + " (maps/" + fs::path(file).filename().string() +
           "): egress fraction per cell (colour, upper number) and median egress time of the runs "
-          "that egressed (lower number); bins of a sampled factor are its quantile bins.",
+          "that egressed (lower number); bins of a sampled factor are its quantile bins." +
+          key,
       1000, h, [&] {
         plvpor(margin.vx0, 0.96, 0.2, 0.93);
         plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
@@ -73,7 +77,7 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
         plscol0(kYellow, 240, 228, 66);
         plcol0(kBlack);
         plbox("bc", 0, 0, "bc", 0, 0);
-        category_axis_labels(cols_l, true);
+        category_axis_labels(cols_shown, true);
         map_row_labels(rows_l, cell_h * static_cast<double>(na));
         if (!bn.empty()) plmtex("b", 3.6, 0.5, 0.5, human_label(bn).c_str());
         if (!an.empty()) plmtex("l", margin.label_disp, 0.5, 0.5, human_label(an).c_str());

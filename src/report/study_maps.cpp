@@ -119,15 +119,20 @@ FigureFiles map_figure(const MapCells& m, const std::string& a, const std::strin
   const std::size_t na = m.la.size(), nb = m.lb.size();
   const double w = 1000, h = std::max(320.0, 90.0 + 46.0 * static_cast<double>(na));
   const MapMargin margin = map_margin(m.la, w, 0.14);
+  const double vx0 = margin.vx0, vx1 = 0.86, vy0 = 0.2, vy1 = 0.93;
+  std::string key;
+  const std::vector<std::string> cols_shown =
+      category_labels(m.lb, w * (vx1 - vx0) / static_cast<double>(std::max<std::size_t>(1, nb)),
+                      true, human_label(b), "column", key);
   return render(
       figs, "map_" + std::to_string(map_no),
       "Go/no-go map " + human_label(a) + " x " + human_label(b) +
           ": egress fraction per cell (colour, upper number) and median egress time [s] of the "
           "runs "
           "that egressed (lower number); black line: the 50 % edge, on cell boundaries along "
-          "numeric axes.",
+          "numeric axes." +
+          key,
       w, h, [&] {
-        const double vx0 = margin.vx0, vx1 = 0.86, vy0 = 0.2, vy1 = 0.93;
         plvpor(vx0, vx1, vy0, vy1);
         plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
         draw_cells(m, w * (vx1 - vx0) / static_cast<double>(nb),
@@ -136,7 +141,7 @@ FigureFiles map_figure(const MapCells& m, const std::string& a, const std::strin
         plbox("bc", 0, 0, "bc", 0, 0);
         // Labels whole: wrapped onto two lines at a space when long (soil names), columns
         // staggered only when short labels would still crowd.
-        category_axis_labels(m.lb, true);
+        category_axis_labels(cols_shown, true);
         map_row_labels(m.la, h * (vy1 - vy0));
         const double tick_chr = char_height_pt(Font::tick_label),
                      axis_chr = char_height_pt(Font::axis_label);

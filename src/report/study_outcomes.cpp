@@ -28,7 +28,7 @@ std::size_t outcome_index(const std::string& outcome) {
 }
 
 /// The bars of one factor: level names, each row's bar (names.size(): none), and the labels
-/// drawn under the bars (the names, or their numbers 1..n when the names do not fit).
+/// drawn under the bars (category_labels: the names, or their numbers when they do not fit).
 struct LevelBins {
   std::vector<std::string> names;
   std::vector<std::size_t> bin;
@@ -39,24 +39,13 @@ struct LevelBins {
 constexpr std::size_t kMaxNumericBars = 12;  // more numeric levels: 10 bins of the range
 constexpr std::size_t kMaxCategoryBars = 24;
 
-/// Whether the names fit under bars `pitch` page points apart (as category_axis_labels draws
-/// them: names longer than 22 characters on two lines, shorter ones staggered over two rows).
-bool names_fit(const std::vector<std::string>& names, double pitch) {
-  bool wrap = false;
-  std::size_t chars = 0;
-  for (const std::string& l : names) {
-    wrap |= l.size() > 22;
-    const auto [first, second] = wrap_label(l);
-    chars = std::max({chars, first.size(), second.size()});
-  }
-  return text_width_bound(Font::tick_label, chars) <= 0.95 * pitch * (wrap ? 1.0 : 2.0);
-}
-
 /// Few numeric levels: one bar each, in increasing order. Many numeric levels (sampled): 10
 /// equal bins of the range, named by their middles. Categories: one bar each in the order met,
 /// at most kMaxCategoryBars (rows of further levels left out); numbered when their names do
-/// not fit under the bars. `pitch`: the bars' spacing for n bars [page points].
-LevelBins bin_levels(const Table& t, int c, const std::function<double(std::size_t)>& pitch) {
+/// not fit under the bars (their key appended to `key`). `pitch`: the bars' spacing for n bars
+/// [page points].
+LevelBins bin_levels(const Table& t, int c, const std::function<double(std::size_t)>& pitch,
+                     std::string& key) {
   std::vector<std::string> lv = levels(t, c);
   LevelBins b{{}, std::vector<std::size_t>(t.rows.size(), 0), {}, lv.size()};
   bool numeric = true;
@@ -93,10 +82,8 @@ LevelBins bin_levels(const Table& t, int c, const std::function<double(std::size
       b.bin[r] = it == lv.end() ? lv.size() : static_cast<std::size_t>(it - lv.begin());
     }
   }
-  b.labels = b.names;
-  if (!names_fit(b.names, pitch(b.names.size()))) {
-    for (std::size_t i = 0; i < b.labels.size(); ++i) b.labels[i] = std::to_string(i + 1);
-  }
+  b.labels =
+      category_labels(b.names, pitch(b.names.size()), true, human_label(t.header[c]), "bar", key);
   return b;
 }
 
@@ -185,29 +172,18 @@ std::string outcomes_by_level(const StudyRows& s, const std::vector<long>& count
                " factors";
   caption += ".";
   for (std::size_t k = 0; k < nf; ++k) {
-    bins.push_back(bin_levels(s.t, s.t.col(s.factors[k]), pitch));
+    std::string key;
+    bins.push_back(bin_levels(s.t, s.t.col(s.factors[k]), pitch, key));
     const LevelBins& b = bins.back();
-    // Appended piece by piece (GCC 12 warns, wrongly, on a chain of string + string here).
-    const std::string label = human_label(s.factors[k]);
     if (b.names.size() < b.levels) {
+      // Appended piece by piece (GCC 12 warns, wrongly, on a chain of string + string here).
       caption += ' ';
-      caption += label;
+      caption += human_label(s.factors[k]);
       caption += ": the first " + std::to_string(b.names.size());
       caption += " of " + std::to_string(b.levels);
       caption += " levels.";
     }
-    if (b.labels != b.names) {  // names may hold commas: entries apart by semicolons
-      caption += ' ';
-      caption += label;
-      caption += " by bar:";
-      for (std::size_t i = 0; i < b.names.size(); ++i) {
-        caption += i == 0 ? " " : "; ";
-        caption += b.labels[i];
-        caption += ' ';
-        caption += b.names[i];
-      }
-      caption += '.';
-    }
+    caption += key;
   }
   const FigureFiles f = render(
       figs, "outcomes_by_level", caption, kFigureWidth, 200.0 * static_cast<double>(nf) + 60, [&] {

@@ -499,10 +499,11 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
 
 // The default optimisation (studies/driver.json) with a budget of 12 evaluations.
 // A study over every bundled soil (23 categories with long names) and gears given as 4, 2, 3:
-// the outcome-by-level panels number the soils' bars (their names would overlap: 1000 points
-// hold 23 of them only as numbers) and give the key in the caption, sort the numeric levels,
-// and no text of any figure overlaps another as Chromium lays them out. Before, the panel
-// showed the first 12 soils with overlapping names and the gears as 4, 2, 3.
+// the outcome-by-level panels and the gear x soil map number the soils' bars and columns (their
+// names would overlap: 1000 points hold 23 of them only as numbers) and give the key in the
+// caption, the panels sort the numeric levels, and no text of any figure overlaps another as
+// Chromium lays them out. Before, the panel showed the first 12 soils with overlapping names
+// and the gears as 4, 2, 3, and the map's soil names overlapped.
 TEST_F(ReportTest, StudyReportNumbersManyCategoriesAndSortsNumericLevels) {
   json soils = json::array();
   std::vector<std::string> names;
@@ -517,7 +518,8 @@ TEST_F(ReportTest, StudyReportNumbersManyCategoriesAndSortsNumericLevels) {
       {"factors",
        {{{"name", "soil"}, {"path", "/bank/soil_zones/0/soil"}, {"values", soils}},
         {{"name", "highest_gear"}, {"path", "/driver/highest_gear"}, {"values", {4, 2, 3}}},
-        {{"name", "time_limit_s"}, {"path", "/simulation/time_limit_s"}, {"values", {1.0}}}}}};
+        {{"name", "time_limit_s"}, {"path", "/simulation/time_limit_s"}, {"values", {1.0}}}}},
+      {"maps", json::array({json::array({"highest_gear", "soil"})})}};
   const fs::path file = dir_ / "many_soils.json", out = dir_ / "many_soils";
   std::ofstream(file) << design.dump(1);
   ASSERT_EQ(sh(quote((kBuild / "egress-study").string()) + " " + quote(file.string()) +
@@ -538,6 +540,14 @@ TEST_F(ReportTest, StudyReportNumbersManyCategoriesAndSortsNumericLevels) {
   const std::size_t key = html.find("soil (category) by bar: 1 ");
   ASSERT_NE(key, std::string::npos);
   for (const std::string& n : names) EXPECT_NE(html.find(n, key), std::string::npos) << n;
+  // The go/no-go map numbers its soil columns the same way, the key in its caption.
+  {
+    const std::string map = svg_text(read_text(out / "figures/map_1.svg"));
+    EXPECT_EQ(map.find("Sandy loam"), std::string::npos) << "soil names under the map";
+    const std::size_t mkey = html.find("soil (category) by column: 1 ");
+    ASSERT_NE(mkey, std::string::npos);
+    for (const std::string& n : names) EXPECT_NE(html.find(n, mkey), std::string::npos) << n;
+  }
   // The gears' bars in increasing order: the panel's labels follow its axis label.
   const auto g = std::find(spans.begin(), spans.end(), "highest gear [-]");
   ASSERT_TRUE(g != spans.end() && spans.end() - g > 3);
