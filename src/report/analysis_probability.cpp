@@ -38,12 +38,17 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
                     bn = cb >= 0 ? human_label(t.header[1]) : "";
   const double prob_h = std::max(320.0, 90.0 + 56.0 * static_cast<double>(na));
   const MapMargin margin = map_margin(la, 1000, 0.16);
+  std::string key;
+  const std::vector<std::string> cols_shown = category_labels(
+      lb, 1000.0 * (0.96 - margin.vx0) / static_cast<double>(std::max<std::size_t>(1, nb)), false,
+      bn, "column", key);
   const FigureFiles f = render(
       figs, "probability_map",
       "Egress probability per combination" + (an.empty() ? "" : " of " + an + " (rows)") +
           (bn.empty() ? "" : " x " + bn + " (columns)") +
           ": colour and upper number the fraction of the sampled runs that egressed, lower line "
-          "its 95 % Wilson interval; uncertain inputs sampled per combination.",
+          "its 95 % Wilson interval; uncertain inputs sampled per combination." +
+          key,
       1000, prob_h, [&] {
         const double cell_w = 1000.0 * (0.96 - margin.vx0) / static_cast<double>(nb),
                      cell_h = prob_h * (0.93 - 0.2) / static_cast<double>(na);
@@ -68,7 +73,7 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
         plscol0(kYellow, 240, 228, 66);
         plcol0(kBlack);
         plbox("bc", 0, 0, "bc", 0, 0);
-        category_axis_labels(lb, false);
+        category_axis_labels(cols_shown, false);
         map_row_labels(la, cell_h * static_cast<double>(na));
         if (!bn.empty()) plmtex("b", 3.0, 0.5, 0.5, bn.c_str());
         if (!an.empty()) plmtex("l", margin.label_disp, 0.5, 0.5, an.c_str());
