@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 
 #include "common.hpp"
 
@@ -42,10 +41,8 @@ constexpr std::size_t kMaxCategoryBars = 24;
 /// Few numeric levels: one bar each, in increasing order. Many numeric levels (sampled): 10
 /// equal bins of the range, named by their middles. Categories: one bar each in the order met,
 /// at most kMaxCategoryBars (rows of further levels left out); numbered when their names do
-/// not fit under the bars (their key appended to `key`). `pitch`: the bars' spacing for n bars
-/// [page points].
-LevelBins bin_levels(const Table& t, int c, const std::function<double(std::size_t)>& pitch,
-                     std::string& key) {
+/// not fit under the bars (their key appended to `key`).
+LevelBins bin_levels(const Table& t, int c, std::string& key) {
   std::vector<std::string> lv = levels(t, c);
   LevelBins b{{}, std::vector<std::size_t>(t.rows.size(), 0), {}, lv.size()};
   bool numeric = true;
@@ -82,8 +79,9 @@ LevelBins bin_levels(const Table& t, int c, const std::function<double(std::size
       b.bin[r] = it == lv.end() ? lv.size() : static_cast<std::size_t>(it - lv.begin());
     }
   }
-  b.labels =
-      category_labels(b.names, pitch(b.names.size()), true, human_label(t.header[c]), "bar", key);
+  const double pitch = (kPanelX1 - kPanelX0) * kFigureWidth /
+                       static_cast<double>(std::max<std::size_t>(1, b.names.size()));
+  b.labels = category_labels(b.names, pitch, true, human_label(t.header[c]), "bar", key);
   return b;
 }
 
@@ -159,10 +157,6 @@ std::string outcomes_by_level(const StudyRows& s, const std::vector<long>& count
   // for the caption.
   constexpr std::size_t kMaxPanels = 10;
   const std::size_t nf = std::min<std::size_t>(s.factors.size(), kMaxPanels);
-  const auto pitch = [](std::size_t bars) {
-    return (kPanelX1 - kPanelX0) * kFigureWidth /
-           static_cast<double>(std::max<std::size_t>(1, bars));
-  };
   std::vector<LevelBins> bins;
   std::string caption =
       "Outcome counts by factor level (stacked); numeric factors with more than " +
@@ -173,7 +167,7 @@ std::string outcomes_by_level(const StudyRows& s, const std::vector<long>& count
   caption += ".";
   for (std::size_t k = 0; k < nf; ++k) {
     std::string key;
-    bins.push_back(bin_levels(s.t, s.t.col(s.factors[k]), pitch, key));
+    bins.push_back(bin_levels(s.t, s.t.col(s.factors[k]), key));
     const LevelBins& b = bins.back();
     if (b.names.size() < b.levels) {
       // Appended piece by piece (GCC 12 warns, wrongly, on a chain of string + string here).
