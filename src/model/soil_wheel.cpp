@@ -51,21 +51,33 @@ double loading_direction(double vx, double vz, double hx, double hz, double phas
     if (sin_psi) *sin_psi = held;
     return held;
   }
-  const double s2 = (vx * vx + vz * vz) / (phase_speed * phase_speed);
-  if (s2 >= 1.0) {
-    if (sin_psi) *sin_psi = vz / std::sqrt(vx * vx + vz * vz);
+  const double v2 = vx * vx + vz * vz;
+  const double heave_speed = kHeavePhaseBand * phase_speed;
+  const double x = v2 / (heave_speed * heave_speed);
+  if (x >= 1.0) {
+    if (sin_psi) *sin_psi = vz / std::sqrt(v2);
     return std::atan2(vz, vx);
   }
-  // Below the phase speed: (v - f h) / v0 + f d_held with f = 1 - |v|^2 / v0^2, continuous in v
-  // (equal to the velocity's direction at |v| = v0, to the held one at rest, v = h = 0; a wheel
-  // centre at rest on a heaving suspension, v = 0, h != 0, turns it by -h / v0) and smooth where v
-  // passes through zero (a weight 1 - |v| / v0 has a cone there: the force's derivative jumped
-  // every time a rocking wheel reversed, and the steps fell to 0.3 ms). The axle's heave rate h
-  // enters with the weight 1 - f = |v|^2 / v0^2: at full weight the direction turned by h / v0
-  // per unit heave rate, a damper on the unsprung mass that held stalled runs at ~1 ms steps.
-  const double f = 1.0 - s2;
-  const double dz = (vz - f * hz) / phase_speed + f * std::sin(held);
-  const double dx = (vx - f * hx) / phase_speed + f * std::cos(held);
+  // Below the heave speed v_h = kHeavePhaseBand v0 the axle's heave rate h enters with the weight
+  // w = 1 - (1 - x)^2, x = |v|^2 / v_h^2: the direction of v - (1 - w) h. Each unit of heave rate
+  // turns the direction by w / |v|, so the soil acts on the unsprung mass as a damper of about
+  // F' w / |v| (F' the force's change per radian of direction): bounded by 1.09 F' / v_h (at
+  // x = 2/3), where at full weight it grows as 1 / |v| (~ 2 F / |v|, which held slow rolling at the
+  // explicit stability limit, docs/model.md). w and its slope are continuous at v_h, so the
+  // direction stays C1 in the velocity there; w ~ 2 x at rest.
+  const double keep = (1.0 - x) * (1.0 - x);  // 1 - w
+  double dz = vz - keep * hz, dx = vx - keep * hx;
+  // Below the phase speed v0 the held direction phases in: (v - (1 - w) h) / v0 + f d_held with
+  // f = 1 - |v|^2 / v0^2, continuous in v (the velocity's direction at |v| = v0, the held one at
+  // rest, v = h = 0; a wheel centre at rest on a heaving suspension, v = 0, h != 0, turns it by
+  // -h / v0) and smooth where v passes through zero (a weight 1 - |v| / v0 has a cone there: the
+  // force's derivative jumped every time a rocking wheel reversed, and the steps fell to 0.3 ms).
+  const double s2 = v2 / (phase_speed * phase_speed);
+  if (s2 < 1.0) {
+    const double f = 1.0 - s2;
+    dz = dz / phase_speed + f * std::sin(held);
+    dx = dx / phase_speed + f * std::cos(held);
+  }
   if (sin_psi) {
     const double len = std::sqrt(dx * dx + dz * dz);
     *sin_psi = len > 0.0 ? dz / len : 0.0;  // atan2(0, 0) = 0

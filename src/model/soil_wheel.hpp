@@ -46,12 +46,18 @@ struct ArcSet {
   double sin_hi[2] = {0.0, 0.0};
 };
 
+/// The band of speeds over which the axle's own heave rate phases into the loading direction,
+/// as a multiple of the phase speed v0: below kHeavePhaseBand v0 (loading_direction).
+inline constexpr double kHeavePhaseBand = 1.5;
+
 /// Direction that sets the loading arc from the wheel centre's velocity v = (vx, vz), of which
-/// h = (hx, hz) is the suspension's own heave rate: atan2(vz, vx) when |v| >= phase_speed v0,
-/// else the direction of (v - f h) / v0 + f (cos held, sin held), f = 1 - |v|^2 / v0^2: below
-/// v0 the held direction phases out and the heave rate phases in with the same weight (a heave
-/// rate at full weight made the soil an unsprung damper ~ 2 F / |v| and held slow rolling at the
-/// explicit stability limit, docs/model.md). NaN held gives NaN (the whole rim).
+/// h = (hx, hz) is the suspension's own heave rate: atan2(vz, vx) when |v| >= v_h =
+/// kHeavePhaseBand v0 (v0 = phase_speed); below v_h the direction of v - (1 - w) h, the heave
+/// rate phased in by w = 1 - (1 - |v|^2 / v_h^2)^2; below v0 besides the held direction phases
+/// out: the direction of (v - (1 - w) h) / v0 + f (cos held, sin held), f = 1 - |v|^2 / v0^2. A
+/// heave rate at full weight made the soil an unsprung damper ~ 2 F / |v| and held slow rolling
+/// at the explicit stability limit (docs/model.md); the phased weight bounds it by ~ F / v_h.
+/// NaN held gives NaN (the whole rim).
 /// `sin_psi` (may be null) gets sin of the direction, from the direction's vector (no sine).
 double loading_direction(double vx, double vz, double hx, double hz, double phase_speed,
                          double held, double* sin_psi = nullptr);

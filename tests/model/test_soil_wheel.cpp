@@ -411,23 +411,36 @@ TEST(SoilWheel, LoadingArcIsTheHalfFacingTheMotion) {
   EXPECT_DOUBLE_EQ(loading_direction(0.0, 0.0, 0.0, 0.0, 0.2, 0.7), 0.7);
   EXPECT_NEAR(loading_direction(0.2, 0.0, 0.0, 0.0, 0.2, 1.0), 0.0, 1e-15);
   EXPECT_NEAR(loading_direction(0.2 * (1 - 1e-9), 0.0, 0.0, 0.0, 0.2, 1.0), 0.0, 1e-8);
-  // At and above the phase speed the heave rate is part of the velocity like any other.
+  // At and above the heave speed v_h = 1.5 v0 the heave rate is part of the velocity like any
+  // other.
   EXPECT_DOUBLE_EQ(loading_direction(0.3, 0.1, 0.0, 0.1, 0.2, 1.0), std::atan2(0.1, 0.3));
   // ... and just below it the direction is still the velocity's, heave rate included
-  // (continuous at |v| = v0: f = 2e-9 there).
-  const double vx = 0.2 * (1 - 1e-9) * std::cos(0.3), vz = 0.2 * (1 - 1e-9) * std::sin(0.3);
-  EXPECT_NEAR(loading_direction(vx, vz, 0.0, vz, 0.2, 1.0), 0.3, 1e-8);
+  // (continuous at |v| = v_h: 1 - w = (1 - x)^2 = 4e-18 there).
+  const double vh = kHeavePhaseBand * 0.2;
+  const double vx = vh * (1 - 1e-9) * std::cos(0.3), vz = vh * (1 - 1e-9) * std::sin(0.3);
+  EXPECT_NEAR(loading_direction(vx, vz, 0.0, vz, 0.2, 1.0), 0.3, 1e-12);
+  // Across v0 the direction is continuous: just below it the held direction has the weight
+  // f = 2e-9, and the heave rate its weight w = 1 - (1 - v0^2 / v_h^2)^2 on either side.
+  const double ux = 0.2 * std::cos(0.3), uz = 0.2 * std::sin(0.3);
+  const double at_v0 = loading_direction(ux, uz, 0.0, uz, 0.2, 1.0);
+  EXPECT_NEAR(loading_direction(ux * (1 - 1e-9), uz * (1 - 1e-9), 0.0, uz, 0.2, 1.0), at_v0, 1e-8);
+  const double x = 0.2 * 0.2 / (vh * vh), keep = (1 - x) * (1 - x);
+  EXPECT_NEAR(at_v0, std::atan2(uz - keep * uz, ux), 1e-15);
 }
 
-// Below the phase speed the suspension's heave rate phases in with |v|^2 / v0^2: near rest it
-// barely turns the loading direction (its gain falls as |v|^2, so the soil is no stiff damper
-// on the unsprung heave of a stalling wheel), while the body's own velocity turns it as before.
+// Below the heave speed v_h = 1.5 v0 the suspension's heave rate phases in with the weight
+// w = 1 - (1 - |v|^2 / v_h^2)^2: near rest it barely turns the loading direction (its gain falls
+// as |v|^2, so the soil is no stiff damper on the unsprung heave of a stalling wheel), while the
+// body's own velocity turns it as before; the gain w / |v| stays below 1.09 / v_h, where at full
+// weight it grows as 1 / |v|.
 TEST(SoilWheel, HeaveRatePhasesInBelowThePhaseSpeed) {
-  const double v0 = 0.2, held = 0.0, e = 1e-6;
+  const double v0 = 0.2, vh = kHeavePhaseBand * v0, held = 0.0, e = 1e-6;
   // A wheel centre at rest on a heaving suspension (v = 0, h != 0): the direction of
   // -h / v0 + d_held, here h = 0.1 m/s down against d_held = 0 (forward).
   EXPECT_NEAR(loading_direction(0.0, 0.0, 0.0, 0.1, v0, 0.0), std::atan2(-0.1 / v0, 1.0), 1e-15);
-  for (const double u : {0.0, 0.02, 0.1, 0.19}) {
+  double max_gain = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    const double u = vh * k / 30.0;
     // d psi / d vz for a vertical velocity that is heave rate, and one that is not.
     const double d_heave = (loading_direction(u, e, 0.0, e, v0, held) -
                             loading_direction(u, 0.0, 0.0, 0.0, v0, held)) /
@@ -435,12 +448,23 @@ TEST(SoilWheel, HeaveRatePhasesInBelowThePhaseSpeed) {
     const double d_body = (loading_direction(u, e, 0.0, 0.0, v0, held) -
                            loading_direction(u, 0.0, 0.0, 0.0, v0, held)) /
                           e;
-    const double s2 = u * u / (v0 * v0);
+    const double x = u * u / (vh * vh), w = 1.0 - (1.0 - x) * (1.0 - x);
     // Forward differences with e = 1e-6 m/s: truncation ~ e |psi''| ~ 1e-6 / v0^2 relative to
     // |d_body| ~ 5 rad s/m, far below 1e-4 of it; 1e-6 absolute covers d_heave = 0 at u = 0.
-    EXPECT_NEAR(d_heave, s2 * d_body, 1e-4 * std::abs(d_body) + 1e-6) << u;
-    EXPECT_GT(d_body, 0.7 / v0) << u;  // the body's velocity: gain 1 / (u + f v0) ~ 1 / v0
+    EXPECT_NEAR(d_heave, w * d_body, 1e-4 * std::abs(d_body) + 1e-6) << u;
+    // The body's velocity: gain 1 / (u + f v0) ~ 1 / v0 below v0, 1 / u above.
+    if (u < v0) {
+      EXPECT_GT(d_body, 0.7 / v0) << u;
+    } else {
+      EXPECT_NEAR(d_body, 1.0 / u, 1e-4 / u) << u;
+    }
+    max_gain = std::max(max_gain, d_heave);
   }
+  // The heave rate's gain peaks at (2 x - x^2) / sqrt(x) / v_h = 1.0887 / v_h at x = 2/3; on 30
+  // points of [0, v_h) the largest sample lies within 1 % of it (the peak is flat: 0.2 % for
+  // u 5 % off it).
+  EXPECT_LT(max_gain, 1.0887 / vh * (1 + 1e-4));
+  EXPECT_GT(max_gain, 0.99 * 1.0887 / vh);
 }
 
 }  // namespace
