@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "model/dynamics.hpp"
+#include "sim/outcome_monitor.hpp"
 
 namespace egress {
 namespace {
@@ -283,6 +284,40 @@ class Settler {
     return true;
   }
 
+  // Whether the pitch sits at the edge of its search range (the nested solve's pitch moment
+  // kept its sign to there: no pitch balance within reach).
+  bool pitch_at_edge() const {
+    return std::abs(y_[StateLayout::theta] - th0_) >= kPitchRange * (1.0 - 1e-9);
+  }
+
+  // The vehicle tips from pitch th_from towards th_to (the edge where the pitch moment still
+  // turns it on): the first pitch between them at which a body box reaches the bank, the
+  // heave and the axles settled at each pitch as the nested solve has them. Bisection on the
+  // body's penetration into the current bank (continuous in the pose: the largest of its
+  // samples' depths) to 1e-6 rad. Returns false, leaving the pose at th_from, if the body is
+  // still clear at th_to.
+  bool tip_to_body(double th_from, double th_to, double tol) {
+    const Vehicle& veh = model_.inputs().vehicle;
+    auto penetration = [&](double th) {
+      body_heave(heave_root(th, tol), th, axle_tol(tol));
+      double at_x = 0.0;
+      int box = 0;
+      return body_penetration(veh, model_.bank(), bank_, y_.data(), at_x, box);
+    };
+    if (penetration(th_to) < 0.0) {
+      penetration(th_from);
+      return false;
+    }
+    double clear = th_from, touch = th_to;
+    if (penetration(th_from) >= 0.0) return true;  // touches already at th_from
+    while (std::abs(touch - clear) > 1e-6) {
+      const double mid = 0.5 * (clear + touch);
+      (penetration(mid) >= 0.0 ? touch : clear) = mid;
+    }
+    penetration(touch);
+    return true;
+  }
+
   static double axle_tol(double tol) { return std::max(1e-12, 0.1 * tol); }
   // The pitch searched: within kPitchRange of the bank's slope under the axles (a start standing
   // on its nose or tail is not a start; such a pose leaves a residual and is reported).
@@ -346,6 +381,14 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
       if (s.at_a_jump(kAccept)) {
         out.at_jump = true;
         out.residual = nested_residual;
+      } else if (s.pitch_at_edge()) {
+        // No pitch balance in reach: the pitch moment turns the vehicle on (seen: the rear
+        // wheels deep in a soft bed, the front ones on a firmer 40 deg bank, under water) until
+        // its body reaches the bank, where it rests (the caller tests the pose for that).
+        const double th_edge = y[StateLayout::theta];
+        s.set_pose(polished);
+        out.tipped = s.tip_to_body(y[StateLayout::theta], th_edge, 1e-10);
+        out.residual = s.norm();
       } else {
         s.set_pose(polished);
       }

@@ -21,6 +21,12 @@ struct EquilibriumResult {
   /// residual (the part of the jump that no side of it balances), and `converged` true. Each
   /// residual's own sign change is checked, not that one split of the jump balances them all.
   bool at_jump = false;
+  /// No balance, and none of the pitch within the search range (the pitch moment keeps one
+  /// sign to its edge: the vehicle tips): the pose is where, tipping from Newton's best pose
+  /// towards that edge, a body box first reaches the bank (outcome_monitor.hpp's
+  /// body_penetration = 0), the heave and axles balanced at each pitch. `converged` stays
+  /// false; the run starts high-centred on that pose.
+  bool tipped = false;
   std::string message;
 };
 
@@ -40,9 +46,12 @@ struct EquilibriumResult {
 /// for each pitch the heave bracketed, each axle bracketed, to the acceptance tolerance;
 /// (5) where that leaves residuals, each across a jump of the soil force (EquilibriumResult::
 /// at_jump), the pose inside the jumps.
+/// (6) where the pitch has no balance within its search range, the pose where the tipping
+/// vehicle's body reaches the bank (EquilibriumResult::tipped).
 /// `y` (size layout().size()) holds x'_CG and the velocities on entry; on return also the pose:
-/// Newton's or the polished one where they converge, the nested solve's at a jump, otherwise
-/// the best found (polished).
+/// Newton's or the polished one where they converge, the nested solve's at a jump, the one where
+/// the body reaches the bank for a vehicle that tips (EquilibriumResult::tipped), otherwise the
+/// best found (polished).
 EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
                          const DiscreteState& start, std::vector<double>& y);
 

@@ -156,10 +156,14 @@ class Run {
         if (pen > -kBodyReach)
           return end_before_start(
               Outcome::high_centred,
-              fmt("started high-centred: no static equilibrium on the wheels "
-                  "(residual %.2g of the weight); body box %.0f reaches the bank "
-                  "at x = %.2f m",
-                  eq.residual, box + 1.0, pen_x));
+              eq.tipped ? fmt("started high-centred: no static equilibrium on the wheels "
+                              "(residual %.2g of the weight); the pitch moment tips the vehicle "
+                              "until body box %.0f reaches the bank at x = %.2f m",
+                              eq.residual, box + 1.0, pen_x)
+                        : fmt("started high-centred: no static equilibrium on the wheels "
+                              "(residual %.2g of the weight); body box %.0f reaches the bank "
+                              "at x = %.2f m",
+                              eq.residual, box + 1.0, pen_x));
         // An axle that carries (almost) nothing at the best pose found: the vehicle pivots on
         // the other and tips until its body meets the bank (e.g. a buoyant tail under water).
         probe_(y_.data(), diag_);

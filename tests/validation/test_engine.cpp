@@ -16,6 +16,7 @@
 #include "model/dynamics.hpp"
 #include "sim/equilibrium.hpp"
 #include "sim/integrator.hpp"
+#include "sim/outcome_monitor.hpp"
 
 namespace egress {
 namespace {
@@ -463,6 +464,44 @@ TEST(Engine, FailedSettleWithoutAJumpStaysFailed) {
     EXPECT_EQ(r.reason.rfind("started high-centred: no static equilibrium", 0), 0u) << r.reason;
     EXPECT_EQ(r.end_time, 0.0);
   }
+}
+
+// A start with no pitch balance within reach tips until its body reaches the bank, and rests
+// there: the M151 at x = 0 on a 40 deg bank under 1.9 m of water, its rear wheels in a Swedish
+// snow bed (to x = 0.5 m), its front ones on Rubicon sandy loam. The pitch moment turns it nose
+// up to the edge of the settle's pitch search (0.5 rad beyond the bank's slope); it ended as
+// numerical_failure before. The pose is where a body box first touches (the bisection ends
+// within 1e-6 rad of it: the box's depth there is below 1e-5 m for a lever of ~2 m), and the
+// moment still turns the vehicle on there (the body takes it).
+TEST(Engine, StartThatTipsRestsOnItsBody) {
+  const std::string soils = kStudies + "soils/";
+  const RunInputs in = io::load_run(
+      kStudies + "run.json",
+      {"/bank/soil_zones=[{\"soil\": \"" + soils + "snow_sweden.json\", \"end_x_m\": 0.5}, " +
+           "{\"soil\": \"" + soils + "rubicon_sandy_loam_43.json\"}]",
+       "/bank/parametric/slope_deg=40", "/bank/parametric/bed_depth_m=1", "/bank/water_level_m=1.9",
+       "/initial/x_m=0", "/simulation/time_limit_s=0.2"});
+  StartOf s(in);
+  std::vector<double> y;
+  const EquilibriumResult eq = settle_start(in, s, y);
+  EXPECT_FALSE(eq.converged) << eq.residual;
+  EXPECT_FALSE(eq.at_jump);
+  ASSERT_TRUE(eq.tipped) << eq.message;
+  double at_x = 0.0;
+  int box = 0;
+  const double pen = body_penetration(in.vehicle, s.model.bank(), s.bank, y.data(), at_x, box);
+  EXPECT_GE(pen, 0.0);
+  EXPECT_LT(pen, 1e-5);
+  std::vector<double> r(2 + in.vehicle.axles.size());
+  s.model.static_residuals(s.bank, s.disc, y.data(), r.data());
+  EXPECT_GT(r[1], 0.0);  // nose up, on past the touch
+  const RunResult run = simulate(in);
+  EXPECT_EQ(run.outcome, Outcome::high_centred) << run.reason;
+  EXPECT_NE(run.reason.find("the pitch moment tips the vehicle until body box"), std::string::npos)
+      << run.reason;
+  EXPECT_EQ(run.end_time, 0.0);
+  ASSERT_FALSE(run.history.empty());
+  EXPECT_NEAR(run.history.front().pitch, y[StateLayout::theta], 1e-12);
 }
 
 // A settled pose with a body box in the soil ends at once as high_centred and says it started so:
