@@ -10,7 +10,8 @@
 // the loading arc {beta : n(beta) . d > 0}, d the direction of the wheel-centre velocity v.
 // Below `loading_arc_speed` v0 the direction blends, continuously in v, into the one held
 // from the last accepted step at which the wheel moved faster (a discrete state, changed
-// between steps only): d = v / v0 + (1 - |v|^2 / v0^2) d_held. Widening the
+// between steps only), and below kHeavePhaseBand v0 the axle's own heave rate h phases into v
+// (loading_direction has the formula). Widening the
 // arc at low speed instead, as MODEL-NOTES suggests, brings the rutted soil behind a
 // stalling wheel into the patch, where it touches the rim tangentially: the patch then
 // flickers and the step size collapses (seen: 10^6 steps for 1 s of a stalled climb). Contact runs
@@ -49,6 +50,7 @@ struct ArcSet {
 /// The band of speeds over which the axle's own heave rate phases into the loading direction,
 /// as a multiple of the phase speed v0: below kHeavePhaseBand v0 (loading_direction).
 inline constexpr double kHeavePhaseBand = 1.5;
+static_assert(kHeavePhaseBand >= 1.0, "the heave band must hold the held-direction blend below v0");
 
 /// Direction that sets the loading arc from the wheel centre's velocity v = (vx, vz), of which
 /// h = (hx, hz) is the suspension's own heave rate: atan2(vz, vx) when |v| >= v_h =
@@ -56,7 +58,8 @@ inline constexpr double kHeavePhaseBand = 1.5;
 /// rate phased in by w = 1 - (1 - |v|^2 / v_h^2)^2; below v0 besides the held direction phases
 /// out: the direction of (v - (1 - w) h) / v0 + f (cos held, sin held), f = 1 - |v|^2 / v0^2. A
 /// heave rate at full weight made the soil an unsprung damper ~ 2 F / |v| and held slow rolling
-/// at the explicit stability limit (docs/model.md); the phased weight bounds it by ~ F / v_h.
+/// at the explicit stability limit (docs/model.md); the phased weight bounds it by 1.09 F' / v_h
+/// (F' the force's change per radian of direction).
 /// NaN held gives NaN (the whole rim).
 /// `sin_psi` (may be null) gets sin of the direction, from the direction's vector (no sine).
 double loading_direction(double vx, double vz, double hx, double hz, double phase_speed,

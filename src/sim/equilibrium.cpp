@@ -256,7 +256,7 @@ class Settler {
   // does: either sign of change counts.
   bool at_a_jump(double accept) {
     constexpr double kJumpReach = 1e-9;  // [m or rad]
-    if (std::abs(y_[StateLayout::theta] - th0_) >= kPitchRange * (1.0 - 1e-9)) return false;
+    if (pitch_at_edge()) return false;
     const int n = static_cast<int>(full_.size());
     Eigen::VectorXd r(n), rp(n);
     residuals(r.data());
@@ -290,26 +290,39 @@ class Settler {
     return std::abs(y_[StateLayout::theta] - th0_) >= kPitchRange * (1.0 - 1e-9);
   }
 
-  // The vehicle tips from pitch th_from towards th_to (the edge where the pitch moment still
-  // turns it on): the first pitch between them at which a body box reaches the bank, the
-  // heave and the axles settled at each pitch as the nested solve has them. Bisection on the
-  // body's penetration into the current bank (continuous in the pose: the largest of its
-  // samples' depths) to 1e-6 rad. Returns false, leaving the pose at th_from, if the body is
-  // still clear at th_to.
-  bool tip_to_body(double th_from, double th_to, double tol) {
+  // The vehicle tips from pitch th_from (the pose in y_, Newton's best) towards th_to (the
+  // edge where the pitch moment still turns it on): the first pitch between them at which a
+  // body box reaches the bank, the heave and the axles settled at each pitch as the nested solve
+  // has them. The body's depth in the current bank (the largest of its samples' depths) is
+  // continuous in the pose but, the heave solved anew at each pitch, not monotone in the pitch
+  // in general: a scan of kTipScan pitches finds the first that touches, and bisection between
+  // it and the clear one before it ends within 1e-6 rad of the touch. Returns false, with the
+  // pose in y_ put back, if the body is clear at every pitch scanned, or touches already at
+  // th_from (a body resting on the bank at the best pose: no tipping).
+  bool tip_to_body(double th_to, double tol) {
+    constexpr int kTipScan = 20;
     const Vehicle& veh = model_.inputs().vehicle;
+    const std::vector<double> best = pose();
+    const double th_from = y_[StateLayout::theta];
     auto penetration = [&](double th) {
       body_heave(heave_root(th, tol), th, axle_tol(tol));
       double at_x = 0.0;
       int box = 0;
       return body_penetration(veh, model_.bank(), bank_, y_.data(), at_x, box);
     };
-    if (penetration(th_to) < 0.0) {
-      penetration(th_from);
+    if (penetration(th_from) >= 0.0) {
+      set_pose(best);
       return false;
     }
-    double clear = th_from, touch = th_to;
-    if (penetration(th_from) >= 0.0) return true;  // touches already at th_from
+    double clear = th_from, touch = th_from;
+    for (int k = 1; k <= kTipScan && touch == th_from; ++k) {
+      const double th = th_from + (th_to - th_from) * k / kTipScan;
+      (penetration(th) >= 0.0 ? touch : clear) = th;
+    }
+    if (touch == th_from) {
+      set_pose(best);
+      return false;
+    }
     while (std::abs(touch - clear) > 1e-6) {
       const double mid = 0.5 * (clear + touch);
       (penetration(mid) >= 0.0 ? touch : clear) = mid;
@@ -382,19 +395,20 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
         out.at_jump = true;
         out.residual = nested_residual;
       } else if (s.pitch_at_edge()) {
-        // No pitch balance in reach: the pitch moment turns the vehicle on (seen: the rear
+        // No pitch balance in reach (the moment kept its sign at every pitch the nested search
+        // tried, to the edge): the pitch moment turns the vehicle on (seen: the rear
         // wheels deep in a soft bed, the front ones on a firmer 40 deg bank, under water) until
         // its body reaches the bank, where it rests (the caller tests the pose for that).
         const double th_edge = y[StateLayout::theta];
         s.set_pose(polished);
-        out.tipped = s.tip_to_body(y[StateLayout::theta], th_edge, 1e-10);
+        out.tipped = s.tip_to_body(th_edge, 1e-10);
         out.residual = s.norm();
       } else {
         s.set_pose(polished);
       }
     }
   }
-  out.converged = out.residual <= kAccept || out.at_jump;
+  out.converged = (out.residual <= kAccept || out.at_jump) && !out.tipped;
   if (!out.converged)
     out.message = "static equilibrium not found (residual " + std::to_string(out.residual) +
                   " of the weight after " + std::to_string(out.iterations) +

@@ -21,11 +21,13 @@ struct EquilibriumResult {
   /// residual (the part of the jump that no side of it balances), and `converged` true. Each
   /// residual's own sign change is checked, not that one split of the jump balances them all.
   bool at_jump = false;
-  /// No balance, and none of the pitch within the search range (the pitch moment keeps one
-  /// sign to its edge: the vehicle tips): the pose is where, tipping from Newton's best pose
-  /// towards that edge, a body box first reaches the bank (outcome_monitor.hpp's
-  /// body_penetration = 0), the heave and axles balanced at each pitch. `converged` stays
-  /// false; the run starts high-centred on that pose.
+  /// No balance, and none of the pitch within the search range (the nested solve's pitch ran
+  /// to the edge, the moment of one sign at every pitch it tried: the vehicle tips): the pose
+  /// is where, tipping from Newton's best pose towards that edge, a body box first reaches the
+  /// bank (outcome_monitor.hpp's body_penetration = 0 to 1e-6 rad of pitch; the first of 20
+  /// pitches scanned, then bisected), the heave and axles balanced at each pitch. Not set if the
+  /// body touches at the best pose already or nowhere up to the edge (the pose is then the
+  /// best). `converged` is false; the run starts high-centred on that pose.
   bool tipped = false;
   std::string message;
 };

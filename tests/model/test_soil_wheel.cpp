@@ -347,11 +347,11 @@ TEST(SoilWheel, LoadingArcSinesAreThoseOfItsEnds) {
 }
 
 // loading_direction's sine (from the direction's vector, no library sine) is the sine of the
-// direction it returns, above the phase speed and in the blend below it, to round-off (1e-15);
-// at rest both are NaN.
+// direction it returns, above the heave speed (1.5 v0), between it and the phase speed v0, and in
+// the blend below v0, to round-off (1e-15); at rest both are NaN.
 TEST(SoilWheel, LoadingDirectionSineIsThatOfTheDirection) {
   int cases = 0;
-  for (const double speed : {0.0, 0.01, 0.1, 0.19, 0.2, 0.5, 3.0})
+  for (const double speed : {0.0, 0.01, 0.1, 0.19, 0.2, 0.25, 0.5, 3.0})
     for (int i = 0; i < 24; ++i)
       for (const double held : {0.0, 1.0, -2.5}) {
         const double a = 2.0 * M_PI * i / 24.0 + 0.1;
@@ -364,7 +364,7 @@ TEST(SoilWheel, LoadingDirectionSineIsThatOfTheDirection) {
   double sp = 0.0;
   EXPECT_TRUE(std::isnan(loading_direction(1.0, 0.0, 0.0, 0.0, 0.2, kRestDirection, &sp)));
   EXPECT_TRUE(std::isnan(sp));
-  EXPECT_EQ(cases, 7 * 24 * 3);
+  EXPECT_EQ(cases, 8 * 24 * 3);
 }
 
 // The loading arc against its definition, sampled: the rim points of the lower half whose outward
@@ -433,7 +433,7 @@ TEST(SoilWheel, LoadingArcIsTheHalfFacingTheMotion) {
 // as |v|^2, so the soil is no stiff damper on the unsprung heave of a stalling wheel), while the
 // body's own velocity turns it as before; the gain w / |v| stays below 1.09 / v_h, where at full
 // weight it grows as 1 / |v|.
-TEST(SoilWheel, HeaveRatePhasesInBelowThePhaseSpeed) {
+TEST(SoilWheel, HeaveRatePhasesInBelowTheHeaveSpeed) {
   const double v0 = 0.2, vh = kHeavePhaseBand * v0, held = 0.0, e = 1e-6;
   // A wheel centre at rest on a heaving suspension (v = 0, h != 0): the direction of
   // -h / v0 + d_held, here h = 0.1 m/s down against d_held = 0 (forward).
@@ -461,7 +461,7 @@ TEST(SoilWheel, HeaveRatePhasesInBelowThePhaseSpeed) {
     max_gain = std::max(max_gain, d_heave);
   }
   // The heave rate's gain peaks at (2 x - x^2) / sqrt(x) / v_h = 1.0887 / v_h at x = 2/3; on 30
-  // points of [0, v_h) the largest sample lies within 1 % of it (the peak is flat: 0.2 % for
+  // points of [0, v_h) the largest sample lies within 1 % of it (the peak is flat: 0.4 % for
   // u 5 % off it).
   EXPECT_LT(max_gain, 1.0887 / vh * (1 + 1e-4));
   EXPECT_GT(max_gain, 0.99 * 1.0887 / vh);

@@ -471,8 +471,8 @@ TEST(Engine, FailedSettleWithoutAJumpStaysFailed) {
 // snow bed (to x = 0.5 m), its front ones on Rubicon sandy loam. The pitch moment turns it nose
 // up to the edge of the settle's pitch search (0.5 rad beyond the bank's slope); it ended as
 // numerical_failure before. The pose is where a body box first touches (the bisection ends
-// within 1e-6 rad of it: the box's depth there is below 1e-5 m for a lever of ~2 m), and the
-// moment still turns the vehicle on there (the body takes it).
+// within 1e-6 rad of it, and the box's depth rises ~3.6 m per rad there, the heave rising with
+// the pitch: below 1e-5 m), and the moment still turns the vehicle on there (the body takes it).
 TEST(Engine, StartThatTipsRestsOnItsBody) {
   const std::string soils = kStudies + "soils/";
   const RunInputs in = io::load_run(
