@@ -61,13 +61,13 @@ double loading_direction(double vx, double vz, double hx, double hz, double phas
   // Below the heave speed v_h = kHeavePhaseBand v0 the axle's heave rate h enters with the weight
   // w = 1 - (1 - x)^2, x = |v|^2 / v_h^2: the direction of v - (1 - w) h. Each unit of heave rate
   // turns the direction by w / |v|, so the soil acts on the unsprung mass as a damper of about
-  // F' w / |v| (F' the force's change per radian of direction): bounded by 1.09 F' / v_h (at
-  // x = 2/3), where at full weight it grows as 1 / |v| (~ 2 F / |v|, which held slow rolling at the
-  // explicit stability limit, docs/model.md). w and its slope are continuous at v_h, so the
+  // F' w / |v| (F' the force's change per radian of direction, about 2 F): bounded by
+  // 1.09 F' / v_h (at x = 2/3), where at full weight it grows as F' / |v| (which held slow rolling
+  // at the explicit stability limit, docs/model.md). w and its slope are continuous at v_h, so the
   // direction stays C1 in the velocity there; w ~ 2 x at rest.
   const double keep = (1.0 - x) * (1.0 - x);  // 1 - w
   double dz = vz - keep * hz, dx = vx - keep * hx;
-  // Below the phase speed v0 the held direction phases in: (v - (1 - w) h) / v0 + f d_held with
+  // Below the phase speed v0 the held direction enters too: (v - (1 - w) h) / v0 + f d_held with
   // f = 1 - |v|^2 / v0^2, continuous in v (the velocity's direction at |v| = v0, the held one at
   // rest, v = h = 0; a wheel centre at rest on a heaving suspension, v = 0, h != 0, turns it by
   // -h / v0) and smooth where v passes through zero (a weight 1 - |v| / v0 has a cone there: the

@@ -10,8 +10,8 @@
 // the loading arc {beta : n(beta) . d > 0}, d the direction of the wheel-centre velocity v.
 // Below `loading_arc_speed` v0 the direction blends, continuously in v, into the one held
 // from the last accepted step at which the wheel moved faster (a discrete state, changed
-// between steps only), and below kHeavePhaseBand v0 the axle's own heave rate h phases into v
-// (loading_direction has the formula). Widening the
+// between steps only), and below kHeavePhaseBand v0 the axle's own heave rate h counts only in
+// part in v (loading_direction has the formula). Widening the
 // arc at low speed instead, as MODEL-NOTES suggests, brings the rutted soil behind a
 // stalling wheel into the patch, where it touches the rim tangentially: the patch then
 // flickers and the step size collapses (seen: 10^6 steps for 1 s of a stalled climb). Contact runs
@@ -55,11 +55,12 @@ static_assert(kHeavePhaseBand >= 1.0, "the heave band must hold the held-directi
 /// Direction that sets the loading arc from the wheel centre's velocity v = (vx, vz), of which
 /// h = (hx, hz) is the suspension's own heave rate: atan2(vz, vx) when |v| >= v_h =
 /// kHeavePhaseBand v0 (v0 = phase_speed); below v_h the direction of v - (1 - w) h, the heave
-/// rate phased in by w = 1 - (1 - |v|^2 / v_h^2)^2; below v0 besides the held direction phases
-/// out: the direction of (v - (1 - w) h) / v0 + f (cos held, sin held), f = 1 - |v|^2 / v0^2. A
-/// heave rate at full weight made the soil an unsprung damper ~ 2 F / |v| and held slow rolling
-/// at the explicit stability limit (docs/model.md); the phased weight bounds it by 1.09 F' / v_h
-/// (F' the force's change per radian of direction).
+/// rate counted with the weight w = 1 - (1 - |v|^2 / v_h^2)^2 (0 at rest, 1 from v_h up); below
+/// v0 besides, the held direction enters with the weight f = 1 - |v|^2 / v0^2 (1 at rest): the
+/// direction of (v - (1 - w) h) / v0 + f (cos held, sin held). A heave rate at full weight made
+/// the soil an unsprung damper F' / |v| (F' the force's change per radian of direction, about
+/// 2 F) and held slow rolling at the explicit stability limit (docs/model.md); the weight w
+/// bounds it by 1.09 F' / v_h.
 /// NaN held gives NaN (the whole rim).
 /// `sin_psi` (may be null) gets sin of the direction, from the direction's vector (no sine).
 double loading_direction(double vx, double vz, double hx, double hz, double phase_speed,
