@@ -296,38 +296,34 @@ class Settler {
   // has them. The body's depth in the current bank (the largest of its samples' depths) is
   // continuous in the pose but, the heave solved anew at each pitch, not monotone in the pitch
   // in general: a scan of kTipScan pitches finds the first that touches, and bisection between
-  // it and the clear one before it ends within 1e-6 rad of the touch. Returns false, with the
-  // pose in y_ put back, if the body is clear at every pitch scanned, or touches already at
-  // th_from (a body resting on the bank at the best pose: no tipping).
+  // it and the clear one before it ends within 1e-6 rad of the touch (the depth changes by
+  // ~3.6 m per rad there in the case seen: within ~4 um of the bank's surface). Returns false,
+  // with the pose in y_ put back, if the body touches already at th_from (a body resting on the
+  // bank at the best pose: no tipping) or is clear at every pitch scanned.
   bool tip_to_body(double th_to, double tol) {
     constexpr int kTipScan = 20;
     const Vehicle& veh = model_.inputs().vehicle;
     const std::vector<double> best = pose();
     const double th_from = y_[StateLayout::theta];
-    auto penetration = [&](double th) {
+    auto pitch = [&](int k) { return th_from + (th_to - th_from) * k / kTipScan; };
+    auto touches = [&](double th) {
       body_heave(heave_root(th, tol), th, axle_tol(tol));
       double at_x = 0.0;
       int box = 0;
-      return body_penetration(veh, model_.bank(), bank_, y_.data(), at_x, box);
+      return body_penetration(veh, model_.bank(), bank_, y_.data(), at_x, box) >= 0.0;
     };
-    if (penetration(th_from) >= 0.0) {
+    int k = 0;  // the first scanned pitch that touches
+    while (k <= kTipScan && !touches(pitch(k))) ++k;
+    if (k == 0 || k > kTipScan) {
       set_pose(best);
       return false;
     }
-    double clear = th_from, touch = th_from;
-    for (int k = 1; k <= kTipScan && touch == th_from; ++k) {
-      const double th = th_from + (th_to - th_from) * k / kTipScan;
-      (penetration(th) >= 0.0 ? touch : clear) = th;
-    }
-    if (touch == th_from) {
-      set_pose(best);
-      return false;
-    }
+    double clear = pitch(k - 1), touch = pitch(k);
     while (std::abs(touch - clear) > 1e-6) {
       const double mid = 0.5 * (clear + touch);
-      (penetration(mid) >= 0.0 ? touch : clear) = mid;
+      (touches(mid) ? touch : clear) = mid;
     }
-    penetration(touch);
+    touches(touch);  // the pose at the touch
     return true;
   }
 

@@ -153,17 +153,16 @@ class Run {
         int box = 0;
         const double pen =
             body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box, -kBodyReach);
-        if (pen > -kBodyReach)
-          return end_before_start(
-              Outcome::high_centred,
-              eq.tipped ? fmt("started high-centred: no static equilibrium on the wheels "
-                              "(residual %.2g of the weight); the pitch moment tips the vehicle "
-                              "until body box %.0f reaches the bank at x = %.2f m",
-                              eq.residual, box + 1.0, pen_x)
-                        : fmt("started high-centred: no static equilibrium on the wheels "
-                              "(residual %.2g of the weight); body box %.0f reaches the bank "
-                              "at x = %.2f m",
-                              eq.residual, box + 1.0, pen_x));
+        if (pen > -kBodyReach) {
+          // Appended piece by piece (GCC 12 warns, wrongly, on a chain of string + string here).
+          std::string why =
+              fmt("started high-centred: no static equilibrium on the wheels (residual %.2g of the "
+                  "weight); ",
+                  eq.residual);
+          if (eq.tipped) why += "the pitch moment tips the vehicle until ";
+          why += fmt("body box %.0f reaches the bank at x = %.2f m", box + 1.0, pen_x);
+          return end_before_start(Outcome::high_centred, std::move(why));
+        }
         // An axle that carries (almost) nothing at the best pose found: the vehicle pivots on
         // the other and tips until its body meets the bank (e.g. a buoyant tail under water).
         probe_(y_.data(), diag_);
