@@ -1,4 +1,5 @@
 // egress-optimize DRIVER [--out DIR] [-j N] [--quiet] [--no-warnings] [--max-evaluations N]
+//                        [--resume] [--scan K]
 // Searches the gear range and shift points that maximise egress success over a scenario set
 // (docs/optimize.md). Exit codes: 0 done, 2 invalid file or arguments, 3 an output file cannot
 // be written, 130 interrupted (best so far written), 1 internal error.
@@ -35,6 +36,12 @@ int main(int argc, char** argv) {
   app.add_option("--max-evaluations", options.max_evaluations,
                  "evaluation budget, replacing the file's algorithm.max_evaluations")
       ->check(egress::apps::positive_count());
+  app.add_flag("--resume", options.resume,
+               "continue an interrupted search from DIR/journal.csv (same outputs as one run)");
+  app.add_option("--scan", options.scan_levels,
+                 "instead of the NLopt search, evaluate a grid of K levels per searched "
+                 "variable in every gear combination (an exhaustive check)")
+      ->check(CLI::Range(1, 50));
   app.set_version_flag("--version", egress::apps::version_text("egress-optimize"));
   try {
     app.parse(argc, argv);

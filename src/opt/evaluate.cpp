@@ -1,6 +1,6 @@
 // The evaluation of one candidate driver by egress-optimize: every scenario run with it through
-// study::run_batch (in parallel, deterministically), then the objective J = F + epsilon S summed
-// in scenario order (egress/opt/search.hpp).
+// study::run_batch (in parallel, deterministically), then the success fraction, the NLopt
+// objective and the ranking aggregates summed in scenario order (egress/opt/search.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,29 +21,35 @@ using nlohmann::json;
 
 /// One scenario under a driver. It may throw: the batch runner turns the exception into the
 /// scenario's error (see evaluate).
-ScenarioResult run_scenario(const Scenario& s, const Driver& driver) {
+ScenarioResult run_scenario(const Scenario& s, const Driver& driver, double approach_speed) {
   ScenarioResult r;
   RunInputs in = s.inputs;
   in.driver = driver;
+  // The driver's approach speed replaces the scenario's initial speed (io does the same when
+  // a run file's driver carries approach_speed_m_s).
+  if (approach_speed >= 0.0) in.initial.speed = approach_speed;
   const RunResult res = simulate(in, SimulateOptions{false, false});
   r.outcome = res.outcome;
   r.egress_time_s = res.egress_time;
   const double span = res.goal_x - in.initial.x;
   const double p = span > 0.0 ? (res.final_x - in.initial.x) / span : 0.0;
   r.progress = std::isfinite(p) ? std::clamp(p, 0.0, 1.0) : 0.0;
+  r.min_climb_speed_m_s = std::isfinite(res.min_climb_speed) ? res.min_climb_speed : 0.0;
+  r.gear_changes = res.gear_changes;
+  r.min_gear = res.min_gear;
+  r.max_gear = res.max_gear;
   return r;
 }
 
 /// Runs every scenario with `driver` into e.scenarios; done[i] = 1 for each scenario that ran
 /// (a stop request skips the rest).
-void run_scenarios(const Problem& p, const json& driver, int threads, Evaluation& e,
-                   std::vector<char>& done) {
+void run_scenarios(const Problem& p, const std::vector<Scenario>& set, const json& driver,
+                   int threads, Evaluation& e, std::vector<char>& done) {
   // One driver for every scenario: load_problem checked that its gears exist on every vehicle
   // (the fewest gears is the tightest limit).
-  std::size_t gears = std::numeric_limits<std::size_t>::max();
-  for (const std::vector<double>& r : p.overall_ratios) gears = std::min(gears, r.size());
   io::Problems problems;
-  const Driver d = io::read_driver(driver, "/driver", problems, gears);
+  const Driver d =
+      io::read_driver(driver, "/driver", problems, static_cast<std::size_t>(p.max_gears));
   if (!problems.empty()) {  // never for a feasible strategy; a failure of every scenario
     for (ScenarioResult& r : e.scenarios) {
       r.error =
@@ -52,10 +58,10 @@ void run_scenarios(const Problem& p, const json& driver, int threads, Evaluation
     std::fill(done.begin(), done.end(), 1);
     return;
   }
+  const double approach = driver.value("approach_speed_m_s", -1.0);
   study::run_batch<ScenarioResult>(
-      static_cast<long>(p.scenarios.size()),
-      study::BatchOptions{study::batch_threads(threads), 1, nullptr},
-      [&](long i) { return run_scenario(p.scenarios[static_cast<std::size_t>(i)], d); },
+      static_cast<long>(set.size()), study::BatchOptions{study::batch_threads(threads), 1, nullptr},
+      [&](long i) { return run_scenario(set[static_cast<std::size_t>(i)], d, approach); },
       [&](long i, ScenarioResult* r, const std::string* error) {
         const auto k = static_cast<std::size_t>(i);
         if (r != nullptr) {
@@ -66,51 +72,114 @@ void run_scenarios(const Problem& p, const json& driver, int threads, Evaluation
         }
         done[k] = 1;
       });
+  for (std::size_t i = 0; i < set.size(); ++i)
+    if (!done[i]) e.complete = false;
 }
 
-/// F, S, J, the successes and their mean egress time, summed in scenario order.
-void summarise(const Problem& p, const std::vector<char>& done, Evaluation& e) {
-  double wsum = 0.0, f = 0.0, s = 0.0, tsum = 0.0;
-  for (std::size_t i = 0; i < p.scenarios.size(); ++i) {
-    if (!done[i]) e.complete = false;
-    const double w = p.scenarios[i].weight;
-    const ScenarioResult& r = e.scenarios[i];
-    const bool ok = r.outcome == Outcome::egressed && r.error.empty();
-    wsum += w;
-    if (ok) {
-      f += w;
-      ++e.successes;
-      tsum += r.egress_time_s;
-    }
-    s += w * secondary_score(r, p.scenarios[i].inputs.numerics.time_limit);
+/// Wilson score interval at 95 % for k successes of n.
+void wilson(double k, double n, double& lo, double& hi) {
+  if (!(n > 0.0)) {
+    lo = 0.0;
+    hi = 1.0;
+    return;
   }
-  e.success_fraction = wsum > 0.0 ? f / wsum : 0.0;
-  e.secondary = wsum > 0.0 ? s / wsum : 0.0;
-  e.objective = e.success_fraction + p.objective.secondary_weight * e.secondary;
-  e.mean_egress_time_s = e.successes > 0 ? tsum / static_cast<double>(e.successes)
-                                         : std::numeric_limits<double>::quiet_NaN();
+  constexpr double z = 1.959963984540054;  // the 97.5 % normal quantile
+  const double p = k / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z / (1 + z2 / n) * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n));
+  lo = std::max(0.0, centre - half);
+  hi = std::min(1.0, centre + half);
 }
 
 }  // namespace
 
 double secondary_score(const ScenarioResult& r, double time_limit_s) {
-  if (r.outcome == Outcome::egressed && r.error.empty()) {
-    const double t =
-        time_limit_s > 0.0 ? std::clamp(r.egress_time_s / time_limit_s, 0.0, 1.0) : 1.0;
-    return 0.5 + 0.5 * (1.0 - t);
+  if (!r.egressed()) return 0.0;  // a failure's final position never decides
+  const double t = time_limit_s > 0.0 ? std::clamp(r.egress_time_s / time_limit_s, 0.0, 1.0) : 1.0;
+  return 0.5 + 0.5 * (1.0 - t);
+}
+
+void summarise(const Problem& p, const std::vector<Scenario>& set, Evaluation& e) {
+  double wsum = 0.0, f = 0.0, s = 0.0, tsum = 0.0, msum = 0.0, gsum = 0.0;
+  e.successes = 0;
+  e.min_gear = std::numeric_limits<int>::max();
+  e.max_gear = 0;
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const double w = set[i].weight;
+    const ScenarioResult& r = e.scenarios[i];
+    wsum += w;
+    gsum += r.gear_changes;
+    if (r.error.empty()) {
+      e.min_gear = std::min(e.min_gear, r.min_gear);
+      e.max_gear = std::max(e.max_gear, r.max_gear);
+    }
+    if (r.egressed()) {
+      f += w;
+      ++e.successes;
+      tsum += r.egress_time_s;
+      msum += r.min_climb_speed_m_s;
+    }
+    s += w * secondary_score(r, set[i].inputs.numerics.time_limit);
   }
-  return 0.5 * std::clamp(r.progress, 0.0, 1.0);
+  if (e.max_gear == 0) e.min_gear = 0;
+  e.success_fraction = wsum > 0.0 ? f / wsum : 0.0;
+  e.secondary = wsum > 0.0 ? s / wsum : 0.0;
+  e.objective = e.success_fraction + p.ranking.secondary_weight * e.secondary;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double k = static_cast<double>(e.successes);
+  e.mean_egress_time_s = e.successes > 0 ? tsum / k : nan;
+  e.margin_m_s = e.successes > 0 ? msum / k : nan;
+  e.mean_gear_changes = set.empty() ? 0.0 : gsum / static_cast<double>(set.size());
+}
+
+Estimate estimate(const std::vector<Scenario>& set, const Evaluation& e, bool population) {
+  Estimate est;
+  est.successes = e.successes;
+  est.scenarios = static_cast<long>(set.size());
+  est.p = e.success_fraction;
+  est.population = population;
+  if (population) {
+    est.lo = est.hi = est.p;
+    return est;
+  }
+  // Effective sample size (Kish) for unequal weights; n itself for equal ones.
+  double w1 = 0.0, w2 = 0.0;
+  for (const Scenario& s : set) {
+    w1 += s.weight;
+    w2 += s.weight * s.weight;
+  }
+  const double n = w2 > 0.0 ? w1 * w1 / w2 : 0.0;
+  wilson(est.p * n, n, est.lo, est.hi);
+  return est;
+}
+
+bool ranks_above(const Ranking& r, const Evaluation& a, const Evaluation& b) {
+  const double df = a.success_fraction - b.success_fraction;
+  if (std::abs(df) > r.tie_tolerance) return df > 0.0;
+  const auto finite = [](double v) { return std::isfinite(v) ? v : 0.0; };
+  const double dm = finite(a.margin_m_s) - finite(b.margin_m_s);
+  if (std::abs(dm) > r.margin_tolerance_m_s) return dm > 0.0;
+  if (a.successes > 0 && b.successes > 0) {
+    const double dt = a.mean_egress_time_s - b.mean_egress_time_s;
+    if (std::abs(dt) > r.time_tolerance_s) return dt < 0.0;
+  }
+  return a.mean_gear_changes < b.mean_gear_changes - 1e-12;
+}
+
+Evaluation evaluate(const Problem& p, const std::vector<Scenario>& set, const json& driver,
+                    int threads) {
+  Evaluation e;
+  e.scenarios.resize(set.size());
+  std::vector<char> done(set.size(), 0);
+  const std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  run_scenarios(p, set, driver, threads, e, done);
+  e.wall_time_s = study::seconds_since(t0);
+  summarise(p, set, e);
+  return e;
 }
 
 Evaluation evaluate(const Problem& p, const json& driver, int threads) {
-  Evaluation e;
-  e.scenarios.resize(p.scenarios.size());
-  std::vector<char> done(p.scenarios.size(), 0);
-  const std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
-  run_scenarios(p, driver, threads, e, done);
-  e.wall_time_s = study::seconds_since(t0);
-  summarise(p, done, e);
-  return e;
+  return evaluate(p, p.scenarios, driver, threads);
 }
 
 }  // namespace egress::opt

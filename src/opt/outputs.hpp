@@ -1,12 +1,14 @@
-// Internal to the optimiser library: the outputs of a search. evaluations.csv is written row by
-// row while the search runs (flushed per row, so an interrupted search leaves every finished
-// call); best.json, best_driver.json, comparison.csv and manifest.json are written at the end
-// (atomically), and the closing lines of the log. docs/optimize.md describes every file.
+// Internal to the optimiser library: the outputs of a search. evaluations.csv and journal.csv
+// are written row by row while the search runs (flushed per row, so an interrupted search
+// leaves every finished call and every finished evaluation's runs); best.json,
+// best_driver.json, comparison.csv and manifest.json are written at the end (atomically), and
+// the closing lines of the log. docs/optimize.md describes every file.
 #pragma once
 
 #include <filesystem>
 #include <fstream>
 #include <iosfwd>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -18,10 +20,10 @@ namespace egress::opt::detail {
 /// One row of evaluations.csv.
 struct EvalRecord {
   long id = 0;
-  std::string phase;   ///< baseline, single, global, local
+  std::string phase;   ///< baseline, single, global, local, scan, validation, probe
   std::string status;  ///< simulated, cached, infeasible, interrupted
-  GearCombination gears;
-  std::vector<double> values;
+  std::string sample = "training";  ///< training or validation
+  Strategy strategy;
   double objective = 0.0;  ///< the value NLopt saw (a penalty below 0 when infeasible)
   const Evaluation* eval = nullptr;
   std::string rule;  ///< broken constraint
@@ -31,29 +33,86 @@ struct EvalRecord {
 class EvaluationsCsv {
  public:
   /// Creates (truncates) the file and writes the header; io::OutputError if it cannot.
-  explicit EvaluationsCsv(std::filesystem::path file);
-  /// One row, flushed; `best` is the best evaluation so far (its objective is a column).
+  EvaluationsCsv(std::filesystem::path file, const Problem& p);
+  /// One row, flushed; `best` is the best training evaluation so far (its objective a column).
   void write(const EvalRecord& rec, const Evaluation* best);
   /// Closes the file; io::OutputError if a write failed.
   void close();
 
  private:
   std::filesystem::path file_;
+  const Problem& p_;
   std::ofstream out_;
+};
+
+/// DIR/journal.csv: one row per scenario run of every simulated evaluation, in evaluation
+/// order, so that --resume answers them without running them again.
+class Journal {
+ public:
+  /// Reads the evaluations of an existing journal (resume) or starts an empty one; the file is
+  /// rewritten with what was read, then appended to. io::OutputError if it cannot be written;
+  /// io::InputError if it cannot be read as a journal.
+  Journal(std::filesystem::path file, bool resume);
+  /// The recorded evaluation number `seq`, if it is recorded with this key and scenario count.
+  /// A recorded evaluation with another key is a journal of another search (io::InputError).
+  /// A found evaluation is written back to the journal (the resumed file grows as the first).
+  bool lookup(long seq, const std::string& key, std::size_t n, Evaluation& out);
+  /// Appends evaluation `seq` (flushed).
+  void append(long seq, const std::string& key, const Evaluation& e);
+  void close();
+  long recorded() const { return static_cast<long>(entries_.size()); }
+
+ private:
+  struct Entry {
+    std::string key;
+    std::vector<ScenarioResult> rows;
+  };
+  std::filesystem::path file_;
+  std::map<long, Entry> entries_;
+  std::ofstream out_;
+};
+
+/// A candidate's validation, for the outputs.
+struct Validated {
+  long eval_id = 0;
+  Strategy strategy;
+  nlohmann::ordered_json block;
+  const Evaluation* training = nullptr;
+  const Evaluation* validation = nullptr;
+};
+
+/// Per gear combination: its share, NLopt's results, and its best training evaluation.
+struct ComboReport {
+  GearCombination gears;
+  long share = 0;
+  std::string global = "none", local = "none";
+  const Evaluation* best = nullptr;
+  long best_id = -1;
+  nlohmann::ordered_json best_block;
 };
 
 /// What a finished (or interrupted) search leaves for its outputs.
 struct SearchSummary {
-  const Evaluation* baseline = nullptr;  ///< null: interrupted during the baseline
-  const Evaluation* best = nullptr;      ///< the best so far (the baseline if nothing beat it)
+  const Evaluation* baseline = nullptr;             ///< null: interrupted during the baseline
+  const Evaluation* baseline_validation = nullptr;  ///< the baseline on the validation sample
+  const Evaluation* best = nullptr;      ///< the recommendation's training evaluation
+  const Evaluation* best_validation = nullptr;  ///< and validation (null: not validated)
   nlohmann::ordered_json best_block;     ///< its driver block
+  Strategy best_strategy;
   long best_id = -1;                     ///< its eval_id (0: the baseline)
-  /// Per gear combination: gears, evaluations (its share), global and local NLopt results.
-  nlohmann::ordered_json combinations = nlohmann::ordered_json::array();
-  long calls = 0, simulated = 0, cached = 0, infeasible = 0, scenario_runs = 0;
+  std::vector<Validated> validated;      ///< the candidates validated, by training rank
+  long tied_count = 0;                   ///< simulated points tied with the best on training
+  nlohmann::ordered_json simplest;       ///< the simplest tied strategy's driver block
+  std::vector<std::string> no_effect;    ///< variables whose every probe changed no outcome
+  std::vector<std::string> probed;       ///< variables probed (or unused by the combination)
+  std::vector<ComboReport> combinations;
+  std::vector<std::string> warnings;
+  long calls = 0, simulated = 0, cached = 0, collapsed = 0, infeasible = 0, replayed = 0;
+  long validation_evaluations = 0, probe_evaluations = 0, scenario_runs = 0;
   double time_in_runs_s = 0.0;
   int threads = 1;
   long budget = 0;
+  bool scan = false;
   std::string start_time_utc;
   double wall_time_s = 0.0;
   bool complete = true;
@@ -61,8 +120,8 @@ struct SearchSummary {
 
 /// Creates `dir` (io::OutputError if it cannot) and removes best.json, best_driver.json,
 /// comparison.csv and manifest.json of an earlier search there (they must not sit next to
-/// this one's evaluations.csv).
-void prepare_folder(const std::filesystem::path& dir);
+/// this one's evaluations.csv); without `resume` also its journal.csv.
+void prepare_folder(const std::filesystem::path& dir, bool resume);
 
 /// Writes DIR/best.json and best_driver.json (when there is a best), comparison.csv and
 /// manifest.json; io::OutputError if one cannot be written.

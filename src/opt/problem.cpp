@@ -66,8 +66,8 @@ class Loader {
     if (const json* s = top.require("scenarios")) read_scenarios(*s);
     // Everything below needs the scenario vehicles (gear counts, ratios).
     if (!scenarios_ok_) {
-      for (const char* key :
-           {"weights", "variables", "constraints", "objective", "algorithm", "baseline"}) {
+      for (const char* key : {"weights", "variables", "constraints", "objective", "ranking",
+                              "validation", "algorithm", "baseline"}) {
         top.allow(key);
       }
       return;
@@ -81,10 +81,12 @@ class Loader {
     read_weights(top.find("weights"));
     if (const json* v = top.require("variables")) read_variables(*v);
     read_constraints(top.find("constraints"));
-    read_objective(top.find("objective"));
+    read_objective(top.find("objective"), top.find("ranking"));
+    read_validation(top.find("validation"));
     read_algorithm(top.find("algorithm"));
     if (problems_.empty() && external_.empty()) {
-      parse_scenarios();
+      problem_.scenarios = parse_scenarios(problem_.scenario_design, resolved_, weights_);
+      if (problem_.validation.enabled) expand_validation();
       check_feasible_set();
     }
   }
@@ -164,6 +166,7 @@ class Loader {
       }
     }
     if (min_gears_ == 1 << 30) min_gears_ = 1;
+    problem_.max_gears = min_gears_;
   }
 
   // ---- baseline
@@ -330,25 +333,29 @@ class Loader {
     const auto lowest = integer_variable(vars, "lowest_gear", 1);
     const auto highest = integer_variable(vars, "highest_gear", min_gears_);
     std::optional<IntegerVariable> start;
-    if (vars.find("start_gear") != nullptr) {
+    if (const json* sg = vars.find("start_gear"); sg != nullptr && *sg == "lowest") {
+      start = IntegerVariable{1, 1};
+      v.start_is_lowest = true;  // each combination starts in its lowest gear
+    } else if (sg != nullptr) {
       start = integer_variable(vars, "start_gear", std::nullopt);
-      v.start_is_lowest = false;
+    } else {
+      start = IntegerVariable{1, min_gears_};  // every gear of each combination's range
     }
     const auto up = continuous_variable(vars, "upshift_rpm", io::Range::gt(0), std::nullopt);
     const auto down = continuous_variable(vars, "downshift_rpm", io::Range::ge(0), std::nullopt);
     const auto dwell = continuous_variable(vars, "min_time_in_gear_s", io::Range::ge(0), 0.0);
+    v.per_gear_shift_points = vars.boolean_or("per_gear_shift_points", false);
+    std::optional<ContinuousVariable> hold_from = ContinuousVariable{"hold_from_toe_m", 0, 0, false};
+    if (const json* h = vars.find("hold_gear_on_bank")) read_hold(*h, hold_from);
+    auto optional_variable = [&](const char* key, const io::Range& range) {
+      std::optional<ContinuousVariable> c = ContinuousVariable{key, 0, 0, false};
+      if (vars.find(key) != nullptr) c = continuous_variable(vars, key, range, std::nullopt);
+      return c;
+    };
+    const auto approach = optional_variable("approach_speed_m_s", io::Range::ge(0));
+    const auto throttle = optional_variable("throttle", io::Range::closed(0, 1));
     vars.finish();
-    if (lowest && highest && lowest->lo > highest->hi) {
-      problems_.add(
-          "/variables/highest_gear",
-          node.contains("highest_gear") ? &node["highest_gear"] : nullptr,
-          "contradictory bounds: the highest gear can never reach the lowest gear's minimum (" +
-              std::to_string(lowest->lo) + ")");
-    }
-    if (start && lowest && highest && (start->hi < lowest->lo || start->lo > highest->hi)) {
-      problems_.add("/variables/start_gear", &node["start_gear"],
-                    "contradictory bounds: no start gear lies in [lowest_gear, highest_gear]");
-    }
+    check_gear_bounds(node, lowest, highest, start);
     if (up && down && !(down->lo < up->hi)) {
       problems_.add("/variables/downshift_rpm", &node["downshift_rpm"],
                     "contradictory bounds: downshift_rpm must be < upshift_rpm, but its minimum (" +
@@ -358,7 +365,51 @@ class Loader {
     if (lowest) v.lowest_gear = *lowest;
     if (highest) v.highest_gear = *highest;
     if (start) v.start_gear = *start;
-    if (up && down && dwell) v.continuous = {*up, *down, *dwell};
+    if (up && down && dwell && hold_from && approach && throttle)
+      v.continuous = {*up, *down, *dwell, *hold_from, *approach, *throttle};
+  }
+
+  /// hold_gear_on_bank: {"gear": G or {"min", "max"} (0: no rule), "from_toe_m": D or range}.
+  void read_hold(const json& h, std::optional<ContinuousVariable>& from) {
+    io::ObjectReader r(h, "/variables/hold_gear_on_bank", problems_);
+    if (!r.is_object()) return;
+    const json* g = r.require("gear");
+    const std::string at = "/variables/hold_gear_on_bank/gear";
+    if (g != nullptr) {
+      const io::IntRange gears = io::IntRange::closed(0, min_gears_);
+      if (g->is_object()) {
+        io::ObjectReader gr(*g, at, problems_);
+        const std::optional<long long> lo = gr.integer("min", gears), hi = gr.integer("max", gears);
+        gr.finish();
+        if (lo && hi && *lo > *hi) {
+          problems_.add(at, g, "contradictory bounds: min > max");
+        } else if (lo && hi) {
+          problem_.variables.hold_gear = {static_cast<int>(*lo), static_cast<int>(*hi)};
+        }
+      } else if (const std::optional<long long> x = io::read_integer(*g, at, problems_, gears)) {
+        problem_.variables.hold_gear = {static_cast<int>(*x), static_cast<int>(*x)};
+      }
+    }
+    from = continuous_variable(r, "from_toe_m", io::Range::ge(0), 0.0);
+    if (from) from->name = "hold_from_toe_m";
+    r.finish();
+  }
+
+  void check_gear_bounds(const json& node, const std::optional<IntegerVariable>& lowest,
+                         const std::optional<IntegerVariable>& highest,
+                         const std::optional<IntegerVariable>& start) {
+    if (lowest && highest && lowest->lo > highest->hi) {
+      problems_.add(
+          "/variables/highest_gear",
+          node.contains("highest_gear") ? &node["highest_gear"] : nullptr,
+          "contradictory bounds: the highest gear can never reach the lowest gear's minimum (" +
+              std::to_string(lowest->lo) + ")");
+    }
+    if (start && lowest && highest && node.contains("start_gear") && node["start_gear"] != "lowest" &&
+        (start->hi < lowest->lo || start->lo > highest->hi)) {
+      problems_.add("/variables/start_gear", &node["start_gear"],
+                    "contradictory bounds: no start gear lies in [lowest_gear, highest_gear]");
+    }
   }
 
   void read_constraints(const json* node) {
@@ -371,27 +422,63 @@ class Loader {
     r.finish();
   }
 
-  void read_objective(const json* node) {
+  void read_objective(const json* objective, const json* ranking) {
     double total = 0.0, smallest = 0.0;
     for (double w : weights_) {
       total += w;
       if (w > 0.0 && (smallest == 0.0 || w < smallest)) smallest = w;
     }
     const double fraction = total > 0.0 ? smallest / total : 1.0;
-    problem_.objective.secondary_weight = 0.5 * fraction;
-    if (node == nullptr) return;
-    io::ObjectReader r(*node, "/objective", problems_);
-    if (r.find("secondary_weight") != nullptr) {
-      if (const std::optional<double> e = r.number("secondary_weight", io::Range::ge(0))) {
-        if (!(*e < fraction)) {
-          r.problem("secondary_weight",
-                    "must be < the smallest scenario weight fraction (" +
-                        io::format_double(fraction) +
-                        "), so that one more success always outweighs the secondary term");
+    Ranking& rk = problem_.ranking;
+    rk.secondary_weight = 0.5 * fraction;
+    rk.tie_tolerance = 0.5 * fraction;  // equal weighted counts (any change is >= fraction)
+    if (objective != nullptr) {
+      io::ObjectReader r(*objective, "/objective", problems_);
+      if (r.find("secondary_weight") != nullptr) {
+        if (const std::optional<double> e = r.number("secondary_weight", io::Range::ge(0))) {
+          if (!(*e < fraction)) {
+            r.problem("secondary_weight",
+                      "must be < the smallest scenario weight fraction (" +
+                          io::format_double(fraction) +
+                          "), so that one more success always outweighs the secondary term");
+          }
+          rk.secondary_weight = *e;
         }
-        problem_.objective.secondary_weight = *e;
       }
+      r.finish();
     }
+    if (ranking == nullptr) return;
+    io::ObjectReader r(*ranking, "/ranking", problems_);
+    rk.tie_tolerance = r.number_or("tie_tolerance", rk.tie_tolerance, io::Range::closed(0, 1));
+    rk.margin_tolerance_m_s =
+        r.number_or("margin_tolerance_m_s", rk.margin_tolerance_m_s, io::Range::ge(0));
+    rk.time_tolerance_s = r.number_or("time_tolerance_s", rk.time_tolerance_s, io::Range::ge(0));
+    r.finish();
+  }
+
+  /// validation: {"replicates": R, "seed": S, "candidates": K}; uncertain scenario sets only.
+  void read_validation(const json* node) {
+    Validation& v = problem_.validation;
+    const study::Design& d = problem_.scenario_design;
+    v.enabled = d.kind == study::DesignKind::uncertain;
+    v.replicates = d.replicates;
+    v.seed = d.seed + 1;
+    if (node == nullptr) return;
+    io::ObjectReader r(*node, "/validation", problems_);
+    if (!v.enabled) {
+      problems_.add("/validation", node,
+                    "a validation sample needs uncertain scenario factors (a scenario design "
+                    "of type \"uncertain\"); without them the scenarios are the population");
+      return;
+    }
+    v.replicates = r.integer_or("replicates", v.replicates, io::IntRange::closed(1, 1000000));
+    v.seed = static_cast<std::uint64_t>(
+        r.integer_or("seed", static_cast<long long>(v.seed), io::IntRange::closed(0, 4294967295LL)));
+    if (v.seed == d.seed) {
+      r.problem("seed", "must differ from the scenario design's seed (" + std::to_string(d.seed) +
+                            "): the validation sample must be independent of the training one");
+    }
+    v.candidates = static_cast<int>(r.integer_or("candidates", v.candidates, io::IntRange::closed(1, 100)));
     r.finish();
   }
 
@@ -413,10 +500,12 @@ class Loader {
 
   // ---- scenarios parsed with the baseline driver
 
-  void parse_scenarios() {
-    const study::Design& d = problem_.scenario_design;
-    for (std::size_t i = 0; i < resolved_.size(); ++i) {
-      io::ResolvedRun r = std::move(resolved_[i]);
+  std::vector<Scenario> parse_scenarios(const study::Design& d,
+                                        std::vector<io::ResolvedRun>& resolved,
+                                        const std::vector<double>& weights) {
+    std::vector<Scenario> out;
+    for (std::size_t i = 0; i < resolved.size(); ++i) {
+      io::ResolvedRun r = std::move(resolved[i]);
       r.doc["driver"] = problem_.baseline;
       r.origins.emplace_back("/driver", "baseline " + problem_.baseline_label);
       const long id = static_cast<long>(i);
@@ -425,8 +514,8 @@ class Loader {
         s.id = id;
         s.levels = study::run_levels(d, id);
         s.inputs = io::parse_run(r);
-        s.weight = weights_[i];
-        problem_.scenarios.push_back(std::move(s));
+        s.weight = i < weights.size() ? weights[i] : 1.0;
+        out.push_back(std::move(s));
       } catch (const io::InputError& e) {
         for (io::InputProblem p : e.problems()) {
           p.rule = "scenario " + std::to_string(id) + ": " + p.rule;
@@ -434,7 +523,26 @@ class Loader {
         }
       }
     }
-    resolved_.clear();
+    resolved.clear();
+    return out;
+  }
+
+  /// The validation sample: the scenario design with the validation seed and size (every
+  /// validation scenario weighs 1: weights are per training scenario).
+  void expand_validation() {
+    study::Design d = problem_.scenario_design;
+    d.seed = problem_.validation.seed;
+    d.replicates = problem_.validation.replicates;
+    const long n = study::run_count(d);
+    if (n > kMaxScenarios) {
+      problems_.add("/validation/replicates", std::to_string(n) + " runs",
+                    "at most " + std::to_string(kMaxScenarios) + " validation scenarios");
+      return;
+    }
+    std::vector<io::ResolvedRun> runs;
+    for (long id = 0; id < n; ++id) runs.push_back(study::expand_run(d, id));
+    problem_.validation_scenarios = parse_scenarios(d, runs, {});
+    problem_.validation_design = std::move(d);
   }
 
   /// Some gear combination must hold a feasible point (downshift below upshift, no hunting).
@@ -444,7 +552,7 @@ class Loader {
       problems_.add("/algorithm/max_evaluations",
                     std::to_string(problem_.algorithm.max_evaluations),
                     "must be >= " + std::to_string(need) +
-                        " (1 per one-gear combination, 2 per searched one)");
+                        " (1 per gear combination with nothing to search, 2 per other one)");
     }
     if (gear_combinations(problem_).empty()) {
       problems_.add("/constraints", "",

@@ -1,12 +1,15 @@
-// The NLopt search of egress-optimize (see egress/opt/search.hpp): every gear combination in
-// turn, a global method then a local polish over its continuous shift points, each objective
-// call an evaluation (evaluate.cpp) recorded in evaluations.csv (outputs.cpp). NLopt appears in
-// this file and, for its version in the manifest, in outputs.cpp only.
+// The NLopt search of egress-optimize (see egress/opt/search.hpp): the baseline, every gear
+// combination in turn (a global method then a local polish over its box, or a grid with
+// --scan), the best training candidates re-estimated on the validation sample, and probes of
+// every variable around the recommendation. Each simulated evaluation is recorded in
+// evaluations.csv and its runs in journal.csv (outputs.cpp). NLopt appears in this file and,
+// for its version in the manifest, in outputs.cpp only.
 //
 // Determinism: an evaluation's scenarios run in parallel but each result is a function of its
-// scenario and the driver only, and the objective is summed in scenario order; NLopt calls the
-// objective sequentially; stochastic methods are seeded per gear combination. So
-// evaluations.csv and best.json are the same bytes whatever the thread count.
+// scenario and the driver only, and the aggregates are summed in scenario order; NLopt calls
+// the objective sequentially; stochastic methods are seeded per gear combination. So the
+// outputs are the same bytes whatever the thread count, and a resumed search (which answers
+// the journal's evaluations in the same order) gives the same bytes as an uninterrupted one.
 #include "egress/opt/search.hpp"
 
 #include <unistd.h>
@@ -15,16 +18,18 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
+#include <deque>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <memory>
 #include <nlopt.hpp>
 #include <ostream>
+#include <tuple>
 
 #include "egress/io/errors.hpp"
 #include "egress/study/batch.hpp"
+#include "egress/study/design.hpp"
 #include "io/number.hpp"
 #include "outputs.hpp"
 #include "space.hpp"
@@ -38,12 +43,13 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
-using detail::corner_values;
+using detail::ComboReport;
+using detail::ComboSpace;
 using detail::EvalRecord;
 using detail::EvaluationsCsv;
 using detail::gears_text;
+using detail::Journal;
 using detail::SearchSummary;
-using detail::violation;
 using study::seconds_since;
 
 std::string duration_text(double s) {
@@ -62,215 +68,363 @@ std::string result_name(nlopt::result r) {
   return s != nullptr ? s : std::to_string(static_cast<int>(r));
 }
 
-/// The search state shared by every NLopt objective call.
+/// The initial population NLopt's population methods use by default (NLopt's documentation:
+/// CRS 10 (n + 1), ISRES 20 (n + 1)); 0 for the other methods.
+long default_population(const std::string& method, unsigned n) {
+  if (method == "GN_CRS2_LM") return 10L * (n + 1);
+  if (method == "GN_ISRES") return 20L * (n + 1);
+  return 0;
+}
+
+/// A simulated evaluation and what it was of.
+struct Stored {
+  std::unique_ptr<Evaluation> eval;
+  Strategy strategy;
+  long id = 0;             ///< eval_id of its first call
+  std::string sample;      ///< training or validation
+  bool searched = false;   ///< a search point (not a probe or validation)
+  std::vector<double> x;   ///< its box coordinates (search points)
+};
+
+/// The search state shared by every objective call.
 class Search {
  public:
-  Search(const Problem& p, const OptimizeOptions& o, std::ostream& log, EvaluationsCsv& csv)
+  Search(const Problem& p, const OptimizeOptions& o, std::ostream& log, EvaluationsCsv& csv,
+         Journal& journal)
       : p_(p),
         o_(o),
         log_(log),
         csv_(csv),
+        journal_(journal),
         threads_(study::batch_threads(o.threads)),
         live_(isatty(STDERR_FILENO) != 0 && &log == &std::cerr) {}
 
-  /// Evaluates a driver block, counts it, records it. Returns nullptr if interrupted.
-  const Evaluation* run(const json& driver) {
-    auto e = std::make_unique<Evaluation>(evaluate(p_, driver, threads_));
-    time_in_runs_ += e->wall_time_s;
-    if (!e->complete) return nullptr;
-    scenario_runs_ += static_cast<long>(p_.scenarios.size());
-    evals_.push_back(std::move(e));
-    return evals_.back().get();
-  }
+  // ---- evaluations
 
-  void baseline() {
-    baseline_ = run(p_.baseline);
-    EvalRecord rec;
-    rec.id = 0;
-    rec.phase = "baseline";
-    rec.gears = {p_.baseline.value("lowest_gear", 1), p_.baseline.value("highest_gear", 1),
-                 p_.baseline.value("start_gear", p_.baseline.value("lowest_gear", 1))};
-    rec.values = {p_.baseline.value("upshift_rpm", 0.0), p_.baseline.value("downshift_rpm", 0.0),
-                  p_.baseline.value("min_time_in_gear_s", 0.0)};
-    rec.status = baseline_ ? "simulated" : "interrupted";
-    rec.eval = baseline_;
-    if (baseline_) {
-      rec.objective = baseline_->objective;
-      consider(rec, ordered_json(p_.baseline));
+  /// The evaluation of strategy `s` on `sample` (training or validation), from the cache, the
+  /// journal (resume) or by running it; null if interrupted. `rec` gets the status.
+  const Evaluation* evaluation(const Strategy& s, const ordered_json& block,
+                               const std::string& sample, EvalRecord& rec, bool searched) {
+    const std::string key = sample + "|" + detail::strategy_key(p_, s);
+    if (const auto it = cache_.find(key); it != cache_.end()) {
+      rec.status = "cached";
+      ++cached_;
+      return it->second;
     }
-    write(rec);
+    if (sample == "training") {
+      if (const Evaluation* e = collapsed(s)) {
+        rec.status = "cached";
+        ++cached_;
+        ++collapsed_;
+        cache_.emplace(key, e);
+        return e;
+      }
+    }
+    const std::vector<Scenario>& set =
+        sample == "training" ? p_.scenarios : p_.validation_scenarios;
+    auto e = std::make_unique<Evaluation>();
+    const long seq = static_cast<long>(stored_.size());
+    const std::string jkey = p_.file_hash + "|" + key;
+    if (journal_.lookup(seq, jkey, set.size(), *e)) {
+      summarise(p_, set, *e);
+      ++replayed_;
+    } else {
+      if (study::stop_requested()) return nullptr;
+      *e = evaluate(p_, set, json::parse(block.dump()), threads_);
+      time_in_runs_ += e->wall_time_s;
+      if (!e->complete) return nullptr;
+      journal_.append(seq, jkey, *e);
+      ++fresh_;
+      if (o_.stop_after > 0 && fresh_ >= o_.stop_after) study::request_stop();
+    }
+    scenario_runs_ += static_cast<long>(set.size());
+    rec.status = "simulated";
+    Stored st{std::move(e), s, rec.id, sample, searched, current_x_};
+    stored_.push_back(std::move(st));
+    const Evaluation* out = stored_.back().eval.get();
+    cache_.emplace(key, out);
+    if (sample == "training") remember_gears(s, out);
+    return out;
   }
 
-  /// The NLopt objective for combination `gears` over the searched coordinates `dims`.
-  double objective(const GearCombination& gears, const std::vector<int>& dims,
-                   const std::vector<double>& x, const char* phase) {
-    if (study::stop_requested()) throw nlopt::forced_stop();
-    if (combo_calls_ >= combo_cap_) throw nlopt::forced_stop();  // this phase's share is used
-    ++combo_calls_;
-    ++calls_;
-    if (o_.stop_after > 0 && calls_ >= o_.stop_after) study::request_stop();
-    // Fixed coordinates keep their value (lo == hi); searched ones come from NLopt.
-    Strategy s{gears, {}};
-    for (const ContinuousVariable& v : p_.variables.continuous) s.values.push_back(v.lo);
-    for (std::size_t k = 0; k < dims.size(); ++k)
-      s.values[static_cast<std::size_t>(dims[k])] = x[k];
+  /// One call: checks the constraints, evaluates, records the row. Returns the NLopt value
+  /// (a penalty below every feasible one when infeasible); throws nlopt::forced_stop when
+  /// interrupted. `eval_out` gets the evaluation (null when infeasible).
+  double call(const Strategy& s, const char* phase, const std::string& sample,
+              const Evaluation** eval_out = nullptr) {
     EvalRecord rec;
-    rec.id = calls_;
+    rec.id = ++calls_;
     rec.phase = phase;
-    rec.gears = gears;
-    rec.values = s.values;
+    rec.sample = sample;
+    rec.strategy = s;
     std::string rule;
-    const double v = violation(p_, s, &rule);
+    const double v = detail::violation(p_, s, &rule);
+    if (eval_out != nullptr) *eval_out = nullptr;
     if (v > 0.0) {
       // Never simulated; NLopt sees a finite value below every feasible one (J >= 0) that
       // falls with the violation, normalised by the upshift range (or 1000 rpm).
-      const auto& up = p_.variables.continuous[0];
+      const ContinuousVariable& up = p_.variables.continuous[kUpshift];
       const double scale = up.hi > up.lo ? up.hi - up.lo : 1000.0;
       rec.status = "infeasible";
       rec.rule = rule;
       rec.objective = -1.0 - v / scale;
       ++infeasible_;
-      write(rec);
+      csv_.write(rec, best_);
       return rec.objective;
     }
-    const std::string key = key_of(s);
-    if (const auto it = cache_.find(key); it != cache_.end()) {
-      rec.status = "cached";
-      rec.eval = it->second;
-      rec.objective = it->second->objective;
-      ++cached_;
-      write(rec);
-      return rec.objective;
-    }
+    const bool searched = std::string(phase) != "probe" && std::string(phase) != "validation";
     const ordered_json block = driver_block(p_, s);
-    const Evaluation* e = run(json::parse(block.dump()));
+    const Evaluation* e = evaluation(s, block, sample, rec, searched);
     if (e == nullptr) {
       rec.status = "interrupted";
-      write(rec);
+      csv_.write(rec, best_);
       throw nlopt::forced_stop();
     }
-    ++simulated_;
-    cache_.emplace(key, e);
-    rec.status = "simulated";
+    if (rec.status == "simulated") ++simulated_;
     rec.eval = e;
     rec.objective = e->objective;
-    consider(rec, block);
-    if (e->objective > combo_best_) {
-      combo_best_ = e->objective;
-      combo_best_x_ = x;
-    }
-    write(rec);
-    progress(gears, phase);
+    if (sample == "training" && searched) consider(rec, block, e);
+    if (eval_out != nullptr) *eval_out = e;
+    csv_.write(rec, best_);
+    if (searched) progress(s.gears, phase);
     return rec.objective;
   }
 
-  /// Searches one gear combination; returns the NLopt result codes (global, local).
-  std::pair<std::string, std::string> search(const GearCombination& gears, long budget) {
-    std::vector<int> dims;
-    for (int k = 0; k < 3; ++k) {
-      if (p_.variables.continuous[static_cast<std::size_t>(k)].searched()) dims.push_back(k);
+  void baseline() {
+    const Strategy s = strategy_of(p_, p_.baseline);
+    EvalRecord rec;
+    rec.id = 0;
+    rec.phase = "baseline";
+    rec.strategy = s;
+    const std::string key = "baseline";
+    const Evaluation* e = evaluation_of_block(s, ordered_json(p_.baseline), "training", rec);
+    baseline_ = e;
+    rec.eval = e;
+    rec.status = e != nullptr ? "simulated" : "interrupted";
+    if (e != nullptr) {
+      rec.objective = e->objective;
+      ++simulated_;
+      consider(rec, ordered_json(p_.baseline), e);
     }
+    csv_.write(rec, best_);
+  }
+
+  /// The baseline on the validation sample.
+  const Evaluation* baseline_validation_eval() {
+    EvalRecord rec;
+    rec.id = ++calls_;
+    rec.phase = "validation";
+    rec.sample = "validation";
+    rec.strategy = strategy_of(p_, p_.baseline);
+    const Evaluation* e = evaluation_of_block(rec.strategy, ordered_json(p_.baseline),
+                                              "validation", rec);
+    rec.eval = e;
+    rec.status = e != nullptr ? "simulated" : "interrupted";
+    if (e != nullptr) {
+      rec.objective = e->objective;
+      ++simulated_;
+    }
+    csv_.write(rec, best_);
+    return e;
+  }
+
+  // ---- one gear combination
+
+  /// Searches one gear combination with `budget` simulated evaluations.
+  void search(ComboReport& report, long budget) {
+    const ComboSpace space = detail::combo_space(p_, report.gears);
+    combo_ = &report;
+    combo_simulated_ = 0;
+    combo_cap_ = budget;
+    combo_calls_ = 0;
+    if (space.coords.empty()) {
+      // Nothing to search in this combination (one gear and no other variable): one point.
+      try {
+        objective(space, detail::feasible_corner(space), "single");
+        report.global = "single";
+      } catch (const nlopt::forced_stop&) {
+        report.global = "FORCED_STOP";
+      }
+      return;
+    }
+    if (o_.scan_levels > 0) {
+      scan(space, report);
+      return;
+    }
+    nlopt_phases(space, report, budget);
+  }
+
+  SearchSummary& summary() { return summary_; }
+  const Evaluation* baseline_eval() const { return baseline_; }
+  void set_budget(long b) { budget_ = b; }
+
+  // ---- after the search
+
+  /// The top `k` distinct simulated search points on training, best first (first wins ties).
+  std::vector<const Stored*> top_candidates(std::size_t k) const {
+    std::vector<const Stored*> pool, out;
+    for (const Stored& s : stored_)
+      if (s.sample == "training" && (s.searched || s.id == 0)) pool.push_back(&s);
+    while (out.size() < k && !pool.empty()) {
+      std::size_t b = 0;
+      for (std::size_t i = 1; i < pool.size(); ++i)
+        if (ranks_above(p_.ranking, *pool[i]->eval, *pool[b]->eval)) b = i;
+      out.push_back(pool[b]);
+      pool.erase(pool.begin() + static_cast<std::ptrdiff_t>(b));
+    }
+    return out;
+  }
+
+  /// Simulated training search points whose success fraction ties with `best`'s.
+  std::vector<const Stored*> tied_with(const Evaluation& best) const {
+    std::vector<const Stored*> out;
+    for (const Stored& s : stored_) {
+      if (s.sample != "training" || !(s.searched || s.id == 0)) continue;
+      if (std::abs(s.eval->success_fraction - best.success_fraction) <= p_.ranking.tie_tolerance)
+        out.push_back(&s);
+    }
+    return out;
+  }
+
+  /// Evaluates `s` (training or validation) as a call of `phase`; null when infeasible.
+  const Evaluation* evaluate_point(const Strategy& s, const char* phase,
+                                   const std::string& sample) {
+    const Evaluation* e = nullptr;
+    call(s, phase, sample, &e);
+    return e;
+  }
+
+  long calls() const { return calls_; }
+  void fill_counts(SearchSummary& s) const {
+    s.calls = calls_;
+    s.simulated = simulated_;
+    s.cached = cached_;
+    s.collapsed = collapsed_;
+    s.infeasible = infeasible_;
+    s.replayed = replayed_;
+    s.scenario_runs = scenario_runs_;
+    s.time_in_runs_s = time_in_runs_;
+    s.threads = threads_;
+    s.budget = budget_;
+  }
+  const Evaluation* best() const { return best_; }
+  const ordered_json& best_block() const { return best_block_; }
+  const Strategy& best_strategy() const { return best_strategy_; }
+  long best_id() const { return best_id_; }
+
+ private:
+  struct Callback {
+    Search* self;
+    const ComboSpace* space;
+    const char* phase;
+    static double call(const std::vector<double>& x, std::vector<double>& grad, void* data) {
+      (void)grad;  // derivative-free methods only
+      auto* c = static_cast<Callback*>(data);
+      return c->self->objective(*c->space, x, c->phase);
+    }
+  };
+
+  /// The NLopt objective over a combination's box.
+  double objective(const ComboSpace& space, const std::vector<double>& x, const char* phase) {
+    if (study::stop_requested()) throw nlopt::forced_stop();
+    // Simulated evaluations are the budget; cached and infeasible calls cost none, but a
+    // method answered only from the cache must end: at most 20 calls per budgeted one.
+    if (combo_simulated_ >= combo_cap_ || combo_calls_ >= 20 * std::max(combo_cap_, 1L))
+      throw nlopt::forced_stop();
+    ++combo_calls_;
+    const Strategy s = detail::decode(p_, space, x);
+    const long before = simulated_;
+    const Evaluation* e = nullptr;
+    current_x_ = x;
+    const double value = call(s, phase, "training", &e);
+    current_x_.clear();
+    if (simulated_ > before) ++combo_simulated_;
+    if (e != nullptr && (combo_->best == nullptr || ranks_above(p_.ranking, *e, *combo_->best))) {
+      combo_->best = e;
+      combo_->best_id = calls_;
+      combo_->best_block = driver_block(p_, s);
+    }
+    if (value > combo_best_) {
+      combo_best_ = value;
+      combo_best_x_ = x;
+    }
+    return value;
+  }
+
+  /// The global phase, then the local polish from the best point found.
+  void nlopt_phases(const ComboSpace& space, ComboReport& report, long budget) {
+    const unsigned n = static_cast<unsigned>(space.coords.size());
+    std::vector<double> lo, hi;
+    for (const detail::Coord& c : space.coords) {
+      lo.push_back(c.lo);
+      hi.push_back(c.hi);
+    }
+    std::vector<double> x = detail::box_center(space);
+    const bool local = p_.algorithm.local != "none";
+    const long global_budget =
+        local ? std::max(1L, std::lround(static_cast<double>(budget) * p_.algorithm.global_fraction))
+              : budget;
     combo_best_ = -std::numeric_limits<double>::infinity();
     combo_best_x_.clear();
-    combo_calls_ = 0;
-    combo_cap_ = budget;
-    if (gears.lowest_gear == gears.highest_gear || dims.empty()) {
-      // One gear: the shift points never act; no searched value: one point. One evaluation.
-      std::vector<double> x;
-      for (int k : dims) x.push_back(corner_values(p_)[static_cast<std::size_t>(k)]);
-      try {
-        objective(gears, dims, x, "single");
-      } catch (const nlopt::forced_stop&) {
-        return {"FORCED_STOP", "none"};
-      }
-      return {"single", "none"};
+    if (const long pop = default_population(p_.algorithm.global, n); pop > global_budget) {
+      summary_.warnings.push_back(
+          "gears " + gears_text(report.gears) + ": " + p_.algorithm.global + " got " +
+          std::to_string(global_budget) + " evaluations, fewer than its initial population (" +
+          std::to_string(pop) + "): it returns a point of its random start, not a search");
     }
-    const unsigned n = static_cast<unsigned>(dims.size());
-    std::vector<double> lo, hi, x;
-    for (int k : dims) {
-      const ContinuousVariable& v = p_.variables.continuous[static_cast<std::size_t>(k)];
-      lo.push_back(v.lo);
-      hi.push_back(v.hi);
-      x.push_back(0.5 * (v.lo + v.hi));
-    }
-    const long global_budget =
-        std::max(1L, std::lround(static_cast<double>(budget) * p_.algorithm.global_fraction));
-    const long local_budget = p_.algorithm.local == "none" ? 0 : budget - global_budget;
-    const long global_cap = p_.algorithm.local == "none" ? budget : global_budget;
-    std::pair<std::string, std::string> codes{"none", "none"};
-    Callback cb{this, gears, dims, "global"};
+    Callback cb{this, &space, "global"};
     nlopt::srand(p_.algorithm.seed);
     {
       nlopt::opt g(p_.algorithm.global.c_str(), n);
       g.set_lower_bounds(lo);
       g.set_upper_bounds(hi);
       g.set_max_objective(&Callback::call, &cb);
-      g.set_maxeval(static_cast<int>(global_cap));
-      combo_cap_ = global_cap;  // DIRECT may ask for more than maxeval: the cap stops it
-      if (p_.algorithm.global == "GN_ISRES" || p_.algorithm.global == "GN_ESCH" ||
-          p_.algorithm.global == "GN_CRS2_LM") {
-        g.set_population(0);
-      }
-      codes.first = optimise(g, x);
+      g.set_maxeval(static_cast<int>(20 * global_budget));
+      combo_cap_ = global_budget;  // DIRECT may ask for more than maxeval: the cap stops it
+      report.global = optimise(g, x);
     }
-    if (local_budget > 0 && !study::stop_requested()) {
-      std::vector<double> start = combo_best_x_.empty() ? x : combo_best_x_;
-      if (combo_best_x_.empty()) {
-        // No feasible point in the global phase: start from the feasible corner.
-        for (std::size_t k = 0; k < dims.size(); ++k) {
-          start[k] = corner_values(p_)[static_cast<std::size_t>(dims[k])];
+    if (!local || budget - combo_simulated_ <= 0 || study::stop_requested()) return;
+    std::vector<double> start = combo_best_x_.empty() ? detail::feasible_corner(space) : combo_best_x_;
+    cb.phase = "local";
+    nlopt::opt l(p_.algorithm.local.c_str(), n);
+    l.set_lower_bounds(lo);
+    l.set_upper_bounds(hi);
+    l.set_max_objective(&Callback::call, &cb);
+    l.set_maxeval(static_cast<int>(20 * budget));
+    combo_cap_ = budget;
+    combo_calls_ = 0;
+    l.set_xtol_rel(p_.algorithm.xtol_rel);
+    std::vector<double> step;
+    for (std::size_t k = 0; k < n; ++k) step.push_back(0.1 * (hi[k] - lo[k]));
+    l.set_initial_step(step);
+    report.local = optimise(l, start);
+  }
+
+  /// --scan: every point of a grid of scan_levels per coordinate.
+  void scan(const ComboSpace& space, ComboReport& report) {
+    const std::size_t n = space.coords.size();
+    const int k = o_.scan_levels;
+    std::vector<int> idx(n, 0);
+    combo_cap_ = std::numeric_limits<long>::max() / 40;
+    try {
+      for (;;) {
+        std::vector<double> x(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          const detail::Coord& c = space.coords[i];
+          x[i] = k == 1 ? 0.5 * (c.lo + c.hi) : c.lo + (c.hi - c.lo) * idx[i] / (k - 1);
         }
+        objective(space, x, "scan");
+        std::size_t i = 0;
+        while (i < n && ++idx[i] == k) idx[i++] = 0;
+        if (i == n) break;
       }
-      cb.phase = "local";
-      nlopt::opt l(p_.algorithm.local.c_str(), n);
-      l.set_lower_bounds(lo);
-      l.set_upper_bounds(hi);
-      l.set_max_objective(&Callback::call, &cb);
-      l.set_maxeval(static_cast<int>(local_budget));
-      combo_cap_ = budget;
-      l.set_xtol_rel(p_.algorithm.xtol_rel);
-      std::vector<double> step;
-      for (std::size_t k = 0; k < n; ++k) step.push_back(0.1 * (hi[k] - lo[k]));
-      l.set_initial_step(step);
-      codes.second = optimise(l, start);
+      report.global = "scan";
+    } catch (const nlopt::forced_stop&) {
+      report.global = "FORCED_STOP";
     }
-    return codes;
   }
 
-  /// The counts and results so far, for the outputs.
-  SearchSummary summary() const {
-    SearchSummary s;
-    s.baseline = baseline_;
-    s.best = best_;
-    s.best_block = best_block_;
-    s.best_id = best_id_;
-    s.calls = calls_;
-    s.simulated = simulated_;
-    s.cached = cached_;
-    s.infeasible = infeasible_;
-    s.scenario_runs = scenario_runs_;
-    s.time_in_runs_s = time_in_runs_;
-    s.threads = threads_;
-    s.budget = budget_;
-    return s;
-  }
-  const Evaluation* baseline_eval() const { return baseline_; }
-  void set_budget(long b) { budget_ = b; }
-
- private:
-  struct Callback {
-    Search* self;
-    GearCombination gears;
-    std::vector<int> dims;
-    const char* phase;
-    static double call(const std::vector<double>& x, std::vector<double>& grad, void* data) {
-      (void)grad;  // derivative-free methods only
-      auto* c = static_cast<Callback*>(data);
-      return c->self->objective(c->gears, c->dims, x, c->phase);
-    }
-  };
-
-  static std::string optimise(nlopt::opt& o, std::vector<double>& x) {
+  std::string optimise(nlopt::opt& o, std::vector<double>& x) {
     double f = 0.0;
     try {
       return result_name(o.optimize(x, f));
@@ -284,41 +438,96 @@ class Search {
     }
   }
 
-  static std::string key_of(const Strategy& s) {
-    std::string k = gears_text(s.gears);
-    for (double v : s.values) {
-      std::uint64_t bits = 0;
-      std::memcpy(&bits, &v, sizeof bits);
-      // Appended in two steps: `":" + std::to_string(...)` inlined here trips GCC 12's
-      // -Wrestrict false positive (an error with EGRESS_WERROR).
-      k += ':';
-      k += std::to_string(bits);
+  const Evaluation* evaluation_of_block(const Strategy& s, const ordered_json& block,
+                                        const std::string& sample, EvalRecord& rec) {
+    // The baseline's runs: keyed by its block, not by the space (it may lie outside it).
+    const std::string key = sample + "|baseline|" + block.dump();
+    if (const auto it = cache_.find(key); it != cache_.end()) return it->second;
+    const std::vector<Scenario>& set =
+        sample == "training" ? p_.scenarios : p_.validation_scenarios;
+    auto e = std::make_unique<Evaluation>();
+    const long seq = static_cast<long>(stored_.size());
+    const std::string jkey = p_.file_hash + "|" + key;
+    if (journal_.lookup(seq, jkey, set.size(), *e)) {
+      summarise(p_, set, *e);
+      ++replayed_;
+    } else {
+      if (study::stop_requested()) return nullptr;
+      *e = evaluate(p_, set, json::parse(block.dump()), threads_);
+      time_in_runs_ += e->wall_time_s;
+      if (!e->complete) return nullptr;
+      journal_.append(seq, jkey, *e);
+      ++fresh_;
+      if (o_.stop_after > 0 && fresh_ >= o_.stop_after) study::request_stop();
     }
-    return k;
+    scenario_runs_ += static_cast<long>(set.size());
+    stored_.push_back(Stored{std::move(e), s, rec.id, sample, false, {}});
+    const Evaluation* out = stored_.back().eval.get();
+    cache_.emplace(key, out);
+    return out;
   }
 
-  /// Best so far: the highest objective; ties keep the earliest evaluation.
-  void consider(const EvalRecord& rec, const ordered_json& block) {
-    if (best_ == nullptr || rec.eval->objective > best_->objective) {
-      best_ = rec.eval;
+  // ---- replays: gear ranges that differ only in gears no run engaged
+
+  /// The key of a strategy without its lowest and highest gear (hysteresis, one pair of
+  /// shift points only: per-gear points change with the range).
+  std::string range_free_key(const Strategy& s) const {
+    if (p_.variables.per_gear_shift_points || p_.driver_template.value("logic", "") != "hysteresis")
+      return "";
+    Strategy t = s;
+    t.gears.lowest_gear = t.gears.highest_gear = 0;
+    t.upshift_rpm.resize(1);
+    t.downshift_rpm.resize(1);
+    return detail::strategy_key(p_, t);
+  }
+
+  void remember_gears(const Strategy& s, const Evaluation* e) {
+    const std::string key = range_free_key(s);
+    if (key.empty() || e->max_gear == 0) return;
+    for (const ScenarioResult& r : e->scenarios)
+      if (!r.error.empty()) return;
+    engaged_[key].push_back({s.gears.lowest_gear, s.gears.highest_gear, e});
+  }
+
+  /// An evaluation whose runs are those of `s`: same strategy but the gear range, and no run
+  /// engaged a gear that one range has and the other lacks (the hysteresis driver at the
+  /// range's end behaves as one whose range goes on, as long as it never tried to go on:
+  /// engaged gears strictly inside the recorded range, or the same end).
+  const Evaluation* collapsed(const Strategy& s) const {
+    const std::string key = range_free_key(s);
+    if (key.empty()) return nullptr;
+    const auto it = engaged_.find(key);
+    if (it == engaged_.end()) return nullptr;
+    for (const Engaged& g : it->second) {
+      const int lo = s.gears.lowest_gear, hi = s.gears.highest_gear;
+      const bool top = hi >= g.e->max_gear && (g.e->max_gear < g.highest || hi == g.highest);
+      const bool bottom = lo <= g.e->min_gear && (g.e->min_gear > g.lowest || lo == g.lowest);
+      if (top && bottom) return g.e;
+    }
+    return nullptr;
+  }
+
+  /// Best training search point so far (the baseline is a candidate).
+  void consider(const EvalRecord& rec, const ordered_json& block, const Evaluation* e) {
+    if (best_ == nullptr || ranks_above(p_.ranking, *e, *best_)) {
+      best_ = e;
       best_block_ = block;
+      best_strategy_ = rec.strategy;
       best_id_ = rec.id;
     }
   }
-
-  void write(const EvalRecord& rec) { csv_.write(rec, best_); }
 
   void progress(const GearCombination& gears, const char* phase) {
     if (o_.quiet) return;
     const double elapsed = seconds_since(start_);
     if (!live_ && seconds_since(last_print_) < 5.0) return;
     last_print_ = Clock::now();
-    const double rate = static_cast<double>(calls_) / std::max(elapsed, 1e-9);
-    const double eta = static_cast<double>(budget_ - calls_) / std::max(rate, 1e-9);
+    const double rate = static_cast<double>(simulated_) / std::max(elapsed, 1e-9);
+    const double eta = static_cast<double>(budget_ - simulated_) / std::max(rate, 1e-9);
     char buf[320];
     std::snprintf(buf, sizeof buf,
-                  "eval %ld/%ld  gears %s, %s  best J %.5f (%ld/%zu egress)  %.2f eval/s  ETA %s",
-                  calls_, budget_, gears_text(gears).c_str(), phase, best_ ? best_->objective : 0.0,
+                  "eval %ld/%ld  gears %s, %s  best %ld/%zu egress  %.2f eval/s  ETA %s",
+                  simulated_, budget_, gears_text(gears).c_str(), phase,
                   best_ ? best_->successes : 0L, p_.scenarios.size(), rate,
                   duration_text(eta).c_str());
     if (live_) {
@@ -328,79 +537,250 @@ class Search {
     }
   }
 
+  struct Engaged {
+    int lowest, highest;
+    const Evaluation* e;
+  };
+
   const Problem& p_;
   const OptimizeOptions& o_;
   std::ostream& log_;
   EvaluationsCsv& csv_;
+  Journal& journal_;
   int threads_;
   bool live_;
-  std::vector<std::unique_ptr<Evaluation>> evals_;
+  std::deque<Stored> stored_;  // a deque: candidates point into it while probes append
   std::map<std::string, const Evaluation*> cache_;
+  std::map<std::string, std::vector<Engaged>> engaged_;
   const Evaluation* baseline_ = nullptr;
   const Evaluation* best_ = nullptr;
   ordered_json best_block_;
+  Strategy best_strategy_;
   long best_id_ = -1;
-  long calls_ = 0, simulated_ = 0, cached_ = 0, infeasible_ = 0, scenario_runs_ = 0, budget_ = 0;
+  long calls_ = 0, simulated_ = 0, cached_ = 0, collapsed_ = 0, infeasible_ = 0;
+  long replayed_ = 0, fresh_ = 0, scenario_runs_ = 0, budget_ = 0;
   double time_in_runs_ = 0.0;
+  ComboReport* combo_ = nullptr;
   double combo_best_ = 0.0;
-  long combo_calls_ = 0, combo_cap_ = 0;  ///< calls in this gear combination, and the limit
+  long combo_simulated_ = 0, combo_cap_ = 0, combo_calls_ = 0;
   std::vector<double> combo_best_x_;
+  std::vector<double> current_x_;
+  SearchSummary summary_;
   Clock::time_point start_ = Clock::now(), last_print_ = Clock::now() - std::chrono::hours(1);
 };
 
-/// The gear combinations and how the budget is shared: one evaluation per single one (one gear,
-/// or nothing searched), the rest in equal shares over the searched ones.
+/// The gear combinations and the budget.
 struct Plan {
   std::vector<GearCombination> combos;
-  std::vector<char> single;
-  long n_single = 0, n_search = 0, budget = 0;
+  long budget = 0;
 };
 
 Plan make_plan(const Problem& p, const OptimizeOptions& options) {
   Plan plan;
   plan.combos = gear_combinations(p);
-  const bool any_searched = detail::any_searched(p);
-  plan.single.assign(plan.combos.size(), 0);
-  for (std::size_t i = 0; i < plan.combos.size(); ++i) {
-    plan.single[i] = plan.combos[i].lowest_gear == plan.combos[i].highest_gear || !any_searched;
-    plan.n_single += plan.single[i];
-  }
-  plan.n_search = static_cast<long>(plan.combos.size()) - plan.n_single;
   plan.budget = options.max_evaluations > 0 ? options.max_evaluations : p.algorithm.max_evaluations;
-  if (plan.budget < minimum_budget(p)) {  // the file's own value is checked by load_problem
+  if (options.scan_levels == 0 && plan.budget < minimum_budget(p)) {
+    // The file's own value is checked by load_problem.
     throw io::InputError({{"--max-evaluations", "", std::to_string(plan.budget),
                            "must be >= " + std::to_string(minimum_budget(p)) +
-                               " (1 per one-gear combination, 2 per searched one; " +
+                               " (1 per gear combination with nothing to search, 2 per other "
+                               "one; " +
                                std::to_string(plan.combos.size()) + " gear combinations)"}});
   }
   return plan;
 }
 
-/// The baseline, then every gear combination with its share of the budget (until a stop
-/// request); the NLopt results per combination for the manifest.
-ordered_json run_search(const Problem& p, const Plan& plan, Search& search, std::ostream& log) {
-  ordered_json results = ordered_json::array();
-  search.baseline();
-  if (search.baseline_eval() == nullptr) return results;
-  const Evaluation& b = *search.baseline_eval();
-  log << "baseline (" << p.baseline_label << "): J " << io::format_double(b.objective) << ", "
-      << b.successes << "/" << p.scenarios.size() << " egress\n";
-  long remaining = plan.budget - plan.n_single;
-  long searched_left = plan.n_search;
+/// Every gear combination with its share of what is left of the budget (until a stop request):
+/// budget a combination does not use (its points were replays) goes to the ones after it.
+void run_combinations(const Problem& p, const Plan& plan, Search& search, SearchSummary& out) {
+  long used = 0;
   for (std::size_t i = 0; i < plan.combos.size() && !study::stop_requested(); ++i) {
+    const ComboSpace space = detail::combo_space(p, plan.combos[i]);
+    long later = 0;  // what the combinations after this one need at least
+    for (std::size_t j = i + 1; j < plan.combos.size(); ++j)
+      later += detail::combo_space(p, plan.combos[j]).coords.empty() ? 1 : 2;
+    long searched_left = 0;
+    for (std::size_t j = i; j < plan.combos.size(); ++j)
+      searched_left += detail::combo_space(p, plan.combos[j]).coords.empty() ? 0 : 1;
+    const long left = plan.budget - used;
     long share = 1;
-    if (!plan.single[i]) {
-      share = remaining / searched_left;
-      remaining -= share;
-      --searched_left;
+    if (!space.coords.empty()) {
+      const long singles_after = static_cast<long>(plan.combos.size() - i) - searched_left;
+      share = std::max(2L, (left - singles_after) / std::max(searched_left, 1L));
+      share = std::min(share, std::max(2L, left - later));
     }
-    const auto codes = search.search(plan.combos[i], share);
-    results.push_back({{"gears", gears_text(plan.combos[i])},
-                       {"evaluations", share},
-                       {"global", codes.first},
-                       {"local", codes.second}});
+    ComboReport report;
+    report.gears = plan.combos[i];
+    report.share = share;
+    SearchSummary before;
+    search.fill_counts(before);
+    search.search(report, share);
+    SearchSummary after;
+    search.fill_counts(after);
+    used += after.simulated - before.simulated;
+    out.combinations.push_back(std::move(report));
   }
-  return results;
+}
+
+
+// ---- after the search: validation, ties, probes
+
+/// The candidate's driver block (the baseline's own block for the baseline).
+ordered_json block_of(const Problem& p, const Stored& s) {
+  return s.id == 0 ? ordered_json(p.baseline) : driver_block(p, s.strategy);
+}
+
+/// The simplest of the tied points: the fewest gears in the range, no position rule, the
+/// fewest gear changes, the earliest.
+const Stored* simplest_of(const std::vector<const Stored*>& tied) {
+  const Stored* best = nullptr;
+  const auto rank = [](const Stored* s) {
+    const GearCombination& g = s->strategy.gears;
+    return std::make_tuple(g.highest_gear - g.lowest_gear, g.hold_gear > 0 ? 1 : 0,
+                           s->eval->mean_gear_changes, s->id);
+  };
+  for (const Stored* s : tied)
+    if (best == nullptr || rank(s) < rank(best)) best = s;
+  return best;
+}
+
+bool same_outcomes(const Evaluation& a, const Evaluation& b) {
+  for (std::size_t i = 0; i < a.scenarios.size(); ++i) {
+    if (a.scenarios[i].outcome != b.scenarios[i].outcome ||
+        a.scenarios[i].error.empty() != b.scenarios[i].error.empty())
+      return false;
+  }
+  return true;
+}
+
+/// The strategies of the integer probes: each value of one gear variable, the rest held.
+std::vector<std::pair<std::string, std::vector<Strategy>>> integer_probes(const Problem& p,
+                                                                          const Strategy& best) {
+  const Variables& v = p.variables;
+  std::vector<std::pair<std::string, std::vector<Strategy>>> out;
+  const auto with = [&](const char* name, const IntegerVariable& range, int lo_allowed,
+                        auto set) {
+    if (!range.searched()) return;
+    std::vector<Strategy> probes;
+    for (int k = range.lo; k <= range.hi; ++k) {
+      Strategy s = best;
+      if (!set(s.gears, k) || k < lo_allowed) continue;
+      const GearCombination& g = s.gears;
+      if (g.lowest_gear > g.start_gear || g.start_gear > g.highest_gear) continue;
+      if (g.hold_gear > 0 && (g.hold_gear < g.lowest_gear || g.hold_gear >= g.highest_gear))
+        continue;
+      // Per-gear arrays follow the range: new gears take the nearest gear's points.
+      const std::size_t n = static_cast<std::size_t>(g.highest_gear);
+      s.upshift_rpm.resize(n, best.upshift_rpm.back());
+      s.downshift_rpm.resize(n, best.downshift_rpm.back());
+      probes.push_back(s);
+    }
+    out.emplace_back(name, probes);
+  };
+  with("lowest_gear", v.lowest_gear, 1, [](GearCombination& g, int k) { g.lowest_gear = k; return true; });
+  with("highest_gear", v.highest_gear, 1, [](GearCombination& g, int k) { g.highest_gear = k; return true; });
+  if (!v.start_is_lowest)
+    with("start_gear", v.start_gear, 1, [](GearCombination& g, int k) { g.start_gear = k; return true; });
+  with("hold_gear_on_bank.gear", v.hold_gear, 0, [](GearCombination& g, int k) { g.hold_gear = k; return true; });
+  return out;
+}
+
+/// The name of a coordinate ("upshift_rpm", "upshift_rpm_2", "hold_gear_on_bank.from_toe_m").
+std::string coord_name(const detail::Coord& c) {
+  std::string n = c.var == kHoldFrom ? "hold_gear_on_bank.from_toe_m"
+                                     : kContinuousNames[static_cast<std::size_t>(c.var)];
+  if (c.gear > 0) n += "_" + std::to_string(c.gear);
+  return n;
+}
+
+/// Probes every variable around the recommendation on the training sample: a variable has no
+/// effect when every probe (each gear value; the low end, middle and high end of each
+/// coordinate of the box) gives every scenario the recommendation's outcome.
+void probe(const Problem& p, Search& search, const Stored& best, SearchSummary& s) {
+  const Evaluation& ref = *best.eval;
+  const auto judge = [&](const std::string& name, const std::vector<Strategy>& probes) {
+    bool effect = false;
+    for (const Strategy& st : probes) {
+      const long before = search.calls();
+      const Evaluation* e = search.evaluate_point(st, "probe", "training");
+      (void)before;
+      if (e != nullptr && !same_outcomes(*e, ref)) effect = true;
+    }
+    s.probed.push_back(name);
+    if (!effect) s.no_effect.push_back(name);
+  };
+  for (const auto& [name, probes] : integer_probes(p, best.strategy)) judge(name, probes);
+  const ComboSpace space = detail::combo_space(p, best.strategy.gears);
+  std::vector<std::string> in_box;
+  if (!best.x.empty() || space.coords.empty()) {
+    for (std::size_t i = 0; i < space.coords.size(); ++i) {
+      const detail::Coord& c = space.coords[i];
+      std::vector<Strategy> probes;
+      for (double v : {c.lo, 0.5 * (c.lo + c.hi), c.hi}) {
+        std::vector<double> x = best.x;
+        x[i] = v;
+        probes.push_back(detail::decode(p, space, x));
+      }
+      judge(coord_name(c), probes);
+      in_box.push_back(coord_name(c));
+    }
+  }
+  // Searched variables this combination does not use (shift points of a one-gear range, the
+  // distance of an absent position rule): moving them changes nothing.
+  for (int k = 0; k < kContinuousCount; ++k) {
+    if (!p.variables.continuous[static_cast<std::size_t>(k)].searched()) continue;
+    const std::string name = k == kHoldFrom ? "hold_gear_on_bank.from_toe_m"
+                                            : kContinuousNames[static_cast<std::size_t>(k)];
+    bool used = false;
+    for (const std::string& b : in_box) used = used || b.rfind(name, 0) == 0;
+    if (!used && best.id != 0) {
+      s.probed.push_back(name);
+      s.no_effect.push_back(name);
+    }
+  }
+}
+
+/// Validation of the best training candidates, the recommendation, the tied set, the probes.
+void recommend(const Problem& p, Search& search, SearchSummary& s, std::ostream& log) {
+  s.baseline = search.baseline_eval();
+  const std::size_t k = p.validation.enabled ? static_cast<std::size_t>(p.validation.candidates) : 1;
+  const std::vector<const Stored*> top = search.top_candidates(k);
+  if (top.empty()) return;
+  const Stored* chosen = top.front();
+  const Evaluation* chosen_validation = nullptr;
+  try {
+    const long calls_before = search.calls();
+    if (p.validation.enabled) {
+      s.baseline_validation = search.baseline_validation_eval();
+      for (const Stored* c : top) {
+        detail::Validated v{c->id, c->strategy, block_of(p, *c), c->eval.get(), nullptr};
+        v.validation = c->id == 0 ? s.baseline_validation
+                                  : search.evaluate_point(c->strategy, "validation", "validation");
+        s.validated.push_back(v);
+      }
+      // The recommendation is the best on the validation sample (first in training order wins
+      // ties): the training estimate of the winner is biased up, the validation one is not.
+      std::size_t b = 0;
+      for (std::size_t i = 1; i < s.validated.size(); ++i)
+        if (ranks_above(p.ranking, *s.validated[i].validation, *s.validated[b].validation)) b = i;
+      chosen = top[b];
+      chosen_validation = s.validated[b].validation;
+    }
+    s.validation_evaluations = search.calls() - calls_before;
+    s.best = chosen->eval.get();
+    s.best_validation = chosen_validation;
+    s.best_block = block_of(p, *chosen);
+    s.best_strategy = chosen->strategy;
+    s.best_id = chosen->id;
+    const std::vector<const Stored*> tied = search.tied_with(*chosen->eval);
+    s.tied_count = static_cast<long>(tied.size());
+    if (const Stored* simple = simplest_of(tied)) s.simplest = block_of(p, *simple);
+    const long before_probes = search.calls();
+    probe(p, search, *chosen, s);
+    s.probe_evaluations = search.calls() - before_probes;
+  } catch (const nlopt::forced_stop&) {
+    log << "egress-optimize: interrupted after the search\n";
+  }
 }
 
 }  // namespace
@@ -410,27 +790,48 @@ OptimizeStatus optimize(const Problem& p, const OptimizeOptions& options, std::o
   const std::string start_time = study::utc_now();
   const fs::path dir = options.out.empty() ? fs::path("results") / p.name : options.out;
   const Plan plan = make_plan(p, options);
-  detail::prepare_folder(dir);
+  detail::prepare_folder(dir, options.resume);
+  Journal journal(dir / "journal.csv", options.resume);
   log << "egress-optimize: '" << p.name << "' (" << p.file.generic_string()
-      << "): " << p.scenarios.size() << " scenarios, " << plan.combos.size()
-      << " gear combinations (" << plan.n_search << " searched), budget " << plan.budget
-      << " evaluations, " << p.algorithm.global << " + " << p.algorithm.local << ", "
-      << study::batch_threads(options.threads) << " threads; outputs in " << dir.generic_string()
-      << "/\n";
+      << "): " << p.scenarios.size() << " training scenarios";
+  if (p.validation.enabled) log << ", " << p.validation_scenarios.size() << " validation";
+  log << ", " << plan.combos.size() << " gear combinations, "
+      << (options.scan_levels > 0
+              ? "scan of " + std::to_string(options.scan_levels) + " levels per variable"
+              : "budget " + std::to_string(plan.budget) + " evaluations, " + p.algorithm.global +
+                    " + " + p.algorithm.local)
+      << ", " << study::batch_threads(options.threads) << " threads; outputs in "
+      << dir.generic_string() << "/\n";
+  if (options.resume) log << "resuming: " << journal.recorded() << " evaluations in the journal\n";
 
   study::StopSignalGuard signals;
-  EvaluationsCsv csv(dir / "evaluations.csv");
-  Search search(p, options, log, csv);
+  EvaluationsCsv csv(dir / "evaluations.csv", p);
+  Search search(p, options, log, csv, journal);
   search.set_budget(plan.budget);
-  const ordered_json results = run_search(p, plan, search, log);
+  SearchSummary& summary = search.summary();
+  summary.scan = options.scan_levels > 0;
+  search.baseline();
+  if (search.baseline_eval() != nullptr) {
+    const Evaluation& b = *search.baseline_eval();
+    log << "baseline (" << p.baseline_label << "): " << b.successes << "/" << p.scenarios.size()
+        << " egress\n";
+    run_combinations(p, plan, search, summary);
+    if (!options.quiet && isatty(STDERR_FILENO) != 0 && &log == &std::cerr) log << "\n";
+    if (!study::stop_requested()) recommend(p, search, summary, log);
+  }
   csv.close();
-  SearchSummary summary = search.summary();
-  summary.combinations = results;
+  journal.close();
+  search.fill_counts(summary);
+  if (summary.best == nullptr) {  // interrupted before the recommendation: the best so far
+    summary.baseline = search.baseline_eval();
+    summary.best = search.best();
+    summary.best_block = search.best_block();
+    summary.best_strategy = search.best_strategy();
+    summary.best_id = search.best_id();
+  }
   summary.start_time_utc = start_time;
   summary.complete = !study::stop_requested();
   summary.wall_time_s = seconds_since(t0);
-  if (!options.quiet && isatty(STDERR_FILENO) != 0 && &log == &std::cerr) log << "\n";
-  // The best so far (the baseline if nothing beat it), also when interrupted.
   detail::write_outputs(dir, p, summary);
   detail::log_summary(log, dir, p, summary);
   return summary.complete ? OptimizeStatus::complete : OptimizeStatus::interrupted;

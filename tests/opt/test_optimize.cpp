@@ -63,6 +63,7 @@ json search_file(const std::vector<double>& slopes, long budget) {
             {"highest_gear", 4},
             {"upshift_rpm", {{"min", 3000}, {"max", 5000}}},
             {"downshift_rpm", {{"min", 1000}, {"max", 2200}}},
+            {"start_gear", 1},
             {"min_time_in_gear_s", 0}}},
           {"constraints", {{"min_shift_gap_rpm", 300}, {"no_hunting", true}}},
           {"algorithm", {{"max_evaluations", budget}}}};
@@ -101,8 +102,14 @@ class OptimizeTest : public ::testing::Test {
   std::string log_;
 };
 
+/// A 1-4 strategy from gear 1 with one pair of shift points.
 Strategy strategy(double up, double down, double dwell = 0.0) {
-  return {{1, 4, 1}, {up, down, dwell}};
+  Strategy s;
+  s.gears = {1, 4, 1, 0};
+  s.upshift_rpm.assign(4, up);
+  s.downshift_rpm.assign(4, down);
+  s.min_time_in_gear_s = dwell;
+  return s;
 }
 
 json block(const Problem& p, const Strategy& s) { return json::parse(driver_block(p, s).dump()); }
@@ -132,9 +139,8 @@ TEST_F(OptimizeTest, BestBeatsBruteForceGridAndBaseline) {
     }
   }
   ASSERT_GT(grid_best, 0.0);
-  EXPECT_GE(best["objective"].get<double>(), grid_best);
   EXPECT_GE(best["successes"].get<long>(), grid_successes);
-  EXPECT_GE(best["objective"].get<double>(), best["baseline"]["objective"].get<double>());
+  EXPECT_GE(best["successes"].get<long>(), best["baseline"]["successes"].get<long>());
   // Strategy matters here: the search climbs the 30 deg bank the baseline does not.
   EXPECT_EQ(best["baseline"]["successes"].get<long>(), 1);
   EXPECT_EQ(best["successes"].get<long>(), 2);
@@ -153,14 +159,17 @@ TEST_F(OptimizeTest, SameBytesWithOneAndTwoThreads) {
   }
 }
 
-// Infeasible points are never simulated: the constraint recomputed here from the M151's gear
-// ratios holds for every simulated row and fails for every infeasible one; only simulated
-// rows (and the baseline) carry results, and the scenario runs counted in the manifest are
-// exactly (simulated + baseline) x scenarios.
+// Infeasible points are never simulated, and the parametrisation keeps the search feasible:
+// the downshift is searched as a fraction of the span the gap and no-hunting rules leave it, so
+// the constraint recomputed here from the M151's gear ratios holds for every simulated row;
+// only upshift points too low to leave any span (below 900 + 300 rpm, or where 900 + 50 rpm is
+// above the upshift times the smallest ratio step) are infeasible, and those carry no results.
+// The scenario runs counted in the manifest are exactly simulated x scenarios.
 TEST_F(OptimizeTest, InfeasiblePointsAreNeverSimulated) {
   json doc = search_file({28}, 40);
-  // A box of which a large corner breaks the no-hunting rule (downshift above ~0.536 x upshift).
-  doc["variables"]["upshift_rpm"] = {{"min", 2500}, {"max", 4500}};
+  // A box of which a large corner breaks the no-hunting rule (downshift above ~0.536 x upshift)
+  // and whose lowest upshift points leave no downshift span at all.
+  doc["variables"]["upshift_rpm"] = {{"min", 800}, {"max", 4500}};
   doc["variables"]["downshift_rpm"] = {{"min", 900}, {"max", 2400}};
   doc["constraints"] = {
       {"min_shift_gap_rpm", 300}, {"no_hunting", true}, {"hunting_margin_rpm", 50}};
@@ -175,42 +184,49 @@ TEST_F(OptimizeTest, InfeasiblePointsAreNeverSimulated) {
   const auto rows = read_csv(dir_ / "out/evaluations.csv");
   ASSERT_GT(rows.size(), 2u);
   const auto& h = rows[0];
-  long simulated = 0, infeasible = 0;
+  long simulated = 0, infeasible = 0, spans = 0;
   for (std::size_t r = 1; r < rows.size(); ++r) {
     const auto& f = rows[r];
     const std::string status = f[column(h, "status")];
-    if (f[column(h, "phase")] == "baseline") continue;
+    if (f[column(h, "phase")] == "baseline") {
+      ++simulated;
+      continue;
+    }
     const double up = std::stod(f[column(h, "upshift_rpm")]);
     const double down = std::stod(f[column(h, "downshift_rpm")]);
-    const bool ok = down + 300 <= up && down + 50 <= up * step;
+    // 1e-9 rpm: the span's end is computed as up x step - 50 and may round by an ulp.
+    const bool ok = down + 300 <= up + 1e-9 && down + 50 <= up * step + 1e-9;
     if (status == "simulated") {
       ++simulated;
       EXPECT_TRUE(ok) << "simulated an infeasible point: row " << r;
       EXPECT_FALSE(f[column(h, "successes")].empty());
+      spans += down > 900.0;
     } else if (status == "infeasible") {
       ++infeasible;
       EXPECT_FALSE(ok) << "row " << r << " called infeasible";
+      EXPECT_LT(up, (900.0 + 50.0) / step) << "row " << r << ": a span was left";
       EXPECT_TRUE(f[column(h, "successes")].empty());
       EXPECT_LT(std::stod(f[column(h, "objective")]), 0.0);  // below every feasible J >= 0
       EXPECT_FALSE(f[column(h, "constraint")].empty());
     }
   }
   EXPECT_GT(infeasible, 0);
-  EXPECT_GT(simulated, 0);
+  EXPECT_GT(spans, 0);  // the fraction moved the downshift off its lower end
   const json m = json::parse(read_text(dir_ / "out/manifest.json"));
   EXPECT_EQ(m["evaluations"]["simulated"].get<long>(), simulated);
   EXPECT_EQ(m["evaluations"]["infeasible"].get<long>(), infeasible);
-  EXPECT_EQ(m["scenario_runs"].get<long>(),
-            (simulated + 1) * static_cast<long>(p.scenarios.size()));
+  EXPECT_EQ(m["scenario_runs"].get<long>(), simulated * static_cast<long>(p.scenarios.size()));
 }
 
-// Several gear combinations: one-gear ones are evaluated once, the others share the rest of the
-// budget; no combination takes more than its share (DIRECT asks for more than maxeval), the total
-// stays within the budget, and each local phase starts from its own combination's best point.
+// Several gear combinations: one with nothing to search is evaluated once, the others share the
+// rest of the budget; the simulated evaluations stay within the budget (cached calls cost
+// none), every searched combination gets at least 2, and each local phase starts from its own
+// combination's best global point.
 TEST_F(OptimizeTest, GearCombinationsShareTheBudget) {
   json doc = search_file({28}, 14);
   doc["variables"]["lowest_gear"] = {{"min", 1}, {"max", 2}};
   doc["variables"]["highest_gear"] = {{"min", 1}, {"max", 3}};
+  doc["variables"]["start_gear"] = "lowest";
   const Problem p = load_problem(write_file(doc));
   const auto combos = gear_combinations(p);
   ASSERT_EQ(combos.size(), 5u);  // 1-1, 1-2, 1-3, 2-2, 2-3
@@ -218,30 +234,30 @@ TEST_F(OptimizeTest, GearCombinationsShareTheBudget) {
   ASSERT_EQ(run(p, dir_ / "out"), OptimizeStatus::complete) << log_;
   const auto rows = read_csv(dir_ / "out/evaluations.csv");
   const auto& h = rows[0];
-  std::map<std::string, long> calls;
+  std::map<std::string, long> simulated;
   std::map<std::string, std::pair<double, std::vector<std::string>>> best_global;
   std::map<std::string, std::vector<std::string>> first_local;
   long total = 0;
   for (std::size_t r = 1; r < rows.size(); ++r) {
     const auto& f = rows[r];
-    if (f[column(h, "phase")] == "baseline") continue;
+    const std::string phase = f[column(h, "phase")];
+    if (phase != "single" && phase != "global" && phase != "local") continue;
     const std::string g = f[column(h, "lowest_gear")] + "-" + f[column(h, "highest_gear")];
-    ++calls[g];
-    ++total;
+    const bool sim = f[column(h, "status")] == "simulated";
+    simulated[g] += sim;
+    total += sim;
     const std::vector<std::string> x = {f[column(h, "upshift_rpm")], f[column(h, "downshift_rpm")]};
-    if (f[column(h, "phase")] == "global" && f[column(h, "status")] == "simulated") {
+    if (phase == "global" && f[column(h, "status")] != "infeasible") {
       const double obj = std::stod(f[column(h, "objective")]);
       if (!best_global.count(g) || obj > best_global[g].first) best_global[g] = {obj, x};
     }
-    if (f[column(h, "phase")] == "local" && !first_local.count(g)) first_local[g] = x;
+    if (phase == "local" && !first_local.count(g)) first_local[g] = x;
   }
   EXPECT_LE(total, 14);
-  EXPECT_EQ(calls["1-1"], 1);
-  EXPECT_EQ(calls["2-2"], 1);
-  // 14 - 2 single = 12 for three searched combinations: 4 each.
+  EXPECT_EQ(simulated["1-1"], 1);
+  EXPECT_EQ(simulated["2-2"], 1);
   for (const char* g : {"1-2", "1-3", "2-3"}) {
-    EXPECT_LE(calls[g], 4) << g;
-    EXPECT_GE(calls[g], 2) << g;
+    EXPECT_GE(simulated[g], 2) << g;
     ASSERT_TRUE(first_local.count(g) && best_global.count(g)) << g;
     EXPECT_EQ(first_local[g], best_global[g].second) << g;
   }
@@ -328,39 +344,44 @@ TEST_F(OptimizeTest, AllScenariosEgress) {
   EXPECT_EQ(best["success_fraction"].get<double>(), 1.0);
   EXPECT_EQ(best["baseline"]["success_fraction"].get<double>(), 1.0);
   // Then J = 1 + epsilon S with S in [0.5, 1] (every s_i of a success is in [0.5, 1]).
-  const double eps = p.objective.secondary_weight;
+  const double eps = p.ranking.secondary_weight;
   EXPECT_GE(best["objective"].get<double>(), 1.0 + 0.5 * eps);
   EXPECT_LE(best["objective"].get<double>(), 1.0 + eps);
+  // Without uncertain factors the scenarios are the population: both estimates are exact.
+  EXPECT_TRUE(best["training"]["population"].get<bool>());
+  EXPECT_EQ(best["validation"]["lo"].get<double>(), 1.0);
+  EXPECT_EQ(best["validation"]["hi"].get<double>(), 1.0);
 }
 
-// No scenario egresses (36 and 38 deg: stuck part-way up): success 0, and J = epsilon x 0.5 x mean
-// progress, so the objective orders strategies by how far up the bank they got.
-TEST_F(OptimizeTest, NoneEgressOrdersByProgress) {
+// No scenario egresses (36 and 38 deg: stuck part-way up): where a failure stops never decides.
+// J is 0 for strategies whose failures stop at different places, and none ranks above another
+// on that account.
+TEST_F(OptimizeTest, FailuresPositionNeverDecides) {
   const Problem p = load_problem(write_file(search_file({36, 38}, 6)));
-  const double eps = p.objective.secondary_weight;
-  std::vector<std::pair<double, double>> j_and_progress;
+  std::vector<Evaluation> evals;
+  std::vector<double> progress;
   for (const Strategy& s : {strategy(3200, 1200), strategy(4800, 1500), strategy(4000, 1900)}) {
-    const Evaluation e = evaluate(p, block(p, s), 2);
+    Evaluation e = evaluate(p, block(p, s), 2);
     ASSERT_TRUE(e.complete);
     EXPECT_EQ(e.success_fraction, 0.0);
-    double progress = 0.0;
+    EXPECT_EQ(e.objective, 0.0);
+    double sum = 0.0;
     for (const ScenarioResult& r : e.scenarios) {
       EXPECT_NE(r.outcome, egress::Outcome::egressed);
-      progress += r.progress / static_cast<double>(e.scenarios.size());
+      sum += r.progress;
     }
-    EXPECT_GT(progress, 0.0);
-    EXPECT_NEAR(e.objective, eps * 0.5 * progress, 1e-15);  // rounding of a 2-term sum
-    j_and_progress.emplace_back(e.objective, progress);
+    progress.push_back(sum);
+    e.mean_gear_changes = 0.0;  // the last criterion, gear changes, set equal here
+    evals.push_back(std::move(e));
   }
-  std::sort(j_and_progress.begin(), j_and_progress.end());
-  // The strategies differ in progress, or the ordering below would say nothing.
-  EXPECT_LT(j_and_progress.front().second, j_and_progress.back().second);
-  for (std::size_t i = 1; i < j_and_progress.size(); ++i) {
-    EXPECT_LE(j_and_progress[i - 1].second, j_and_progress[i].second);
-  }
+  // The strategies differ in progress, or the check below would say nothing.
+  EXPECT_NE(*std::min_element(progress.begin(), progress.end()),
+            *std::max_element(progress.begin(), progress.end()));
+  for (const Evaluation& a : evals)
+    for (const Evaluation& b : evals) EXPECT_FALSE(ranks_above(p.ranking, a, b));
 }
 
-// The secondary score: any success above any failure; faster and further score higher.
+// The secondary score: any success above any failure, faster higher, every failure 0.
 TEST(SecondaryScore, SuccessesAboveFailuresAndMonotone) {
   ScenarioResult ok;
   ok.outcome = egress::Outcome::egressed;
@@ -374,8 +395,8 @@ TEST(SecondaryScore, SuccessesAboveFailuresAndMonotone) {
   EXPECT_GT(secondary_score(fast, 60.0), secondary_score(ok, 60.0));
   ScenarioResult less = fail;
   less.progress = 0.4;
-  EXPECT_GT(secondary_score(fail, 60.0), secondary_score(less, 60.0));
-  EXPECT_EQ(secondary_score(less, 60.0), 0.2);
+  EXPECT_EQ(secondary_score(fail, 60.0), 0.0);
+  EXPECT_EQ(secondary_score(less, 60.0), 0.0);
 }
 
 // An interrupted search (as SIGINT) writes the best so far and returns 130.
@@ -385,7 +406,10 @@ TEST_F(OptimizeTest, InterruptedWritesBestSoFar) {
   const json best = json::parse(read_text(dir_ / "out/best.json"));
   EXPECT_FALSE(best["complete"].get<bool>());
   const auto rows = read_csv(dir_ / "out/evaluations.csv");
-  EXPECT_LE(rows.size(), 1u + 1u + 4u);  // header, baseline, at most 4 calls
+  long simulated = 0;
+  for (std::size_t r = 1; r < rows.size(); ++r)
+    simulated += rows[r][column(rows[0], "status")] == "simulated";
+  EXPECT_LE(simulated, 4);  // the baseline and at most 3 more
   EXPECT_TRUE(fs::exists(dir_ / "out/manifest.json"));
 }
 
