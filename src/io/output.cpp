@@ -92,6 +92,9 @@ ordered_json summary_json(const RunResult& r, const RunInputs& inputs) {
   s["first_contact_time_s"] =
       r.first_contact_time < 0 ? ordered_json(nullptr) : number_or_null(r.first_contact_time);
   s["wall_time_s"] = number_or_null(r.wall_time);
+  s["min_gear"] = r.min_gear;
+  s["max_gear"] = r.max_gear;
+  s["min_climb_speed_m_s"] = number_or_null(r.min_climb_speed);
   return s;
 }
 

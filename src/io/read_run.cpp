@@ -1,4 +1,5 @@
 // Driver file and run file readers (docs/input-spec.md, "driver file", "run file").
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -14,8 +15,42 @@ namespace egress::io {
 
 using nlohmann::json;
 
+namespace {
+
+/// A shift point in rpm: one number for every gear (as the report has it) or an array of
+/// exactly `gears` numbers, entry g - 1 for gear g (gears <= 0: not known, any length).
+/// Returns one value per gear (nullopt where missing or bad, with a problem), and in
+/// `pointers` the JSON pointer that names each gear's value.
+std::vector<std::optional<double>> read_shift_points(ObjectReader& r, const char* key,
+                                                     const Range& range, int gears,
+                                                     std::vector<std::string>& pointers) {
+  const json* v = r.find(key);
+  const std::size_t n = gears > 0 ? static_cast<std::size_t>(gears) : 1;
+  if (v == nullptr || !v->is_array()) {  // a number (or the missing / mistyped key's problem)
+    const std::optional<double> one = r.number(key, range);
+    pointers.assign(n, r.pointer_to(key));
+    return std::vector<std::optional<double>>(n, one);
+  }
+  if (gears > 0 && v->size() != n) {
+    r.problem(key, "must be a number or an array of highest_gear (" + std::to_string(gears) +
+                       ") numbers, one per gear");
+  }
+  std::vector<std::optional<double>> out(std::max(n, v->size()));
+  pointers.resize(out.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    pointers[i] = child_pointer(r.pointer_to(key), i);
+    if (i < v->size()) out[i] = read_number((*v)[i], pointers[i], r.problems(), range);
+  }
+  out.resize(n);
+  pointers.resize(n);
+  return out;
+}
+
+}  // namespace
+
 Driver read_driver(const json& node, const std::string& pointer, Problems& problems,
-                   std::optional<std::size_t> vehicle_gear_count) {
+                   std::optional<std::size_t> vehicle_gear_count,
+                   std::optional<double>* approach_speed) {
   Driver d;
   ObjectReader r(node, pointer, problems);
   if (!r.is_object()) return d;
@@ -46,16 +81,56 @@ Driver read_driver(const json& node, const std::string& pointer, Problems& probl
     }
   }
 
-  const std::optional<double> up = r.number("upshift_rpm", Range::gt(0));
-  const std::optional<double> down = r.number("downshift_rpm", Range::ge(0));
-  if (up && down && !(*down < *up)) {
-    r.problem("downshift_rpm", "must be < upshift_rpm (" + format_double(*up) + ")");
+  // Shift points, per gear (a single number: the same in every gear).
+  const int gears = highest && *highest >= 1 ? d.highest_gear : 0;
+  std::vector<std::string> up_at, down_at;
+  const std::vector<std::optional<double>> up =
+      read_shift_points(r, "upshift_rpm", Range::gt(0), gears, up_at);
+  const std::vector<std::optional<double>> down =
+      read_shift_points(r, "downshift_rpm", Range::ge(0), gears, down_at);
+  const json* up_node = r.find("upshift_rpm");
+  const json* down_node = r.find("downshift_rpm");
+  const bool up_per_gear = up_node != nullptr && up_node->is_array();
+  const bool down_per_gear = down_node != nullptr && down_node->is_array();
+  for (std::size_t g = 0; g < up.size(); ++g) {
+    if (!(up[g] && down[g]) || *down[g] < *up[g]) continue;
+    const std::string rule = "must be < upshift_rpm" +
+                             (up_per_gear ? " of gear " + std::to_string(g + 1) : std::string()) +
+                             " (" + format_double(*up[g]) + ")";
+    if (!down_per_gear) {
+      r.problem("downshift_rpm", rule);
+      break;  // one number: said once
+    }
+    problems.add(down_at[g], &(*down_node)[g], rule);
   }
-  d.upshift_speed = rpm_to_rad_per_s(up.value_or(0.0));
-  d.downshift_speed = rpm_to_rad_per_s(down.value_or(0.0));
+  d.upshift_speed.resize(up.size());
+  d.downshift_speed.resize(down.size());
+  for (std::size_t g = 0; g < up.size(); ++g) {
+    d.upshift_speed[g] = rpm_to_rad_per_s(up[g].value_or(0.0));
+    d.downshift_speed[g] = rpm_to_rad_per_s(down[g].value_or(0.0));
+  }
   d.min_time_in_gear = r.number_or("min_time_in_gear_s", 0.0, Range::ge(0));
   const std::string logic = r.choice_or("logic", "hysteresis", {"hysteresis", "report_rule"});
   d.logic = logic == "report_rule" ? ShiftLogic::report_rule : ShiftLogic::hysteresis;
+
+  // The levers (docs/input-spec.md, "driver file"), all optional.
+  if (const json* hold = r.find("hold_gear_on_bank")) {
+    ObjectReader h(*hold, r.pointer_to("hold_gear_on_bank"), problems);
+    if (h.is_object()) {
+      const std::optional<long long> g = h.integer("gear", IntRange::ge(1));
+      if (g && lowest && highest && (*g < *lowest || *g > *highest)) {
+        h.problem("gear", "must be in [lowest_gear, highest_gear] = [" + std::to_string(*lowest) +
+                              ", " + std::to_string(*highest) + "]");
+      }
+      d.hold_gear_on_bank.gear = static_cast<int>(g.value_or(d.lowest_gear));
+      d.hold_gear_on_bank.from_toe = h.number("from_toe_m", Range::ge(0)).value_or(0.0);
+    }
+  }
+  d.throttle = r.number_or("throttle", 1.0, Range::closed(0, 1));
+  if (r.find("approach_speed_m_s") != nullptr) {
+    const std::optional<double> v = r.number("approach_speed_m_s", Range::ge(0));
+    if (approach_speed != nullptr) *approach_speed = v;
+  }
   return d;
 }
 
@@ -200,16 +275,19 @@ RunInputs read_run(const json& doc, Problems& problems) {
   run.name = r.string("name").value_or("");
   if (const json* v = r.require("vehicle")) run.vehicle = read_vehicle(*v, "/vehicle", problems);
   if (const json* b = r.require("bank")) run.bank = read_bank(*b, "/bank", problems);
+  std::optional<double> approach_speed;  // the driver's approach_speed_m_s
   if (const json* d = r.require("driver")) {
     std::optional<std::size_t> gears;
     if (!run.vehicle.drivetrain.gear_ratios.empty()) {
       gears = run.vehicle.drivetrain.gear_ratios.size();
     }
-    run.driver = read_driver(*d, "/driver", problems, gears);
+    run.driver = read_driver(*d, "/driver", problems, gears, &approach_speed);
   }
   const json* initial = r.find("initial");
   run.initial =
       read_initial(initial ? *initial : kEmpty, "/initial", problems, run.bank.water_level);
+  // The driver decides how fast to arrive: the engine sees one initial speed.
+  if (approach_speed) run.initial.speed = *approach_speed;
   const json* simulation = r.find("simulation");
   run.numerics = read_numerics(simulation ? *simulation : kEmpty, "/simulation", problems);
   const json* outcome = r.find("outcome");

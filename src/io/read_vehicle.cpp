@@ -144,6 +144,8 @@ Drivetrain read_drivetrain(const json& node, const std::string& pointer, Problem
   d.final_drive_efficiency = r.number_or("final_drive_efficiency", 1.0, Range::open_closed(0, 1));
   d.engine_inertia = r.number_or("engine_inertia_kg_m2", 0.0, Range::ge(0));
   d.driveline_inertia = r.number_or("driveline_inertia_kg_m2", 0.0, Range::ge(0));
+  d.closed_throttle_drag = r.number_or("closed_throttle_drag_N_m", 0.0, Range::ge(0));
+  d.shift_time = r.number_or("shift_time_s", 0.0, Range::ge(0));
   return d;
 }
 

@@ -27,9 +27,11 @@ Soil read_soil(const nlohmann::json& node, const std::string& pointer, Problems&
 Bank read_bank(const nlohmann::json& node, const std::string& pointer, Problems& problems);
 
 /// Driver file. With vehicle_gear_count, also the cross-file rule
-/// highest_gear <= number of gears of the vehicle.
+/// highest_gear <= number of gears of the vehicle. The driver's approach_speed_m_s, if given,
+/// goes to *approach_speed (when not null): it is the run's initial speed, not a Driver field.
 Driver read_driver(const nlohmann::json& node, const std::string& pointer, Problems& problems,
-                   std::optional<std::size_t> vehicle_gear_count = std::nullopt);
+                   std::optional<std::size_t> vehicle_gear_count = std::nullopt,
+                   std::optional<double>* approach_speed = nullptr);
 
 /// Run file `initial` object; water_level_m of the bank converts the CG elevation to z'.
 InitialState read_initial(const nlohmann::json& node, const std::string& pointer,

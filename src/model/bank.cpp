@@ -92,6 +92,10 @@ BankModel::BankModel(const Bank& bank, double grid_spacing)
   blocks_.update(original_);
   const auto it = std::min_element(original_.begin(), original_.end());
   crest_x_ = x_at(static_cast<int>(it - original_.begin()));
+  int toe = 0;  // the last deepest point up to the crest (ties: the flat bed's far end)
+  for (int k = 1; k <= static_cast<int>(it - original_.begin()); ++k)
+    if (original_[k] >= original_[toe]) toe = k;
+  toe_x_ = x_at(toe);
   for (const SoilZone& z : zones_) {
     ZoneSoil d;
     d.soil = z.soil;

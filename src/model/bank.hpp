@@ -124,12 +124,17 @@ class BankModel {
 
   /// x' of the crest: the first grid point of maximum elevation (minimum z').
   double crest_x() const { return crest_x_; }
+  /// x' of the bank's toe: the last grid point of the original profile, from its start to the
+  /// crest, at the lowest elevation (largest z'); the start of the ramp of a parametric bank
+  /// (to the grid spacing). Where the hold-gear-on-bank rule is measured from.
+  double toe_x() const { return toe_x_; }
 
  private:
   double x0_ = 0.0;
   double dx_ = 0.01;
   double inv_dx_ = 100.0;
   double crest_x_ = 0.0;
+  double toe_x_ = 0.0;
   std::vector<double> original_;
   ProfileBlocks blocks_;
   std::vector<SoilZone> zones_;

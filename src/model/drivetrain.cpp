@@ -18,13 +18,27 @@ double engine_torque(const Drivetrain& d, double e) {
   return t[k] + f * (t[k + 1] - t[k]);
 }
 
+double engine_drag_torque(const Drivetrain& d, double e) {
+  const double e_ref = d.map_speed.front() > 0.0 ? d.map_speed.front() : kDragRefSpeed;
+  const double x = e / e_ref;
+  if (x >= 1.0) return d.closed_throttle_drag;
+  if (x <= -1.0) return -d.closed_throttle_drag;
+  return d.closed_throttle_drag * 0.5 * x * (3.0 - x * x);  // C1 at |x| = 1: slope 0 there
+}
+
+double engine_torque(const Drivetrain& d, double e, double throttle) {
+  const double full = engine_torque(d, e);
+  if (throttle == 1.0) return full;  // exactly the full-throttle map
+  return throttle * full - (1.0 - throttle) * engine_drag_torque(d, e);
+}
+
 double engine_speed(const Drivetrain& d, int gear, double q_w) {
   return d.gear_ratios[gear - 1] * d.final_drive_ratio * q_w;  // eq. 23
 }
 
-double wheel_torque(const Drivetrain& d, int gear, double q_w) {
+double wheel_torque(const Drivetrain& d, int gear, double q_w, double throttle) {
   const double g = d.gear_ratios[gear - 1];
-  return engine_torque(d, engine_speed(d, gear, q_w)) * g * d.gear_efficiency *
+  return engine_torque(d, engine_speed(d, gear, q_w), throttle) * g * d.gear_efficiency *
          d.final_drive_ratio * d.final_drive_efficiency;  // eq. 24
 }
 
@@ -36,20 +50,24 @@ double spin_inertia(const Vehicle& v, int gear) {
 }
 
 int choose_gear(const Driver& driver, const Drivetrain& d, int gear, double time_in_gear,
-                double q_w) {
+                double q_w, int highest_allowed) {
+  // The hold rule's gear lies in [lowest_gear, highest_gear] (validated).
+  const int highest = std::min(driver.highest_gear, highest_allowed);
   if (driver.logic == ShiftLogic::report_rule) {
     int fallback = -1;
-    for (int g = driver.lowest_gear; g <= driver.highest_gear; ++g) {
+    for (int g = driver.lowest_gear; g <= highest; ++g) {
       const double e = engine_speed(d, g, q_w);
-      if (e > driver.downshift_speed && e <= driver.upshift_speed) return g;
-      if (fallback < 0 && e <= driver.upshift_speed) fallback = g;
+      const double up = driver.upshift_speed_in(g);
+      if (e > driver.downshift_speed_in(g) && e <= up) return g;
+      if (fallback < 0 && e <= up) fallback = g;
     }
-    return fallback > 0 ? fallback : driver.highest_gear;
+    return fallback > 0 ? fallback : highest;
   }
+  if (gear > highest) return highest;  // forced: straight to the cap, min_time_in_gear aside
   if (time_in_gear < driver.min_time_in_gear) return gear;
   const double e = engine_speed(d, gear, q_w);
-  if (e > driver.upshift_speed && gear < driver.highest_gear) return gear + 1;
-  if (e < driver.downshift_speed && gear > driver.lowest_gear) return gear - 1;
+  if (e > driver.upshift_speed_in(gear) && gear < highest) return gear + 1;
+  if (e < driver.downshift_speed_in(gear) && gear > driver.lowest_gear) return gear - 1;
   return gear;
 }
 

@@ -154,7 +154,10 @@ void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete
   // Drivetrain (eqs. 23-24). The static balance (settling) carries no drive torque: the
   // settled start is the vehicle standing on its wheels before the throttle opens.
   const int gear = discrete.gear;
-  const double t_w = statics ? 0.0 : wheel_torque(veh.drivetrain, gear, qw);
+  // Part throttle (drivetrain.hpp); nothing while the clutch is open after a shift.
+  const double t_w = statics || discrete.torque_cut
+                         ? 0.0
+                         : wheel_torque(veh.drivetrain, gear, qw, in_.driver.throttle);
 
   const BodyForces body = body_forces(zcg, s, c, u);
   const double fb_total = body.buoyancy, fb_moment = body.buoyancy_moment;

@@ -55,6 +55,12 @@ struct StateLayout {
 struct DiscreteState {
   int gear = 1;
   double time_in_gear = 0.0;
+  /// The clutch is open after a gear change (Drivetrain::shift_time): no drive torque until
+  /// t = torque_cut_until [s], a step boundary (simulate.cpp).
+  bool torque_cut = false;
+  double torque_cut_until = 0.0;
+  /// The hold-gear-on-bank rule has engaged (Driver::hold_gear_on_bank): it stays engaged.
+  bool holding = false;
   /// The vehicle is at rest, held by the soil (MODEL-NOTES 2.23; simulate.cpp decides when):
   /// the body and axle states do not change, only the wheels spin.
   bool resting = false;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "egress/opt/search.hpp"
 #include "egress/sim/simulate.hpp"
@@ -21,10 +22,12 @@ using nlohmann::json;
 
 /// One scenario under a driver. It may throw: the batch runner turns the exception into the
 /// scenario's error (see evaluate).
-ScenarioResult run_scenario(const Scenario& s, const Driver& driver) {
+ScenarioResult run_scenario(const Scenario& s, const Driver& driver,
+                            const std::optional<double>& approach_speed) {
   ScenarioResult r;
   RunInputs in = s.inputs;
   in.driver = driver;
+  if (approach_speed) in.initial.speed = *approach_speed;  // as io::read_run does
   const RunResult res = simulate(in, SimulateOptions{false, false});
   r.outcome = res.outcome;
   r.egress_time_s = res.egress_time;
@@ -43,7 +46,8 @@ void run_scenarios(const Problem& p, const json& driver, int threads, Evaluation
   std::size_t gears = std::numeric_limits<std::size_t>::max();
   for (const std::vector<double>& r : p.overall_ratios) gears = std::min(gears, r.size());
   io::Problems problems;
-  const Driver d = io::read_driver(driver, "/driver", problems, gears);
+  std::optional<double> approach_speed;
+  const Driver d = io::read_driver(driver, "/driver", problems, gears, &approach_speed);
   if (!problems.empty()) {  // never for a feasible strategy; a failure of every scenario
     for (ScenarioResult& r : e.scenarios) {
       r.error =
@@ -55,7 +59,9 @@ void run_scenarios(const Problem& p, const json& driver, int threads, Evaluation
   study::run_batch<ScenarioResult>(
       static_cast<long>(p.scenarios.size()),
       study::BatchOptions{study::batch_threads(threads), 1, nullptr},
-      [&](long i) { return run_scenario(p.scenarios[static_cast<std::size_t>(i)], d); },
+      [&](long i) {
+        return run_scenario(p.scenarios[static_cast<std::size_t>(i)], d, approach_speed);
+      },
       [&](long i, ScenarioResult* r, const std::string* error) {
         const auto k = static_cast<std::size_t>(i);
         if (r != nullptr) {

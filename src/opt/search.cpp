@@ -90,8 +90,13 @@ class Search {
     rec.phase = "baseline";
     rec.gears = {p_.baseline.value("lowest_gear", 1), p_.baseline.value("highest_gear", 1),
                  p_.baseline.value("start_gear", p_.baseline.value("lowest_gear", 1))};
-    rec.values = {p_.baseline.value("upshift_rpm", 0.0), p_.baseline.value("downshift_rpm", 0.0),
-                  p_.baseline.value("min_time_in_gear_s", 0.0)};
+    // A baseline's per-gear shift points (arrays) are no point of the search space: NaN.
+    const auto scalar = [&](const char* key) {
+      const auto it = p_.baseline.find(key);
+      if (it == p_.baseline.end()) return 0.0;
+      return it->is_number() ? it->get<double>() : std::numeric_limits<double>::quiet_NaN();
+    };
+    rec.values = {scalar("upshift_rpm"), scalar("downshift_rpm"), scalar("min_time_in_gear_s")};
     rec.status = baseline_ ? "simulated" : "interrupted";
     rec.eval = baseline_;
     if (baseline_) {

@@ -29,6 +29,7 @@ void RunMetrics::write(RunResult& r) const {
   r.max_sinkage = max_sinkage_;
   r.max_engine_speed = max_engine_speed_;
   r.first_contact_time = first_contact_time_;
+  r.min_climb_speed = min_climb_speed_;
 }
 
 }  // namespace egress

@@ -1,6 +1,8 @@
 // Summary metrics of a run, accumulated from the accepted step ends.
 #pragma once
 
+#include <limits>
+
 #include "egress/sim/result.hpp"
 #include "model/dynamics.hpp"
 
@@ -12,7 +14,13 @@ class RunMetrics {
   explicit RunMetrics(const double* y0);
   /// Accepted step end: time t, state y, its diagnostics (the FSAL evaluation).
   void update(double t, const double* y, const Diagnostics& diag);
-  /// Writes max/min pitch, max slip, sinkage, engine speed and first bank contact.
+  /// Surge speed u at an accepted step end (after update()) or at the egress instant: counted
+  /// from the first bank contact on, for the lowest climb speed.
+  void climb_speed(double u) {
+    if (first_contact_time_ >= 0.0 && !(u >= min_climb_speed_)) min_climb_speed_ = u;
+  }
+  /// Writes max/min pitch, max slip, sinkage, engine speed, first bank contact and the lowest
+  /// climb speed.
   void write(RunResult& result) const;
 
   /// "First bank contact": the first wheel contact whose ground chord is steeper than this,
@@ -23,6 +31,7 @@ class RunMetrics {
   double max_pitch_, min_pitch_;
   double max_slip_ = 0.0, max_sinkage_ = 0.0, max_engine_speed_ = 0.0;
   double first_contact_time_ = -1.0;
+  double min_climb_speed_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace egress

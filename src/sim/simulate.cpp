@@ -120,6 +120,13 @@ class Run {
         recorder_(model_, in.numerics.output_interval, in.numerics.time_limit, res.history) {
     y_end_.assign(L_.size(), 0.0);
     disc_.gear = in.driver.start_gear;
+    const HoldGearOnBank& hold = in.driver.hold_gear_on_bank;
+    hold_from_x_ = hold.enabled() ? bank_.toe_x() - hold.from_toe : 1e300;
+    if (in.initial.x >= hold_from_x_) {  // engaged from the start
+      disc_.holding = true;
+      disc_.gear = std::min(disc_.gear, hold.gear);
+    }
+    res_.min_gear = res_.max_gear = disc_.gear;
     disc_.held_direction.assign(L_.n_axles, 0.0);  // the vehicle starts forward along the bed
     diag_.axles.resize(L_.n_axles);
     probe_rest_.axles.resize(L_.n_axles);
@@ -222,6 +229,9 @@ class Run {
       }
       double h = std::min(ode_.proposed_step(), ode_.max_step());
       if (t_ + h > num.time_limit) h = num.time_limit - t_;
+      // The end of a shift's torque cut is a step boundary: no jump of the torque inside a step.
+      const bool to_cut_end = disc_.torque_cut && t_ + h >= disc_.torque_cut_until;
+      if (to_cut_end) h = disc_.torque_cut_until - t_;
       double err = 0.0;
       const bool resting = disc_.resting;
       if (resting) ++res_.rest_steps;
@@ -268,29 +278,46 @@ class Run {
         if (v.outcome == Outcome::egressed) {
           res_.egressed = true;
           res_.egress_time = egress_instant(t0, h);
+          // The climb speed up to the egress instant, not to the step's end past it.
+          metrics_->climb_speed(ode_.interpolate_component(
+              h, std::min(theta_end_, (res_.egress_time - t0) / h), StateLayout::u));
           finish(v.outcome, fmt("the whole vehicle passed the goal x = %.2f m at t = %.2f s",
                                 monitor_.goal_x(), res_.egress_time));
         } else {
+          metrics_->climb_speed(yn[StateLayout::u]);
           finish(v.outcome, v.reason);
         }
         return;
       }
-      between_steps(h);
+      metrics_->climb_speed(yn[StateLayout::u]);
+      between_steps(h, to_cut_end && theta_end_ == 1.0);
     }
   }
 
   // Fraction of the accepted step h at which the driver's rule first changes the gear (1 if it
-  // does not within the step), by bisection on the dense output of the wheel speed to 1e-12.
-  // For the hysteresis driver only: the report's memoryless rule chatters at its shift points
-  // (MODEL-NOTES 2.10), and cutting steps at each of its shifts would follow that chatter with
-  // ever shorter steps; it shifts at step ends, as in the report.
+  // does not within the step), by bisection on the dense output of the wheel speed (and of the
+  // CG x', for the hold-gear-on-bank rule) to 1e-12. For the hysteresis driver's own shifts
+  // only: the report's memoryless rule chatters at its shift points (MODEL-NOTES 2.10), and
+  // cutting steps at each of its shifts would follow that chatter with ever shorter steps; it
+  // shifts at step ends, as in the report. The hold rule's forced downshift, a position rule
+  // that engages once, is found inside the step for either logic.
   double shift_fraction(double h) const {
-    if (in_.driver.logic != ShiftLogic::hysteresis) return 1.0;
+    const bool hysteresis = in_.driver.logic == ShiftLogic::hysteresis;
+    const bool may_engage = !disc_.holding && in_.driver.hold_gear_on_bank.enabled();
+    if (!hysteresis && !may_engage) return 1.0;
+    const int hold_gear = in_.driver.hold_gear_on_bank.gear;
     auto shifts = [&](double th) {
+      int cap = disc_.holding ? hold_gear : kNoGearCap;
+      if (may_engage) {
+        const double x = th == 1.0 ? ode_.y()[StateLayout::x]
+                                   : ode_.interpolate_component(h, th, StateLayout::x);
+        if (x >= hold_from_x_) cap = hold_gear;
+      }
+      if (!hysteresis) return disc_.gear > cap;
       const double qw = th == 1.0 ? ode_.y()[StateLayout::qw]
                                   : ode_.interpolate_component(h, th, StateLayout::qw);
       return choose_gear(in_.driver, in_.vehicle.drivetrain, disc_.gear,
-                         disc_.time_in_gear + th * h, qw) != disc_.gear;
+                         disc_.time_in_gear + th * h, qw, cap) != disc_.gear;
     };
     if (!shifts(1.0)) return 1.0;
     double lo = 0.0, hi = 1.0;
@@ -372,7 +399,8 @@ class Run {
   }
 
   // Every change of the discrete state and of the bank, in one place, between accepted steps.
-  void between_steps(double h) {
+  // cut_ended: the step ended at the end of a shift's torque cut.
+  void between_steps(double h, bool cut_ended) {
     const Vehicle& veh = in_.vehicle;
     const bool truncated = theta_end_ < 1.0;
     if (!disc_.resting) rut(h);
@@ -402,13 +430,25 @@ class Run {
         restart = true;
       }
     }
+    if (cut_ended) {  // the clutch closes: the drive torque is back
+      disc_.torque_cut = false;
+      restart = true;
+    }
     disc_.time_in_gear += theta_end_ * h;
+    if (!disc_.holding && y_end_[StateLayout::x] >= hold_from_x_) disc_.holding = true;
     const int gear = choose_gear(in_.driver, veh.drivetrain, disc_.gear, disc_.time_in_gear,
-                                 y_end_[StateLayout::qw]);
+                                 y_end_[StateLayout::qw],
+                                 disc_.holding ? in_.driver.hold_gear_on_bank.gear : kNoGearCap);
     if (gear != disc_.gear) {
       disc_.gear = gear;
       disc_.time_in_gear = 0.0;
       ++res_.gear_changes;
+      res_.min_gear = std::min(res_.min_gear, gear);
+      res_.max_gear = std::max(res_.max_gear, gear);
+      if (veh.drivetrain.shift_time > 0.0) {  // the clutch opens (DiscreteState::torque_cut)
+        disc_.torque_cut = true;
+        disc_.torque_cut_until = t_ + veh.drivetrain.shift_time;
+      }
       restart = true;
     }
     // The error scale: the slow-rocking one while a wheel centre is slower than the
@@ -517,8 +557,9 @@ class Run {
   double a_stuck_ = 0.0;              ///< surge acceleration at rest when the vehicle stuck
   std::array<double, 11> stall_x_{};  ///< CG x' over the last stall window (ring)
   long stall_next_ = 0;
-  double theta_end_ = 1.0;     ///< fraction of the last accepted step actually taken
-  std::vector<double> y_end_;  ///< state at the effective end of the last step
+  double theta_end_ = 1.0;      ///< fraction of the last accepted step actually taken
+  double hold_from_x_ = 1e300;  ///< CG x' from which the hold-gear-on-bank rule applies [m]
+  std::vector<double> y_end_;   ///< state at the effective end of the last step
 };
 
 }  // namespace

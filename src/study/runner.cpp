@@ -31,14 +31,25 @@
 
 namespace egress::study {
 
-const std::vector<std::string> kResultColumns = {"outcome",        "reason",
-                                                 "egress_time_s",  "end_time_s",
-                                                 "final_x_m",      "max_pitch_deg",
-                                                 "min_pitch_deg",  "max_slip",
-                                                 "max_sinkage_m",  "max_engine_rpm",
-                                                 "gear_changes",   "steps",
-                                                 "rejected_steps", "derivative_evaluations",
-                                                 "goal_x_m",       "first_contact_time_s"};
+const std::vector<std::string> kResultColumns = {"outcome",
+                                                 "reason",
+                                                 "egress_time_s",
+                                                 "end_time_s",
+                                                 "final_x_m",
+                                                 "max_pitch_deg",
+                                                 "min_pitch_deg",
+                                                 "max_slip",
+                                                 "max_sinkage_m",
+                                                 "max_engine_rpm",
+                                                 "gear_changes",
+                                                 "steps",
+                                                 "rejected_steps",
+                                                 "derivative_evaluations",
+                                                 "goal_x_m",
+                                                 "first_contact_time_s",
+                                                 "min_gear",
+                                                 "max_gear",
+                                                 "min_climb_speed_m_s"};
 
 namespace detail {
 

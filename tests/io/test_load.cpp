@@ -104,9 +104,9 @@ TEST(LoadRun, InlineRunParsesToSiValues) {
   const Driver& dr = in.driver;
   EXPECT_EQ(dr.lowest_gear, 1);
   EXPECT_EQ(dr.highest_gear, 3);
-  EXPECT_EQ(dr.start_gear, 1);                               // default: lowest_gear
-  EXPECT_NEAR(dr.upshift_speed, 366.51914291880917, 1e-12);  // 3500 rpm
-  EXPECT_DOUBLE_EQ(dr.downshift_speed, 1500 * kRpm);
+  EXPECT_EQ(dr.start_gear, 1);                                     // default: lowest_gear
+  EXPECT_NEAR(dr.upshift_speed_in(1), 366.51914291880917, 1e-12);  // 3500 rpm
+  EXPECT_DOUBLE_EQ(dr.downshift_speed_in(1), 1500 * kRpm);
   EXPECT_EQ(dr.logic, ShiftLogic::hysteresis);
 
   EXPECT_DOUBLE_EQ(in.initial.x, -6.5);
@@ -177,8 +177,8 @@ TEST(LoadRun, FileReferencesAreInlinedWithOrigins) {
 
   EXPECT_EQ(in.driver.start_gear, 2);
   EXPECT_EQ(in.driver.logic, ShiftLogic::report_rule);
-  EXPECT_DOUBLE_EQ(in.driver.downshift_speed, 1800 * kRpm);
-  EXPECT_NEAR(in.driver.upshift_speed, 376.99111843077515, 1e-12);
+  EXPECT_DOUBLE_EQ(in.driver.downshift_speed_in(1), 1800 * kRpm);
+  EXPECT_NEAR(in.driver.upshift_speed_in(1), 376.99111843077515, 1e-12);
   EXPECT_DOUBLE_EQ(in.driver.min_time_in_gear, 1.5);
 }
 

@@ -56,7 +56,7 @@ TEST(Override, SetsANumber) {
   apply_override(run, "/driver/upshift_rpm=4000");
   EXPECT_EQ(run.doc["driver"]["upshift_rpm"], 4000);
   EXPECT_EQ(origin(run, "/driver/upshift_rpm"), kOverrideOrigin);
-  EXPECT_DOUBLE_EQ(parse_run(run).driver.upshift_speed, 4000 * kRpm);
+  EXPECT_DOUBLE_EQ(parse_run(run).driver.upshift_speed_in(1), 4000 * kRpm);
 }
 
 TEST(Override, ValueThatIsNotJsonIsAString) {

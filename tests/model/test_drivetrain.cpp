@@ -109,8 +109,7 @@ Driver test_driver(ShiftLogic logic) {
   dr.lowest_gear = 1;
   dr.highest_gear = 4;
   dr.start_gear = 1;
-  dr.upshift_speed = 300.0;
-  dr.downshift_speed = 150.0;
+  dr.set_shift_speeds(300.0, 150.0);
   dr.min_time_in_gear = 0.5;
   dr.logic = logic;
   return dr;
@@ -176,8 +175,8 @@ TEST(Driver, ReportRuleLowestGearInTheBand) {
     int want = -1, fallback = -1;
     for (int g = dr.lowest_gear; g <= dr.highest_gear && want < 0; ++g) {
       const double e = d.gear_ratios[g - 1] * d.final_drive_ratio * qw;
-      if (e > dr.downshift_speed && e <= dr.upshift_speed) want = g;
-      if (fallback < 0 && e <= dr.upshift_speed) fallback = g;
+      if (e > dr.downshift_speed_in(g) && e <= dr.upshift_speed_in(g)) want = g;
+      if (fallback < 0 && e <= dr.upshift_speed_in(g)) fallback = g;
     }
     if (want < 0) want = fallback > 0 ? fallback : dr.highest_gear;
     // Memoryless: the same answer whatever the current gear and the time in it.

@@ -105,8 +105,7 @@ RunInputs floating_box() {
   Driver& d = in.driver;
   d.name = "idle";
   d.lowest_gear = d.highest_gear = d.start_gear = 1;
-  d.upshift_speed = 250.0;
-  d.downshift_speed = 100.0;
+  d.set_shift_speeds(250.0, 100.0);
 
   in.initial.x = -150.0;
   in.initial.speed = 0.0;

@@ -181,7 +181,7 @@ TEST(List, CsvHeaderNamesFactorsInAnyOrder) {
   EXPECT_EQ(json(run_levels(d, 0)), json({"hysteresis", 15, 3000}));
   EXPECT_EQ(json(run_levels(d, 1)), json({"report_rule", 25, 3800}));     // "3800" is a number
   EXPECT_EQ(json(run_levels(d, 2)), json({"hys\"teresis", 30, 4000.5}));  // "" is a quote
-  EXPECT_DOUBLE_EQ(io::parse_run(expand_run(d, 1)).driver.upshift_speed,
+  EXPECT_DOUBLE_EQ(io::parse_run(expand_run(d, 1)).driver.upshift_speed_in(1),
                    3800 * 2 * std::numbers::pi / 60);
 }
 

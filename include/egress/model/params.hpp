@@ -70,6 +70,12 @@ struct Drivetrain {
   double final_drive_efficiency = 1.0;  ///< eta_F [-]
   double engine_inertia = 0.0;  ///< engine + flywheel + clutch [kg m^2], reflected as I (G_i G_F)^2
   double driveline_inertia = 0.0;  ///< shafts and differentials referred to the wheels [kg m^2]
+  /// Friction torque of the engine at closed throttle (motoring), against its rotation [N m];
+  /// the part-load torque interpolates between it and the map (drivetrain.hpp).
+  double closed_throttle_drag = 0.0;
+  /// After each gear change the clutch is open and the wheels get no drive torque for this
+  /// long [s]; 0: instantaneous shifts (the report).
+  double shift_time = 0.0;
 };
 
 /// Optional hull drag 1/2 rho Cd A u|u| afloat (not in the report; MODEL-NOTES 2.14).
@@ -128,15 +134,35 @@ struct Bank {
 
 enum class ShiftLogic { hysteresis, report_rule };
 
+/// A position rule: from `from_toe` before the bank's toe on (BankModel::toe_x), the highest
+/// gear allowed is `gear` for the rest of the run.
+struct HoldGearOnBank {
+  int gear = 0;           ///< 1-based; 0: no such rule
+  double from_toe = 0.0;  ///< the rule engages when the CG x' >= toe x' - from_toe [m]
+  bool enabled() const { return gear > 0; }
+};
+
 struct Driver {
   std::string name;
-  int lowest_gear = 1;            ///< 1-based
-  int highest_gear = 1;           ///< 1-based
-  int start_gear = 1;             ///< 1-based
-  double upshift_speed = 0.0;     ///< U_R, engine speed [rad/s]
-  double downshift_speed = 0.0;   ///< S_R, engine speed [rad/s]
+  int lowest_gear = 1;   ///< 1-based
+  int highest_gear = 1;  ///< 1-based
+  int start_gear = 1;    ///< 1-based
+  /// U_R per gear: entry g - 1 applies while in gear g [rad/s]; highest_gear entries.
+  std::vector<double> upshift_speed;
+  /// S_R per gear, as upshift_speed [rad/s]; downshift_speed[g - 1] < upshift_speed[g - 1].
+  std::vector<double> downshift_speed;
   double min_time_in_gear = 0.0;  ///< [s]
   ShiftLogic logic = ShiftLogic::hysteresis;
+  HoldGearOnBank hold_gear_on_bank;  ///< optional position rule
+  double throttle = 1.0;             ///< pedal position f in [0, 1], held for the run [-]
+
+  double upshift_speed_in(int gear) const { return upshift_speed[gear - 1]; }
+  double downshift_speed_in(int gear) const { return downshift_speed[gear - 1]; }
+  /// The same shift points in every gear 1..highest_gear (the report's single U_R and S_R).
+  void set_shift_speeds(double upshift, double downshift) {
+    upshift_speed.assign(highest_gear, upshift);
+    downshift_speed.assign(highest_gear, downshift);
+  }
 };
 
 struct InitialState {

@@ -2,6 +2,7 @@
 // Internal frames and SI units (see model/params.hpp); the io layer converts for files.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,12 @@ struct RunResult {
   long steps = 0;          ///< accepted steps
   long rejected_steps = 0;
   long derivative_evaluations = 0;
+  int min_gear = 1;  ///< lowest gear engaged during the run, the start gear included
+  int max_gear = 1;  ///< highest gear engaged during the run, the start gear included
+  /// Lowest surge speed u over the accepted step ends from the first bank contact on, to the
+  /// run's end (to the egress instant when egressed); NaN if the vehicle never touched the bank
+  /// [m/s].
+  double min_climb_speed = std::numeric_limits<double>::quiet_NaN();
   double wall_time = 0.0;           ///< [s], not part of the deterministic result
   std::vector<HistoryRow> history;  ///< one row per output interval (plus the final state)
   BankSnapshot bank;
