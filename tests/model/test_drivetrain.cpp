@@ -217,5 +217,119 @@ TEST(Driver, NoChatterBetweenTheShiftPoints) {
   }
 }
 
+// Per-gear shift points: each gear's own U_g and S_g decide, in both logics. Points chosen so
+// that a scalar driver would decide differently in each case below.
+TEST(Driver, PerGearShiftPointsApplyInTheirGear) {
+  const Drivetrain d = test_drivetrain();
+  Driver dr = test_driver(ShiftLogic::hysteresis);
+  dr.upshift_speed = {300.0, 250.0, 200.0, 999.0};  // the highest gear's is unused
+  dr.downshift_speed = {0.0, 100.0, 120.0, 150.0};  // the lowest gear's is unused
+  const double t_ok = 1.0;
+  EXPECT_EQ(choose_gear(dr, d, 1, t_ok, qw_for(d, 1, 280.0)), 1);  // below gear 1's 300
+  EXPECT_EQ(choose_gear(dr, d, 2, t_ok, qw_for(d, 2, 280.0)), 3);  // above gear 2's 250
+  EXPECT_EQ(choose_gear(dr, d, 3, t_ok, qw_for(d, 3, 210.0)), 4);  // above gear 3's 200
+  EXPECT_EQ(choose_gear(dr, d, 2, t_ok, qw_for(d, 2, 110.0)), 2);  // above gear 2's 100
+  EXPECT_EQ(choose_gear(dr, d, 3, t_ok, qw_for(d, 3, 110.0)), 2);  // below gear 3's 120
+  EXPECT_EQ(choose_gear(dr, d, 4, t_ok, qw_for(d, 4, 140.0)), 3);  // below gear 4's 150
+  // Report rule: the lowest gear i with S_i < E_i <= U_i, by brute force as above.
+  dr.logic = ShiftLogic::report_rule;
+  for (double qw = 0.0; qw <= 100.0; qw += 0.25) {
+    int want = -1, fallback = -1;
+    for (int g = 1; g <= 4 && want < 0; ++g) {
+      const double e = d.gear_ratios[g - 1] * d.final_drive_ratio * qw;
+      if (e > dr.downshift_speed[g - 1] && e <= dr.upshift_speed[g - 1]) want = g;
+      if (fallback < 0 && e <= dr.upshift_speed[g - 1]) fallback = g;
+    }
+    if (want < 0) want = fallback > 0 ? fallback : 4;
+    EXPECT_EQ(choose_gear(dr, d, 1, 0.0, qw), want) << qw;
+  }
+  // One case by hand: E = 20 qw in gear 1, 12.5 qw in gear 2. At qw = 14, E_1 = 280 is in
+  // gear 1's band (0, 300]: gear 1; a scalar driver with gear 2's points (100, 250] would not.
+  EXPECT_EQ(choose_gear(dr, d, 3, 0.0, 14.0), 1);
+}
+
+// Per-gear arrays all equal to the scalar decide exactly as the scalar (set_shift_speeds).
+TEST(Driver, EqualPerGearPointsAreTheScalarDriver) {
+  const Drivetrain d = test_drivetrain();
+  for (ShiftLogic logic : {ShiftLogic::hysteresis, ShiftLogic::report_rule}) {
+    const Driver a = test_driver(logic);
+    Driver b = a;
+    b.upshift_speed = {300.0, 300.0, 300.0, 300.0};
+    b.downshift_speed = {150.0, 150.0, 150.0, 150.0};
+    for (int g = 1; g <= 4; ++g)
+      for (double qw = 0.0; qw <= 100.0; qw += 0.5)
+        EXPECT_EQ(choose_gear(a, d, g, 1.0, qw), choose_gear(b, d, g, 1.0, qw)) << qw;
+  }
+}
+
+// The hold-gear-on-bank cap: above it, straight down to the cap (not one gear per decision)
+// even within min_time_in_gear; at or below it, no upshift past it; downshifts as usual.
+TEST(Driver, GearCapForcesTheHoldGearAndBlocksUpshifts) {
+  const Drivetrain d = test_drivetrain();
+  const Driver dr = test_driver(ShiftLogic::hysteresis);
+  EXPECT_EQ(choose_gear(dr, d, 4, 0.0, qw_for(d, 4, 220.0), 1), 1);   // 0 s < 0.5 s in gear
+  EXPECT_EQ(choose_gear(dr, d, 3, 1.0, qw_for(d, 3, 220.0), 2), 2);   // directly
+  EXPECT_EQ(choose_gear(dr, d, 2, 1.0, qw_for(d, 2, 5000.0), 2), 2);  // would upshift
+  EXPECT_EQ(choose_gear(dr, d, 1, 1.0, qw_for(d, 1, 5000.0), 2), 2);  // up to the cap only
+  EXPECT_EQ(choose_gear(dr, d, 2, 1.0, qw_for(d, 2, 100.0), 2), 1);   // below S: down
+  // The report rule searches the capped range only: at qw = 50 gear 4 alone is in the band
+  // (E_4 = 250 in (150, 300]); capped at 2, no gear of 1-2 is in it or below U = 300 (E_2 = 625):
+  // the highest allowed, 2.
+  const Driver rr = test_driver(ShiftLogic::report_rule);
+  EXPECT_EQ(choose_gear(rr, d, 1, 0.0, 50.0), 4);
+  EXPECT_EQ(choose_gear(rr, d, 1, 0.0, 50.0, 2), 2);
+  for (double qw = 0.0; qw <= 100.0; qw += 0.5) EXPECT_LE(choose_gear(rr, d, 4, 0.0, qw, 2), 2);
+}
+
+// Part throttle: T = f T_full - (1 - f) T_drag (a linear interpolation between the full-throttle
+// and the motoring curve). Closed forms at kRel: products of O(1e2) numbers.
+TEST(Engine, ThrottleInterpolatesBetweenFullAndClosedThrottle) {
+  Drivetrain d = test_drivetrain();
+  for (double e : {50.0, 150.0, 300.0, 420.0}) {
+    // Without drag the throttle scales the torque: half at f = 0.5, wheel torque too.
+    EXPECT_NEAR(engine_torque(d, e, 0.5), 0.5 * engine_torque(d, e), kRel * 200) << e;
+    EXPECT_EQ(engine_torque(d, e, 1.0), engine_torque(d, e)) << e;  // f = 1: the map itself
+    const double qw = e / 20.0;                                     // gear 1: G_1 G_F = 20
+    EXPECT_NEAR(wheel_torque(d, 1, qw, 0.5), 0.5 * wheel_torque(d, 1, qw), kRel * 4000) << e;
+  }
+  d.closed_throttle_drag = 30.0;
+  // Above the map's lowest speed (100 rad/s) the whole drag acts against the rotation.
+  for (double e : {150.0, 300.0, 420.0}) {
+    for (double f : {0.0, 0.3, 1.0}) {
+      const double want = f * engine_torque(d, e) - (1.0 - f) * 30.0;
+      EXPECT_NEAR(engine_torque(d, e, f), want, kRel * 200) << e << " " << f;
+    }
+  }
+  // Closed throttle, reversed engine: the drag turns with it (against the rotation).
+  EXPECT_NEAR(engine_torque(d, -150.0, 0.0), 30.0, kRel * 200);
+}
+
+// The drag near E = 0: odd, zero at 0, the smoothstep D x (3 - x^2) / 2 below e_ref = 100 rad/s
+// (the map's lowest speed), and C1 at e_ref (slope 0 on both sides) and at 0 (1.5 D / e_ref).
+TEST(Engine, ClosedThrottleDragIsSmoothThroughZero) {
+  Drivetrain d = test_drivetrain();
+  d.closed_throttle_drag = 30.0;
+  EXPECT_EQ(engine_drag_torque(d, 0.0), 0.0);
+  for (double e : {1.0, 25.0, 50.0, 99.0}) {
+    const double x = e / 100.0;
+    EXPECT_NEAR(engine_drag_torque(d, e), 30.0 * 0.5 * x * (3.0 - x * x), kRel * 30) << e;
+    EXPECT_EQ(engine_drag_torque(d, -e), -engine_drag_torque(d, e)) << e;
+  }
+  // One-sided difference quotients over 1e-4 rad/s: the curvature 3 D / e_ref^2 = 9e-3 N m per
+  // (rad/s)^2 gives them an error of at most 9e-3 * 1e-4 / 2 = 4.5e-7 N m per rad/s; 1e-6 holds
+  // that, while a kink (a plain E / e_ref ramp: slope 0.3 below, 0 above) is 3e5 times larger.
+  const double de = 1e-4;
+  const auto slope_left = [&](double e) {
+    return (engine_drag_torque(d, e) - engine_drag_torque(d, e - de)) / de;
+  };
+  const auto slope_right = [&](double e) {
+    return (engine_drag_torque(d, e + de) - engine_drag_torque(d, e)) / de;
+  };
+  EXPECT_NEAR(slope_left(100.0), 0.0, 1e-6);
+  EXPECT_NEAR(slope_right(100.0), 0.0, 1e-6);
+  EXPECT_NEAR(slope_left(0.0), 1.5 * 30.0 / 100.0, 1e-6);
+  EXPECT_NEAR(slope_right(0.0), 1.5 * 30.0 / 100.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace egress
