@@ -13,6 +13,7 @@
 
 #include "egress/io/load.hpp"
 #include "egress/sim/simulate.hpp"
+#include "model/drivetrain.hpp"
 #include "model/dynamics.hpp"
 #include "sim/equilibrium.hpp"
 #include "sim/integrator.hpp"
@@ -512,6 +513,146 @@ TEST(Engine, BelliedStartIsHighCentred) {
   EXPECT_EQ(r.outcome, Outcome::high_centred) << r.reason;
   EXPECT_NE(r.reason.find("started high-centred"), std::string::npos) << r.reason;
   EXPECT_EQ(r.end_time, 0.0);
+}
+
+// ---- The driver's levers (docs/input-spec.md, "driver file"), each on the default run.
+
+// Every history row and summary number of two runs, bit for bit (the wall time aside).
+void expect_same_run(const RunResult& a, const RunResult& b) {
+  EXPECT_EQ(a.outcome, b.outcome);
+  EXPECT_EQ(a.egress_time, b.egress_time);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.derivative_evaluations, b.derivative_evaluations);
+  EXPECT_EQ(a.gear_changes, b.gear_changes);
+  ASSERT_EQ(a.history.size(), b.history.size());
+  for (std::size_t k = 0; k < a.history.size(); ++k) {
+    const HistoryRow &p = a.history[k], &q = b.history[k];
+    EXPECT_EQ(p.t, q.t);
+    EXPECT_EQ(p.x, q.x) << k;
+    EXPECT_EQ(p.u, q.u) << k;
+    EXPECT_EQ(p.wheel_speed, q.wheel_speed) << k;
+    EXPECT_EQ(p.gear, q.gear) << k;
+    EXPECT_EQ(p.wheel_torque, q.wheel_torque) << k;
+  }
+}
+
+// Per-gear shift points all equal to the scalar: the same run bit for bit.
+TEST(Levers, EqualPerGearShiftPointsGiveTheScalarRun) {
+  expect_same_run(run({}), run({"/driver/upshift_rpm=[3800,3800,3800,3800]",
+                                "/driver/downshift_rpm=[1600,1600,1600,1600]"}));
+  // And they act per gear: a lower upshift of gear 2 alone changes the run (5.27 s to 5.52 s,
+  // 7 to 10 gear changes); the same lowered upshift of gear 3 does not (the run leaves gear 3
+  // only by downshifts).
+  const RunResult a = run({});
+  const RunResult b = run({"/driver/upshift_rpm=[3800,3000,3800,3800]"});
+  const RunResult c = run({"/driver/upshift_rpm=[3800,3800,3000,3800]"});
+  EXPECT_NE(a.egress_time, b.egress_time);
+  EXPECT_NE(a.gear_changes, b.gear_changes);
+  expect_same_run(a, c);
+}
+
+// Hold gear 1 from 2 m before the toe: every row from there on is in gear 1 (the forced
+// downshift at the crossing, found inside the step), and without the rule some such row is not
+// (so the test can fail).
+TEST(Levers, HoldGearOnBankCapsTheGearFromItsPlace) {
+  const RunInputs in = io::load_run(kStudies + "run.json");
+  const double from = StartOf(in).model.bank().toe_x() - 2.0;
+  const RunResult free_run = simulate(in);
+  const RunResult held = run({R"(/driver/hold_gear_on_bank={"gear": 1, "from_toe_m": 2})"});
+  bool above = false;
+  for (const HistoryRow& h : free_run.history) above = above || (h.x >= from && h.gear > 1);
+  EXPECT_TRUE(above) << "the free run is in gear 1 near the bank anyway: no test";
+  int rows = 0;
+  for (const HistoryRow& h : held.history) {
+    if (h.x < from) continue;
+    ++rows;
+    EXPECT_LE(h.gear, 1) << "t = " << h.t << " x = " << h.x;
+  }
+  EXPECT_GT(rows, 10);
+  EXPECT_NE(held.egress_time, free_run.egress_time);
+  EXPECT_EQ(held.min_gear, 1);
+}
+
+// The toe of the parametric bank is where the ramp starts: x' = 0 - (bed depth) / tan(slope)
+// for the bank meeting the water at 0, to the grid spacing (the last grid point of the bed).
+TEST(Levers, ToeIsTheStartOfTheParametricRamp) {
+  const RunInputs in = io::load_run(kStudies + "run.json");
+  const ParametricBank& b = in.bank.shape;
+  ASSERT_TRUE(in.bank.parametric);
+  const double toe = -b.bed_depth / std::tan(b.slope);
+  EXPECT_NEAR(StartOf(in).model.bank().toe_x(), toe, in.numerics.bank_grid_spacing);
+}
+
+// The approach speed replaces the initial speed: the t = 0 row's surge speed is 2 m/s.
+TEST(Levers, ApproachSpeedIsTheInitialSpeed) {
+  const RunInputs in = io::load_run(kStudies + "run.json", {"/driver/approach_speed_m_s=2"});
+  EXPECT_EQ(in.initial.speed, 2.0);
+  const RunResult r = simulate(in);
+  ASSERT_FALSE(r.history.empty());
+  EXPECT_EQ(r.history.front().u, 2.0);
+  EXPECT_NE(r.history.front().u, run({}).history.front().u);
+}
+
+// Throttle 0.5 without drag: every row's wheel torque is half the full-throttle one at its
+// engine speed, T_full(E) G_g eta_G G_F eta_F (eq. 24). Relative 1e-12: the row's torque and
+// the closed form are the same few products, round-off 1e-15.
+TEST(Levers, HalfThrottleHalvesTheWheelTorque) {
+  const RunInputs in = io::load_run(kStudies + "run.json", {"/driver/throttle=0.5"});
+  const Drivetrain& d = in.vehicle.drivetrain;
+  const RunResult r = simulate(in);
+  for (const HistoryRow& h : r.history) {
+    const double full = engine_torque(d, h.engine_speed) * d.gear_ratios[h.gear - 1] *
+                        d.gear_efficiency * d.final_drive_ratio * d.final_drive_efficiency;
+    EXPECT_NEAR(h.wheel_torque, 0.5 * full, 1e-12 * std::abs(full)) << "t = " << h.t;
+  }
+  EXPECT_NE(r.egress_time, run({}).egress_time);
+}
+
+// Shift time 0.3 s: the wheel torque is 0 at every row within 0.3 s after a gear change; a shift
+// time of 0 is today's run bit for bit.
+TEST(Levers, ShiftTimeCutsTheTorqueAfterEachShift) {
+  expect_same_run(run({}), run({"/vehicle/drivetrain/shift_time_s=0"}));
+  const RunResult r = run({"/vehicle/drivetrain/shift_time_s=0.3"});
+  int cut_rows = 0, changes = 0;
+  for (std::size_t k = 1; k < r.history.size(); ++k) {
+    if (r.history[k].gear == r.history[k - 1].gear) continue;
+    ++changes;
+    // The shift happened in (t_{k-1}, t_k]: rows from t_k to t_{k-1} + 0.3 lie inside the cut.
+    for (std::size_t j = k; j < r.history.size() && r.history[j].t < r.history[k - 1].t + 0.3;
+         ++j) {
+      EXPECT_EQ(r.history[j].wheel_torque, 0.0) << "t = " << r.history[j].t;
+      ++cut_rows;
+    }
+  }
+  EXPECT_GT(changes, 0);
+  EXPECT_GT(cut_rows, changes);  // 0.05 s rows: several per cut
+  // And the torque comes back after the cut: some row in gear 2 or above drives.
+  bool drives = false;
+  for (const HistoryRow& h : r.history) drives = drives || (h.gear > 1 && h.wheel_torque > 0.0);
+  EXPECT_TRUE(drives);
+}
+
+// The summary's gear range is the history's; the lowest climb speed follows the rows after the
+// first bank contact to within 0.05 m/s: the rows are dense output between the step ends that
+// the summary takes, at most max_step_s 0.02 s apart, and |du/dt| stays below 2.5 m/s^2 on this
+// run's climb. A run that ends before it touches the bank has none (NaN).
+TEST(Levers, SummaryGearRangeAndClimbSpeed) {
+  const RunResult r = run({});
+  int lo = 99, hi = 0;
+  double u_min = 1e300;
+  for (const HistoryRow& h : r.history) {
+    lo = std::min(lo, h.gear);
+    hi = std::max(hi, h.gear);
+    if (h.t >= r.first_contact_time && h.t <= r.egress_time) u_min = std::min(u_min, h.u);
+  }
+  EXPECT_EQ(r.min_gear, lo);
+  EXPECT_EQ(r.max_gear, hi);
+  EXPECT_GT(r.max_gear, r.min_gear);
+  ASSERT_GT(r.first_contact_time, 0.0);
+  EXPECT_NEAR(r.min_climb_speed, u_min, 0.05);
+  const RunResult short_run = run({"/simulation/time_limit_s=0.5"});
+  EXPECT_LT(short_run.first_contact_time, 0.0);
+  EXPECT_TRUE(std::isnan(short_run.min_climb_speed));
 }
 
 }  // namespace
