@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "egress/opt/search.hpp"
 #include "egress/sim/simulate.hpp"
@@ -21,13 +22,12 @@ using nlohmann::json;
 
 /// One scenario under a driver. It may throw: the batch runner turns the exception into the
 /// scenario's error (see evaluate).
-ScenarioResult run_scenario(const Scenario& s, const Driver& driver, double approach_speed) {
+ScenarioResult run_scenario(const Scenario& s, const Driver& driver,
+                            const std::optional<double>& approach_speed) {
   ScenarioResult r;
   RunInputs in = s.inputs;
   in.driver = driver;
-  // The driver's approach speed replaces the scenario's initial speed (io does the same when
-  // a run file's driver carries approach_speed_m_s).
-  if (approach_speed >= 0.0) in.initial.speed = approach_speed;
+  if (approach_speed) in.initial.speed = *approach_speed;  // as io::read_run does
   const RunResult res = simulate(in, SimulateOptions{false, false});
   r.outcome = res.outcome;
   r.egress_time_s = res.egress_time;
@@ -48,8 +48,9 @@ void run_scenarios(const Problem& p, const std::vector<Scenario>& set, const jso
   // One driver for every scenario: load_problem checked that its gears exist on every vehicle
   // (the fewest gears is the tightest limit).
   io::Problems problems;
-  const Driver d =
-      io::read_driver(driver, "/driver", problems, static_cast<std::size_t>(p.max_gears));
+  std::optional<double> approach_speed;
+  const Driver d = io::read_driver(driver, "/driver", problems,
+                                   static_cast<std::size_t>(p.max_gears), &approach_speed);
   if (!problems.empty()) {  // never for a feasible strategy; a failure of every scenario
     for (ScenarioResult& r : e.scenarios) {
       r.error =
@@ -58,10 +59,9 @@ void run_scenarios(const Problem& p, const std::vector<Scenario>& set, const jso
     std::fill(done.begin(), done.end(), 1);
     return;
   }
-  const double approach = driver.value("approach_speed_m_s", -1.0);
   study::run_batch<ScenarioResult>(
       static_cast<long>(set.size()), study::BatchOptions{study::batch_threads(threads), 1, nullptr},
-      [&](long i) { return run_scenario(set[static_cast<std::size_t>(i)], d, approach); },
+      [&](long i) { return run_scenario(set[static_cast<std::size_t>(i)], d, approach_speed); },
       [&](long i, ScenarioResult* r, const std::string* error) {
         const auto k = static_cast<std::size_t>(i);
         if (r != nullptr) {
