@@ -32,7 +32,7 @@ egress_test_dir(model egress_model)
 egress_test_dir(sim egress_sim)
 egress_test_dir(io egress_io)
 egress_test_dir(validation egress_io)
-egress_test_dir(cli egress_io PROGRAMS egress-sim egress-study egress-optimize)
+egress_test_dir(cli egress_study PROGRAMS egress-sim egress-study egress-optimize)
 egress_test_dir(study egress_study)
 egress_test_dir(opt egress_opt)
 find_package(PNG REQUIRED)  # decoding the browser screenshot

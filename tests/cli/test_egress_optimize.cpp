@@ -87,7 +87,26 @@ TEST_F(EgressOptimizeCli, SmallSearchWritesOutputsAndNamesTheFolder) {
   }
   EXPECT_NE(last_line(err_).find(out.generic_string() + "/"), std::string::npos) << err_;
   const json m = json::parse(read_text(out / "manifest.json"));
-  EXPECT_EQ(m["evaluations"]["calls"].get<long>(), 8);
+  // The budget counts the search's simulated evaluations; cached and collapsed points are
+  // free; the baseline, validation and probe runs come on top and are counted apart.
+  long searched = 0, simulated = 0;
+  const auto rows = egress::test::read_csv(out / "evaluations.csv");
+  ASSERT_FALSE(rows.empty());
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), name) -
+                                    rows[0].begin());
+  };
+  const std::size_t phase = column("phase"), status = column("status");
+  ASSERT_LT(status, rows[0].size());
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    if (rows[r][status] != "simulated") continue;
+    ++simulated;
+    if (rows[r][phase] == "global" || rows[r][phase] == "local") ++searched;
+  }
+  EXPECT_EQ(searched, 8);
+  const json& e = m["evaluations"];
+  EXPECT_EQ(e["simulated"].get<long>(), simulated);
+  EXPECT_EQ(simulated, 1 + searched + e["validation"].get<long>() + e["probes"].get<long>());
   EXPECT_TRUE(m["complete"].get<bool>());
 }
 

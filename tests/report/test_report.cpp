@@ -560,7 +560,7 @@ TEST_F(ReportTest, DefaultOptimisationReport) {
   const fs::path out = dir_ / "opt";
   ASSERT_EQ(sh(quote((kBuild / "egress-optimize").string()) + " " +
                quote((kSource / "studies/driver.json").string()) +
-               " --quiet --max-evaluations 12 --out " + quote(out.string()) + " >/dev/null 2>&1"),
+               " --quiet --max-evaluations 30 --out " + quote(out.string()) + " >/dev/null 2>&1"),
             0);
   ASSERT_EQ(egress::report::detect(out), egress::report::FolderKind::optimisation);
   ASSERT_EQ(report(out), 0) << log_;
