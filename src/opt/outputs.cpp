@@ -34,15 +34,31 @@ double parse_number(const std::string& text) {
 }
 
 std::string number_or_empty(double v) { return std::isfinite(v) ? io::format_double(v) : ""; }
-ordered_json number_or_null(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(); }
+ordered_json number_or_null(double v) {
+  return std::isfinite(v) ? ordered_json(v) : ordered_json();
+}
 
-const std::vector<std::string> kJournalHeader = {
-    "eval_seq", "key", "scenario", "outcome", "egress_time_s", "progress",
-    "min_climb_speed_m_s", "gear_changes", "min_gear", "max_gear", "error"};
+/// The journal's first line: this mark, a space and the driver file's hash.
+constexpr const char* kJournalMark = "# egress-optimize journal v1";
+const std::vector<std::string> kJournalHeader = {"eval_seq",
+                                                 "key",
+                                                 "scenario",
+                                                 "outcome",
+                                                 "egress_time_s",
+                                                 "progress",
+                                                 "min_climb_speed_m_s",
+                                                 "gear_changes",
+                                                 "min_gear",
+                                                 "max_gear",
+                                                 "error"};
 
 ordered_json estimate_json(const Estimate& e) {
-  return {{"successes", e.successes}, {"scenarios", e.scenarios}, {"p", e.p},
-          {"lo", e.lo},               {"hi", e.hi},               {"population", e.population}};
+  return {{"successes", e.successes},
+          {"scenarios", e.scenarios},
+          {"p", e.p},
+          {"lo", e.lo},
+          {"hi", e.hi},
+          {"population", e.population}};
 }
 
 ordered_json evaluation_json(const Evaluation& e, std::size_t n) {
@@ -62,9 +78,9 @@ ordered_json evaluation_json(const Evaluation& e, std::size_t n) {
 std::string comparison_csv(const Problem& p, const Evaluation* base, const Evaluation* best) {
   std::vector<std::string> header = {"scenario_id"};
   for (const study::Factor& f : p.scenario_design.factors) header.push_back(f.column);
-  for (const char* c : {"weight", "baseline_outcome", "baseline_egress_time_s", "baseline_progress",
-                        "best_outcome", "best_egress_time_s", "best_progress",
-                        "best_min_climb_speed_m_s", "change"}) {
+  for (const char* c :
+       {"weight", "baseline_outcome", "baseline_egress_time_s", "baseline_progress", "best_outcome",
+        "best_egress_time_s", "best_progress", "best_min_climb_speed_m_s", "change"}) {
     header.emplace_back(c);
   }
   std::string text = study::csv_line(header);
@@ -231,9 +247,9 @@ std::vector<std::string> eval_header(const Problem& p) {
   std::vector<std::string> h = {"eval_id",     "phase",        "status",     "sample",
                                 "lowest_gear", "highest_gear", "start_gear", "hold_gear"};
   for (const std::string& c : value_columns(p)) h.push_back(c);
-  for (const char* c : {"objective", "success_fraction", "successes", "scenarios", "p_lo", "p_hi",
-                        "margin_m_s", "mean_egress_time_s", "mean_gear_changes", "max_gear",
-                        "best_objective", "constraint"})
+  for (const char* c :
+       {"objective", "success_fraction", "successes", "scenarios", "p_lo", "p_hi", "margin_m_s",
+        "mean_egress_time_s", "mean_gear_changes", "max_gear", "best_objective", "constraint"})
     h.emplace_back(c);
   return h;
 }
@@ -251,10 +267,14 @@ EvaluationsCsv::EvaluationsCsv(fs::path file, const Problem& p)
 
 void EvaluationsCsv::write(const EvalRecord& rec, const Evaluation* best) {
   const GearCombination& g = rec.strategy.gears;
-  std::vector<std::string> f = {std::to_string(rec.id),          rec.phase,
-                                rec.status,                      rec.sample,
-                                std::to_string(g.lowest_gear),   std::to_string(g.highest_gear),
-                                std::to_string(g.start_gear),    std::to_string(g.hold_gear)};
+  std::vector<std::string> f = {std::to_string(rec.id),
+                                rec.phase,
+                                rec.status,
+                                rec.sample,
+                                std::to_string(g.lowest_gear),
+                                std::to_string(g.highest_gear),
+                                std::to_string(g.start_gear),
+                                std::to_string(g.hold_gear)};
   for (const std::string& c : value_cells(p_, rec.strategy)) f.push_back(c);
   const bool has = rec.status != "interrupted";
   f.push_back(has ? io::format_double(rec.objective) : "");
@@ -287,9 +307,20 @@ void EvaluationsCsv::close() {
 
 // ---- journal
 
-Journal::Journal(fs::path file, bool resume) : file_(std::move(file)) {
+Journal::Journal(fs::path file, bool resume, const std::string& identity)
+    : file_(std::move(file)), first_line_(std::string(kJournalMark) + " " + identity) {
   if (resume && fs::exists(file_)) {
     std::ifstream in(file_, std::ios::binary);
+    std::string line;
+    std::getline(in, line);
+    if (line != first_line_) {
+      const bool ours = line.rfind(kJournalMark, 0) == 0;
+      throw io::InputError(
+          {{file_.generic_string(), "", "line 1",
+            ours ? "--resume: the journal is of another search (another driver-search file, "
+                   "budget or --scan): run without --resume, or with another --out"
+                 : "--resume: not an egress-optimize journal"}});
+    }
     study::CsvReader reader(in);
     std::vector<std::string> f;
     bool header = true;
@@ -326,12 +357,15 @@ Journal::Journal(fs::path file, bool resume) : file_(std::move(file)) {
     }
     entries_ = std::move(read);
   }
+}
+
+void Journal::open() {
   out_.open(file_, std::ios::binary | std::ios::trunc);
   if (!out_) {
     throw io::OutputError(file_.string(),
                           std::string("cannot create the file: ") + std::strerror(errno));
   }
-  out_ << study::csv_line(kJournalHeader);
+  out_ << first_line_ << "\n" << study::csv_line(kJournalHeader);
   // The file starts anew: lookup writes each evaluation back as the search replays it, so a
   // resumed journal holds the same rows in the same order as an uninterrupted one (an
   // evaluation torn by the interruption has too few rows: it is run again).
@@ -356,12 +390,12 @@ void Journal::append(long seq, const std::string& key, const Evaluation& e) {
   std::string text;
   for (std::size_t i = 0; i < e.scenarios.size(); ++i) {
     const ScenarioResult& r = e.scenarios[i];
-    study::append_record(
-        text, {std::to_string(seq), k, std::to_string(i), to_string(r.outcome),
-               r.outcome == Outcome::egressed ? io::format_double(r.egress_time_s) : "",
-               io::format_double(r.progress), io::format_double(r.min_climb_speed_m_s),
-               std::to_string(r.gear_changes), std::to_string(r.min_gear),
-               std::to_string(r.max_gear), r.error});
+    study::append_record(text,
+                         {std::to_string(seq), k, std::to_string(i), to_string(r.outcome),
+                          r.outcome == Outcome::egressed ? io::format_double(r.egress_time_s) : "",
+                          io::format_double(r.progress), io::format_double(r.min_climb_speed_m_s),
+                          std::to_string(r.gear_changes), std::to_string(r.min_gear),
+                          std::to_string(r.max_gear), r.error});
   }
   out_ << text;
   out_.flush();
@@ -400,8 +434,8 @@ void log_summary(std::ostream& log, const fs::path& dir, const Problem& p, const
     if (e.population) {
       std::snprintf(buf, sizeof buf, "%ld/%ld (population)", e.successes, e.scenarios);
     } else {
-      std::snprintf(buf, sizeof buf, "%ld/%ld, p %.3f [%.3f, %.3f]", e.successes, e.scenarios,
-                    e.p, e.lo, e.hi);
+      std::snprintf(buf, sizeof buf, "%ld/%ld, p %.3f [%.3f, %.3f]", e.successes, e.scenarios, e.p,
+                    e.lo, e.hi);
     }
     return std::string(buf);
   };
@@ -411,10 +445,12 @@ void log_summary(std::ostream& log, const fs::path& dir, const Problem& p, const
     log << "best: " << s.best_block.value("name", "") << "\n  training "
         << interval(estimate(p.scenarios, *s.best, pop));
     if (s.best_validation != nullptr)
-      log << "; validation " << interval(estimate(p.validation_scenarios, *s.best_validation, false));
+      log << "; validation "
+          << interval(estimate(p.validation_scenarios, *s.best_validation, false));
     log << "\n  baseline: training " << interval(estimate(p.scenarios, *s.baseline, pop));
     if (s.baseline_validation != nullptr)
-      log << "; validation " << interval(estimate(p.validation_scenarios, *s.baseline_validation, false));
+      log << "; validation "
+          << interval(estimate(p.validation_scenarios, *s.baseline_validation, false));
     log << "\n  " << s.tied_count << " evaluated points tie with it on training";
     if (!s.simplest.is_null()) log << "; simplest: " << s.simplest.value("name", "");
     log << "\n";
@@ -434,7 +470,8 @@ void log_summary(std::ostream& log, const fs::path& dir, const Problem& p, const
                 s.scenario_runs, wall, static_cast<double>(s.scenario_runs) / std::max(wall, 1e-9),
                 100.0 * (wall - s.time_in_runs_s) / std::max(wall, 1e-9));
   log << perf;
-  if (!s.complete) log << "egress-optimize: interrupted; best so far written (resume with --resume)\n";
+  if (!s.complete)
+    log << "egress-optimize: interrupted; best so far written (resume with --resume)\n";
   log << "Results: " << dir.generic_string() << "/ (best.json, best_driver.json, evaluations.csv, "
       << "journal.csv, comparison.csv, manifest.json)\n";
   log << "Report: egress-report " << dir.generic_string() << "/\n";

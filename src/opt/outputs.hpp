@@ -20,8 +20,8 @@ namespace egress::opt::detail {
 /// One row of evaluations.csv.
 struct EvalRecord {
   long id = 0;
-  std::string phase;   ///< baseline, single, global, local, scan, validation, probe
-  std::string status;  ///< simulated, cached, infeasible, interrupted
+  std::string phase;                ///< baseline, single, global, local, scan, validation, probe
+  std::string status;               ///< simulated, cached, infeasible, interrupted
   std::string sample = "training";  ///< training or validation
   Strategy strategy;
   double objective = 0.0;  ///< the value NLopt saw (a penalty below 0 when infeasible)
@@ -49,10 +49,13 @@ class EvaluationsCsv {
 /// order, so that --resume answers them without running them again.
 class Journal {
  public:
-  /// Reads the evaluations of an existing journal (resume) or starts an empty one; the file is
-  /// rewritten with what was read, then appended to. io::OutputError if it cannot be written;
-  /// io::InputError if it cannot be read as a journal.
-  Journal(std::filesystem::path file, bool resume);
+  /// Reads the evaluations of an existing journal (resume) without touching the file:
+  /// io::InputError if it is no journal or the journal of another problem (its first line
+  /// carries `identity`, the driver file's hash), before anything is written.
+  Journal(std::filesystem::path file, bool resume, const std::string& identity);
+  /// Starts the file anew (lookup writes back what is replayed, then append adds);
+  /// io::OutputError if it cannot be written.
+  void open();
   /// The recorded evaluation number `seq`, if it is recorded with this key and scenario count.
   /// A recorded evaluation with another key is a journal of another search (io::InputError).
   /// A found evaluation is written back to the journal (the resumed file grows as the first).
@@ -68,6 +71,7 @@ class Journal {
     std::vector<ScenarioResult> rows;
   };
   std::filesystem::path file_;
+  std::string first_line_;
   std::map<long, Entry> entries_;
   std::ofstream out_;
 };
@@ -95,16 +99,16 @@ struct ComboReport {
 struct SearchSummary {
   const Evaluation* baseline = nullptr;             ///< null: interrupted during the baseline
   const Evaluation* baseline_validation = nullptr;  ///< the baseline on the validation sample
-  const Evaluation* best = nullptr;      ///< the recommendation's training evaluation
-  const Evaluation* best_validation = nullptr;  ///< and validation (null: not validated)
-  nlohmann::ordered_json best_block;     ///< its driver block
+  const Evaluation* best = nullptr;                 ///< the recommendation's training evaluation
+  const Evaluation* best_validation = nullptr;      ///< and validation (null: not validated)
+  nlohmann::ordered_json best_block;                ///< its driver block
   Strategy best_strategy;
-  long best_id = -1;                     ///< its eval_id (0: the baseline)
-  std::vector<Validated> validated;      ///< the candidates validated, by training rank
-  long tied_count = 0;                   ///< simulated points tied with the best on training
-  nlohmann::ordered_json simplest;       ///< the simplest tied strategy's driver block
-  std::vector<std::string> no_effect;    ///< variables whose every probe changed no outcome
-  std::vector<std::string> probed;       ///< variables probed (or unused by the combination)
+  long best_id = -1;                   ///< its eval_id (0: the baseline)
+  std::vector<Validated> validated;    ///< the candidates validated, by training rank
+  long tied_count = 0;                 ///< simulated points tied with the best on training
+  nlohmann::ordered_json simplest;     ///< the simplest tied strategy's driver block
+  std::vector<std::string> no_effect;  ///< variables whose every probe changed no outcome
+  std::vector<std::string> probed;     ///< variables probed (or unused by the combination)
   std::vector<ComboReport> combinations;
   std::vector<std::string> warnings;
   long calls = 0, simulated = 0, cached = 0, collapsed = 0, infeasible = 0, replayed = 0;

@@ -345,7 +345,8 @@ class Loader {
     const auto down = continuous_variable(vars, "downshift_rpm", io::Range::ge(0), std::nullopt);
     const auto dwell = continuous_variable(vars, "min_time_in_gear_s", io::Range::ge(0), 0.0);
     v.per_gear_shift_points = vars.boolean_or("per_gear_shift_points", false);
-    std::optional<ContinuousVariable> hold_from = ContinuousVariable{"hold_from_toe_m", 0, 0, false};
+    std::optional<ContinuousVariable> hold_from =
+        ContinuousVariable{"hold_from_toe_m", 0, 0, false};
     if (const json* h = vars.find("hold_gear_on_bank")) read_hold(*h, hold_from);
     auto optional_variable = [&](const char* key, const io::Range& range) {
       std::optional<ContinuousVariable> c = ContinuousVariable{key, 0, 0, false};
@@ -405,8 +406,8 @@ class Loader {
           "contradictory bounds: the highest gear can never reach the lowest gear's minimum (" +
               std::to_string(lowest->lo) + ")");
     }
-    if (start && lowest && highest && node.contains("start_gear") && node["start_gear"] != "lowest" &&
-        (start->hi < lowest->lo || start->lo > highest->hi)) {
+    if (start && lowest && highest && node.contains("start_gear") &&
+        node["start_gear"] != "lowest" && (start->hi < lowest->lo || start->lo > highest->hi)) {
       problems_.add("/variables/start_gear", &node["start_gear"],
                     "contradictory bounds: no start gear lies in [lowest_gear, highest_gear]");
     }
@@ -472,13 +473,14 @@ class Loader {
       return;
     }
     v.replicates = r.integer_or("replicates", v.replicates, io::IntRange::closed(1, 1000000));
-    v.seed = static_cast<std::uint64_t>(
-        r.integer_or("seed", static_cast<long long>(v.seed), io::IntRange::closed(0, 4294967295LL)));
+    v.seed = static_cast<std::uint64_t>(r.integer_or("seed", static_cast<long long>(v.seed),
+                                                     io::IntRange::closed(0, 4294967295LL)));
     if (v.seed == d.seed) {
       r.problem("seed", "must differ from the scenario design's seed (" + std::to_string(d.seed) +
                             "): the validation sample must be independent of the training one");
     }
-    v.candidates = static_cast<int>(r.integer_or("candidates", v.candidates, io::IntRange::closed(1, 100)));
+    v.candidates =
+        static_cast<int>(r.integer_or("candidates", v.candidates, io::IntRange::closed(1, 100)));
     r.finish();
   }
 

@@ -80,10 +80,10 @@ long default_population(const std::string& method, unsigned n) {
 struct Stored {
   std::unique_ptr<Evaluation> eval;
   Strategy strategy;
-  long id = 0;             ///< eval_id of its first call
-  std::string sample;      ///< training or validation
-  bool searched = false;   ///< a search point (not a probe or validation)
-  std::vector<double> x;   ///< its box coordinates (search points)
+  long id = 0;            ///< eval_id of its first call
+  std::string sample;     ///< training or validation
+  bool searched = false;  ///< a search point (not a probe or validation)
+  std::vector<double> x;  ///< its box coordinates (search points)
 };
 
 /// The search state shared by every objective call.
@@ -216,8 +216,8 @@ class Search {
     rec.phase = "validation";
     rec.sample = "validation";
     rec.strategy = strategy_of(p_, p_.baseline);
-    const Evaluation* e = evaluation_of_block(rec.strategy, ordered_json(p_.baseline),
-                                              "validation", rec);
+    const Evaluation* e =
+        evaluation_of_block(rec.strategy, ordered_json(p_.baseline), "validation", rec);
     rec.eval = e;
     rec.status = e != nullptr ? "simulated" : "interrupted";
     if (e != nullptr) {
@@ -362,8 +362,9 @@ class Search {
     std::vector<double> x = detail::box_center(space);
     const bool local = p_.algorithm.local != "none";
     const long global_budget =
-        local ? std::max(1L, std::lround(static_cast<double>(budget) * p_.algorithm.global_fraction))
-              : budget;
+        local
+            ? std::max(1L, std::lround(static_cast<double>(budget) * p_.algorithm.global_fraction))
+            : budget;
     combo_best_ = -std::numeric_limits<double>::infinity();
     combo_best_x_.clear();
     if (const long pop = default_population(p_.algorithm.global, n); pop > global_budget) {
@@ -384,7 +385,8 @@ class Search {
       report.global = optimise(g, x);
     }
     if (!local || budget - combo_simulated_ <= 0 || study::stop_requested()) return;
-    std::vector<double> start = combo_best_x_.empty() ? detail::feasible_corner(space) : combo_best_x_;
+    std::vector<double> start =
+        combo_best_x_.empty() ? detail::feasible_corner(space) : combo_best_x_;
     cb.phase = "local";
     nlopt::opt l(p_.algorithm.local.c_str(), n);
     l.set_lower_bounds(lo);
@@ -525,11 +527,10 @@ class Search {
     const double rate = static_cast<double>(simulated_) / std::max(elapsed, 1e-9);
     const double eta = static_cast<double>(budget_ - simulated_) / std::max(rate, 1e-9);
     char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "eval %ld/%ld  gears %s, %s  best %ld/%zu egress  %.2f eval/s  ETA %s",
-                  simulated_, budget_, gears_text(gears).c_str(), phase,
-                  best_ ? best_->successes : 0L, p_.scenarios.size(), rate,
-                  duration_text(eta).c_str());
+    std::snprintf(
+        buf, sizeof buf, "eval %ld/%ld  gears %s, %s  best %ld/%zu egress  %.2f eval/s  ETA %s",
+        simulated_, budget_, gears_text(gears).c_str(), phase, best_ ? best_->successes : 0L,
+        p_.scenarios.size(), rate, duration_text(eta).c_str());
     if (live_) {
       log_ << "\r" << buf << "\033[K" << std::flush;
     } else {
@@ -622,7 +623,6 @@ void run_combinations(const Problem& p, const Plan& plan, Search& search, Search
   }
 }
 
-
 // ---- after the search: validation, ties, probes
 
 /// The candidate's driver block (the baseline's own block for the baseline).
@@ -658,8 +658,7 @@ std::vector<std::pair<std::string, std::vector<Strategy>>> integer_probes(const 
                                                                           const Strategy& best) {
   const Variables& v = p.variables;
   std::vector<std::pair<std::string, std::vector<Strategy>>> out;
-  const auto with = [&](const char* name, const IntegerVariable& range, int lo_allowed,
-                        auto set) {
+  const auto with = [&](const char* name, const IntegerVariable& range, int lo_allowed, auto set) {
     if (!range.searched()) return;
     std::vector<Strategy> probes;
     for (int k = range.lo; k <= range.hi; ++k) {
@@ -677,11 +676,23 @@ std::vector<std::pair<std::string, std::vector<Strategy>>> integer_probes(const 
     }
     out.emplace_back(name, probes);
   };
-  with("lowest_gear", v.lowest_gear, 1, [](GearCombination& g, int k) { g.lowest_gear = k; return true; });
-  with("highest_gear", v.highest_gear, 1, [](GearCombination& g, int k) { g.highest_gear = k; return true; });
+  with("lowest_gear", v.lowest_gear, 1, [](GearCombination& g, int k) {
+    g.lowest_gear = k;
+    return true;
+  });
+  with("highest_gear", v.highest_gear, 1, [](GearCombination& g, int k) {
+    g.highest_gear = k;
+    return true;
+  });
   if (!v.start_is_lowest)
-    with("start_gear", v.start_gear, 1, [](GearCombination& g, int k) { g.start_gear = k; return true; });
-  with("hold_gear_on_bank.gear", v.hold_gear, 0, [](GearCombination& g, int k) { g.hold_gear = k; return true; });
+    with("start_gear", v.start_gear, 1, [](GearCombination& g, int k) {
+      g.start_gear = k;
+      return true;
+    });
+  with("hold_gear_on_bank.gear", v.hold_gear, 0, [](GearCombination& g, int k) {
+    g.hold_gear = k;
+    return true;
+  });
   return out;
 }
 
@@ -743,7 +754,8 @@ void probe(const Problem& p, Search& search, const Stored& best, SearchSummary& 
 /// Validation of the best training candidates, the recommendation, the tied set, the probes.
 void recommend(const Problem& p, Search& search, SearchSummary& s, std::ostream& log) {
   s.baseline = search.baseline_eval();
-  const std::size_t k = p.validation.enabled ? static_cast<std::size_t>(p.validation.candidates) : 1;
+  const std::size_t k =
+      p.validation.enabled ? static_cast<std::size_t>(p.validation.candidates) : 1;
   const std::vector<const Stored*> top = search.top_candidates(k);
   if (top.empty()) return;
   const Stored* chosen = top.front();
@@ -790,8 +802,13 @@ OptimizeStatus optimize(const Problem& p, const OptimizeOptions& options, std::o
   const std::string start_time = study::utc_now();
   const fs::path dir = options.out.empty() ? fs::path("results") / p.name : options.out;
   const Plan plan = make_plan(p, options);
+  // The journal belongs to this file and this search (the budget or the scan decide which
+  // point each evaluation number is): another one is refused before anything is written.
+  const std::string identity = p.file_hash + " budget " + std::to_string(plan.budget) + " scan " +
+                               std::to_string(options.scan_levels);
+  Journal journal(dir / "journal.csv", options.resume, identity);  // checks, writes nothing
   detail::prepare_folder(dir, options.resume);
-  Journal journal(dir / "journal.csv", options.resume);
+  journal.open();
   log << "egress-optimize: '" << p.name << "' (" << p.file.generic_string()
       << "): " << p.scenarios.size() << " training scenarios";
   if (p.validation.enabled) log << ", " << p.validation_scenarios.size() << " validation";

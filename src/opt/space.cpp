@@ -76,7 +76,9 @@ bool any_searched(const Problem& p) {
 ComboSpace combo_space(const Problem& p, const GearCombination& g) {
   ComboSpace s{g, {}};
   const bool shifts = g.highest_gear > g.lowest_gear;
-  const auto add = [&](int k, int gear, double lo, double hi) { s.coords.push_back({k, gear, lo, hi}); };
+  const auto add = [&](int k, int gear, double lo, double hi) {
+    s.coords.push_back({k, gear, lo, hi});
+  };
   if (shifts) {
     const ContinuousVariable& up = var(p, kUpshift);
     const ContinuousVariable& down = var(p, kDownshift);
@@ -126,12 +128,23 @@ Strategy decode(const Problem& p, const ComboSpace& space, const std::vector<dou
           s.upshift_rpm[static_cast<std::size_t>(c.gear - 1)] = v;
         }
         break;
-      case kDownshift: fraction[static_cast<std::size_t>(c.gear)] = v; break;
-      case kDwell: s.min_time_in_gear_s = v; break;
-      case kHoldFrom: s.hold_from_toe_m = v; break;
-      case kApproach: s.approach_speed_m_s = v; break;
-      case kThrottle: s.throttle = v; break;
-      default: break;
+      case kDownshift:
+        fraction[static_cast<std::size_t>(c.gear)] = v;
+        break;
+      case kDwell:
+        s.min_time_in_gear_s = v;
+        break;
+      case kHoldFrom:
+        s.hold_from_toe_m = v;
+        break;
+      case kApproach:
+        s.approach_speed_m_s = v;
+        break;
+      case kThrottle:
+        s.throttle = v;
+        break;
+      default:
+        break;
     }
   }
   // Downshift points: the fraction of the span the constraints leave (space.hpp), the low end
@@ -145,7 +158,8 @@ Strategy decode(const Problem& p, const ComboSpace& space, const std::vector<dou
   };
   if (per_gear) {
     for (int g = space.gears.lowest_gear + 1; g <= n; ++g)
-      s.downshift_rpm[static_cast<std::size_t>(g - 1)] = point(g, fraction[static_cast<std::size_t>(g)]);
+      s.downshift_rpm[static_cast<std::size_t>(g - 1)] =
+          point(g, fraction[static_cast<std::size_t>(g)]);
     // The lowest gear never shifts down: a value below its upshift point, for the driver file.
     for (int g = 1; g <= space.gears.lowest_gear; ++g) {
       const std::size_t k = static_cast<std::size_t>(g - 1);
@@ -215,8 +229,8 @@ double violation(const Problem& p, const Strategy& s, std::string* rule) {
 }
 
 std::string gears_text(const GearCombination& g) {
-  std::string t = std::to_string(g.lowest_gear) + "-" + std::to_string(g.highest_gear) +
-                  " start " + std::to_string(g.start_gear);
+  std::string t = std::to_string(g.lowest_gear) + "-" + std::to_string(g.highest_gear) + " start " +
+                  std::to_string(g.start_gear);
   if (g.hold_gear > 0) t += " hold " + std::to_string(g.hold_gear);
   return t;
 }
@@ -237,8 +251,9 @@ std::vector<std::string> value_columns(const Problem& p) {
 std::vector<std::string> value_cells(const Problem& p, const Strategy& s) {
   std::vector<std::string> f;
   const auto at = [](const std::vector<double>& v, int g) {
-    return static_cast<std::size_t>(g) <= v.size() ? io::format_double(v[static_cast<std::size_t>(g - 1)])
-                                                   : std::string();
+    return static_cast<std::size_t>(g) <= v.size()
+               ? io::format_double(v[static_cast<std::size_t>(g - 1)])
+               : std::string();
   };
   if (p.variables.per_gear_shift_points) {
     for (int g = 1; g <= p.max_gears; ++g) f.push_back(at(s.upshift_rpm, g));

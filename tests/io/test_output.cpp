@@ -141,13 +141,27 @@ TEST(SummaryJson, KeysInOrderAndConvertedUnits) {
   const nlohmann::ordered_json s = summary_json(sample_result(), two_axle_inputs());
   std::vector<std::string> keys;
   for (auto it = s.begin(); it != s.end(); ++it) keys.push_back(it.key());
-  EXPECT_EQ(keys,
-            (std::vector<std::string>{"name", "outcome", "reason", "egress_time_s", "end_time_s",
-                                      "final_x_m", "max_pitch_deg", "min_pitch_deg", "max_slip",
-                                      "max_sinkage_m", "max_engine_rpm", "gear_changes", "steps",
-                                      "rejected_steps", "derivative_evaluations", "goal_x_m",
-                                      "first_contact_time_s", "wall_time_s", "min_gear", "max_gear",
-                                      "min_climb_speed_m_s"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"name",
+                                            "outcome",
+                                            "reason",
+                                            "egress_time_s",
+                                            "end_time_s",
+                                            "final_x_m",
+                                            "max_pitch_deg",
+                                            "min_pitch_deg",
+                                            "max_slip",
+                                            "max_sinkage_m",
+                                            "max_engine_rpm",
+                                            "gear_changes",
+                                            "steps",
+                                            "rejected_steps",
+                                            "derivative_evaluations",
+                                            "goal_x_m",
+                                            "first_contact_time_s",
+                                            "wall_time_s",
+                                            "min_gear",
+                                            "max_gear",
+                                            "min_climb_speed_m_s"}));
   EXPECT_EQ(s["name"], "out-test");
   EXPECT_EQ(s["outcome"], to_string(Outcome::stuck));
   EXPECT_TRUE(s["egress_time_s"].is_null());         // not egressed

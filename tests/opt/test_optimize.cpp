@@ -25,6 +25,7 @@
 #include "egress/opt/search.hpp"
 #include "egress/sim/simulate.hpp"
 #include "io/number.hpp"
+#include "opt_support.hpp"
 #include "study/csv.hpp"
 #include "study/support.hpp"
 #include "test_support.hpp"
@@ -34,85 +35,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace egress::test;  // tests/support/test_support.hpp
 using namespace egress::opt;
+using namespace egress::opt::test;  // opt_support.hpp
 using nlohmann::json;
-
-const fs::path kStudies = fs::path(EGRESS_SOURCE_DIR) / "studies";
-
-/// Column index by name in a CSV header.
-std::size_t column(const std::vector<std::string>& header, const std::string& name) {
-  const auto it = std::find(header.begin(), header.end(), name);
-  EXPECT_NE(it, header.end()) << name;
-  return static_cast<std::size_t>(it - header.begin());
-}
-
-/// Scenarios: the default run on Michigan sandy loam at these slopes, water at the toe.
-json scenarios(const std::vector<double>& slopes) {
-  return {{"base", (kStudies / "run.json").string()},
-          {"factors",
-           {{{"name", "slope_deg"}, {"path", "/bank/parametric/slope_deg"}, {"values", slopes}}}}};
-}
-
-/// A driver-search file: one gear combination (1-4), upshift and downshift searched,
-/// dwell fixed at 0, baseline the default run's driver.
-json search_file(const std::vector<double>& slopes, long budget) {
-  return {{"name", "t"},
-          {"scenarios", scenarios(slopes)},
-          {"baseline", (kStudies / "drivers/hysteresis.json").string()},
-          {"variables",
-           {{"lowest_gear", 1},
-            {"highest_gear", 4},
-            {"upshift_rpm", {{"min", 3000}, {"max", 5000}}},
-            {"downshift_rpm", {{"min", 1000}, {"max", 2200}}},
-            {"start_gear", 1},
-            {"min_time_in_gear_s", 0}}},
-          {"constraints", {{"min_shift_gap_rpm", 300}, {"no_hunting", true}}},
-          {"algorithm", {{"max_evaluations", budget}}}};
-}
-
-class OptimizeTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = egress::test::fresh_test_dir("egress_opt_");
-    egress::study::clear_stop_request();  // a stopped search earlier in this process
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
-  fs::path write_file(const json& doc, const std::string& name = "driver.json") {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << doc.dump(2);
-    return p;
-  }
-
-  /// Runs the optimiser quietly; returns how the search ended.
-  OptimizeStatus run(const Problem& p, const fs::path& out, int threads = 2, long stop_after = 0) {
-    OptimizeOptions o;
-    o.out = out;
-    o.threads = threads;
-    o.quiet = true;
-    o.stop_after = stop_after;
-    std::ostringstream log;
-    const OptimizeStatus status = optimize(p, o, log);
-    log_ = log.str();
-    return status;
-  }
-
-  fs::path dir_;
-  std::string log_;
-};
-
-/// A 1-4 strategy from gear 1 with one pair of shift points.
-Strategy strategy(double up, double down, double dwell = 0.0) {
-  Strategy s;
-  s.gears = {1, 4, 1, 0};
-  s.upshift_rpm.assign(4, up);
-  s.downshift_rpm.assign(4, down);
-  s.min_time_in_gear_s = dwell;
-  return s;
-}
-
-json block(const Problem& p, const Strategy& s) { return json::parse(driver_block(p, s).dump()); }
 
 // ---------------------------------------------------------------------------------------------
 
