@@ -133,6 +133,12 @@ foreach(program IN LISTS EGRESS_PROGRAMS)
 endforeach()
 include(cmake/EgressInstall.cmake)
 
+# tools/: the generator of the optimiser figures quoted in README.md and docs/optimize.md
+# (scripts/optimize-page.sh; CI checks them). Not installed.
+add_executable(optimize-page tools/optimize_page.cpp)
+target_link_libraries(optimize-page PRIVATE egress_study)
+target_include_directories(optimize-page PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
 if(EGRESS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -16,8 +16,8 @@
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "egress-optimize: NLopt search for the driver strategy (gear range, shift points) "
-      "that gets the vehicle out of the most scenarios",
+      "egress-optimize: NLopt search for the driver strategy (gears, shift points, the gear "
+      "held on the bank, approach speed, throttle) with the highest egress probability",
       "egress-optimize"};
   app.footer(egress::apps::footer(
       "0 done, 2 invalid driver-search file or arguments, 3 an output file cannot "

@@ -705,16 +705,14 @@ std::string coord_name(const detail::Coord& c) {
 }
 
 /// Probes every variable around the recommendation on the training sample: a variable has no
-/// effect when every probe (each gear value; the low end, middle and high end of each
-/// coordinate of the box) gives every scenario the recommendation's outcome.
+/// effect when every probe (each gear value; five evenly spaced values of each coordinate of
+/// the box, its ends included) gives every scenario the recommendation's outcome.
 void probe(const Problem& p, Search& search, const Stored& best, SearchSummary& s) {
   const Evaluation& ref = *best.eval;
   const auto judge = [&](const std::string& name, const std::vector<Strategy>& probes) {
     bool effect = false;
     for (const Strategy& st : probes) {
-      const long before = search.calls();
       const Evaluation* e = search.evaluate_point(st, "probe", "training");
-      (void)before;
       if (e != nullptr && !same_outcomes(*e, ref)) effect = true;
     }
     s.probed.push_back(name);
@@ -727,7 +725,8 @@ void probe(const Problem& p, Search& search, const Stored& best, SearchSummary& 
     for (std::size_t i = 0; i < space.coords.size(); ++i) {
       const detail::Coord& c = space.coords[i];
       std::vector<Strategy> probes;
-      for (double v : {c.lo, 0.5 * (c.lo + c.hi), c.hi}) {
+      for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+        const double v = c.lo + f * (c.hi - c.lo);
         std::vector<double> x = best.x;
         x[i] = v;
         probes.push_back(detail::decode(p, space, x));

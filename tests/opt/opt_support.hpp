@@ -21,7 +21,6 @@ namespace egress::opt::test {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-
 inline const fs::path kStudies = fs::path(EGRESS_SOURCE_DIR) / "studies";
 
 /// Column index by name in a CSV header.
@@ -100,6 +99,8 @@ inline Strategy strategy(double up, double down, double dwell = 0.0) {
   return s;
 }
 
-inline json block(const Problem& p, const Strategy& s) { return json::parse(driver_block(p, s).dump()); }
+inline json block(const Problem& p, const Strategy& s) {
+  return json::parse(driver_block(p, s).dump());
+}
 
 }  // namespace egress::opt::test

@@ -35,21 +35,21 @@ using nlohmann::json;
 /// of studies/probability.json) at these slopes, `replicates` soils per slope.
 json uncertain_scenarios(const std::vector<double>& slopes, long replicates) {
   const std::string soil = "/bank/soil_zones/0/soil/";
-  return {{"base", (kStudies / "run.json").string()},
-          {"factors",
-           {{{"name", "slope_deg"}, {"path", "/bank/parametric/slope_deg"}, {"values", slopes}},
-            {{"name", "kphi"},
-             {"path", soil + "kphi_N_per_m_n2"},
-             {"distribution", {{"type", "lognormal"}, {"mean", 808960}, {"cv", 0.3}}}},
-            {{"name", "phi"},
-             {"path", soil + "friction_angle_deg"},
-             {"distribution",
-              {{"type", "normal"}, {"mean", 35}, {"sd", 2}, {"truncate", {28, 42}}}}}}},
-          {"design",
-           {{"type", "uncertain"},
-            {"replicates", replicates},
-            {"sampling", "sobol"},
-            {"seed", 20261225}}}};
+  return {
+      {"base", (kStudies / "run.json").string()},
+      {"factors",
+       {{{"name", "slope_deg"}, {"path", "/bank/parametric/slope_deg"}, {"values", slopes}},
+        {{"name", "kphi"},
+         {"path", soil + "kphi_N_per_m_n2"},
+         {"distribution", {{"type", "lognormal"}, {"mean", 808960}, {"cv", 0.3}}}},
+        {{"name", "phi"},
+         {"path", soil + "friction_angle_deg"},
+         {"distribution", {{"type", "normal"}, {"mean", 35}, {"sd", 2}, {"truncate", {28, 42}}}}}}},
+      {"design",
+       {{"type", "uncertain"},
+        {"replicates", replicates},
+        {"sampling", "sobol"},
+        {"seed", 20261225}}}};
 }
 
 /// The scaled-down robust problem: gears 1-1 or 1-2 from the lowest, approach speed and
@@ -138,8 +138,8 @@ TEST_F(OptimizeTest, RangeReplaysAreCountedAndEqualFreshRuns) {
   for (std::size_t r = 1; r < rows.size(); ++r) {
     const auto& f = rows[r];
     if (f[column(h, "status")] != "cached" || f[column(h, "sample")] != "training") continue;
-    Strategy s = strategy(std::stod(f[column(h, "upshift_rpm")]),
-                          std::stod(f[column(h, "downshift_rpm")]));
+    Strategy s =
+        strategy(std::stod(f[column(h, "upshift_rpm")]), std::stod(f[column(h, "downshift_rpm")]));
     s.gears.highest_gear = std::stoi(f[column(h, "highest_gear")]);
     s.upshift_rpm.resize(static_cast<std::size_t>(s.gears.highest_gear), s.upshift_rpm[0]);
     s.downshift_rpm.resize(static_cast<std::size_t>(s.gears.highest_gear), s.downshift_rpm[0]);
@@ -158,8 +158,8 @@ TEST_F(OptimizeTest, ResumeAfterInterruptionsGivesTheSameBytes) {
   const Problem p = load_problem(write_file(search_file({28, 30}, 16)));
   ASSERT_EQ(run(p, dir_ / "whole"), OptimizeStatus::complete) << log_;
   const auto same = [&](const fs::path& d) {
-    for (const char* f : {"best.json", "best_driver.json", "evaluations.csv", "journal.csv",
-                          "comparison.csv"}) {
+    for (const char* f :
+         {"best.json", "best_driver.json", "evaluations.csv", "journal.csv", "comparison.csv"}) {
       const std::string a = read_text(dir_ / "whole" / f);
       EXPECT_FALSE(a.empty()) << f;
       EXPECT_EQ(a, read_text(d / f)) << d << " " << f;
@@ -231,7 +231,8 @@ TEST_F(OptimizeTest, ValidationEstimatesAgreeAcrossBudgets) {
     EXPECT_GT(v["hi"].get<double>() - v["lo"].get<double>(), 0.0);
     // The recommendation is the best validated candidate: none validated ranks above it.
     double best_p = 0.0;
-    for (const json& c : (*j)["validated"]) best_p = std::max(best_p, c["validation"]["p"].get<double>());
+    for (const json& c : (*j)["validated"])
+      best_p = std::max(best_p, c["validation"]["p"].get<double>());
     EXPECT_EQ(v["p"].get<double>(), best_p);
   }
   const double pa = a["validation"]["p"], pb = b["validation"]["p"];
@@ -261,8 +262,69 @@ TEST_F(OptimizeTest, SearchReachesTheExhaustiveScanOnTheRobustProblem) {
   // The scan is exhaustive: 1 + 25 points of gears 1-1 and 1-2 (the baseline aside).
   const auto rows = read_csv(dir_ / "scan/evaluations.csv");
   long scanned = 0;
-  for (std::size_t r = 1; r < rows.size(); ++r) scanned += rows[r][column(rows[0], "phase")] == "scan";
+  for (std::size_t r = 1; r < rows.size(); ++r)
+    scanned += rows[r][column(rows[0], "phase")] == "scan";
   EXPECT_EQ(scanned, 50);
+}
+
+// Per-gear shift points: one upshift and one downshift coordinate per gear that uses it
+// (gear 4's upshift and gear 1's downshift never act in 1-4), written back as arrays; every
+// simulated point keeps each gear's downshift below its upshift and above hunting after each
+// upshift, and the best driver is a valid run driver that reproduces its training outcomes.
+TEST_F(OptimizeTest, PerGearShiftPointsAreSearchedAndFeasible) {
+  json doc = search_file({28, 30}, 16);
+  doc["variables"]["per_gear_shift_points"] = true;
+  const Problem p = load_problem(write_file(doc));
+  ASSERT_EQ(run(p, dir_ / "out"), OptimizeStatus::complete) << log_;
+  const auto rows = read_csv(dir_ / "out/evaluations.csv");
+  const auto& h = rows[0];
+  for (const char* c : {"upshift_rpm_1", "upshift_rpm_2", "upshift_rpm_3", "downshift_rpm_2",
+                        "downshift_rpm_3", "downshift_rpm_4"}) {
+    EXPECT_NE(std::find(h.begin(), h.end(), c), h.end()) << c;
+  }
+  const json d = json::parse(read_text(dir_ / "out/best_driver.json"));
+  ASSERT_TRUE(d["upshift_rpm"].is_array()) << d.dump();
+  ASSERT_EQ(d["upshift_rpm"].size(), 4u);
+  ASSERT_EQ(d["downshift_rpm"].size(), 4u);
+  for (std::size_t g = 0; g < 4; ++g)
+    EXPECT_LT(d["downshift_rpm"][g].get<double>(), d["upshift_rpm"][g].get<double>()) << g;
+  long simulated = 0;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const auto& f = rows[r];
+    if (f[column(h, "status")] != "simulated" || f[column(h, "phase")] == "baseline") continue;
+    ++simulated;
+    Strategy s = strategy(0, 0);
+    for (int g = 1; g <= 4; ++g) {
+      const std::string u = f[column(h, "upshift_rpm_" + std::to_string(g))];
+      const std::string dn = f[column(h, "downshift_rpm_" + std::to_string(g))];
+      s.upshift_rpm[static_cast<std::size_t>(g - 1)] = u.empty() ? 0.0 : std::stod(u);
+      s.downshift_rpm[static_cast<std::size_t>(g - 1)] = dn.empty() ? 0.0 : std::stod(dn);
+    }
+    EXPECT_EQ(infeasibility(p, s), "") << "row " << r;
+  }
+  EXPECT_GT(simulated, 8);
+  const json best = json::parse(read_text(dir_ / "out/best.json"));
+  EXPECT_EQ(block(p, strategy_of(p, d))["upshift_rpm"], d["upshift_rpm"]);
+  const Evaluation again = evaluate(p, d, 2);
+  EXPECT_EQ(again.successes, best["successes"].get<long>());
+}
+
+// A population method given fewer evaluations per combination than its initial population
+// (CRS2: 10 (n + 1) = 30 for the two shift points) is warned about in the manifest; DIRECT,
+// which has no population, is not.
+TEST_F(OptimizeTest, SmallPopulationBudgetsAreWarnedAbout) {
+  json doc = search_file({28}, 12);
+  doc["algorithm"]["global"] = "GN_CRS2_LM";
+  const Problem p = load_problem(write_file(doc));
+  ASSERT_EQ(run(p, dir_ / "crs"), OptimizeStatus::complete) << log_;
+  const json w = json::parse(read_text(dir_ / "crs/manifest.json"))["warnings"];
+  ASSERT_EQ(w.size(), 1u) << w.dump();
+  EXPECT_NE(w[0].get<std::string>().find("fewer than its initial population (30)"),
+            std::string::npos)
+      << w.dump();
+  const Problem q = load_problem(write_file(search_file({28}, 12), "direct.json"));
+  ASSERT_EQ(run(q, dir_ / "direct"), OptimizeStatus::complete) << log_;
+  EXPECT_TRUE(json::parse(read_text(dir_ / "direct/manifest.json"))["warnings"].empty());
 }
 
 // Bad input for the new variable keys and blocks: file, JSON path, value, rule, all at once.
@@ -281,10 +343,10 @@ TEST_F(OptimizeTest, NewKeysValidateWithClearErrors) {
   a["variables"]["approach_speed_m_s"] = -1;
   a["variables"]["per_gear_shift_points"] = "yes";
   const std::string e = problems_of(a);
-  for (const char* at : {"/variables/hold_gear_on_bank/gear: value 7",
-                         "/variables/hold_gear_on_bank/from_toe_m", "contradictory bounds",
-                         "/variables/throttle/max: value 1.5", "/variables/approach_speed_m_s: value -1",
-                         "/variables/per_gear_shift_points"}) {
+  for (const char* at :
+       {"/variables/hold_gear_on_bank/gear: value 7", "/variables/hold_gear_on_bank/from_toe_m",
+        "contradictory bounds", "/variables/throttle/max: value 1.5",
+        "/variables/approach_speed_m_s: value -1", "/variables/per_gear_shift_points"}) {
     EXPECT_NE(e.find(at), std::string::npos) << at << "\n" << e;
   }
   json b = search_file({28}, 10);
@@ -298,8 +360,7 @@ TEST_F(OptimizeTest, NewKeysValidateWithClearErrors) {
   EXPECT_NE(problems_of(c).find("uncertain"), std::string::npos) << problems_of(c);
   json d = robust_file(20);
   d["validation"]["seed"] = 20261225;
-  EXPECT_NE(problems_of(d).find("/validation/seed: value 20261225: must differ"),
-            std::string::npos)
+  EXPECT_NE(problems_of(d).find("/validation/seed: value 20261225: must differ"), std::string::npos)
       << problems_of(d);
   json f = robust_file(20);
   f["validation"]["candiates"] = 3;
