@@ -167,7 +167,7 @@ ordered_json best_json(const Problem& p, const SearchSummary& s) {
   return b;
 }
 
-ordered_json combinations_json(const Problem& p, const SearchSummary& s) {
+ordered_json combinations_json(const SearchSummary& s) {
   ordered_json a = ordered_json::array();
   for (const ComboReport& c : s.combinations) {
     ordered_json j;
@@ -184,7 +184,6 @@ ordered_json combinations_json(const Problem& p, const SearchSummary& s) {
     }
     a.push_back(j);
   }
-  (void)p;
   return a;
 }
 
@@ -220,7 +219,7 @@ ordered_json manifest_json(const Problem& p, const SearchSummary& s) {
   m["nlopt_version"] = std::to_string(nlopt::version_major()) + "." +
                        std::to_string(nlopt::version_minor()) + "." +
                        std::to_string(nlopt::version_bugfix());
-  m["gear_combinations"] = combinations_json(p, s);
+  m["gear_combinations"] = combinations_json(s);
   m["evaluations"] = {{"calls", s.calls},
                       {"simulated", s.simulated},
                       {"cached", s.cached},

@@ -385,7 +385,7 @@ ordered_json driver_block(const Problem& p, const Strategy& s) {
   return d;
 }
 
-Strategy strategy_of(const Problem& p, const json& d) {
+Strategy strategy_of(const Problem& /*problem*/, const json& d) {
   Strategy s;
   s.gears.lowest_gear = d.value("lowest_gear", 1);
   s.gears.highest_gear = d.value("highest_gear", s.gears.lowest_gear);
@@ -409,7 +409,6 @@ Strategy strategy_of(const Problem& p, const json& d) {
   }
   s.approach_speed_m_s = d.value("approach_speed_m_s", -1.0);
   s.throttle = d.value("throttle", 1.0);
-  (void)p;
   return s;
 }
 
