@@ -47,6 +47,49 @@ void row(std::ostringstream& o, const std::string& label, const std::string& val
   o << value << '\n';
 }
 
+double rpm(double rad_per_s) { return rad_per_s * 60.0 / (2.0 * std::numbers::pi); }
+
+/// The driver: gears, per-gear shift points, and the levers (hold rule, approach speed,
+/// throttle, shift time), each with where its value comes from.
+void driver_section(std::ostringstream& o, const ResolvedRun& run, const RunInputs& in,
+                    const VehicleSheet& s) {
+  const Driver& d = in.driver;
+  const Drivetrain& dt = in.vehicle.drivetrain;
+  o << "\nDriver '" << d.name << "' ("
+    << (d.logic == ShiftLogic::report_rule ? "report_rule" : "hysteresis") << " logic)\n";
+  row(o, "gears used",
+      std::to_string(d.lowest_gear) + " to " + std::to_string(d.highest_gear) + ", start in " +
+          std::to_string(d.start_gear));
+  row(o, "minimum time in gear [s]", num(d.min_time_in_gear));
+  o << "  gear  upshift [rpm]  downshift [rpm]\n";
+  for (int g = 1; g <= d.highest_gear && g <= static_cast<int>(d.upshift_speed.size()); ++g) {
+    char line[120];
+    std::snprintf(line, sizeof line, "  %-5d %-14s %s\n", g,
+                  num(rpm(d.upshift_speed_in(g))).c_str(),
+                  num(rpm(d.downshift_speed_in(g))).c_str());
+    o << line;
+  }
+  const HoldGearOnBank& hold = d.hold_gear_on_bank;
+  row(o, "hold gear on bank",
+      hold.enabled() ? "at most gear " + std::to_string(hold.gear) +
+                           " from CG x >= " + num(s.hold_from_x) + " m (" + num(hold.from_toe) +
+                           " m before the toe at x = " + num(s.hold_toe_x) + " m)"
+                     : std::string("none"));
+  const nlohmann::json* driver = run.doc.contains("driver") ? &run.doc.at("driver") : nullptr;
+  const bool approach =
+      driver != nullptr && driver->is_object() && driver->contains("approach_speed_m_s");
+  row(o, "approach speed [m/s]",
+      num(in.initial.speed) +
+          (approach ? " (the driver's approach_speed_m_s)" : " (initial.speed_m_s)"));
+  row(o, "throttle [-]",
+      d.throttle == 1.0
+          ? std::string("1 (full: the engine map)")
+          : num(d.throttle) + " (closed-throttle drag " + num(dt.closed_throttle_drag) + " N m)");
+  row(o, "shift time [s]",
+      dt.shift_time > 0.0 ? num(dt.shift_time) + " (no engine torque after each gear change)"
+                          : std::string("0 (instantaneous shifts)"));
+}
+
 }  // namespace
 
 std::vector<std::string> warning_lines(const ResolvedRun& run, const RunInputs& inputs) {
@@ -116,6 +159,7 @@ std::string sheet_text(const ResolvedRun& run, const RunInputs& in) {
                   num(g.effort_to_grade).c_str(), num(g.top_speed).c_str());
     o << line;
   }
+  driver_section(o, run, in, s);
   const std::vector<std::string> warnings = warning_lines(run, in);
   o << "\nWarnings: " << (warnings.empty() ? "none" : std::to_string(warnings.size())) << "\n";
   for (const std::string& w : warnings) o << "  " << w << "\n";

@@ -274,6 +274,11 @@ void bank_figures(const RunInputs& run, VehicleSheet& s) {
   s.start_ground_elevation = bank_elevation(bank, run.initial.x);
   s.start_water_depth = bank.water_level - s.start_ground_elevation;
   s.grade_resistance = s.weight * std::sin(s.bank_slope);
+  const HoldGearOnBank& hold = run.driver.hold_gear_on_bank;
+  if (hold.enabled()) {  // where simulate() measures it from
+    s.hold_toe_x = BankModel(bank, run.numerics.bank_grid_spacing).toe_x();
+    s.hold_from_x = s.hold_toe_x - hold.from_toe;
+  }
 }
 
 /// Tractive effort, effort against the grade and top speed per gear.

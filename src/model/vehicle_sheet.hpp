@@ -23,6 +23,7 @@
 // No JSON here; io/sheet prints it with file names and JSON paths.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -65,7 +66,11 @@ struct VehicleSheet {
   double start_ground_elevation = 0.0;  ///< under the CG at the start [m]
   double start_water_depth = 0.0;       ///< water level - start ground elevation [m]
   double bank_top_elevation = 0.0;
-  double toe_x = 0.0;             ///< where the profile starts to rise [m]
+  double toe_x = 0.0;  ///< where the profile starts to rise [m]
+  /// The driver's hold-gear-on-bank rule (NaN without one): the engine's toe (BankModel::toe_x,
+  /// on the run's bank grid) and the CG x from which the rule engages, toe - from_toe [m].
+  double hold_toe_x = std::numeric_limits<double>::quiet_NaN();
+  double hold_from_x = std::numeric_limits<double>::quiet_NaN();
   double grade_resistance = 0.0;  ///< M g sin(bank_slope) [N]
   std::vector<GearSheet> gears;   ///< every gear of the vehicle
 };

@@ -513,6 +513,40 @@ TEST_F(Cli, CheckPrintsTheSheetAndWritesNothing) {
   }
 }
 
+TEST_F(Cli, CheckSheetShowsTheDriversLevers) {
+  // Without levers: the report's driver (one pair of shift points, no hold rule, full throttle,
+  // instantaneous shifts, the run's initial speed).
+  const Exit plain = run(quote(kDefaultRun) + " --check");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  for (const char* part : {"Driver 'Hysteresis, gears 1-4' (hysteresis logic)",
+                           "gears used                                  1 to 4, start in 1",
+                           "hold gear on bank                           none",
+                           "approach speed [m/s]                        1 (initial.speed_m_s)",
+                           "throttle [-]                                1 (full: the engine map)",
+                           "shift time [s]                              0 (instantaneous"}) {
+    EXPECT_NE(plain.out.find(part), std::string::npos) << "\"" << part << "\" not in:\n"
+                                                       << plain.out;
+  }
+  // With every lever: each value shown (per gear for the shift points).
+  const Exit levers = run(quote(kDefaultRun) +
+                          " --check --set '/driver/upshift_rpm=[3400,3600,3800,4000]'"
+                          " --set '/driver/downshift_rpm=[1100,1200,1300,1400]'"
+                          " --set '/driver/hold_gear_on_bank={\"gear\":2,\"from_toe_m\":2.5}'"
+                          " --set /driver/approach_speed_m_s=1.75 --set /driver/throttle=0.6"
+                          " --set /vehicle/drivetrain/closed_throttle_drag_N_m=25"
+                          " --set /vehicle/drivetrain/shift_time_s=0.35");
+  ASSERT_EQ(levers.code, 0) << levers.err;
+  for (const char* part :
+       {"\n  1     3400           1100\n", "\n  2     3600           1200\n",
+        "\n  3     3800           1300\n", "\n  4     4000           1400\n",
+        "at most gear 2 from CG x >= ", "(2.5 m before the toe at x = ",
+        "1.75 (the driver's approach_speed_m_s)", "0.6 (closed-throttle drag 25 N m)",
+        "0.35 (no engine torque after each gear change)"}) {
+    EXPECT_NE(levers.out.find(part), std::string::npos) << "\"" << part << "\" not in:\n"
+                                                        << levers.out;
+  }
+}
+
 TEST_F(Cli, ImplausibleInputsAreWarnedAboutWithTheirPathAndDoNotChangeTheResult) {
   // Slope typed in radians, water over the bank top, soil moduli in kN units: each warned with
   // its file and JSON path; --no-warnings silences them; the summary is the same bytes either way.
