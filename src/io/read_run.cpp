@@ -17,6 +17,8 @@ using nlohmann::json;
 
 namespace {
 
+constexpr double kMinSlipLimitInterval = 1e-3;  // [s], slip_limit.interval_s
+
 /// A shift point in rpm: one number for every gear (as the report has it) or an array of
 /// exactly `gears` numbers, entry g - 1 for gear g (gears <= 0: not known, any length).
 /// Returns one value per gear (nullopt where missing or bad, with a problem), and in
@@ -127,6 +129,20 @@ Driver read_driver(const json& node, const std::string& pointer, Problems& probl
     }
   }
   d.throttle = r.number_or("throttle", 1.0, Range::closed(0, 1));
+  if (const json* limit = r.find("slip_limit")) {
+    ObjectReader s(*limit, r.pointer_to("slip_limit"), problems);
+    if (s.is_object()) {
+      SlipLimit& l = d.slip_limit;
+      l.target = s.number("target", Range::open_closed(0, 1)).value_or(1.0);
+      l.throttle_step = s.number_or("throttle_step", l.throttle_step, Range::open_closed(0, 1));
+      l.min_throttle = s.number_or("min_throttle", l.min_throttle, Range::closed(0, 1));
+      if (l.min_throttle > d.throttle) {
+        s.problem("min_throttle", "must be <= throttle (" + format_double(d.throttle) + ")");
+      }
+      // Below a millisecond nearly every step would end at a sample; no throttle acts faster.
+      l.interval = s.number_or("interval_s", l.interval, Range::ge(kMinSlipLimitInterval));
+    }
+  }
   if (r.find("approach_speed_m_s") != nullptr) {
     const std::optional<double> v = r.number("approach_speed_m_s", Range::ge(0));
     if (approach_speed != nullptr) *approach_speed = v;

@@ -49,6 +49,14 @@ double spin_inertia(const Vehicle& v, int gear) {
   return wheels + v.drivetrain.driveline_inertia + v.drivetrain.engine_inertia * ratio * ratio;
 }
 
+double slip_limited_throttle(const SlipLimit& rule, double throttle, double limit, double slip) {
+  if (!rule.enabled()) return 1.0;
+  const double f = std::min(throttle, limit);
+  if (slip > rule.target) return std::min(f, std::max(rule.min_throttle, f - rule.throttle_step));
+  const double up = f + rule.throttle_step;
+  return up >= throttle ? 1.0 : up;
+}
+
 int choose_gear(const Driver& driver, const Drivetrain& d, int gear, double time_in_gear,
                 double q_w, int highest_allowed) {
   // The hold rule's gear lies in [lowest_gear, highest_gear] (validated).

@@ -40,6 +40,13 @@ double wheel_torque(const Drivetrain& d, int gear, double q_w, double throttle =
 /// (kinetic energy 1/2 I_e E^2 = 1/2 I_e (G_g G_F)^2 q_w^2).
 double spin_inertia(const Vehicle& v, int gear);
 
+/// The slip limiter's rule at one sample (SlipLimit): `limit` the throttle limit in force
+/// (DiscreteState::throttle_limit, 1 = none), `slip` the largest slip of the wheels in contact.
+/// With f = min(throttle, limit) the throttle in force: slip > target gives
+/// max(min_throttle, f - throttle_step) (never above f); otherwise f + throttle_step, or 1 (no
+/// limit) once that reaches the driver's throttle. A disabled limiter (target 1) returns 1.
+double slip_limited_throttle(const SlipLimit& rule, double throttle, double limit, double slip);
+
 /// The driver's gear for the next step, decided after an accepted step (MODEL-NOTES 2.10).
 /// The shift points are per gear: U_g = upshift_speed_in(g), S_g = downshift_speed_in(g).
 /// Hysteresis (default): one gear up above U_g, one down below S_g (g the gear engaged), each

@@ -154,10 +154,11 @@ void VehicleModel::evaluate(const BankState& bank, const DiscreteState& discrete
   // Drivetrain (eqs. 23-24). The static balance (settling) carries no drive torque: the
   // settled start is the vehicle standing on its wheels before the throttle opens.
   const int gear = discrete.gear;
-  // Part throttle (drivetrain.hpp); nothing while the clutch is open after a shift.
-  const double t_w = statics || discrete.torque_cut
-                         ? 0.0
-                         : wheel_torque(veh.drivetrain, gear, qw, in_.driver.throttle);
+  // Part throttle (drivetrain.hpp), as the slip limiter leaves it; nothing while the clutch is
+  // open after a shift.
+  const double throttle = std::min(in_.driver.throttle, discrete.throttle_limit);
+  const double t_w =
+      statics || discrete.torque_cut ? 0.0 : wheel_torque(veh.drivetrain, gear, qw, throttle);
 
   const BodyForces body = body_forces(zcg, s, c, u);
   const double fb_total = body.buoyancy, fb_moment = body.buoyancy_moment;

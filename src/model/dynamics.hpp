@@ -59,6 +59,9 @@ struct DiscreteState {
   /// t = torque_cut_until [s], a step boundary (simulate.cpp).
   bool torque_cut = false;
   double torque_cut_until = 0.0;
+  /// The slip limiter's throttle (Driver::slip_limit), piecewise constant between its samples:
+  /// the engine sees min(driver's throttle, throttle_limit); 1: not limited.
+  double throttle_limit = 1.0;
   /// The hold-gear-on-bank rule has engaged (Driver::hold_gear_on_bank): it stays engaged.
   bool holding = false;
   /// The vehicle is at rest, held by the soil (MODEL-NOTES 2.23; simulate.cpp decides when):

@@ -23,6 +23,7 @@
 // output and error control against closed forms.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <vector>
 
@@ -67,6 +68,10 @@ class ExplicitRk {
   void reset(const Rhs& f, const double* y);
   /// Caps the step size from now on (the proposal is clipped at once).
   void set_max_step(double h_max);
+  /// After an accepted step shortened to land on a boundary (a sample instant): the next
+  /// proposal is at least h, the controller's own proposal before the shortening (capped by
+  /// max_step), so that boundaries do not shrink the steps after them.
+  void propose_at_least(double h) { h_next_ = std::max(h_next_, std::min(h, ctl_.max_step)); }
   /// Replaces the per-component abs_tol multipliers (StepControl::abs_scale; the same size):
   /// the next step's error is measured with them.
   void set_abs_scale(const std::vector<double>& scale);

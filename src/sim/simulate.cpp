@@ -127,6 +127,7 @@ class Run {
       disc_.gear = std::min(disc_.gear, hold.gear);
     }
     res_.min_gear = res_.max_gear = disc_.gear;
+    slip_limit_on_ = in.driver.slip_limit.enabled();
     disc_.held_direction.assign(L_.n_axles, 0.0);  // the vehicle starts forward along the bed
     diag_.axles.resize(L_.n_axles);
     probe_rest_.axles.resize(L_.n_axles);
@@ -230,8 +231,18 @@ class Run {
       double h = std::min(ode_.proposed_step(), ode_.max_step());
       if (t_ + h > num.time_limit) h = num.time_limit - t_;
       // The end of a shift's torque cut is a step boundary: no jump of the torque inside a step.
-      const bool to_cut_end = disc_.torque_cut && t_ + h >= disc_.torque_cut_until;
+      bool to_cut_end = disc_.torque_cut && t_ + h >= disc_.torque_cut_until;
       if (to_cut_end) h = disc_.torque_cut_until - t_;
+      // So is each sample of the slip limiter, the only instants its throttle changes.
+      const double h_free = h;
+      const bool to_sample = slip_limit_on_ && t_ + h >= next_sample_t();
+      if (to_sample) {
+        const double hs = next_sample_t() - t_;
+        if (hs < h) {
+          h = hs;
+          to_cut_end = false;
+        }
+      }
       double err = 0.0;
       const bool resting = disc_.resting;
       if (resting) ++res_.rest_steps;
@@ -290,7 +301,9 @@ class Run {
         return;
       }
       metrics_->climb_speed(yn[StateLayout::u]);
-      between_steps(h, to_cut_end && theta_end_ == 1.0);
+      const bool sampled = to_sample && theta_end_ == 1.0;
+      if (sampled && h < h_free) ode_.propose_at_least(h_free);
+      between_steps(h, to_cut_end && theta_end_ == 1.0, sampled);
     }
   }
 
@@ -399,8 +412,9 @@ class Run {
   }
 
   // Every change of the discrete state and of the bank, in one place, between accepted steps.
-  // cut_ended: the step ended at the end of a shift's torque cut.
-  void between_steps(double h, bool cut_ended) {
+  // cut_ended: the step ended at the end of a shift's torque cut; sampled: at a sample of the
+  // slip limiter.
+  void between_steps(double h, bool cut_ended, bool sampled) {
     const Vehicle& veh = in_.vehicle;
     const bool truncated = theta_end_ < 1.0;
     if (!disc_.resting) rut(h);
@@ -433,6 +447,18 @@ class Run {
     if (cut_ended) {  // the clutch closes: the drive torque is back
       disc_.torque_cut = false;
       restart = true;
+    }
+    if (sampled) {  // the slip limiter's throttle for the next sample period
+      ++sample_;
+      double slip = -1e300;  // the largest slip of the wheels in contact (none: not above)
+      for (int i = 0; i < L_.n_axles; ++i)
+        if (diag_.axles[i].soil.contact) slip = std::max(slip, diag_.axles[i].soil.slip);
+      const double limit = slip_limited_throttle(in_.driver.slip_limit, in_.driver.throttle,
+                                                 disc_.throttle_limit, slip);
+      if (limit != disc_.throttle_limit) {
+        disc_.throttle_limit = limit;
+        restart = true;
+      }
     }
     disc_.time_in_gear += theta_end_ * h;
     if (!disc_.holding && y_end_[StateLayout::x] >= hold_from_x_) disc_.holding = true;
@@ -559,7 +585,13 @@ class Run {
   long stall_next_ = 0;
   double theta_end_ = 1.0;      ///< fraction of the last accepted step actually taken
   double hold_from_x_ = 1e300;  ///< CG x' from which the hold-gear-on-bank rule applies [m]
-  std::vector<double> y_end_;   ///< state at the effective end of the last step
+  bool slip_limit_on_ = false;  ///< Driver::slip_limit enabled
+  long sample_ = 0;             ///< samples of the slip limiter taken (the first at t = interval)
+  /// The next sample instant, k interval (a product, not a running sum: no drift) [s].
+  double next_sample_t() const {
+    return static_cast<double>(sample_ + 1) * in_.driver.slip_limit.interval;
+  }
+  std::vector<double> y_end_;  ///< state at the effective end of the last step
 };
 
 }  // namespace

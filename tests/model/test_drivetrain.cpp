@@ -331,5 +331,34 @@ TEST(Engine, ClosedThrottleDragIsSmoothThroughZero) {
   EXPECT_NEAR(slope_right(0.0), 1.5 * 30.0 / 100.0, 1e-6);
 }
 
+// The slip limiter's rule at one sample (drivetrain.hpp): the throttle in force is
+// min(driver's throttle, limit); above the target it drops by the step to the floor, never up;
+// at or below the target it comes back by the step and, on reaching the driver's throttle, the
+// limit is lifted (1). The comparisons are of sums of one or two decimals: 1e-15 is their
+// round-off, kRel (1e-12) is ample, and a wrong branch is off by a whole step (0.1).
+TEST(SlipLimit, DropsAboveTheTargetOnlyAndComesBackToTheDriversThrottle) {
+  SlipLimit rule;
+  rule.target = 0.3;
+  rule.throttle_step = 0.1;
+  rule.min_throttle = 0.25;
+  const double driver = 0.8;
+  EXPECT_NEAR(slip_limited_throttle(rule, driver, 1.0, 0.31), 0.7, kRel);  // from f = 0.8
+  EXPECT_NEAR(slip_limited_throttle(rule, driver, 0.5, 0.9), 0.4, kRel);
+  EXPECT_EQ(slip_limited_throttle(rule, driver, 0.3, 0.9), 0.25);   // the floor
+  EXPECT_EQ(slip_limited_throttle(rule, driver, 0.25, 0.9), 0.25);  // stays there
+  // At the target or below (or no wheel in contact, -inf): back up by the step.
+  EXPECT_NEAR(slip_limited_throttle(rule, driver, 0.25, 0.3), 0.35, kRel);
+  EXPECT_NEAR(slip_limited_throttle(rule, driver, 0.5, -1e300), 0.6, kRel);
+  EXPECT_EQ(slip_limited_throttle(rule, driver, 0.75, 0.0), 1.0);  // 0.85 >= 0.8: lifted
+  EXPECT_EQ(slip_limited_throttle(rule, driver, 1.0, 0.0), 1.0);   // not limited, stays so
+  // A floor above the throttle in force (a limit below the floor, not reachable from a valid
+  // file) never raises the throttle while the slip is above the target.
+  EXPECT_EQ(slip_limited_throttle(rule, driver, 0.1, 0.9), 0.1);
+  // Off (target 1): never a limit, whatever the slip.
+  rule.target = 1.0;
+  EXPECT_EQ(slip_limited_throttle(rule, driver, 1.0, 1.0), 1.0);
+  EXPECT_EQ(slip_limited_throttle(rule, driver, 0.4, 1.0), 1.0);
+}
+
 }  // namespace
 }  // namespace egress

@@ -655,5 +655,90 @@ TEST(Levers, SummaryGearRangeAndClimbSpeed) {
   EXPECT_TRUE(std::isnan(short_run.min_climb_speed));
 }
 
+// ---- Slip limiting (Driver::slip_limit): the throttle as a between-steps state.
+
+// The throttle in force at a row: its wheel torque over the full-throttle one at its engine speed
+// (no closed-throttle drag in the M151 file: T = f T_full); NaN where the full torque is 0.
+double row_throttle(const Drivetrain& d, const HistoryRow& h) {
+  const double full = engine_torque(d, h.engine_speed) * d.gear_ratios[h.gear - 1] *
+                      d.gear_efficiency * d.final_drive_ratio * d.final_drive_efficiency;
+  return full > 0.0 ? h.wheel_torque / full : std::nan("");
+}
+
+// A target of 1 (no slip exceeds it) is the unlimited run bit for bit: no sample boundaries,
+// the throttle untouched.
+TEST(SlipLimit, TargetOneIsTheUnlimitedRun) {
+  expect_same_run(run({}), run({R"(/driver/slip_limit={"target": 1})"}));
+}
+
+// Same inputs, same bits (the samples are instants k interval, not a running sum).
+TEST(SlipLimit, Deterministic) {
+  const std::string limit = R"(/driver/slip_limit={"target": 0.3, "throttle_step": 0.1})";
+  const RunResult a = run({limit}), b = run({limit});
+  expect_same_run(a, b);
+  EXPECT_EQ(a.max_slip, b.max_slip);
+  EXPECT_EQ(a.end_time, b.end_time);
+}
+
+// The throttle is piecewise constant on the sample grid: with samples every 0.2 s, the rows at
+// 0.05 s inside one period (t in (0.2 k, 0.2 (k + 1))) all have the same throttle (relative
+// 1e-12: the same products as the closed form, round-off 1e-15), every value a multiple of the
+// 0.1 step between the floor 0.3 and 1 (to 1e-9: a sum of at most ten 0.1 steps, round-off
+// 1e-15), and the limiter does act (some period below full throttle). Rows inside a torque cut
+// or at no full torque are skipped (no throttle to read).
+TEST(SlipLimit, ThrottleChangesOnlyAtSamplesInStepsDownToTheFloor) {
+  const RunInputs in =
+      io::load_run(kStudies + "run.json",
+                   {R"(/driver/slip_limit={"target": 0.3, "throttle_step": 0.1, "min_throttle": 0.3,
+          "interval_s": 0.2})"});
+  const Drivetrain& d = in.vehicle.drivetrain;
+  const RunResult r = simulate(in);
+  ASSERT_GT(r.history.size(), 20u);
+  long period = -1;
+  double in_period = std::nan("");
+  int reduced = 0, compared = 0;
+  for (const HistoryRow& h : r.history) {
+    const double f = row_throttle(d, h);
+    if (std::isnan(f)) continue;
+    EXPECT_GE(f, 0.3 - 1e-9) << "t = " << h.t;
+    EXPECT_LE(f, 1.0 + 1e-9) << "t = " << h.t;
+    EXPECT_NEAR(f * 10.0, std::round(f * 10.0), 1e-9) << "t = " << h.t;
+    if (f < 0.95) ++reduced;
+    const double k = h.t / 0.2;
+    if (std::abs(k - std::round(k)) < 1e-6) continue;  // a row at a sample instant: either side
+    const long p = static_cast<long>(std::floor(k));
+    if (p == period) {
+      EXPECT_NEAR(f, in_period, 1e-12) << "t = " << h.t << ": the throttle moved inside a period";
+      ++compared;
+    }
+    period = p;
+    in_period = f;
+  }
+  EXPECT_GT(reduced, 5) << "the limiter never acted: no test";
+  EXPECT_GT(compared, 20);
+}
+
+// On the default run (unlimited largest slip 0.785, at the bank) a limiter with the target 0.6
+// and the floor 0.6 keeps the largest slip lower, over the whole run and over the rows after the
+// first bank contact, and still egresses (later: less drive).
+TEST(SlipLimit, KeepsTheSlipLowerOnTheBank) {
+  const auto max_row_slip_after_contact = [](const RunResult& r) {
+    double m = 0.0;
+    for (const HistoryRow& h : r.history)
+      if (h.t >= r.first_contact_time)
+        for (const AxleSample& a : h.axles) m = std::max(m, std::abs(a.slip));
+    return m;
+  };
+  const RunResult free_run = run({});
+  const RunResult limited = run({R"(/driver/slip_limit={"target": 0.6, "min_throttle": 0.6})"});
+  ASSERT_EQ(free_run.outcome, Outcome::egressed);
+  ASSERT_GT(free_run.max_slip, 0.6) << "the free run never exceeds the target: no test";
+  ASSERT_GT(limited.first_contact_time, 0.0);
+  EXPECT_LT(limited.max_slip, free_run.max_slip);
+  EXPECT_LT(max_row_slip_after_contact(limited), max_row_slip_after_contact(free_run));
+  EXPECT_EQ(limited.outcome, Outcome::egressed) << limited.reason;
+  EXPECT_GT(limited.egress_time, free_run.egress_time);
+}
+
 }  // namespace
 }  // namespace egress

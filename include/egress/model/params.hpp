@@ -142,6 +142,21 @@ struct HoldGearOnBank {
   bool enabled() const { return gear > 0; }
 };
 
+/// Slip limiting by the throttle (traction control; not in the report), a rule between steps
+/// like the gear shifts: the throttle stays piecewise constant, changed only at the sample
+/// instants k interval (step boundaries), so the equations of motion stay smooth inside every
+/// step. At each sample, if the largest slip of the wheels in contact exceeds `target`, the
+/// throttle drops by `throttle_step` (not below `min_throttle`); at or below the target it
+/// comes back by `throttle_step` toward the driver's throttle (drivetrain.hpp,
+/// slip_limited_throttle).
+struct SlipLimit {
+  double target = 1.0;         ///< slip above which the throttle is reduced [-]; 1: never (off)
+  double throttle_step = 0.1;  ///< change of the throttle per sample [-]
+  double min_throttle = 0.0;   ///< floor of the reduced throttle [-], <= the driver's throttle
+  double interval = 0.05;      ///< sample period [s]
+  bool enabled() const { return target < 1.0; }
+};
+
 struct Driver {
   std::string name;
   int lowest_gear = 1;   ///< 1-based
@@ -155,6 +170,7 @@ struct Driver {
   ShiftLogic logic = ShiftLogic::hysteresis;
   HoldGearOnBank hold_gear_on_bank;  ///< optional position rule
   double throttle = 1.0;             ///< pedal position f in [0, 1], held for the run [-]
+  SlipLimit slip_limit;              ///< optional; off by default
 
   double upshift_speed_in(int gear) const { return upshift_speed[gear - 1]; }
   double downshift_speed_in(int gear) const { return downshift_speed[gear - 1]; }
