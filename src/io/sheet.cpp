@@ -85,6 +85,12 @@ void driver_section(std::ostringstream& o, const ResolvedRun& run, const RunInpu
       d.throttle == 1.0
           ? std::string("1 (full: the engine map)")
           : num(d.throttle) + " (closed-throttle drag " + num(dt.closed_throttle_drag) + " N m)");
+  const SlipLimit& limit = d.slip_limit;
+  row(o, "slip limit",
+      limit.enabled() ? "throttle down by " + num(limit.throttle_step) + " (to " +
+                            num(limit.min_throttle) + ") at slip > " + num(limit.target) +
+                            ", back up at or below it; every " + num(limit.interval) + " s"
+                      : std::string("none"));
   row(o, "shift time [s]",
       dt.shift_time > 0.0 ? num(dt.shift_time) + " (no engine torque after each gear change)"
                           : std::string("0 (instantaneous shifts)"));

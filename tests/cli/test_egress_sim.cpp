@@ -521,6 +521,7 @@ TEST_F(Cli, CheckSheetShowsTheDriversLevers) {
   for (const char* part : {"Driver 'Hysteresis, gears 1-4' (hysteresis logic)",
                            "gears used                                  1 to 4, start in 1",
                            "hold gear on bank                           none",
+                           "slip limit                                  none",
                            "approach speed [m/s]                        1 (initial.speed_m_s)",
                            "throttle [-]                                1 (full: the engine map)",
                            "shift time [s]                              0 (instantaneous"}) {
@@ -534,14 +535,16 @@ TEST_F(Cli, CheckSheetShowsTheDriversLevers) {
                           " --set '/driver/hold_gear_on_bank={\"gear\":2,\"from_toe_m\":2.5}'"
                           " --set /driver/approach_speed_m_s=1.75 --set /driver/throttle=0.6"
                           " --set /vehicle/drivetrain/closed_throttle_drag_N_m=25"
-                          " --set /vehicle/drivetrain/shift_time_s=0.35");
+                          " --set /vehicle/drivetrain/shift_time_s=0.35"
+                          " --set '/driver/slip_limit={\"target\":0.4,\"min_throttle\":0.2}'");
   ASSERT_EQ(levers.code, 0) << levers.err;
   for (const char* part :
        {"\n  1     3400           1100\n", "\n  2     3600           1200\n",
         "\n  3     3800           1300\n", "\n  4     4000           1400\n",
         "at most gear 2 from CG x >= ", "(2.5 m before the toe at x = ",
         "1.75 (the driver's approach_speed_m_s)", "0.6 (closed-throttle drag 25 N m)",
-        "0.35 (no engine torque after each gear change)"}) {
+        "0.35 (no engine torque after each gear change)",
+        "throttle down by 0.1 (to 0.2) at slip > 0.4, back up at or below it; every 0.05 s"}) {
     EXPECT_NE(levers.out.find(part), std::string::npos) << "\"" << part << "\" not in:\n"
                                                         << levers.out;
   }

@@ -81,6 +81,9 @@ TEST(Schemas, DriverSchemaNamesExactlyTheLoadersKeys) {
   expect_same(property_names(driver.at("$defs").at("hold_gear_on_bank")),
               loader_keys("/driver/hold_gear_on_bank", {{"/driver/hold_gear_on_bank", hold}}),
               "hold_gear_on_bank");
+  expect_same(property_names(driver.at("$defs").at("slip_limit")),
+              loader_keys("/driver/slip_limit", {{"/driver/slip_limit", json{{"target", 0.5}}}}),
+              "slip_limit");
 }
 
 TEST(Schemas, VehicleDrivetrainSchemaNamesExactlyTheLoadersKeys) {
