@@ -293,4 +293,34 @@ std::string sensitivity_section(const std::filesystem::path& dir,
 std::string conditioned_maps_section(const std::filesystem::path& dir,
                                      const std::filesystem::path& figs);
 
+// ---- Optimisation report families (opt_report.cpp: the answer and the definitions;
+// opt_search.cpp: search history, gear combinations; opt_scenarios.cpp: scenario by scenario).
+
+/// A driver block in words: logic, gear range and start gear, shift points (per gear when they
+/// are arrays), dwell, the hold rule, approach speed, throttle ("" for a non-object).
+std::string driver_words(const nlohmann::ordered_json& driver);
+/// An estimate {successes, scenarios, p, lo, hi, population} as "12/16 = 0.75 [0.50, 0.90]"
+/// (two decimals); "not estimated" for anything else (null: no validation sample).
+std::string estimate_text(const nlohmann::ordered_json& estimate);
+/// The name of a scenario from its factor values: "bank slope 26 deg, LETE sand, water level
+/// 0.5 m" (numbers with the unit of human_label, categories as they are).
+std::string scenario_name(const std::vector<std::string>& factor_columns,
+                          const std::vector<std::string>& values);
+/// Objective against evaluation (evaluations.csv, read by column name): every simulated
+/// evaluation by phase, the best so far, the baseline.
+std::string opt_search_section(const std::filesystem::path& dir, const std::filesystem::path& figs,
+                               std::vector<std::string>& notes);
+/// The best of every gear combination: a table and a bar figure, from the manifest's
+/// gear_combinations or, when the manifest lacks them (a partial or older folder), recounted
+/// from evaluations.csv. `baseline_fraction`: the baseline's success fraction (NaN if unknown).
+std::string opt_combinations_section(const std::filesystem::path& dir,
+                                     const nlohmann::ordered_json& manifest,
+                                     double baseline_fraction, const std::filesystem::path& figs,
+                                     std::vector<std::string>& notes);
+/// Baseline against best, scenario by scenario (comparison.csv), scenarios named by their
+/// factor values.
+std::string opt_scenarios_section(const std::filesystem::path& dir,
+                                  const std::filesystem::path& figs,
+                                  std::vector<std::string>& notes);
+
 }  // namespace egress::report

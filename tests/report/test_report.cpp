@@ -497,7 +497,6 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
   png_image_free(&img);
 }
 
-// The default optimisation (studies/driver.json) with a budget of 12 evaluations.
 // A study over every bundled soil (23 categories with long names) and gears given as 4, 2, 3:
 // the outcome-by-level panels and the gear x soil map number the soils' bars and columns (their
 // names would overlap: 1000 points hold 23 of them only as numbers) and give the key in the
@@ -556,6 +555,8 @@ TEST_F(ReportTest, StudyReportNumbersManyCategoriesAndSortsNumericLevels) {
   EXPECT_GT(expect_no_text_overlap(out / "figures", dir_ / "measure"), 40u);
 }
 
+// The default optimisation (studies/driver.json) with a budget of 30 evaluations (the minimum
+// for its 15 gear combinations is 29), then the same folder made older and partial.
 TEST_F(ReportTest, DefaultOptimisationReport) {
   const fs::path out = dir_ / "opt";
   ASSERT_EQ(sh(quote((kBuild / "egress-optimize").string()) + " " +
@@ -566,14 +567,128 @@ TEST_F(ReportTest, DefaultOptimisationReport) {
   ASSERT_EQ(report(out), 0) << log_;
   const std::string html = read_text(out / "report.html");
   expect_self_contained(html);
-  for (const char* id : {"id=\"summary\"", "id=\"objective\"", "id=\"scenarios\"",
-                         "id=\"provenance\"", "baseline_outcome"}) {
+  for (const char* id :
+       {"id=\"summary\"", "id=\"recommended-driver\"", "id=\"scenario-set\"", "id=\"tied\"",
+        "id=\"no-effect\"", "id=\"ranking\"", "id=\"combinations\"", "id=\"objective\"",
+        "id=\"scenarios\"", "id=\"provenance\"", "baseline outcome", "fig-combinations"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
-  EXPECT_EQ(count(html, "<svg"), 2u);
+  // The answer first: the recommendation leads, before the definitions and the search.
+  EXPECT_LT(html.find("id=\"summary\""), html.find("id=\"ranking\""));
+  EXPECT_LT(html.find("id=\"ranking\""), html.find("id=\"combinations\""));
+  EXPECT_LT(html.find("id=\"combinations\""), html.find("id=\"objective\""));
+  EXPECT_EQ(count(html, "<svg"), 3u);
+  EXPECT_EQ(html.find("Incomplete folder"), std::string::npos) << "a complete folder has no notes";
+
+  // The numbers of best.json: the estimates with their intervals, the ties, the no-effect names.
+  const json best = json::parse(read_text(out / "best.json"));
+  const auto interval = [](const json& e) {
+    char buf[120];
+    std::snprintf(buf, sizeof buf, "%ld/%ld = %.2f [%.2f, %.2f]", e.at("successes").get<long>(),
+                  e.at("scenarios").get<long>(), e.at("p").get<double>(), e.at("lo").get<double>(),
+                  e.at("hi").get<double>());
+    return std::string(buf);
+  };
+  for (const json* e : {&best.at("training"), &best.at("baseline").at("training")})
+    EXPECT_NE(html.find(interval(*e)), std::string::npos) << interval(*e);
+  if (best.at("validation").is_object()) {
+    EXPECT_NE(html.find(interval(best["validation"])), std::string::npos);
+  }
+  const std::size_t tied = html.find("id=\"tied\"");
+  ASSERT_NE(tied, std::string::npos);
+  EXPECT_NE(html.substr(tied, 200).find(std::to_string(best.at("tied_count").get<long>()) +
+                                        " simulated strategies"),
+            std::string::npos)
+      << html.substr(tied, 200);
+  const std::size_t none = html.find("id=\"no-effect\"");
+  ASSERT_NE(none, std::string::npos);
+  const std::string none_text = html.substr(none, html.find("</p>", none) - none);
+  for (const json& name : best.at("no_effect"))
+    EXPECT_NE(none_text.find("<code>" + name.get<std::string>() + "</code>"), std::string::npos)
+        << name;
+  // The studied set: population (studies/driver.json has no uncertain factor).
+  ASSERT_TRUE(best["training"].at("population").get<bool>());
+  EXPECT_NE(html.find("the whole population"), std::string::npos);
+  // The recommended driver in words, from best_driver.json.
+  const json driver = json::parse(read_text(out / "best_driver.json"));
+  const std::string gears =
+      driver.at("lowest_gear") == driver.at("highest_gear")
+          ? "gear " + std::to_string(driver["lowest_gear"].get<int>()) + " only"
+          : "gears " + std::to_string(driver["lowest_gear"].get<int>()) + " to " +
+                std::to_string(driver["highest_gear"].get<int>()) + ", starting in " +
+                std::to_string(driver.at("start_gear").get<int>());
+  EXPECT_NE(html.find("<b>Recommended driver:</b> " + gears), std::string::npos) << gears;
+  // The ranking's numbers come from the manifest, not from the code.
+  const json manifest = json::parse(read_text(out / "manifest.json"));
+  char eps[64];
+  std::snprintf(eps, sizeof eps, "%.4g",
+                manifest.at("algorithm").at("secondary_weight").get<double>());
+  EXPECT_NE(html.find(std::string("&epsilon; = ") + eps), std::string::npos) << eps;
+  // One row per gear combination of the manifest; scenarios named by their factor values.
+  for (const json& c : manifest.at("gear_combinations"))
+    EXPECT_NE(html.find("<td>" + c.at("gears").get<std::string>() + "</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>bank slope 30 deg, LETE sand, water level 0 m</td>"), std::string::npos);
   EXPECT_EQ(long_number_cell(html), "") << "a table number with more than 4 significant figures";
   EXPECT_GT(expect_table_font_sizes(out / "figures"), 20u);
   EXPECT_GT(expect_no_text_overlap(out / "figures", dir_ / "measure"), 20u);
+
+  // An older folder (best.json and manifest.json without the new keys, evaluations.csv with
+  // the old columns) and a partial one (evaluations.csv only, its last row torn): reported,
+  // saying what is missing.
+  const fs::path old = dir_ / "old";
+  fs::create_directories(old);
+  fs::copy_file(out / "comparison.csv", old / "comparison.csv");
+  json old_best = best;
+  for (const char* k : {"training", "validation", "scenario_set", "tied_count", "simplest",
+                        "no_effect", "probed", "validated", "margin_m_s"})
+    old_best.erase(k);
+  std::ofstream(old / "best.json") << old_best.dump(1);
+  json old_manifest = manifest;
+  old_manifest.erase("ranking");
+  old_manifest.erase("gear_combinations");
+  std::ofstream(old / "manifest.json") << old_manifest.dump(1);
+  {
+    std::istringstream in(read_text(out / "evaluations.csv"));
+    std::ofstream ev(old / "evaluations.csv");
+    std::string line;
+    std::vector<std::size_t> keep;  // the old columns, found by name in the header
+    for (int i = 0; i < 20 && std::getline(in, line); ++i) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
+      if (i == 0) {
+        for (const char* c : {"eval_id", "phase", "status", "lowest_gear", "highest_gear",
+                              "start_gear", "objective", "success_fraction", "successes"}) {
+          const auto it = std::find(f.begin(), f.end(), c);
+          ASSERT_NE(it, f.end()) << c;
+          keep.push_back(static_cast<std::size_t>(it - f.begin()));
+        }
+      }
+      for (std::size_t k = 0; k < keep.size(); ++k)
+        ev << (k == 0 ? "" : ",") << (keep[k] < f.size() ? f[keep[k]] : "");
+      ev << '\n';
+    }
+  }
+  ASSERT_EQ(report(old), 0) << log_;
+  const std::string old_html = read_text(old / "report.html");
+  expect_self_contained(old_html);
+  for (const char* s : {"best.json lacks training", "no ranking settings", "recounted from",
+                        "id=\"combinations\"", "id=\"objective\"", "id=\"scenarios\""})
+    EXPECT_NE(old_html.find(s), std::string::npos) << s;
+
+  const fs::path partial = dir_ / "partial_opt";
+  fs::create_directories(partial);
+  {
+    const std::string ev = read_text(out / "evaluations.csv");
+    std::ofstream(partial / "evaluations.csv") << ev.substr(0, ev.size() / 3);
+  }
+  ASSERT_EQ(report(partial), 0) << log_;
+  const std::string part_html = read_text(partial / "report.html");
+  expect_self_contained(part_html);
+  for (const char* s : {"No recommendation yet", "best.json is missing", "manifest.json is missing",
+                        "id=\"combinations\"", "id=\"objective\""})
+    EXPECT_NE(part_html.find(s), std::string::npos) << s;
+  EXPECT_EQ(long_number_cell(part_html), "");
 }
 
 // Bad and partial folders: a clear message (exit 2) or a report of what is there.
