@@ -72,8 +72,8 @@ std::string opt_scenarios_section(const fs::path& dir, const fs::path& figs,
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> header = {"scenario"};
   if (cw >= 0) header.emplace_back("weight");
-  for (const char* h : {"baseline outcome", "baseline egress time [s]", "best outcome",
-                        "best egress time [s]"})
+  for (const char* h :
+       {"baseline outcome", "baseline egress time [s]", "best outcome", "best egress time [s]"})
     header.emplace_back(h);
   if (cm >= 0) header.emplace_back("best lowest climb speed [m/s]");
   if (cc >= 0) header.emplace_back("change");
@@ -159,8 +159,8 @@ std::string opt_scenarios_section(const fs::path& dir, const fs::path& figs,
           const auto bar = [&](double off, int oc, int tc, int colour) {
             const double t = c.num(r, tc);
             if (c.cell(r, oc) == "egressed" && std::isfinite(t)) {
-              fill_area({0, t, t, 0}, {y + off - 0.17, y + off - 0.17, y + off + 0.17, y + off + 0.17},
-                        colour);
+              fill_area({0, t, t, 0},
+                        {y + off - 0.17, y + off - 0.17, y + off + 0.17, y + off + 0.17}, colour);
             } else {
               fx.push_back(0.02 * tmax);
               fy.push_back(y + off);

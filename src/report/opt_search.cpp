@@ -72,8 +72,8 @@ std::vector<Combo> from_evaluations(const Table& e) {
     const std::string& phase = e.cell(r, cp);
     if (phase != "single" && phase != "global" && phase != "local") continue;
     if (csa >= 0 && e.cell(r, csa) != "training") continue;
-    std::string g = e.cell(r, cl) + "-" + e.cell(r, ch) + " start " +
-                    (cs >= 0 ? e.cell(r, cs) : e.cell(r, cl));
+    std::string g =
+        e.cell(r, cl) + "-" + e.cell(r, ch) + " start " + (cs >= 0 ? e.cell(r, cs) : e.cell(r, cl));
     if (cg >= 0 && e.num(r, cg) > 0) g += " hold " + e.cell(r, cg);
     if (index.emplace(g, out.size()).second) {
       Combo k;
@@ -165,18 +165,16 @@ std::string opt_combinations_section(const fs::path& dir, const json& manifest, 
   }
   std::vector<std::vector<std::string>> rows;
   for (const Combo& k : cs) {
-    rows.push_back({k.gears, k.evaluations, k.global, k.local, k.best_eval,
-                    count_text(k.successes), fmt(k.fraction, 4), fmt(k.margin, 4), k.driver});
+    rows.push_back({k.gears, k.evaluations, k.global, k.local, k.best_eval, count_text(k.successes),
+                    fmt(k.fraction, 4), fmt(k.margin, 4), k.driver});
   }
   const FigureFiles f = combinations_figure(cs, baseline, figs);
-  return "<h2 id=\"combinations\">Best per gear combination</h2>\n<p>" +
-         std::to_string(cs.size()) +
+  return "<h2 id=\"combinations\">Best per gear combination</h2>\n<p>" + std::to_string(cs.size()) +
          " gear combinations (lowest-highest gear, start gear), each searched in turn; the "
          "best of each by the ranking above (from " +
          source + ").</p>\n" + figure_html(f, "fig-combinations") +
          table_html({"gears", "evaluations", "global phase", "local phase", "best evaluation",
-                     "best successes", "best success fraction", "best margin [m/s]",
-                     "best driver"},
+                     "best successes", "best success fraction", "best margin [m/s]", "best driver"},
                     rows);
 }
 
@@ -236,37 +234,39 @@ std::string opt_search_section(const fs::path& dir, const fs::path& figs,
     ids.insert(ids.end(), s.x.begin(), s.x.end());
   }
   std::string counts;
-  for (const auto& [k, v] : status) counts += (counts.empty() ? "" : ", ") + std::to_string(v) + " " + k;
-  const std::string intro = "<p>" + std::to_string(rows_ok.size()) +
-                            " objective calls (" + counts + ").</p>\n";
+  for (const auto& [k, v] : status)
+    counts += (counts.empty() ? "" : ", ") + std::to_string(v) + " " + k;
+  const std::string intro =
+      "<p>" + std::to_string(rows_ok.size()) + " objective calls (" + counts + ").</p>\n";
   if (all.empty()) return "<h2 id=\"objective\">Search</h2>\n" + intro;
   std::string legend_text;
   for (const Series& s : series)
     if (!s.x.empty()) legend_text += (legend_text.empty() ? "" : ", ") + std::string(s.shown);
   const auto yr = padded(range_of(all), 0.08);
   const auto xr = padded(range_of(ids), 0.02);
-  const FigureFiles f = render(
-      figs, "objective",
-      "Objective J against evaluation, one circle per simulated or cached evaluation: " +
-          legend_text +
-          ". Black: the best so far on the training scenarios; dashed: the baseline. "
-          "Infeasible points were never simulated and are not shown.",
-      1000, 380, [&] {
-        panel(0.1, 0.76, 0.15, 0.92, xr.first, xr.second, yr.first, yr.second, "evaluation",
-              "objective J [-]", "");
-        for (const Series& s : series) {
-          if (s.x.empty()) continue;
-          std::vector<PLFLT> px(s.x.begin(), s.x.end()), py(s.y.begin(), s.y.end());
-          plcol0(s.colour);
-          use_font(Font::marker);
-          plpoin(static_cast<PLINT>(px.size()), px.data(), py.data(), 4);  // circles
-          plcol0(kBlack);
-        }
-        line(bx, by, kBlack, 1.6);
-        if (std::isfinite(base)) line({xr.first, xr.second}, {base, base}, kVermillion, 1.2, 2);
-        legend(0, "best so far", kBlack, 1);
-        legend(1, "baseline", kVermillion, 2);
-      });
+  const FigureFiles f =
+      render(figs, "objective",
+             "Objective J against evaluation, one circle per simulated or cached evaluation: " +
+                 legend_text +
+                 ". Black: the best so far on the training scenarios; dashed: the baseline. "
+                 "Infeasible points were never simulated and are not shown.",
+             1000, 380, [&] {
+               panel(0.1, 0.76, 0.15, 0.92, xr.first, xr.second, yr.first, yr.second, "evaluation",
+                     "objective J [-]", "");
+               for (const Series& s : series) {
+                 if (s.x.empty()) continue;
+                 std::vector<PLFLT> px(s.x.begin(), s.x.end()), py(s.y.begin(), s.y.end());
+                 plcol0(s.colour);
+                 use_font(Font::marker);
+                 plpoin(static_cast<PLINT>(px.size()), px.data(), py.data(), 4);  // circles
+                 plcol0(kBlack);
+               }
+               line(bx, by, kBlack, 1.6);
+               if (std::isfinite(base))
+                 line({xr.first, xr.second}, {base, base}, kVermillion, 1.2, 2);
+               legend(0, "best so far", kBlack, 1);
+               legend(1, "baseline", kVermillion, 2);
+             });
   return "<h2 id=\"objective\">Search</h2>\n" + intro + figure_html(f, "fig-objective");
 }
 
