@@ -33,7 +33,8 @@ void BM_OptimizeEvaluation(benchmark::State& state, const char* file) {
     benchmark::DoNotOptimize(e.objective);
     runs += static_cast<long>(e.scenarios.size());
   }
-  state.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
+  state.counters["runs_per_s"] =
+      benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
 }
 
 void BM_OptimizeSearch(benchmark::State& state, const char* file) {
@@ -62,12 +63,24 @@ void BM_OptimizeSearch(benchmark::State& state, const char* file) {
 }
 
 BENCHMARK_CAPTURE(BM_OptimizeEvaluation, driver, "driver.json")
-    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_OptimizeEvaluation, driver_robust, "driver_robust.json")
-    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_OptimizeSearch, driver, "driver.json")
-    ->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+    ->Arg(2)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
 BENCHMARK_CAPTURE(BM_OptimizeSearch, driver_robust, "driver_robust.json")
-    ->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+    ->Arg(2)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace

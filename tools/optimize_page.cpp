@@ -99,8 +99,8 @@ std::string driver_block(const fs::path& dir, const std::string& file) {
   const json b = read_json(dir / "best.json");
   const json m = read_json(dir / "manifest.json");
   std::ostringstream o;
-  o << "`./build/egress-optimize " << file << "`: " << m["scenarios"].get<long>()
-    << " scenarios, " << m["gear_combinations"].size() << " gear combinations.\n\n";
+  o << "`./build/egress-optimize " << file << "`: " << m["scenarios"].get<long>() << " scenarios, "
+    << m["gear_combinations"].size() << " gear combinations.\n\n";
   o << "| driver | egress | margin | mean egress time |\n|---|---|---|---|\n";
   o << "| baseline: " << b["baseline"]["driver"]["name"].get<std::string>() << " | "
     << estimate_text(b["baseline"]["training"]) << " | " << margin_text(b["baseline"]["margin_m_s"])
@@ -124,8 +124,8 @@ std::string robust_block(const fs::path& dir, const std::string& file) {
   const json m = read_json(dir / "manifest.json");
   std::ostringstream o;
   o << "`./build/egress-optimize " << file << "`: " << m["scenarios"].get<long>()
-    << " training scenarios, " << m["validation_scenarios"].get<long>()
-    << " validation scenarios, " << m["gear_combinations"].size() << " gear combinations.\n\n";
+    << " training scenarios, " << m["validation_scenarios"].get<long>() << " validation scenarios, "
+    << m["gear_combinations"].size() << " gear combinations.\n\n";
   o << "| driver | training | validation | margin (training) |\n|---|---|---|---|\n";
   o << "| baseline: " << b["baseline"]["driver"]["name"].get<std::string>() << " | "
     << estimate_text(b["baseline"]["training"]) << " | "
@@ -197,9 +197,8 @@ std::string scan_block(const fs::path& dir, const fs::path& file) {
   int shown = 0;
   for (auto it = by_successes.rbegin(); it != by_successes.rend() && shown < 6; ++it, ++shown)
     o << (shown ? ", " : " ") << it->first << ": " << it->second;
-  o << ".\n\nThe scan's recommendation: " << b["driver"]["name"].get<std::string>()
-    << ", training " << estimate_text(b["training"]) << ", validation "
-    << estimate_text(b["validation"]) << ".\n";
+  o << ".\n\nThe scan's recommendation: " << b["driver"]["name"].get<std::string>() << ", training "
+    << estimate_text(b["training"]) << ", validation " << estimate_text(b["validation"]) << ".\n";
   return o.str();
 }
 

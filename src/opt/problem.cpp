@@ -355,6 +355,7 @@ class Loader {
     };
     const auto approach = optional_variable("approach_speed_m_s", io::Range::ge(0));
     const auto throttle = optional_variable("throttle", io::Range::closed(0, 1));
+    const auto slip = optional_variable("slip_limit_target", io::Range::open_closed(0, 1));
     vars.finish();
     check_gear_bounds(node, lowest, highest, start);
     if (up && down && !(down->lo < up->hi)) {
@@ -366,8 +367,8 @@ class Loader {
     if (lowest) v.lowest_gear = *lowest;
     if (highest) v.highest_gear = *highest;
     if (start) v.start_gear = *start;
-    if (up && down && dwell && hold_from && approach && throttle)
-      v.continuous = {*up, *down, *dwell, *hold_from, *approach, *throttle};
+    if (up && down && dwell && hold_from && approach && throttle && slip)
+      v.continuous = {*up, *down, *dwell, *hold_from, *approach, *throttle, *slip};
   }
 
   /// hold_gear_on_bank: {"gear": G or {"min", "max"} (0: no rule), "from_toe_m": D or range}.

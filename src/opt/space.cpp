@@ -95,7 +95,8 @@ ComboSpace combo_space(const Problem& p, const GearCombination& g) {
   }
   if (g.hold_gear > 0 && var(p, kHoldFrom).searched())
     add(kHoldFrom, 0, var(p, kHoldFrom).lo, var(p, kHoldFrom).hi);
-  for (int k : {static_cast<int>(kApproach), static_cast<int>(kThrottle)}) {
+  for (int k :
+       {static_cast<int>(kApproach), static_cast<int>(kThrottle), static_cast<int>(kSlipTarget)}) {
     if (var(p, k).searched()) add(k, 0, var(p, k).lo, var(p, k).hi);
   }
   return s;
@@ -116,6 +117,7 @@ Strategy decode(const Problem& p, const ComboSpace& space, const std::vector<dou
   s.hold_from_toe_m = var(p, kHoldFrom).lo;
   s.approach_speed_m_s = var(p, kApproach).present ? var(p, kApproach).lo : -1.0;
   s.throttle = var(p, kThrottle).present ? var(p, kThrottle).lo : 1.0;
+  s.slip_target = var(p, kSlipTarget).present ? var(p, kSlipTarget).lo : -1.0;
   std::vector<double> fraction(static_cast<std::size_t>(n) + 1, -1.0);  // by gear; 0: scalar
   for (std::size_t i = 0; i < space.coords.size(); ++i) {
     const Coord& c = space.coords[i];
@@ -142,6 +144,9 @@ Strategy decode(const Problem& p, const ComboSpace& space, const std::vector<dou
         break;
       case kThrottle:
         s.throttle = v;
+        break;
+      case kSlipTarget:
+        s.slip_target = v;
         break;
       default:
         break;
@@ -243,7 +248,8 @@ std::vector<std::string> value_columns(const Problem& p) {
   } else {
     cols = {"upshift_rpm", "downshift_rpm"};
   }
-  for (const char* c : {"min_time_in_gear_s", "hold_from_toe_m", "approach_speed_m_s", "throttle"})
+  for (const char* c : {"min_time_in_gear_s", "hold_from_toe_m", "approach_speed_m_s", "throttle",
+                        "slip_limit_target"})
     cols.emplace_back(c);
   return cols;
 }
@@ -266,6 +272,7 @@ std::vector<std::string> value_cells(const Problem& p, const Strategy& s) {
   f.push_back(s.gears.hold_gear > 0 ? io::format_double(s.hold_from_toe_m) : "");
   f.push_back(s.approach_speed_m_s >= 0.0 ? io::format_double(s.approach_speed_m_s) : "");
   f.push_back(io::format_double(s.throttle));
+  f.push_back(s.slip_target > 0.0 ? io::format_double(s.slip_target) : "");
   return f;
 }
 
@@ -285,7 +292,7 @@ std::string strategy_key(const Problem& p, const Strategy& s) {
     bits(s.downshift_rpm[i]);
   }
   for (double v : {s.min_time_in_gear_s, s.gears.hold_gear > 0 ? s.hold_from_toe_m : 0.0,
-                   s.approach_speed_m_s, s.throttle})
+                   s.approach_speed_m_s, s.throttle, s.slip_target})
     bits(v);
   return k;
 }
@@ -362,6 +369,10 @@ ordered_json driver_block(const Problem& p, const Strategy& s) {
     std::snprintf(name, sizeof name, ", throttle %.2f", s.throttle);
     label += name;
   }
+  if (s.slip_target > 0.0) {
+    std::snprintf(name, sizeof name, ", slip limit %.2f", s.slip_target);
+    label += name;
+  }
   ordered_json d;
   d["name"] = label;
   d["description"] = "Found by egress-optimize over the scenarios of " +
@@ -382,6 +393,7 @@ ordered_json driver_block(const Problem& p, const Strategy& s) {
     d["hold_gear_on_bank"] = {{"gear", g.hold_gear}, {"from_toe_m", s.hold_from_toe_m}};
   if (s.approach_speed_m_s >= 0.0) d["approach_speed_m_s"] = s.approach_speed_m_s;
   if (p.variables.continuous[kThrottle].present) d["throttle"] = s.throttle;
+  if (s.slip_target > 0.0) d["slip_limit"] = {{"target", s.slip_target}};
   return d;
 }
 
@@ -409,6 +421,8 @@ Strategy strategy_of(const Problem& /*problem*/, const json& d) {
   }
   s.approach_speed_m_s = d.value("approach_speed_m_s", -1.0);
   s.throttle = d.value("throttle", 1.0);
+  if (d.contains("slip_limit") && d["slip_limit"].is_object())
+    s.slip_target = d["slip_limit"].value("target", -1.0);
   return s;
 }
 

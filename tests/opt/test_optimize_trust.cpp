@@ -309,6 +309,38 @@ TEST_F(OptimizeTest, PerGearShiftPointsAreSearchedAndFeasible) {
   EXPECT_EQ(again.successes, best["successes"].get<long>());
 }
 
+// The slip limiter's target as a variable: every simulated point carries it in its range,
+// the best driver names it as a driver file does, and that driver reproduces its count.
+TEST_F(OptimizeTest, SlipLimitTargetIsSearchable) {
+  // Shift points fixed where the 30 deg bank is climbed without a limiter (a search of this
+  // file finds 2/2 there, the baseline 1/2): the best is a searched point, not the baseline.
+  json doc = search_file({28, 30}, 10);
+  doc["variables"]["upshift_rpm"] = 4667;
+  doc["variables"]["downshift_rpm"] = 1600;
+  doc["variables"]["slip_limit_target"] = {{"min", 0.4}, {"max", 1.0}};
+  const Problem p = load_problem(write_file(doc));
+  ASSERT_EQ(run(p, dir_ / "out"), OptimizeStatus::complete) << log_;
+  const auto rows = read_csv(dir_ / "out/evaluations.csv");
+  const std::size_t c = column(rows[0], "slip_limit_target");
+  long seen = 0;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    if (rows[r][column(rows[0], "phase")] == "baseline") {
+      EXPECT_EQ(rows[r][c], "");  // the baseline has no slip limiter
+      continue;
+    }
+    const double v = std::stod(rows[r][c]);
+    EXPECT_GE(v, 0.4);
+    EXPECT_LE(v, 1.0);
+    ++seen;
+  }
+  EXPECT_GT(seen, 5);
+  const json d = json::parse(read_text(dir_ / "out/best_driver.json"));
+  ASSERT_TRUE(d.contains("slip_limit")) << d.dump();
+  const json best = json::parse(read_text(dir_ / "out/best.json"));
+  EXPECT_GT(best["successes"].get<long>(), best["baseline"]["successes"].get<long>());
+  EXPECT_EQ(evaluate(p, d, 2).successes, best["successes"].get<long>());
+}
+
 // A population method given fewer evaluations per combination than its initial population
 // (CRS2: 10 (n + 1) = 30 for the two shift points) is warned about in the manifest; DIRECT,
 // which has no population, is not.

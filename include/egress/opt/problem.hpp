@@ -35,18 +35,19 @@ struct ContinuousVariable {
 
 /// The continuous variables, in this order (kContinuous index).
 enum Continuous : int {
-  kUpshift = 0,    ///< upshift_rpm (per gear with per_gear_shift_points)
-  kDownshift = 1,  ///< downshift_rpm, searched as a fraction of its feasible span
-  kDwell = 2,      ///< min_time_in_gear_s
-  kHoldFrom = 3,   ///< hold_gear_on_bank.from_toe_m
-  kApproach = 4,   ///< approach_speed_m_s
-  kThrottle = 5,   ///< throttle
-  kContinuousCount = 6
+  kUpshift = 0,     ///< upshift_rpm (per gear with per_gear_shift_points)
+  kDownshift = 1,   ///< downshift_rpm, searched as a fraction of its feasible span
+  kDwell = 2,       ///< min_time_in_gear_s
+  kHoldFrom = 3,    ///< hold_gear_on_bank.from_toe_m
+  kApproach = 4,    ///< approach_speed_m_s
+  kThrottle = 5,    ///< throttle
+  kSlipTarget = 6,  ///< slip_limit.target (the slip limiter's other keys at their defaults)
+  kContinuousCount = 7
 };
 /// Names of the continuous variables, in Continuous order (as the variables block names them).
-inline const std::vector<std::string> kContinuousNames = {"upshift_rpm",        "downshift_rpm",
-                                                          "min_time_in_gear_s", "hold_from_toe_m",
-                                                          "approach_speed_m_s", "throttle"};
+inline const std::vector<std::string> kContinuousNames = {
+    "upshift_rpm",        "downshift_rpm", "min_time_in_gear_s", "hold_from_toe_m",
+    "approach_speed_m_s", "throttle",      "slip_limit_target"};
 
 struct Variables {
   IntegerVariable lowest_gear, highest_gear;

@@ -38,6 +38,7 @@ struct Strategy {
   double hold_from_toe_m = 0.0;      ///< used when gears.hold_gear > 0
   double approach_speed_m_s = -1.0;  ///< < 0: the scenarios' own initial speed
   double throttle = 1.0;
+  double slip_target = -1.0;  ///< slip_limit.target; < 0: no slip limiter
 };
 
 /// The gear combinations of the problem that hold at least one feasible point, in
