@@ -51,9 +51,7 @@ void BM_OptimizeSearch(benchmark::State& state, const char* file) {
     std::ifstream in(out / "manifest.json");
     const nlohmann::json m = nlohmann::json::parse(in);
     runs = m["scenario_runs"].get<double>();
-    const nlohmann::json& e = m["evaluations"];
-    evaluations = e["simulated"].get<double>() - 1.0 - e["validation"].get<double>() -
-                  e["probes"].get<double>();
+    evaluations = m["evaluations"]["search_simulated"].get<double>();
   }
   fs::remove_all(out);
   state.counters["evaluations"] = evaluations;

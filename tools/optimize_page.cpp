@@ -66,16 +66,15 @@ std::string margin_text(const json& v) {
 
 std::string counts_text(const json& m) {
   const json& e = m["evaluations"];
-  const long searched = e["simulated"].get<long>() - 1 - e["validation"].get<long>() -
-                        e["probes"].get<long>() - e["replayed_from_journal"].get<long>();
-  return std::to_string(e["calls"].get<long>()) + " calls: " + std::to_string(searched) +
+  return std::to_string(e["calls"].get<long>()) +
+         " calls: " + std::to_string(e["search_simulated"].get<long>()) +
          " simulated search evaluations (budget " +
          std::to_string(m["algorithm"]["max_evaluations"].get<long>()) + "), " +
          std::to_string(e["cached"].get<long>()) + " answered from the cache (" +
          std::to_string(e["collapsed_ranges"].get<long>()) + " of them gear ranges collapsed), " +
          std::to_string(e["infeasible"].get<long>()) + " infeasible, " +
-         std::to_string(e["validation"].get<long>()) + " validation and " +
-         std::to_string(e["probes"].get<long>()) + " probe evaluations; " +
+         std::to_string(e["validation_simulated"].get<long>()) + " validation and " +
+         std::to_string(e["probe_simulated"].get<long>()) + " probe evaluations simulated; " +
          std::to_string(m["scenario_runs"].get<long>()) + " scenario runs";
 }
 

@@ -166,6 +166,32 @@ bool ranks_above(const Ranking& r, const Evaluation& a, const Evaluation& b) {
   return a.mean_gear_changes < b.mean_gear_changes - 1e-12;
 }
 
+std::size_t best_of(const Ranking& r, const std::vector<const Evaluation*>& c) {
+  if (c.empty()) return 0;
+  const auto finite = [](double v) { return std::isfinite(v) ? v : 0.0; };
+  std::vector<std::size_t> keep(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) keep[i] = i;
+  // Each criterion keeps the candidates within its tolerance of the best of those still kept:
+  // relative to one reference, so the choice does not depend on the candidates' order.
+  const auto narrow = [&](auto value, double tolerance) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (std::size_t i : keep) best = std::max(best, value(*c[i]));
+    std::vector<std::size_t> next;
+    for (std::size_t i : keep)
+      if (value(*c[i]) >= best - tolerance) next.push_back(i);
+    keep = std::move(next);
+  };
+  narrow([](const Evaluation& e) { return e.success_fraction; }, r.tie_tolerance);
+  narrow([&](const Evaluation& e) { return finite(e.margin_m_s); }, r.margin_tolerance_m_s);
+  narrow(
+      [](const Evaluation& e) {
+        return e.successes > 0 ? -e.mean_egress_time_s : -std::numeric_limits<double>::infinity();
+      },
+      r.time_tolerance_s);
+  narrow([](const Evaluation& e) { return -e.mean_gear_changes; }, 1e-12);
+  return keep.front();  // the earliest of the last ties
+}
+
 Evaluation evaluate(const Problem& p, const std::vector<Scenario>& set, const json& driver,
                     int threads) {
   Evaluation e;

@@ -149,6 +149,7 @@ ordered_json best_json(const Problem& p, const SearchSummary& s) {
   b["simplest"] = s.simplest;
   b["no_effect"] = s.no_effect;
   b["probed"] = s.probed;
+  b["not_probed"] = s.not_probed;
   b["baseline"] = evaluation_json(*s.baseline, p.scenarios.size());
   estimates_into(b["baseline"], p, *s.baseline, s.baseline_validation);
   b["baseline"]["driver"] = ordered_json(p.baseline);
@@ -172,7 +173,8 @@ ordered_json combinations_json(const SearchSummary& s) {
   for (const ComboReport& c : s.combinations) {
     ordered_json j;
     j["gears"] = gears_text(c.gears);
-    j["evaluations"] = c.share;
+    j["budget_share"] = c.share;
+    j["evaluations"] = c.simulated;
     j["global"] = c.global;
     j["local"] = c.local;
     if (c.best != nullptr) {
@@ -222,6 +224,9 @@ ordered_json manifest_json(const Problem& p, const SearchSummary& s) {
   m["gear_combinations"] = combinations_json(s);
   m["evaluations"] = {{"calls", s.calls},
                       {"simulated", s.simulated},
+                      {"search_simulated", s.search_simulated},
+                      {"validation_simulated", s.validation_simulated},
+                      {"probe_simulated", s.probe_simulated},
                       {"cached", s.cached},
                       {"collapsed_ranges", s.collapsed},
                       {"infeasible", s.infeasible},

@@ -88,7 +88,8 @@ struct Validated {
 /// Per gear combination: its share, NLopt's results, and its best training evaluation.
 struct ComboReport {
   GearCombination gears;
-  long share = 0;
+  long share = 0;      ///< its budget
+  long simulated = 0;  ///< the simulated evaluations it used
   std::string global = "none", local = "none";
   const Evaluation* best = nullptr;
   long best_id = -1;
@@ -109,10 +110,16 @@ struct SearchSummary {
   nlohmann::ordered_json simplest;     ///< the simplest tied strategy's driver block
   std::vector<std::string> no_effect;  ///< variables whose every probe changed no outcome
   std::vector<std::string> probed;     ///< variables probed (or unused by the combination)
+  /// Searched variables without an informative probe (every other value infeasible or outside
+  /// the space), or all of them when the recommendation is the baseline.
+  std::vector<std::string> not_probed;
   std::vector<ComboReport> combinations;
   std::vector<std::string> warnings;
   long calls = 0, simulated = 0, cached = 0, collapsed = 0, infeasible = 0, replayed = 0;
   long validation_evaluations = 0, probe_evaluations = 0, scenario_runs = 0;
+  /// Simulated (or replayed) evaluations by purpose: the search (the budget), the validation
+  /// (the baseline's included), the probes.
+  long search_simulated = 0, validation_simulated = 0, probe_simulated = 0;
   double time_in_runs_s = 0.0;
   int threads = 1;
   long budget = 0;

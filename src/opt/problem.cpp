@@ -87,6 +87,7 @@ class Loader {
     if (problems_.empty() && external_.empty()) {
       problem_.scenarios = parse_scenarios(problem_.scenario_design, resolved_, weights_);
       if (problem_.validation.enabled) expand_validation();
+      problem_.inputs_hash = study::fnv1a_hex(inputs_text_);
       check_feasible_set();
     }
   }
@@ -243,6 +244,14 @@ class Loader {
     const std::size_t n = resolved_.size();
     weights_.assign(n, 1.0);
     if (w == nullptr) return;
+    if (problem_.scenario_design.kind == study::DesignKind::uncertain) {
+      // The validation sample draws other scenarios, which no training weight names: the two
+      // estimates would be of different probabilities.
+      problems_.add("/weights", w,
+                    "not allowed with uncertain scenario factors: the validation sample has "
+                    "other scenarios (weight a condition by repeating its level instead)");
+      return;
+    }
     if (!w->is_array() || w->size() != n) {
       problems_.add("/weights", w,
                     "must be an array of " + std::to_string(n) +
@@ -451,6 +460,7 @@ class Loader {
     }
     if (ranking == nullptr) return;
     io::ObjectReader r(*ranking, "/ranking", problems_);
+    rk.tie_default = r.find("tie_tolerance") == nullptr;
     rk.tie_tolerance = r.number_or("tie_tolerance", rk.tie_tolerance, io::Range::closed(0, 1));
     rk.margin_tolerance_m_s =
         r.number_or("margin_tolerance_m_s", rk.margin_tolerance_m_s, io::Range::ge(0));
@@ -511,6 +521,8 @@ class Loader {
       io::ResolvedRun r = std::move(resolved[i]);
       r.doc["driver"] = problem_.baseline;
       r.origins.emplace_back("/driver", "baseline " + problem_.baseline_label);
+      inputs_text_ += r.doc.dump();  // every preset inlined: the inputs' hash (Problem)
+      inputs_text_ += '\n';
       const long id = static_cast<long>(i);
       try {
         Scenario s;
@@ -574,6 +586,7 @@ class Loader {
   std::vector<io::ResolvedRun> resolved_;
   std::vector<Drivetrain> maps_;
   std::vector<double> weights_;
+  std::string inputs_text_;  // the scenarios' resolved documents, for Problem::inputs_hash
   int min_gears_ = 1;
   bool scenarios_ok_ = false;
 };

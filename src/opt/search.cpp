@@ -30,6 +30,7 @@
 #include "egress/io/errors.hpp"
 #include "egress/study/batch.hpp"
 #include "egress/study/design.hpp"
+#include "egress/version.hpp"
 #include "io/number.hpp"
 #include "outputs.hpp"
 #include "space.hpp"
@@ -77,8 +78,18 @@ long default_population(const std::string& method, unsigned n) {
 }
 
 /// A simulated evaluation and what it was of.
+/// Every scenario has the same outcome (and the same failing runs) under a and b.
+bool same_outcomes(const Evaluation& a, const Evaluation& b) {
+  for (std::size_t i = 0; i < a.scenarios.size(); ++i) {
+    if (a.scenarios[i].outcome != b.scenarios[i].outcome ||
+        a.scenarios[i].error.empty() != b.scenarios[i].error.empty())
+      return false;
+  }
+  return true;
+}
+
 struct Stored {
-  std::unique_ptr<Evaluation> eval;
+  std::shared_ptr<const Evaluation> eval;  ///< shared by the strategies a range replay answers
   Strategy strategy;
   long id = 0;            ///< eval_id of its first call
   std::string sample;     ///< training or validation
@@ -112,18 +123,20 @@ class Search {
       return it->second;
     }
     if (sample == "training") {
-      if (const Evaluation* e = collapsed(s)) {
+      if (std::shared_ptr<const Evaluation> e = collapsed(s)) {
+        // The runs of another range, but a point of its own: a candidate like the others.
         rec.status = "cached";
         ++cached_;
         ++collapsed_;
-        cache_.emplace(key, e);
-        return e;
+        stored_.push_back(Stored{e, s, rec.id, sample, searched, current_x_});
+        cache_.emplace(key, e.get());
+        return e.get();
       }
     }
     const std::vector<Scenario>& set =
         sample == "training" ? p_.scenarios : p_.validation_scenarios;
-    auto e = std::make_unique<Evaluation>();
-    const long seq = static_cast<long>(stored_.size());
+    auto e = std::make_shared<Evaluation>();
+    const long seq = journal_seq_++;
     const std::string jkey = p_.file_hash + "|" + key;
     if (journal_.lookup(seq, jkey, set.size(), *e)) {
       summarise(p_, set, *e);
@@ -139,12 +152,10 @@ class Search {
     }
     scenario_runs_ += static_cast<long>(set.size());
     rec.status = "simulated";
-    Stored st{std::move(e), s, rec.id, sample, searched, current_x_};
-    stored_.push_back(std::move(st));
-    const Evaluation* out = stored_.back().eval.get();
-    cache_.emplace(key, out);
-    if (sample == "training") remember_gears(s, out);
-    return out;
+    stored_.push_back(Stored{e, s, rec.id, sample, searched, current_x_});
+    cache_.emplace(key, e.get());
+    if (sample == "training") remember_gears(s, e);
+    return e.get();
   }
 
   /// One call: checks the constraints, evaluates, records the row. Returns the NLopt value
@@ -180,7 +191,17 @@ class Search {
       csv_.write(rec, best_);
       throw nlopt::forced_stop();
     }
-    if (rec.status == "simulated") ++simulated_;
+    if (rec.status == "simulated") {
+      ++simulated_;
+      const std::string ph = phase;
+      if (ph == "validation") {
+        ++validation_simulated_;
+      } else if (ph == "probe") {
+        ++probe_simulated_;
+      } else {
+        ++search_simulated_;
+      }
+    }
     rec.eval = e;
     rec.objective = e->objective;
     if (sample == "training" && searched) consider(rec, block, e);
@@ -223,6 +244,7 @@ class Search {
     if (e != nullptr) {
       rec.objective = e->objective;
       ++simulated_;
+      ++validation_simulated_;
     }
     csv_.write(rec, best_);
     return e;
@@ -230,8 +252,23 @@ class Search {
 
   // ---- one gear combination
 
-  /// Searches one gear combination with `budget` simulated evaluations.
+  /// Searches one gear combination with `budget` simulated evaluations; its best by best_of.
   void search(ComboReport& report, long budget) {
+    combo_points_.clear();
+    const long before = search_simulated_;
+    search_phases(report, budget);
+    report.simulated = search_simulated_ - before;
+    std::vector<const Evaluation*> evals;
+    for (const ComboPoint& c : combo_points_) evals.push_back(c.eval);
+    if (!evals.empty()) {
+      const ComboPoint& b = combo_points_[best_of(p_.ranking, evals)];
+      report.best = b.eval;
+      report.best_id = b.id;
+      report.best_block = driver_block(p_, b.strategy);
+    }
+  }
+
+  void search_phases(ComboReport& report, long budget) {
     const ComboSpace space = detail::combo_space(p_, report.gears);
     combo_ = &report;
     combo_simulated_ = 0;
@@ -260,17 +297,23 @@ class Search {
 
   // ---- after the search
 
-  /// The top `k` distinct simulated search points on training, best first (first wins ties).
+  /// The top `k` training search points (the baseline included), best first by best_of, each
+  /// with outcomes of its own: a point whose every scenario outcome equals a better one's is
+  /// the same candidate for the validation (it would only repeat its draws).
   std::vector<const Stored*> top_candidates(std::size_t k) const {
     std::vector<const Stored*> pool, out;
     for (const Stored& s : stored_)
       if (s.sample == "training" && (s.searched || s.id == 0)) pool.push_back(&s);
     while (out.size() < k && !pool.empty()) {
-      std::size_t b = 0;
-      for (std::size_t i = 1; i < pool.size(); ++i)
-        if (ranks_above(p_.ranking, *pool[i]->eval, *pool[b]->eval)) b = i;
-      out.push_back(pool[b]);
-      pool.erase(pool.begin() + static_cast<std::ptrdiff_t>(b));
+      std::vector<const Evaluation*> evals;
+      for (const Stored* s : pool) evals.push_back(s->eval.get());
+      const std::size_t b = best_of(p_.ranking, evals);
+      const Stored* chosen = pool[b];
+      out.push_back(chosen);
+      std::vector<const Stored*> rest;
+      for (const Stored* s : pool)
+        if (s != chosen && !same_outcomes(*s->eval, *chosen->eval)) rest.push_back(s);
+      pool = std::move(rest);
     }
     return out;
   }
@@ -302,6 +345,9 @@ class Search {
     s.collapsed = collapsed_;
     s.infeasible = infeasible_;
     s.replayed = replayed_;
+    s.search_simulated = search_simulated_;
+    s.validation_simulated = validation_simulated_;
+    s.probe_simulated = probe_simulated_;
     s.scenario_runs = scenario_runs_;
     s.time_in_runs_s = time_in_runs_;
     s.threads = threads_;
@@ -339,11 +385,7 @@ class Search {
     const double value = call(s, phase, "training", &e);
     current_x_.clear();
     if (simulated_ > before) ++combo_simulated_;
-    if (e != nullptr && (combo_->best == nullptr || ranks_above(p_.ranking, *e, *combo_->best))) {
-      combo_->best = e;
-      combo_->best_id = calls_;
-      combo_->best_block = driver_block(p_, s);
-    }
+    if (e != nullptr) combo_points_.push_back({e, calls_, s});
     if (value > combo_best_) {
       combo_best_ = value;
       combo_best_x_ = x;
@@ -447,8 +489,8 @@ class Search {
     if (const auto it = cache_.find(key); it != cache_.end()) return it->second;
     const std::vector<Scenario>& set =
         sample == "training" ? p_.scenarios : p_.validation_scenarios;
-    auto e = std::make_unique<Evaluation>();
-    const long seq = static_cast<long>(stored_.size());
+    auto e = std::make_shared<Evaluation>();
+    const long seq = journal_seq_++;
     const std::string jkey = p_.file_hash + "|" + key;
     if (journal_.lookup(seq, jkey, set.size(), *e)) {
       summarise(p_, set, *e);
@@ -463,10 +505,9 @@ class Search {
       if (o_.stop_after > 0 && fresh_ >= o_.stop_after) study::request_stop();
     }
     scenario_runs_ += static_cast<long>(set.size());
-    stored_.push_back(Stored{std::move(e), s, rec.id, sample, false, {}});
-    const Evaluation* out = stored_.back().eval.get();
-    cache_.emplace(key, out);
-    return out;
+    stored_.push_back(Stored{e, s, rec.id, sample, false, {}});
+    cache_.emplace(key, e.get());
+    return e.get();
   }
 
   // ---- replays: gear ranges that differ only in gears no run engaged
@@ -483,7 +524,7 @@ class Search {
     return detail::strategy_key(p_, t);
   }
 
-  void remember_gears(const Strategy& s, const Evaluation* e) {
+  void remember_gears(const Strategy& s, const std::shared_ptr<const Evaluation>& e) {
     const std::string key = range_free_key(s);
     if (key.empty() || e->max_gear == 0) return;
     for (const ScenarioResult& r : e->scenarios)
@@ -495,7 +536,7 @@ class Search {
   /// engaged a gear that one range has and the other lacks (the hysteresis driver at the
   /// range's end behaves as one whose range goes on, as long as it never tried to go on:
   /// engaged gears strictly inside the recorded range, or the same end).
-  const Evaluation* collapsed(const Strategy& s) const {
+  std::shared_ptr<const Evaluation> collapsed(const Strategy& s) const {
     const std::string key = range_free_key(s);
     if (key.empty()) return nullptr;
     const auto it = engaged_.find(key);
@@ -510,8 +551,10 @@ class Search {
   }
 
   /// Best training search point so far (the baseline is a candidate).
+  /// The best so far by J (the progress line and evaluations.csv's best_objective; the
+  /// recommendation is chosen by best_of after the search).
   void consider(const EvalRecord& rec, const ordered_json& block, const Evaluation* e) {
-    if (best_ == nullptr || ranks_above(p_.ranking, *e, *best_)) {
+    if (best_ == nullptr || e->objective > best_->objective) {
       best_ = e;
       best_block_ = block;
       best_strategy_ = rec.strategy;
@@ -538,9 +581,15 @@ class Search {
     }
   }
 
+  struct ComboPoint {
+    const Evaluation* eval;
+    long id;
+    Strategy strategy;
+  };
+
   struct Engaged {
     int lowest, highest;
-    const Evaluation* e;
+    std::shared_ptr<const Evaluation> e;
   };
 
   const Problem& p_;
@@ -559,12 +608,14 @@ class Search {
   Strategy best_strategy_;
   long best_id_ = -1;
   long calls_ = 0, simulated_ = 0, cached_ = 0, collapsed_ = 0, infeasible_ = 0;
-  long replayed_ = 0, fresh_ = 0, scenario_runs_ = 0, budget_ = 0;
+  long replayed_ = 0, fresh_ = 0, scenario_runs_ = 0, budget_ = 0, journal_seq_ = 0;
+  long search_simulated_ = 0, validation_simulated_ = 0, probe_simulated_ = 0;
   double time_in_runs_ = 0.0;
   ComboReport* combo_ = nullptr;
   double combo_best_ = 0.0;
   long combo_simulated_ = 0, combo_cap_ = 0, combo_calls_ = 0;
   std::vector<double> combo_best_x_;
+  std::vector<ComboPoint> combo_points_;
   std::vector<double> current_x_;
   SearchSummary summary_;
   Clock::time_point start_ = Clock::now(), last_print_ = Clock::now() - std::chrono::hours(1);
@@ -644,56 +695,50 @@ const Stored* simplest_of(const std::vector<const Stored*>& tied) {
   return best;
 }
 
-bool same_outcomes(const Evaluation& a, const Evaluation& b) {
-  for (std::size_t i = 0; i < a.scenarios.size(); ++i) {
-    if (a.scenarios[i].outcome != b.scenarios[i].outcome ||
-        a.scenarios[i].error.empty() != b.scenarios[i].error.empty())
-      return false;
-  }
-  return true;
-}
-
-/// The strategies of the integer probes: each value of one gear variable, the rest held.
-std::vector<std::pair<std::string, std::vector<Strategy>>> integer_probes(const Problem& p,
-                                                                          const Strategy& best) {
+/// The gear combinations of the integer probes: each value of one gear variable, the rest
+/// held (the start gear moves with the lowest when it is "lowest"; a hold gear the new range
+/// reaches or passes restricts nothing and is dropped). Combinations outside the search space
+/// (a start or hold gear outside the range) are left out.
+std::vector<std::pair<std::string, std::vector<GearCombination>>> integer_probes(
+    const Problem& p, const GearCombination& best) {
   const Variables& v = p.variables;
-  std::vector<std::pair<std::string, std::vector<Strategy>>> out;
-  const auto with = [&](const char* name, const IntegerVariable& range, int lo_allowed, auto set) {
+  std::vector<std::pair<std::string, std::vector<GearCombination>>> out;
+  const auto with = [&](const char* name, const IntegerVariable& range, auto set) {
     if (!range.searched()) return;
-    std::vector<Strategy> probes;
+    std::vector<GearCombination> probes;
     for (int k = range.lo; k <= range.hi; ++k) {
-      Strategy s = best;
-      if (!set(s.gears, k) || k < lo_allowed) continue;
-      const GearCombination& g = s.gears;
-      if (g.lowest_gear > g.start_gear || g.start_gear > g.highest_gear) continue;
-      if (g.hold_gear > 0 && (g.hold_gear < g.lowest_gear || g.hold_gear >= g.highest_gear))
+      GearCombination g = best;
+      set(g, k);
+      if (v.start_is_lowest) g.start_gear = g.lowest_gear;
+      if (g.hold_gear >= g.highest_gear) g.hold_gear = 0;
+      if (g.lowest_gear > g.highest_gear || g.lowest_gear > g.start_gear ||
+          g.start_gear > g.highest_gear || (g.hold_gear > 0 && g.hold_gear < g.lowest_gear))
         continue;
-      // Per-gear arrays follow the range: new gears take the nearest gear's points.
-      const std::size_t n = static_cast<std::size_t>(g.highest_gear);
-      s.upshift_rpm.resize(n, best.upshift_rpm.back());
-      s.downshift_rpm.resize(n, best.downshift_rpm.back());
-      probes.push_back(s);
+      probes.push_back(g);
     }
     out.emplace_back(name, probes);
   };
-  with("lowest_gear", v.lowest_gear, 1, [](GearCombination& g, int k) {
-    g.lowest_gear = k;
-    return true;
-  });
-  with("highest_gear", v.highest_gear, 1, [](GearCombination& g, int k) {
-    g.highest_gear = k;
-    return true;
-  });
+  with("lowest_gear", v.lowest_gear, [](GearCombination& g, int k) { g.lowest_gear = k; });
+  with("highest_gear", v.highest_gear, [](GearCombination& g, int k) { g.highest_gear = k; });
   if (!v.start_is_lowest)
-    with("start_gear", v.start_gear, 1, [](GearCombination& g, int k) {
-      g.start_gear = k;
-      return true;
-    });
-  with("hold_gear_on_bank.gear", v.hold_gear, 0, [](GearCombination& g, int k) {
-    g.hold_gear = k;
-    return true;
-  });
+    with("start_gear", v.start_gear, [](GearCombination& g, int k) { g.start_gear = k; });
+  with("hold_gear_on_bank.gear", v.hold_gear, [](GearCombination& g, int k) { g.hold_gear = k; });
   return out;
+}
+
+/// The point of box `to` that holds `x` (a point of box `from`) where both have the same
+/// coordinate, and the middle of `to` elsewhere: the recommendation carried into another gear
+/// combination, the downshift still a fraction of its feasible span there.
+std::vector<double> carry_over(const ComboSpace& from, const std::vector<double>& x,
+                               const ComboSpace& to) {
+  std::vector<double> y = detail::box_center(to);
+  for (std::size_t i = 0; i < to.coords.size(); ++i) {
+    for (std::size_t j = 0; j < from.coords.size() && j < x.size(); ++j) {
+      if (from.coords[j].var == to.coords[i].var && from.coords[j].gear == to.coords[i].gear)
+        y[i] = std::clamp(x[j], to.coords[i].lo, to.coords[i].hi);
+    }
+  }
+  return y;
 }
 
 /// The name of a coordinate ("upshift_rpm", "upshift_rpm_2", "hold_gear_on_bank.from_toe_m").
@@ -704,36 +749,72 @@ std::string coord_name(const detail::Coord& c) {
   return n;
 }
 
+/// The searched variables, by name (integer ones first).
+std::vector<std::string> searched_names(const Problem& p) {
+  const Variables& v = p.variables;
+  std::vector<std::string> n;
+  if (v.lowest_gear.searched()) n.emplace_back("lowest_gear");
+  if (v.highest_gear.searched()) n.emplace_back("highest_gear");
+  if (!v.start_is_lowest && v.start_gear.searched()) n.emplace_back("start_gear");
+  if (v.hold_gear.searched()) n.emplace_back("hold_gear_on_bank.gear");
+  for (int k = 0; k < kContinuousCount; ++k) {
+    if (!v.continuous[static_cast<std::size_t>(k)].searched()) continue;
+    n.push_back(k == kHoldFrom ? "hold_gear_on_bank.from_toe_m"
+                               : kContinuousNames[static_cast<std::size_t>(k)]);
+  }
+  return n;
+}
+
 /// Probes every variable around the recommendation on the training sample: a variable has no
-/// effect when every probe (each gear value; five evenly spaced values of each coordinate of
-/// the box, its ends included) gives every scenario the recommendation's outcome.
+/// effect when every informative probe (each other gear value; five evenly spaced values of each
+/// coordinate of the box, its ends included; a probe is informative when it is feasible and
+/// another point than the recommendation) gives every scenario the recommendation's outcome.
+/// A variable without an informative probe is "not probed", never "no effect". The baseline,
+/// when it is the recommendation, is no point of the space: nothing is probed.
 void probe(const Problem& p, Search& search, const Stored& best, SearchSummary& s) {
+  if (best.id == 0) {
+    s.not_probed = searched_names(p);
+    return;
+  }
   const Evaluation& ref = *best.eval;
+  const std::string ref_key = detail::strategy_key(p, best.strategy);
   const auto judge = [&](const std::string& name, const std::vector<Strategy>& probes) {
     bool effect = false;
+    int informative = 0;
     for (const Strategy& st : probes) {
+      if (detail::strategy_key(p, st) == ref_key) continue;
       const Evaluation* e = search.evaluate_point(st, "probe", "training");
-      if (e != nullptr && !same_outcomes(*e, ref)) effect = true;
+      if (e == nullptr) continue;  // infeasible: says nothing
+      ++informative;
+      if (!same_outcomes(*e, ref)) effect = true;
+    }
+    if (informative == 0) {
+      s.not_probed.push_back(name);
+      return;
     }
     s.probed.push_back(name);
     if (!effect) s.no_effect.push_back(name);
   };
-  for (const auto& [name, probes] : integer_probes(p, best.strategy)) judge(name, probes);
   const ComboSpace space = detail::combo_space(p, best.strategy.gears);
-  std::vector<std::string> in_box;
-  if (!best.x.empty() || space.coords.empty()) {
-    for (std::size_t i = 0; i < space.coords.size(); ++i) {
-      const detail::Coord& c = space.coords[i];
-      std::vector<Strategy> probes;
-      for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
-        const double v = c.lo + f * (c.hi - c.lo);
-        std::vector<double> x = best.x;
-        x[i] = v;
-        probes.push_back(detail::decode(p, space, x));
-      }
-      judge(coord_name(c), probes);
-      in_box.push_back(coord_name(c));
+  for (const auto& [name, combos] : integer_probes(p, best.strategy.gears)) {
+    std::vector<Strategy> probes;
+    for (const GearCombination& g : combos) {
+      const ComboSpace other = detail::combo_space(p, g);
+      probes.push_back(detail::decode(p, other, carry_over(space, best.x, other)));
     }
+    judge(name, probes);
+  }
+  std::vector<std::string> in_box;
+  for (std::size_t i = 0; i < space.coords.size() && best.x.size() == space.coords.size(); ++i) {
+    const detail::Coord& c = space.coords[i];
+    std::vector<Strategy> probes;
+    for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+      std::vector<double> x = best.x;
+      x[i] = c.lo + f * (c.hi - c.lo);
+      probes.push_back(detail::decode(p, space, x));
+    }
+    judge(coord_name(c), probes);
+    in_box.push_back(coord_name(c));
   }
   // Searched variables this combination does not use (shift points of a one-gear range, the
   // distance of an absent position rule): moving them changes nothing.
@@ -743,7 +824,7 @@ void probe(const Problem& p, Search& search, const Stored& best, SearchSummary& 
                                             : kContinuousNames[static_cast<std::size_t>(k)];
     bool used = false;
     for (const std::string& b : in_box) used = used || b.rfind(name, 0) == 0;
-    if (!used && best.id != 0) {
+    if (!used) {
       s.probed.push_back(name);
       s.no_effect.push_back(name);
     }
@@ -769,11 +850,15 @@ void recommend(const Problem& p, Search& search, SearchSummary& s, std::ostream&
                                   : search.evaluate_point(c->strategy, "validation", "validation");
         s.validated.push_back(v);
       }
-      // The recommendation is the best on the validation sample (first in training order wins
-      // ties): the training estimate of the winner is biased up, the validation one is not.
-      std::size_t b = 0;
-      for (std::size_t i = 1; i < s.validated.size(); ++i)
-        if (ranks_above(p.ranking, *s.validated[i].validation, *s.validated[b].validation)) b = i;
+      // The recommendation is the best on the validation sample (by best_of; the earliest in
+      // training order wins full ties): the training estimate of the winner is biased up. The
+      // default tie tolerance is that of the sample compared: one validation scenario.
+      Ranking r = p.ranking;
+      if (r.tie_default && !p.validation_scenarios.empty())
+        r.tie_tolerance = 0.5 / static_cast<double>(p.validation_scenarios.size());
+      std::vector<const Evaluation*> evals;
+      for (const detail::Validated& v : s.validated) evals.push_back(v.validation);
+      const std::size_t b = best_of(r, evals);
       chosen = top[b];
       chosen_validation = s.validated[b].validation;
     }
@@ -803,9 +888,11 @@ OptimizeStatus optimize(const Problem& p, const OptimizeOptions& options, std::o
   const Plan plan = make_plan(p, options);
   // The journal belongs to this file and this search (the budget or the scan decide which
   // point each evaluation number is): another one is refused before anything is written.
-  const std::string identity = p.file_hash + " budget " + std::to_string(plan.budget) + " scan " +
+  const std::string identity = std::string(kVersion) + " file " + p.file_hash + " inputs " +
+                               p.inputs_hash + " budget " + std::to_string(plan.budget) + " scan " +
                                std::to_string(options.scan_levels);
   Journal journal(dir / "journal.csv", options.resume, identity);  // checks, writes nothing
+  study::StopSignalGuard signals;  // from here on SIGINT ends the search, not the process
   detail::prepare_folder(dir, options.resume);
   journal.open();
   log << "egress-optimize: '" << p.name << "' (" << p.file.generic_string()
@@ -820,7 +907,6 @@ OptimizeStatus optimize(const Problem& p, const OptimizeOptions& options, std::o
       << dir.generic_string() << "/\n";
   if (options.resume) log << "resuming: " << journal.recorded() << " evaluations in the journal\n";
 
-  study::StopSignalGuard signals;
   EvaluationsCsv csv(dir / "evaluations.csv", p);
   Search search(p, options, log, csv, journal);
   search.set_budget(plan.budget);

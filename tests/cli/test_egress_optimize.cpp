@@ -106,7 +106,9 @@ TEST_F(EgressOptimizeCli, SmallSearchWritesOutputsAndNamesTheFolder) {
   EXPECT_EQ(searched, 8);
   const json& e = m["evaluations"];
   EXPECT_EQ(e["simulated"].get<long>(), simulated);
-  EXPECT_EQ(simulated, 1 + searched + e["validation"].get<long>() + e["probes"].get<long>());
+  EXPECT_EQ(e["search_simulated"].get<long>(), searched);
+  EXPECT_EQ(simulated, 1 + searched + e["validation_simulated"].get<long>() +
+                           e["probe_simulated"].get<long>());
   EXPECT_TRUE(m["complete"].get<bool>());
 }
 

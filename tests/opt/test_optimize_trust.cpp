@@ -120,6 +120,41 @@ TEST(Estimate, WilsonIntervalMatchesPublishedValues) {
   EXPECT_EQ(e.hi, 0.7);
 }
 
+// The ranking's selection is a cascade relative to the set, so it does not depend on the order
+// of the candidates although the pairwise comparison, with tolerances, is not transitive: equal
+// F, margins 1.00 / 1.04 / 1.08 m/s (each within 0.05 of its neighbour), egress times 4 / 5 / 6 s.
+// ranks_above gives x > y > z > x; best_of keeps the margins within 0.05 of 1.08 (y, z) and of
+// those the fastest, y, in every order.
+TEST(Ranking, BestOfIsIndependentOfTheOrder) {
+  Ranking r;
+  r.tie_tolerance = 1e-9;
+  r.margin_tolerance_m_s = 0.05;
+  r.time_tolerance_s = 0.05;
+  const auto make = [](double margin, double time) {
+    Evaluation e;
+    e.success_fraction = 0.5;
+    e.successes = 1;
+    e.margin_m_s = margin;
+    e.mean_egress_time_s = time;
+    return e;
+  };
+  const Evaluation x = make(1.00, 4.0), y = make(1.04, 5.0), z = make(1.08, 6.0);
+  EXPECT_TRUE(ranks_above(r, x, y));
+  EXPECT_TRUE(ranks_above(r, y, z));
+  EXPECT_TRUE(ranks_above(r, z, x));  // the cycle best_of must not depend on
+  std::vector<const Evaluation*> c = {&x, &y, &z};
+  std::sort(c.begin(), c.end());
+  do {
+    EXPECT_EQ(c[best_of(r, c)], &y);
+  } while (std::next_permutation(c.begin(), c.end()));
+  // A higher F wins whatever the rest; among equal F without successes, the earliest.
+  Evaluation w = make(0.1, 30.0);
+  w.success_fraction = 0.75;
+  EXPECT_EQ(best_of(r, {&x, &w, &y}), 1u);
+  Evaluation f1, f2;
+  EXPECT_EQ(best_of(r, {&f1, &f2}), 0u);
+}
+
 // Gear ranges that differ only in gears no run of the candidate engaged are answered from the
 // cache: a search over highest gear 2-4 on a bank climbed in low gears counts such replays, and
 // every answered row equals a fresh evaluation of its driver (outcomes and J bit for bit).
@@ -176,12 +211,34 @@ TEST_F(OptimizeTest, ResumeAfterInterruptionsGivesTheSameBytes) {
     EXPECT_GE(m["evaluations"]["replayed_from_journal"].get<long>(), std::min(stop, 8L));
     same(d);
   }
-  // A journal of another problem is refused before anything is written.
+  // A journal of another problem is refused before anything is written: another file, another
+  // budget, or the same file whose referenced inputs changed (here the baseline driver file).
   json other = search_file({28, 30}, 16);
   other["variables"]["upshift_rpm"] = {{"min", 3100}, {"max", 5000}};
   const Problem q = load_problem(write_file(other, "other.json"));
   EXPECT_THROW(run(q, dir_ / "stop1", 2, 0, true), egress::io::InputError);
   same(dir_ / "stop1");
+  OptimizeOptions o;
+  o.out = dir_ / "stop1";
+  o.quiet = true;
+  o.resume = true;
+  o.max_evaluations = 17;
+  std::ostringstream log;
+  EXPECT_THROW(optimize(p, o, log), egress::io::InputError);
+  same(dir_ / "stop1");
+  json driver = json::parse(read_text(kStudies / "drivers/hysteresis.json"));
+  const fs::path copy = dir_ / "baseline.json";
+  std::ofstream(copy) << driver.dump(2);
+  json mine = search_file({28, 30}, 16);
+  mine["baseline"] = copy.string();
+  const Problem a = load_problem(write_file(mine, "mine.json"));
+  ASSERT_EQ(run(a, dir_ / "mine", 2, 4), OptimizeStatus::interrupted) << log_;
+  driver["upshift_rpm"] = 3900;
+  std::ofstream(copy) << driver.dump(2);
+  const Problem b = load_problem(dir_ / "mine.json");
+  EXPECT_EQ(a.file_hash, b.file_hash);
+  EXPECT_NE(a.inputs_hash, b.inputs_hash);
+  EXPECT_THROW(run(b, dir_ / "mine", 2, 0, true), egress::io::InputError);
 }
 
 // On banks every driver climbs (10 and 14 deg), no variable changes an outcome: all are
@@ -397,6 +454,10 @@ TEST_F(OptimizeTest, NewKeysValidateWithClearErrors) {
   json f = robust_file(20);
   f["validation"]["candiates"] = 3;
   EXPECT_NE(problems_of(f).find("/validation/candiates"), std::string::npos) << problems_of(f);
+  json w = robust_file(20);
+  w["weights"] = std::vector<double>(16, 1.0);
+  EXPECT_NE(problems_of(w).find("/weights"), std::string::npos) << problems_of(w);
+  EXPECT_NE(problems_of(w).find("not allowed with uncertain scenario factors"), std::string::npos);
   json g = search_file({28}, 10);
   g["ranking"] = {{"margin_tolerance_m_s", -1}};
   EXPECT_NE(problems_of(g).find("/ranking/margin_tolerance_m_s: value -1"), std::string::npos)

@@ -72,6 +72,9 @@ struct Constraints {
 struct Ranking {
   /// Success fractions closer than this are tied (default: exactly equal weighted counts).
   double tie_tolerance = 1e-9;
+  /// tie_tolerance is the default (equal weighted counts): on another sample (validation) it
+  /// is half that sample's smallest weight fraction.
+  bool tie_default = true;
   /// Robustness margins (mean lowest climb speed of the successes) closer than this are tied.
   double margin_tolerance_m_s = 0.05;
   /// Mean egress times of the successes closer than this are tied.
@@ -109,7 +112,10 @@ struct Scenario {
 struct Problem {
   std::string name;  ///< default output folder results/<name>/
   std::filesystem::path file;
-  std::string file_hash;          ///< FNV-1a 64 of the driver file bytes, hex
+  std::string file_hash;  ///< FNV-1a 64 of the driver file bytes, hex
+  /// FNV-1a 64 of every training and validation scenario's resolved run document (presets
+  /// and file-valued factors inlined, the baseline driver in place): what the runs depend on.
+  std::string inputs_hash;
   study::Design scenario_design;  ///< the training scenarios as a study design
   std::vector<Scenario> scenarios;
   /// The validation sample (validation.enabled): the same design, another seed and size.

@@ -109,7 +109,16 @@ void summarise(const Problem& problem, const std::vector<Scenario>& set, Evaluat
 Estimate estimate(const std::vector<Scenario>& set, const Evaluation& e, bool population);
 
 /// a ranks strictly above b (the header comment; ties within the tolerances are not above).
+/// Tolerances make this relation intransitive (margins 1.00, 1.04, 1.08 within 0.05 of their
+/// neighbours): selection uses best_of, never a scan with this comparison.
 bool ranks_above(const Ranking& r, const Evaluation& a, const Evaluation& b);
+
+/// The index of the best of `candidates` by the ranking, as a cascade relative to the set: keep
+/// those whose F is within tie_tolerance of the highest, of those the margins within
+/// margin_tolerance_m_s of the largest, then the mean egress times within time_tolerance_s of
+/// the shortest (successes only), then the fewest gear changes; the earliest of what is left.
+/// Independent of the candidates' order but for that last rule. 0 for an empty set.
+std::size_t best_of(const Ranking& r, const std::vector<const Evaluation*>& candidates);
 
 struct OptimizeOptions {
   int threads = 0;
