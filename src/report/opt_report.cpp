@@ -128,8 +128,10 @@ std::string recommendation_section(const fs::path& dir, const json& best, const 
                 "estimates are exact, with no sampling interval (lower = upper bound), and the "
                 "validation estimate is the training one."
               : "a sample (uncertain factors): the intervals are Wilson 95 % intervals; the "
-                "candidates were re-run on an independent validation sample (another seed), "
-                "whose estimate is not biased up by the choice.") +
+                "best training candidates were re-run on an independent validation sample "
+                "(another seed) and the recommendation chosen there: its training estimate is "
+                "biased up by the choice, its validation one only slightly (it is the best of "
+                "the few validated candidates below).") +
          "</p>\n";
   }
   if (best.contains("scenario_set"))
@@ -141,7 +143,7 @@ std::string recommendation_section(const fs::path& dir, const json& best, const 
         std::isfinite(tol) ? " (within the tie tolerance " + fmt(tol, 4) + ")" : "";
     const long tied = best["tied_count"].is_number() ? best["tied_count"].get<long>() : 0;
     o += "<p id=\"tied\"><b>Ties:</b> " + escape(value_text(best["tied_count"])) +
-         " simulated strategies, the recommendation included, reach its training success "
+         " evaluated strategies, the recommendation included, reach its training success "
          "fraction" +
          escape(tol_text) + ".";
     if (tied > 1) {
@@ -164,11 +166,16 @@ std::string recommendation_section(const fs::path& dir, const json& best, const 
       o += "every probed variable changes at least one scenario's outcome.";
     } else {
       o += "moving " + html_list(none) +
-           " alone (each gear value; the low end, middle and high end of each range) changes "
-           "no scenario's outcome around the recommendation: for these scenarios their values "
-           "do not matter.";
+           " alone (each other gear value; five evenly spaced values of each range, its ends "
+           "included) changes no scenario's outcome around the recommendation: for these "
+           "scenarios their values do not matter.";
     }
     if (!probed.empty()) o += " Probed: " + html_list(probed) + ".";
+    const std::vector<std::string> not_probed = string_list(best.value("not_probed", json()));
+    if (!not_probed.empty()) {
+      o += " Not probed (no feasible other value, or the recommendation is the baseline): " +
+           html_list(not_probed) + ".";
+    }
     o += "</p>\n";
   }
   // Where it came from.
