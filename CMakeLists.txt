@@ -12,6 +12,7 @@ option(EGRESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(EGRESS_WERROR "Treat compiler warnings as errors (on in CI: scripts/test.sh)" OFF)
 option(EGRESS_BUILD_TESTS "Build the tests" ON)
 option(EGRESS_BUILD_BENCH "Build the benchmarks" ON)
+option(EGRESS_BUILD_PYTHON "Build the Python module egress (python/; needs pybind11-dev, python3-dev)" ON)
 
 include(GNUInstallDirs)
 
@@ -23,6 +24,26 @@ find_package(CLI11 2.1 REQUIRED CONFIG)  # argument parsing: --help, repeated --
 # Reports: PLplot (svg and pngcairo drivers) from Debian's libplplot-dev, plplot-driver-cairo.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+# The Python module (python/): on when pybind11 and the interpreter's headers are found. The
+# interpreter is Debian's /usr/bin/python3 unless -DPython_EXECUTABLE says otherwise (its
+# numpy, pandas and pytest are the Debian packages scripts/setup.sh installs).
+if(EGRESS_BUILD_PYTHON AND EGRESS_SANITIZE)
+  # An instrumented extension cannot load into an uninstrumented interpreter.
+  message(STATUS "egress: EGRESS_SANITIZE: the Python module is not built")
+  set(EGRESS_BUILD_PYTHON OFF)
+endif()
+if(EGRESS_BUILD_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(NOT Python_FOUND OR NOT pybind11_FOUND)
+    message(STATUS "egress: no pybind11 or Python headers: the Python module is not built")
+    set(EGRESS_BUILD_PYTHON OFF)
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra)
 # EGRESS_WERROR: -Werror on every target defined below (CMake's COMPILE_WARNING_AS_ERROR;
@@ -76,6 +97,13 @@ function(egress_add_layer layer)
   add_library(egress::${layer} ALIAS egress_${layer})
   set_target_properties(egress_${layer} PROPERTIES EXPORT_NAME ${layer})
   target_include_directories(egress_${layer} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  if(EGRESS_BUILD_PYTHON)
+    # Linked into the Python extension too: position-independent code (Debian's GCC makes PIE
+    # executables, the same kind of code), without semantic interposition so that calls
+    # inside a layer still inline as in an executable.
+    set_target_properties(egress_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(egress_${layer} PRIVATE -fno-semantic-interposition)
+  endif()
 endfunction()
 
 egress_add_layer(model)
@@ -138,6 +166,10 @@ include(cmake/EgressInstall.cmake)
 add_executable(optimize-page tools/optimize_page.cpp)
 target_link_libraries(optimize-page PRIVATE egress_study)
 target_include_directories(optimize-page PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+if(EGRESS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(EGRESS_BUILD_TESTS)
   enable_testing()

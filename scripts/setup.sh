@@ -6,7 +6,9 @@ packages=(build-essential cmake git libeigen3-dev libnlopt-cxx-dev libnlopt-dev 
           pkg-config libplplot-dev plplot-driver-cairo fonts-dejavu-core
           libpng-dev chromium   # egress-report (PLplot) and its browser test (PNG decoding, Chromium)
           clang libomp-dev      # the libFuzzer targets (scripts/fuzz.sh, CI)
-          clang-format)         # the format check (scripts/check-format.sh, CI)
+          clang-format          # the format check (scripts/check-format.sh, CI)
+          pybind11-dev python3-dev python3-pytest python3-numpy python3-pandas   # import egress
+          python3-matplotlib python3-setuptools python3-pip python3-venv)        # and its example
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

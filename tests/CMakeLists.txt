@@ -61,3 +61,12 @@ add_test(NAME install.downstream COMMAND ${CMAKE_COMMAND}
 # Timeout: the downstream build compiles two files against the installed headers (about 20 s
 # on the shared 2-core machine, several times that under the sanitizers).
 set_tests_properties(install.downstream PROPERTIES TIMEOUT 600)
+
+# The Python module (python/): pytest over tests/python, against the programs' outputs.
+if(EGRESS_BUILD_PYTHON)
+  add_test(NAME python.pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EGRESS_SOURCE_DIR=${PROJECT_SOURCE_DIR};EGRESS_SIM=$<TARGET_FILE:egress-sim>;EGRESS_STUDY=$<TARGET_FILE:egress-study>;EGRESS_OPTIMIZE=$<TARGET_FILE:egress-optimize>;MPLBACKEND=Agg"
+    TIMEOUT 600)
+endif()

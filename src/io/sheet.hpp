@@ -7,16 +7,5 @@
 #include <vector>
 
 #include "egress/io/load.hpp"
+#include "egress/io/sheet.hpp"  // warning_lines, sheet_text (public)
 #include "model/vehicle_sheet.hpp"
-
-namespace egress::io {
-
-/// One line per warning: "warning: FILE: PATH: value V: TEXT" (PATH inside FILE, as for input
-/// problems). Empty if the run looks plausible.
-std::vector<std::string> warning_lines(const ResolvedRun& run, const RunInputs& inputs);
-
-/// The sheet as text (a few aligned sections: vehicle, axles, geometry against the bank,
-/// water, gears), numbers to 4 significant figures, units in every label; the warnings last.
-std::string sheet_text(const ResolvedRun& run, const RunInputs& inputs);
-
-}  // namespace egress::io

@@ -34,10 +34,12 @@ class Loader {
   explicit Loader(const fs::path& file)
       : file_(file), label_(study::file_label(file)), dir_(file.parent_path()) {}
 
-  Problem load() {
-    const json doc = io::read_json_file(file_, label_);
+  /// The file's document (read from it), or `doc` for a problem given in memory.
+  Problem load(const json* given = nullptr) {
+    const json doc = given != nullptr ? *given : io::read_json_file(file_, label_);
     problem_.file = file_;
-    problem_.file_hash = study::fnv1a_hex(study::read_file_bytes(file_));
+    problem_.file_hash =
+        study::fnv1a_hex(given != nullptr ? given->dump() : study::read_file_bytes(file_));
     {
       io::ObjectReader top(doc, "", problems_);
       if (top.is_object()) read_top(top);
@@ -594,5 +596,9 @@ class Loader {
 }  // namespace
 
 Problem load_problem(const fs::path& file) { return Loader(file).load(); }
+
+Problem load_problem(const nlohmann::json& doc, const fs::path& file) {
+  return Loader(file).load(&doc);
+}
 
 }  // namespace egress::opt

@@ -7,28 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "egress/study/stop.hpp"
+
 namespace egress::study {
 
-/// Installs SIGINT/SIGTERM handlers for its lifetime and clears the stop flag. The handler
-/// only sets a lock-free flag; SA_RESETHAND: a second signal takes the default action.
-class StopSignalGuard {
- public:
-  StopSignalGuard();
-  ~StopSignalGuard();
-  StopSignalGuard(const StopSignalGuard&) = delete;
-  StopSignalGuard& operator=(const StopSignalGuard&) = delete;
-
- private:
-  struct Saved;
-  Saved* saved_;
-};
-
-/// True once a signal arrived (or request_stop was called) since the guard was installed.
-bool stop_requested();
-/// Sets the stop flag (testing hooks: "stop after N" behaves exactly as a signal).
-void request_stop();
-/// Clears the stop flag (as installing a StopSignalGuard does).
-void clear_stop_request();
+// StopSignalGuard, stop_requested, request_stop, clear_stop_request: egress/study/stop.hpp.
 
 /// Writes `text` to path atomically (path.tmp, then rename); std::runtime_error on failure.
 void write_atomically(const std::filesystem::path& path, const std::string& text);

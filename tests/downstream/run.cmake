@@ -41,9 +41,9 @@ endforeach()
 # headers"): an internal header (src/<layer>/*.hpp) is never installed, and a new public header
 # is a decision to be written here and in docs/library.md.
 set(public_headers
-  io/errors.hpp io/load.hpp io/output.hpp model/params.hpp opt/problem.hpp opt/search.hpp
-  report/report.hpp sim/result.hpp sim/simulate.hpp study/batch.hpp study/design.hpp
-  study/runner.hpp version.hpp)
+  io/errors.hpp io/load.hpp io/output.hpp io/sheet.hpp model/params.hpp opt/problem.hpp
+  opt/search.hpp report/report.hpp sim/result.hpp sim/simulate.hpp study/batch.hpp
+  study/design.hpp study/runner.hpp study/stop.hpp version.hpp)
 file(GLOB_RECURSE installed_headers RELATIVE ${prefix}/include/egress ${prefix}/include/egress/*)
 list(SORT installed_headers)
 if(NOT installed_headers STREQUAL public_headers)

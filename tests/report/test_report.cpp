@@ -597,7 +597,7 @@ TEST_F(ReportTest, DefaultOptimisationReport) {
   const std::size_t tied = html.find("id=\"tied\"");
   ASSERT_NE(tied, std::string::npos);
   EXPECT_NE(html.substr(tied, 200).find(std::to_string(best.at("tied_count").get<long>()) +
-                                        " simulated strategies"),
+                                        " evaluated strategies"),
             std::string::npos)
       << html.substr(tied, 200);
   const std::size_t none = html.find("id=\"no-effect\"");

@@ -139,5 +139,9 @@ struct Problem {
 /// a scenario's vehicle, a feasible set that is empty, and a baseline that is not a valid
 /// driver for every scenario.
 Problem load_problem(const std::filesystem::path& file);
+/// The same for a driver-search document in memory: `file` names it in problems and outputs
+/// and its folder is where relative references resolve (the file need not exist); the hash is
+/// of the document's compact JSON text.
+Problem load_problem(const nlohmann::json& doc, const std::filesystem::path& file);
 
 }  // namespace egress::opt
