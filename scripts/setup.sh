@@ -8,7 +8,8 @@ packages=(build-essential cmake git libeigen3-dev libnlopt-cxx-dev libnlopt-dev 
           clang libomp-dev      # the libFuzzer targets (scripts/fuzz.sh, CI)
           clang-format          # the format check (scripts/check-format.sh, CI)
           pybind11-dev python3-dev python3-pytest python3-numpy python3-pandas   # import egress
-          python3-matplotlib python3-setuptools python3-pip python3-venv)        # and its example
+          python3-matplotlib python3-setuptools python3-pip python3-venv         # and its example
+          slurm-wlm munge parallel)   # studies on a cluster: a one-node Slurm in the tests
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

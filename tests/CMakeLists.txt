@@ -70,3 +70,13 @@ if(EGRESS_BUILD_PYTHON)
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EGRESS_SOURCE_DIR=${PROJECT_SOURCE_DIR};EGRESS_SIM=$<TARGET_FILE:egress-sim>;EGRESS_STUDY=$<TARGET_FILE:egress-study>;EGRESS_OPTIMIZE=$<TARGET_FILE:egress-optimize>;MPLBACKEND=Agg"
     TIMEOUT 600)
 endif()
+
+# Studies on a cluster (docs/study.md, "On a cluster"): scripts/slurm/submit-study.sh against a
+# real one-node Slurm on localhost, and the documented GNU parallel lines. They fail, with a
+# message, where slurm-wlm, munge or parallel are missing (scripts/setup.sh installs them).
+add_test(NAME slurm.submit
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(slurm.submit PROPERTIES LABELS slurm TIMEOUT 900 RUN_SERIAL TRUE)
+add_test(NAME parallel.shards
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_parallel.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(parallel.shards PROPERTIES LABELS parallel TIMEOUT 300)
