@@ -364,6 +364,16 @@ std::vector<PlausibilityWarning> plausibility_warnings(const RunInputs& run,
                    "the water is " + num(over_top) + " m deep on the bank top, over the vehicle (" +
                        num(s.vehicle_height) + " m high): an 'egressed' run ends fully submerged"});
   }
+  // Afloat at the start (issue 22, point 3): the water at the start position is deeper than the
+  // depth at which the boxes and tyres, standing level, displace the vehicle's mass.
+  if (std::isfinite(s.float_depth) && s.start_water_depth >= s.float_depth) {
+    out.push_back({WarningSubject::water_level, 0,
+                   "the vehicle floats at the start: the water there is " +
+                       num(s.start_water_depth) + " m deep and the vehicle floats from " +
+                       num(s.float_depth) +
+                       " m (its boxes and tyres, level): it starts afloat, its wheels clear of "
+                       "the bed or partly, and drifts until they touch down"});
+  }
   if (std::isfinite(s.toe_x) && run.initial.x > s.toe_x) {
     out.push_back({WarningSubject::start_x, 0,
                    "the start position x = " + num(run.initial.x) +

@@ -93,7 +93,8 @@ struct PlausibilityWarning {
 /// 1e4 N/m^(n+2) (every soil of Wong's Table 2.3 has more than 4e4; in kN units they are
 /// below 6e3), a cohesion in (0, 100) Pa (kPa units), water above the bank top, water deeper on
 /// the bank top than the vehicle is high (it would "egress" submerged), a start position (CG)
-/// past the toe of the bank. (Starting under water is the normal case: not warned.)
+/// past the toe of the bank, water at the start deeper than the vehicle's float depth (it
+/// starts afloat). (Starting under water is the normal case: not warned.)
 std::vector<PlausibilityWarning> plausibility_warnings(const RunInputs& run,
                                                        const VehicleSheet& sheet);
 

@@ -594,6 +594,18 @@ TEST_F(Cli, DefaultRunHasNoWarnings) {
   EXPECT_NE(e.out.find("Warnings: none"), std::string::npos) << e.out;
 }
 
+TEST_F(Cli, CheckWarnsWhenTheStartIsAfloat) {
+  // The amphibian over its 1 m deep stream floats from 0.77 m of water (issue 22, point 3); the
+  // default run's M151 never floats (its boxes and tyres displace 74 % of its mass): no warning.
+  const Exit e = run(quote(kSource / "studies/amphibian_run.json") + " --check");
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_NE(e.out.find("the vehicle floats at the start: the water there is 1 m deep"),
+            std::string::npos)
+      << e.out;
+  const Exit d = run(quote(kDefaultRun) + " --check");
+  EXPECT_EQ(d.out.find("floats at the start"), std::string::npos) << d.out;
+}
+
 TEST_F(Cli, DottedSetEqualsThePointerForm) {
   const std::string base = quote(kData / "run_short.json") + " --set /simulation/time_limit_s=0.5";
   run_ok(base + " --set bank.parametric.slope_deg=25 --out " + quote(dir_ / "dotted"),
