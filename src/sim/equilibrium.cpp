@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "model/dynamics.hpp"
@@ -223,17 +224,6 @@ class Settler {
     return nrm;
   }
 
-  // Nested bracketed solve: pitch, then heave, then axles, each a 1-D bracketed root.
-  void nested(double th0, double tol) {
-    auto moment = [&](double t) {
-      return pitch_moment(std::clamp(t, th0_ - kPitchRange, th0_ + kPitchRange), tol);
-    };
-    const double th = std::clamp(decreasing_root(moment, th0 - 0.05, th0 + 0.05, 1e-3 * tol, 4),
-                                 th0_ - kPitchRange, th0_ + kPitchRange);
-    const double z = heave_root(th, tol);
-    body_heave(z, th, axle_tol(tol));
-  }
-
   // The unknowns (z'_CG, theta, z_i) of the pose.
   std::vector<double> pose() const {
     std::vector<double> p(full_.size());
@@ -250,13 +240,11 @@ class Settler {
   // as much (at least half) as within 100 x that reach: a jump does not shrink with the step,
   // a slope does. A continuous residual would need a slope of 5000 weights per m (or per rad)
   // to pass; the axle residuals' slopes on the bundled soils are 5-90 weights per m. The
-  // nested solve ends within 1e-11 of a jump it meets. The pitch must not sit at the edge of
-  // its search range (a pose clamped there is no balance). Held fixed, the other unknowns do
-  // not make the pitch moment decrease with the pitch, as the nested solve's re-settled one
-  // does: either sign of change counts.
+  // nested solve (the march's bracketed root) ends within 1e-11 of a jump it meets. Held fixed,
+  // the other unknowns do not make the pitch moment decrease with the pitch, as the nested
+  // solve's re-settled one does: either sign of change counts.
   bool at_a_jump(double accept) {
     constexpr double kJumpReach = 1e-9;  // [m or rad]
-    if (pitch_at_edge()) return false;
     const int n = static_cast<int>(full_.size());
     Eigen::VectorXd r(n), rp(n);
     residuals(r.data());
@@ -284,52 +272,90 @@ class Settler {
     return true;
   }
 
-  // Whether the pitch sits at the edge of its search range (the nested solve's pitch moment
-  // kept its sign to there: no pitch balance within reach).
-  bool pitch_at_edge() const {
-    return std::abs(y_[StateLayout::theta] - th0_) >= kPitchRange * (1.0 - 1e-9);
+  // Whether the balanced pose in y_ is stable in pitch: the pitch moment, with the heave and
+  // the axles re-balanced, falls as the pitch rises. That reduced slope is the Schur complement
+  // of the pitch in the Jacobian of the scaled residuals, 1 / (J^-1)_theta,theta (central
+  // differences over 1e-6 m or rad: the pose is balanced, so the kinks Newton's 1 mm secant
+  // spans are not near unless a wheel's contact begins right there, where either sign may be
+  // taken). The pose in y_ is left as it was, bit for bit.
+  bool stable_in_pitch() {
+    const int n = static_cast<int>(full_.size());
+    const std::vector<double> p = pose();
+    Eigen::MatrixXd J(n, n);
+    Eigen::VectorXd rp(n), rm(n);
+    for (int k = 0; k < n; ++k) {
+      constexpr double h = 1e-6;
+      y_[unknown(k)] = p[k] + h;
+      residuals(rp.data());
+      y_[unknown(k)] = p[k] - h;
+      residuals(rm.data());
+      y_[unknown(k)] = p[k];
+      J.col(k) = (rp - rm) / (2.0 * h);
+    }
+    set_pose(p);
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+    e[1] = 1.0;
+    const double inv = J.colPivHouseholderQr().solve(e)[1];  // (J^-1)_theta,theta
+    return !(inv > 0.0);  // the reduced slope 1 / inv < 0; a singular J (inv inf or nan) passes
   }
 
-  // The vehicle tips from pitch th_from (the pose in y_, Newton's best) towards th_to (the
-  // edge where the pitch moment still turns it on): the first pitch between them at which a
-  // body box reaches the bank, the heave and the axles settled at each pitch as the nested solve
-  // has them. The body's depth in the current bank (the largest of its samples' depths) is
-  // continuous in the pose but, the heave solved anew at each pitch, not monotone in the pitch
-  // in general: a scan of kTipScan pitches finds the first that touches, and bisection between
-  // it and the clear one before it ends within 1e-6 rad of the touch (the depth changes by
-  // ~3.6 m per rad there in the case seen: within ~4 um of the bank's surface). Returns false,
-  // with the pose in y_ put back, if the body touches already at th_from (a body resting on the
-  // bank at the best pose: no tipping) or is clear at every pitch scanned.
-  bool tip_to_body(double th_to, double tol) {
-    constexpr int kTipScan = 20;
+  // Where the vehicle goes when it is lowered onto the bank at the bank's pitch th0_ and let go
+  // (MODEL-NOTES 2.24, 2.27): the pitch moment, the heave and the axles balanced at each pitch,
+  // turns it towards one side; it turns until that moment changes sign (a stable balance: the
+  // moment falls through zero as the pitch rises) or its body reaches the bank, whichever comes
+  // first, or to the edge of the search (the capsize limit, or kPitchRange from th0_ if that is
+  // farther). The pitch is marched from th0_ in kMarchStep steps in
+  // the direction the moment turns it; a sign change is then bracketed and solved there, the
+  // heave and axles nested, to 1e-3 of `tol` in pitch; a touch is bisected to 1e-6 rad.
+  enum class Flow { balanced, body, body_where_lowered, edge };
+  Flow march(double tol, double& bracket_lo, double& bracket_hi) {
+    constexpr double kMarchStep = 0.02;  // [rad], 1.15 deg
     const Vehicle& veh = model_.inputs().vehicle;
-    const std::vector<double> best = pose();
-    const double th_from = y_[StateLayout::theta];
-    auto pitch = [&](int k) { return th_from + (th_to - th_from) * k / kTipScan; };
-    auto touches = [&](double th) {
-      body_heave(heave_root(th, tol), th, axle_tol(tol));
+    auto touches = [&]() {
       double at_x = 0.0;
       int box = 0;
       return body_penetration(veh, model_.bank(), bank_, y_.data(), at_x, box) >= 0.0;
     };
-    int k = 0;  // the first scanned pitch that touches
-    while (k <= kTipScan && !touches(pitch(k))) ++k;
-    if (k == 0 || k > kTipScan) {
-      set_pose(best);
-      return false;
+    double th = th0_;
+    double m = pitch_moment(th, tol);
+    if (touches()) return Flow::body_where_lowered;  // on its body at the bank's pitch
+    const double dir = m >= 0.0 ? 1.0 : -1.0;
+    // To the capsize limit (OutcomeRules::pitch_limit) the way it turns, at least kPitchRange.
+    const double limit = model_.inputs().outcome.pitch_limit;
+    const double range = std::max(kPitchRange, limit - dir * th0_);
+    const int steps = static_cast<int>(std::ceil(range / kMarchStep));
+    for (int k = 1; k <= steps; ++k) {
+      const double prev = th;
+      th = th0_ + dir * std::min(range, k * kMarchStep);
+      m = pitch_moment(th, tol);
+      if (touches()) {  // the body reaches the bank between prev and th
+        double clear = prev, touch = th;
+        while (std::abs(touch - clear) > 1e-6) {
+          const double mid = 0.5 * (clear + touch);
+          pitch_moment(mid, tol);
+          (touches() ? touch : clear) = mid;
+        }
+        pitch_moment(touch, tol);  // the pose at the touch
+        return Flow::body;
+      }
+      if ((m >= 0.0 ? 1.0 : -1.0) != dir) {  // the moment changed sign: a stable balance
+        bracket_lo = std::min(prev, th);
+        bracket_hi = std::max(prev, th);
+        auto moment = [&](double t) {
+          return pitch_moment(std::clamp(t, bracket_lo, bracket_hi), tol);
+        };
+        const double root = decreasing_root(moment, bracket_lo, bracket_hi, 1e-3 * tol, 0);
+        const double z = heave_root(root, tol);
+        body_heave(z, root, axle_tol(tol));
+        return Flow::balanced;
+      }
     }
-    double clear = pitch(k - 1), touch = pitch(k);
-    while (std::abs(touch - clear) > 1e-6) {
-      const double mid = 0.5 * (clear + touch);
-      (touches(mid) ? touch : clear) = mid;
-    }
-    touches(touch);  // the pose at the touch
-    return true;
+    return Flow::edge;
   }
 
   static double axle_tol(double tol) { return std::max(1e-12, 0.1 * tol); }
-  // The pitch searched: within kPitchRange of the bank's slope under the axles (a start standing
-  // on its nose or tail is not a start; such a pose leaves a residual and is reported).
+  // Newton's pitch is kept within kPitchRange of the bank's slope under the axles; the march
+  // goes on to the capsize limit if that is farther.
   static constexpr double kPitchRange = 0.5;  // [rad]
   void set_bank_pitch(double th0) { th0_ = th0; }
 
@@ -371,44 +397,73 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
   constexpr double kAccept = 1e-6;      // accepted: 1e-6 of the weight (and of weight x span)
   EquilibriumResult out;
   out.residual = s.newton(out.iterations, kNewtonTol);
-  if (!(out.residual <= kAccept)) {
+  const bool newton_balanced = out.residual <= kAccept;
+  std::string why;  // for the message, if no balance is found
+  // Newton's root is the start if it is stable in pitch. Otherwise (no root, or one the vehicle
+  // tips away from: the M151 under deep water balanced on its front wheels, tail afloat, where
+  // the tub's buoyancy turns it further nose down the more it pitches), where the vehicle goes
+  // when lowered at the bank's pitch (Settler::march): a stable balance, its body on the bank,
+  // or no balance within the search.
+  if (!(newton_balanced && s.stable_in_pitch())) {
     out.bracketed = true;
-    s.nested(y[StateLayout::theta], 1e-10);
-    const std::vector<double> nested_pose = s.pose();
-    const double nested_residual = s.norm();
-    int more = 0;
-    s.newton(more, kNewtonTol);  // polish (keeps the pose unless the norm falls)
-    out.residual = s.norm();
-    out.iterations += more;
-    // No root: where a wheel's two contact patches merge, the ground chord (eq. 4) changes at
-    // once and so does the soil force (by up to a third of the weight, seen at a bank's toe
-    // with the vehicle nearly afloat). The nested solve ends at the jump; Newton's polish only
-    // spreads its residual over the other unknowns. The start is that pose, inside the jump.
-    if (!(out.residual <= kAccept)) {
-      const std::vector<double> polished = s.pose();
-      s.set_pose(nested_pose);
-      if (s.at_a_jump(kAccept)) {
-        out.at_jump = true;
-        out.residual = nested_residual;
-      } else if (s.pitch_at_edge()) {
-        // No pitch balance in reach (the moment kept its sign at every pitch the nested search
-        // tried, to the edge): the pitch moment turns the vehicle on (seen: the rear
-        // wheels deep in a soft bed, the front ones on a firmer 40 deg bank, under water) until
-        // its body reaches the bank, where it rests (the caller tests the pose for that).
-        const double th_edge = y[StateLayout::theta];
-        s.set_pose(polished);
-        out.tipped = s.tip_to_body(th_edge, 1e-10);
+    const std::vector<double> newton_pose = s.pose();
+    const double newton_residual = out.residual;
+    double lo = 0.0, hi = 0.0;
+    switch (s.march(1e-10, lo, hi)) {
+      case Settler::Flow::balanced: {
+        const std::vector<double> nested_pose = s.pose();
+        const double nested_residual = s.norm();
+        int more = 0;
+        s.newton(more, kNewtonTol);  // polish (keeps the pose unless the norm falls) ...
+        out.iterations += more;
+        if (y[StateLayout::theta] < lo || y[StateLayout::theta] > hi)
+          s.set_pose(nested_pose);  // ... safeguarded by the pitch bracket
         out.residual = s.norm();
-      } else {
-        s.set_pose(polished);
+        // No root: where a wheel's two contact patches merge, the ground chord (eq. 4) changes
+        // at once and so does the soil force (by up to a third of the weight, seen at a bank's
+        // toe with the vehicle nearly afloat). The nested solve ends at the jump; Newton's
+        // polish only spreads its residual over the other unknowns. The start is that pose,
+        // inside the jump.
+        if (!(out.residual <= kAccept)) {
+          const std::vector<double> polished = s.pose();
+          s.set_pose(nested_pose);
+          if (s.at_a_jump(kAccept)) {
+            out.at_jump = true;
+            out.residual = nested_residual;
+          } else {
+            s.set_pose(polished);
+            why = "; the pitch moment changes sign between " + std::to_string(lo) + " and " +
+                  std::to_string(hi) + " rad, with neither a root nor a jump of the soil force";
+          }
+        }
+        break;
       }
+      case Settler::Flow::body_where_lowered:
+        out.lowered_onto_body = true;
+        [[fallthrough]];
+      case Settler::Flow::body:  // it rests on its body (the caller tests the pose for that)
+        out.tipped = true;
+        out.residual = s.norm();
+        break;
+      case Settler::Flow::edge:  // nothing stops it within the search
+        s.set_pose(newton_pose);
+        out.residual = newton_residual;  // Newton's unstable balance, if it found one, stands
+        out.unstable = newton_balanced;
+        why =
+            "; lowered at the bank's pitch, the vehicle's pitch moment (heave and axles balanced "
+            "at each pitch) keeps its sign to the capsize pitch limit and its body stays clear of "
+            "the bank";
+        break;
     }
   }
   out.converged = (out.residual <= kAccept || out.at_jump) && !out.tipped;
-  if (!out.converged)
-    out.message = "static equilibrium not found (residual " + std::to_string(out.residual) +
-                  " of the weight after " + std::to_string(out.iterations) +
-                  " Newton iterations and the bracketed solve)";
+  if (!out.converged) {
+    char residual[32];
+    std::snprintf(residual, sizeof residual, "%.2g", out.residual);
+    out.message = std::string("no static equilibrium at the start (residual ") + residual +
+                  " of the weight after " + std::to_string(out.iterations) + " Newton iterations";
+    out.message += why + ")";
+  }
   return out;
 }
 

@@ -21,14 +21,19 @@ struct EquilibriumResult {
   /// residual (the part of the jump that no side of it balances), and `converged` true. Each
   /// residual's own sign change is checked, not that one split of the jump balances them all.
   bool at_jump = false;
-  /// No balance, and none of the pitch within the search range (the nested solve's pitch ran
-  /// to the edge, the moment of one sign at every pitch it tried: the vehicle tips): the pose
-  /// is where, tipping from Newton's best pose towards that edge, a body box first reaches the
-  /// bank (outcome_monitor.hpp's body_penetration = 0 to 1e-6 rad of pitch; the first of 20
-  /// pitches scanned, then bisected), the heave and axles balanced at each pitch. Not set if the
-  /// body touches at the best pose already or nowhere up to the edge (the pose is then the
-  /// best). `converged` is false; the run starts high-centred on that pose.
+  /// No balance before the body reaches the bank: lowered at the bank's pitch and let go, the
+  /// vehicle turns the way its pitch moment (the heave and axles balanced at each pitch) turns
+  /// it, and a body box reaches the bank before that moment changes sign (or is in it at the
+  /// bank's pitch already). The pose is the first touch (outcome_monitor.hpp's
+  /// body_penetration = 0 to 1e-6 rad of pitch, the march's steps bisected). `converged` is
+  /// false; the run starts high-centred on that pose.
   bool tipped = false;
+  /// With `tipped`: the body is in the bank at the bank's pitch already (no turning needed).
+  bool lowered_onto_body = false;
+  /// Newton's balance is unstable in pitch (the vehicle would tip away from it) and, lowered at
+  /// the bank's pitch, the vehicle neither finds a stable one nor reaches the bank with its
+  /// body within the search: the start is that unstable balance (`converged` true).
+  bool unstable = false;
   std::string message;
 };
 
@@ -38,22 +43,27 @@ struct EquilibriumResult {
 ///
 /// The vertical balance has regions where its Jacobian vanishes (body fully submerged or clear
 /// of the water, wheels clear of the ground), so a Newton step from the wrong side can stay in
-/// them. Hence: (1) each axle's heave is a bracketed root (decreasing in z_i); (2) at the
-/// bank's pitch the body heave is bracketed between "clear above the water and the bank" (the
-/// whole weight unbalanced) and "lowered into the bed" (the soil carries more than the weight),
-/// the bracket grown geometrically, and solved by the Illinois method; (3) Newton on all
-/// 2 + n_A unknowns with a finite-difference Jacobian solved by Eigen (column-pivoting QR),
-/// steps limited to the bracket and backtracked on the residual norm; (4) if Newton stalls
-/// (non-smooth soil terms near zero sinkage), the nested bracketed solve: pitch bracketed, and
-/// for each pitch the heave bracketed, each axle bracketed, to the acceptance tolerance;
-/// (5) where that leaves residuals, each across a jump of the soil force (EquilibriumResult::
-/// at_jump), the pose inside the jumps.
-/// (6) where the pitch has no balance within its search range, the pose where the tipping
-/// vehicle's body reaches the bank (EquilibriumResult::tipped).
+/// them; and it can have several roots (the M151 under deep water balances on both axles, and,
+/// unstably, on its front wheels with its buoyant tail afloat). Hence: (1) each axle's heave is a
+/// bracketed root (decreasing in z_i); (2) at the bank's pitch the body heave is bracketed
+/// between "clear above the water and the bank" (the whole weight unbalanced) and "lowered into
+/// the bed" (the soil carries more than the weight), the bracket grown geometrically, and solved
+/// by the Illinois method; (3) Newton on all 2 + n_A unknowns with a finite-difference Jacobian
+/// solved by Eigen (column-pivoting QR), steps limited to the bracket and backtracked on the
+/// residual norm; its root is the start if it is stable in pitch (the pitch moment, heave and
+/// axles re-balanced, falls as the pitch rises); (4) otherwise the march (MODEL-NOTES 2.24,
+/// 2.27): from the bank's pitch, in the direction the pitch moment turns the vehicle, with the
+/// heave and axles balanced at each pitch, to the first sign change of the moment (bracketed,
+/// solved as a 1-D root, then polished by Newton safeguarded by the bracket) or the first
+/// pitch where the body reaches the bank (EquilibriumResult::tipped); (5) where the bracketed
+/// root leaves residuals, each across a jump of the soil force (EquilibriumResult::at_jump),
+/// the pose inside the jumps. Where the march reaches the edge of its search (the capsize pitch
+/// limit, OutcomeRules::pitch_limit, or 0.5 rad from the bank's pitch if farther) with the body
+/// clear, there is no equilibrium (Newton's unstable one aside,
+/// EquilibriumResult::unstable).
 /// `y` (size layout().size()) holds x'_CG and the velocities on entry; on return also the pose:
-/// Newton's or the polished one where they converge, the nested solve's at a jump, the one where
-/// the body reaches the bank for a vehicle that tips (EquilibriumResult::tipped), otherwise the
-/// best found (polished).
+/// Newton's where it is stable, the march's balance (polished) or the pose inside a jump, the
+/// one where the body reaches the bank (EquilibriumResult::tipped), otherwise Newton's best.
 EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
                          const DiscreteState& start, std::vector<double>& y);
 

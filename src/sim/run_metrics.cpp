@@ -5,20 +5,30 @@
 
 namespace egress {
 
-RunMetrics::RunMetrics(const double* y0)
-    : max_pitch_(y0[StateLayout::theta]), min_pitch_(y0[StateLayout::theta]) {}
+RunMetrics::RunMetrics(const double* y0, const Diagnostics& d0)
+    : max_pitch_(y0[StateLayout::theta]), min_pitch_(y0[StateLayout::theta]) {
+  bounds(d0);
+}
 
-void RunMetrics::update(double t, const double* y, const Diagnostics& diag) {
-  const double th = y[StateLayout::theta];
-  max_pitch_ = std::max(max_pitch_, th);
-  min_pitch_ = std::min(min_pitch_, th);
+void RunMetrics::bounds(const Diagnostics& diag) {
   max_engine_speed_ = std::max(max_engine_speed_, diag.engine_speed);
   for (const AxleForces& a : diag.axles) {
     const WheelSoil& s = a.soil;
     if (!s.contact) continue;
     max_slip_ = std::max(max_slip_, std::abs(s.slip));
     max_sinkage_ = std::max(max_sinkage_, s.sinkage);
-    if (first_contact_time_ < 0.0 && s.ground_slope() > kBankContactSlope) first_contact_time_ = t;
+  }
+}
+
+void RunMetrics::update(double t, const double* y, const Diagnostics& diag) {
+  const double th = y[StateLayout::theta];
+  max_pitch_ = std::max(max_pitch_, th);
+  min_pitch_ = std::min(min_pitch_, th);
+  bounds(diag);
+  for (const AxleForces& a : diag.axles) {
+    const WheelSoil& s = a.soil;
+    if (s.contact && first_contact_time_ < 0.0 && s.ground_slope() > kBankContactSlope)
+      first_contact_time_ = t;
   }
 }
 

@@ -130,6 +130,7 @@ class Run {
     slip_limit_on_ = in.driver.slip_limit.enabled();
     disc_.held_direction.assign(L_.n_axles, 0.0);  // the vehicle starts forward along the bed
     diag_.axles.resize(L_.n_axles);
+    diag0_.axles.resize(L_.n_axles);
     probe_rest_.axles.resize(L_.n_axles);
     rhs_ = [this](const double* yy, double* dy, bool last) {
       model_.derivatives(bank_state_, disc_, yy, dy, last ? &diag_ : nullptr);
@@ -153,37 +154,29 @@ class Run {
             fmt("; started at a jump of the soil force, out of balance by %.2g of the "
                 "weight",
                 eq.residual);
+      if (eq.unstable)  // said in the reason: the run starts where the vehicle tips away from
+        start_note_ +=
+            fmt("; started at a balance unstable in pitch (residual %.2g of the weight): "
+                "the only one found",
+                eq.residual);
       if (!eq.converged) {
-        // No equilibrium on the wheels. If the body has reached the bank on the way (a vehicle
-        // sinking to its belly, or tipping onto its nose under water), it rests on its body:
-        // high-centred from the start. Otherwise a numerical failure.
+        // No equilibrium on the wheels. If the body reaches the bank first (a vehicle sinking
+        // to its belly, or tipping onto its nose under water), it rests on its body:
+        // high-centred from the start. Otherwise there is no start: a numerical failure that
+        // says so, with the residual.
         double pen_x = 0.0;
         int box = 0;
-        const double pen =
-            body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box, -kBodyReach);
-        if (pen > -kBodyReach) {
+        const double pen = body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box);
+        if (eq.tipped || pen > in_.outcome.body_clearance) {
           // Appended piece by piece (GCC 12 warns, wrongly, on a chain of string + string here).
           std::string why =
               fmt("started high-centred: no static equilibrium on the wheels (residual %.2g of the "
                   "weight); ",
                   eq.residual);
-          if (eq.tipped) why += "the pitch moment tips the vehicle until ";
+          if (eq.tipped && !eq.lowered_onto_body) why += "the pitch moment tips the vehicle until ";
           why += fmt("body box %.0f reaches the bank at x = %.2f m", box + 1.0, pen_x);
+          why += fmt(" (pitch %.1f deg)", y_[StateLayout::theta] * 57.29577951308232);
           return end_before_start(Outcome::high_centred, std::move(why));
-        }
-        // An axle that carries (almost) nothing at the best pose found: the vehicle pivots on
-        // the other and tips until its body meets the bank (e.g. a buoyant tail under water).
-        probe_(y_.data(), diag_);
-        double mass = veh.body_mass;
-        for (const Axle& a : veh.axles) mass += a.unsprung_mass;
-        for (int i = 0; i < L_.n_axles; ++i) {
-          const double n = veh.axles[i].wheel.count * diag_.axles[i].soil.normal_force;
-          if (n < 1e-3 * mass * in_.numerics.gravity)
-            return end_before_start(Outcome::high_centred,
-                                    fmt("started high-centred: no static equilibrium on the wheels "
-                                        "(residual %.2g of the weight): axle %.0f carries %.2g N, "
-                                        "the vehicle tips onto its body",
-                                        eq.residual, i + 1.0, n));
         }
         return end_before_start(Outcome::numerical_failure, eq.message);
       }
@@ -199,7 +192,8 @@ class Run {
     }
     ode_.start(rhs_, y_.data());
     y_end_ = y_;
-    metrics_.emplace(y_.data());
+    probe_(y_.data(), diag0_);  // the t = 0 row's diagnostics, for the summary's bounds
+    metrics_.emplace(y_.data(), diag0_);
     if (opt_.record_history) recorder_.start(y_.data(), disc_, probe_);
     double pen_x = 0.0;
     int box = 0;
@@ -343,8 +337,6 @@ class Run {
     return std::max(hi, std::min(1.0, kMinShiftInterval / h));
   }
   static constexpr double kMinShiftInterval = 1e-4;  // [s]
-  // A failed settle whose body comes within this of the bank is a body resting on it [m].
-  static constexpr double kBodyReach = 0.05;
 
   void wrap_up() {
     if (metrics_) {  // the run started
@@ -368,9 +360,12 @@ class Run {
  private:
   const BankState& bank_state() const { return bank_state_; }
 
-  // The run ends at t = 0 at the pose in y_ (recorded as the history's only row).
+  // The run ends at t = 0 at the pose in y_ (recorded as the history's only row; the summary's
+  // bounds are that row's).
   bool end_before_start(Outcome o, std::string why) {
     if (opt_.record_history) recorder_.start(y_.data(), disc_, probe_);
+    probe_(y_.data(), diag0_);
+    RunMetrics::write_start(y_.data(), diag0_, res_);  // the bounds are those of the t = 0 row
     res_.outcome = o;
     res_.reason = std::move(why);
     res_.final_x = in_.initial.x;
@@ -568,6 +563,7 @@ class Run {
   DiscreteState disc_;
   DiscreteState rolling_;  ///< disc_ rolling (not resting), for the forces at rest
   Diagnostics diag_, probe_rest_;
+  Diagnostics diag0_;  ///< the t = 0 row's diagnostics
   std::vector<double> y_, scratch_;
   std::vector<double> scale_rolling_, scale_slow_;  ///< error scales (abs_scale)
   bool slow_scale_ = false;                         ///< scale_slow_ in use
