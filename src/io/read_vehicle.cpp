@@ -190,6 +190,7 @@ Vehicle read_vehicle(const json& node, const std::string& pointer, Problems& pro
   if (const json* hd = r.find("hull_drag")) {
     v.hull_drag = read_hull_drag(*hd, r.pointer_to("hull_drag"), problems);
   }
+  v.fording_depth = r.number_or("fording_depth_m", v.fording_depth, Range::gt(0));
   return v;
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "common.hpp"
 
@@ -12,11 +13,15 @@ namespace egress::report {
 namespace fs = std::filesystem;
 
 const std::vector<std::string> kOutcomes = {
-    "egressed", "stuck", "slid_back", "capsized", "high_centred", "timeout", "numerical_failure"};
+    "egressed",     "stuck",   "slid_back", "capsized",
+    "high_centred", "flooded", "timeout",   "numerical_failure"};
 
 namespace {
 
-const int kOutcomeColour[] = {kBlue, kOrange, kPurple, kVermillion, kGreen, kSky, kDarkGrey};
+// Okabe-Ito, one per outcome (kOutcomes order; flooded the palette's yellow).
+const int kOutcomeColour[] = {kBlue,  kOrange, kPurple, kVermillion,
+                              kGreen, kYellow, kSky,    kDarkGrey};
+static_assert(std::size(kOutcomeColour) == 8, "one colour per outcome");
 
 // The panels' horizontal extent (page fractions) on the 1000 points wide figure.
 constexpr double kPanelX0 = 0.1, kPanelX1 = 0.80, kFigureWidth = 1000.0;
@@ -121,10 +126,13 @@ void level_panel(const StudyRows& s, std::size_t k, const LevelBins& b, double t
 void outcome_key(const std::vector<long>& counts, double top, double hgt) {
   plvpor(0.82, 0.99, top - hgt + 0.35 * hgt, top - 0.08 * hgt);
   plwind(0, 1, 0, 1);
-  int row = 0;
+  int row = 0, present = 0;
+  for (std::size_t o = 0; o < kOutcomes.size(); ++o) present += counts[o] > 0 ? 1 : 0;
+  // 0.14 apart (seven keys fit, the last at 0.08); all eight outcomes at once: closer, to fit.
+  const double step = present <= 7 ? 0.14 : 0.84 / (present - 1);
   for (std::size_t o = 0; o < kOutcomes.size(); ++o) {
     if (counts[o] == 0) continue;
-    const double yy = 0.92 - 0.14 * row++;
+    const double yy = 0.92 - step * row++;
     fill_area({0.02, 0.12, 0.12, 0.02}, {yy - 0.05, yy - 0.05, yy + 0.05, yy + 0.05},
               kOutcomeColour[o]);
     text(0.16, yy - 0.03, kOutcomes[o], 0.0, kBlack, Font::legend);

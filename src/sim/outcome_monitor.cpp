@@ -25,6 +25,11 @@ void box_corners(const BodyBox& b, double xcg, double zcg, double s, double c, d
 
 }  // namespace
 
+std::string flooded_reason(double fording_depth, double water, int axle, double at_x) {
+  return fmt("the water reached the fording depth %.3f m: %.3f m deep", fording_depth, water) +
+         fmt(" under axle %.0f at x = %.2f m", axle + 1.0, at_x);
+}
+
 double rearmost_x(const Vehicle& v, const StateLayout& L, const double* y) {
   const double th = y[StateLayout::theta];
   const double s = std::sin(th), c = std::cos(th);
@@ -40,6 +45,24 @@ double rearmost_x(const Vehicle& v, const StateLayout& L, const double* y) {
     x = std::min(x, *std::min_element(cx, cx + 4));
   }
   return x;
+}
+
+double water_under_wheels(const Vehicle& v, const StateLayout& L, const BankModel& model,
+                          const double* y, int& axle, double& at_x) {
+  const double th = y[StateLayout::theta];
+  const double s = std::sin(th), c = std::cos(th);
+  double deepest = -1e300;
+  for (std::size_t i = 0; i < v.axles.size(); ++i) {
+    const double xc =
+        y[StateLayout::x] + v.axles[i].x * c + y[L.zi(static_cast<int>(i))] * s;  // eq. 29
+    const double depth = model.original_z(xc);
+    if (depth > deepest) {
+      deepest = depth;
+      axle = static_cast<int>(i);
+      at_x = xc;
+    }
+  }
+  return deepest;
 }
 
 double body_penetration(const Vehicle& v, const BankModel& model, const BankState& bank,
@@ -181,9 +204,17 @@ OutcomeMonitor::Verdict OutcomeMonitor::check(double t, const double* y, const B
   max_x_ = std::max(max_x_, x);
   double pen_x = 0.0;
   int pen_box = 0;
+  int wet_axle = 0;
+  double wet_x = 0.0;
+  const double ford = veh.fording_depth;  // infinite: no limit, nothing computed
+  const double water =
+      std::isfinite(ford) ? water_under_wheels(veh, layout_, model, y, wet_axle, wet_x) : -1e300;
   if (std::abs(th) > rules.pitch_limit) {
     finish(Outcome::capsized, fmt("pitch %.1f deg beyond the %.0f deg limit at t = %.2f s",
                                   th * kRadToDeg, rules.pitch_limit * kRadToDeg, t));
+  } else if (water >= ford) {
+    finish(Outcome::flooded,
+           flooded_reason(ford, water, wet_axle, wet_x) + fmt(" at t = %.2f s", t));
   } else if (rearmost_x(veh, layout_, y) > goal_x_) {
     finish(Outcome::egressed,
            fmt("the whole vehicle passed the goal x = %.2f m at t = %.2f s", goal_x_, t));

@@ -1,5 +1,5 @@
 // The outcome rules of a run (MODEL-NOTES 3, "Outcomes"), tested after each accepted step in
-// order of precedence: capsized, egressed, high_centred, slid_back, stuck, timeout.
+// order of precedence: capsized, flooded, egressed, high_centred, slid_back, stuck, timeout.
 #pragma once
 
 #include <string>
@@ -27,6 +27,17 @@ double body_penetration(const Vehicle& vehicle, const BankModel& model, const Ba
 /// takes body_penetration only where this bound exceeds the clearance).
 double body_penetration_bound(const Vehicle& vehicle, const BankModel& model, const BankState& bank,
                               const double* y);
+
+/// The deepest water under a wheel centre for the state y: the water surface's height above the
+/// original bank profile at the x' of each wheel centre (z' down, 0 at the surface: the
+/// profile's z' there), the largest over the axles [m], negative where every centre is over
+/// dry ground; `axle` and `at_x` tell where. The fording-depth rule (Vehicle::fording_depth).
+double water_under_wheels(const Vehicle& vehicle, const StateLayout& layout, const BankModel& model,
+                          const double* y, int& axle, double& at_x);
+
+/// "the water reached the fording depth D m: W m deep under axle A at x = X m" (the flooded
+/// outcome's reason without its time).
+std::string flooded_reason(double fording_depth, double water, int axle, double at_x);
 
 class OutcomeMonitor {
  public:

@@ -39,6 +39,8 @@ const char* to_string(Outcome o) {
       return "capsized";
     case Outcome::high_centred:
       return "high_centred";
+    case Outcome::flooded:
+      return "flooded";
     case Outcome::timeout:
       return "timeout";
     case Outcome::numerical_failure:
@@ -148,6 +150,7 @@ class Run {
     y_[StateLayout::qw] = in_.initial.speed / veh.axles[0].wheel.radius;
     if (in_.initial.settle) {
       const EquilibriumResult eq = settle(model_, bank_state_, disc_, y_);
+      if (started_flooded()) return false;  // before any other verdict on the start
       if (eq.at_jump)  // said in the reason, since the t = 0 row is not in balance
         start_note_ =
             fmt("; started at a jump of the soil force, out of balance by %.2g of the "
@@ -196,6 +199,7 @@ class Run {
             s.free_position - veh.body_mass * in_.numerics.gravity / L_.n_axles / s.spring_rate;
         y_[L_.zi(i)] = std::clamp(zi, s.bump_stop_position, s.rebound_stop_position);
       }
+      if (started_flooded()) return false;
     }
     ode_.start(rhs_, y_.data());
     y_end_ = y_;
@@ -269,6 +273,8 @@ class Run {
       // A gear shift ends the step at the instant the driver's rule first calls for it, found on
       // the dense output: the shift time does not depend on where the step happened to end.
       theta_end_ = shift_fraction(h);
+      // The water reaching the fording depth ends the step (and the run) at that instant.
+      theta_end_ = std::min(theta_end_, flood_fraction(h, theta_end_));
       if (theta_end_ < 1.0) {
         ode_.interpolate(h, theta_end_, y_end_.data());
         probe_(y_end_.data(), diag_);
@@ -343,6 +349,36 @@ class Run {
     return std::max(hi, std::min(1.0, kMinShiftInterval / h));
   }
   static constexpr double kMinShiftInterval = 1e-4;  // [s]
+
+  // Fraction of the accepted step h, within its first `upto`, at which the water under a wheel
+  // centre first reaches the fording depth (water_under_wheels), by bisection on the dense
+  // output to 1e-12; 1 if it does not. Nothing is evaluated without a fording depth. The step's
+  // start was below it (the run would have ended there); should the water rise past the depth
+  // and fall back within one step (a wheel over a hole narrower than a step's travel) the
+  // bisection still ends where it is at or above the depth, or the step is not cut.
+  double flood_fraction(double h, double upto) {
+    const double ford = in_.vehicle.fording_depth;
+    if (!std::isfinite(ford)) return 1.0;
+    int axle = 0;
+    double at_x = 0.0;
+    // The state as the step's end will be taken (loop(): the step's end values at 1, else the
+    // whole dense output), so that the monitor finds at the cut what the bisection found.
+    auto flooded = [&](double th) {
+      const double* y = ode_.y().data();
+      if (th != 1.0) {
+        ode_.interpolate(h, th, scratch_.data());
+        y = scratch_.data();
+      }
+      return water_under_wheels(in_.vehicle, L_, bank_, y, axle, at_x) >= ford;
+    };
+    if (!flooded(upto)) return 1.0;
+    double lo = 0.0, hi = upto;
+    for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (flooded(mid) ? hi : lo) = mid;
+    }
+    return hi;
+  }
   // A failed settle whose body comes within this of the bank is a body resting on it [m].
   static constexpr double kBodyReach = 0.05;
 
@@ -367,6 +403,22 @@ class Run {
 
  private:
   const BankState& bank_state() const { return bank_state_; }
+
+  // The water under a wheel centre at the start pose y_ (settled or given) at or above the
+  // fording depth: the run ends at t = 0 as flooded. A drowned engine precedes every other
+  // verdict on the start (a start that does not settle, or rests on its body, under that much
+  // water is flooded all the same).
+  bool started_flooded() {
+    const double ford = in_.vehicle.fording_depth;
+    if (!std::isfinite(ford)) return false;
+    int axle = 0;
+    double at_x = 0.0;
+    const double water = water_under_wheels(in_.vehicle, L_, bank_, y_.data(), axle, at_x);
+    if (!(water >= ford)) return false;
+    end_before_start(Outcome::flooded,
+                     "started flooded: " + flooded_reason(ford, water, axle, at_x));
+    return true;
+  }
 
   // The run ends at t = 0 at the pose in y_ (recorded as the history's only row).
   bool end_before_start(Outcome o, std::string why) {

@@ -12,8 +12,8 @@ const std::array<std::string, kOutcomeCount>& outcome_names() {
   static const std::array<std::string, kOutcomeCount> names = [] {
     std::array<std::string, kOutcomeCount> n;
     const Outcome all[kOutcomeCount] = {
-        Outcome::egressed,     Outcome::stuck,   Outcome::slid_back,        Outcome::capsized,
-        Outcome::high_centred, Outcome::timeout, Outcome::numerical_failure};
+        Outcome::egressed,     Outcome::stuck,   Outcome::slid_back, Outcome::capsized,
+        Outcome::high_centred, Outcome::flooded, Outcome::timeout,   Outcome::numerical_failure};
     for (int i = 0; i < kOutcomeCount; ++i) n[static_cast<std::size_t>(i)] = to_string(all[i]);
     return n;
   }();

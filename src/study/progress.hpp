@@ -11,7 +11,7 @@
 namespace egress::study {
 
 /// Outcome names in summary order (egress::to_string of every Outcome).
-inline constexpr int kOutcomeCount = 7;
+inline constexpr int kOutcomeCount = 8;
 const std::array<std::string, kOutcomeCount>& outcome_names();
 /// Index of an outcome name in outcome_names(), or -1.
 int outcome_index(const std::string& name);

@@ -201,6 +201,20 @@ std::vector<Case> catalogue() {
                "",
                2,
                {"/vehicle/body/mass_kg", "-939", "> 0"}});
+  c.push_back({"fording depth negative",
+               Program::sim,
+               edit("/vehicle/fording_depth_m", -1.5),
+               "",
+               "",
+               2,
+               {"run.json", "/vehicle/fording_depth_m", "-1.5", "> 0"}});
+  c.push_back({"fording depth a string",
+               Program::sim,
+               edit("/vehicle/fording_depth_m", "1.5 m"),
+               "",
+               "",
+               2,
+               {"run.json", "/vehicle/fording_depth_m", "\"1.5 m\"", "must be a number"}});
   c.push_back({"slope 90 deg",
                Program::sim,
                edit("/bank/parametric/slope_deg", 90),

@@ -23,6 +23,9 @@ namespace egress {
 namespace {
 
 const std::string kStudies = std::string(EGRESS_SOURCE_DIR) + "/studies/";
+// The M151's fording depth (1.52 m) out of reach: the tests of the start's physics in deeper
+// water test the settle, not the engine's limit (tests/validation/test_fording.cpp).
+const std::string kNoFordingLimit = "/vehicle/fording_depth_m=1000";
 
 RunResult run(const std::vector<std::string>& overrides, const std::string& file = "run.json") {
   return simulate(io::load_run(kStudies + file, overrides));
@@ -337,7 +340,7 @@ TEST(Engine, StartIsInBalanceOnEverySoil) {
       const RunInputs in =
           io::load_run(kStudies + "run.json", {"/bank/soil_zones/0/soil=" + e.path().string(),
                                                std::string("/bank/water_level_m=") + water,
-                                               "/simulation/time_limit_s=0.05"});
+                                               "/simulation/time_limit_s=0.05", kNoFordingLimit});
       const RunResult r = simulate(in);
       const std::string key = e.path().filename().string() + " " + water;
       if (r.outcome == Outcome::numerical_failure) {
@@ -405,12 +408,12 @@ TEST(Engine, StartsAtAJumpOfTheSoilForce) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.soil);
     const RunInputs in = io::load_run(
-        kStudies + "run.json",
-        {"/bank/soil_zones/0/soil=" + kStudies + "soils/" + c.soil + ".json",
-         std::string("/bank/parametric/slope_deg=") + c.slope,
-         std::string("/bank/water_level_m=") + c.water,
-         std::string("/bank/parametric/bed_depth_m=") + c.bed,
-         std::string("/initial/speed_m_s=") + c.speed, "/simulation/time_limit_s=0.2"});
+        kStudies + "run.json", {"/bank/soil_zones/0/soil=" + kStudies + "soils/" + c.soil + ".json",
+                                std::string("/bank/parametric/slope_deg=") + c.slope,
+                                std::string("/bank/water_level_m=") + c.water,
+                                std::string("/bank/parametric/bed_depth_m=") + c.bed,
+                                std::string("/initial/speed_m_s=") + c.speed,
+                                "/simulation/time_limit_s=0.2", kNoFordingLimit});
     StartOf s(in);
     std::vector<double> y;
     const EquilibriumResult eq = settle_start(in, s, y);
@@ -451,10 +454,10 @@ TEST(Engine, StartsAtAJumpOfTheSoilForce) {
 TEST(Engine, FailedSettleWithoutAJumpStaysFailed) {
   for (const auto& [soil, water] : {std::pair{"snow_harrison", "3"}, std::pair{"snow_us", "-2"}}) {
     SCOPED_TRACE(soil);
-    const RunInputs in =
-        io::load_run(kStudies + "run.json",
-                     {"/bank/soil_zones/0/soil=" + kStudies + "soils/" + soil + ".json",
-                      std::string("/bank/water_level_m=") + water, "/simulation/time_limit_s=0.2"});
+    const RunInputs in = io::load_run(
+        kStudies + "run.json", {"/bank/soil_zones/0/soil=" + kStudies + "soils/" + soil + ".json",
+                                std::string("/bank/water_level_m=") + water,
+                                "/simulation/time_limit_s=0.2", kNoFordingLimit});
     StartOf s(in);
     std::vector<double> y;
     const EquilibriumResult eq = settle_start(in, s, y);
@@ -481,7 +484,7 @@ TEST(Engine, StartThatTipsRestsOnItsBody) {
       {"/bank/soil_zones=[{\"soil\": \"" + soils + "snow_sweden.json\", \"end_x_m\": 0.5}, " +
            "{\"soil\": \"" + soils + "rubicon_sandy_loam_43.json\"}]",
        "/bank/parametric/slope_deg=40", "/bank/parametric/bed_depth_m=1", "/bank/water_level_m=1.9",
-       "/initial/x_m=0", "/simulation/time_limit_s=0.2"});
+       "/initial/x_m=0", "/simulation/time_limit_s=0.2", kNoFordingLimit});
   StartOf s(in);
   std::vector<double> y;
   const EquilibriumResult eq = settle_start(in, s, y);

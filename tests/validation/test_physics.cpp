@@ -162,7 +162,8 @@ TEST(Physics, SubmergedWheelSpeedBalancesEngineTorqueAgainstSpinDrag) {
   const double table1_rpm[4] = {208, 232, 232, 174};  // report Table 1, "4 wheel" rows
   for (int gear = 1; gear <= 4; ++gear) {
     std::vector<std::string> o = flat_dry("frictionless");
-    o.push_back("/bank/water_level_m=3");  // later --set wins: 4 m of water over the bed
+    o.push_back("/bank/water_level_m=3");          // later --set wins: 4 m of water over the bed
+    o.push_back("/vehicle/fording_depth_m=1000");  // the wheels' balance, not the engine's limit
     const std::string g = std::to_string(gear);
     o.insert(o.end(), {"/driver/lowest_gear=" + g, "/driver/highest_gear=" + g,
                        "/driver/start_gear=" + g, "/initial/speed_m_s=0",

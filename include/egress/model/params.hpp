@@ -92,6 +92,11 @@ struct Vehicle {
   std::vector<Axle> axles;  ///< front first is not required; any order
   Drivetrain drivetrain;
   HullDrag hull_drag;
+  /// Fording depth: the deepest water the engine survives, as the height of the water surface
+  /// above the original ground under a wheel centre (x' of the centre; docs/model.md,
+  /// "Fording depth"); the run ends as flooded when the water under any wheel centre reaches
+  /// it [m]. Infinity (the default, no `fording_depth_m` in the file): no limit.
+  double fording_depth = std::numeric_limits<double>::infinity();
 };
 
 /// Land-locomotion soil values (Bekker, Janosi-Hanamoto), SI.

@@ -14,6 +14,7 @@ enum class Outcome {
   slid_back,
   capsized,
   high_centred,
+  flooded,  ///< the water reached the vehicle's fording depth (Vehicle::fording_depth)
   timeout,
   numerical_failure,
 };
