@@ -36,6 +36,10 @@ std::string subject_pointer(const RunInputs& inputs, const PlausibilityWarning& 
       return "/bank/water_level_m";
     case WarningSubject::start_x:
       return "/initial/x_m";
+    case WarningSubject::fording_depth:
+      return "/vehicle/fording_depth_m";
+    case WarningSubject::body_interference:
+      return "/vehicle/body/boxes/" + std::to_string(w.zone) + "/bottom_m";
   }
   return "";
 }
@@ -96,10 +100,62 @@ void driver_section(std::ostringstream& o, const ResolvedRun& run, const RunInpu
                           : std::string("0 (instantaneous shifts)"));
 }
 
+/// The fording depth against the water under the wheels at the start and ahead.
+void fording_rows(std::ostringstream& o, const VehicleSheet& s) {
+  if (!std::isfinite(s.fording_depth)) {
+    row(o, "fording depth [m]", "none (no limit: no fording_depth_m in the vehicle file)");
+    return;
+  }
+  const auto versus = [&](double water) {
+    return num(water) + (water >= s.fording_depth ? "  >= " : "  < ") + num(s.fording_depth) +
+           (water >= s.fording_depth ? " fording depth: FLOODED" : " fording depth");
+  };
+  row(o, "fording depth [m]",
+      num(s.fording_depth) + " (water above the ground under a wheel centre)");
+  row(o, "water under the wheels at the start [m]", versus(s.start_wheel_water_depth));
+  row(o, "deepest water ahead, to the goal [m]",
+      versus(s.deepest_water_ahead) + " (at x = " + num(s.deepest_water_x) + " m)");
+}
+
+/// The body outline against the bank's toe and crest, per suspension position.
+void body_section(std::ostringstream& o, const RunInputs& in, const VehicleSheet& s) {
+  o << "\nBody outline against the bank (the whole outline of the boxes; the rigid vehicle on "
+       "two wheels swept over toe, ramp and crest"
+    << (in.bank.parametric ? ", crest radius " + num(in.bank.shape.crest_radius) + " m" : "")
+    << "; rigid ground, no sinkage)\n";
+  const double slope = deg(s.bank_slope);
+  for (const InterferenceCase& c : s.interference) {
+    o << "  " << c.suspension << ":\n";
+    const auto versus = [&](double angle) {
+      return num(deg(angle)) + (deg(angle) >= slope ? " >= " : " < ") + num(slope);
+    };
+    row(o, "  approach, departure, break-over [deg]",
+        versus(c.approach_angle) + ", " + versus(c.departure_angle) + ", " +
+            versus(c.breakover_angle));
+    for (int k = 0; k < kBodyParts; ++k) {
+      const PartClearance& p = c.parts[k];
+      const std::string label =
+          std::string("  ") + body_part_name(k) + " (" + body_part_angle(k) + ") [m]";
+      if (!std::isfinite(p.clearance)) {
+        row(o, label, "- (never over the bank)");
+        continue;
+      }
+      row(o, label,
+          num(p.clearance, 3) + (p.clearance < 0.0 ? " INTO THE BANK" : " clear") +
+              " at x = " + num(p.at_x) + " m, box " + std::to_string(p.box + 1) + " (CG x " +
+              num(p.cg_x) + " m, pitch " + num(deg(p.pitch), 3) + " deg)");
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> warning_lines(const ResolvedRun& run, const RunInputs& inputs) {
-  const VehicleSheet sheet = vehicle_sheet(inputs);
+  return warning_lines(run, inputs, vehicle_sheet(inputs));
+}
+
+std::vector<std::string> warning_lines(const ResolvedRun& run, const RunInputs& inputs,
+                                       const VehicleSheet& sheet) {
   std::vector<std::string> lines;
   for (const PlausibilityWarning& w : plausibility_warnings(inputs, sheet)) {
     const std::string pointer = subject_pointer(inputs, w);
@@ -113,7 +169,7 @@ std::vector<std::string> warning_lines(const ResolvedRun& run, const RunInputs& 
 }
 
 std::string sheet_text(const ResolvedRun& run, const RunInputs& in) {
-  const VehicleSheet s = vehicle_sheet(in);
+  const VehicleSheet s = vehicle_sheet(in, true);
   std::ostringstream o;
   o << "Vehicle and scenario sheet: " << in.name << " (" << run.run_file.generic_string()
     << "; nothing simulated)\n\n";
@@ -144,6 +200,7 @@ std::string sheet_text(const ResolvedRun& run, const RunInputs& in) {
   row(o, "approach angle [deg]", versus(s.approach_angle, "toe, front overhang"));
   row(o, "departure angle [deg]", versus(s.departure_angle, "toe, rear overhang"));
   row(o, "break-over angle [deg]", versus(s.breakover_angle, "crest, belly"));
+  body_section(o, in, s);
   o << "\nWater (level " << num(in.bank.water_level) << " m, bank top " << num(s.bank_top_elevation)
     << " m)\n";
   row(o, "displaced volume, submerged [m^3]", num(s.displaced_volume));
@@ -155,6 +212,7 @@ std::string sheet_text(const ResolvedRun& run, const RunInputs& in) {
       num(s.start_water_depth) + " (ground " + num(s.start_ground_elevation) +
           " m at x = " + num(in.initial.x) + " m)");
   row(o, "start x [m] vs toe x [m]", num(in.initial.x) + " vs " + num(s.toe_x));
+  fording_rows(o, s);
   o << "\nTractive effort at the wheels (max map torque) vs weight x sin(slope) = "
     << num(s.grade_resistance) << " N\n";
   o << "  gear  ratio G_i G_F  effort [N]   effort / grade [-]  speed at max map rpm [m/s]\n";
@@ -166,7 +224,7 @@ std::string sheet_text(const ResolvedRun& run, const RunInputs& in) {
     o << line;
   }
   driver_section(o, run, in, s);
-  const std::vector<std::string> warnings = warning_lines(run, in);
+  const std::vector<std::string> warnings = warning_lines(run, in, s);
   o << "\nWarnings: " << (warnings.empty() ? "none" : std::to_string(warnings.size())) << "\n";
   for (const std::string& w : warnings) o << "  " << w << "\n";
   return o.str();

@@ -14,6 +14,10 @@ namespace egress::io {
 /// One line per warning: "warning: FILE: PATH: value V: TEXT" (PATH inside FILE, as for input
 /// problems). Empty if the run looks plausible.
 std::vector<std::string> warning_lines(const ResolvedRun& run, const RunInputs& inputs);
+/// The same from a sheet already computed (egress-sim --check's, with the body sweep: its
+/// interference warnings are only there).
+std::vector<std::string> warning_lines(const ResolvedRun& run, const RunInputs& inputs,
+                                       const VehicleSheet& sheet);
 
 /// The sheet as text (a few aligned sections: vehicle, axles, geometry against the bank,
 /// water, gears), numbers to 4 significant figures, units in every label; the warnings last.
