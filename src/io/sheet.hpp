@@ -9,3 +9,12 @@
 #include "egress/io/load.hpp"
 #include "egress/io/sheet.hpp"  // warning_lines, sheet_text (public)
 #include "model/vehicle_sheet.hpp"
+
+namespace egress::io {
+
+/// warning_lines (egress/io/sheet.hpp) from a sheet already computed (egress-sim --check's,
+/// with the body sweep: its interference warnings are only there).
+std::vector<std::string> warning_lines(const ResolvedRun& run, const RunInputs& inputs,
+                                       const VehicleSheet& sheet);
+
+}  // namespace egress::io

@@ -3,7 +3,7 @@
 # (scripts/slurm/local-cluster.sh; Debian's slurm-wlm and munge, installed by scripts/setup.sh).
 #  1. studies/grid.json as 4 shards + the merge: the merged summary.csv is byte-identical to a
 #     one-machine egress-study run.
-#  2. studies/scenario_sample.json as 4 shards: shard 2 is cancelled while it runs (its journal
+#  2. tests/slurm/design_cancel.json (3000 runs) as 4 shards: shard 2 is cancelled while it runs (its journal
 #     has rows, its summary.csv does not exist), the merge job is then cancelled by Slurm (its
 #     dependency can never be met); shard 2 is resubmitted alone (--only 2, it resumes) and the
 #     merged summary.csv is again byte-identical to a one-machine run.
@@ -44,7 +44,7 @@ cmp "$work/grid_ref/summary.csv" "$work/grid/merged/summary.csv"
 echo "ok: grid.json, 4 Slurm shards merged: summary.csv byte-identical; report written"
 
 # 2. Cancel a running shard, resubmit it alone.
-design="$src/studies/scenario_sample.json"
+design="$src/tests/slurm/design_cancel.json"
 "$bin/egress-study" "$design" -j 2 --quiet --out "$work/sample_ref" >/dev/null
 "$src/scripts/slurm/submit-study.sh" "$design" --shards 4 --cpus 1 --out "$work/sample" --bin "$bin"
 read -r _ array _ merge _ <<<"$(ids "$work/sample")"
@@ -67,4 +67,4 @@ s="$(wait_job "$merge2" 300)"
 [ "$s" = COMPLETED ] || { echo "FAIL: merge job $merge2 ended $s" >&2; cat "$work/sample/logs/"*.log >&2; exit 1; }
 grep -q '"runs_resumed": [1-9]' "$work/sample/shards/2/manifest.json" || { echo "FAIL: shard 2 did not resume" >&2; cat "$work/sample/shards/2/manifest.json" >&2; exit 1; }
 cmp "$work/sample_ref/summary.csv" "$work/sample/merged/summary.csv"
-echo "ok: scenario_sample.json: shard 2 resumed alone, merged summary.csv byte-identical"
+echo "ok: design_cancel.json: shard 2 resumed alone, merged summary.csv byte-identical"

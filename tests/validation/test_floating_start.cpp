@@ -210,7 +210,10 @@ TEST(FloatingStart, DeepWaterStartStandsOnItsWheelsAndRuns) {
                               "/bank/soil_zones/0/soil/kphi_N_per_m_n2=569933.6332622957",
                               "/bank/soil_zones/0/soil/cohesion_Pa=7506.165944334456",
                               "/bank/soil_zones/0/soil/friction_angle_deg=32.964004193614095",
-                              "/bank/water_level_m=0.7946703564375639"});
+                              "/bank/water_level_m=0.7946703564375639",
+                              // 1.79 m of water: past the M151's fording depth (1.52 m), which
+                              // would end the run at t = 0; the start's physics is tested here.
+                              "/vehicle/fording_depth_m=1000"});
   const RunResult r = simulate(in);
   EXPECT_NE(r.outcome, Outcome::high_centred) << r.reason;
   EXPECT_NE(r.outcome, Outcome::numerical_failure) << r.reason;
