@@ -14,8 +14,11 @@ add_custom_command(TARGET egress_python POST_BUILD
   COMMENT "egress Python package in ${PROJECT_BINARY_DIR}/python")
 # Under the install prefix, where Debian's python3 looks: /usr/local/lib/python3.X/dist-packages
 # for the default prefix.
-set(EGRESS_PYTHON_INSTALL_DIR
-  "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages" CACHE PATH
-  "Where cmake --install puts the egress package, relative to the install prefix")
-install(TARGETS egress_python LIBRARY DESTINATION ${EGRESS_PYTHON_INSTALL_DIR}/egress)
-install(FILES egress/__init__.py DESTINATION ${EGRESS_PYTHON_INSTALL_DIR}/egress)
+set(EGRESS_PYTHON_INSTALL_DIR "" CACHE PATH
+  "Where cmake --install puts the egress package, relative to the install prefix (default lib/python3.X/dist-packages)")
+set(egress_python_dir "${EGRESS_PYTHON_INSTALL_DIR}")
+if(NOT egress_python_dir)
+  set(egress_python_dir "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
+endif()
+install(TARGETS egress_python LIBRARY DESTINATION ${egress_python_dir}/egress)
+install(FILES egress/__init__.py DESTINATION ${egress_python_dir}/egress)
