@@ -140,6 +140,12 @@ class Run {
     probe_ = [this](const double* yy, Diagnostics& d) {
       model_.derivatives(bank_state_, disc_, yy, nullptr, &d);
     };
+    // The rows' diagnostics: at rest, the soil forces are the reaction that holds the vehicle
+    // (rest.hpp, MODEL-NOTES 2.26), not the rolling law's at zero speed.
+    row_probe_ = [this](const double* yy, Diagnostics& d) {
+      model_.derivatives(bank_state_, disc_, yy, nullptr, &d);
+      if (disc_.resting) hold_reaction(model_, yy, d);
+    };
     res_.goal_x = monitor_.goal_x();
   }
 
@@ -198,7 +204,7 @@ class Run {
     y_end_ = y_;
     probe_(y_.data(), diag0_);  // the t = 0 row's diagnostics, for the summary's bounds
     metrics_.emplace(y_.data(), diag0_);
-    if (opt_.record_history) recorder_.start(y_.data(), disc_, probe_);
+    if (opt_.record_history) recorder_.start(y_.data(), disc_, row_probe_);
     double pen_x = 0.0;
     int box = 0;
     const double pen = body_penetration(veh, bank_, bank_state(), y_.data(), pen_x, box,
@@ -282,7 +288,7 @@ class Run {
         recorder_.step(
             t0, t_, disc_,
             [this, h](double th, double* out) { ode_.interpolate(h, th * theta_end_, out); },
-            probe_);
+            row_probe_);
       metrics_->update(t_, yn, diag_);
       const OutcomeMonitor::Verdict v = monitor_.check(t_, yn, bank_, bank_state_);
       if (v.done) {
@@ -380,7 +386,7 @@ class Run {
       const double* yf = y_end_.data();
       res_.final_x = yf[StateLayout::x];
       metrics_->write(res_);
-      if (opt_.record_history) recorder_.finish(t_, yf, disc_, probe_);
+      if (opt_.record_history) recorder_.finish(t_, yf, disc_, row_probe_);
       res_.reason += start_note_;
     }
     // The integration's own evaluations: the same whether or not history rows are recorded.
@@ -415,7 +421,7 @@ class Run {
   // The run ends at t = 0 at the pose in y_ (recorded as the history's only row; the summary's
   // bounds are that row's).
   bool end_before_start(Outcome o, std::string why) {
-    if (opt_.record_history) recorder_.start(y_.data(), disc_, probe_);
+    if (opt_.record_history) recorder_.start(y_.data(), disc_, row_probe_);
     probe_(y_.data(), diag0_);
     RunMetrics::write_start(y_.data(), diag0_, res_);  // the bounds are those of the t = 0 row
     res_.outcome = o;
@@ -622,6 +628,7 @@ class Run {
   ExplicitRk ode_;
   ExplicitRk::Rhs rhs_;
   HistoryRecorder::Probe probe_;
+  HistoryRecorder::Probe row_probe_;  ///< probe_ for the history rows (hold_reaction at rest)
   OutcomeMonitor monitor_;
   HistoryRecorder recorder_;
   std::optional<RunMetrics> metrics_;
