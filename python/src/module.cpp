@@ -230,9 +230,9 @@ std::pair<std::string, std::string> run_optimize(const std::string& path,
       status = egress::opt::optimize(p, o, log);
     }
     if (status == egress::opt::OptimizeStatus::interrupted) raise_if_stopped();
-    return std::make_pair(log.str(), std::string(status == egress::opt::OptimizeStatus::complete
-                                                     ? "complete"
-                                                     : "interrupted"));
+    return std::make_pair(
+        log.str(),
+        std::string(status == egress::opt::OptimizeStatus::complete ? "complete" : "interrupted"));
   });
 }
 
@@ -263,8 +263,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("simulate", &simulate_one, py::arg("run"), py::arg("history"));
   m.def("simulate_many", &simulate_many, py::arg("runs"), py::arg("jobs"), py::arg("history"));
   m.def("check", &check, py::arg("run"));
-  m.def("study", &run_study, py::arg("path"), py::arg("doc_text"), py::arg("out"),
-        py::arg("jobs"), py::arg("resume"));
+  m.def("study", &run_study, py::arg("path"), py::arg("doc_text"), py::arg("out"), py::arg("jobs"),
+        py::arg("resume"));
   m.def("optimize", &run_optimize, py::arg("path"), py::arg("doc_text"), py::arg("out"),
         py::arg("jobs"), py::arg("max_evaluations"), py::arg("resume"), py::arg("scan"));
 }

@@ -25,12 +25,15 @@ const std::string kStudies = std::string(EGRESS_SOURCE_DIR) + "/studies/";
 // held off so that it rests to the time limit. Rows every 0.01 s.
 RunInputs coasting(const std::string& soil, double time_limit,
                    const std::vector<std::string>& extra) {
-  std::vector<std::string> o = {"/driver=" + kStudies + "drivers/first_gear.json", "/driver/throttle=0",
-                       "/bank/water_level_m=-2", "/bank/soil_zones/0/soil=" + kStudies + soil,
-                       "/initial/x_m=-12", "/initial/speed_m_s=2",
-                       R"(/outcome={"stuck_window_s": 100, "slide_back_distance_m": 100})",
-                       "/simulation/time_limit_s=" + std::to_string(time_limit),
-                       "/simulation/output_interval_s=0.01"};
+  std::vector<std::string> o = {"/driver=" + kStudies + "drivers/first_gear.json",
+                                "/driver/throttle=0",
+                                "/bank/water_level_m=-2",
+                                "/bank/soil_zones/0/soil=" + kStudies + soil,
+                                "/initial/x_m=-12",
+                                "/initial/speed_m_s=2",
+                                R"(/outcome={"stuck_window_s": 100, "slide_back_distance_m": 100})",
+                                "/simulation/time_limit_s=" + std::to_string(time_limit),
+                                "/simulation/output_interval_s=0.01"};
   o.insert(o.end(), extra.begin(), extra.end());
   return io::load_run(kStudies + "run.json", o);
 }
@@ -59,7 +62,8 @@ double momentum(const RunInputs& in, const HistoryRow& h, const std::vector<doub
   for (std::size_t i = 0; i < h.axles.size(); ++i) {
     const Axle& ax = in.vehicle.axles[i];
     const double zi = h.axles[i].suspension_z;
-    p += ax.unsprung_mass * ((h.u + h.pitch_rate * zi) * c + (h.w - h.pitch_rate * ax.x + zd[i]) * s);
+    p += ax.unsprung_mass *
+         ((h.u + h.pitch_rate * zi) * c + (h.w - h.pitch_rate * ax.x + zd[i]) * s);
   }
   return p;
 }
@@ -96,8 +100,8 @@ double energy(const RunInputs& in, const HistoryRow& h, const std::vector<double
   const Vehicle& v = in.vehicle;
   const double g = in.numerics.gravity;
   double e = 0.5 * v.body_mass * (h.u * h.u + h.w * h.w) +
-             0.5 * v.body_pitch_inertia * h.pitch_rate * h.pitch_rate -
-             v.body_mass * g * h.z + 0.5 * spin_inertia(v, h.gear) * h.wheel_speed * h.wheel_speed;
+             0.5 * v.body_pitch_inertia * h.pitch_rate * h.pitch_rate - v.body_mass * g * h.z +
+             0.5 * spin_inertia(v, h.gear) * h.wheel_speed * h.wheel_speed;
   for (std::size_t i = 0; i < h.axles.size(); ++i) {
     const Axle& ax = v.axles[i];
     const double zi = h.axles[i].suspension_z;
@@ -111,11 +115,11 @@ double energy(const RunInputs& in, const HistoryRow& h, const std::vector<double
 bool resting(const HistoryRow& h) { return h.u == 0.0 && h.w == 0.0 && h.pitch_rate == 0.0; }
 
 struct Balance {
-  double rolling = 0.0;     ///< worst |dP - J| / P0 over a rolling stretch
-  double resting = 0.0;     ///< worst |dP - J| / P0 over a resting stretch
-  double whole = 0.0;       ///< |dP - J| / P0 over the run
-  double sticks = 0.0;      ///< sum over the sticks of the momentum zeroed / P0
-  double transitions = 0.0; ///< sum of |dP - J| / P0 over the row intervals holding a switch
+  double rolling = 0.0;      ///< worst |dP - J| / P0 over a rolling stretch
+  double resting = 0.0;      ///< worst |dP - J| / P0 over a resting stretch
+  double whole = 0.0;        ///< |dP - J| / P0 over the run
+  double sticks = 0.0;       ///< sum over the sticks of the momentum zeroed / P0
+  double transitions = 0.0;  ///< sum of |dP - J| / P0 over the row intervals holding a switch
   int rest_stretches = 0;
   double rest_start = -1.0;
   double worst_rise = 0.0;  ///< largest rise of the energy over its running minimum [J]
@@ -131,9 +135,9 @@ Balance balance(const RunInputs& in, const RunResult& r) {
   std::vector<double> p(n), impulse(n, 0.0);  // trapezoidal, over the rows' own intervals
   for (std::size_t k = 0; k < n; ++k) p[k] = momentum(in, r.history[k], zd[k]);
   for (std::size_t k = 1; k < n; ++k)
-    impulse[k] = impulse[k - 1] + 0.5 * (horizontal_force(r.history[k - 1]) +
-                                         horizontal_force(r.history[k])) *
-                                      (r.history[k].t - r.history[k - 1].t);
+    impulse[k] = impulse[k - 1] +
+                 0.5 * (horizontal_force(r.history[k - 1]) + horizontal_force(r.history[k])) *
+                     (r.history[k].t - r.history[k - 1].t);
   const double p0 = std::abs(p[0]);
   auto gap = [&](std::size_t a, std::size_t z) {
     return std::abs(p[z] - p[a] - (impulse[z] - impulse[a])) / p0;
@@ -203,7 +207,8 @@ void check_coast(const std::string& soil, const std::vector<std::string>& extra 
   std::printf(
       "%s: %d rest(s), the first from t = %.3f s; |dP - J| / P0: worst rolling stretch %.3g %%, "
       "worst resting stretch %.3g %%, whole run %.3g %%; momentum zeroed at the stick(s) %.3g %% "
-      "of P0, the switch intervals' gap %.3g %%; energy rise %.3g J at t = %.3f s (coast-down and rests: %.3g J; E0 %.6g J)\n",
+      "of P0, the switch intervals' gap %.3g %%; energy rise %.3g J at t = %.3f s (coast-down and "
+      "rests: %.3g J; E0 %.6g J)\n",
       soil.c_str(), r.rests, b.rest_start, 100 * b.rolling, 100 * b.resting, 100 * b.whole,
       100 * b.sticks, 100 * b.transitions, b.worst_rise, b.worst_rise_t, b.strict_rise, b.e0);
   ASSERT_GT(b.rest_start, 0.0);
