@@ -449,8 +449,9 @@ TEST(Engine, StartsAtAJumpOfTheSoilForce) {
 // A settle that fails without a jump stays failed: on snow under 3 m of water (Harrison) and
 // dry (US) the M151 finds no balance on its wheels (its buoyant tub tips it, or it sinks to its
 // body), no residual left changes sign within 1e-9 of its unknown, and the run ends at t = 0 as
-// high_centred, as before. (Taking every failed settle as a jump turns the first into a run
-// that times out with its pitch held at the search's edge.)
+// high_centred: the stepped pitch search of the settle (docs/model.md, "Initial state") brings a
+// body box onto the bank with load on it before any balance. (Taking every failed settle as a
+// jump turns the first into a run that times out with its pitch held at the search's edge.)
 TEST(Engine, FailedSettleWithoutAJumpStaysFailed) {
   for (const auto& [soil, water] : {std::pair{"snow_harrison", "3"}, std::pair{"snow_us", "-2"}}) {
     SCOPED_TRACE(soil);
