@@ -2,7 +2,7 @@
 # A one-node Slurm cluster on localhost for the tests (tests/slurm): munged, slurmctld and slurmd
 # with a slurm.conf, state, spool, logs, sockets and ports of their own in DIR; nothing under
 # /etc is changed beyond what Debian's slurm-wlm and munge packages install. All as root,
-# proctrack/linuxproc, task/none, no cgroups.
+# proctrack/linuxproc, task/none, no cgroups; the node and the controller at 127.0.0.1 (no name lookup).
 #
 #   scripts/slurm/local-cluster.sh start DIR   # prints "export SLURM_CONF=DIR/slurm.conf"
 #   scripts/slurm/local-cluster.sh stop DIR    # stops every daemon it started, by its pid
@@ -43,7 +43,7 @@ mem="$(awk '/MemTotal/ {print int($2 / 1024 * 0.8)}' /proc/meminfo)"
 host="$(hostname -s)"
 cat > "$dir/slurm.conf" <<CONF
 ClusterName=egress-local
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmctldPort=$base
 SlurmdPort=$((base + 1))
 SlurmUser=root
@@ -72,7 +72,7 @@ SlurmdTimeout=30
 InactiveLimit=0
 KillWait=5
 MinJobAge=300
-NodeName=$host CPUs=$cpus RealMemory=$mem State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem State=UNKNOWN
 PartitionName=local Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF="$dir/slurm.conf"
