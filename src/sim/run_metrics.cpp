@@ -8,6 +8,18 @@ namespace egress {
 RunMetrics::RunMetrics(const double* y0, const Diagnostics& d0)
     : max_pitch_(y0[StateLayout::theta]), min_pitch_(y0[StateLayout::theta]) {
   bounds(d0);
+  // A start already on the bank (a wheel on a chord steeper than the bed's): first contact at
+  // t = 0, and the climb speeds count from the start's.
+  contact(0.0, d0);
+  climb_speed(y0[StateLayout::u]);
+}
+
+void RunMetrics::contact(double t, const Diagnostics& diag) {
+  for (const AxleForces& a : diag.axles) {
+    const WheelSoil& s = a.soil;
+    if (s.contact && first_contact_time_ < 0.0 && s.ground_slope() > kBankContactSlope)
+      first_contact_time_ = t;
+  }
 }
 
 void RunMetrics::bounds(const Diagnostics& diag) {
@@ -25,11 +37,7 @@ void RunMetrics::update(double t, const double* y, const Diagnostics& diag) {
   max_pitch_ = std::max(max_pitch_, th);
   min_pitch_ = std::min(min_pitch_, th);
   bounds(diag);
-  for (const AxleForces& a : diag.axles) {
-    const WheelSoil& s = a.soil;
-    if (s.contact && first_contact_time_ < 0.0 && s.ground_slope() > kBankContactSlope)
-      first_contact_time_ = t;
-  }
+  contact(t, diag);
 }
 
 void RunMetrics::write(RunResult& r) const {

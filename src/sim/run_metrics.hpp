@@ -12,7 +12,8 @@ namespace egress {
 class RunMetrics {
  public:
   /// Starts from the initial state y0 and its diagnostics d0 (the t = 0 row): the pitch, slip,
-  /// sinkage and engine-speed bounds include it.
+  /// sinkage and engine-speed bounds include it, and so do the first bank contact and the lowest
+  /// climb speed (a start on the bank).
   RunMetrics(const double* y0, const Diagnostics& d0);
   /// Accepted step end: time t, state y, its diagnostics (the FSAL evaluation).
   void update(double t, const double* y, const Diagnostics& diag);
@@ -34,7 +35,8 @@ class RunMetrics {
   static constexpr double kBankContactSlope = 0.035;
 
  private:
-  void bounds(const Diagnostics& diag);  ///< slip, sinkage and engine speed of one row
+  void bounds(const Diagnostics& diag);             ///< slip, sinkage and engine speed of one row
+  void contact(double t, const Diagnostics& diag);  ///< first bank contact at t, if it is one
   double max_pitch_, min_pitch_;
   double max_slip_ = 0.0, max_sinkage_ = 0.0, max_engine_speed_ = 0.0;
   double first_contact_time_ = -1.0;

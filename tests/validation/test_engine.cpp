@@ -640,6 +640,17 @@ TEST(Levers, ShiftTimeCutsTheTorqueAfterEachShift) {
 // first bank contact to within 0.05 m/s: the rows are dense output between the step ends that
 // the summary takes, at most max_step_s 0.02 s apart, and |du/dt| stays below 2.5 m/s^2 on this
 // run's climb. A run that ends before it touches the bank has none (NaN).
+// A start already on the ramp (CG at x = 1 m, both axles on the 20 deg slope after settling):
+// the first bank contact is the t = 0 row's, and the lowest climb speed counts the start's
+// speed (1 m/s), so it is at most that.
+TEST(Levers, StartOnTheBankIsFirstContactAtZero) {
+  const RunResult r = run({"/initial/x_m=1"});
+  EXPECT_EQ(r.first_contact_time, 0.0) << r.reason;
+  EXPECT_LE(r.min_climb_speed, 1.0);
+  ASSERT_FALSE(r.history.empty());
+  EXPECT_EQ(r.history.front().u, 1.0);
+}
+
 TEST(Levers, SummaryGearRangeAndClimbSpeed) {
   const RunResult r = run({});
   int lo = 99, hi = 0;
