@@ -103,6 +103,14 @@ void raise_if_stopped() {
   }
 }
 
+/// A document given in memory as JSON text, named `label` in problems (InputError if malformed).
+json document(const std::string& text, const std::string& label) {
+  std::vector<egress::io::InputProblem> problems;
+  std::optional<json> doc = egress::io::parse_json_text(text, label, problems);
+  if (!doc) throw egress::io::InputError(std::move(problems));
+  return std::move(*doc);
+}
+
 Run load_run(const std::string& path, const std::string& doc_text,
              const std::vector<std::string>& overrides) {
   return guarded([&] {
@@ -111,10 +119,7 @@ Run load_run(const std::string& path, const std::string& doc_text,
       run.resolved = egress::io::resolve_run_file(path, overrides);
     } else {
       // A document given in memory: references relative to `path`'s folder, problems against it.
-      std::vector<egress::io::InputProblem> problems;
-      std::optional<json> doc = egress::io::parse_json_text(doc_text, path, problems);
-      if (!doc) throw egress::io::InputError(std::move(problems));
-      run.resolved = egress::io::resolve_run_document(std::move(*doc), path);
+      run.resolved = egress::io::resolve_run_document(document(doc_text, path), path);
       for (const std::string& o : overrides) egress::io::apply_override(run.resolved, o);
     }
     run.inputs = egress::io::parse_run(run.resolved);
@@ -179,10 +184,7 @@ std::pair<std::string, std::string> run_study(const std::string& path, const std
     if (doc_text.empty()) {
       d = egress::study::load_design(path);
     } else {
-      std::vector<egress::io::InputProblem> problems;
-      std::optional<json> doc = egress::io::parse_json_text(doc_text, path, problems);
-      if (!doc) throw egress::io::InputError(std::move(problems));
-      d = egress::study::load_design(*doc, path, "");
+      d = egress::study::load_design(document(doc_text, path), path, "");
     }
     egress::study::StudyOptions o;
     o.threads = jobs;
@@ -211,10 +213,7 @@ std::pair<std::string, std::string> run_optimize(const std::string& path,
     if (doc_text.empty()) {
       p = egress::opt::load_problem(path);
     } else {
-      std::vector<egress::io::InputProblem> problems;
-      std::optional<json> doc = egress::io::parse_json_text(doc_text, path, problems);
-      if (!doc) throw egress::io::InputError(std::move(problems));
-      p = egress::opt::load_problem(*doc, path);
+      p = egress::opt::load_problem(document(doc_text, path), path);
     }
     egress::opt::OptimizeOptions o;
     o.threads = jobs;

@@ -188,6 +188,7 @@ std::size_t best_of(const Ranking& r, const std::vector<const Evaluation*>& c) {
         return e.successes > 0 ? -e.mean_egress_time_s : -std::numeric_limits<double>::infinity();
       },
       r.time_tolerance_s);
+  // Means of integer counts over the same scenarios: equal ones agree to round-off (1e-12).
   narrow([](const Evaluation& e) { return -e.mean_gear_changes; }, 1e-12);
   return keep.front();  // the earliest of the last ties
 }

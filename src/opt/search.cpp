@@ -133,24 +133,8 @@ class Search {
         return e.get();
       }
     }
-    const std::vector<Scenario>& set =
-        sample == "training" ? p_.scenarios : p_.validation_scenarios;
-    auto e = std::make_shared<Evaluation>();
-    const long seq = journal_seq_++;
-    const std::string jkey = p_.file_hash + "|" + key;
-    if (journal_.lookup(seq, jkey, set.size(), *e)) {
-      summarise(p_, set, *e);
-      ++replayed_;
-    } else {
-      if (study::stop_requested()) return nullptr;
-      *e = evaluate(p_, set, json::parse(block.dump()), threads_);
-      time_in_runs_ += e->wall_time_s;
-      if (!e->complete) return nullptr;
-      journal_.append(seq, jkey, *e);
-      ++fresh_;
-      if (o_.stop_after > 0 && fresh_ >= o_.stop_after) study::request_stop();
-    }
-    scenario_runs_ += static_cast<long>(set.size());
+    const std::shared_ptr<Evaluation> e = replay_or_run(block, sample, key);
+    if (e == nullptr) return nullptr;
     rec.status = "simulated";
     stored_.push_back(Stored{e, s, rec.id, sample, searched, current_x_});
     cache_.emplace(key, e.get());
@@ -482,11 +466,10 @@ class Search {
     }
   }
 
-  const Evaluation* evaluation_of_block(const Strategy& s, const ordered_json& block,
-                                        const std::string& sample, EvalRecord& rec) {
-    // The baseline's runs: keyed by its block, not by the space (it may lie outside it).
-    const std::string key = sample + "|baseline|" + block.dump();
-    if (const auto it = cache_.find(key); it != cache_.end()) return it->second;
+  /// The runs of `block` on `sample` (training or validation) under cache key `key`: replayed
+  /// from the journal (resume) or run and journaled; null if interrupted.
+  std::shared_ptr<Evaluation> replay_or_run(const ordered_json& block, const std::string& sample,
+                                            const std::string& key) {
     const std::vector<Scenario>& set =
         sample == "training" ? p_.scenarios : p_.validation_scenarios;
     auto e = std::make_shared<Evaluation>();
@@ -505,6 +488,16 @@ class Search {
       if (o_.stop_after > 0 && fresh_ >= o_.stop_after) study::request_stop();
     }
     scenario_runs_ += static_cast<long>(set.size());
+    return e;
+  }
+
+  const Evaluation* evaluation_of_block(const Strategy& s, const ordered_json& block,
+                                        const std::string& sample, EvalRecord& rec) {
+    // The baseline's runs: keyed by its block, not by the space (it may lie outside it).
+    const std::string key = sample + "|baseline|" + block.dump();
+    if (const auto it = cache_.find(key); it != cache_.end()) return it->second;
+    const std::shared_ptr<Evaluation> e = replay_or_run(block, sample, key);
+    if (e == nullptr) return nullptr;
     stored_.push_back(Stored{e, s, rec.id, sample, false, {}});
     cache_.emplace(key, e.get());
     return e.get();

@@ -111,6 +111,7 @@ TEST(Estimate, WilsonIntervalMatchesPublishedValues) {
   Evaluation half;
   half.success_fraction = 0.5;
   const Estimate d = estimate(w, half, false);
+  // The same arithmetic on 32 and on (sum w)^2 / sum w^2 = 32.000...: round-off only (1e-12).
   const Estimate ref = estimate(set_of(32, 1.0), eval_of(16, 32), false);
   EXPECT_NEAR(d.lo, ref.lo, 1e-12);
   EXPECT_NEAR(d.hi, ref.hi, 1e-12);
