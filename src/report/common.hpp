@@ -146,6 +146,12 @@ MapMargin map_margin(const std::vector<std::string>& rows, double w, double min_
 /// Row labels of the map in the current viewport (rows bottom to top), whole, wrapped onto two
 /// lines either side of the row's middle; `plot_h` the viewport's height [page points].
 void map_row_labels(const std::vector<std::string>& rows, double plot_h);
+/// The frame of a horizontal bar chart with one labelled row per category (the optimisation
+/// report's figures): viewport from mm.vx0 to 0.76 and vy0 to vy1, x from 0 to xmax, a light
+/// grid, the axes, the x label and "`category` (category)" on the left, the row labels.
+void category_bar_frame(const MapMargin& mm, double vy0, double vy1, double xmax,
+                        const std::vector<std::string>& rows, double plot_h,
+                        const std::string& x_label, const std::string& category);
 /// Category labels under a map or bar chart, whole: wrapped onto two lines when one is long, else
 /// staggered on two lines when `stagger` (many short labels).
 void category_axis_labels(const std::vector<std::string>& cols, bool stagger);

@@ -140,19 +140,8 @@ std::string opt_scenarios_section(const fs::path& dir, const fs::path& figs,
       "egress time; a cross = did not egress." +
           more + key,
       kW, h, [&] {
-        plvpor(mm.vx0, 0.76, vy0, vy1);
-        plwind(0, tmax, -0.5, static_cast<double>(std::max<std::size_t>(m, 1)) - 0.5);
-        plcol0(kLightGrey);
-        plwidth(0.5);
-        plbox("g", 0, 0, "", 0, 0);
-        plcol0(kBlack);
-        plwidth(1.0);
-        use_font(Font::tick_label);
-        plbox("bcnst", 0, 0, "bc", 0, 0);
-        use_font(Font::axis_label);
-        plmtex("b", 3.1, 0.5, 0.5, "egress time [s]");
-        plmtex("l", mm.label_disp, 0.5, 0.5, "scenario (category)");
-        map_row_labels(labels, (vy1 - vy0) * h);
+        category_bar_frame(mm, vy0, vy1, tmax, labels, (vy1 - vy0) * h, "egress time [s]",
+                           "scenario");
         std::vector<PLFLT> fx, fy;
         for (std::size_t r = 0; r < m; ++r) {
           const double y = static_cast<double>(m - 1 - r);

@@ -114,19 +114,8 @@ FigureFiles combinations_figure(const std::vector<Combo>& cs, double baseline,
       "gear), over the training scenarios; the number at the bar's end: its successes; dashed: "
       "the baseline's success fraction.",
       kW, h, [&] {
-        plvpor(mm.vx0, 0.76, vy0, vy1);
-        plwind(0, 1.12, -0.5, static_cast<double>(n) - 0.5);
-        plcol0(kLightGrey);
-        plwidth(0.5);
-        plbox("g", 0, 0, "", 0, 0);
-        plcol0(kBlack);
-        plwidth(1.0);
-        use_font(Font::tick_label);
-        plbox("bcnst", 0, 0, "bc", 0, 0);
-        use_font(Font::axis_label);
-        plmtex("b", 3.1, 0.5, 0.5, "best success fraction [-]");
-        plmtex("l", mm.label_disp, 0.5, 0.5, "gear combination (category)");
-        map_row_labels(rows, (vy1 - vy0) * h);
+        category_bar_frame(mm, vy0, vy1, 1.12, rows, (vy1 - vy0) * h, "best success fraction [-]",
+                           "gear combination");
         for (std::size_t i = 0; i < n; ++i) {
           const double y = static_cast<double>(n - 1 - i);
           const double f = cs[i].fraction;

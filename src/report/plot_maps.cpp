@@ -58,6 +58,24 @@ void map_row_labels(const std::vector<std::string>& rows, double plot_h) {
   use_font(Font::axis_label);
 }
 
+void category_bar_frame(const MapMargin& mm, double vy0, double vy1, double xmax,
+                        const std::vector<std::string>& rows, double plot_h,
+                        const std::string& x_label, const std::string& category) {
+  plvpor(mm.vx0, 0.76, vy0, vy1);
+  plwind(0, xmax, -0.5, static_cast<double>(std::max<std::size_t>(rows.size(), 1)) - 0.5);
+  plcol0(kLightGrey);
+  plwidth(0.5);
+  plbox("g", 0, 0, "", 0, 0);
+  plcol0(kBlack);
+  plwidth(1.0);
+  use_font(Font::tick_label);
+  plbox("bcnst", 0, 0, "bc", 0, 0);
+  use_font(Font::axis_label);
+  plmtex("b", 3.1, 0.5, 0.5, x_label.c_str());
+  plmtex("l", mm.label_disp, 0.5, 0.5, (category + " (category)").c_str());
+  map_row_labels(rows, plot_h);
+}
+
 std::vector<std::string> category_labels(const std::vector<std::string>& names, double pitch,
                                          bool stagger, const std::string& axis,
                                          const std::string& what, std::string& key) {
