@@ -70,8 +70,21 @@ AxleForces VehicleModel::axle_forces(const BankState& bank, const DiscreteState&
   double sin_direction = 0.0;
   af.direction = loading_direction(af.vx, af.vz, zdi * s, zdi * c, in_.numerics.loading_arc_speed,
                                    discrete.held_direction[i], &sin_direction);
-  af.soil = soil_wheel(bank_, bank, ax.wheel, af.x, af.z, af.vx, af.vz, qw, af.direction,
-                       loading_arc(af.direction, sin_direction), gauss_, soil_settings_);
+  const ArcSet arc = loading_arc(af.direction, sin_direction);
+  if (!discrete.standing.empty() && discrete.standing[i]) {
+    // A standing wheel (MODEL-NOTES 2.25): the whole interference arc at rest, the loading arc
+    // from the loading-arc speed up, continuously between; the shear as far as the wheel has
+    // started to turn or move (nothing at rest without spin: the start's static balance holds).
+    const double v0 = in_.numerics.loading_arc_speed;
+    const double speed = std::hypot(af.vx, af.vz);
+    const double rim = ax.wheel.radius * qw;
+    af.soil = soil_wheel(bank_, bank, ax.wheel, af.x, af.z, af.vx, af.vz, qw, af.direction,
+                         standing_arc(arc, standing_weight(speed, v0)), gauss_, soil_settings_,
+                         1.0 - standing_weight(std::hypot(speed, rim), v0));
+  } else {
+    af.soil = soil_wheel(bank_, bank, ax.wheel, af.x, af.z, af.vx, af.vz, qw, af.direction, arc,
+                         gauss_, soil_settings_);
+  }
   const WheelWater water = wheel_water(ax.wheel, af.z, rho_g_);
   af.buoyancy = n * water.buoyancy;  // eqs. 20-21, up
   const double frac = water.circumference_fraction;

@@ -70,6 +70,12 @@ struct DiscreteState {
   /// Per axle: the loading direction held for speeds below loading_arc_speed [rad]
   /// (soil_wheel.hpp). kRestDirection (NaN): the wheel is at rest, the whole rim loads.
   std::vector<double> held_direction;
+  /// Per axle: the wheel stands (MODEL-NOTES 2.25): it has not rolled since the run started
+  /// from rest or the vehicle stuck (simulate.cpp sets and clears it between steps). Its
+  /// contact is the whole interference arc, blended into the loading arc as the wheel centre
+  /// reaches the loading-arc speed (standing_arc), and it shears the soil only as it starts to
+  /// turn or move. Empty: no wheel stands.
+  std::vector<char> standing;
 };
 
 /// Per-axle quantities of one derivative evaluation (for outputs and outcome tests).
@@ -126,13 +132,15 @@ class VehicleModel {
   const GaussRule& gauss() const { return gauss_; }
   SoilWheelSettings soil_settings() const { return soil_settings_; }
 
- private:
   /// Weight, buoyancy of the body boxes (eqs. 28-38) and the optional hull drag, in the
-  /// vehicle frame, with the buoyancy's moment about the CG.
+  /// vehicle frame, with the buoyancy's moment about the CG (z F_x - x F_z).
   struct BodyForces {
     double fx = 0.0, fz = 0.0, buoyancy = 0.0, buoyancy_moment = 0.0;
   };
+  /// The body's forces at CG depth zcg, pitch sine and cosine s, c and surge speed u.
   BodyForces body_forces(double zcg, double s, double c, double u) const;
+
+ private:
   /// The state rates from the accelerations (eqs. 47, 49-50, 63-64); dy[zdi] holds each axle's
   /// net vertical force on entry.
   void write_rates(const double* y, double s, double c, double udot, double wdot, double qdot,

@@ -121,6 +121,26 @@ ArcSet loading_arc(double psi, double sin_psi) {
   return set;
 }
 
+double standing_weight(double speed, double blend_speed) {
+  const double x = speed * speed / (blend_speed * blend_speed);
+  return x < 1.0 ? (1.0 - x) * (1.0 - x) : 0.0;
+}
+
+ArcSet standing_arc(const ArcSet& loading, double weight) {
+  if (!(weight > 0.0)) return loading;
+  // The loading arc is one piece (loading_arc); empty only for a wheel moving straight up,
+  // taken as the point at the rim's bottom.
+  const double lo0 = loading.count > 0 ? loading.lo[0] : 0.0;
+  const double hi0 = loading.count > 0 ? loading.hi[0] : 0.0;
+  ArcSet set;
+  set.count = 1;
+  set.lo[0] = lo0 + weight * (-kHalfPi - lo0);
+  set.hi[0] = hi0 + weight * (kHalfPi - hi0);
+  set.sin_lo[0] = std::sin(set.lo[0]);
+  set.sin_hi[0] = std::sin(set.hi[0]);
+  return set;
+}
+
 void loading_window(const ArcSet& arc, double r, double& wa, double& wb) {
   wa = r;
   wb = -r;
@@ -229,7 +249,8 @@ struct Patch {
 /// each part with its own soil, so the forces stay continuous as a boundary passes): sums of
 /// weight x (stress components) and of weight x shear, before the factors b r (and b r^2).
 void integrate_patch(const BankModel& bank, double xc, double r, double bw, const Patch& pt,
-                     bool at_rest, const GaussRule& rule, double& fx, double& fz, double& moment) {
+                     double shear_on, const GaussRule& rule, double& fx, double& fz,
+                     double& moment) {
   const auto& zones = bank.zones();
   const double dir = pt.dir, p_lo = pt.p_lo, p_hi = pt.p_hi, s_lo = pt.s_lo, s_hi = pt.s_hi;
   const double entry = p_hi;  // points enter the patch at its leading end (eq. 6: gamma_1)
@@ -272,8 +293,8 @@ void integrate_patch(const BankModel& bank, double xc, double r, double bw, cons
       cd[npts - 1 - q] = cd[q];
     }
     // The nodes' terms in a loop without branches or sums (it vectorises), then summed in node
-    // order. At rest (static equilibrium) nothing has moved: no shear displacement, no shear.
-    const double shear_on = at_rest ? 0.0 : 1.0;
+    // order. At rest (static equilibrium) nothing has moved: no shear displacement, no shear
+    // (shear_on 0); a standing wheel starting to move shears in part.
     double tx[GaussRule::kMaxPoints], tz[GaussRule::kMaxPoints], tm[GaussRule::kMaxPoints];
     for (int q = 0; q < npts; ++q) {
       const double beta = mid + half * rule.nodes[q];
@@ -348,7 +369,8 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
 
 WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel, double xc,
                      double zc, double vx, double vz, double q_w, double psi, const ArcSet& arc,
-                     const GaussRule& rule, const SoilWheelSettings& settings) {
+                     const GaussRule& rule, const SoilWheelSettings& settings,
+                     double shear_weight) {
   WheelSoil out;
   const double r = wheel.radius;
   double cur_lo[kMaxRuns], cur_hi[kMaxRuns];
@@ -356,7 +378,7 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   int n_org = 0;
   const int n_cur = wheel_runs(bank, state, xc, zc, r, arc, org_lo, org_hi, n_org, cur_lo, cur_hi);
   if (n_cur == 0 || n_org == 0) return out;
-  const bool at_rest = std::isnan(psi);
+  const double shear_on = std::isnan(psi) ? 0.0 : shear_weight;
   Chord chords[kMaxRuns];
   for (int m = 0; m < n_org; ++m)
     chords[m] = make_chord(bank, xc, zc, r, arc, org_lo[m], org_hi[m]);
@@ -400,7 +422,7 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
       const double ngx = ch.ngx, ngz = ch.ngz;  // ground normal, into soil
       const double dir = pt.dir;
       double fx, fz, moment;
-      integrate_patch(bank, xc, r, bw, pt, at_rest, rule, fx, fz, moment);
+      integrate_patch(bank, xc, r, bw, pt, shear_on, rule, fx, fz, moment);
       fx *= dir * bw * r;
       fz *= bw * r;
       fx_sum += fx;

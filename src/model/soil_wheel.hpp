@@ -80,6 +80,20 @@ void loading_window(const ArcSet& arc, double r, double& wa, double& wb);
 /// Loading direction of a wheel at rest: every rim point may be loaded.
 inline constexpr double kRestDirection = std::numeric_limits<double>::quiet_NaN();
 
+/// How much of the standing contact a standing wheel keeps at speed `speed` (MODEL-NOTES 2.25):
+/// (1 - s^2 / v_s^2)^2 below the blend speed v_s, 0 from it up. 1 at rest, C1 at v_s and smooth
+/// (a function of s^2) where the speed passes through zero.
+double standing_weight(double speed, double blend_speed);
+
+/// The contact arc of a standing wheel (one that has not rolled since it was put down or stuck,
+/// DiscreteState::standing): the loading arc widened toward the whole lower rim by `weight`
+/// (standing_weight of the wheel-centre speed): each end moves the fraction `weight` of the way
+/// to its end of the lower half. weight 1: the whole lower rim, the report's contact over the
+/// whole interference arc (eqs. 1-4) for a wheel that has not moved; weight 0: `loading`
+/// unchanged, bit for bit. An empty loading arc (moving straight up) widens about the rim's
+/// bottom.
+ArcSet standing_arc(const ArcSet& loading, double weight);
+
 /// Result for ONE wheel.
 struct WheelSoil {
   bool contact = false;
@@ -125,11 +139,15 @@ void rim_line_interval(double r, double xa, double za, double xb, double zb, dou
 WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel, double xc,
                      double zc, double vx, double vz, double q_w, double psi, const GaussRule& rule,
                      const SoilWheelSettings& settings);
-/// The same with the loading arc of psi given (loading_arc(psi, sin psi): the derivative has the
-/// direction's sine without a library call).
+/// The same with the contact arc given (loading_arc(psi, sin psi): the derivative has the
+/// direction's sine without a library call; or a standing_arc) and the shear scaled by
+/// `shear_weight` (1: the rolling law, eqs. 5-6; a standing wheel that has not yet turned or
+/// moved has sheared nothing: 1 - standing_weight of its rim and centre speeds). NaN psi (at
+/// rest, the static equilibrium) gives no shear whatever `shear_weight` is.
 WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel, double xc,
                      double zc, double vx, double vz, double q_w, double psi, const ArcSet& arc,
-                     const GaussRule& rule, const SoilWheelSettings& settings);
+                     const GaussRule& rule, const SoilWheelSettings& settings,
+                     double shear_weight = 1.0);
 
 /// Regularised longitudinal slip (eq. 7 and MODEL-NOTES 2.4) for rim speed v_rim = r q_w and
 /// ground-parallel centre speed u_g, both for forward rolling: driving (v_rim >= u_g)

@@ -1,5 +1,6 @@
 #include "sim/rest.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -20,55 +21,93 @@ bool stays_at_rest(const Diagnostics& at_rest, double a_stuck) {
 void hold_reaction(const VehicleModel& model, const double* y, Diagnostics& diag) {
   const Vehicle& veh = model.inputs().vehicle;
   const BankModel& bank = model.bank();
+  const StateLayout& L = model.layout();
   const double g = model.inputs().numerics.gravity;
   const double th = y[StateLayout::theta], s = std::sin(th), c = std::cos(th);
-  const int na = static_cast<int>(veh.axles.size());
-  // Per axle (all its wheels) in contact: the soil force in the bank frame is
-  //   (fx, fz) = (T ngz - N ngx, -T ngx - N ngz)
-  // with (ngx, ngz) the reported patch's ground normal (into the soil), N the normal force (up)
-  // and T the thrust (forward along the ground). The heave balance fx s + fz c = Z fixes N for
-  // a given T: N = (T (ngz s - ngx c) - Z) / (ngx s + ngz c), so fx = a T + e.
-  // Rows only (not per derivative): the small vectors are of no account.
-  std::vector<double> a(na, 0.0), e(na, 0.0), ka(na, 0.0), kb(na, 0.0), cap(na, 0.0);
-  std::vector<char> held(na, 0);
-  double sum_e = 0.0, sum_w = 0.0;
+  const int na = L.n_axles;
+  // The frozen vehicle as one body in the vehicle frame: the soil's forces (S_x, S_z) on the
+  // axles in contact balance everything else in surge, heave and pitch about the CG. Each
+  // axle's soil force is (T, N) along and normal to its reported patch (all its wheels):
+  //   (fx, fz) = (T ngz - N ngx, -T ngx - N ngz) in the bank frame, rotated by the pitch:
+  //   S_x = T (ngz c + ngx s) + N (ngz s - ngx c),  S_z = T (ngz s - ngx c) - N (ngx s + ngz c).
+  const VehicleModel::BodyForces body =
+      model.body_forces(y[StateLayout::z], s, c, y[StateLayout::u]);
+  Eigen::Vector3d rhs(-body.fx, -body.fz, -(body.buoyancy_moment + diag.wheel_torque));
+  struct Unknown {
+    int axle;
+    bool tangential;
+  };
+  std::vector<Unknown> vars;
+  std::vector<double> h, anchor;  // the objective's weights and targets per unknown
+  std::vector<double> cap(na, 0.0), n0(na, 0.0);
+  double weight = veh.body_mass;
+  for (const Axle& a : veh.axles) weight += a.unsprung_mass;
+  weight *= g;
   for (int i = 0; i < na; ++i) {
-    AxleForces& af = diag.axles[i];
-    if (!af.soil.contact) continue;
+    const AxleForces& af = diag.axles[i];
     const Axle& ax = veh.axles[i];
+    const double xi = ax.x, zi = y[L.zi(i)];
+    // Wheel buoyancy and the axle's weight (eq. 48's other external forces).
+    const double ox = af.buoyancy * s - ax.unsprung_mass * g * s;
+    const double oz = -af.buoyancy * c + ax.unsprung_mass * g * c;
+    rhs -= Eigen::Vector3d(ox, oz, zi * ox - xi * oz);
+    if (!af.soil.contact) continue;
     const double ngx = af.soil.ground_nx, ngz = af.soil.ground_nz;
-    // Z: the vehicle-z soil force that balances the axle: F_zi + D_i = 0 with
-    // F_zi = soil_z - buoyancy c + M_u g c.
+    // The normal force that balances the axle's own heave with no tangential force (eq. 48 at
+    // rest), the anchor of the least change and the load for the capacity.
     const double z_soil = -af.suspension + af.buoyancy * c - ax.unsprung_mass * g * c;
     const double den = ngx * s + ngz * c;
-    if (std::abs(den) < 1e-6) continue;  // the ground normal across the vehicle's z axis
-    held[i] = 1;
-    ka[i] = (ngz * s - ngx * c) / den;  // N = ka T + kb
-    kb[i] = -z_soil / den;
-    a[i] = ngz - ngx * ka[i];
-    e[i] = -ngx * kb[i];
-    const double normal = std::max(0.0, kb[i]);
+    n0[i] = std::abs(den) > 1e-6 ? std::max(0.0, -z_soil / den) : 0.0;
     const ZoneSoil& zs = bank.zone_soil(bank.zone_at(af.x));
     const double area = ax.wheel.width * ax.wheel.radius *
                         std::max(0.0, af.soil.beta_entry - af.soil.beta_exit) * ax.wheel.count;
-    cap[i] = zs.soil.cohesion * area + normal * zs.tan_phi;
-    sum_e += e[i];
-    sum_w += a[i] * a[i] * cap[i];
+    cap[i] = zs.soil.cohesion * area + n0[i] * zs.tan_phi;  // Mohr-Coulomb (eq. 5, j -> inf)
+    vars.push_back({i, false});
+    h.push_back(1.0 / weight);
+    anchor.push_back(n0[i]);
+    if (cap[i] > 0.0) {
+      vars.push_back({i, true});
+      h.push_back(1.0 / cap[i]);
+      anchor.push_back(0.0);
+    }
   }
-  // The tangential forces of least capacity-weighted square sum (T_i = lambda cap_i a_i) with
-  // sum fx = 0, each bounded by its capacity.
-  const double lambda = sum_w > 0.0 ? -sum_e / sum_w : 0.0;
+  const int nv = static_cast<int>(vars.size());
+  if (nv == 0) return;
+  // The reaction of least change: min sum h_k (v_k - anchor_k)^2 / 2 (tangential forces weighted
+  // by 1 / capacity, so that each axle holds in proportion to what it can; normal forces kept
+  // near the axles' own balance) subject to the three balances A v = rhs. Its KKT system, solved
+  // by a complete orthogonal decomposition: where the balances cannot all hold (a slope on soil
+  // with c = phi = 0, no tangential unknowns), the least-squares reaction.
+  Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(nv + 3, nv + 3);
+  Eigen::VectorXd b(nv + 3);
+  for (int k = 0; k < nv; ++k) {
+    const int i = vars[k].axle;
+    const double ngx = diag.axles[i].soil.ground_nx, ngz = diag.axles[i].soil.ground_nz;
+    const double xi = veh.axles[i].x, zi = y[L.zi(i)];
+    const double sx = vars[k].tangential ? ngz * c + ngx * s : ngz * s - ngx * c;
+    const double sz = vars[k].tangential ? ngz * s - ngx * c : -(ngx * s + ngz * c);
+    const Eigen::Vector3d col(sx, sz, zi * sx - xi * sz);
+    kkt(k, k) = h[k];
+    kkt.block<3, 1>(nv, k) = col;
+    kkt.block<1, 3>(k, nv) = col.transpose();
+    b[k] = h[k] * anchor[k];
+  }
+  b.tail<3>() = rhs;
+  const Eigen::VectorXd sol = kkt.completeOrthogonalDecomposition().solve(b);
+  std::vector<double> t(na, 0.0), normal(na, 0.0);
+  for (int k = 0; k < nv; ++k) (vars[k].tangential ? t : normal)[vars[k].axle] = sol[k];
   for (int i = 0; i < na; ++i) {
-    if (!held[i]) continue;
     AxleForces& af = diag.axles[i];
+    if (!af.soil.contact) continue;
+    // Bounded by what the soil can give: beyond it the rows show the unbalanced rest.
+    const double ti = std::clamp(t[i], -cap[i], cap[i]);
+    const double ni = std::max(0.0, normal[i]);
     const double ngx = af.soil.ground_nx, ngz = af.soil.ground_nz;
-    const double t = std::clamp(lambda * cap[i] * a[i], -cap[i], cap[i]);
-    const double normal = ka[i] * t + kb[i];
     const double per_wheel = 1.0 / veh.axles[i].wheel.count;
-    af.soil.thrust = t * per_wheel;
-    af.soil.normal_force = normal * per_wheel;
-    af.soil.fx = (t * ngz - normal * ngx) * per_wheel;
-    af.soil.fz = (-t * ngx - normal * ngz) * per_wheel;
+    af.soil.thrust = ti * per_wheel;
+    af.soil.normal_force = ni * per_wheel;
+    af.soil.fx = (ti * ngz - ni * ngx) * per_wheel;
+    af.soil.fz = (-ti * ngx - ni * ngz) * per_wheel;
   }
 }
 

@@ -40,17 +40,18 @@ bool may_stick(const Diagnostics& at_rest);
 /// The reaction that holds a resting vehicle (MODEL-NOTES 2.26), for its history rows: `diag`
 /// holds the diagnostics of the resting state y (zero body and axle velocities) as the model
 /// evaluates them; the soil forces of each axle in contact (fx, fz, normal_force, thrust) are
-/// replaced by the reaction that keeps body and axles at zero acceleration:
-/// - along the vehicle z axis, each axle's heave balance: the soil carries what the suspension
-///   force D_i, the axle's weight and its wheels' buoyancy leave (eq. 48 at rest);
-/// - along the ground, the tangential forces T_i whose world-horizontal sum balances the other
-///   horizontal forces on the vehicle (none at rest: gravity and buoyancy are vertical and the
-///   hull drag vanishes at zero speed), shared in proportion to each axle's Mohr-Coulomb
-///   capacity n (c b r (beta_1 - beta_2) + N tan phi) on its reported patch and bounded by it.
-/// On level frictionless soil the reaction is vertical. Where the capacity cannot hold the
-/// vehicle (a slope with c = phi = 0) the bounded reaction is reported and the rows show the
-/// unbalanced rest. Nothing of the dynamics changes: the wheel spin still sees the rolling
-/// law's shear moment (eq. 47).
+/// replaced by the reaction that holds the frozen vehicle (body and axles as one body: the rest
+/// state holds them all) still: its surge, heave and pitch balances about the CG (the model's
+/// eqs. 41-46 with every acceleration zero: weight, body and wheel buoyancy, the buoyancy's
+/// moment and the drive torque's reaction on the body; the hull drag vanishes at rest). Of the
+/// reactions that balance, the one of least change: the tangential forces shared in proportion
+/// to each axle's Mohr-Coulomb capacity (c b r (beta_1 - beta_2) + N tan phi on its reported
+/// patch) and bounded by it, the normal forces nearest each axle's own heave balance (eq. 48).
+/// On level frictionless soil the reaction is vertical and carries the weight. Where the soil
+/// cannot hold the vehicle (a slope with c = phi = 0) the bounded reaction is reported and the
+/// rows show the unbalanced rest. The frozen body's springs need not balance it (it stuck
+/// mid-oscillation): that is inside the vehicle. Nothing of the dynamics changes: the wheel spin
+/// still sees the standing contact's shear moment (eq. 47).
 void hold_reaction(const VehicleModel& model, const double* y, Diagnostics& diag);
 
 }  // namespace egress

@@ -131,6 +131,10 @@ class Run {
     res_.min_gear = res_.max_gear = disc_.gear;
     slip_limit_on_ = in.driver.slip_limit.enabled();
     disc_.held_direction.assign(L_.n_axles, 0.0);  // the vehicle starts forward along the bed
+    // A start from rest stands on its whole rim (MODEL-NOTES 2.25): settled on it, and rolling
+    // off it as the wheels reach the loading-arc speed. A rolling start settles on the loading
+    // arc, as the wheels it starts with roll.
+    disc_.standing.assign(L_.n_axles, in.initial.speed == 0.0 ? 1 : 0);
     diag_.axles.resize(L_.n_axles);
     diag0_.axles.resize(L_.n_axles);
     probe_rest_.axles.resize(L_.n_axles);
@@ -275,6 +279,9 @@ class Run {
       theta_end_ = shift_fraction(h);
       // The water reaching the fording depth ends the step (and the run) at that instant.
       theta_end_ = std::min(theta_end_, flood_fraction(h, theta_end_));
+      // A stalled vehicle whose surge speed passes through zero ends the step there, where it
+      // may stick with (nearly) nothing to zero (MODEL-NOTES 2.26).
+      theta_end_ = std::min(theta_end_, stop_fraction(h, theta_end_));
       if (theta_end_ < 1.0) {
         ode_.interpolate(h, theta_end_, y_end_.data());
         probe_(y_end_.data(), diag_);
@@ -380,6 +387,34 @@ class Run {
     return hi;
   }
 
+  // Whether the surge speed at the step's end lets a stalled vehicle stick: below
+  // rest_speed_m_s. A stalled vehicle's speed mostly passes through zero (it rocks), and the step
+  // that reaches zero ends there (stop_fraction); the threshold catches a speed that decays
+  // without crossing zero.
+  bool slow_enough() const { return std::abs(y_end_[StateLayout::u]) < in_.numerics.rest_speed; }
+
+  // Fraction of the accepted step h, within its first `upto`, at which the surge speed of a
+  // stalled vehicle (rolling, in place over the stall window, rolled for one window since its last
+  // release: the conditions between_steps sticks on) passes through zero, by bisection on the
+  // dense output to 1e-12; 1 if it does not. Sticking there zeroes only the small heave and pitch
+  // rates: the momentum the stick removes without an impulse is ~0 (with a speed threshold alone,
+  // up to m rest_speed_m_s).
+  double stop_fraction(double h, double upto) const {
+    if (disc_.resting || t_ - released_at_ < RestRules::kStallWindow || !stalled()) return 1.0;
+    const double u0 = ode_.y_previous()[StateLayout::u];
+    auto u_at = [&](double th) {
+      return th == 1.0 ? ode_.y()[StateLayout::u]
+                       : ode_.interpolate_component(h, th, StateLayout::u);
+    };
+    if (!(u0 != 0.0 && u0 * u_at(upto) <= 0.0)) return 1.0;
+    double lo = 0.0, hi = upto;
+    for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (u0 * u_at(mid) <= 0.0 ? hi : lo) = mid;
+    }
+    return hi;
+  }
+
   void wrap_up() {
     if (metrics_) {  // the run started
       res_.end_time = t_;
@@ -475,6 +510,13 @@ class Run {
     // diag_ holds the step end's diagnostics): below the loading-arc speed it follows the
     // velocity's direction step by step.
     for (int i = 0; i < L_.n_axles; ++i) disc_.held_direction[i] = diag_.axles[i].direction;
+    // A standing wheel rolls from the step end at which its centre reaches the loading-arc
+    // speed: its standing weights are 0 there, so the derivative does not change.
+    if (!disc_.resting)
+      for (int i = 0; i < L_.n_axles; ++i)
+        if (disc_.standing[i] &&
+            std::hypot(diag_.axles[i].vx, diag_.axles[i].vz) >= in_.numerics.loading_arc_speed)
+          disc_.standing[i] = 0;
     bool restart = false;
     track_stall();
     if (disc_.resting) {
@@ -485,15 +527,18 @@ class Run {
         released_at_ = t_;
         restart = true;
       }
-    } else if (t_ - released_at_ >= RestRules::kStallWindow && stalled() &&
-               std::abs(y_end_[StateLayout::u]) < in_.numerics.rest_speed) {
+    } else if (t_ - released_at_ >= RestRules::kStallWindow && stalled() && slow_enough()) {
       rest_forces();
       if (may_stick(probe_rest_)) {
         disc_.resting = true;  // sticks: the body's velocities vanish, the wheels spin on
+        std::fill(disc_.standing.begin(), disc_.standing.end(), 1);  // on their whole rims
         a_stuck_ = probe_rest_.free_surge_acceleration;
         zero_body_velocities(y_end_.data());
         ode_.set_max_step(in_.numerics.rest_max_step);
         ++res_.rests;
+        restart = true;
+      } else if (std::count(disc_.standing.begin(), disc_.standing.end(), 1) != L_.n_axles) {
+        std::fill(disc_.standing.begin(), disc_.standing.end(), 1);
         restart = true;
       }
     }
@@ -586,6 +631,8 @@ class Run {
     zero_body_velocities(scratch_.data());
     rolling_ = disc_;  // assignment into a member: no allocation between steps
     rolling_.resting = false;
+    // At rest every wheel stands on its whole interference arc (MODEL-NOTES 2.25).
+    std::fill(rolling_.standing.begin(), rolling_.standing.end(), 1);
     model_.derivatives(bank_state_, rolling_, scratch_.data(), nullptr, &probe_rest_);
   }
 

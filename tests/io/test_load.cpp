@@ -201,7 +201,7 @@ TEST(LoadRun, AbsentSectionsTakeTheDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(n.slip_speed_floor, 0.05);
   EXPECT_DOUBLE_EQ(n.loading_arc_speed, 0.2);
   EXPECT_DOUBLE_EQ(n.rut_recovery, 0.0);
-  EXPECT_DOUBLE_EQ(n.rest_speed, 0.02);
+  EXPECT_DOUBLE_EQ(n.rest_speed, 0.002);
   EXPECT_DOUBLE_EQ(n.rest_max_step, 0.1);
   EXPECT_DOUBLE_EQ(n.gravity, 9.80665);
   EXPECT_DOUBLE_EQ(n.water_density, 1000.0);

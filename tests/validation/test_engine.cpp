@@ -230,25 +230,32 @@ TEST(Engine, AcceptedStepsKeepTheTrueLocalErrorNearTheTolerance) {
 }
 
 // A stalled vehicle rests: the M151 on a 10 deg dry-sand ramp cannot climb; with the stuck rule
-// held off (a 100 s window) it stalls with its wheels spinning. Within 1 s of the stall (the
-// first time its surge speed falls below 1 cm/s after reaching the ramp) its surge speed stays
-// below 1 mm/s, and at rest it takes at most 50 steps (accepted and rejected) per simulated
-// second (before: rocking at up to 68 mm/s, 1200 steps per second).
+// held off (a 100 s window) it stalls with its wheels spinning. It first slows below 1 cm/s after
+// reaching the ramp at 7.4 s, then crawls on 2.4 cm at up to 0.12 m/s: standing on their whole
+// rims (MODEL-NOTES 2.25) its spinning wheels would drive it forward, so it may not stick
+// (rest.hpp) until they would not. Within 2 s of that first slow moment it sticks once and for
+// all: from its first resting row its speed is exactly zero to the end (no rocking, no second
+// release), at rest for most of the 30 s, in at most 50 steps (accepted and rejected) per
+// simulated second (before the rest state: rocking at up to 68 mm/s, 1200 steps per second).
 TEST(Engine, StalledVehicleComesToRest) {
   const RunResult r = run({"/bank/parametric/slope_deg=10",
                            "/bank/soil_zones/0/soil=" + kStudies + "soils/dry_sand.json",
                            R"(/outcome={"stuck_window_s": 100, "slide_back_distance_m": 100})",
                            "/simulation/time_limit_s=30"});
   ASSERT_EQ(r.outcome, Outcome::timeout) << r.reason;
-  double stall = -1.0;
-  for (const HistoryRow& h : r.history)
-    if (stall < 0.0 && h.x > 0.0 && h.u < 0.01) stall = h.t;
-  ASSERT_GT(stall, 0.0) << "no stall";
+  double slow = -1.0, rest = -1.0;
+  for (const HistoryRow& h : r.history) {
+    if (slow < 0.0 && h.x > 0.0 && h.u < 0.01) slow = h.t;
+    if (rest < 0.0 && h.u == 0.0 && h.w == 0.0 && h.pitch_rate == 0.0 && h.t > 0.0) rest = h.t;
+  }
+  ASSERT_GT(slow, 0.0) << "no stall";
+  ASSERT_GT(rest, 0.0) << "never at rest";
+  EXPECT_LE(rest, slow + 2.0);
   double worst = 0.0;
   for (const HistoryRow& h : r.history)
-    if (h.t >= stall + 1.0) worst = std::max(worst, std::abs(h.u));
-  EXPECT_LT(worst, 1e-3) << "stall at t = " << stall;
-  ASSERT_GT(r.rests, 0);
+    if (h.t >= rest) worst = std::max(worst, std::abs(h.u) + std::abs(h.w));
+  EXPECT_EQ(worst, 0.0) << "rest from t = " << rest;
+  EXPECT_EQ(r.rests, 1);
   EXPECT_GT(r.rest_time, 20.0);  // at rest for most of the 30 s
   EXPECT_LE(static_cast<double>(r.rest_steps) / r.rest_time, 50.0);
 }

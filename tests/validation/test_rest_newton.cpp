@@ -256,7 +256,8 @@ TEST(RestNewton, CoastingMomentumAndEnergyOnFrictionlessSoil) {
 // forces at interpolated states miss 3 to 4 % of P0 over 30 s of it (a limit of the rolling
 // rows, not of the rest; MODEL-NOTES 2.26).
 TEST(RestNewton, CoastingMomentumAndEnergyOnFirmGround) {
-  check_coast("soils/firm_ground.json", {"/simulation/rel_tol=1e-6", "/simulation/abs_tol=1e-8"});
+  check_coast("soils/firm_ground.json", {"/simulation/rel_tol=1e-6", "/simulation/abs_tol=1e-8",
+                                         "/simulation/output_interval_s=0.002"});
 }
 
 // On a slope the holding reaction is the weight's: the M151 stalled on the 10 deg dry-sand ramp

@@ -213,7 +213,7 @@ struct Numerics {
   double slip_speed_floor = 0.05;   ///< denominator floor of the regularised slip [m/s]
   double loading_arc_speed = 0.2;   ///< below this wheel speed the loading direction is held [m/s]
   double rut_recovery = 0.0;        ///< elastic recovery, fraction of rut depth [-]
-  double rest_speed = 0.02;         ///< a stalled vehicle sticks below this body speed [m/s]
+  double rest_speed = 0.002;        ///< a stalled vehicle sticks below this body speed [m/s]
   double rest_max_step = 0.1;       ///< step-size cap while the vehicle is at rest [s]
   double gravity = 9.80665;         ///< [m/s^2]
   double water_density = 1000.0;    ///< [kg/m^3]
