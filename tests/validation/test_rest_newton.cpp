@@ -13,6 +13,7 @@
 #include "egress/sim/simulate.hpp"
 #include "model/drivetrain.hpp"
 #include "model/dynamics.hpp"
+#include "validation_page.hpp"
 
 namespace egress {
 namespace {
@@ -179,13 +180,14 @@ Balance balance(const RunInputs& in, const RunResult& r) {
 }
 
 // The momentum balance within 1 % of the initial momentum (the bound; 3582755 met it
-// before the rest state) over every rolling and every resting stretch of rows: the trapezoidal
-// impulse over 0.01 s rows is second order where the force is smooth (measured 1e-5 of P0 over
-// the whole rolling stretch). The row interval holding a stick is not part of either: there the
-// rest rule sets the remaining velocities (surge below rest_speed_m_s, 0.02 m/s) to zero without
-// an impulse (up to 1 % of P0 from 2 m/s), and the force jumps from the rolling law's to the
-// holding reaction inside the interval; both are measured and printed, and the whole run's
-// balance is checked against them.
+// before the rest state) over every rolling and every resting stretch of rows and over the whole
+// run: the trapezoidal impulse over 0.01 s rows is second order where the force is smooth
+// (measured 1e-5 of P0 over the whole rolling stretch on frictionless soil). The row interval
+// holding a stick has the force jump from the rolling law's to the holding reaction inside it,
+// and the stick sets the remaining velocities to zero without an impulse: it ends its step where
+// the surge speed passes through zero (or below rest_speed_m_s, 0.002 m/s), so that is only the
+// heave and pitch rates (measured: the whole run within 0.3 % of P0 on frictionless soil, 0.8 %
+// on firm ground; with a 0.02 m/s threshold and no cut, 0.7 % and 2.0 %).
 // The energy: nothing drives (zero engine torque); the soil dissipates (compaction, shear) and
 // at rest nothing moves. Over the coast-down (from the start to the first u = 0) and over the
 // rests, it never rises from row to row by more than 1e-4 of the vehicle's weight times 1 m
@@ -195,7 +197,7 @@ Balance balance(const RunInputs& in, const RunResult& r) {
 // held below the loading-arc speed, so a wheel that reverses still loads the arc it loaded
 // rolling the other way and the soil pushes it along its new direction. On frictionless soil
 // the energy rises by 23 J there (1 % of the initial kinetic energy; the CG lifted 1.4 mm and
-// moving at 0.1 m/s); on firm ground 0.5 J. Measured and bounded at 2 % of the initial
+// moving at 0.1 m/s); on firm ground 1.4 J. Measured and bounded at 2 % of the initial
 // kinetic energy to catch a change, not accepted as physics (MODEL-NOTES 2.26).
 void check_coast(const std::string& soil, const std::vector<std::string>& extra = {}) {
   SCOPED_TRACE(soil);
@@ -214,33 +216,35 @@ void check_coast(const std::string& soil, const std::vector<std::string>& extra 
   ASSERT_GT(b.rest_start, 0.0);
   EXPECT_LT(b.rolling, 0.01);
   EXPECT_LT(b.resting, 0.01);
-  // The whole run: the stretches and the switch intervals.
-  EXPECT_LT(b.whole, b.transitions + 0.01);
+  // The whole run, rolling, sticking and resting: the stick ends its step where the surge speed
+  // passes through zero and zeroes only the small heave and pitch rates.
+  EXPECT_LT(b.whole, 0.01);
+  const std::string soil_name =
+      soil.substr(soil.find('/') + 1, soil.find('.') - soil.find('/') - 1);
+  validation::record(soil_name + ": coast to rest, |dP - J| / P0 over the whole run [-]",
+                     "momentum change = impulse of the rows' axle forces", 0.0, b.whole,
+                     "0.01 (of P0)", b.whole < 0.01);
   double weight = in.vehicle.body_mass;
   for (const Axle& a : in.vehicle.axles) weight += a.unsprung_mass;
   weight *= in.numerics.gravity;
   EXPECT_LT(b.strict_rise, 1e-4 * weight * 1.0);
+  validation::record(soil_name + ": coast to rest, largest energy rise row to row [J]",
+                     "nothing drives: the energy never rises (coast-down and rests)", 0.0,
+                     b.strict_rise, "1e-4 W x 1 m", b.strict_rise < 1e-4 * weight);
   EXPECT_LT(b.worst_rise, 0.02 * 0.5 * (weight / in.numerics.gravity) * 4.0);  // 2 m/s
   // At rest on level ground the rows' axle forces have no net horizontal part (on frictionless
-  // soil none at all on any axle) and, where every axle touches, carry the weight within 2 %
-  // (the body's heave is held at the pose where it stuck, out of balance by what it was
-  // accelerating at). On firm ground the second stick holds the front axle in the air (the
-  // rest rule asks only that some wheel touch): its row reports no force on that axle, and the
-  // vertical balance fails by its share (printed).
+  // soil none at all on any axle) and carry the weight: the reaction holds the frozen vehicle as
+  // one body (rest.hpp), whatever its springs, frozen mid-oscillation, do inside it (before:
+  // each axle's own heave balance, 2 % off the weight). 1e-9 of the weight: the 7 x 7 solve's
+  // round-off.
   const HistoryRow& last = r.history.back();
   ASSERT_TRUE(resting(last));
   double normal = 0.0;
-  bool all_touch = true;
-  for (const AxleSample& a : last.axles) {
-    normal += a.normal_force;
-    all_touch = all_touch && a.normal_force > 0.0;
-  }
+  for (const AxleSample& a : last.axles) normal += a.normal_force;
   std::printf("  last row: horizontal %.3g N, normal %.6g N against the weight %.6g N\n",
               horizontal_force(last), normal, weight);
   EXPECT_NEAR(horizontal_force(last), 0.0, 1e-6 * weight);
-  if (all_touch) {
-    EXPECT_NEAR(normal, weight, 0.02 * weight);
-  }
+  EXPECT_NEAR(normal, weight, 1e-9 * weight);
   if (soil == "soils/frictionless.json") {
     for (const AxleSample& a : last.axles) EXPECT_EQ(a.thrust, 0.0);
   }
@@ -249,12 +253,12 @@ void check_coast(const std::string& soil, const std::vector<std::string>& extra 
 TEST(RestNewton, CoastingMomentumAndEnergyOnFrictionlessSoil) {
   check_coast("soils/frictionless.json");
 }
-// On firm ground (kphi 5e7) the stopped vehicle rocks on its stiff wheels; at the default
-// tolerance (rel 1e-4) the rocking never settles within 30 s (the spinning wheels' shear at
-// rest drives it on), at 1e-6 it sticks at ~4.3 s. The rocking's forces change at every step
-// (the loading direction is held step by step below the loading-arc speed): at 1e-4 the rows'
-// forces at interpolated states miss 3 to 4 % of P0 over 30 s of it (a limit of the rolling
-// rows, not of the rest; MODEL-NOTES 2.26).
+// On firm ground (kphi 5e7) the stopped vehicle rocks on its stiff wheels before it sticks (at
+// 4.4 s here; 5.5 s at the default tolerance, rel 1e-4, where before the stick at a zero of the
+// surge speed it rocked on past 30 s). The rocking's forces change at every step (the loading
+// direction is held step by step below the loading-arc speed), so the rows are taken at rel
+// 1e-6 and every 2 ms, for an impulse that follows them (a limit of the rolling rows, not of the
+// rest; MODEL-NOTES 2.26).
 TEST(RestNewton, CoastingMomentumAndEnergyOnFirmGround) {
   check_coast("soils/firm_ground.json", {"/simulation/rel_tol=1e-6", "/simulation/abs_tol=1e-8",
                                          "/simulation/output_interval_s=0.002"});
@@ -262,9 +266,9 @@ TEST(RestNewton, CoastingMomentumAndEnergyOnFirmGround) {
 
 // On a slope the holding reaction is the weight's: the M151 stalled on the 10 deg dry-sand ramp
 // (StalledVehicleComesToRest's run) rests with both axles on the plane ramp, and its rows at rest
-// report thrusts and normal forces in the ratio tan 10 deg (the ground chord is the ramp's;
-// within 1e-3: the body's heave is held out of balance by what it accelerated at when it stuck),
-// well inside the sand's capacity (tan 28 deg = 0.53).
+// report thrusts and normal forces in the ratio tan 10 deg (the ground chord is the ramp's; the
+// reaction balances the frozen vehicle's weight in surge and heave, so to the solve's round-off,
+// 1e-9), well inside the sand's capacity (tan 28 deg = 0.53).
 TEST(RestNewton, RestingOnARampIsHeldAlongTheRamp) {
   const RunResult r = simulate(io::load_run(
       kStudies + "run.json", {"/bank/parametric/slope_deg=10",
@@ -281,7 +285,7 @@ TEST(RestNewton, RestingOnARampIsHeldAlongTheRamp) {
     thrust += a.thrust;
     normal += a.normal_force;
   }
-  EXPECT_NEAR(thrust / normal, std::tan(10.0 * 3.141592653589793 / 180.0), 1e-3);
+  EXPECT_NEAR(thrust / normal, std::tan(10.0 * 3.141592653589793 / 180.0), 1e-9);
 }
 
 }  // namespace

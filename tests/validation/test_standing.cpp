@@ -93,14 +93,13 @@ TEST(Standing, StartFromRestSinksToTheReportsStaticSinkageOnEveryBundledSoil) {
       const std::string what = name + " axle " + std::to_string(i + 1);
       EXPECT_NEAR(z / exact, 1.0, 0.005)
           << what << ": z = " << z << " m, report's stress shape " << exact << " m, W = " << load;
-      validation::record(what + " sinkage at rest [m]",
-                         "report's parabola over the whole contact, W of the row", exact, z,
-                         "0.5 % relative", std::abs(z / exact - 1.0) <= 0.005);
+      // The page: one row per soil (the front axle); the test checks both.
+      if (i == 0)
+        validation::record(name + ": M151 front wheel sinkage at rest [m]",
+                           "report's parabola over the whole contact, W of the row", exact, z,
+                           "0.5 % relative", std::abs(z / exact - 1.0) <= 0.005);
       if (exact < 0.1 * 2.0 * w.radius) {
         EXPECT_NEAR(z / small, 1.0, 0.05) << what << ": small-angle form " << small << " m";
-        validation::record(what + " sinkage at rest [m]",
-                           "Bekker z0 x ((3 - n)/4)^(2/(2n+1)) (small angle, z / D < 0.1)", small,
-                           z, "5 % relative", std::abs(z / small - 1.0) <= 0.05);
       }
     }
   }
