@@ -1,5 +1,5 @@
 // The study report's probability map of an uncertain design (probability.csv): per combination
-// the fraction of the sampled runs that egressed and its 95 % Wilson interval.
+// the estimated fraction of the sampled runs that egress and its 95 % interval.
 #include <plplot/plplot.h>
 
 #include <algorithm>
@@ -46,8 +46,10 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
       figs, "probability_map",
       "Egress probability per combination" + (an.empty() ? "" : " of " + an + " (rows)") +
           (bn.empty() ? "" : " x " + bn + " (columns)") +
-          ": colour and upper number the fraction of the sampled runs that egressed, lower line "
-          "its 95 % Wilson interval; uncertain inputs sampled per combination." +
+          ": colour and upper number the estimated fraction of the sampled runs that egress, "
+          "lower line its 95 % interval (the `interval` column names the method: Wilson for "
+          "independent draws, Student t over the scramblings of a scrambled set; none for one "
+          "set); uncertain inputs sampled per combination." +
           key,
       1000, prob_h, [&] {
         const double cell_w = 1000.0 * (0.96 - margin.vx0) / static_cast<double>(nb),
@@ -59,7 +61,7 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
           const double p = t.num(r, c_p);
           const int tc = fill_fraction_cell(x, y, p);
           std::string interval;
-          if (c_lo >= 0 && c_hi >= 0) {
+          if (c_lo >= 0 && c_hi >= 0 && std::isfinite(t.num(r, c_lo))) {
             // Appended piece by piece: GCC 12 gives a false -Wrestrict for "[" + std::string.
             interval += '[';
             interval += fmt(t.num(r, c_lo), 3);

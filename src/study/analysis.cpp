@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -191,6 +192,8 @@ class ProbabilityAnalysis final : public Analysis {
  public:
   ProbabilityAnalysis(const ordered_json& spec, const std::vector<std::string>& header)
       : replicates_(spec.at("replicates").get<long>()),
+        scramblings_(spec.value("scramblings", 1L)),
+        sampling_(spec.value("sampling", std::string("sobol"))),
         factors_(column_indices(header, spec.at("factor_columns"))),
         factor_names_(spec.at("factor_columns").get<std::vector<std::string>>()),
         outcome_(column_index(header, "outcome")),
@@ -208,9 +211,15 @@ class ProbabilityAnalysis final : public Analysis {
     ++k.runs;
     const int o = outcome_index(row.at(outcome_));
     if (o >= 0) ++k.counts[static_cast<std::size_t>(o)];
+    // The scrambling the sample belongs to (design.hpp sample_coordinate).
+    const auto s = static_cast<std::size_t>((run_id_of(row) % replicates_) /
+                                            (replicates_ / std::max(1L, scramblings_)));
+    if (k.by_scrambling.empty()) k.by_scrambling.assign(static_cast<std::size_t>(scramblings_), {});
+    ++k.by_scrambling[s].first;
     double t = 0.0;
     if (row[outcome_] == "egressed") {
       ++k.egressed;
+      ++k.by_scrambling[s].second;
       if (to_number(row.at(time_), t)) k.times.push_back(t);
     }
   }
@@ -225,35 +234,47 @@ class ProbabilityAnalysis final : public Analysis {
     for (const char* c : {"egress_time_s_q05", "egress_time_s_q50", "egress_time_s_q95"}) {
       h.emplace_back(c);
     }
+    for (const char* c : {"interval", "p_se", "scramblings"}) h.emplace_back(c);
     append_record(out, h);
     for (const Combo& k : combos_) {
+      const Estimate e = estimate(k);
       std::vector<std::string> f = k.levels;
-      const Interval w = wilson_interval(k.egressed, k.runs);
       f.push_back(std::to_string(k.runs));
       f.push_back(std::to_string(k.egressed));
-      f.push_back(num(static_cast<double>(k.egressed) / static_cast<double>(k.runs)));
-      f.push_back(num(w.lower));
-      f.push_back(num(w.upper));
+      f.push_back(num(e.p));
+      f.push_back(std::isfinite(e.lo) ? num(e.lo) : std::string());
+      f.push_back(std::isfinite(e.hi) ? num(e.hi) : std::string());
       for (long n : k.counts) f.push_back(std::to_string(n));
       std::vector<double> t = k.times;
       std::sort(t.begin(), t.end());
       for (double p : {0.05, 0.5, 0.95}) f.push_back(num(quantile_sorted(t, p)));
+      f.push_back(e.method);
+      f.push_back(std::isfinite(e.se) ? num(e.se) : std::string());
+      f.push_back(std::to_string(e.scramblings));
       append_record(out, f);
     }
     return out;
   }
 
   std::string log_text() const override {
-    return "egress-study: egress probability of " + std::to_string(combos_.size()) +
-           " combinations, " + std::to_string(replicates_) +
-           " samples each, with 95 % Wilson intervals: probability.csv\n";
+    std::string s = "egress-study: egress probability of " + std::to_string(combos_.size()) +
+                    " combinations, " + std::to_string(replicates_) + " samples each (" + sampling_;
+    if (sampling_ != "random") s += ", " + std::to_string(scramblings_) + " scrambling(s)";
+    s += "), " + interval_name() + ": probability.csv\n";
+    if (sampling_ != "random" && scramblings_ < 2)
+      s += "egress-study: warning: one " + sampling_ +
+           " set has no interval (its samples are not independent): set \"scramblings\" >= 2 "
+           "(e.g. 8) for a replicate interval, or \"sampling\": \"random\" for Wilson's\n";
+    return s;
   }
   std::string manifest_key() const override { return "probability"; }
   ordered_json manifest_figures() const override {
     ordered_json j;
     j["combinations"] = combos_.size();
     j["replicates"] = replicates_;
-    j["interval"] = "Wilson score, 95 %";
+    j["sampling"] = sampling_;
+    j["scramblings"] = scramblings_;
+    j["interval"] = interval_name();
     return j;
   }
 
@@ -263,8 +284,69 @@ class ProbabilityAnalysis final : public Analysis {
     std::vector<std::string> levels;
     OutcomeCounts counts{};
     std::vector<double> times;
+    std::vector<std::pair<long, long>> by_scrambling;  ///< (runs, egressed) per scrambling
   };
+  struct Estimate {
+    double p = 0.0, lo = 0.0, hi = 0.0, se = 0.0;
+    std::string method;
+    long scramblings = 0;
+  };
+
+  std::string interval_name() const {
+    if (sampling_ == "random") return "95 % Wilson intervals";
+    if (scramblings_ < 2) return "no interval (one scrambling)";
+    return "95 % Student t intervals over the " + std::to_string(scramblings_) + " scramblings";
+  }
+
+  // The estimate and interval that fit the sampler (docs/study.md, "Uncertain inputs"):
+  // independent draws: the pooled fraction with Wilson's interval; R >= 2 scramblings of a
+  // Sobol' or Latin-hypercube set: the mean of the scramblings' fractions with the Student t
+  // interval of their spread (R - 1 degrees of freedom); where every scrambling gives the same
+  // fraction (no spread: all egress or none, or a response the set resolves exactly) that
+  // interval has zero width, and the pooled Wilson interval stands in, as if the runs were
+  // independent draws (a scrambled set's estimate varies less than theirs: conservative; the
+  // coverage is measured, tests/study/test_coverage.cpp). One scrambling: no interval.
+  Estimate estimate(const Combo& k) const {
+    Estimate e;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    e.p = static_cast<double>(k.egressed) / static_cast<double>(k.runs);
+    e.scramblings = sampling_ == "random" ? 0 : scramblings_;
+    if (sampling_ == "random") {
+      const Interval w = wilson_interval(k.egressed, k.runs);
+      e.lo = w.lower;
+      e.hi = w.upper;
+      e.se = std::sqrt(e.p * (1.0 - e.p) / static_cast<double>(k.runs));
+      e.method = "wilson";
+      return e;
+    }
+    std::vector<double> fractions;
+    for (const auto& [runs, egressed] : k.by_scrambling)
+      if (runs > 0) fractions.push_back(static_cast<double>(egressed) / static_cast<double>(runs));
+    e.scramblings = static_cast<long>(fractions.size());
+    if (fractions.size() < 2) {
+      e.lo = e.hi = e.se = nan;
+      e.method = "none";
+      return e;
+    }
+    const ReplicateEstimate r = replicate_interval(fractions, 0.95);
+    e.p = r.mean;
+    e.se = r.standard_error;
+    if (r.standard_error > 0.0) {
+      e.lo = r.lower;
+      e.hi = r.upper;
+      e.method = "student_t";
+    } else {
+      const Interval w = wilson_interval(k.egressed, k.runs);
+      e.lo = w.lower;
+      e.hi = w.upper;
+      e.method = "wilson_pooled";
+    }
+    return e;
+  }
+
   long replicates_;
+  long scramblings_;
+  std::string sampling_;
   std::vector<std::size_t> factors_;
   std::vector<std::string> factor_names_;
   std::size_t outcome_, time_;

@@ -168,14 +168,11 @@ std::vector<json> run_levels(const Design& d, long run_id) {
     case DesignKind::uncertain: {
       // Replicate r of every combination takes the same sample point (common random numbers).
       combination_levels(d, run_id / d.replicates, out);
-      const auto r = static_cast<std::uint64_t>(run_id % d.replicates);
+      const long r = run_id % d.replicates;
       int dim = 0;
       for (std::size_t j = 0; j < n; ++j) {
         if (!d.factors[j].continuous) continue;
-        const double x =
-            d.sample_lhs ? lhs_coordinate(d.seed, dim, r, static_cast<std::uint64_t>(d.replicates))
-                         : sobol_coordinate(d.seed, dim, r + (d.seed == 0 ? 1 : 0));
-        out[j] = sampled_value(d.factors[j], x);
+        out[j] = sampled_value(d.factors[j], sample_coordinate(d, dim, r));
         ++dim;
       }
       break;
@@ -193,6 +190,27 @@ std::vector<json> run_levels(const Design& d, long run_id) {
       break;
   }
   return out;
+}
+
+double sample_coordinate(const Design& d, int dimension, long sample) {
+  const auto i = static_cast<std::uint64_t>(sample);
+  if (d.sampler == UncertainSampler::random) {
+    const std::uint64_t key = mix64(d.seed ^ mix64(0x9E3779B97F4A7C15ull * (dimension + 1ull)));
+    return unit_interval(mix64(key ^ mix64(i)));
+  }
+  const long per = d.replicates / d.scramblings;
+  if (d.scramblings <= 1) {  // the single set, as before scramblings
+    return d.sampler == UncertainSampler::lhs
+               ? lhs_coordinate(d.seed, dimension, i, static_cast<std::uint64_t>(d.replicates))
+               : sobol_coordinate(d.seed, dimension, i + (d.seed == 0 ? 1 : 0));
+  }
+  // Scrambling s: its own seed (never 0, which would leave the Sobol' points unscrambled).
+  const auto s = static_cast<std::uint64_t>(sample / per);
+  const std::uint64_t seed_s = mix64(d.seed ^ mix64(s + 1)) | 1u;
+  const auto k = static_cast<std::uint64_t>(sample % per);
+  return d.sampler == UncertainSampler::lhs
+             ? lhs_coordinate(seed_s, dimension, k, static_cast<std::uint64_t>(per))
+             : sobol_coordinate(seed_s, dimension, k);
 }
 
 io::ResolvedRun expand_run(const Design& d, long run_id) {
@@ -267,6 +285,10 @@ ordered_json analysis_spec(const Design& d) {
       s["type"] = "probability";
       s["factor_columns"] = ordinary;
       s["replicates"] = d.replicates;
+      s["sampling"] = d.sampler == UncertainSampler::lhs      ? "lhs"
+                      : d.sampler == UncertainSampler::random ? "random"
+                                                              : "sobol";
+      s["scramblings"] = d.scramblings;
       break;
     case DesignKind::sensitivity: {
       s["type"] = "sensitivity";

@@ -238,9 +238,22 @@ void Loader::read_kind(const json& kind) {
     design_.replicates = static_cast<long>(
         r.integer("replicates", io::IntRange::closed(1, kSobolMaxIndex - 1)).value_or(0));
     const std::string sampling = r.string_or("sampling", "sobol");
-    if (sampling != "sobol" && sampling != "lhs")
-      r.problem("sampling", R"(must be "sobol" or "lhs")");
-    design_.sample_lhs = sampling == "lhs";
+    if (sampling == "lhs") {
+      design_.sampler = UncertainSampler::lhs;
+    } else if (sampling == "random") {
+      design_.sampler = UncertainSampler::random;
+    } else if (sampling != "sobol") {
+      r.problem("sampling", R"(must be "sobol", "lhs" or "random")");
+    }
+    design_.scramblings = static_cast<long>(
+        r.integer_or("scramblings", 1, io::IntRange::closed(1, kSobolMaxIndex - 1)));
+    if (design_.scramblings > 1 && design_.sampler == UncertainSampler::random)
+      r.problem("scramblings",
+                "random samples are independent draws already: scramblings must be 1 (their "
+                "interval is Wilson's, docs/study.md)");
+    if (design_.replicates > 0 && design_.replicates % design_.scramblings != 0)
+      r.problem("scramblings", "must divide replicates (" + std::to_string(design_.replicates) +
+                                   "): each scrambling is replicates / scramblings points");
     design_.seed = static_cast<std::uint64_t>(
         r.integer_or("seed", 1, io::IntRange::closed(0, std::numeric_limits<long long>::max())));
   } else if (t == "sensitivity") {
@@ -364,7 +377,7 @@ void Loader::check_counts_new_kinds() {
       problems_.add(
           "/factors", "",
           R"(an uncertain design needs at least one factor with "distribution" or "bounds")");
-    } else if (!design_.sample_lhs && sampled > kSobolDimensions) {
+    } else if (design_.sampler == UncertainSampler::sobol && sampled > kSobolDimensions) {
       problems_.add("/factors", "",
                     "sobol sampling takes at most " + std::to_string(kSobolDimensions) +
                         " uncertain factors (has " + std::to_string(sampled) + ")");

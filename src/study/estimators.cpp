@@ -23,6 +23,112 @@ Interval wilson_interval(long successes, long trials, double z) {
 
 double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
+namespace {
+
+/// The continued fraction of I_x(a, b) (Abramowitz & Stegun 26.5.8), modified Lentz; converges
+/// fast for x < (a + 1) / (a + b + 2).
+double beta_fraction(double a, double b, double x) {
+  constexpr double tiny = 1e-300, eps = 1e-15;
+  double c = 1.0, d = 1.0 - (a + b) * x / (a + 1.0);
+  if (std::abs(d) < tiny) d = tiny;
+  d = 1.0 / d;
+  double f = d;
+  for (int m = 1; m <= 1000; ++m) {
+    const double m2 = 2.0 * m;
+    // Even step d_(2m), then odd step d_(2m+1).
+    double num = m * (b - m) * x / ((a + m2 - 1.0) * (a + m2));
+    for (int half = 0; half < 2; ++half) {
+      d = 1.0 + num * d;
+      if (std::abs(d) < tiny) d = tiny;
+      c = 1.0 + num / c;
+      if (std::abs(c) < tiny) c = tiny;
+      d = 1.0 / d;
+      const double delta = c * d;
+      f *= delta;
+      if (half == 1 && std::abs(delta - 1.0) < eps) return f;
+      num = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0));
+    }
+  }
+  return f;
+}
+
+/// The root in [lo, hi] of an increasing function by bisection to `tol` (absolute).
+template <class F>
+double increasing_root(F f, double target, double lo, double hi, double tol) {
+  for (int it = 0; it < 400 && hi - lo > tol; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+double incomplete_beta(double a, double b, double x) {
+  if (!(x > 0.0)) return 0.0;
+  if (!(x < 1.0)) return 1.0;
+  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
+                                a * std::log(x) + b * std::log1p(-x));
+  if (x < (a + 1.0) / (a + b + 2.0)) return front * beta_fraction(a, b, x) / a;
+  return 1.0 - front * beta_fraction(b, a, 1.0 - x) / b;  // I_x(a, b) = 1 - I_(1-x)(b, a)
+}
+
+double student_t_quantile(double p, double df) {
+  if (!(p > 0.0)) return -std::numeric_limits<double>::infinity();
+  if (!(p < 1.0)) return std::numeric_limits<double>::infinity();
+  if (p < 0.5) return -student_t_quantile(1.0 - p, df);
+  if (p == 0.5) return 0.0;
+  auto cdf = [df](double t) {
+    return 1.0 - 0.5 * incomplete_beta(0.5 * df, 0.5, df / (df + t * t));
+  };
+  double hi = 1.0;
+  while (cdf(hi) < p && hi < 1e12) hi *= 2.0;
+  return increasing_root(cdf, p, 0.0, hi, 1e-13 * hi);
+}
+
+Interval clopper_pearson_interval(long successes, long trials, double confidence) {
+  if (trials <= 0) return {0.0, 1.0};
+  const double k = static_cast<double>(successes), n = static_cast<double>(trials);
+  const double alpha = 1.0 - confidence;
+  Interval w;
+  // The beta quantiles by bisection on I_x (increasing in x), to 1e-14.
+  w.lower = successes <= 0
+                ? 0.0
+                : increasing_root([&](double x) { return incomplete_beta(k, n - k + 1.0, x); },
+                                  0.5 * alpha, 0.0, 1.0, 1e-14);
+  w.upper = successes >= trials
+                ? 1.0
+                : increasing_root([&](double x) { return incomplete_beta(k + 1.0, n - k, x); },
+                                  1.0 - 0.5 * alpha, 0.0, 1.0, 1e-14);
+  return w;
+}
+
+ReplicateEstimate replicate_interval(const std::vector<double>& estimates, double confidence,
+                                     double lo, double hi) {
+  ReplicateEstimate e;
+  e.replicates = static_cast<long>(estimates.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (estimates.empty()) {
+    e.mean = e.standard_error = e.lower = e.upper = nan;
+    return e;
+  }
+  double sum = 0.0;
+  for (double x : estimates) sum += x;
+  const double r = static_cast<double>(estimates.size());
+  e.mean = sum / r;
+  if (estimates.size() < 2) {
+    e.standard_error = e.lower = e.upper = nan;
+    return e;
+  }
+  double ss = 0.0;
+  for (double x : estimates) ss += (x - e.mean) * (x - e.mean);
+  e.standard_error = std::sqrt(ss / (r - 1.0) / r);
+  const double half = student_t_quantile(0.5 * (1.0 + confidence), r - 1.0) * e.standard_error;
+  e.lower = std::max(lo, e.mean - half);
+  e.upper = std::min(hi, e.mean + half);
+  return e;
+}
+
 double normal_quantile(double p) {
   if (!(p > 0.0)) return -std::numeric_limits<double>::infinity();
   if (!(p < 1.0)) return std::numeric_limits<double>::infinity();

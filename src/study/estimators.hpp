@@ -19,6 +19,31 @@ struct Interval {
 };
 Interval wilson_interval(long successes, long trials, double z = 1.959963984540054);
 
+/// Clopper-Pearson ("exact") interval of a proportion (Clopper & Pearson 1934): the beta quantiles
+/// B(alpha/2; k, n - k + 1) and B(1 - alpha/2; k + 1, n - k), alpha = 1 - confidence; its coverage
+/// is at least `confidence` at every p (conservative). {0, 1} for no trials.
+Interval clopper_pearson_interval(long successes, long trials, double confidence = 0.95);
+
+/// The regularised incomplete beta function I_x(a, b) (a, b > 0, x in [0, 1]), by the continued
+/// fraction of Abramowitz & Stegun 26.5.8 evaluated with the modified Lentz method, to ~1e-14.
+double incomplete_beta(double a, double b, double x);
+
+/// Quantile of Student's t distribution with `df` > 0 degrees of freedom, p in (0, 1): the root
+/// of its CDF (1 - I_(df / (df + t^2))(df / 2, 1 / 2) / 2 for t > 0) by bisection to 1e-13.
+double student_t_quantile(double p, double df);
+
+/// An estimate from R independent replicates of a randomised estimator (randomised quasi-Monte
+/// Carlo, Owen 1997; L'Ecuyer & Lemieux 2002): the mean of the replicate estimates, its standard
+/// error s / sqrt(R) (s the replicates' sample standard deviation) and the Student t interval
+/// mean -+ t_(R-1, (1 + confidence) / 2) s / sqrt(R), cut to [lo, hi]. R < 2: no interval (NaN
+/// bounds and standard error).
+struct ReplicateEstimate {
+  double mean = 0.0, standard_error = 0.0, lower = 0.0, upper = 0.0;
+  long replicates = 0;
+};
+ReplicateEstimate replicate_interval(const std::vector<double>& estimates, double confidence,
+                                     double lo = 0.0, double hi = 1.0);
+
 /// The standard normal quantile function (Acklam's rational approximation, relative error
 /// 1.15e-9, refined by one Halley step to close to double precision). p outside (0, 1): -inf
 /// / +inf.

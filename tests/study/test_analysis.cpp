@@ -502,33 +502,52 @@ TEST_F(AnalysisStudy, LimitSearchIsTheSameOnOneOrTwoThreadsResumedAndSharded) {
   EXPECT_NE(log2.str().find("shard 2/2"), std::string::npos) << log2.str();
 }
 
+// Independent draws (sampling "random"): the pooled fraction with its Wilson interval. A single
+// Sobol' set (the default sampling, one scrambling): the fraction and no interval (its samples
+// are not independent trials; docs/study.md).
 TEST_F(AnalysisStudy, ProbabilityIsARecountOfTheSummaryWithWilsonIntervals) {
-  const Design d = load_design(kData / "uncertain.json");
-  ASSERT_EQ(run_count(d), 8);  // 2 slopes x 4 replicates
-  // Replicate r takes the same sample in every combination (common random numbers).
-  EXPECT_EQ(run_levels(d, 1)[1], run_levels(d, 5)[1]);
-  EXPECT_NE(run_levels(d, 1)[1], run_levels(d, 2)[1]);
-  ASSERT_EQ(run(d, tmp_ / "p", options(2)), StudyStatus::complete) << log_;
-  const auto rows = read_csv(tmp_ / "p" / "summary.csv");
-  const auto prob = read_csv(tmp_ / "p" / "probability.csv");
-  ASSERT_EQ(prob.size(), 3u);
-  for (std::size_t c = 1; c < prob.size(); ++c) {
-    long runs = 0, egressed = 0;
-    for (std::size_t r = 1; r < rows.size(); ++r) {
-      if (rows[r][1] != prob[c][0]) continue;
-      ++runs;
-      egressed += rows[r][3] == "egressed" ? 1 : 0;
-      const double speed = std::stod(rows[r][2]);
-      EXPECT_GE(speed, 1.2);  // the truncation
-      EXPECT_LE(speed, 2.4);
+  for (const char* file : {"uncertain_random.json", "uncertain.json"}) {
+    SCOPED_TRACE(file);
+    const bool random = std::string(file) == "uncertain_random.json";
+    const Design d = load_design(kData / file);
+    ASSERT_EQ(run_count(d), 8);  // 2 slopes x 4 replicates
+    // Replicate r takes the same sample in every combination (common random numbers).
+    EXPECT_EQ(run_levels(d, 1)[1], run_levels(d, 5)[1]);
+    EXPECT_NE(run_levels(d, 1)[1], run_levels(d, 2)[1]);
+    const fs::path out = tmp_ / (random ? "pr" : "p");
+    ASSERT_EQ(run(d, out, options(2)), StudyStatus::complete) << log_;
+    const auto rows = read_csv(out / "summary.csv");
+    const auto prob = read_csv(out / "probability.csv");
+    ASSERT_EQ(prob.size(), 3u);
+    const auto& h = prob[0];
+    const auto col = [&](const char* name) {
+      return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+    };
+    for (std::size_t c = 1; c < prob.size(); ++c) {
+      long runs = 0, egressed = 0;
+      for (std::size_t r = 1; r < rows.size(); ++r) {
+        if (rows[r][1] != prob[c][0]) continue;
+        ++runs;
+        egressed += rows[r][3] == "egressed" ? 1 : 0;
+        const double speed = std::stod(rows[r][2]);
+        EXPECT_GE(speed, 1.2);  // the truncation
+        EXPECT_LE(speed, 2.4);
+      }
+      EXPECT_EQ(prob[c][1], std::to_string(runs));
+      EXPECT_EQ(prob[c][2], std::to_string(egressed));
+      if (random) {
+        const Interval w = wilson_interval(egressed, runs);
+        EXPECT_EQ(std::stod(prob[c][4]), w.lower);
+        EXPECT_EQ(std::stod(prob[c][5]), w.upper);
+        EXPECT_EQ(prob[c][col("interval")], "wilson");
+      } else {
+        EXPECT_EQ(prob[c][4], "");
+        EXPECT_EQ(prob[c][5], "");
+        EXPECT_EQ(prob[c][col("interval")], "none");
+      }
     }
-    EXPECT_EQ(prob[c][1], std::to_string(runs));
-    EXPECT_EQ(prob[c][2], std::to_string(egressed));
-    const Interval w = wilson_interval(egressed, runs);
-    EXPECT_EQ(std::stod(prob[c][4]), w.lower);
-    EXPECT_EQ(std::stod(prob[c][5]), w.upper);
+    EXPECT_TRUE(fs::exists(out / "maps" / "speed_m_s__slope_deg.csv"));  // a binned map
   }
-  EXPECT_TRUE(fs::exists(tmp_ / "p" / "maps" / "speed_m_s__slope_deg.csv"));  // a binned map
 }
 
 TEST_F(AnalysisStudy, SensitivityDesignRunsNTimesKPlusTwoAndWritesOneRowPerFactor) {

@@ -47,6 +47,10 @@ struct Factor {
   Distribution distribution;
 };
 
+/// How an uncertain design draws its samples: a scrambled Sobol' net, a Latin hypercube, or
+/// independent uniform draws (plain Monte Carlo).
+enum class UncertainSampler { sobol, lhs, random };
+
 enum class DesignKind { full_factorial, list, lhs, sobol, uncertain, sensitivity, limit };
 
 /// "full_factorial", "list", "lhs", "sobol", "uncertain", "sensitivity", "limit".
@@ -96,7 +100,10 @@ struct Design {
   long samples = 0;                               ///< lhs / sobol: number of runs; sensitivity: N
   std::uint64_t seed = 0;                         ///< lhs / sobol / uncertain / sensitivity
   long replicates = 0;                            ///< uncertain: samples per combination
-  bool sample_lhs = false;                        ///< uncertain: lhs instead of sobol samples
+  UncertainSampler sampler = UncertainSampler::sobol;  ///< uncertain: how the samples are drawn
+  /// uncertain, sobol or lhs: independent randomisations of the point set (replicates /
+  /// scramblings points each), whose spread gives the interval (docs/study.md)
+  long scramblings = 1;
   LimitSpec limit;
   SensitivitySpec sensitivity;
   std::vector<std::pair<int, int>> maps;  ///< go/no-go map pairs (factor indices)
@@ -129,6 +136,14 @@ bool is_sampled(const Design& d, std::size_t j);
 /// The spec of what the study computes from its rows (analysis.hpp): limit, probability or
 /// sensitivity; null for the other kinds.
 nlohmann::ordered_json analysis_spec(const Design& d);
+
+/// The unit-interval coordinate of sample `sample` (in [0, replicates)) in `dimension` (the
+/// uncertain factors' order) of an uncertain design. Sobol': scrambling s = sample / m (m =
+/// replicates / scramblings) is point sample % m of the sequence with a digital shift of its own
+/// (with one scrambling, point `sample` with the seed's shift, point 0 skipped for seed 0: the
+/// former single set); lhs: scrambling s is a Latin hypercube of m points of its own; random:
+/// independent uniform draws, a hash of (seed, dimension, sample).
+double sample_coordinate(const Design& d, int dimension, long sample);
 
 /// The factor values of run `run_id` in [0, run_count): one JSON value per factor.
 std::vector<nlohmann::json> run_levels(const Design& d, long run_id);
