@@ -26,10 +26,8 @@ quiet() {  # a program's log is shown only if it fails
 jobs=$(nproc)
 [ "$jobs" -gt 2 ] && jobs=2  # the results do not depend on it
 
-# The default run, and egress-sim --check on it (as docs/own-vehicle.md shows them).
+# The default run.
 quiet "$dir/egress-sim" studies/run.json --out "$out/run"
-"$dir/egress-sim" studies/run.json --check >"$out/check.txt"
-"$dir/egress-sim" studies/run.json --set /bank/parametric/slope_deg=0.35 --check >"$out/check_warn.txt"
 # The bundled studies quoted in README.md.
 for s in grid limit_slope probability sensitivity; do
   quiet "$dir/egress-study" "studies/$s.json" --out "$out/$s" -j "$jobs" --quiet
@@ -53,6 +51,10 @@ cat >"$out/my_grid.shown.json" <<'EOF'
 EOF
 sed -e "s|\"studies/|\"$PWD/studies/|g" -e "s|\"my_vehicle.json\"|\"$tmp/my_vehicle.json\"|" \
   "$out/my_grid.shown.json" >"$tmp/my_grid.json"
+"$dir/egress-sim" studies/run.json --set "/vehicle=$tmp/my_vehicle.json" --check \
+  >"$out/check.txt" 2>"$tmp/log"
+"$dir/egress-sim" studies/run.json --set "/vehicle=$tmp/my_vehicle.json" \
+  --set /vehicle/fording_depth_m=0.8 --check >"$out/check_warn.txt" 2>"$tmp/log"
 quiet "$dir/egress-sim" studies/run.json --set "/vehicle=$tmp/my_vehicle.json" --out "$out/my_run"
 quiet "$dir/egress-study" "$tmp/my_grid.json" --out "$out/my_grid" -j "$jobs" --quiet
 # The report figures of docs/img/.
@@ -146,13 +148,18 @@ def sections(text, keep):
 check_txt = read("check.txt")
 blocks["check-m151"] = sections(check_txt, ["Vehicle and scenario", "Vehicle '", "Axles", "Geometry",
                                             "Water", "Tractive", "Warnings"])
-blocks["check-warnings"] = sections(read("check_warn.txt"), ["Warnings"])
+blocks["check-warnings"] = sections(read("check_warn.txt"), ["Water", "Warnings"])
 
 blocks["my-grid-design"] = "```json\n" + read("my_grid.shown.json").strip() + "\n```"
 my = json.loads(read("my_run/summary.json"))
 blocks["my-run"] = f"```\noutcome: {my['outcome']}\nreason:  {my['reason']}\n```"
 blocks["my-grid"] = (f"{len(runs('my_grid'))} runs: {counts('my_grid/manifest.json')}.\n\n"
                      + egress_map("my_grid", "slope_deg__soil.csv"))
+
+tmpdir = os.path.dirname(out)
+for name, text in blocks.items():  # a block never holds a path of this run's folders
+    if tmpdir in text or out in text:
+        sys.exit(f"docs-figures: block {name} holds a temporary path")
 
 # Replace the blocks in README.md and docs/*.md; write the changed files (or, with --check,
 # their regenerated copies) and say which block names are unknown.
