@@ -1,4 +1,4 @@
-// Physics of whole runs against closed forms, balances and convergence (MODEL-NOTES 4 and
+// Physics of whole runs against closed forms, balances and convergence (docs/model-notes.md 4 and
 // the engine issue's tests 3-8 and 11). Inputs are the bundled presets, changed with the
 // same --set mechanism the programs use.
 #include <gtest/gtest.h>
@@ -103,7 +103,7 @@ TEST(Physics, StaticDeflectionIsAxleLoadOverSpringRate) {
 }
 
 // ---- Test 4: Bekker static sinkage of a rigid wheel ----------------------------------------
-// A wheel at rest on flat soil under load W. Closed form (REFERENCE-DATA):
+// A wheel at rest on flat soil under load W. Closed form (docs/reference-data.md):
 //   z0 = [3 W / ((3 - n)(kc + b kphi) sqrt(D))]^(2 / (2n + 1)),
 // and the report's parabolic stress over the whole (static) contact carries more load for the
 // same sinkage: its sinkage is [(3 - n)/4]^(2/(2n+1)) times z0 in the small-angle limit.
@@ -186,7 +186,7 @@ TEST(Physics, SubmergedWheelSpeedBalancesEngineTorqueAgainstSpinDrag) {
                        "0.5 % relative", std::abs(torque / drag - 1.0) <= 0.005);
     const double rpm = q * 60.0 / (2 * std::numbers::pi);
     // Table 1 is measured data through which eq. 22 is a regression with ~40 % scatter
-    // (REFERENCE-DATA): agreement within that scatter.
+    // (docs/reference-data.md): agreement within that scatter.
     EXPECT_NEAR(rpm / table1_rpm[gear - 1], 1.0, 0.4) << "gear " << gear << ": " << rpm << " rpm";
     validation::record("gear " + g + " submerged wheel speed [rpm]",
                        "report Table 1 (measured, 4 wheels)", table1_rpm[gear - 1], rpm,
@@ -235,7 +235,7 @@ TEST(Physics, DrivingOffSquatsNoseUpWithPositiveBoundedSlip) {
 // ---- Test 7: frictional soil, c = 0: no ramp steeper than phi --------------------------------
 // Energy: starting at 0.3 m/s the vehicle's kinetic energy lifts it by v^2 / 2g = 5 mm, far
 // below the 1.5 m bank: momentum cannot carry it up; only traction can, and with c = 0 the
-// Mohr-Coulomb limit is tan(slope) <= tan(phi) (REFERENCE-DATA), minus compaction resistance.
+// Mohr-Coulomb limit is tan(slope) <= tan(phi) (docs/reference-data.md), minus compaction resistance.
 TEST(Physics, CohesionlessSoilNeverClimbsSteeperThanPhi) {
   auto run = [&](double slope_deg) {
     std::vector<std::string> o = {"/bank/soil_zones/0/soil=" + kStudies + "soils/firm_ground.json",
