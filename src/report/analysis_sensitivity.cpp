@@ -55,11 +55,35 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
   std::vector<std::vector<std::string>> rows;
   for (std::size_t r = 0; r < k; ++r) {
     std::vector<std::string> row{t.cell(r, c_f)};
-    for (std::size_t c = 1; c < t.header.size(); ++c)
-      row.push_back(fmt(t.num(r, static_cast<int>(c)), 3));
+    for (std::size_t c = 1; c < t.header.size(); ++c) {
+      const double v = t.num(r, static_cast<int>(c));
+      row.push_back(std::isfinite(v) ? fmt(v, 3) : t.cell(r, static_cast<int>(c)));
+    }
     rows.push_back(row);
   }
-  return "<h2 id=\"sensitivity\">Global sensitivity (sensitivity.csv)</h2>\n" +
+  // What the intervals resolve (sensitivity.csv's resolution columns, docs/study.md): the
+  // factors whose S1 interval includes 0, and whether the ranking by ST is resolved.
+  std::string resolved;
+  const int c_zero = t.col("S1_excludes_0"), c_rank = t.col("ST_rank_resolved"),
+            c_pos = t.col("ST_rank");
+  if (c_zero >= 0 && c_rank >= 0 && c_pos >= 0) {
+    std::string zero, unresolved, top;
+    for (std::size_t r = 0; r < k; ++r) {
+      if (t.cell(r, c_zero) == "no") zero += (zero.empty() ? "" : ", ") + t.cell(r, c_f);
+      if (t.cell(r, c_rank) == "no")
+        unresolved += (unresolved.empty() ? "" : ", ") + t.cell(r, c_f);
+      if (t.cell(r, c_pos) == "1")
+        top = t.cell(r, c_f) + (t.cell(r, c_rank) == "yes" ? "" : " (not resolved)");
+    }
+    resolved =
+        "<p>Largest total effect: " + escape(top) + ". " +
+        (unresolved.empty()
+             ? std::string("The ranking by ST is resolved (no two intervals overlap).")
+             : "Not resolved at this N (overlapping ST intervals): " + escape(unresolved) + ".") +
+        (zero.empty() ? std::string() : " S1 interval includes 0: " + escape(zero) + ".") +
+        " Columns S1_n4 .. ST_n2: the estimates from the first N/4 and N/2 base samples.</p>\n";
+  }
+  return "<h2 id=\"sensitivity\">Global sensitivity (sensitivity.csv)</h2>\n" + resolved +
          figure_html(f, "fig-sensitivity") + table_html(t.header, rows);
 }
 

@@ -381,12 +381,21 @@ class SensitivityAnalysis final : public Analysis {
 
   std::string csv() const override {
     const SobolResult r = result();
+    const Resolution z = resolution(r.indices);
+    const SobolResult quarter = result(4), half = result(2);
     std::string out;
-    append_record(out, {"factor", "S1", "S1_lo", "S1_hi", "ST", "ST_lo", "ST_hi"});
+    append_record(
+        out, {"factor", "S1", "S1_lo", "S1_hi", "ST", "ST_lo", "ST_hi", "S1_excludes_0",
+              "ST_excludes_0", "ST_rank", "ST_rank_resolved", "S1_n4", "ST_n4", "S1_n2", "ST_n2"});
+    const auto yes = [](bool b) { return std::string(b ? "yes" : "no"); };
     for (std::size_t i = 0; i < r.indices.size(); ++i) {
       const SobolIndex& x = r.indices[i];
-      append_record(out, {factor_names_[i], num(x.first), num(x.first_lo), num(x.first_hi),
-                          num(x.total), num(x.total_lo), num(x.total_hi)});
+      append_record(
+          out, {factor_names_[i], num(x.first), num(x.first_lo), num(x.first_hi), num(x.total),
+                num(x.total_lo), num(x.total_hi), yes(z.first_excludes_zero[i]),
+                yes(z.total_excludes_zero[i]), std::to_string(z.rank[i]), yes(z.rank_resolved[i]),
+                num(quarter.indices[i].first), num(quarter.indices[i].total),
+                num(half.indices[i].first), num(half.indices[i].total)});
     }
     return out;
   }
@@ -404,6 +413,7 @@ class SensitivityAnalysis final : public Analysis {
                     r.indices[i].total_hi);
       s += buf;
     }
+    s += resolution_text(r);
     return s;
   }
   std::string manifest_key() const override { return "sensitivity"; }
@@ -417,6 +427,9 @@ class SensitivityAnalysis final : public Analysis {
     j["variance"] = r.variance;
     j["bootstrap"] = resamples_;
     j["confidence"] = confidence_;
+    const Resolution z = resolution(r.indices);
+    j["top_factor_resolved"] = z.top_resolved;
+    j["ranking_resolved"] = z.ranking_resolved;
     return j;
   }
 
@@ -434,10 +447,33 @@ class SensitivityAnalysis final : public Analysis {
     return to_number(row.at(value_), v) ? v : std::nan("");
   }
 
-  SobolResult result() const {
+  // What the intervals resolve, in words: which indices' intervals include 0, and whether the
+  // ranking of total effects (and its top) is resolved at this N.
+  std::string resolution_text(const SobolResult& r) const {
+    const Resolution z = resolution(r.indices);
+    const std::string at = " at N = " + std::to_string(r.samples);
+    std::string zero;
+    for (std::size_t i = 0; i < r.indices.size(); ++i)
+      if (!z.first_excludes_zero[i]) zero += (zero.empty() ? "" : ", ") + factor_names_[i];
+    std::string s;
+    if (!zero.empty()) s += "  S1 interval includes 0 (not resolved" + at + "): " + zero + "\n";
+    if (z.ranking_resolved) {
+      s += "  ranking of total effects resolved" + at + " (no two ST intervals overlap)\n";
+    } else {
+      s += std::string("  ranking of total effects not resolved") + at + " (overlapping ST " +
+           "intervals)" + (z.top_resolved ? "; the top factor is resolved" : "; nor is its top") +
+           "\n";
+    }
+    return s;
+  }
+
+  // The indices from the first N / fraction base samples (fraction 1: all), for the convergence
+  // columns (point estimates: no bootstrap below the full N).
+  SobolResult result(long fraction = 1) const {
     std::vector<double> fa, fb;
     std::vector<std::vector<double>> fab(static_cast<std::size_t>(k_));
-    for (long j = 0; j < n_; ++j) {
+    const long n_used = fraction <= 1 ? n_ : n_ / fraction;
+    for (long j = 0; j < n_used; ++j) {
       const auto at = [&](long m) { return values_[static_cast<std::size_t>(j * (k_ + 2) + m)]; };
       bool ok = true;
       for (long m = 0; m < k_ + 2; ++m) ok = ok && !std::isnan(at(m));
@@ -454,7 +490,7 @@ class SensitivityAnalysis final : public Analysis {
                                   std::nan(""), std::nan("")});
       return r;
     }
-    return sobol_indices(fa, fb, fab, resamples_, confidence_, seed_);
+    return sobol_indices(fa, fb, fab, fraction <= 1 ? resamples_ : 0, confidence_, seed_);
   }
 
   std::vector<std::string> factor_names_;

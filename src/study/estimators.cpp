@@ -344,4 +344,37 @@ std::vector<double> saltelli_point(std::uint64_t seed, int k, long j, int m) {
   return u;
 }
 
+Resolution resolution(const std::vector<SobolIndex>& x) {
+  Resolution r;
+  const std::size_t k = x.size();
+  std::vector<std::size_t> order(k);
+  for (std::size_t i = 0; i < k; ++i) order[i] = i;
+  // By ST, largest first; ties (and NaN) by factor order, so that the ranking is deterministic.
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return x[a].total > x[b].total || (std::isnan(x[b].total) && !std::isnan(x[a].total));
+  });
+  const auto disjoint = [&](std::size_t a, std::size_t b) {
+    return x[a].total_lo > x[b].total_hi || x[b].total_lo > x[a].total_hi;
+  };
+  r.rank.assign(k, 0);
+  r.rank_resolved.assign(k, false);
+  r.first_excludes_zero.assign(k, false);
+  r.total_excludes_zero.assign(k, false);
+  for (std::size_t q = 0; q < k; ++q) {
+    const std::size_t i = order[q];
+    r.rank[i] = static_cast<int>(q) + 1;
+    const bool below = q + 1 >= k || disjoint(i, order[q + 1]);
+    const bool above = q == 0 || disjoint(i, order[q - 1]);
+    r.rank_resolved[i] = below && above && !std::isnan(x[i].total);
+    r.first_excludes_zero[i] = x[i].first_lo > 0.0 || x[i].first_hi < 0.0;
+    r.total_excludes_zero[i] = x[i].total_lo > 0.0 || x[i].total_hi < 0.0;
+  }
+  r.ranking_resolved = k > 0;
+  for (std::size_t i = 0; i < k; ++i) r.ranking_resolved = r.ranking_resolved && r.rank_resolved[i];
+  r.top_resolved = k > 0 && !std::isnan(x[order[0]].total);
+  for (std::size_t q = 1; q < k; ++q)
+    r.top_resolved = r.top_resolved && disjoint(order[0], order[q]);
+  return r;
+}
+
 }  // namespace egress::study

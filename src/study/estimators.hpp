@@ -77,6 +77,17 @@ SobolResult sobol_indices(const std::vector<double>& f_a, const std::vector<doub
                           const std::vector<std::vector<double>>& f_ab, int resamples,
                           double confidence, std::uint64_t seed);
 
+/// Whether a sensitivity result answers its question (docs/study.md, "Resolution"): per factor,
+/// whether its S1 and ST intervals exclude 0, its rank by ST (1: largest) and whether that rank is
+/// resolved (its ST interval overlaps neither neighbour's in the ranking); `top_resolved`: the
+/// largest ST's interval is disjoint from every other's; `ranking_resolved`: every rank is.
+struct Resolution {
+  std::vector<bool> first_excludes_zero, total_excludes_zero, rank_resolved;
+  std::vector<int> rank;
+  bool top_resolved = false, ranking_resolved = false;
+};
+Resolution resolution(const std::vector<SobolIndex>& indices);
+
 /// The unit-cube coordinates of row j of matrix m of a Saltelli design over k factors
 /// (m = 0: A, m = 1: B, m = 2 + i: A with coordinate i from B): A and B are the first and the
 /// last k coordinates of point j of a 2k-dimensional Sobol' sequence (scrambled by `seed`;

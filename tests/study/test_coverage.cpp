@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -181,6 +182,39 @@ TEST(Coverage, IntervalFunctionsMatchTheirClosedForms) {
   EXPECT_NEAR(e.mean, 0.3, 1e-15);
   EXPECT_NEAR(e.standard_error, s, 1e-15);
   EXPECT_NEAR(e.upper - e.mean, student_t_quantile(0.975, 3.0) * s, 1e-12);
+}
+
+// The resolution check of a sensitivity result: two factors known to be equal (f = u1 + u2 + 0.1
+// u3, ST1 = ST2 exactly) can never be ranked, whatever N; a factor ten times the others
+// (f = 10 u1 + u2 + u3) is resolved at the top at N = 1024, and a factor without effect
+// (f = u1 + u2 with u3 unused: S1 and ST of u3 are 0) has its S1 interval include 0.
+Resolution resolve(const std::function<double(const std::vector<double>&)>& f, long n) {
+  std::vector<double> fa, fb;
+  std::vector<std::vector<double>> fab(3);
+  for (long j = 0; j < n; ++j) {
+    fa.push_back(f(saltelli_point(3, 3, j, 0)));
+    fb.push_back(f(saltelli_point(3, 3, j, 1)));
+    for (int i = 0; i < 3; ++i) fab[i].push_back(f(saltelli_point(3, 3, j, 2 + i)));
+  }
+  return resolution(sobol_indices(fa, fb, fab, 500, 0.95, 9).indices);
+}
+
+TEST(Resolution, EqualFactorsAreNotResolvedAndADominantOneIs) {
+  const Resolution equal =
+      resolve([](const std::vector<double>& u) { return u[0] + u[1] + 0.1 * u[2]; }, 1024);
+  EXPECT_FALSE(equal.top_resolved);
+  EXPECT_FALSE(equal.ranking_resolved);
+  EXPECT_FALSE(equal.rank_resolved[0]);
+  EXPECT_FALSE(equal.rank_resolved[1]);
+  EXPECT_TRUE(equal.rank_resolved[2]);  // 0.1 u3: ST3 = 0.005, far below the other two
+  const Resolution dominant =
+      resolve([](const std::vector<double>& u) { return 10.0 * u[0] + u[1] + u[2]; }, 1024);
+  EXPECT_TRUE(dominant.top_resolved);
+  EXPECT_EQ(dominant.rank[0], 1);
+  EXPECT_TRUE(dominant.total_excludes_zero[0]);
+  const Resolution unused = resolve([](const std::vector<double>& u) { return u[0] + u[1]; }, 256);
+  EXPECT_FALSE(unused.first_excludes_zero[2]);
+  EXPECT_TRUE(unused.first_excludes_zero[0]);
 }
 
 TEST(Coverage, ScramblingsMustDivideTheSamplesAndRandomDrawsTakeNone) {

@@ -235,7 +235,8 @@ TEST(Physics, DrivingOffSquatsNoseUpWithPositiveBoundedSlip) {
 // ---- Test 7: frictional soil, c = 0: no ramp steeper than phi --------------------------------
 // Energy: starting at 0.3 m/s the vehicle's kinetic energy lifts it by v^2 / 2g = 5 mm, far
 // below the 1.5 m bank: momentum cannot carry it up; only traction can, and with c = 0 the
-// Mohr-Coulomb limit is tan(slope) <= tan(phi) (docs/reference-data.md), minus compaction resistance.
+// Mohr-Coulomb limit is tan(slope) <= tan(phi) (docs/reference-data.md), minus compaction
+// resistance.
 TEST(Physics, CohesionlessSoilNeverClimbsSteeperThanPhi) {
   auto run = [&](double slope_deg) {
     std::vector<std::string> o = {"/bank/soil_zones/0/soil=" + kStudies + "soils/firm_ground.json",
