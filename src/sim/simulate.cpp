@@ -393,14 +393,14 @@ class Run {
   // without crossing zero.
   bool slow_enough() const { return std::abs(y_end_[StateLayout::u]) < in_.numerics.rest_speed; }
 
-  // Fraction of the accepted step h, within its first `upto`, at which the surge speed of a
-  // stalled vehicle (rolling, in place over the stall window, rolled for one window since its last
-  // release: the conditions between_steps sticks on) passes through zero, by bisection on the
-  // dense output to 1e-12; 1 if it does not. Sticking there zeroes only the small heave and pitch
-  // rates: the momentum the stick removes without an impulse is ~0 (with a speed threshold alone,
-  // up to m rest_speed_m_s).
-  double stop_fraction(double h, double upto) const {
-    if (disc_.resting || t_ - released_at_ < RestRules::kStallWindow || !stalled()) return 1.0;
+  // Fraction of the accepted step h, within its first `upto`, at which the rolling vehicle's
+  // surge speed passes through zero, by bisection on the dense output to 1e-12; 1 if it does not
+  // (and stopped_ says whether it does). There the wheels stand (between_steps), and a stalled
+  // vehicle may stick with (nearly) nothing to zero: only the small heave and pitch rates, where
+  // a speed threshold alone zeroed up to m rest_speed_m_s without an impulse.
+  double stop_fraction(double h, double upto) {
+    stopped_ = false;
+    if (disc_.resting) return 1.0;
     const double u0 = ode_.y_previous()[StateLayout::u];
     auto u_at = [&](double th) {
       return th == 1.0 ? ode_.y()[StateLayout::u]
@@ -412,8 +412,12 @@ class Run {
       const double mid = 0.5 * (lo + hi);
       (u0 * u_at(mid) <= 0.0 ? hi : lo) = mid;
     }
+    stopped_ = true;
+    stop_theta_ = hi;
     return hi;
   }
+  bool stopped_ = false;     ///< the surge speed passed zero in the last accepted step, at
+  double stop_theta_ = 1.0;  ///< this fraction of it
 
   void wrap_up() {
     if (metrics_) {  // the run started
@@ -518,6 +522,14 @@ class Run {
             std::hypot(diag_.axles[i].vx, diag_.axles[i].vz) >= in_.numerics.loading_arc_speed)
           disc_.standing[i] = 0;
     bool restart = false;
+    // The surge speed passed through zero at this step's end (stop_fraction): the wheel centres
+    // are (nearly) at rest, so the wheels stand (MODEL-NOTES 2.25). On the loading arc held from
+    // the motion before, a wheel that reverses went on loading the arc of its former direction,
+    // and the soil pushed it along its new one: the energy rose while a stopped vehicle rocked.
+    if (stopped_ && theta_end_ == stop_theta_) {
+      std::fill(disc_.standing.begin(), disc_.standing.end(), 1);
+      restart = true;
+    }
     track_stall();
     if (disc_.resting) {
       rest_forces();

@@ -186,19 +186,20 @@ Balance balance(const RunInputs& in, const RunResult& r) {
 // holding a stick has the force jump from the rolling law's to the holding reaction inside it,
 // and the stick sets the remaining velocities to zero without an impulse: it ends its step where
 // the surge speed passes through zero (or below rest_speed_m_s, 0.002 m/s), so that is only the
-// heave and pitch rates (measured: the whole run within 0.3 % of P0 on frictionless soil, 0.8 %
+// heave and pitch rates (measured: the whole run within 0.35 % of P0 on frictionless soil, 0.06 %
 // on firm ground; with a 0.02 m/s threshold and no cut, 0.7 % and 2.0 %).
 // The energy: nothing drives (zero engine torque); the soil dissipates (compaction, shear) and
-// at rest nothing moves. Over the coast-down (from the start to the first u = 0) and over the
-// rests, it never rises from row to row by more than 1e-4 of the vehicle's weight times 1 m
-// (1 J: the rows' heave rates are differenced, their kinetic energy is good to O(dt^2 zddot);
-// the integrator's error per step is 1e-4 relative at most). Where the stopped vehicle rocks
-// (u through zero, before it sticks) the rolling law is not passive: the loading direction is
-// held below the loading-arc speed, so a wheel that reverses still loads the arc it loaded
-// rolling the other way and the soil pushes it along its new direction. On frictionless soil
-// the energy rises by 23 J there (1 % of the initial kinetic energy; the CG lifted 1.4 mm and
-// moving at 0.1 m/s); on firm ground 1.4 J. Measured and bounded at 2 % of the initial
-// kinetic energy to catch a change, not accepted as physics (MODEL-NOTES 2.26).
+// at rest nothing moves. From row to row over the coast-down (from the start to the first u = 0)
+// and over the rests it never rises by more than 1e-4 of the vehicle's weight times 1 m (1 J:
+// the rows' heave rates are differenced, their kinetic energy is good to O(dt^2 zddot); the
+// integrator's error per step is 1e-4 relative at most). Over the whole run, rocking included,
+// it never rises above its running minimum by more than 2.5e-4 of the initial energy (5 J): the
+// same two errors, measured 1.4 J on frictionless soil (3.7 J with rows every 2 ms, where the
+// differencing of the axles' fast heave is noisier) and 1.3 J on firm ground. Where the stopped
+// vehicle rocks (u through zero, before it sticks) the wheels stand from each zero of u
+// (MODEL-NOTES 2.25); on the loading arc held from the motion before, a reversing wheel went on
+// loading the arc of its former direction, the soil pushed it along the new one, and the energy
+// rose by 23.6 J (frictionless), 1 % of the initial kinetic energy.
 void check_coast(const std::string& soil, const std::vector<std::string>& extra = {}) {
   SCOPED_TRACE(soil);
   const RunInputs in = coasting(soil, 8.0, extra);
@@ -231,7 +232,11 @@ void check_coast(const std::string& soil, const std::vector<std::string>& extra 
   validation::record(soil_name + ": coast to rest, largest energy rise row to row [J]",
                      "nothing drives: the energy never rises (coast-down and rests)", 0.0,
                      b.strict_rise, "1e-4 W x 1 m", b.strict_rise < 1e-4 * weight);
-  EXPECT_LT(b.worst_rise, 0.02 * 0.5 * (weight / in.numerics.gravity) * 4.0);  // 2 m/s
+  EXPECT_LT(b.worst_rise, 2.5e-4 * b.e0);
+  validation::record(
+      soil_name + ": coast to rest, largest energy rise over its running minimum [J]",
+      "nothing drives: the energy never rises (whole run, rocking included)", 0.0, b.worst_rise,
+      "2.5e-4 E0", b.worst_rise < 2.5e-4 * b.e0);
   // At rest on level ground the rows' axle forces have no net horizontal part (on frictionless
   // soil none at all on any axle) and carry the weight: the reaction holds the frozen vehicle as
   // one body (rest.hpp), whatever its springs, frozen mid-oscillation, do inside it (before:
