@@ -9,11 +9,17 @@
 //            The M151 does not float (its buoyant volume is about half its weight), so no
 //            afloat equilibrium exists; this is the free-fall state the integrator meets when a
 //            wheel leaves the ground, which costs the buoyancy and drag terms without soil.
+//   Rutted   the default run itself at t = 3 s (studies/run.json: climbing the ramp, x ~ 0 m),
+//            its bank as the run has rutted it: both wheels roll on soil their own passage or the
+//            front wheel's has lowered, the contact search meets the current (rutted) profile.
+//            The state is the run's at that instant (its axle heave rates taken as 0, the rows
+//            do not carry them); what the run's evaluations cost, unlike the untouched banks.
 // Each benchmark checks the contact state it claims and reports an error otherwise.
 // Evaluations are timed without diagnostics (diag = nullptr), as the integrator makes six of
 // its seven stage evaluations; OnRampWithDiagnostics times the seventh kind.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -21,13 +27,14 @@
 #include <vector>
 
 #include "egress/io/load.hpp"
+#include "egress/sim/simulate.hpp"
 #include "model/bank.hpp"
 #include "model/dynamics.hpp"
 #include "sim/equilibrium.hpp"
 
 namespace {
 
-enum class Place { bed, ramp, no_contact };
+enum class Place { bed, ramp, no_contact, rutted };
 
 /// Everything one derivative evaluation needs, set up once per benchmark.
 struct Setup {
@@ -39,6 +46,37 @@ struct Setup {
   egress::Diagnostics diag;
   std::string error;  ///< non-empty if the state could not be prepared as claimed
 };
+
+/// The default run up to t = 3 s: its state and rutted bank there, into `s` (Place::rutted).
+void prepare_rutted(Setup* s) {
+  egress::RunInputs in = s->inputs;
+  in.numerics.time_limit = 3.0;
+  const egress::RunResult r = egress::simulate(in);
+  const egress::StateLayout& L = s->model->layout();
+  if (r.history.empty() || r.bank.current.size() != s->bank->current.size()) {
+    s->error = "the run to t = 3 s gave no history or no bank";
+    return;
+  }
+  const egress::HistoryRow& h = r.history.back();
+  s->y[egress::StateLayout::u] = h.u;
+  s->y[egress::StateLayout::w] = h.w;
+  s->y[egress::StateLayout::q] = h.pitch_rate;
+  s->y[egress::StateLayout::qw] = h.wheel_speed;
+  s->y[egress::StateLayout::x] = h.x;
+  s->y[egress::StateLayout::z] = h.z;
+  s->y[egress::StateLayout::theta] = h.pitch;
+  for (int i = 0; i < L.n_axles; ++i) s->y[L.zi(i)] = h.axles[i].suspension_z;
+  s->discrete.gear = h.gear;
+  egress::BankState& b = *s->bank;
+  b.current = r.bank.current;
+  b.current_blocks.update(b.current);
+  const egress::BankModel& m = s->model->bank();
+  for (std::size_t k = 0; k < b.current.size(); ++k) {
+    if (b.current[k] == r.bank.original[k]) continue;
+    b.rut_lo = std::min(b.rut_lo, m.x0() + m.dx() * static_cast<double>(k));
+    b.rut_hi = std::max(b.rut_hi, m.x0() + m.dx() * static_cast<double>(k));
+  }
+}
 
 std::unique_ptr<Setup> prepare(Place place) {
   auto s = std::make_unique<Setup>();
@@ -56,16 +94,21 @@ std::unique_ptr<Setup> prepare(Place place) {
   s->discrete.gear = s->inputs.driver.start_gear;
   s->discrete.held_direction.assign(na, 0.0);  // moving forward along the ground
 
-  s->y[egress::StateLayout::x] = s->inputs.initial.x;
-  const egress::EquilibriumResult eq = egress::settle(*s->model, *s->bank, s->discrete, s->y);
-  if (!eq.converged) {
-    s->error = "settle failed: " + eq.message;
-    return s;
+  if (place == Place::rutted) {
+    prepare_rutted(s.get());
+    if (!s->error.empty()) return s;
+  } else {
+    s->y[egress::StateLayout::x] = s->inputs.initial.x;
+    const egress::EquilibriumResult eq = egress::settle(*s->model, *s->bank, s->discrete, s->y);
+    if (!eq.converged) {
+      s->error = "settle failed: " + eq.message;
+      return s;
+    }
+    if (place == Place::no_contact) s->y[egress::StateLayout::z] -= 0.3;  // z' down: lift 0.3 m
+    const double u = 2.0;
+    s->y[egress::StateLayout::u] = u;
+    s->y[egress::StateLayout::qw] = 1.1 * u / s->inputs.vehicle.axles[0].wheel.radius;
   }
-  if (place == Place::no_contact) s->y[egress::StateLayout::z] -= 0.3;  // z' down: lift 0.3 m
-  const double u = 2.0;
-  s->y[egress::StateLayout::u] = u;
-  s->y[egress::StateLayout::qw] = 1.1 * u / s->inputs.vehicle.axles[0].wheel.radius;
 
   // Check the contact state claimed.
   s->model->derivatives(*s->bank, s->discrete, s->y.data(), s->dy.data(), &s->diag);
@@ -83,6 +126,10 @@ std::unique_ptr<Setup> prepare(Place place) {
     }
     if (place == Place::bed && std::abs(s->diag.axles[i].soil.ground_slope()) > 1e-6) {
       s->error = "axle " + std::to_string(i + 1) + " not on the flat bed";
+    }
+    if (place == Place::rutted &&
+        !(s->diag.axles[i].x > s->bank->rut_lo && s->diag.axles[i].x < s->bank->rut_hi)) {
+      s->error = "axle " + std::to_string(i + 1) + " not over the rutted stretch";
     }
   }
   return s;
@@ -113,6 +160,7 @@ void BM_Derivative_NoContact(benchmark::State& state) {
 void BM_Derivative_OnRampWithDiagnostics(benchmark::State& state) {
   run_derivatives(state, Place::ramp, true);
 }
+void BM_Derivative_Rutted(benchmark::State& state) { run_derivatives(state, Place::rutted, false); }
 
 }  // namespace
 
@@ -120,3 +168,4 @@ BENCHMARK(BM_Derivative_OnBed)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Derivative_OnRamp)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Derivative_NoContact)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Derivative_OnRampWithDiagnostics)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Derivative_Rutted)->Unit(benchmark::kNanosecond);
