@@ -1,8 +1,10 @@
 // HTML helpers of egress-report: escaping, inlined figures, tables (numbers to 4 significant
 // figures), the page, number formatting.
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string_view>
 
 #include "common.hpp"
 
@@ -63,24 +65,46 @@ std::string table_number(const std::string& cell) {
   return buf;
 }
 
+namespace {
+
+/// Whether a cell holds one number (or a number range "[a, b]" or "a-b"), kept on one line.
+bool numeric_cell(const std::string& c) {
+  if (c.empty()) return false;
+  bool digit = false;
+  for (char ch : c) {
+    if (std::isdigit(static_cast<unsigned char>(ch))) {
+      digit = true;
+    } else if (std::string_view("+-.eE[], %/=").find(ch) == std::string_view::npos) {
+      return false;
+    }
+  }
+  return digit;
+}
+
+std::string td(const std::string& text) {
+  const std::string shown = table_number(text);
+  return (numeric_cell(shown) ? "<td class=\"num\">" : "<td>") + escape(shown) + "</td>";
+}
+
+}  // namespace
+
 std::string kv_table(const std::vector<std::pair<std::string, std::string>>& rows) {
-  std::string o = "<table class=\"kv\">\n";
-  for (const auto& [k, v] : rows)
-    o += "<tr><th>" + escape(k) + "</th><td>" + escape(table_number(v)) + "</td></tr>\n";
-  return o + "</table>\n";
+  std::string o = "<div class=\"tbl\"><table class=\"kv\">\n";
+  for (const auto& [k, v] : rows) o += "<tr><th>" + escape(k) + "</th>" + td(v) + "</tr>\n";
+  return o + "</table></div>\n";
 }
 
 std::string table_html(const std::vector<std::string>& header,
                        const std::vector<std::vector<std::string>>& rows) {
-  std::string o = "<table>\n<thead><tr>";
+  std::string o = "<div class=\"tbl\"><table>\n<thead><tr>";
   for (const std::string& h : header) o += "<th>" + escape(h) + "</th>";
   o += "</tr></thead>\n<tbody>\n";
   for (const auto& r : rows) {
     o += "<tr>";
-    for (const std::string& c : r) o += "<td>" + escape(table_number(c)) + "</td>";
+    for (const std::string& c : r) o += td(c);
     o += "</tr>\n";
   }
-  return o + "</tbody>\n</table>\n";
+  return o + "</tbody>\n</table></div>\n";
 }
 
 std::string page(const std::string& title, const std::string& subtitle,
@@ -100,8 +124,8 @@ std::string page(const std::string& title, const std::string& subtitle,
       "table{border-collapse:collapse;font-size:9.5pt;margin:6px 0 "
       "14px;max-width:100%}th,td{border:1px solid #bbb;"
       "padding:2px "
-      "6px;text-align:left;vertical-align:top;overflow-wrap:anywhere;word-break:break-word}"
-      "th{background:#eef3f8}\n"
+      "6px;text-align:left;vertical-align:top;overflow-wrap:normal;word-break:normal}"
+      "th{background:#eef3f8}td.num,th{white-space:nowrap}.tbl{max-width:100%;overflow-x:auto}\n"
       ".notes{background:#fff4e0;border:1px solid #E69F00;padding:6px 12px}\n"
       "@media "
       "print{body{max-width:none}figure,table{page-break-inside:avoid}h2{page-break-after:avoid}}\n"
@@ -130,10 +154,46 @@ std::string fmt(double v, int digits) {
   return s.str();
 }
 
+namespace {
+
+/// A manifest value as rows a reader takes in: scalars as they are, an array of scalars joined
+/// by ", ", an object or an array of objects one row per member ("key.member", "key[i]"), an
+/// innermost object as "member: value; ...".
+void provenance_rows(const std::string& key, const nlohmann::ordered_json& v, int depth,
+                     std::vector<std::pair<std::string, std::string>>& rows) {
+  if (!v.is_structured()) {
+    rows.emplace_back(key, value_text(v));
+    return;
+  }
+  bool flat = true;
+  for (const auto& e : v) flat = flat && !e.is_structured();
+  if (v.is_array() && flat) {
+    std::string s;
+    for (const auto& e : v) s += (s.empty() ? "" : ", ") + value_text(e);
+    rows.emplace_back(key, s);
+    return;
+  }
+  if (depth >= 1 || (v.is_object() && flat && v.size() <= 4)) {
+    std::string s;
+    for (const auto& [k, e] : v.items())
+      s += (s.empty() ? "" : "; ") + (v.is_object() ? k + ": " : std::string()) +
+           (e.is_structured() ? e.dump() : value_text(e));
+    rows.emplace_back(key, s);
+    return;
+  }
+  if (v.is_array()) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      provenance_rows(key + "[" + std::to_string(i + 1) + "]", v[i], depth + 1, rows);
+  } else {
+    for (const auto& [k, e] : v.items()) provenance_rows(key + "." + k, e, depth + 1, rows);
+  }
+}
+
+}  // namespace
+
 std::string provenance_section(const nlohmann::ordered_json& manifest) {
   std::vector<std::pair<std::string, std::string>> rows;
-  for (const auto& [k, v] : manifest.items())
-    rows.emplace_back(k, v.is_structured() ? v.dump() : value_text(v));
+  for (const auto& [k, v] : manifest.items()) provenance_rows(k, v, 0, rows);
   return "<h2 id=\"provenance\">Provenance (manifest.json)</h2>\n" + kv_table(rows);
 }
 

@@ -83,12 +83,19 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
   const std::string outcomes_html = outcomes_by_level(s, counts, figs);
   const std::string times_html = egress_times(s, figs);
 
-  // Maps first (what people read before tables), then counts and provenance.
+  // The answer first: for a limit search, an uncertain or a sensitivity design its analysis
+  // (limit curves, probability map, index bars), for the other designs the go/no-go maps; then
+  // the maps, the outcome counts, the egress times and the provenance.
+  const std::string analysis_html = analysis_sections(dir, figs, notes);
   std::string body;
+  const bool analysis_first = fs::exists(dir / "limits.csv") ||
+                              fs::exists(dir / "probability.csv") ||
+                              fs::exists(dir / "sensitivity.csv");
+  if (analysis_first) body += analysis_html;
   if (!maps_html.empty()) body += "<h2 id=\"maps\">Go/no-go maps</h2>\n" + maps_html;
   body += "<h2 id=\"outcomes\">Outcomes</h2>\n" + outcome_table(counts) + outcomes_html;
   if (!times_html.empty()) body += "<h2 id=\"egress-times\">Egress times</h2>\n" + times_html;
-  body += analysis_sections(dir, figs, notes);
+  if (!analysis_first) body += analysis_html;
   if (manifest.is_object()) body += provenance_section(manifest);
   const std::string name =
       manifest.is_object() ? manifest.value("design_name", folder_name(dir)) : folder_name(dir);

@@ -497,6 +497,47 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
   png_image_free(&img);
 }
 
+// Numbers never break inside a token: the report of an uncertain design (its probability table
+// has 20 columns), in a window narrow enough that the tables cannot fit (480 px), has every
+// numeric cell of every table laid out by the browser on one line (the page's script counts the
+// distinct line tops of each cell's text). With the former style (overflow-wrap: anywhere) 7 of
+// this page's 61 numeric cells broke (72 of 146 in studies/probability.json's report), a 0.9688
+// reading 0.96 / 88.
+TEST_F(ReportTest, TableNumbersNeverBreakInABrowser) {
+  const fs::path out = dir_ / "uncertain";
+  ASSERT_EQ(sh(quote((kBuild / "egress-study").string()) + " " +
+               quote((kSource / "tests/study/analysis_data/uncertain_random.json").string()) +
+               " --quiet --out " + quote(out.string()) + " >/dev/null 2>&1"),
+            0);
+  ASSERT_EQ(report(out), 0) << log_;
+  std::string probe = read_text(out / "report.html");
+  const std::string script =
+      "<script>let n=0,bad=0;for(const td of document.querySelectorAll('td')){"
+      "const t=td.textContent.trim();if(!/^[-+0-9.eE\\[\\], %/=]+$/.test(t)||!/[0-9]/.test(t))"
+      "continue;n++;const r=document.createRange();r.selectNodeContents(td);"
+      "const tops=new Set(Array.from(r.getClientRects()).map(x=>Math.round(x.top)));"
+      "if(tops.size>1)bad++;}document.title='numeric cells '+n+' broken '+bad;</script>";
+  probe.insert(probe.rfind("</body>"), script);
+  write_text(dir_ / "probe.html", probe);
+  const std::string dump =
+      "chromium --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions "
+      "--disable-background-networking --disable-sync --disable-dev-shm-usage "
+      "--user-data-dir=" +
+      quote((dir_ / "chrome2").string()) + " --window-size=480,800 --dump-dom " +
+      quote("file://" + (dir_ / "probe.html").string()) + " >" +
+      quote((dir_ / "dom.html").string()) + " 2>" + quote((dir_ / "chrome2.log").string());
+  ASSERT_EQ(sh(dump), 0) << read_text(dir_ / "chrome2.log");
+  const std::string dom = read_text(dir_ / "dom.html");
+  const std::size_t t0 = dom.find("<title>"), t1 = dom.find("</title>");
+  ASSERT_NE(t0, std::string::npos);
+  const std::string title = dom.substr(t0 + 7, t1 - t0 - 7);
+  long cells = -1, broken = -1;
+  ASSERT_EQ(std::sscanf(title.c_str(), "numeric cells %ld broken %ld", &cells, &broken), 2)
+      << title;
+  EXPECT_GT(cells, 40) << title;
+  EXPECT_EQ(broken, 0) << title;
+}
+
 // A study over every bundled soil (23 categories with long names) and gears given as 4, 2, 3:
 // the outcome-by-level panels and the gear x soil map number the soils' bars and columns (their
 // names would overlap: 1000 points hold 23 of them only as numbers) and give the key in the
