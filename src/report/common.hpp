@@ -121,6 +121,17 @@ double char_height_pt(Font f);
 /// The text of a map cell centred at (x, y) (world units: cells 1 wide and high), cell_w x
 /// cell_h page points: `upper` and, below it, `lower` (if not empty), at the annotation size;
 /// a line that does not fit in the cell is left out (the colour still shows the value).
+/// The 50 % edge of a map of egress fractions frac[row][column] (rows: levels la, columns: lb):
+/// on the cell boundaries between a cell at or above 0.5 and a neighbour below, only along
+/// numeric axes (a contour would interpolate between categories such as soils). In the current
+/// map window.
+void draw_fraction_edge(const std::vector<std::string>& la, const std::vector<std::string>& lb,
+                        const std::vector<std::vector<double>>& frac);
+/// The egress-fraction colour bar right of a map whose viewport spans [vy0, vy1] vertically.
+void draw_fraction_colour_bar(double vy0, double vy1);
+/// A map cell's upper line: the fraction with the cell's run count, "0.5 (4 runs)", shortened
+/// to "0.5 (4)" or "0.5" where the cell is too narrow; "no runs" for NaN.
+std::string fraction_label(double f, long runs, double cell_w);
 void annotate_cell(double x, double y, double cell_w, double cell_h, const std::string& upper,
                    const std::string& lower, int colour);
 

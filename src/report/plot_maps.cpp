@@ -4,6 +4,8 @@
 #include <plplot/plplot.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 
 #include "common.hpp"
 
@@ -140,5 +142,69 @@ void annotate_cell(double x, double y, double cell_w, double cell_h, const std::
   const double half = std::max(0.5 * line / cell_h, 0.165);
   text(x, y + half - 0.085, upper, 0.5, colour, Font::annotation);
   if (two) text(x, y - half - 0.085, lower, 0.5, colour, Font::annotation);
+}
+
+void draw_fraction_edge(const std::vector<std::string>& la, const std::vector<std::string>& lb,
+                        const std::vector<std::vector<double>>& frac) {
+  const std::size_t na = la.size(), nb = lb.size();
+  // Ordered axes: numeric levels, or the quantile bins of a sampled factor ("[a, b)").
+  const auto ordered = [](const std::vector<std::string>& l) {
+    if (all_numeric(l)) return true;
+    for (const std::string& x : l)
+      if (x.empty() || x.front() != '[') return false;
+    return !l.empty();
+  };
+  const bool a_numeric = ordered(la), b_numeric = ordered(lb);
+  plcol0(kBlack);
+  plwidth(2.5);
+  const auto side = [&](std::size_t i, std::size_t j) {
+    return std::isfinite(frac[i][j]) ? (frac[i][j] >= 0.5 ? 1 : 0) : -1;
+  };
+  for (std::size_t i = 0; i < na; ++i) {
+    for (std::size_t j = 0; j < nb; ++j) {
+      const double x = static_cast<double>(j), y = static_cast<double>(i);
+      if (a_numeric && i + 1 < na && side(i, j) >= 0 && side(i + 1, j) >= 0 &&
+          side(i, j) != side(i + 1, j)) {
+        line({x - 0.5, x + 0.5}, {y + 0.5, y + 0.5}, kBlack, 2.5);
+      }
+      if (b_numeric && j + 1 < nb && side(i, j) >= 0 && side(i, j + 1) >= 0 &&
+          side(i, j) != side(i, j + 1)) {
+        line({x + 0.5, x + 0.5}, {y - 0.5, y + 0.5}, kBlack, 2.5);
+      }
+    }
+  }
+  plwidth(1.0);
+  plcol0(kBlack);
+}
+
+void draw_fraction_colour_bar(double vy0, double vy1) {
+  plvpor(0.89, 0.91, vy0, vy1);
+  plwind(0, 1, 0, 1);
+  for (int k = 0; k < 20; ++k) {
+    int r, g, bl;
+    fraction_rgb((k + 0.5) / 20.0, r, g, bl);
+    plscol0(kYellow, r, g, bl);
+    fill_area({0, 1, 1, 0}, {k / 20.0, k / 20.0, (k + 1) / 20.0, (k + 1) / 20.0}, kYellow);
+  }
+  plscol0(kYellow, 240, 228, 66);
+  plcol0(kBlack);
+  plbox("bc", 0, 0, "bcstv", 0.25, 0);
+  // Tick labels written out: PLplot's own round 0.25 and 0.75 to one decimal.
+  use_font(Font::tick_label);
+  for (const char* tick : {"0", "0.25", "0.5", "0.75", "1"}) {
+    plmtex("rv", 0.6, std::strtod(tick, nullptr), 0.0, tick);
+  }
+  use_font(Font::axis_label);
+  plmtex("r", 4.0, 0.5, 0.5, "egress fraction [-]");
+}
+
+std::string fraction_label(double f, long runs, double cell_w) {
+  if (!std::isfinite(f)) return "no runs";
+  const std::string with = fmt(f, 2) + " (" + std::to_string(runs) + " runs)";
+  const std::string shorter = fmt(f, 2) + " (" + std::to_string(runs) + ")";
+  if (runs > 0 && text_width_bound(Font::annotation, with.size()) <= 0.95 * cell_w) return with;
+  if (runs > 0 && text_width_bound(Font::annotation, shorter.size()) <= 0.95 * cell_w)
+    return shorter;
+  return fmt(f, 2);
 }
 }  // namespace egress::report

@@ -50,7 +50,8 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
   for (std::size_t i = 0; i < na; ++i) rows_l.push_back(t.cell(i, 0));
   const double h = std::max(300.0, 90.0 + 46.0 * static_cast<double>(na));
   const MapMargin margin = map_margin(rows_l, 1000, 0.16);
-  const double cell_w = 1000.0 * (0.96 - margin.vx0) / static_cast<double>(nb),
+  constexpr double kRight = 0.86;  // room for the colour bar
+  const double cell_w = 1000.0 * (kRight - margin.vx0) / static_cast<double>(nb),
                cell_h = h * (0.93 - 0.2) / static_cast<double>(na);
   std::string key;
   const std::vector<std::string> cols_shown =
@@ -59,10 +60,11 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
       figs, "conditioned_map_" + std::to_string(k),
       "Go/no-go map " + stem + " (maps/" + fs::path(file).filename().string() +
           "): egress fraction per cell (colour, upper number) and median egress time of the runs "
-          "that egressed (lower number); bins of a sampled factor are its quantile bins." +
+          "that egressed (lower number); bins of a sampled factor are its quantile bins; black "
+          "line: the 50 % edge, on cell boundaries along numeric or binned axes." +
           key,
       1000, h, [&] {
-        plvpor(margin.vx0, 0.96, 0.2, 0.93);
+        plvpor(margin.vx0, kRight, 0.2, 0.93);
         plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
         for (std::size_t i = 0; i < na; ++i) {
           for (std::size_t j = 0; j < nb; ++j) {
@@ -75,12 +77,17 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
           }
         }
         plscol0(kYellow, 240, 228, 66);
+        std::vector<std::vector<double>> frac(na, std::vector<double>(nb));
+        for (std::size_t i = 0; i < na; ++i)
+          for (std::size_t j = 0; j < nb; ++j) frac[i][j] = t.num(i, static_cast<int>(j + 1));
+        draw_fraction_edge(rows_l, cols_l, frac);
         plcol0(kBlack);
         plbox("bc", 0, 0, "bc", 0, 0);
         category_axis_labels(cols_shown, true);
         map_row_labels(rows_l, cell_h * static_cast<double>(na));
         if (!bn.empty()) plmtex("b", 3.6, 0.5, 0.5, human_label(bn).c_str());
         if (!an.empty()) plmtex("l", margin.label_disp, 0.5, 0.5, human_label(an).c_str());
+        draw_fraction_colour_bar(0.2, 0.93);
       });
 }
 

@@ -22,15 +22,17 @@ namespace {
 struct MapCells {
   std::vector<std::string> la, lb;
   std::vector<std::vector<double>> frac, med;  ///< [row][column], NaN: no runs / none egressed
+  std::vector<std::vector<long>> runs;         ///< [row][column]
 };
 
 MapCells count_cells(const StudyRows& s, int ca, int cb, std::vector<std::string> la,
                      std::vector<std::string> lb) {
   const Table& t = s.t;
-  MapCells m{std::move(la), std::move(lb), {}, {}};
+  MapCells m{std::move(la), std::move(lb), {}, {}, {}};
   const std::size_t na = m.la.size(), nb = m.lb.size();
   m.frac.assign(na, std::vector<double>(nb, std::numeric_limits<double>::quiet_NaN()));
   m.med.assign(na, std::vector<double>(nb, std::numeric_limits<double>::quiet_NaN()));
+  m.runs.assign(na, std::vector<long>(nb, 0));
   std::map<std::pair<std::string, std::string>, std::pair<long, long>> cnt;
   std::map<std::pair<std::string, std::string>, std::vector<double>> times;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
@@ -46,6 +48,7 @@ MapCells count_cells(const StudyRows& s, int ca, int cb, std::vector<std::string
       const auto it = cnt.find({m.la[i], m.lb[j]});
       if (it == cnt.end()) continue;
       m.frac[i][j] = static_cast<double>(it->second.first) / static_cast<double>(it->second.second);
+      m.runs[i][j] = it->second.second;
       m.med[i][j] = median(times[{m.la[i], m.lb[j]}]);
     }
   }
@@ -58,60 +61,11 @@ void draw_cells(const MapCells& m, double cell_w, double cell_h) {
       const double x = static_cast<double>(j), y = static_cast<double>(i);
       const double f = m.frac[i][j];
       const int tc = fill_fraction_cell(x, y, f);
-      annotate_cell(x, y, cell_w, cell_h, std::isfinite(f) ? fmt(f, 2) : "no runs",
+      annotate_cell(x, y, cell_w, cell_h, fraction_label(f, m.runs[i][j], cell_w),
                     std::isfinite(m.med[i][j]) ? fmt(m.med[i][j], 3) + " s" : "", tc);
     }
   }
   plscol0(kYellow, 240, 228, 66);
-}
-
-/// The 50 % edge: drawn on the cell boundaries between a cell at or above 0.5 and its
-/// neighbour below it, only along numeric axes (a contour would interpolate between
-/// categories such as soils, and would cross the cell text).
-void draw_edge(const MapCells& m) {
-  const std::size_t na = m.la.size(), nb = m.lb.size();
-  const bool a_numeric = all_numeric(m.la), b_numeric = all_numeric(m.lb);
-  plcol0(kBlack);
-  plwidth(2.5);
-  const auto side = [&](std::size_t i, std::size_t j) {
-    return std::isfinite(m.frac[i][j]) ? (m.frac[i][j] >= 0.5 ? 1 : 0) : -1;
-  };
-  for (std::size_t i = 0; i < na; ++i) {
-    for (std::size_t j = 0; j < nb; ++j) {
-      const double x = static_cast<double>(j), y = static_cast<double>(i);
-      if (a_numeric && i + 1 < na && side(i, j) >= 0 && side(i + 1, j) >= 0 &&
-          side(i, j) != side(i + 1, j)) {
-        line({x - 0.5, x + 0.5}, {y + 0.5, y + 0.5}, kBlack, 2.5);
-      }
-      if (b_numeric && j + 1 < nb && side(i, j) >= 0 && side(i, j + 1) >= 0 &&
-          side(i, j) != side(i, j + 1)) {
-        line({x + 0.5, x + 0.5}, {y - 0.5, y + 0.5}, kBlack, 2.5);
-      }
-    }
-  }
-  plwidth(1.0);
-  plcol0(kBlack);
-}
-
-void draw_colour_bar(double vy0, double vy1) {
-  plvpor(0.89, 0.91, vy0, vy1);
-  plwind(0, 1, 0, 1);
-  for (int k = 0; k < 20; ++k) {
-    int r, g, bl;
-    fraction_rgb((k + 0.5) / 20.0, r, g, bl);
-    plscol0(kYellow, r, g, bl);
-    fill_area({0, 1, 1, 0}, {k / 20.0, k / 20.0, (k + 1) / 20.0, (k + 1) / 20.0}, kYellow);
-  }
-  plscol0(kYellow, 240, 228, 66);
-  plcol0(kBlack);
-  plbox("bc", 0, 0, "bcstv", 0.25, 0);
-  // Tick labels written out: PLplot's own round 0.25 and 0.75 to one decimal.
-  use_font(Font::tick_label);
-  for (const char* tick : {"0", "0.25", "0.5", "0.75", "1"}) {
-    plmtex("rv", 0.6, std::strtod(tick, nullptr), 0.0, tick);
-  }
-  use_font(Font::axis_label);
-  plmtex("r", 4.0, 0.5, 0.5, "egress fraction [-]");
 }
 
 FigureFiles map_figure(const MapCells& m, const std::string& a, const std::string& b,
@@ -127,17 +81,16 @@ FigureFiles map_figure(const MapCells& m, const std::string& a, const std::strin
   return render(
       figs, "map_" + std::to_string(map_no),
       "Go/no-go map " + human_label(a) + " x " + human_label(b) +
-          ": egress fraction per cell (colour, upper number) and median egress time [s] of the "
-          "runs "
-          "that egressed (lower number); black line: the 50 % edge, on cell boundaries along "
-          "numeric axes." +
+          ": egress fraction per cell (colour, upper number, with the cell's run count where it "
+          "fits) and median egress time [s] of the runs that egressed (lower number); black "
+          "line: the 50 % edge, on cell boundaries along numeric axes." +
           key,
       w, h, [&] {
         plvpor(vx0, vx1, vy0, vy1);
         plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
         draw_cells(m, w * (vx1 - vx0) / static_cast<double>(nb),
                    h * (vy1 - vy0) / static_cast<double>(na));
-        draw_edge(m);
+        draw_fraction_edge(m.la, m.lb, m.frac);
         plbox("bc", 0, 0, "bc", 0, 0);
         // Labels whole: wrapped onto two lines at a space when long (soil names), columns
         // staggered only when short labels would still crowd.
@@ -147,7 +100,7 @@ FigureFiles map_figure(const MapCells& m, const std::string& a, const std::strin
                      axis_chr = char_height_pt(Font::axis_label);
         plmtex("b", 4.6 * tick_chr / axis_chr, 0.5, 0.5, human_label(b).c_str());
         plmtex("l", margin.label_disp, 0.5, 0.5, human_label(a).c_str());
-        draw_colour_bar(vy0, vy1);
+        draw_fraction_colour_bar(vy0, vy1);
       });
 }
 
