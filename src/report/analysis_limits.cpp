@@ -47,7 +47,7 @@ std::string limit_label(const fs::path& dir) {
 struct LimitPlot {
   explicit LimitPlot(const Table& table) : t(table) {}
   const Table& t;
-  int c_lo = -1, c_hi = -1, cx = -1, cs = -1;
+  int c_lo = -1, c_hi = -1, c_out_lo = -1, c_out_hi = -1, cx = -1, cs = -1;
   bool numeric_x = false;
   std::vector<std::string> xl, sl;  ///< x levels (categories), series levels
   std::pair<double, double> xr{0, 1}, yr{0, 1};
@@ -58,33 +58,70 @@ struct LimitPlot {
   }
 };
 
-/// One curve: bars, midpoint line and markers of series s.
-void draw_series(const LimitPlot& p, std::size_t s) {
+/// The failure mode of a bracket: the one of its two outcomes that is not "egressed" (the
+/// upper one if neither is).
+std::string failure_mode(const LimitPlot& p, std::size_t r) {
+  const std::string lo = p.c_out_lo >= 0 ? p.t.cell(r, p.c_out_lo) : "";
+  const std::string hi = p.c_out_hi >= 0 ? p.t.cell(r, p.c_out_hi) : "";
+  return hi != "egressed" ? hi : lo;
+}
+
+/// Panel geometry of the figure (1000 x 420 page points; the viewport draw_limits sets).
+constexpr double kFigW = 1000.0, kFigH = 420.0, kVx0 = 0.1, kVx1 = 0.72, kVy0 = 0.15, kVy1 = 0.92;
+
+/// A label's box in page points, for placing the failure modes apart.
+struct Box {
+  double x0, x1, y0, y1;
+  bool meets(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+};
+
+/// Every series: at each computed combination its bracket (bar), midpoint (marker) and failure
+/// mode (label, moved up where it would cover another); the series side by side around the
+/// combination's x. No line joins the points: the factor levels between them were not run.
+void draw_points(const LimitPlot& p) {
   const Table& t = p.t;
-  std::vector<double> x, y;
-  for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    if (p.cs >= 0 && t.cell(r, p.cs) != p.sl[s]) continue;
-    const double lo = t.num(r, p.c_lo), hi = t.num(r, p.c_hi);
-    if (!std::isfinite(lo) || !std::isfinite(hi)) continue;
-    x.push_back(p.x_of(r));
-    y.push_back(0.5 * (lo + hi));
-    error_bar(x.back(), lo, hi, 0.008 * (p.xr.second - p.xr.first), series_colour(s));
-  }
-  line(x, y, series_colour(s), 2.0);
-  PLFLT px = 0.0, py = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    px = x[i];
-    py = y[i];
-    plcol0(series_colour(s));
-    plpoin(1, &px, &py, 17);
+  const double ns = static_cast<double>(p.sl.size());
+  const double xspan = p.xr.second - p.xr.first, yspan = p.yr.second - p.yr.first;
+  const double pt_x = kFigW * (kVx1 - kVx0) / xspan, pt_y = kFigH * (kVy1 - kVy0) / yspan;
+  const double label_h = 1.2 * font_size(Font::annotation);
+  std::vector<Box> placed;
+  for (std::size_t s = 0; s < p.sl.size(); ++s) {
+    const double dodge = (static_cast<double>(s) - 0.5 * (ns - 1.0)) * 0.012 * xspan;
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      if (p.cs >= 0 && t.cell(r, p.cs) != p.sl[s]) continue;
+      const double lo = t.num(r, p.c_lo), hi = t.num(r, p.c_hi);
+      if (!std::isfinite(lo) || !std::isfinite(hi)) continue;
+      const double px = p.x_of(r) + dodge, py = 0.5 * (lo + hi);
+      error_bar(px, lo, hi, 0.006 * xspan, series_colour(s));
+      // The midpoint: a filled diamond 10 points across.
+      const double mx = 5.0 / pt_x, my = 5.0 / pt_y;
+      fill_area({px - mx, px, px + mx, px}, {py, py - my, py, py + my}, series_colour(s));
+      const std::string mode = failure_mode(p, r);
+      if (mode.empty()) continue;
+      // Right of the marker, in page points from the panel's corner; up a line at a time while
+      // it covers a label already placed.
+      const double w = text_width_bound(Font::annotation, mode.size());
+      Box b{(px - p.xr.first) * pt_x + 6.0, 0.0, (py - p.yr.first) * pt_y - 0.4 * label_h, 0.0};
+      b.x1 = b.x0 + w;
+      b.y1 = b.y0 + label_h;
+      for (int k = 0; k < 20; ++k) {
+        bool clear = true;
+        for (const Box& o : placed) clear = clear && !b.meets(o);
+        if (clear) break;
+        b.y0 += label_h;
+        b.y1 += label_h;
+      }
+      placed.push_back(b);
+      text(p.xr.first + b.x0 / pt_x, p.yr.first + (b.y0 + 0.3 * label_h) / pt_y, mode, 0.0,
+           series_colour(s), Font::annotation);
+    }
   }
 }
 
 void draw_limits(const LimitPlot& p, const std::string& xlabel, const std::string& ylabel) {
-  panel(0.1, 0.72, 0.15, 0.92, p.xr.first, p.xr.second, p.yr.first, p.yr.second, xlabel, ylabel, "",
-        p.numeric_x);
-  use_font(Font::marker);
-  for (std::size_t s = 0; s < p.sl.size(); ++s) draw_series(p, s);
+  panel(kVx0, kVx1, kVy0, kVy1, p.xr.first, p.xr.second, p.yr.first, p.yr.second, xlabel, ylabel,
+        "", p.numeric_x);
+  draw_points(p);
   if (!p.numeric_x) {
     use_font(Font::tick_label);
     for (std::size_t i = 0; i < p.xl.size(); ++i) {
@@ -94,12 +131,13 @@ void draw_limits(const LimitPlot& p, const std::string& xlabel, const std::strin
     use_font(Font::axis_label);
   }
   // Legend outside the data, right of the panel; a long name (a soil) whole on two lines.
-  plvpor(0.74, 0.99, 0.15, 0.92);
+  plvpor(0.74, 0.99, kVy0, kVy1);
   plwind(0, 1, 0, 1);
   const double line_h = 1.25 * font_size(Font::legend) / (420.0 * (0.92 - 0.15));
   double y = 0.95;
   for (std::size_t s = 0; s < p.sl.size() && p.cs >= 0; ++s) {
-    line({0.0, 0.12}, {y, y}, series_colour(s), 2.5);
+    const double dx = 5.0 / (kFigW * 0.25), dy = 5.0 / (kFigH * (kVy1 - kVy0));
+    fill_area({0.06 - dx, 0.06, 0.06 + dx, 0.06}, {y, y - dy, y, y + dy}, series_colour(s));
     const auto [first, second] = wrap_label(p.sl[s]);
     text(0.15, y - 0.015, first, 0.0, kBlack, Font::legend);
     if (!second.empty()) text(0.15, y - 0.015 - line_h, second, 0.0, kBlack, Font::legend);
@@ -115,6 +153,8 @@ std::string limit_section(const fs::path& dir, const fs::path& figs,
   LimitPlot p(t);
   p.c_lo = t.col("critical_lo");
   p.c_hi = t.col("critical_hi");
+  p.c_out_lo = t.col("outcome_lo");
+  p.c_out_hi = t.col("outcome_hi");
   const int c_status = t.col("status");
   if (p.c_lo < 0 || p.c_hi < 0 || c_status < 0 || t.rows.empty()) return "";
   std::vector<int> factors;
@@ -133,6 +173,7 @@ std::string limit_section(const fs::path& dir, const fs::path& figs,
   p.yr = padded(range_of(all), 0.1);
   for (std::size_t r = 0; r < t.rows.size(); ++r) xs.push_back(p.x_of(r));
   p.xr = padded(range_of(xs), 0.08);
+  p.xr.second += 0.2 * (p.xr.second - p.xr.first);  // room for the failure modes' labels
   const std::string xlabel = p.cx >= 0 ? human_label(t.header[static_cast<std::size_t>(p.cx)]) : "";
   const std::string ylabel = limit_label(dir);
   long flagged = 0;
@@ -142,10 +183,12 @@ std::string limit_section(const fs::path& dir, const fs::path& figs,
       "Critical value of the limit factor against " + xlabel +
           (p.cs >= 0 ? ", one curve per " + human_label(t.header[static_cast<std::size_t>(p.cs)])
                      : "") +
-          ": the bracket [critical_lo, critical_hi] of the first success-to-failure transition "
-          "(bars) and its midpoint (line). Combinations without such a transition are left out" +
+          ": at each combination run, the bracket [critical_lo, critical_hi] of the first "
+          "success-to-failure transition (bar), its midpoint (marker) and the failure mode above "
+          "it; no line joins them, the levels between were not run. Combinations without such a "
+          "transition are left out" +
           (flagged > 0 ? " (" + std::to_string(flagged) + " flagged in the table)" : "") + ".",
-      1000, 420, [&] { draw_limits(p, xlabel, ylabel); });
+      kFigW, kFigH, [&] { draw_limits(p, xlabel, ylabel); });
   std::vector<std::vector<std::string>> rows = t.rows;
   return "<h2 id=\"limits\">Critical limits (limits.csv)</h2>\n" + figure_html(f, "fig-limits") +
          table_html(t.header, rows);

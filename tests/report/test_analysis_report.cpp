@@ -99,6 +99,8 @@ TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
   const std::string svg = svg_text(read_text(d / "figures" / "limit_curves.svg"));
   EXPECT_NE(svg.find("critical bank slope [deg]"), std::string::npos) << svg;
   EXPECT_NE(svg.find("water level [m]"), std::string::npos) << svg;
+  // Each computed point names its failure mode (the bracket's outcome that is not egressed).
+  EXPECT_NE(svg.find("stuck"), std::string::npos) << svg;
   {
     const std::vector<std::string> spans = svg_spans(read_text(d / "figures" / "limit_curves.svg"));
     bool whole = false;
