@@ -67,6 +67,68 @@ StudyRows study_rows(const fs::path& dir, const json& manifest, std::vector<std:
   return s;
 }
 
+/// A factor's levels, bounds, distribution or limit range in words.
+std::string factor_values(const json& f) {
+  const auto num = [](const json& v) { return value_text(v); };
+  if (f.contains("limit")) {
+    const json& l = f["limit"];
+    return "limit search from " + num(l["from"]) + " to " + num(l["to"]) + ", tolerance " +
+           num(l["tolerance"]);
+  }
+  if (f.contains("distribution")) {
+    const json& d = f["distribution"];
+    std::string s = d.value("type", std::string("?"));
+    if (d.contains("bounds"))
+      return s + " on [" + num(d["bounds"][0]) + ", " + num(d["bounds"][1]) + "]";
+    s += ", mean " + num(d["mean"]) + ", sd " + num(d["sd"]);
+    if (d.contains("truncate"))
+      s += ", truncated to [" + num(d["truncate"][0]) + ", " + num(d["truncate"][1]) + "]";
+    return s;
+  }
+  if (f.contains("bounds"))
+    return "uniform on [" + num(f["bounds"][0]) + ", " + num(f["bounds"][1]) + "]";
+  std::string s;
+  for (const json& v : f.value("levels", json::array()))
+    s += (s.empty() ? "" : ", ") + (v.is_string() ? v.get<std::string>() : v.dump());
+  const long n = f.value("level_count", 0L);
+  if (n > static_cast<long>(f.value("levels", json::array()).size()))
+    s += ", ... (" + std::to_string(n) + " levels)";
+  return s;
+}
+
+/// What was studied (manifest.json's "design"): the design's kind, runs, vehicle, driver, seed
+/// and sampling, then each factor with its levels, bounds, distribution or limit range.
+std::string design_section(const json& manifest) {
+  if (!manifest.is_object() || !manifest.contains("design")) return "";
+  const json& d = manifest["design"];
+  std::vector<std::pair<std::string, std::string>> kv;
+  const auto add = [&](const char* label, const char* key) {
+    if (d.contains(key) && !(d[key].is_string() && d[key].get<std::string>().empty()))
+      kv.emplace_back(label, value_text(d[key]));
+  };
+  add("design", "kind");
+  // The runs made (a limit search's run count is what it ran, not its run id space).
+  if (manifest.contains("runs_total")) {
+    kv.emplace_back("runs", value_text(manifest["runs_total"]));
+  } else {
+    add("runs", "runs");
+  }
+  add("vehicle", "vehicle");
+  add("driver", "driver");
+  add("samples per combination", "samples_per_combination");
+  add("sampling", "sampling");
+  add("scramblings", "scramblings");
+  add("base samples N", "n");
+  add("output analysed", "output");
+  add("seed", "seed");
+  std::vector<std::vector<std::string>> rows;
+  for (const json& f : d.value("factors", json::array()))
+    rows.push_back(
+        {f.value("name", std::string()), f.value("path", std::string()), factor_values(f)});
+  return "<h2 id=\"design\">What was studied</h2>\n" + kv_table(kv) +
+         table_html({"factor", "path", "levels, range or distribution"}, rows);
+}
+
 }  // namespace
 
 std::string study_report(const fs::path& dir, const fs::path& figs,
@@ -91,6 +153,7 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
   const bool analysis_first = fs::exists(dir / "limits.csv") ||
                               fs::exists(dir / "probability.csv") ||
                               fs::exists(dir / "sensitivity.csv");
+  body += design_section(manifest);
   if (analysis_first) body += analysis_html;
   if (!maps_html.empty()) body += "<h2 id=\"maps\">Go/no-go maps</h2>\n" + maps_html;
   body += "<h2 id=\"outcomes\">Outcomes</h2>\n" + outcome_table(counts) + outcomes_html;

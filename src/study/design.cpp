@@ -192,6 +192,72 @@ std::vector<json> run_levels(const Design& d, long run_id) {
   return out;
 }
 
+nlohmann::ordered_json design_summary(const Design& d) {
+  nlohmann::ordered_json s;
+  s["kind"] = kind_name(d.kind);
+  s["runs"] = run_count(d);
+  const bool seeded = d.kind == DesignKind::lhs || d.kind == DesignKind::sobol ||
+                      d.kind == DesignKind::uncertain || d.kind == DesignKind::sensitivity;
+  if (seeded) s["seed"] = d.seed;
+  const auto name_of = [&](const char* key) {
+    const nlohmann::json& doc = d.base.doc;
+    if (doc.contains(key) && doc[key].is_object() && doc[key].contains("name") &&
+        doc[key]["name"].is_string())
+      return doc[key]["name"].get<std::string>();
+    return std::string();
+  };
+  s["vehicle"] = name_of("vehicle");
+  s["driver"] = name_of("driver");
+  if (d.kind == DesignKind::uncertain) {
+    s["samples_per_combination"] = d.replicates;
+    s["sampling"] = d.sampler == UncertainSampler::lhs      ? "lhs"
+                    : d.sampler == UncertainSampler::random ? "random"
+                                                            : "sobol";
+    s["scramblings"] = d.scramblings;
+  }
+  if (d.kind == DesignKind::lhs || d.kind == DesignKind::sobol || d.kind == DesignKind::sensitivity)
+    s["n"] = d.samples;
+  if (d.kind == DesignKind::sensitivity) s["output"] = d.sensitivity.output;
+  nlohmann::ordered_json factors = nlohmann::ordered_json::array();
+  for (std::size_t j = 0; j < d.factors.size(); ++j) {
+    const Factor& f = d.factors[j];
+    nlohmann::ordered_json x;
+    x["name"] = f.column;
+    x["path"] = f.pointer;
+    const bool limit = d.kind == DesignKind::limit && j + 1 == d.factors.size();
+    if (limit) {
+      x["limit"] = {{"from", d.limit.from}, {"to", d.limit.to}, {"tolerance", d.limit.tolerance}};
+    } else if (f.uncertain) {
+      const Distribution& u = f.distribution;
+      nlohmann::ordered_json dist;
+      dist["type"] = Distribution::type_name(u.type);
+      if (u.type == Distribution::Type::uniform) {
+        dist["bounds"] = {u.lower, u.upper};
+      } else {
+        dist["mean"] = u.mean;
+        dist["sd"] = u.sd;
+        if (u.truncated) dist["truncate"] = {u.lower, u.upper};
+      }
+      x["distribution"] = dist;
+    } else if (f.continuous) {
+      x["bounds"] = {f.lower, f.upper};
+    } else {
+      nlohmann::ordered_json levels = nlohmann::ordered_json::array();
+      for (std::size_t k = 0; k < f.levels.size() && k < 12; ++k) {
+        const nlohmann::json& v = f.levels[k];
+        // An object level (a soil, a vehicle) by its name where it has one.
+        const nlohmann::json& shown = v.is_object() && v.contains("name") ? v["name"] : v;
+        levels.push_back(nlohmann::ordered_json::parse(shown.dump()));
+      }
+      x["levels"] = levels;
+      x["level_count"] = f.levels.size();
+    }
+    factors.push_back(x);
+  }
+  s["factors"] = factors;
+  return s;
+}
+
 double sample_coordinate(const Design& d, int dimension, long sample) {
   const auto i = static_cast<std::uint64_t>(sample);
   if (d.sampler == UncertainSampler::random) {

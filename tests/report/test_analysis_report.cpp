@@ -117,6 +117,27 @@ TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
   fs::remove_all(d);
 }
 
+// The report says what was studied before anything else: the manifest's design (kind, runs,
+// vehicle, driver, seed; each factor with its levels, distribution or limit range).
+TEST(AnalysisReport, DesignTableComesFirst) {
+  const fs::path d = study_folder(R"(, "design": {"kind": "uncertain", "runs": 4, "seed": 7,
+    "vehicle": "M151", "driver": "Hysteresis", "samples_per_combination": 2, "sampling": "sobol",
+    "scramblings": 2, "factors": [{"name": "soil", "path": "/bank/soil_zones/0/soil",
+    "levels": ["a", "b"], "level_count": 2}, {"name": "phi", "path": "/x/phi",
+    "distribution": {"type": "normal", "mean": 35, "sd": 2, "truncate": [28, 42]}}]})");
+  std::string log;
+  ASSERT_EQ(report(d, log), 0) << log;
+  const std::string html = read_text(d / "report.html");
+  const std::size_t design = html.find("id=\"design\""), maps = html.find("id=\"outcomes\"");
+  ASSERT_NE(design, std::string::npos);
+  EXPECT_LT(design, maps);
+  for (const char* text : {"M151", "Hysteresis", "uncertain", "a, b",
+                           "normal, mean 35, sd 2, truncated to [28, 42]", "/x/phi"}) {
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+  }
+  fs::remove_all(d);
+}
+
 TEST(AnalysisReport, NoAnalysisFilesNoSections) {
   const fs::path d = study_folder("");
   std::string log;

@@ -709,3 +709,39 @@ TEST(Hashes, Fnv1aKnownValues) {
 
 }  // namespace
 }  // namespace egress::study
+
+namespace egress::study {
+namespace {
+
+// What was studied, as the manifest records it for the report's design table: the bundled
+// probability study's kind, runs, sampling, vehicle and driver names, each level factor's levels
+// and each uncertain factor's distribution as the design file gives them.
+TEST(DesignSummary, RecordsKindRunsSamplingAndEveryFactor) {
+  const Design d = load_design(fs::path(EGRESS_SOURCE_DIR) / "studies/probability.json");
+  const nlohmann::ordered_json s = design_summary(d);
+  EXPECT_EQ(s["kind"], "uncertain");
+  EXPECT_EQ(s["runs"], run_count(d));
+  EXPECT_EQ(s["seed"], d.seed);
+  EXPECT_EQ(s["sampling"], "sobol");
+  EXPECT_EQ(s["scramblings"], 8);
+  EXPECT_EQ(s["samples_per_combination"], 256);
+  EXPECT_EQ(s["vehicle"], d.base.doc["vehicle"]["name"]);
+  EXPECT_EQ(s["driver"], d.base.doc["driver"]["name"]);
+  ASSERT_EQ(s["factors"].size(), d.factors.size());
+  EXPECT_EQ(s["factors"][0]["name"], "slope_deg");
+  EXPECT_EQ(s["factors"][0]["levels"], nlohmann::ordered_json::parse("[20, 25, 30]"));
+  const nlohmann::ordered_json& phi = s["factors"][6];
+  EXPECT_EQ(phi["name"], "friction_angle_deg");
+  EXPECT_EQ(phi["distribution"]["type"], "normal");
+  EXPECT_EQ(phi["distribution"]["mean"], 35.0);
+  EXPECT_EQ(phi["distribution"]["sd"], 2.0);
+  EXPECT_EQ(phi["distribution"]["truncate"], nlohmann::ordered_json::parse("[28.0, 42.0]"));
+  // A limit search records its limit factor's range and tolerance.
+  const Design lim = load_design(fs::path(EGRESS_SOURCE_DIR) / "studies/limit_slope.json");
+  const nlohmann::ordered_json l = design_summary(lim)["factors"].back();
+  EXPECT_EQ(l["limit"]["from"], lim.limit.from);
+  EXPECT_EQ(l["limit"]["tolerance"], lim.limit.tolerance);
+}
+
+}  // namespace
+}  // namespace egress::study

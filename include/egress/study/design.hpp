@@ -145,6 +145,12 @@ nlohmann::ordered_json analysis_spec(const Design& d);
 /// independent uniform draws, a hash of (seed, dimension, sample).
 double sample_coordinate(const Design& d, int dimension, long sample);
 
+/// What was studied, for the manifest and the report's design table: the design kind, the run
+/// count, the seed, the base run's vehicle and driver (their names) and every factor with its
+/// levels (up to 12, then the count), its bounds or its distribution, and a limit search's
+/// range and tolerance; the sampling of an uncertain design.
+nlohmann::ordered_json design_summary(const Design& d);
+
 /// The factor values of run `run_id` in [0, run_count): one JSON value per factor.
 std::vector<nlohmann::json> run_levels(const Design& d, long run_id);
 
