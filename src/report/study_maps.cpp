@@ -69,7 +69,7 @@ void draw_cells(const MapCells& m, double cell_w, double cell_h) {
 }
 
 FigureFiles map_figure(const MapCells& m, const std::string& a, const std::string& b,
-                       const fs::path& figs, int map_no) {
+                       const std::string& pooled, const fs::path& figs, int map_no) {
   const std::size_t na = m.la.size(), nb = m.lb.size();
   const double w = 1000, h = std::max(320.0, 90.0 + 46.0 * static_cast<double>(na));
   const MapMargin margin = map_margin(m.la, w, 0.14);
@@ -84,6 +84,8 @@ FigureFiles map_figure(const MapCells& m, const std::string& a, const std::strin
           ": egress fraction per cell (colour, upper number, with the cell's run count where it "
           "fits) and median egress time [s] of the runs that egressed (lower number); black "
           "line: the 50 % edge, on cell boundaries along numeric axes." +
+          (pooled.empty() ? std::string()
+                          : " Each cell pools the runs of every level of " + pooled + ".") +
           key,
       w, h, [&] {
         plvpor(vx0, vx1, vy0, vy1);
@@ -131,8 +133,14 @@ std::string go_no_go_maps(const StudyRows& s, const json& manifest, const fs::pa
       continue;
     }
     const MapCells m = count_cells(s, ca, cb, std::move(la), std::move(lb));
+    // The factors a cell pools (every factor but the map's two): said in the caption, since a
+    // cell's fraction is then over all of their levels.
+    std::string pooled;
+    for (const std::string& f : s.factors)
+      if (f != a && f != b) pooled += (pooled.empty() ? "" : ", ") + human_label(f);
     ++map_no;
-    html += figure_html(map_figure(m, a, b, figs, map_no), "fig-map-" + std::to_string(map_no));
+    html +=
+        figure_html(map_figure(m, a, b, pooled, figs, map_no), "fig-map-" + std::to_string(map_no));
   }
   return html;
 }
