@@ -10,12 +10,9 @@
 //
 // Why bs3 by default: egress runs at engineering tolerances take steps bounded by the
 // stability of the fast soil-heave modes (~20 ms), not by accuracy; a 3-stage FSAL pair pays 3
-// evaluations for such a step where Dormand-Prince pays 6. On the default run bs3 at
-// rel_tol 1e-4 needs 1562 evaluations against 1994 and lands within 4e-4 % of a 100x tighter
-// run (Dormand-Prince: 0.024 %); on studies/grid.json 0.62 M evaluations against 0.98 M, with
-// every outcome equal to a Dormand-Prince run at rel_tol 1e-6 and 5 ms steps (docs/model.md).
-// At tight tolerances (rel_tol 1e-8) Dormand-Prince is the cheaper: 11 400 evaluations
-// against 20 000.
+// evaluations for such a step where Dormand-Prince pays 6, and at rel_tol 1e-4 it lands as
+// close to a 100x tighter run. At tight tolerances (rel_tol 1e-8) Dormand-Prince is the cheaper.
+// The measurements are in docs/model.md, "Integrator".
 //
 // Written here rather than taken from boost.odeint because the egress loop must act between
 // accepted steps (rut the bank, change gear, decide the outcome) and reuse the last stage's

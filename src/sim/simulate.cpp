@@ -57,24 +57,19 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 // Error scale of the integrator per component: positions and angles against abs_tol; rates
 // against abs_tol / kRateTime, so that a rate error held for kRateTime moves a position by at
-// most abs_tol. (The axle heave rates, fast and of no consequence for the egress, would
-// otherwise dominate the error norm: 212 of 235 rejections of the default run.) kRateTime is
-// the 0.01 s that max_step_s was when this scale was chosen, fixed rather than tied to
-// max_step_s: with max_step_s 0.02 s the default run took 1994 evaluations at this scale and
-// 2192 at 1 / max_step_s (looser rates, more rejected steps: 24 vs 42).
+// most abs_tol. Without it the axle heave rates, fast and of no consequence for the egress,
+// dominate the error norm and cause most rejected steps. kRateTime is a fixed time rather than
+// 1 / max_step_s: tied to the step limit the rates' scale loosened with it and steps were
+// rejected more often (docs/model.md, "Integrator", has the measurements).
 constexpr double kRateTime = 0.01;  // [s]
 
 // While a wheel centre moves slower than the loading-arc speed and the vehicle is not at rest
 // (the rocking of a stalling vehicle), the axle heave rates are held to kSlowHeaveFactor times
 // their scale: there they dominate the error norm in most steps (each reversal of a rocking
 // wheel turns its loading arc and jolts its unsprung mass), of no consequence for the outcome.
-// On studies/grid.json against the converged reference (Dormand-Prince at rel_tol 1e-6, 5 ms
-// steps), factors 3, 5 and 10 give the same outcomes (all but runs 270-271, the slide-back tie:
-// the 0.5 m rule against a converged 0.49 m slide, which tip to slid_back on round-off alone)
-// and the same egress times (within 0.016 %: only stalling runs are slow); stuck runs stop
-// within a median 3.7, 3.7 and 4.8 mm of the reference's place (at most 6.0, 7.6 and 8.3 cm)
-// for 362, 347 and 333 evaluations per simulated second (egressed runs 297 throughout). 10: the
-// place of a stall is not known to better than the centimetres of its rocking anyway.
+// 10: against a converged reference the factors 3 to 10 give the same outcomes and egress times
+// on studies/grid.json, and the place of a stall is not known to better than the centimetres of
+// its rocking anyway (docs/model.md, "Integrator").
 constexpr double kSlowHeaveFactor = 10.0;
 
 std::vector<double> abs_scale(const StateLayout& L, double heave_factor = 1.0) {
