@@ -75,9 +75,8 @@ def table(header, rows):
     lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
     return "\n".join(lines)
 
-def summary_json(path):  # the summary without its wall time (the only field that varies)
+def summary_json(path):  # the summary (its wall time is in timing.json)
     s = json.loads(read(path))
-    s.pop("wall_time_s", None)
     return "```json\n" + json.dumps(s, indent=2) + "\n```"
 
 def counts(manifest):  # "136 egressed, 144 stuck, ..." in the outcomes' order, zeros left out

@@ -1,7 +1,8 @@
 // Plausibility warnings of a design's runs, printed before a study or a driver search runs.
 // A warning that many runs share (same file and JSON path, same text but for its numbers) is
 // printed once with the number of runs it concerns and the first of them; invalid runs are
-// left to the runner's report.
+// left to the runner's report. A limit search's runs beyond its scan depend on the outcomes, so
+// its warnings are counted over the scan runs, the runs it makes whatever the outcomes.
 #pragma once
 
 #include <algorithm>
@@ -22,7 +23,18 @@ inline constexpr long kMaxWarningRuns = 20000;
 
 inline void print_design_warnings(const study::Design& design, const std::string& program,
                                   std::ostream& log) {
-  const long n = study::run_count(design);
+  // The runs that will run: every run of the design, or a limit search's scan.
+  std::vector<long> ids;
+  const bool limit = design.kind == study::DesignKind::limit;
+  if (limit) {
+    const long combos = study::combination_count(design);
+    const long stride = long{1} << design.limit.bisections;
+    for (long c = 0; c < combos; ++c) {
+      for (long q = 0; q < design.limit.grid_points; q += stride)
+        ids.push_back(c * design.limit.grid_points + q);
+    }
+  }
+  const long n = limit ? static_cast<long>(ids.size()) : study::run_count(design);
   const long checked = std::min(n, kMaxWarningRuns);
   struct Seen {
     std::string first_line;
@@ -32,7 +44,8 @@ inline void print_design_warnings(const study::Design& design, const std::string
   std::map<std::string, Seen> seen;  // by "FILE: PATH" and the text of the warning
   std::vector<std::string> order;
   for (long k = 0; k < checked; ++k) {
-    const long run_id = checked == n ? k : static_cast<long>(static_cast<double>(k) * n / checked);
+    const long at = checked == n ? k : static_cast<long>(static_cast<double>(k) * n / checked);
+    const long run_id = limit ? ids[static_cast<std::size_t>(at)] : at;
     try {
       const io::ResolvedRun run = study::expand_run(design, run_id);
       const RunInputs inputs = io::parse_run(run);
@@ -60,8 +73,8 @@ inline void print_design_warnings(const study::Design& design, const std::string
     const Seen& s = seen[key];
     log << program << ": " << s.first_line;
     if (n > 1) {
-      log << " (run " << s.first_run << "; " << s.count << " of " << checked << " runs"
-          << (checked < n ? " checked" : "") << ")";
+      log << " (run " << s.first_run << "; " << s.count << " of " << checked
+          << (limit ? " scan runs" : " runs") << (checked < n ? " checked" : "") << ")";
     }
     log << "\n";
   }

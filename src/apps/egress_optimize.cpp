@@ -49,7 +49,11 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? egress::io::kExitOk : egress::io::kExitInvalidInput;
   }
   options.out = out;
+  options.command_line = egress::apps::command_line(argc, argv);
+  options.report_program = egress::apps::sibling_program(argv[0], "egress-report");
+  if (!no_warnings) egress::apps::warn_threads("egress-optimize", options.threads, std::cerr);
   try {
+    egress::apps::refuse_other_program(file, egress::apps::FileKind::driver_search);
     const egress::opt::Problem problem = egress::opt::load_problem(file);
     if (!no_warnings)
       egress::apps::print_design_warnings(problem.scenario_design, "egress-optimize", std::cerr);

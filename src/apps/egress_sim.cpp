@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   }
   std::filesystem::path dir;
   try {
+    egress::apps::refuse_other_program(run_file, egress::apps::FileKind::run);
     const io::ResolvedRun resolved = io::resolve_run_file(run_file, overrides);
     const egress::RunInputs inputs = io::parse_run(resolved);
     if (out_dir.empty() && (inputs.name.empty() || inputs.name == "." || inputs.name == ".." ||
@@ -64,11 +65,24 @@ int main(int argc, char** argv) {
     const egress::RunResult result = egress::simulate(inputs);
     dir = out_dir.empty() ? std::filesystem::path("results") / inputs.name
                           : std::filesystem::path(out_dir);
-    io::write_run_outputs(dir, result, inputs, resolved.doc);
+    // inputs.json: the resolved run and how it was made (docs/formats.md, "inputs.json").
+    nlohmann::json recorded = resolved.doc;
+    recorded["provenance"] = {{"program", "egress-sim"},
+                              {"version", egress::kVersion},
+                              {"git_commit", egress::kGitCommit},
+                              {"command_line", egress::apps::command_line(argc, argv)},
+                              {"run_file", run_file},
+                              {"overrides", overrides},
+                              {"date_utc", egress::apps::utc_now()}};
+    io::write_run_outputs(dir, result, inputs, recorded);
     std::cout << io::summary_json(result, inputs).dump(2) << "\n";
     std::cerr << "egress-sim: " << egress::to_string(result.outcome) << "; outputs in "
               << dir.string() << "/\n";
-    std::cerr << "Report: egress-report " << dir.string() << "/\n";
+    std::string shown = dir.generic_string();
+    if (shown.back() != '/') shown += '/';
+    std::cerr << "Report: "
+              << egress::apps::shell_word(egress::apps::sibling_program(argv[0], "egress-report"))
+              << " " << egress::apps::shell_word(shown) << "\n";
     return io::kExitOk;
   } catch (const io::InputError& e) {
     std::cerr << "egress-sim: invalid input:\n" << e.what() << "\n";

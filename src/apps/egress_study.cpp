@@ -56,7 +56,8 @@ int parse_or_exit(CLI::App& app, int argc, char** argv, bool& done) {
   return 0;
 }
 
-int merge_main(int argc, char** argv) {
+/// `self`: egress-study's argv[0] (argv here starts at "merge").
+int merge_main(int argc, char** argv, const char* self) {
   CLI::App app{"egress-study merge: merge shard output folders into one study output",
                "egress-study merge"};
   std::vector<std::string> dirs;
@@ -73,7 +74,8 @@ int merge_main(int argc, char** argv) {
   if (done) return code;
   std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
   try {
-    return exit_code(egress::study::merge_shards(paths, out, std::cerr));
+    return exit_code(egress::study::merge_shards(
+        paths, out, std::cerr, egress::apps::sibling_program(self, "egress-report")));
   } catch (const egress::io::OutputError& e) {
     return cannot_write("egress-study merge", e.path(), e.reason());
   } catch (const std::filesystem::filesystem_error& e) {
@@ -87,7 +89,8 @@ int merge_main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && std::strcmp(argv[1], "merge") == 0) return merge_main(argc - 1, argv + 1);
+  if (argc >= 2 && std::strcmp(argv[1], "merge") == 0)
+    return merge_main(argc - 1, argv + 1, argv[0]);
 
   CLI::App app{
       "egress-study: runs a design of egress runs in parallel (summary.csv, manifest, "
@@ -130,7 +133,11 @@ int main(int argc, char** argv) {
       {"none", egress::study::Histories::none}};
   options.histories = kHistories.at(histories);
   options.out = out;
+  options.command_line = egress::apps::command_line(argc, argv);
+  options.report_program = egress::apps::sibling_program(argv[0], "egress-report");
+  if (!no_warnings) egress::apps::warn_threads("egress-study", options.threads, std::cerr);
   try {
+    egress::apps::refuse_other_program(design_file, egress::apps::FileKind::design);
     const egress::study::Design design = egress::study::load_design(design_file);
     if (!no_warnings) egress::apps::print_design_warnings(design, "egress-study", std::cerr);
     return exit_code(egress::study::run_study(design, options, std::cerr));

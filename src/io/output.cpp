@@ -1,4 +1,4 @@
-// summary.json, history.csv, bank.csv, inputs.json (see egress/io/output.hpp).
+// summary.json, timing.json, history.csv, bank.csv, inputs.json (see egress/io/output.hpp).
 #include "egress/io/output.hpp"
 
 #include <cerrno>
@@ -91,11 +91,16 @@ ordered_json summary_json(const RunResult& r, const RunInputs& inputs) {
   s["goal_x_m"] = number_or_null(r.goal_x);
   s["first_contact_time_s"] =
       r.first_contact_time < 0 ? ordered_json(nullptr) : number_or_null(r.first_contact_time);
-  s["wall_time_s"] = number_or_null(r.wall_time);
   s["min_gear"] = r.min_gear;
   s["max_gear"] = r.max_gear;
   s["min_climb_speed_m_s"] = number_or_null(r.min_climb_speed);
   return s;
+}
+
+ordered_json timing_json(const RunResult& r) {
+  ordered_json t;
+  t["wall_time_s"] = number_or_null(r.wall_time);
+  return t;
 }
 
 void write_history_csv(std::ostream& out, const RunResult& result, const RunInputs& inputs) {
@@ -171,6 +176,8 @@ void write_run_outputs(const fs::path& dir, const RunResult& result, const RunIn
   make_folder(dir);
   write_file(dir / "summary.json",
              [&](std::ostream& o) { o << pretty(summary_json(result, inputs)) << '\n'; });
+  write_file(dir / "timing.json",
+             [&](std::ostream& o) { o << pretty(timing_json(result)) << '\n'; });
   write_file(dir / "history.csv", [&](std::ostream& o) { write_history_csv(o, result, inputs); });
   write_file(dir / "bank.csv", [&](std::ostream& o) { write_bank_csv(o, result, inputs); });
 }

@@ -289,6 +289,11 @@ RunInputs read_run(const json& doc, Problems& problems) {
   ObjectReader r(doc, "", problems);
   if (!r.is_object()) return run;
   run.name = r.string("name").value_or("");
+  // "provenance": how egress-sim made an inputs.json (command line, version, date); a record, not
+  // an input, so that an inputs.json runs again as a run file.
+  if (const json* p = r.find("provenance"); p != nullptr && !p->is_object()) {
+    r.problem("provenance", "must be an object (the record egress-sim writes into inputs.json)");
+  }
   if (const json* v = r.require("vehicle")) run.vehicle = read_vehicle(*v, "/vehicle", problems);
   if (const json* b = r.require("bank")) run.bank = read_bank(*b, "/bank", problems);
   std::optional<double> approach_speed;  // the driver's approach_speed_m_s

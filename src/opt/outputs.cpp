@@ -196,6 +196,7 @@ ordered_json manifest_json(const Problem& p, const SearchSummary& s) {
   m["tool"] = "egress-optimize";
   m["version"] = kVersion;
   m["git_commit"] = kGitCommit;
+  m["command_line"] = s.command_line;
   m["driver_file"] = p.file.lexically_normal().generic_string();
   m["driver_file_hash"] = p.file_hash;
   m["scenario_design_hash"] = p.scenario_design.design_hash;
@@ -432,7 +433,8 @@ void write_outputs(const fs::path& dir, const Problem& p, const SearchSummary& s
   study::write_atomically(dir / "manifest.json", manifest_json(p, s).dump(2) + "\n");
 }
 
-void log_summary(std::ostream& log, const fs::path& dir, const Problem& p, const SearchSummary& s) {
+void log_summary(std::ostream& log, std::ostream& info, const fs::path& dir, const Problem& p,
+                 const SearchSummary& s) {
   const auto interval = [](const Estimate& e) {
     char buf[120];
     if (e.population) {
@@ -446,22 +448,22 @@ void log_summary(std::ostream& log, const fs::path& dir, const Problem& p, const
   for (const std::string& w : s.warnings) log << "warning: " << w << "\n";
   if (s.best != nullptr && s.baseline != nullptr) {
     const bool pop = !p.validation.enabled;
-    log << "best: " << s.best_block.value("name", "") << "\n  training "
-        << interval(estimate(p.scenarios, *s.best, pop));
+    info << "best: " << s.best_block.value("name", "") << "\n  training "
+         << interval(estimate(p.scenarios, *s.best, pop));
     if (s.best_validation != nullptr)
-      log << "; validation "
-          << interval(estimate(p.validation_scenarios, *s.best_validation, false));
-    log << "\n  baseline: training " << interval(estimate(p.scenarios, *s.baseline, pop));
+      info << "; validation "
+           << interval(estimate(p.validation_scenarios, *s.best_validation, false));
+    info << "\n  baseline: training " << interval(estimate(p.scenarios, *s.baseline, pop));
     if (s.baseline_validation != nullptr)
-      log << "; validation "
-          << interval(estimate(p.validation_scenarios, *s.baseline_validation, false));
-    log << "\n  " << s.tied_count << " evaluated points tie with it on training";
-    if (!s.simplest.is_null()) log << "; simplest: " << s.simplest.value("name", "");
-    log << "\n";
+      info << "; validation "
+           << interval(estimate(p.validation_scenarios, *s.baseline_validation, false));
+    info << "\n  " << s.tied_count << " evaluated points tie with it on training";
+    if (!s.simplest.is_null()) info << "; simplest: " << s.simplest.value("name", "");
+    info << "\n";
     if (!s.no_effect.empty()) {
-      log << "  no effect around it:";
-      for (const std::string& n : s.no_effect) log << " " << n;
-      log << "\n";
+      info << "  no effect around it:";
+      for (const std::string& n : s.no_effect) info << " " << n;
+      info << "\n";
     }
   }
   const double wall = s.wall_time_s;
@@ -473,12 +475,12 @@ void log_summary(std::ostream& log, const fs::path& dir, const Problem& p, const
                 s.calls, s.simulated, s.cached, s.collapsed, s.infeasible, s.replayed,
                 s.scenario_runs, wall, static_cast<double>(s.scenario_runs) / std::max(wall, 1e-9),
                 100.0 * (wall - s.time_in_runs_s) / std::max(wall, 1e-9));
-  log << perf;
+  info << perf;
   if (!s.complete)
     log << "egress-optimize: interrupted; best so far written (resume with --resume)\n";
-  log << "Results: " << dir.generic_string() << "/ (best.json, best_driver.json, evaluations.csv, "
-      << "journal.csv, comparison.csv, manifest.json)\n";
-  log << "Report: egress-report " << dir.generic_string() << "/\n";
+  info << "Results: " << dir.generic_string() << "/ (best.json, best_driver.json, evaluations.csv, "
+       << "journal.csv, comparison.csv, manifest.json)\n";
+  info << study::report_line(s.report_program, dir) << "\n";
 }
 
 }  // namespace egress::opt::detail

@@ -125,6 +125,8 @@ struct SearchSummary {
   long budget = 0;
   bool scan = false;
   std::string start_time_utc;
+  std::vector<std::string> command_line;  ///< OptimizeOptions::command_line
+  std::string report_program;             ///< OptimizeOptions::report_program
   double wall_time_s = 0.0;
   bool complete = true;
 };
@@ -139,8 +141,9 @@ void prepare_folder(const std::filesystem::path& dir, bool resume);
 void write_outputs(const std::filesystem::path& dir, const Problem& p, const SearchSummary& s);
 
 /// The closing lines of the log: the best against the baseline, the call counts and rates,
-/// where the results are and the report command.
-void log_summary(std::ostream& log, const std::filesystem::path& dir, const Problem& p,
-                 const SearchSummary& s);
+/// where the results are and the report command. Warnings and the interruption on `log`, the
+/// rest on `info` (a null stream with --quiet).
+void log_summary(std::ostream& log, std::ostream& info, const std::filesystem::path& dir,
+                 const Problem& p, const SearchSummary& s);
 
 }  // namespace egress::opt::detail

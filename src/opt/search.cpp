@@ -888,17 +888,19 @@ OptimizeStatus optimize(const Problem& p, const OptimizeOptions& options, std::o
   study::StopSignalGuard signals;  // from here on SIGINT ends the search, not the process
   detail::prepare_folder(dir, options.resume);
   journal.open();
-  log << "egress-optimize: '" << p.name << "' (" << p.file.generic_string()
-      << "): " << p.scenarios.size() << " training scenarios";
-  if (p.validation.enabled) log << ", " << p.validation_scenarios.size() << " validation";
-  log << ", " << plan.combos.size() << " gear combinations, "
-      << (options.scan_levels > 0
-              ? "scan of " + std::to_string(options.scan_levels) + " levels per variable"
-              : "budget " + std::to_string(plan.budget) + " evaluations, " + p.algorithm.global +
-                    " + " + p.algorithm.local)
-      << ", " << study::batch_threads(options.threads) << " threads; outputs in "
-      << dir.generic_string() << "/\n";
-  if (options.resume) log << "resuming: " << journal.recorded() << " evaluations in the journal\n";
+  // --quiet: errors, warnings and interruptions only (log); the rest on info.
+  std::ostream& info = options.quiet ? study::null_stream() : log;
+  info << "egress-optimize: '" << p.name << "' (" << p.file.generic_string()
+       << "): " << p.scenarios.size() << " training scenarios";
+  if (p.validation.enabled) info << ", " << p.validation_scenarios.size() << " validation";
+  info << ", " << plan.combos.size() << " gear combinations, "
+       << (options.scan_levels > 0
+               ? "scan of " + std::to_string(options.scan_levels) + " levels per variable"
+               : "budget " + std::to_string(plan.budget) + " evaluations, " + p.algorithm.global +
+                     " + " + p.algorithm.local)
+       << ", " << study::batch_threads(options.threads) << " threads; outputs in "
+       << dir.generic_string() << "/\n";
+  if (options.resume) info << "resuming: " << journal.recorded() << " evaluations in the journal\n";
 
   EvaluationsCsv csv(dir / "evaluations.csv", p);
   Search search(p, options, log, csv, journal);
@@ -908,11 +910,11 @@ OptimizeStatus optimize(const Problem& p, const OptimizeOptions& options, std::o
   search.baseline();
   if (search.baseline_eval() != nullptr) {
     const Evaluation& b = *search.baseline_eval();
-    log << "baseline (" << p.baseline_label << "): " << b.successes << "/" << p.scenarios.size()
-        << " egress\n";
+    info << "baseline (" << p.baseline_label << "): " << b.successes << "/" << p.scenarios.size()
+         << " egress\n";
     run_combinations(p, plan, search, summary);
     if (!options.quiet && isatty(STDERR_FILENO) != 0 && &log == &std::cerr) log << "\n";
-    if (!study::stop_requested()) recommend(p, search, summary, log);
+    if (!study::stop_requested()) recommend(p, search, summary, info);
   }
   csv.close();
   journal.close();
@@ -925,10 +927,12 @@ OptimizeStatus optimize(const Problem& p, const OptimizeOptions& options, std::o
     summary.best_id = search.best_id();
   }
   summary.start_time_utc = start_time;
+  summary.command_line = options.command_line;
+  summary.report_program = options.report_program;
   summary.complete = !study::stop_requested();
   summary.wall_time_s = seconds_since(t0);
   detail::write_outputs(dir, p, summary);
-  detail::log_summary(log, dir, p, summary);
+  detail::log_summary(log, info, dir, p, summary);
   return summary.complete ? OptimizeStatus::complete : OptimizeStatus::interrupted;
 }
 

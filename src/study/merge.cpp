@@ -188,7 +188,7 @@ ordered_json merge_manifest(const std::vector<fs::path>& shards,
     ordered_json e;
     e["dir"] = shards[i].generic_string();
     for (const char* k : {"shard", "threads", "start_time_utc", "end_time_utc", "wall_time_s",
-                          "git_commit", "invocations"}) {
+                          "git_commit", "command_line", "invocations"}) {
       if (ms[i].contains(k)) e[k] = ms[i][k];
     }
     m["shards"].push_back(e);
@@ -199,7 +199,7 @@ ordered_json merge_manifest(const std::vector<fs::path>& shards,
 }  // namespace
 
 StudyStatus merge_shards(const std::vector<fs::path>& shards, const fs::path& out,
-                         std::ostream& log) {
+                         std::ostream& log, const std::string& report_program) {
   const Clock::time_point t0 = Clock::now();
   const std::string start_time = utc_now();
   if (shards.empty()) {
@@ -240,7 +240,7 @@ StudyStatus merge_shards(const std::vector<fs::path>& shards, const fs::path& ou
         << " runs: " << format_counts(sink.counts()) << "\n";
     log << "Results: " << dir_text(out) << " (summary.csv, manifest.json"
         << (map_files.empty() ? "" : ", maps/") << ")\n";
-    log << "Report: egress-report " << dir_text(out) << "\n";
+    log << report_line(report_program, out) << "\n";
     return StudyStatus::complete;
   } catch (const Refused& e) {
     log << "egress-study merge: " << e.what() << "\n";

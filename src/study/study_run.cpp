@@ -62,6 +62,7 @@ StudyState::StudyState(const Design& d, const StudyOptions& o, std::ostream& l)
     : design(d),
       options(o),
       log(l),
+      info(o.quiet ? null_stream() : l),
       t0_(std::chrono::steady_clock::now()),
       start_time_(utc_now()) {}
 
@@ -76,18 +77,19 @@ void StudyState::prepare() {
   total = run_count(design);
   slice = Slice(total, K, N);
   const bool limit = design.kind == DesignKind::limit;
-  log << "egress-study: design '" << design.name << "' (" << design.file.generic_string() << "): ";
+  info << "egress-study: design '" << design.name << "' (" << design.file.generic_string() << "): ";
   if (limit) {
-    log << "limit search over " << design.factors.back().column << ", " << combination_count(design)
-        << " combinations, at most " << total << " runs (a plain scan at the tolerance)";
+    info << "limit search over " << design.factors.back().column << ", "
+         << combination_count(design) << " combinations, at most " << total
+         << " runs (a plain scan at the tolerance)";
   } else {
-    log << total << " runs (" << kind_name(design.kind) << ")";
+    info << total << " runs (" << kind_name(design.kind) << ")";
   }
   if (N > 1) {
-    log << "; shard " << K << "/" << N;
-    if (!limit) log << ": " << slice.size << " runs";
+    info << "; shard " << K << "/" << N;
+    if (!limit) info << ": " << slice.size << " runs";
   }
-  log << "\n";
+  info << "\n";
   if (total > options.max_runs && !options.force) {
     log << "egress-study: refusing " << total << " runs, more than the limit of "
         << options.max_runs << "; add --force to run them\n";
@@ -144,7 +146,7 @@ void StudyState::resume_from(const fs::path& path) {
     keep = reader.complete_end();
   }
   journal = std::make_unique<JournalWriter>(path, keep);
-  log << "egress-study: resuming: " << resumed << " runs already done\n";
+  info << "egress-study: resuming: " << resumed << " runs already done\n";
   // The previous invocations' record, for the manifest.
   std::ifstream in(dir / "manifest.json", std::ios::binary);
   if (in) {
@@ -171,10 +173,10 @@ void StudyState::open_journal() {
       return;
     }
     if (options.resume) {
-      log << "egress-study: no journal in " << dir_text(dir) << ": starting from the first run\n";
+      info << "egress-study: no journal in " << dir_text(dir) << ": starting from the first run\n";
     } else if (fs::exists(journal_path)) {
-      log << "egress-study: starting over in " << dir_text(dir)
-          << " (the previous journal is replaced; --resume continues it)\n";
+      info << "egress-study: starting over in " << dir_text(dir)
+           << " (the previous journal is replaced; --resume continues it)\n";
     }
     for (const char* stale :
          {"summary.csv", "summary.partial.csv", "timings.csv", "timings.partial.csv",
@@ -240,10 +242,10 @@ std::vector<std::string> StudyState::write_outputs(bool complete,
     remove_quietly(dir / "timings.csv");
   }
   if (final_outputs) {
-    map_files = write_maps(dir, sink.maps(), log);
-    analysis_files = write_analyses(dir, sink.analyses(), figures, log);
+    map_files = write_maps(dir, sink.maps(), info);
+    analysis_files = write_analyses(dir, sink.analyses(), figures, info);
   } else if (complete && (!specs.empty() || !analysis_spec(design).is_null())) {
-    log << "egress-study: go/no-go maps are written by egress-study merge for a sharded study\n";
+    info << "egress-study: go/no-go maps are written by egress-study merge for a sharded study\n";
   }
   return map_files;
 }
@@ -255,6 +257,7 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
   m["tool"] = "egress-study";
   m["version"] = kVersion;
   m["git_commit"] = kGitCommit;
+  m["command_line"] = options.command_line;
   m["design_name"] = design.name;
   m["design_file"] = design.file.generic_string();
   m["design_kind"] = kind_name(design.kind);
@@ -291,7 +294,8 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
                  {"end_time_utc", m["end_time_utc"]},
                  {"wall_time_s", m["wall_time_s"]},
                  {"runs", session_done},
-                 {"threads", threads}});
+                 {"threads", threads},
+                 {"command_line", options.command_line}});
   m["invocations"] = inv;
   double cost = 0.0;
   for (const auto& i : inv) cost += i.value("wall_time_s", 0.0);
@@ -316,14 +320,14 @@ StudyStatus StudyState::run() {
                                                                        : Progress::Mode::periodic;
   bool complete = false;
   if (limit) {
-    log << "egress-study: running the limit search on " << threads
-        << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
+    info << "egress-study: running the limit search on " << threads
+         << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
     progress = std::make_unique<Progress>(log, mode, resumed, resumed);
     complete = run_limit_search();
   } else {
     const std::vector<long> ids = pending_ids();
-    log << "egress-study: running " << ids.size() << " runs on " << threads
-        << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
+    info << "egress-study: running " << ids.size() << " runs on " << threads
+         << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
     progress = std::make_unique<Progress>(log, mode, slice.size, resumed);
     run_ids(ids);
     complete = resumed + session_done == slice.size;
@@ -360,10 +364,10 @@ StudyStatus StudyState::finish(bool complete, const std::vector<std::string>& ma
     log << "egress-study: per-run outputs of " << history_failures
         << " runs could not be written\n";
   }
-  log << "egress-study: " << row_total << " runs: " << format_counts(row_counts) << "\n";
-  log << "Results: " << dir_text(dir) << " (summary.csv, manifest.json"
-      << (map_files.empty() ? "" : ", maps/") << ")\n";
-  log << "Report: egress-report " << dir_text(dir) << "\n";
+  info << "egress-study: " << row_total << " runs: " << format_counts(row_counts) << "\n";
+  info << "Results: " << dir_text(dir) << " (summary.csv, manifest.json"
+       << (map_files.empty() ? "" : ", maps/") << ")\n";
+  info << report_line(options.report_program, dir) << "\n";
   return history_failures > 0 ? StudyStatus::failed : StudyStatus::complete;
 }
 

@@ -46,7 +46,9 @@ class StudyState {
   StudyState(const Design& d, const StudyOptions& o, std::ostream& l);
   const Design& design;
   const StudyOptions& options;
-  std::ostream& log;
+  std::ostream& log;  ///< errors, refusals, interruptions: always
+  /// Everything else (what runs, results, maps, the next step): `log`, or nothing with --quiet.
+  std::ostream& info;
 
   StudyStatus run();
 

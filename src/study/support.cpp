@@ -116,6 +116,28 @@ std::string output_name_rule(const std::string& name) {
   return "";
 }
 
+std::string shell_word(const std::string& s) {
+  const bool plain = !s.empty() && s.find_first_not_of(
+                                       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstu"
+                                       "vwxyz0123456789_./-+=:,@%") == std::string::npos;
+  if (plain) return s;
+  std::string q = "'";
+  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string report_line(const std::string& report_program, const std::filesystem::path& dir) {
+  std::string d = dir.generic_string();
+  if (d.empty() || d.back() != '/') d += '/';
+  return "Report: " + shell_word(report_program.empty() ? "egress-report" : report_program) + " " +
+         shell_word(d);
+}
+
+std::ostream& null_stream() {
+  static std::ostream discard(nullptr);  // no buffer: every write is dropped
+  return discard;
+}
+
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};

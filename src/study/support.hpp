@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 
 #include "egress/study/stop.hpp"
@@ -28,6 +29,16 @@ std::string read_file_bytes(const std::filesystem::path& path);
 /// The rule for a `name` that names an output folder results/<name>/: "" if valid, else the
 /// rule broken.
 std::string output_name_rule(const std::string& name);
+
+/// `s` as one word of a POSIX shell command: as it is when it holds only A-Z a-z 0-9 and
+/// "_./-+=:,@%", else in single quotes (a quote as '\'').
+std::string shell_word(const std::string& s);
+
+/// The "Report: PROGRAM DIR/" line that ends a study's or a search's log, runnable as printed.
+std::string report_line(const std::string& report_program, const std::filesystem::path& dir);
+
+/// A stream that discards what is written to it (the log of --quiet).
+std::ostream& null_stream();
 
 /// Current time, "YYYY-MM-DDTHH:MM:SSZ".
 std::string utc_now();

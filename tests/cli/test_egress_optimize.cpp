@@ -20,6 +20,7 @@
 #include <string>
 #include <thread>
 
+#include "egress/version.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -78,6 +79,16 @@ TEST_F(EgressOptimizeCli, HelpAndVersionExit0) {
   EXPECT_NE(read_text(tmp_ / "out.txt").find("egress-optimize"), std::string::npos);
 }
 
+TEST_F(EgressOptimizeCli, AStudyDesignIsNamedAsSuch) {
+  EXPECT_EQ(
+      run(quote((kStudies / "grid.json").string()) + " --out " + quote((tmp_ / "out").string())),
+      2);
+  EXPECT_NE(err_.find("this is a study design"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("use egress-study"), std::string::npos) << err_;
+  EXPECT_EQ(err_.find("unknown key"), std::string::npos) << err_;
+  EXPECT_FALSE(fs::exists(tmp_ / "out"));
+}
+
 TEST_F(EgressOptimizeCli, SmallSearchWritesOutputsAndNamesTheFolder) {
   const fs::path out = tmp_ / "out";
   ASSERT_EQ(run(quote(write(driver_file(8))) + " --out " + quote(out.string())), 0) << err_;
@@ -87,6 +98,14 @@ TEST_F(EgressOptimizeCli, SmallSearchWritesOutputsAndNamesTheFolder) {
   }
   EXPECT_NE(last_line(err_).find(out.generic_string() + "/"), std::string::npos) << err_;
   const json m = json::parse(read_text(out / "manifest.json"));
+  // Provenance: the command line as given, the version and commit.
+  ASSERT_TRUE(m["command_line"].is_array()) << m.dump(1);
+  ASSERT_EQ(m["command_line"].size(), 4u) << m["command_line"];
+  EXPECT_EQ(m["command_line"][0], std::string(EGRESS_OPTIMIZE_EXE));
+  EXPECT_EQ(m["command_line"][2], "--out");
+  EXPECT_EQ(m["command_line"][3], out.string());
+  EXPECT_EQ(m["version"], egress::kVersion);
+  EXPECT_EQ(m["git_commit"], egress::kGitCommit);
   // The budget counts the search's simulated evaluations; cached and collapsed points are
   // free; the baseline, validation and probe runs come on top and are counted apart.
   long searched = 0, simulated = 0;

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "egress/version.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -118,7 +119,8 @@ class Cli : public ::testing::Test {
   Exit run_ok(const std::string& args, const fs::path& out) {
     Exit e = run(args);
     EXPECT_EQ(e.code, 0) << "egress-sim " << args << "\nstderr:\n" << e.err;
-    for (const char* f : {"summary.json", "history.csv", "bank.csv", "inputs.json"}) {
+    for (const char* f :
+         {"summary.json", "timing.json", "history.csv", "bank.csv", "inputs.json"}) {
       EXPECT_TRUE(fs::is_regular_file(out / f)) << (out / f);
     }
     return e;
@@ -143,7 +145,7 @@ const std::vector<std::string> kSummaryKeys = {
     "outcome",        "egress_time_s", "end_time_s", "final_x_m",
     "max_pitch_deg",  "min_pitch_deg", "max_slip",   "max_sinkage_m",
     "max_engine_rpm", "gear_changes",  "steps",      "derivative_evaluations",
-    "wall_time_s",    "reason"};
+    "reason"};
 
 const std::set<std::string> kOutcomes = {"egressed",     "stuck",   "slid_back",        "capsized",
                                          "high_centred", "timeout", "numerical_failure"};
@@ -182,9 +184,11 @@ TEST_F(Cli, ShortRunWritesTheFourFilesAndPrintsTheSummary) {
     EXPECT_TRUE(summary["egress_time_s"].is_null()) << summary["egress_time_s"];
   }
   for (const char* k : {"end_time_s", "final_x_m", "max_pitch_deg", "min_pitch_deg", "max_slip",
-                        "max_sinkage_m", "max_engine_rpm", "wall_time_s"}) {
+                        "max_sinkage_m", "max_engine_rpm"}) {
     EXPECT_TRUE(summary[k].is_number()) << k << " = " << summary[k];
   }
+  EXPECT_FALSE(summary.contains("wall_time_s")) << "the wall time belongs in timing.json";
+  EXPECT_TRUE(read_json(out / "timing.json")["wall_time_s"].is_number());
   for (const char* k : {"gear_changes", "steps", "derivative_evaluations"}) {
     EXPECT_TRUE(summary[k].is_number_integer()) << k << " = " << summary[k];
   }
@@ -294,12 +298,78 @@ TEST_F(Cli, SameRunTwiceGivesIdenticalFiles) {
   EXPECT_TRUE(read_text(a / "history.csv") == read_text(b / "history.csv"))
       << "history.csv differs";
   EXPECT_TRUE(read_text(a / "bank.csv") == read_text(b / "bank.csv")) << "bank.csv differs";
-  EXPECT_EQ(read_text(a / "inputs.json"), read_text(b / "inputs.json"));
-  json sa = read_json(a / "summary.json"), sb = read_json(b / "summary.json");
-  ASSERT_TRUE(sa.contains("wall_time_s"));
-  sa.erase("wall_time_s");
-  sb.erase("wall_time_s");
-  EXPECT_EQ(sa, sb);
+  json ia = read_json(a / "inputs.json"), ib = read_json(b / "inputs.json");
+  ASSERT_TRUE(ia.contains("provenance"));  // differs: the --out on the command line, the date
+  ia.erase("provenance");
+  ib.erase("provenance");
+  EXPECT_EQ(ia, ib);
+  // The wall time is in timing.json: summary.json is byte-identical.
+  EXPECT_EQ(read_text(a / "summary.json"), read_text(b / "summary.json"));
+  EXPECT_EQ(read_text(a / "summary.json").find("wall_time"), std::string::npos);
+  EXPECT_TRUE(read_json(a / "timing.json")["wall_time_s"].is_number());
+}
+
+// The printed next step runs as printed from where the user stands: the report program's path
+// as egress-sim was invoked (./build/egress-report), the folder quoted for the shell.
+TEST_F(Cli, NextStepNamesTheReportProgramAsInvoked) {
+  const fs::path exe = fs::path(EGRESS_SIM_EXE);
+  const fs::path from = exe.parent_path().parent_path();
+  const std::string invoked = "./" + exe.parent_path().filename().string() + "/egress-sim";
+  const fs::path out = dir_ / "a b";
+  const std::string cmd = "cd " + quote(from) + " && " + invoked + " " +
+                          quote(kData / "run_short.json") + " --out " + quote(out) + " 2>" +
+                          quote(dir_ / "err.txt") + " >/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string err = read_text(dir_ / "err.txt");
+  const std::string want = "Report: ./" + exe.parent_path().filename().string() +
+                           "/egress-report '" + out.generic_string() + "/'";
+  EXPECT_NE(err.find(want), std::string::npos) << err;
+}
+
+// A file for another program is named as such, with the program to use.
+TEST_F(Cli, AFileForAnotherProgramIsNamedAsSuch) {
+  Exit e = run_invalid(quote(kSource / "studies/grid.json"));
+  EXPECT_NE(e.err.find("this is a study design"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("use egress-study"), std::string::npos) << e.err;
+  EXPECT_EQ(e.err.find("unknown key"), std::string::npos) << e.err;
+  e = run_invalid(quote(kSource / "studies/driver.json"));
+  EXPECT_NE(e.err.find("this is a driver search file"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("use egress-optimize"), std::string::npos) << e.err;
+}
+
+// inputs.json records how it was made: the command line, the overrides, the version, the
+// commit and the date; it runs again as a run file (the record is not an input) to the same
+// results.
+TEST_F(Cli, InputsJsonRecordsProvenanceAndRunsAgain) {
+  const fs::path a = dir_ / "a", b = dir_ / "b";
+  const std::string args = quote(kData / "run_short.json") +
+                           " --set /bank/parametric/slope_deg=25 --set simulation.time_limit_s=1" +
+                           " --out " + quote(a);
+  run_ok(args, a);
+  const json p = read_json(a / "inputs.json")["provenance"];
+  ASSERT_TRUE(p.is_object()) << read_text(a / "inputs.json");
+  EXPECT_EQ(p["program"], "egress-sim");
+  EXPECT_EQ(p["version"], egress::kVersion);
+  EXPECT_EQ(p["git_commit"], egress::kGitCommit);
+  EXPECT_NE(p["git_commit"].get<std::string>(), "");
+  ASSERT_TRUE(p["command_line"].is_array());
+  ASSERT_EQ(p["command_line"].size(), 8u) << p["command_line"];
+  EXPECT_EQ(p["command_line"][0], std::string(EGRESS_SIM_EXE));
+  EXPECT_EQ(p["command_line"][2], "--set");
+  EXPECT_EQ(p["command_line"][7], a.string());
+  EXPECT_EQ(p["overrides"],
+            json::array({"/bank/parametric/slope_deg=25", "simulation.time_limit_s=1"}));
+  EXPECT_EQ(p["run_file"], (kData / "run_short.json").string());
+  const std::string date = p["date_utc"].get<std::string>();
+  ASSERT_EQ(date.size(), 20u) << date;  // 2026-01-31T12:00:00Z
+  EXPECT_EQ(date[4], '-');
+  EXPECT_EQ(date[10], 'T');
+  EXPECT_EQ(date[19], 'Z');
+  // Run again from the recorded inputs: the same summary, a new record without overrides.
+  run_ok(quote(a / "inputs.json") + " --out " + quote(b), b);
+  EXPECT_EQ(read_text(a / "summary.json"), read_text(b / "summary.json"));
+  EXPECT_EQ(read_json(b / "inputs.json")["provenance"]["overrides"], json::array());
+  EXPECT_EQ(read_json(b / "inputs.json")["bank"]["parametric"]["slope_deg"], 25);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -568,8 +638,6 @@ TEST_F(Cli, ImplausibleInputsAreWarnedAboutWithTheirPathAndDoNotChangeTheResult)
   ASSERT_EQ(quiet.code, 0) << quiet.err;
   EXPECT_EQ(quiet.err.find("warning"), std::string::npos) << quiet.err;
   json a = json::parse(warned.out), b = json::parse(quiet.out);
-  a.erase("wall_time_s");  // the only field that may differ between two identical runs
-  b.erase("wall_time_s");
   EXPECT_EQ(a, b) << "warnings changed the printed summary";
   EXPECT_EQ(read_text(dir_ / "a" / "history.csv"), read_text(dir_ / "b" / "history.csv"));
 
@@ -612,9 +680,17 @@ TEST_F(Cli, DottedSetEqualsThePointerForm) {
          dir_ / "dotted");
   run_ok(base + " --set /bank/parametric/slope_deg=25 --out " + quote(dir_ / "pointer"),
          dir_ / "pointer");
-  EXPECT_EQ(read_text(dir_ / "dotted" / "inputs.json"),
-            read_text(dir_ / "pointer" / "inputs.json"));
-  EXPECT_EQ(read_json(dir_ / "dotted" / "inputs.json")["bank"]["parametric"]["slope_deg"], 25);
+  // The same resolved run; the provenance records each command line as given.
+  json dotted = read_json(dir_ / "dotted" / "inputs.json");
+  json pointer = read_json(dir_ / "pointer" / "inputs.json");
+  EXPECT_EQ(dotted["provenance"]["overrides"][1], "bank.parametric.slope_deg=25");
+  EXPECT_EQ(pointer["provenance"]["overrides"][1], "/bank/parametric/slope_deg=25");
+  dotted.erase("provenance");
+  pointer.erase("provenance");
+  EXPECT_EQ(dotted, pointer);
+  EXPECT_EQ(dotted["bank"]["parametric"]["slope_deg"], 25);
+  EXPECT_EQ(read_text(dir_ / "dotted" / "summary.json"),
+            read_text(dir_ / "pointer" / "summary.json"));
 }
 
 }  // namespace

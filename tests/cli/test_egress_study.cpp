@@ -17,17 +17,20 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "egress/version.hpp"
 #include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace egress::test;  // tests/support/test_support.hpp
+using nlohmann::json;
 
 const fs::path kSource = fs::path(EGRESS_SOURCE_DIR);
 const fs::path kStudyData = kSource / "tests/study/runner_data";
@@ -75,6 +78,21 @@ TEST_F(EgressStudyCli, CompleteStudyExitsZeroAndNamesTheResults) {
   EXPECT_TRUE(fs::exists(out / "summary.csv"));
   EXPECT_EQ(count_lines(out / "summary.csv"), 17);
   EXPECT_TRUE(fs::exists(out / "manifest.json"));
+  // Provenance: the command line as given, the version, the commit and the date.
+  const json m = json::parse(read_text(out / "manifest.json"));
+  const json cl = m["command_line"];
+  ASSERT_TRUE(cl.is_array()) << m.dump(1);
+  ASSERT_EQ(cl.size(), 6u) << cl;
+  EXPECT_EQ(cl[0], std::string(EGRESS_STUDY_EXE));
+  EXPECT_EQ(cl[1], (kStudyData / "design.json").string());
+  EXPECT_EQ(cl[2], "--out");
+  EXPECT_EQ(cl[3], out.string());
+  EXPECT_EQ(cl[4], "-j");
+  EXPECT_EQ(m["invocations"].back()["command_line"], cl);
+  EXPECT_EQ(m["version"], egress::kVersion);
+  EXPECT_EQ(m["git_commit"], egress::kGitCommit);
+  EXPECT_NE(m["git_commit"].get<std::string>(), "");
+  EXPECT_EQ(m["start_time_utc"].get<std::string>().size(), 20u) << m["start_time_utc"];
   EXPECT_NE(err_.find("16 runs"), std::string::npos) << err_;
   EXPECT_NE(last_line(err_).find(out.generic_string() + "/"), std::string::npos) << err_;
 }
@@ -123,6 +141,74 @@ TEST_F(EgressStudyCli, WarningsArePrintedOncePerPathWithTheirRunCountAndChangeNo
       << err_;
   EXPECT_EQ(err_.find("warning:"), std::string::npos) << err_;
   EXPECT_EQ(read_text(tmp_ / "a" / "summary.csv"), read_text(tmp_ / "b" / "summary.csv"));
+}
+
+TEST_F(EgressStudyCli, LimitSearchWarningsCountTheScanRunsNotTheWholeGrid) {
+  // Water 3 m (above the bank top) in one of two combinations: a scan of 3 slopes per
+  // combination, one bisection (grid of 5 per combination, 10 in all). The warning counts
+  // the 3 of the 6 scan runs, the runs that run whatever the outcomes, not 5 of the 10 grid
+  // points most of which never run.
+  const std::string design = R"({"name": "limit_warned", "base": ")" +
+                             (kSource / "studies/run.json").generic_string() +
+                             R"(", "factors": [
+      {"name": "water_level_m", "path": "/bank/water_level_m", "values": [0, 3]}],
+    "design": {"type": "limit", "factor": {"name": "slope_deg",
+               "path": "/bank/parametric/slope_deg", "from": 10, "to": 40},
+               "scan_count": 3, "tolerance": 10}})";
+  egress::test::write_text(tmp_ / "limit.json", design);
+  ASSERT_EQ(run(quote((tmp_ / "limit.json").string()) + " --quiet -j 2 --out " +
+                quote((tmp_ / "limit").string())),
+            0)
+      << err_;
+  EXPECT_NE(err_.find("above the bank top"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("(run 5; 3 of 6 scan runs)"), std::string::npos) << err_;
+  EXPECT_EQ(err_.find("of 10 runs"), std::string::npos) << err_;
+}
+
+TEST_F(EgressStudyCli, QuietPrintsNothingButErrorsAndWarnings) {
+  const fs::path out = tmp_ / "quiet";
+  const std::string d = quote((kStudyData / "design.json").string());
+  ASSERT_EQ(run(d + " --out " + quote(out.string()) + " -j 1"), 0) << err_;
+  EXPECT_NE(err_.find("Results:"), std::string::npos) << err_;  // without --quiet: the results
+  ASSERT_EQ(run(d + " --quiet --no-warnings --out " + quote(out.string()) + " -j 1"), 0) << err_;
+  EXPECT_EQ(err_, "") << "--quiet printed on stderr";
+  EXPECT_EQ(out_, "") << "--quiet printed on stdout";
+  EXPECT_TRUE(fs::exists(out / "summary.csv"));
+  // An error is still printed.
+  EXPECT_EQ(run(quote((tmp_ / "missing.json").string()) + " --quiet"), 2);
+  EXPECT_NE(err_.find("missing.json"), std::string::npos) << err_;
+}
+
+TEST_F(EgressStudyCli, NextStepNamesTheReportProgramAsInvokedAndQuotesTheFolder) {
+  const fs::path out = tmp_ / "with space";
+  ASSERT_EQ(
+      run(quote((kStudyData / "design.json").string()) + " --out " + quote(out.string()) + " -j 1"),
+      0)
+      << err_;
+  const std::string report = (fs::path(kExe).parent_path() / "egress-report").string();
+  EXPECT_EQ(last_line(err_), "Report: " + report + " '" + out.generic_string() + "/'") << err_;
+}
+
+TEST_F(EgressStudyCli, ThreadsAboveTheCoresWarn) {
+  const unsigned cores = std::thread::hardware_concurrency();
+  ASSERT_GT(cores, 0u);
+  // A missing design: refused after the argument checks, so no 4096 threads are started.
+  EXPECT_EQ(run(quote((tmp_ / "missing.json").string()) + " -j 4096"), 2);
+  EXPECT_NE(err_.find("warning: -j 4096 is more than the " + std::to_string(cores) + " cores"),
+            std::string::npos)
+      << err_;
+  EXPECT_EQ(run(quote((tmp_ / "missing.json").string()) + " -j " + std::to_string(cores)), 2);
+  EXPECT_EQ(err_.find("cores"), std::string::npos) << err_;
+}
+
+TEST_F(EgressStudyCli, AFileForAnotherProgramIsNamedAsSuch) {
+  EXPECT_EQ(run(quote((kSource / "studies/driver.json").string())), 2);
+  EXPECT_NE(err_.find("this is a driver search file"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("use egress-optimize"), std::string::npos) << err_;
+  EXPECT_EQ(err_.find("unknown key"), std::string::npos) << err_;
+  EXPECT_EQ(run(quote((kSource / "studies/run.json").string())), 2);
+  EXPECT_NE(err_.find("this is a run file"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("use egress-sim"), std::string::npos) << err_;
 }
 
 TEST_F(EgressStudyCli, WarningsInsideAFactorsValueNameTheFactorAndThePathInIt) {

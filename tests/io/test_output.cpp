@@ -158,7 +158,6 @@ TEST(SummaryJson, KeysInOrderAndConvertedUnits) {
                                             "derivative_evaluations",
                                             "goal_x_m",
                                             "first_contact_time_s",
-                                            "wall_time_s",
                                             "min_gear",
                                             "max_gear",
                                             "min_climb_speed_m_s"}));
@@ -242,12 +241,17 @@ TEST(RunOutputs, WritesTheFourFiles) {
   fs::remove_all(dir.parent_path());
   const nlohmann::json doc = {{"name", "out-test"}, {"vehicle", {{"name", "v"}}}};
   write_run_outputs(dir, sample_result(), two_axle_inputs(), doc);
-  for (const char* f : {"summary.json", "history.csv", "bank.csv", "inputs.json"}) {
+  for (const char* f : {"summary.json", "timing.json", "history.csv", "bank.csv", "inputs.json"}) {
     EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
   }
   std::ifstream summary(dir / "summary.json");
   const nlohmann::json s = nlohmann::json::parse(summary);
   EXPECT_EQ(s["name"], "out-test");
+  EXPECT_FALSE(s.contains("wall_time_s")) << "the wall time belongs in timing.json";
+  std::ifstream timing(dir / "timing.json");
+  const nlohmann::json t = nlohmann::json::parse(timing);
+  ASSERT_TRUE(t.contains("wall_time_s"));
+  EXPECT_TRUE(t["wall_time_s"].is_number());
   std::ifstream inputs(dir / "inputs.json");
   EXPECT_EQ(nlohmann::json::parse(inputs), doc);
   std::ifstream text(dir / "summary.json");

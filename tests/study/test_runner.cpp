@@ -46,10 +46,11 @@ class RunnerTest : public ::testing::Test {
     if (!HasFailure()) fs::remove_all(tmp_);
   }
 
-  /// Runs the study quietly; returns the exit code and keeps the log.
+  /// Runs the study (not --quiet: the tests read what it reports); returns the exit code and
+  /// keeps the log.
   StudyStatus run(const Design& d, const fs::path& out, StudyOptions o = {}) {
     o.out = out;
-    o.quiet = true;
+    o.quiet = false;
     std::ostringstream log;
     const StudyStatus status = run_study(d, o, log);
     log_ = log.str();

@@ -17,8 +17,14 @@ namespace egress::io {
 /// Summary, keys in this order: name, outcome, reason, egress_time_s (null unless egressed),
 /// end_time_s, final_x_m, max_pitch_deg, min_pitch_deg, max_slip, max_sinkage_m,
 /// max_engine_rpm, gear_changes, steps, rejected_steps, derivative_evaluations, goal_x_m,
-/// first_contact_time_s (null if none), wall_time_s. Non-finite numbers are written as null.
+/// first_contact_time_s (null if none), min_gear, max_gear, min_climb_speed_m_s. Non-finite
+/// numbers are written as null. No wall time (timing_json): identical runs give identical
+/// summaries.
 nlohmann::ordered_json summary_json(const RunResult& result, const RunInputs& inputs);
+
+/// timing.json: {"wall_time_s": the wall-clock time of the simulation}, the one output of a run
+/// that differs between identical runs.
+nlohmann::ordered_json timing_json(const RunResult& result);
 
 /// One row per history sample. Columns: t_s, x_m, elevation_m (CG, water_level - z'),
 /// pitch_deg, surge_speed_m_s, heave_speed_m_s (vehicle z, down positive, as in the engine),
@@ -32,7 +38,7 @@ void write_history_csv(std::ostream& out, const RunResult& result, const RunInpu
 /// The final bank: x_m, original_elevation_m, current_elevation_m (elevation = water_level - z').
 void write_bank_csv(std::ostream& out, const RunResult& result, const RunInputs& inputs);
 
-/// Creates `dir` and writes summary.json (2-space indent), history.csv and bank.csv.
+/// Creates `dir` and writes summary.json (2-space indent), timing.json, history.csv and bank.csv.
 /// Each file is written as NAME.tmp and renamed when complete. Throws OutputError (path and
 /// reason) if the folder cannot be created or a file cannot be written.
 void write_run_outputs(const std::filesystem::path& dir, const RunResult& result,

@@ -131,6 +131,10 @@ struct OptimizeOptions {
   /// --scan K: evaluate a grid of K levels per searched continuous variable in every gear
   /// combination instead of the NLopt search (an exhaustive check at reduced resolution).
   int scan_levels = 0;
+  /// The program's command line (argv), recorded in manifest.json ("command_line").
+  std::vector<std::string> command_line;
+  /// The report program the last line of the log names (as StudyOptions::report_program).
+  std::string report_program = "egress-report";
   /// Testing hook: after this many simulated evaluations, stop as SIGINT does. 0: never.
   long stop_after = 0;
 };

@@ -37,6 +37,11 @@ struct StudyOptions {
   Histories histories = Histories::none;
   int shard_index = 1, shard_count = 1;  ///< --shard K/N (1-based K)
   long max_runs = 1000000;               ///< limit on the design's number of runs without force
+  /// The program's command line (argv), recorded in manifest.json ("command_line").
+  std::vector<std::string> command_line;
+  /// The report program as the last line of the log names it ("Report: PROGRAM DIR/"): the
+  /// programs pass egress-report's path as they were invoked (./build/egress-report).
+  std::string report_program = "egress-report";
   /// Testing hook: after this many runs finished in this session, stop as SIGINT does
   /// (runs not yet started are skipped, exit 130). 0: never.
   long stop_after = 0;
@@ -72,7 +77,9 @@ StudyStatus run_study(const Design& design, const StudyOptions& options, std::os
 /// Merges complete shard output folders into `out` (summary.csv byte-identical to the
 /// unsharded run, timings.csv, manifest.json, maps). Refuses (`refused`) shards of different
 /// designs, incomplete shards, or shards that do not cover every run id exactly once.
+/// `report_program`: as StudyOptions::report_program.
 StudyStatus merge_shards(const std::vector<std::filesystem::path>& shards,
-                         const std::filesystem::path& out, std::ostream& log);
+                         const std::filesystem::path& out, std::ostream& log,
+                         const std::string& report_program = "egress-report");
 
 }  // namespace egress::study
