@@ -3,7 +3,9 @@
 // 3 an output file cannot be written, 1 internal error.
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "egress/io/errors.hpp"
@@ -12,6 +14,33 @@
 #include "egress/sim/simulate.hpp"
 #include "io/sheet.hpp"
 #include "io/validate.hpp"
+
+namespace {
+
+/// When the default folder `dir` holds a run made from other inputs (its inputs.json, without
+/// the provenance, differs from `doc`): the first JSON path that differs, with the old and new
+/// values; nothing when there is no earlier run there, or the same run.
+std::optional<std::string> other_run_in(const std::filesystem::path& dir,
+                                        const nlohmann::json& doc) {
+  std::ifstream in(dir / "inputs.json", std::ios::binary);
+  if (!in) return std::nullopt;
+  nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
+  if (old.is_discarded() || !old.is_object()) return std::string("its inputs.json is unreadable");
+  old.erase("provenance");
+  nlohmann::json now = doc;
+  now.erase("provenance");
+  if (old == now) return std::nullopt;
+  const nlohmann::json patch = nlohmann::json::diff(old, now);
+  if (patch.empty()) return std::nullopt;
+  const std::string path = patch[0].value("path", "");
+  const nlohmann::json::json_pointer ptr(path);
+  std::string text = path + ": " + (old.contains(ptr) ? old.at(ptr).dump() : "(absent)") +
+                     " there, " + (now.contains(ptr) ? now.at(ptr).dump() : "(absent)") + " now";
+  if (patch.size() > 1) text += " (and " + std::to_string(patch.size() - 1) + " more differences)";
+  return text;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   namespace io = egress::io;
@@ -23,7 +52,7 @@ int main(int argc, char** argv) {
       "docs/formats.md, docs/input-spec.md"));
   std::string run_file, out_dir;
   std::vector<std::string> overrides;
-  bool check = false, no_warnings = false;
+  bool check = false, no_warnings = false, force = false;
   app.add_option("RUN", run_file, "run file (JSON, docs/formats.md)")->required();
   app.add_option("--out", out_dir, "output folder (default results/<run name>/)");
   app.add_option("--set", overrides,
@@ -35,6 +64,9 @@ int main(int argc, char** argv) {
       "print the vehicle and scenario sheet (axle loads, angles, buoyancy, tractive effort) "
       "and the warnings; simulate nothing, write nothing");
   app.add_flag("--no-warnings", no_warnings, "do not print plausibility warnings");
+  app.add_flag("--force", force,
+               "replace the run in the default folder results/<name>/ even when it was made "
+               "from other inputs");
   app.set_version_flag("--version", egress::apps::version_text("egress-sim"));
   try {
     app.parse(argc, argv);
@@ -62,9 +94,20 @@ int main(int argc, char** argv) {
       for (const std::string& w : io::warning_lines(resolved, inputs))
         std::cerr << "egress-sim: " << w << "\n";
     }
-    const egress::RunResult result = egress::simulate(inputs);
     dir = out_dir.empty() ? std::filesystem::path("results") / inputs.name
                           : std::filesystem::path(out_dir);
+    // The default folder is the run's name: a run with other inputs (--set, an edited file)
+    // must not silently replace the one there.
+    if (out_dir.empty() && !force) {
+      if (const auto differs = other_run_in(dir, resolved.doc)) {
+        std::cerr << "egress-sim: " << dir.generic_string()
+                  << "/ holds a run made from other inputs (" << *differs
+                  << "): nothing written.\n  Give --out DIR for this run, or --force to replace "
+                     "that one (exit code 3)\n";
+        return io::kExitCannotWrite;
+      }
+    }
+    const egress::RunResult result = egress::simulate(inputs);
     // inputs.json: the resolved run and how it was made (docs/formats.md, "inputs.json").
     nlohmann::json recorded = resolved.doc;
     recorded["provenance"] = {{"program", "egress-sim"},

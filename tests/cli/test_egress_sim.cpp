@@ -337,6 +337,34 @@ TEST_F(Cli, AFileForAnotherProgramIsNamedAsSuch) {
   EXPECT_NE(e.err.find("use egress-optimize"), std::string::npos) << e.err;
 }
 
+// --set without --out does not silently replace a run made from other inputs in the default
+// folder results/<name>/: refused (exit 3, nothing written) with how to proceed; the same run
+// again replaces it; --force replaces it.
+TEST_F(Cli, DefaultFolderHoldingARunOfOtherInputsIsNotReplaced) {
+  const std::string run_file = quote(kData / "run_short.json");
+  const fs::path dir = dir_ / "results" / "cli_short";
+  ASSERT_EQ(run(run_file).code, 0);
+  ASSERT_EQ(run(run_file).code, 0) << "the same run again replaces its own outputs";
+  const std::string summary = read_text(dir / "summary.json");
+  const std::string inputs = read_text(dir / "inputs.json");
+  const Exit refused = run(run_file + " --set /bank/parametric/slope_deg=25");
+  EXPECT_EQ(refused.code, 3) << refused.err;
+  EXPECT_EQ(refused.out, "");
+  for (const char* part :
+       {"results/cli_short/ holds a run made from other inputs",
+        "/bank/parametric/slope_deg: 15 there, 25 now", "--out DIR", "--force"}) {
+    EXPECT_NE(refused.err.find(part), std::string::npos) << part << "\n" << refused.err;
+  }
+  EXPECT_EQ(read_text(dir / "summary.json"), summary) << "the refused run wrote summary.json";
+  EXPECT_EQ(read_text(dir / "inputs.json"), inputs);
+  const Exit forced = run(run_file + " --set /bank/parametric/slope_deg=25 --force");
+  ASSERT_EQ(forced.code, 0) << forced.err;
+  EXPECT_EQ(read_json(dir / "inputs.json")["bank"]["parametric"]["slope_deg"], 25);
+  // An explicit --out is the user's choice: no check.
+  ASSERT_EQ(run(run_file + " --out " + quote(dir)).code, 0);
+  EXPECT_EQ(read_json(dir / "inputs.json")["bank"]["parametric"]["slope_deg"], 15);
+}
+
 // inputs.json records how it was made: the command line, the overrides, the version, the
 // commit and the date; it runs again as a run file (the record is not an input) to the same
 // results.
