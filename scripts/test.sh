@@ -11,7 +11,9 @@ if [ "${1:-}" = "--sanitize" ]; then
     -DEGRESS_WERROR="$werror"
 else
   dir=build
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DEGRESS_WERROR="$werror"
+  # Tests and benchmarks on explicitly: scripts/run-default.sh configures the same folder without.
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DEGRESS_WERROR="$werror" -DEGRESS_BUILD_TESTS=ON \
+    -DEGRESS_BUILD_BENCH=ON
 fi
 cmake --build "$dir" -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1

@@ -80,3 +80,7 @@ set_tests_properties(slurm.submit PROPERTIES LABELS slurm TIMEOUT 900 RUN_SERIAL
 add_test(NAME parallel.shards
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_parallel.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(parallel.shards PROPERTIES LABELS parallel TIMEOUT 300)
+
+# scripts/setup.sh's package sets (--runtime for scripts/run-default.sh, the default for the tests).
+add_test(NAME setup.package_sets
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup/test_setup_sets.sh ${PROJECT_SOURCE_DIR})
