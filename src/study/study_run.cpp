@@ -5,7 +5,10 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
+#include <string>
 #include <system_error>
+#include <vector>
 
 #include "egress/study/batch.hpp"
 #include "egress/version.hpp"
@@ -28,6 +31,47 @@ const char* histories_name(Histories h) {
       return "all";
   }
   return "?";
+}
+
+/// Counts the entries of a folder (0 if it cannot be read).
+long entries_in(const fs::path& dir) {
+  std::error_code ec;
+  long n = 0;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) ++n;
+  return n;
+}
+
+/// Starting a study (not --resume) in a folder that holds an earlier study's outputs (its
+/// manifest.json or journal.csv): removes what that study or its report wrote and this one
+/// may not write again (maps/, runs/, report.html, figures/ and the result files), so that no
+/// stale map, figure or report sits beside the new results. Returns what was removed, as text.
+std::vector<std::string> remove_previous_outputs(const fs::path& dir) {
+  std::vector<std::string> removed;
+  std::error_code ec;
+  // Folders and the report only where an earlier study's marks are; the result files always.
+  const bool earlier = fs::exists(dir / "manifest.json", ec) || fs::exists(dir / "journal.csv", ec);
+  for (const char* folder : {"maps", "runs", "figures"}) {
+    if (!earlier) break;
+    const fs::path p = dir / folder;
+    if (!fs::is_directory(p, ec)) continue;
+    const long n = entries_in(p);
+    fs::remove_all(p, ec);
+    if (ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
+    removed.push_back(std::string(folder) + "/ (" + std::to_string(n) +
+                      (n == 1 ? " entry)" : " entries)"));
+  }
+  for (const char* file :
+       {"report.html", "summary.csv", "summary.partial.csv", "timings.csv", "timings.partial.csv",
+        "manifest.json", "limits.csv", "probability.csv", "sensitivity.csv"}) {
+    if (!earlier && std::string(file) == "report.html") continue;
+    if (fs::exists(dir / file, ec)) {
+      fs::remove(dir / file, ec);
+      if (ec)
+        throw std::runtime_error("cannot remove " + (dir / file).string() + ": " + ec.message());
+      removed.emplace_back(file);
+    }
+  }
+  return removed;
 }
 
 }  // namespace
@@ -178,10 +222,10 @@ void StudyState::open_journal() {
       info << "egress-study: starting over in " << dir_text(dir)
            << " (the previous journal is replaced; --resume continues it)\n";
     }
-    for (const char* stale :
-         {"summary.csv", "summary.partial.csv", "timings.csv", "timings.partial.csv",
-          "manifest.json", "limits.csv", "probability.csv", "sensitivity.csv"}) {
-      remove_quietly(dir / stale);
+    if (const std::vector<std::string> removed = remove_previous_outputs(dir); !removed.empty()) {
+      info << "egress-study: removed the outputs of the earlier study in " << dir_text(dir) << ":";
+      for (std::size_t i = 0; i < removed.size(); ++i) info << (i == 0 ? " " : ", ") << removed[i];
+      info << "\n";
     }
     journal = std::make_unique<JournalWriter>(journal_path, key, columns);
   } catch (const StudyExit&) {

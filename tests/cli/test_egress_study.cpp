@@ -211,6 +211,49 @@ TEST_F(EgressStudyCli, AFileForAnotherProgramIsNamedAsSuch) {
   EXPECT_NE(err_.find("use egress-sim"), std::string::npos) << err_;
 }
 
+TEST_F(EgressStudyCli, ARerunRemovesWhatTheEarlierStudyWroteAndSaysSo) {
+  // An earlier study with maps and histories, and its report; then a changed study (no maps,
+  // no histories) into the same folder: none of the earlier maps, runs, figures or report stay.
+  const fs::path out = tmp_ / "study";
+  const std::string design = R"({"name": "rerun", "base": ")" +
+                             (kStudyData / "run_short.json").generic_string() +
+                             R"(", "factors": [
+      {"name": "slope_deg", "path": "/bank/parametric/slope_deg", "values": [10, 30]},
+      {"name": "upshift_rpm", "path": "/driver/upshift_rpm", "values": [2800, 3800]}]MAPS})";
+  std::string with_maps = design;
+  with_maps.replace(with_maps.find("MAPS"), 4, R"(, "maps": [["slope_deg", "upshift_rpm"]])");
+  std::string without = design;
+  without.replace(without.find("MAPS"), 4, R"(, "maps": [])");
+  egress::test::write_text(tmp_ / "a.json", with_maps);
+  egress::test::write_text(tmp_ / "b.json", without);
+  ASSERT_EQ(
+      run(quote((tmp_ / "a.json").string()) + " --histories all -j 1 --out " + quote(out.string())),
+      0)
+      << err_;
+  ASSERT_TRUE(fs::exists(out / "maps"));
+  ASSERT_TRUE(fs::exists(out / "runs"));
+  egress::test::write_text(out / "report.html", "<html>the earlier study</html>");
+  fs::create_directories(out / "figures");
+  egress::test::write_text(out / "figures" / "outcomes.svg", "<svg/>");
+  egress::test::write_text(out / "notes.txt", "mine");  // not an output: kept
+  ASSERT_EQ(run(quote((tmp_ / "b.json").string()) + " -j 1 --out " + quote(out.string())), 0)
+      << err_;
+  for (const char* gone : {"maps", "runs", "figures", "report.html"})
+    EXPECT_FALSE(fs::exists(out / gone)) << gone;
+  EXPECT_TRUE(fs::exists(out / "notes.txt"));
+  EXPECT_TRUE(fs::exists(out / "summary.csv"));
+  EXPECT_NE(err_.find("removed the outputs of the earlier study in " + out.generic_string() +
+                      "/: maps/ (2 entries), runs/ (4 entries), figures/ (1 entry), report.html"),
+            std::string::npos)
+      << err_;
+  // --resume keeps what is there.
+  egress::test::write_text(out / "report.html", "<html>kept</html>");
+  ASSERT_EQ(run(quote((tmp_ / "b.json").string()) + " --resume -j 1 --out " + quote(out.string())),
+            0)
+      << err_;
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+}
+
 TEST_F(EgressStudyCli, WarningsInsideAFactorsValueNameTheFactorAndThePathInIt) {
   // A soil level (a file, inlined when the design is read) with moduli typed in kN units: the
   // warning names the design file, the soil factor and the path inside the soil; the design's
