@@ -206,6 +206,13 @@ std::string GoNoGoMap::median_time_csv() const {
   return pivot_csv([this](int a, int b) { return cell_median(a, b); });
 }
 
+std::string GoNoGoMap::runs_csv() const {
+  return pivot_csv([this](int a, int b) {
+    const auto it = cells_.find({a, b});
+    return std::to_string(it == cells_.end() ? 0L : it->second.runs);
+  });
+}
+
 std::string GoNoGoMap::text_table() const {
   // Row labels up to 40 characters; columns 9 wide, headed by the level when it fits, else by
   // a key (b1, b2, ...) explained under the table.

@@ -61,6 +61,8 @@ class GoNoGoMap {
   /// Pivot CSV: header "<colA>\<colB>", levels of b...; one row per level of a.
   std::string fraction_csv() const;
   std::string median_time_csv() const;
+  /// The number of runs of each cell (0 for a pair of levels without runs), same layout.
+  std::string runs_csv() const;
   /// Small fixed-width tables (fraction, then median egress time) for the log.
   std::string text_table() const;
 

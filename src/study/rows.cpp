@@ -123,6 +123,8 @@ std::vector<std::string> write_maps(const fs::path& dir, MapSet& maps, std::ostr
     const std::string f2 = "maps/" + m->file_stem() + ".median_egress_time_s.csv";
     write_atomically(dir / f1, m->fraction_csv());
     write_atomically(dir / f2, m->median_time_csv());
+    // The run count of every cell (not in the manifest's map_files, which lists the maps).
+    write_atomically(dir / ("maps/" + m->file_stem() + ".runs.csv"), m->runs_csv());
     files.push_back(f1);
     files.push_back(f2);
     log << "\n" << m->text_table();

@@ -243,7 +243,7 @@ TEST_F(EgressStudyCli, ARerunRemovesWhatTheEarlierStudyWroteAndSaysSo) {
   EXPECT_TRUE(fs::exists(out / "notes.txt"));
   EXPECT_TRUE(fs::exists(out / "summary.csv"));
   EXPECT_NE(err_.find("removed the outputs of the earlier study in " + out.generic_string() +
-                      "/: maps/ (2 entries), runs/ (4 entries), figures/ (1 entry), report.html"),
+                      "/: maps/ (3 entries), runs/ (4 entries), figures/ (1 entry), report.html"),
             std::string::npos)
       << err_;
   // --resume keeps what is there.

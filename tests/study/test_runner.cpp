@@ -368,11 +368,16 @@ TEST_F(RunnerTest, MapValuesEqualARecountFromSummary) {
   ASSERT_EQ(fraction.size(), 5u);  // header + 4 slopes
   EXPECT_EQ(fraction[0], (std::vector<std::string>{"slope_deg\\upshift_rpm", "2800", "3800"}));
   EXPECT_EQ(median[0], fraction[0]);
+  const auto counts = read_csv(tmp_ / "study/maps/slope_deg__upshift_rpm.runs.csv");
+  ASSERT_EQ(counts.size(), fraction.size());
+  EXPECT_EQ(counts[0], fraction[0]);
   int cells = 0;
   for (std::size_t r = 1; r < fraction.size(); ++r) {
     for (std::size_t c = 1; c < fraction[0].size(); ++c) {
       const auto key = std::make_pair(fraction[r][0], fraction[0][c]);
       ASSERT_EQ(runs[key], 2) << key.first << "," << key.second;  // the two speeds pooled
+      EXPECT_EQ(counts[r][0], fraction[r][0]);
+      EXPECT_EQ(counts[r][c], std::to_string(runs[key])) << key.first << "," << key.second;
       std::vector<double> t = times[key];
       EXPECT_EQ(fraction[r][c], egress::io::format_double(double(t.size()) / runs[key]));
       std::sort(t.begin(), t.end());
