@@ -68,6 +68,27 @@ if(EGRESS_GIT_TOPLEVEL)
     execute_process(COMMAND git rev-parse --short=12 HEAD
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE EGRESS_GIT_COMMIT
       OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    # A commit or checkout re-runs the configure step at the next build, so that the recorded
+    # commit is the one built (HEAD, and the branch's ref when it is a loose file).
+    execute_process(COMMAND git rev-parse --git-path HEAD
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE egress_head_file
+      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    execute_process(COMMAND git symbolic-ref -q HEAD
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE egress_head_ref
+      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    set(egress_git_files ${egress_head_file})
+    if(egress_head_ref)
+      execute_process(COMMAND git rev-parse --git-path ${egress_head_ref}
+        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE egress_ref_file
+        OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+      list(APPEND egress_git_files ${egress_ref_file})
+    endif()
+    foreach(f IN LISTS egress_git_files)
+      get_filename_component(f "${f}" ABSOLUTE BASE_DIR "${PROJECT_SOURCE_DIR}")
+      if(EXISTS "${f}")
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${f}")
+      endif()
+    endforeach()
   endif()
 endif()
 if(NOT EGRESS_GIT_COMMIT)
