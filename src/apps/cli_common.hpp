@@ -81,7 +81,8 @@ inline FileKind file_kind(const nlohmann::json& doc) {
 /// Refuses (io::InputError, exit 2) a file meant for another program of the suite, naming
 /// the program to use, instead of a list of unknown keys. `wanted` is this program's kind. A
 /// file that does not parse, or is of no kind known here, is left to the program's loader.
-inline void refuse_other_program(const std::string& file, FileKind wanted) {
+/// `argv0`: this program as invoked, so that the command named runs as printed.
+inline void refuse_other_program(const std::string& file, FileKind wanted, const char* argv0) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return;
   const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
@@ -107,10 +108,11 @@ inline void refuse_other_program(const std::string& file, FileKind wanted) {
     return {"", "", ""};
   };
   const Kind is = describe(kind), want = describe(wanted);
-  throw io::InputError({{file, "", "",
-                         std::string("this is ") + is.what + " (top-level keys " + is.keys +
-                             "): use " + is.program + " " + shell_word(file) + " (" + want.program +
-                             " takes " + want.what + ", with " + want.keys + ")"}});
+  throw io::InputError(
+      {{file, "", "",
+        std::string("this is ") + is.what + " (top-level keys " + is.keys + "): use " +
+            shell_word(sibling_program(argv0, is.program)) + " " + shell_word(file) + " (" +
+            want.program + " takes " + want.what + ", with " + want.keys + ")"}});
 }
 
 /// The footer of every --help: exit codes, then where the formats are documented.

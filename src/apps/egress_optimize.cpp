@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   options.report_program = egress::apps::sibling_program(argv[0], "egress-report");
   if (!no_warnings) egress::apps::warn_threads("egress-optimize", options.threads, std::cerr);
   try {
-    egress::apps::refuse_other_program(file, egress::apps::FileKind::driver_search);
+    egress::apps::refuse_other_program(file, egress::apps::FileKind::driver_search, argv[0]);
     const egress::opt::Problem problem = egress::opt::load_problem(file);
     if (!no_warnings)
       egress::apps::print_design_warnings(problem.scenario_design, "egress-optimize", std::cerr);

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   }
   std::filesystem::path dir;
   try {
-    egress::apps::refuse_other_program(run_file, egress::apps::FileKind::run);
+    egress::apps::refuse_other_program(run_file, egress::apps::FileKind::run, argv[0]);
     const io::ResolvedRun resolved = io::resolve_run_file(run_file, overrides);
     const egress::RunInputs inputs = io::parse_run(resolved);
     if (out_dir.empty() && (inputs.name.empty() || inputs.name == "." || inputs.name == ".." ||

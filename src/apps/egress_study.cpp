@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
   options.report_program = egress::apps::sibling_program(argv[0], "egress-report");
   if (!no_warnings) egress::apps::warn_threads("egress-study", options.threads, std::cerr);
   try {
-    egress::apps::refuse_other_program(design_file, egress::apps::FileKind::design);
+    egress::apps::refuse_other_program(design_file, egress::apps::FileKind::design, argv[0]);
     const egress::study::Design design = egress::study::load_design(design_file);
     if (!no_warnings) egress::apps::print_design_warnings(design, "egress-study", std::cerr);
     return exit_code(egress::study::run_study(design, options, std::cerr));

@@ -84,7 +84,9 @@ TEST_F(EgressOptimizeCli, AStudyDesignIsNamedAsSuch) {
       run(quote((kStudies / "grid.json").string()) + " --out " + quote((tmp_ / "out").string())),
       2);
   EXPECT_NE(err_.find("this is a study design"), std::string::npos) << err_;
-  EXPECT_NE(err_.find("use egress-study"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("use " + (fs::path(kExe).parent_path() / "egress-study").string() + " "),
+            std::string::npos)
+      << err_;
   EXPECT_EQ(err_.find("unknown key"), std::string::npos) << err_;
   EXPECT_FALSE(fs::exists(tmp_ / "out"));
 }

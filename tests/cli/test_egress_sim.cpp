@@ -330,11 +330,17 @@ TEST_F(Cli, NextStepNamesTheReportProgramAsInvoked) {
 TEST_F(Cli, AFileForAnotherProgramIsNamedAsSuch) {
   Exit e = run_invalid(quote(kSource / "studies/grid.json"));
   EXPECT_NE(e.err.find("this is a study design"), std::string::npos) << e.err;
-  EXPECT_NE(e.err.find("use egress-study"), std::string::npos) << e.err;
+  EXPECT_NE(
+      e.err.find("use " + (fs::path(EGRESS_SIM_EXE).parent_path() / "egress-study").string() + " "),
+      std::string::npos)
+      << e.err;
   EXPECT_EQ(e.err.find("unknown key"), std::string::npos) << e.err;
   e = run_invalid(quote(kSource / "studies/driver.json"));
   EXPECT_NE(e.err.find("this is a driver search file"), std::string::npos) << e.err;
-  EXPECT_NE(e.err.find("use egress-optimize"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("use " +
+                       (fs::path(EGRESS_SIM_EXE).parent_path() / "egress-optimize").string() + " "),
+            std::string::npos)
+      << e.err;
 }
 
 // --set without --out does not silently replace a run made from other inputs in the default

@@ -204,11 +204,15 @@ TEST_F(EgressStudyCli, ThreadsAboveTheCoresWarn) {
 TEST_F(EgressStudyCli, AFileForAnotherProgramIsNamedAsSuch) {
   EXPECT_EQ(run(quote((kSource / "studies/driver.json").string())), 2);
   EXPECT_NE(err_.find("this is a driver search file"), std::string::npos) << err_;
-  EXPECT_NE(err_.find("use egress-optimize"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("use " + (fs::path(kExe).parent_path() / "egress-optimize").string() + " "),
+            std::string::npos)
+      << err_;
   EXPECT_EQ(err_.find("unknown key"), std::string::npos) << err_;
   EXPECT_EQ(run(quote((kSource / "studies/run.json").string())), 2);
   EXPECT_NE(err_.find("this is a run file"), std::string::npos) << err_;
-  EXPECT_NE(err_.find("use egress-sim"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("use " + (fs::path(kExe).parent_path() / "egress-sim").string() + " "),
+            std::string::npos)
+      << err_;
 }
 
 TEST_F(EgressStudyCli, ARerunRemovesWhatTheEarlierStudyWroteAndSaysSo) {
