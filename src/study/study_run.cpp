@@ -5,7 +5,10 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
+#include <string>
 #include <system_error>
+#include <vector>
 
 #include "egress/study/batch.hpp"
 #include "egress/version.hpp"
@@ -28,6 +31,47 @@ const char* histories_name(Histories h) {
       return "all";
   }
   return "?";
+}
+
+/// Counts the entries of a folder (0 if it cannot be read).
+long entries_in(const fs::path& dir) {
+  std::error_code ec;
+  long n = 0;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) ++n;
+  return n;
+}
+
+/// Starting a study (not --resume) in a folder that holds an earlier study's outputs (its
+/// manifest.json or journal.csv): removes what that study or its report wrote and this one
+/// may not write again (maps/, runs/, report.html, figures/ and the result files), so that no
+/// stale map, figure or report sits beside the new results. Returns what was removed, as text.
+std::vector<std::string> remove_previous_outputs(const fs::path& dir) {
+  std::vector<std::string> removed;
+  std::error_code ec;
+  // Folders and the report only where an earlier study's marks are; the result files always.
+  const bool earlier = fs::exists(dir / "manifest.json", ec) || fs::exists(dir / "journal.csv", ec);
+  for (const char* folder : {"maps", "runs", "figures"}) {
+    if (!earlier) break;
+    const fs::path p = dir / folder;
+    if (!fs::is_directory(p, ec)) continue;
+    const long n = entries_in(p);
+    fs::remove_all(p, ec);
+    if (ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
+    removed.push_back(std::string(folder) + "/ (" + std::to_string(n) +
+                      (n == 1 ? " entry)" : " entries)"));
+  }
+  for (const char* file :
+       {"report.html", "summary.csv", "summary.partial.csv", "timings.csv", "timings.partial.csv",
+        "manifest.json", "limits.csv", "probability.csv", "sensitivity.csv"}) {
+    if (!earlier && std::string(file) == "report.html") continue;
+    if (fs::exists(dir / file, ec)) {
+      fs::remove(dir / file, ec);
+      if (ec)
+        throw std::runtime_error("cannot remove " + (dir / file).string() + ": " + ec.message());
+      removed.emplace_back(file);
+    }
+  }
+  return removed;
 }
 
 }  // namespace
@@ -62,6 +106,7 @@ StudyState::StudyState(const Design& d, const StudyOptions& o, std::ostream& l)
     : design(d),
       options(o),
       log(l),
+      info(o.quiet ? null_stream() : l),
       t0_(std::chrono::steady_clock::now()),
       start_time_(utc_now()) {}
 
@@ -76,18 +121,19 @@ void StudyState::prepare() {
   total = run_count(design);
   slice = Slice(total, K, N);
   const bool limit = design.kind == DesignKind::limit;
-  log << "egress-study: design '" << design.name << "' (" << design.file.generic_string() << "): ";
+  info << "egress-study: design '" << design.name << "' (" << design.file.generic_string() << "): ";
   if (limit) {
-    log << "limit search over " << design.factors.back().column << ", " << combination_count(design)
-        << " combinations, at most " << total << " runs (a plain scan at the tolerance)";
+    info << "limit search over " << design.factors.back().column << ", "
+         << combination_count(design) << " combinations, at most " << total
+         << " runs (a plain scan at the tolerance)";
   } else {
-    log << total << " runs (" << kind_name(design.kind) << ")";
+    info << total << " runs (" << kind_name(design.kind) << ")";
   }
   if (N > 1) {
-    log << "; shard " << K << "/" << N;
-    if (!limit) log << ": " << slice.size << " runs";
+    info << "; shard " << K << "/" << N;
+    if (!limit) info << ": " << slice.size << " runs";
   }
-  log << "\n";
+  info << "\n";
   if (total > options.max_runs && !options.force) {
     log << "egress-study: refusing " << total << " runs, more than the limit of "
         << options.max_runs << "; add --force to run them\n";
@@ -144,7 +190,7 @@ void StudyState::resume_from(const fs::path& path) {
     keep = reader.complete_end();
   }
   journal = std::make_unique<JournalWriter>(path, keep);
-  log << "egress-study: resuming: " << resumed << " runs already done\n";
+  info << "egress-study: resuming: " << resumed << " runs already done\n";
   // The previous invocations' record, for the manifest.
   std::ifstream in(dir / "manifest.json", std::ios::binary);
   if (in) {
@@ -171,15 +217,15 @@ void StudyState::open_journal() {
       return;
     }
     if (options.resume) {
-      log << "egress-study: no journal in " << dir_text(dir) << ": starting from the first run\n";
+      info << "egress-study: no journal in " << dir_text(dir) << ": starting from the first run\n";
     } else if (fs::exists(journal_path)) {
-      log << "egress-study: starting over in " << dir_text(dir)
-          << " (the previous journal is replaced; --resume continues it)\n";
+      info << "egress-study: starting over in " << dir_text(dir)
+           << " (the previous journal is replaced; --resume continues it)\n";
     }
-    for (const char* stale :
-         {"summary.csv", "summary.partial.csv", "timings.csv", "timings.partial.csv",
-          "manifest.json", "limits.csv", "probability.csv", "sensitivity.csv"}) {
-      remove_quietly(dir / stale);
+    if (const std::vector<std::string> removed = remove_previous_outputs(dir); !removed.empty()) {
+      info << "egress-study: removed the outputs of the earlier study in " << dir_text(dir) << ":";
+      for (std::size_t i = 0; i < removed.size(); ++i) info << (i == 0 ? " " : ", ") << removed[i];
+      info << "\n";
     }
     journal = std::make_unique<JournalWriter>(journal_path, key, columns);
   } catch (const StudyExit&) {
@@ -240,10 +286,10 @@ std::vector<std::string> StudyState::write_outputs(bool complete,
     remove_quietly(dir / "timings.csv");
   }
   if (final_outputs) {
-    map_files = write_maps(dir, sink.maps(), log);
-    analysis_files = write_analyses(dir, sink.analyses(), figures, log);
+    map_files = write_maps(dir, sink.maps(), info);
+    analysis_files = write_analyses(dir, sink.analyses(), figures, info);
   } else if (complete && (!specs.empty() || !analysis_spec(design).is_null())) {
-    log << "egress-study: go/no-go maps are written by egress-study merge for a sharded study\n";
+    info << "egress-study: go/no-go maps are written by egress-study merge for a sharded study\n";
   }
   return map_files;
 }
@@ -255,6 +301,7 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
   m["tool"] = "egress-study";
   m["version"] = kVersion;
   m["git_commit"] = kGitCommit;
+  m["command_line"] = options.command_line;
   m["design_name"] = design.name;
   m["design_file"] = design.file.generic_string();
   m["design_kind"] = kind_name(design.kind);
@@ -291,7 +338,8 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
                  {"end_time_utc", m["end_time_utc"]},
                  {"wall_time_s", m["wall_time_s"]},
                  {"runs", session_done},
-                 {"threads", threads}});
+                 {"threads", threads},
+                 {"command_line", options.command_line}});
   m["invocations"] = inv;
   double cost = 0.0;
   for (const auto& i : inv) cost += i.value("wall_time_s", 0.0);
@@ -316,14 +364,14 @@ StudyStatus StudyState::run() {
                                                                        : Progress::Mode::periodic;
   bool complete = false;
   if (limit) {
-    log << "egress-study: running the limit search on " << threads
-        << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
+    info << "egress-study: running the limit search on " << threads
+         << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
     progress = std::make_unique<Progress>(log, mode, resumed, resumed);
     complete = run_limit_search();
   } else {
     const std::vector<long> ids = pending_ids();
-    log << "egress-study: running " << ids.size() << " runs on " << threads
-        << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
+    info << "egress-study: running " << ids.size() << " runs on " << threads
+         << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
     progress = std::make_unique<Progress>(log, mode, slice.size, resumed);
     run_ids(ids);
     complete = resumed + session_done == slice.size;
@@ -360,10 +408,10 @@ StudyStatus StudyState::finish(bool complete, const std::vector<std::string>& ma
     log << "egress-study: per-run outputs of " << history_failures
         << " runs could not be written\n";
   }
-  log << "egress-study: " << row_total << " runs: " << format_counts(row_counts) << "\n";
-  log << "Results: " << dir_text(dir) << " (summary.csv, manifest.json"
-      << (map_files.empty() ? "" : ", maps/") << ")\n";
-  log << "Report: egress-report " << dir_text(dir) << "\n";
+  info << "egress-study: " << row_total << " runs: " << format_counts(row_counts) << "\n";
+  info << "Results: " << dir_text(dir) << " (summary.csv, manifest.json"
+       << (map_files.empty() ? "" : ", maps/") << ")\n";
+  info << report_line(options.report_program, dir) << "\n";
   return history_failures > 0 ? StudyStatus::failed : StudyStatus::complete;
 }
 

@@ -17,17 +17,20 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "egress/version.hpp"
 #include "test_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace egress::test;  // tests/support/test_support.hpp
+using nlohmann::json;
 
 const fs::path kSource = fs::path(EGRESS_SOURCE_DIR);
 const fs::path kStudyData = kSource / "tests/study/runner_data";
@@ -75,6 +78,21 @@ TEST_F(EgressStudyCli, CompleteStudyExitsZeroAndNamesTheResults) {
   EXPECT_TRUE(fs::exists(out / "summary.csv"));
   EXPECT_EQ(count_lines(out / "summary.csv"), 17);
   EXPECT_TRUE(fs::exists(out / "manifest.json"));
+  // Provenance: the command line as given, the version, the commit and the date.
+  const json m = json::parse(read_text(out / "manifest.json"));
+  const json cl = m["command_line"];
+  ASSERT_TRUE(cl.is_array()) << m.dump(1);
+  ASSERT_EQ(cl.size(), 6u) << cl;
+  EXPECT_EQ(cl[0], std::string(EGRESS_STUDY_EXE));
+  EXPECT_EQ(cl[1], (kStudyData / "design.json").string());
+  EXPECT_EQ(cl[2], "--out");
+  EXPECT_EQ(cl[3], out.string());
+  EXPECT_EQ(cl[4], "-j");
+  EXPECT_EQ(m["invocations"].back()["command_line"], cl);
+  EXPECT_EQ(m["version"], egress::kVersion);
+  EXPECT_EQ(m["git_commit"], egress::kGitCommit);
+  EXPECT_NE(m["git_commit"].get<std::string>(), "");
+  EXPECT_EQ(m["start_time_utc"].get<std::string>().size(), 20u) << m["start_time_utc"];
   EXPECT_NE(err_.find("16 runs"), std::string::npos) << err_;
   EXPECT_NE(last_line(err_).find(out.generic_string() + "/"), std::string::npos) << err_;
 }
@@ -123,6 +141,121 @@ TEST_F(EgressStudyCli, WarningsArePrintedOncePerPathWithTheirRunCountAndChangeNo
       << err_;
   EXPECT_EQ(err_.find("warning:"), std::string::npos) << err_;
   EXPECT_EQ(read_text(tmp_ / "a" / "summary.csv"), read_text(tmp_ / "b" / "summary.csv"));
+}
+
+TEST_F(EgressStudyCli, LimitSearchWarningsCountTheScanRunsNotTheWholeGrid) {
+  // Water 3 m (above the bank top) in one of two combinations: a scan of 3 slopes per
+  // combination, one bisection (grid of 5 per combination, 10 in all). The warning counts
+  // the 3 of the 6 scan runs, the runs that run whatever the outcomes, not 5 of the 10 grid
+  // points most of which never run.
+  const std::string design = R"({"name": "limit_warned", "base": ")" +
+                             (kSource / "studies/run.json").generic_string() +
+                             R"(", "factors": [
+      {"name": "water_level_m", "path": "/bank/water_level_m", "values": [0, 3]}],
+    "design": {"type": "limit", "factor": {"name": "slope_deg",
+               "path": "/bank/parametric/slope_deg", "from": 10, "to": 40},
+               "scan_count": 3, "tolerance": 10}})";
+  egress::test::write_text(tmp_ / "limit.json", design);
+  ASSERT_EQ(run(quote((tmp_ / "limit.json").string()) + " --quiet -j 2 --out " +
+                quote((tmp_ / "limit").string())),
+            0)
+      << err_;
+  EXPECT_NE(err_.find("above the bank top"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("(run 5; 3 of 6 scan runs)"), std::string::npos) << err_;
+  EXPECT_EQ(err_.find("of 10 runs"), std::string::npos) << err_;
+}
+
+TEST_F(EgressStudyCli, QuietPrintsNothingButErrorsAndWarnings) {
+  const fs::path out = tmp_ / "quiet";
+  const std::string d = quote((kStudyData / "design.json").string());
+  ASSERT_EQ(run(d + " --out " + quote(out.string()) + " -j 1"), 0) << err_;
+  EXPECT_NE(err_.find("Results:"), std::string::npos) << err_;  // without --quiet: the results
+  ASSERT_EQ(run(d + " --quiet --no-warnings --out " + quote(out.string()) + " -j 1"), 0) << err_;
+  EXPECT_EQ(err_, "") << "--quiet printed on stderr";
+  EXPECT_EQ(out_, "") << "--quiet printed on stdout";
+  EXPECT_TRUE(fs::exists(out / "summary.csv"));
+  // An error is still printed.
+  EXPECT_EQ(run(quote((tmp_ / "missing.json").string()) + " --quiet"), 2);
+  EXPECT_NE(err_.find("missing.json"), std::string::npos) << err_;
+}
+
+TEST_F(EgressStudyCli, NextStepNamesTheReportProgramAsInvokedAndQuotesTheFolder) {
+  const fs::path out = tmp_ / "with space";
+  ASSERT_EQ(
+      run(quote((kStudyData / "design.json").string()) + " --out " + quote(out.string()) + " -j 1"),
+      0)
+      << err_;
+  const std::string report = (fs::path(kExe).parent_path() / "egress-report").string();
+  EXPECT_EQ(last_line(err_), "Report: " + report + " '" + out.generic_string() + "/'") << err_;
+}
+
+TEST_F(EgressStudyCli, ThreadsAboveTheCoresWarn) {
+  const unsigned cores = std::thread::hardware_concurrency();
+  ASSERT_GT(cores, 0u);
+  // A missing design: refused after the argument checks, so no 4096 threads are started.
+  EXPECT_EQ(run(quote((tmp_ / "missing.json").string()) + " -j 4096"), 2);
+  EXPECT_NE(err_.find("warning: -j 4096 is more than the " + std::to_string(cores) + " cores"),
+            std::string::npos)
+      << err_;
+  EXPECT_EQ(run(quote((tmp_ / "missing.json").string()) + " -j " + std::to_string(cores)), 2);
+  EXPECT_EQ(err_.find("cores"), std::string::npos) << err_;
+}
+
+TEST_F(EgressStudyCli, AFileForAnotherProgramIsNamedAsSuch) {
+  EXPECT_EQ(run(quote((kSource / "studies/driver.json").string())), 2);
+  EXPECT_NE(err_.find("this is a driver search file"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("use " + (fs::path(kExe).parent_path() / "egress-optimize").string() + " "),
+            std::string::npos)
+      << err_;
+  EXPECT_EQ(err_.find("unknown key"), std::string::npos) << err_;
+  EXPECT_EQ(run(quote((kSource / "studies/run.json").string())), 2);
+  EXPECT_NE(err_.find("this is a run file"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("use " + (fs::path(kExe).parent_path() / "egress-sim").string() + " "),
+            std::string::npos)
+      << err_;
+}
+
+TEST_F(EgressStudyCli, ARerunRemovesWhatTheEarlierStudyWroteAndSaysSo) {
+  // An earlier study with maps and histories, and its report; then a changed study (no maps,
+  // no histories) into the same folder: none of the earlier maps, runs, figures or report stay.
+  const fs::path out = tmp_ / "study";
+  const std::string design = R"({"name": "rerun", "base": ")" +
+                             (kStudyData / "run_short.json").generic_string() +
+                             R"(", "factors": [
+      {"name": "slope_deg", "path": "/bank/parametric/slope_deg", "values": [10, 30]},
+      {"name": "upshift_rpm", "path": "/driver/upshift_rpm", "values": [2800, 3800]}]MAPS})";
+  std::string with_maps = design;
+  with_maps.replace(with_maps.find("MAPS"), 4, R"(, "maps": [["slope_deg", "upshift_rpm"]])");
+  std::string without = design;
+  without.replace(without.find("MAPS"), 4, R"(, "maps": [])");
+  egress::test::write_text(tmp_ / "a.json", with_maps);
+  egress::test::write_text(tmp_ / "b.json", without);
+  ASSERT_EQ(
+      run(quote((tmp_ / "a.json").string()) + " --histories all -j 1 --out " + quote(out.string())),
+      0)
+      << err_;
+  ASSERT_TRUE(fs::exists(out / "maps"));
+  ASSERT_TRUE(fs::exists(out / "runs"));
+  egress::test::write_text(out / "report.html", "<html>the earlier study</html>");
+  fs::create_directories(out / "figures");
+  egress::test::write_text(out / "figures" / "outcomes.svg", "<svg/>");
+  egress::test::write_text(out / "notes.txt", "mine");  // not an output: kept
+  ASSERT_EQ(run(quote((tmp_ / "b.json").string()) + " -j 1 --out " + quote(out.string())), 0)
+      << err_;
+  for (const char* gone : {"maps", "runs", "figures", "report.html"})
+    EXPECT_FALSE(fs::exists(out / gone)) << gone;
+  EXPECT_TRUE(fs::exists(out / "notes.txt"));
+  EXPECT_TRUE(fs::exists(out / "summary.csv"));
+  EXPECT_NE(err_.find("removed the outputs of the earlier study in " + out.generic_string() +
+                      "/: maps/ (3 entries), runs/ (4 entries), figures/ (1 entry), report.html"),
+            std::string::npos)
+      << err_;
+  // --resume keeps what is there.
+  egress::test::write_text(out / "report.html", "<html>kept</html>");
+  ASSERT_EQ(run(quote((tmp_ / "b.json").string()) + " --resume -j 1 --out " + quote(out.string())),
+            0)
+      << err_;
+  EXPECT_TRUE(fs::exists(out / "report.html"));
 }
 
 TEST_F(EgressStudyCli, WarningsInsideAFactorsValueNameTheFactorAndThePathInIt) {
