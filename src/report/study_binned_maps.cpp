@@ -36,6 +36,9 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
   const std::string median_file =
       fs::path(file).replace_extension("").string() + ".median_egress_time_s.csv";
   const Table m = fs::exists(dir / median_file) ? read_table(dir / median_file) : Table{};
+  // The run count of every cell (maps/<a>__<b>.runs.csv, written beside each map).
+  const std::string runs_file = fs::path(file).replace_extension("").string() + ".runs.csv";
+  const Table n = fs::exists(dir / runs_file) ? read_table(dir / runs_file) : Table{};
   const std::size_t na = t.rows.size(), nb = t.header.size() - 1;
   const std::string corner = t.header.empty() ? "" : t.header[0];
   const std::size_t slash = std::min(corner.find('\\'), corner.size());
@@ -59,8 +62,9 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
   return render(
       figs, "conditioned_map_" + std::to_string(k),
       "Go/no-go map " + stem + " (maps/" + fs::path(file).filename().string() +
-          "): egress fraction per cell (colour, upper number) and median egress time of the runs "
-          "that egressed (lower number); bins of a sampled factor are its quantile bins; black "
+          "): egress fraction per cell (colour, upper number, with its run count where it fits; "
+          "no interval per cell) and median egress time of the runs that egressed (lower "
+          "number); bins of a sampled factor are its quantile bins; black "
           "line: the 50 % edge, on cell boundaries along numeric or binned axes." +
           key,
       1000, h, [&] {
@@ -72,8 +76,11 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
             const double f = t.num(i, static_cast<int>(j + 1));
             const int tc = fill_fraction_cell(x, y, f);
             const double med = i < m.rows.size() ? m.num(i, static_cast<int>(j + 1)) : kNaN;
-            annotate_cell(x, y, cell_w, cell_h, std::isfinite(f) ? fmt(f, 2) : "no runs",
-                          std::isfinite(med) ? fmt(med, 3) + " s" : "", tc);
+            const double runs = i < n.rows.size() ? n.num(i, static_cast<int>(j + 1)) : kNaN;
+            annotate_cell(
+                x, y, cell_w, cell_h,
+                fraction_label(f, std::isfinite(runs) ? static_cast<long>(runs) : 0, cell_w),
+                std::isfinite(med) ? fmt(med, 3) + " s" : "", tc);
           }
         }
         plscol0(kYellow, 240, 228, 66);

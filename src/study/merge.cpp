@@ -172,7 +172,7 @@ ordered_json merge_manifest(const std::vector<fs::path>& shards,
   m["version"] = kVersion;
   m["git_commit"] = kGitCommit;
   for (const char* k : {"design_name", "design_file", "design_kind", "design_hash", "expanded_hash",
-                        "seed", "design_runs"}) {
+                        "seed", "design_runs", "design"}) {
     if (first.contains(k)) m[k] = first[k];
   }
   m["runs_total"] = runs;

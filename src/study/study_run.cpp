@@ -312,6 +312,7 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
     m["seed"] = design.seed;
   }
   m["design_runs"] = total;
+  m["design"] = design_summary(design);  // what was studied, for the report's design table
   m["shard"] = {{"index", shard_index}, {"count", shard_count}};
   m["threads"] = threads;
   m["histories"] = histories_name(options.histories);

@@ -484,15 +484,17 @@ TEST_F(ReportTest, DefaultStudyReportAndBrowserScreenshot) {
   }
   EXPECT_GT(non_white, static_cast<long>(W) * H / 20)
       << "blank screenshot";  // a page of figures: >> 5 %
-  // The first map sits right under the 96 px header, within the first screen. Bounds: the
-  // header ends at 96 px (+ margin: 110); the first map's cells start below the "Go/no-go maps"
-  // heading, about 170 px down, so 400 leaves room for font differences; its navy and yellow
-  // cells cover about 150 000 px at this width, so 20 000 only rules out a stray icon or text;
-  // the two maps together span about 700 px (900: room, and not the whole page).
+  // The first map, the answer, sits right under the design table ("What was studied": its
+  // key/value rows and one row per factor), within the first screen. Bounds: the header ends at
+  // 96 px (+ margin: 110); the design table of the grid's five factors takes about 300 px, and
+  // the first map's cells start below the "Go/no-go maps" heading, about 470 px down, so 700
+  // leaves room for font differences and is still the first screen (1400 px); its navy and
+  // yellow cells cover about 150 000 px at this width, so 20 000 only rules out a stray icon or
+  // text; the two maps together span about 700 px (900: room, and not the whole page).
   EXPECT_EQ(map_above, 0);
   EXPECT_GT(map_below, 20000);
   EXPECT_GT(map_top, 110);
-  EXPECT_LT(map_top, 400);
+  EXPECT_LT(map_top, 700);
   EXPECT_LT(map_bottom - map_top, 900);
   png_image_free(&img);
 }
