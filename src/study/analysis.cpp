@@ -83,8 +83,18 @@ class LimitAnalysis final : public Analysis {
                           "monotone", "status", "transitions"}) {
       h.emplace_back(c);
     }
+    // The bracket again under the limit factor's own column name, which carries its unit
+    // (critical_slope_deg_lo): the columns above keep their names for existing readers.
+    h.push_back("critical_" + column_ + "_lo");
+    h.push_back("critical_" + column_ + "_hi");
     append_record(out, h);
-    for (const Combo& k : combos_) append_record(out, combo_fields(k));
+    for (const Combo& k : combos_) {
+      std::vector<std::string> f = combo_fields(k);
+      const std::size_t lo = factor_names_.size();
+      f.push_back(f[lo]);
+      f.push_back(f[lo + 1]);
+      append_record(out, f);
+    }
     return out;
   }
 

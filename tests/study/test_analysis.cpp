@@ -455,6 +455,12 @@ TEST_F(AnalysisStudy, LimitSearchAgreesWithThePlainScanAtItsToleranceWithFewerRu
         }
       }
     }
+    // The bracket again under the limit factor's column name (its unit in the name).
+    ASSERT_EQ(limits[0].size(), 11u);
+    EXPECT_EQ(limits[0][9], "critical_slope_deg_lo");
+    EXPECT_EQ(limits[0][10], "critical_slope_deg_hi");
+    EXPECT_EQ(limits[c][9], limits[c][1]);
+    EXPECT_EQ(limits[c][10], limits[c][2]);
     if (transitions == 1) {
       EXPECT_EQ(limits[c][1], lo) << "speed " << speed;
       EXPECT_EQ(limits[c][2], hi) << "speed " << speed;
