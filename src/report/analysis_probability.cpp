@@ -38,9 +38,10 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
                     bn = cb >= 0 ? human_label(t.header[1]) : "";
   const double prob_h = std::max(320.0, 90.0 + 56.0 * static_cast<double>(na));
   const MapMargin margin = map_margin(la, 1000, 0.16);
+  constexpr double kRight = 0.86;  // room for the colour bar
   std::string key;
   const std::vector<std::string> cols_shown = category_labels(
-      lb, 1000.0 * (0.96 - margin.vx0) / static_cast<double>(std::max<std::size_t>(1, nb)), false,
+      lb, 1000.0 * (kRight - margin.vx0) / static_cast<double>(std::max<std::size_t>(1, nb)), false,
       bn, "column", key);
   const FigureFiles f = render(
       figs, "probability_map",
@@ -52,9 +53,9 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
           "set); uncertain inputs sampled per combination." +
           key,
       1000, prob_h, [&] {
-        const double cell_w = 1000.0 * (0.96 - margin.vx0) / static_cast<double>(nb),
+        const double cell_w = 1000.0 * (kRight - margin.vx0) / static_cast<double>(nb),
                      cell_h = prob_h * (0.93 - 0.2) / static_cast<double>(na);
-        plvpor(margin.vx0, 0.96, 0.2, 0.93);
+        plvpor(margin.vx0, kRight, 0.2, 0.93);
         plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
         for (const auto& [ij, r] : row_of) {
           const double x = static_cast<double>(ij.second), y = static_cast<double>(ij.first);
@@ -79,6 +80,7 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
         map_row_labels(la, cell_h * static_cast<double>(na));
         if (!bn.empty()) plmtex("b", 3.0, 0.5, 0.5, bn.c_str());
         if (!an.empty()) plmtex("l", margin.label_disp, 0.5, 0.5, an.c_str());
+        draw_fraction_colour_bar(0.2, 0.93);
       });
   std::vector<std::vector<std::string>> rows;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
