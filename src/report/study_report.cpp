@@ -142,8 +142,13 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
   const StudyRows s = study_rows(dir, manifest, notes);
   const std::vector<long> counts = outcome_counts(s);
   const std::string maps_html = go_no_go_maps(s, manifest, figs, notes);
-  const std::string outcomes_html = outcomes_by_level(s, counts, figs);
-  const std::string times_html = egress_times(s, figs);
+  // Outcomes by level and the egress-time histogram mean something over levels that were chosen
+  // (a factorial, a list, an uncertain design's combinations), not over a limit search's
+  // bisection points or a sensitivity design's Saltelli matrices: there only the counts.
+  const bool chosen_levels =
+      !fs::exists(dir / "limits.csv") && !fs::exists(dir / "sensitivity.csv");
+  const std::string outcomes_html = chosen_levels ? outcomes_by_level(s, counts, figs) : "";
+  const std::string times_html = chosen_levels ? egress_times(s, figs) : "";
 
   // The answer first: for a limit search, an uncertain or a sensitivity design its analysis
   // (limit curves, probability map, index bars), for the other designs the go/no-go maps; then
@@ -156,8 +161,16 @@ std::string study_report(const fs::path& dir, const fs::path& figs,
   body += design_section(manifest);
   if (analysis_first) body += analysis_html;
   if (!maps_html.empty()) body += "<h2 id=\"maps\">Go/no-go maps</h2>\n" + maps_html;
-  body += "<h2 id=\"outcomes\">Outcomes</h2>\n" + outcome_table(counts) + outcomes_html;
-  if (!times_html.empty()) body += "<h2 id=\"egress-times\">Egress times</h2>\n" + times_html;
+  body += "<h2 id=\"outcomes\">Outcomes</h2>\n" + outcome_table(counts);
+  if (chosen_levels) {
+    body += outcomes_html;
+    if (!times_html.empty()) body += "<h2 id=\"egress-times\">Egress times</h2>\n" + times_html;
+  } else {
+    body +=
+        "<p>Outcome counts only: the runs of a limit search (its scan and bisection points) "
+        "or of a sensitivity design (its sample matrices) are not levels one reads outcomes "
+        "or egress times over.</p>\n";
+  }
   if (!analysis_first) body += analysis_html;
   if (manifest.is_object()) body += provenance_section(manifest);
   const std::string name =

@@ -99,6 +99,10 @@ TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
   const std::string svg = svg_text(read_text(d / "figures" / "limit_curves.svg"));
   EXPECT_NE(svg.find("critical bank slope [deg]"), std::string::npos) << svg;
   EXPECT_NE(svg.find("water level [m]"), std::string::npos) << svg;
+  // A limit search's runs are bisection points, not chosen levels: no outcome-by-level bars, no
+  // egress-time histogram, only the counts.
+  EXPECT_EQ(html.find("id=\"egress-times\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(d / "figures" / "outcomes_by_level.svg"));
   // Each computed point names its failure mode (the bracket's outcome that is not egressed).
   EXPECT_NE(svg.find("stuck"), std::string::npos) << svg;
   {
