@@ -27,16 +27,6 @@ inline std::vector<std::string> command_line(int argc, char** argv) {
   return std::vector<std::string>(argv, argv + argc);
 }
 
-/// The current UTC time, ISO 8601 to the second ("2026-01-31T12:00:00Z").
-inline std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 /// Another program of the suite as this one was invoked: argv[0] "./build/egress-study" and
 /// "egress-report" give "./build/egress-report"; a bare name (found on PATH) stays bare.
 inline std::string sibling_program(const char* argv0, const std::string& name) {

@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
                               {"command_line", egress::apps::command_line(argc, argv)},
                               {"run_file", run_file},
                               {"overrides", overrides},
-                              {"date_utc", egress::apps::utc_now()}};
+                              {"date_utc", egress::io::utc_now()}};
     io::write_run_outputs(dir, result, inputs, recorded);
     std::cout << io::summary_json(result, inputs).dump(2) << "\n";
     std::cerr << "egress-sim: " << egress::to_string(result.outcome) << "; outputs in "

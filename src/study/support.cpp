@@ -138,15 +138,6 @@ std::ostream& null_stream() {
   return discard;
 }
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 std::string value_text(const nlohmann::json& v) { return text_of(v); }
 std::string value_text(const nlohmann::ordered_json& v) { return text_of(v); }
 

@@ -8,6 +8,7 @@
 #include <ostream>
 #include <string>
 
+#include "egress/io/output.hpp"
 #include "egress/study/stop.hpp"
 
 namespace egress::study {
@@ -40,8 +41,8 @@ std::string report_line(const std::string& report_program, const std::filesystem
 /// A stream that discards what is written to it (the log of --quiet).
 std::ostream& null_stream();
 
-/// Current time, "YYYY-MM-DDTHH:MM:SSZ".
-std::string utc_now();
+/// Current time, "YYYY-MM-DDTHH:MM:SSZ" (one definition, in io).
+using io::utc_now;
 
 /// The CSV text of a value: numbers shortest round-trip (integers as integers), strings as
 /// they are, booleans true/false, null empty, objects their "name" if it is a string, else

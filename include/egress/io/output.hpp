@@ -8,11 +8,15 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <string>
 
 #include "egress/model/params.hpp"
 #include "egress/sim/result.hpp"
 
 namespace egress::io {
+
+/// The current UTC time, ISO 8601 to the second ("2026-01-31T12:00:00Z"), for provenance.
+std::string utc_now();
 
 /// Summary, keys in this order: name, outcome, reason, egress_time_s (null unless egressed),
 /// end_time_s, final_x_m, max_pitch_deg, min_pitch_deg, max_slip, max_sinkage_m,
