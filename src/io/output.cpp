@@ -171,15 +171,27 @@ void write_bank_csv(std::ostream& out, const RunResult& result, const RunInputs&
   const BankSnapshot& b = result.bank;
   const double water = inputs.bank.water_level;
   out << "x_m,original_elevation_m,current_elevation_m\n";
-  std::string row;
+  // One buffer for the whole file, and an unrutted point's elevation formatted once for both
+  // columns (more than half the grid on a run that stops on the bank): the shortest-form
+  // formatting is most of egress-sim's output cost.
+  std::string text;
+  text.reserve(64 * b.original.size());
   for (std::size_t k = 0; k < b.original.size(); ++k) {
-    row.clear();
-    append_double(row, b.x0 + b.dx * static_cast<double>(k));
-    cell(row, water - b.original[k]);
-    cell(row, water - (k < b.current.size() ? b.current[k] : b.original[k]));
-    row += '\n';
-    out << row;
+    append_double(text, b.x0 + b.dx * static_cast<double>(k));
+    text += ',';
+    const std::size_t from = text.size();
+    const double original = water - b.original[k];
+    append_double(text, original);
+    const double current = water - (k < b.current.size() ? b.current[k] : b.original[k]);
+    text += ',';
+    if (current == original && std::signbit(current) == std::signbit(original)) {  // same text
+      text.append(text, from, text.size() - 1 - from);
+    } else {
+      append_double(text, current);
+    }
+    text += '\n';
   }
+  out << text;
 }
 
 void write_run_outputs(const fs::path& dir, const RunResult& result, const RunInputs& inputs) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 
 #include "model/dynamics.hpp"
 #include "sim/outcome_monitor.hpp"
@@ -12,13 +13,50 @@
 namespace egress {
 namespace {
 
+// A first guess of a root and how far from it the root is expected (decreasing_root).
+struct WarmStart {
+  double guess = 0.0;
+  double width = 0.0;  ///< <= 0: no guess
+};
+
 // Root of a decreasing function f on a bracket grown from [lo, hi] geometrically (the step
 // doubles) until f(lo) > 0 > f(hi), at most `grow` times on each side; then the Illinois
 // variant of regula falsi to |hi - lo| <= tol. Returns the nearer end if no sign change is
 // found (the function has no root in reach: e.g. an axle hanging on its stop).
+//
+// With a warm start the bracket is first [guess - width, guess + width], its sides moved
+// outward by doubling steps towards lo and hi while f keeps its sign, then grown beyond them as
+// above: the same root to `tol` (the same bracketing rules, a root is found wherever it was
+// without the guess), but from a guess near it in a few evaluations instead of the twenty or so
+// from the whole range (the nested solves of the settle re-solve from a neighbouring pose).
 double decreasing_root(const std::function<double(double)>& f, double lo, double hi, double tol,
-                       int grow = 40) {
-  double flo = f(lo), fhi = f(hi);
+                       int grow = 40, WarmStart warm = {}) {
+  double flo = 0.0, fhi = 0.0;
+  if (warm.width > 0.0 && std::isfinite(warm.guess)) {
+    double w = warm.width, a = warm.guess - w, b = warm.guess + w;
+    double fa = f(a), fb = f(b);
+    while (fa < 0.0 && a > lo) {  // the root is below a
+      b = a;
+      fb = fa;
+      w *= 2.0;
+      a = std::max(lo, a - w);
+      fa = f(a);
+    }
+    while (fb > 0.0 && b < hi) {  // the root is above b
+      a = b;
+      fa = fb;
+      w *= 2.0;
+      b = std::min(hi, b + w);
+      fb = f(b);
+    }
+    lo = a;
+    hi = b;
+    flo = fa;
+    fhi = fb;
+  } else {
+    flo = f(lo);
+    fhi = f(hi);
+  }
   double step = std::max(hi - lo, 0.05);
   for (int k = 0; k < grow && flo < 0.0; ++k) {
     hi = lo;
@@ -68,7 +106,8 @@ class Settler {
         start_(start),
         y_(y),
         L_(model.layout()),
-        full_(2 + model.layout().n_axles) {
+        full_(2 + model.layout().n_axles),
+        axle_moved_(model.layout().n_axles, 0.0) {
     const Vehicle& veh = model.inputs().vehicle;
     double mass = veh.body_mass;
     for (const Axle& a : veh.axles) {
@@ -104,12 +143,18 @@ class Settler {
     for (int i = 0; i < L_.n_axles; ++i) {
       const Suspension& s = veh.axles[i].suspension;
       double& zi = y_[L_.zi(i)];
+      const double before = zi;
+      // Warm: from the axle's last balance, within twice its last move (the body has moved
+      // by about as much since), at least 10 tolerances.
+      const WarmStart warm{zi,
+                           axle_moved_[i] > 0.0 ? std::max(2.0 * axle_moved_[i], 10.0 * tol) : 0.0};
       zi = decreasing_root(
           [&](double z) {
             zi = z;
             return model_.axle_static_residual(bank_, start_, y_.data(), i);
           },
-          s.bump_stop_position - 0.05, s.rebound_stop_position + 0.05, tol);
+          s.bump_stop_position - 0.05, s.rebound_stop_position + 0.05, tol, 40, warm);
+      axle_moved_[i] = std::min(std::max(std::abs(zi - before), tol), kWarmWidthMax);
     }
   }
 
@@ -128,9 +173,35 @@ class Settler {
     model_.static_residuals(bank_, start_, y_.data(), full_.data());
     return full_[0];
   }
-  double heave_root(double th, double tol, bool axles_settled = true) {
-    const double at = axles_settled ? axle_tol(tol) : 0.0;
-    return decreasing_root([&](double z) { return body_heave(z, th, at); }, z_clear_, z_deep_, tol);
+  // The root of the body heave at pitch th. Warm from `first` if given, else (once a heave root
+  // has been found) from the last one, within twice its last move.
+  double heave_root(double th, double tol, WarmStart first = {}) {
+    const double at = axle_tol(tol);
+    const double before = y_[StateLayout::z];
+    const WarmStart warm =
+        first.width > 0.0
+            ? first
+            : WarmStart{before,
+                        heave_moved_ > 0.0 ? std::max(2.0 * heave_moved_, 10.0 * tol) : 0.0};
+    const double z = decreasing_root([&](double zz) { return body_heave(zz, th, at); }, z_clear_,
+                                     z_deep_, tol, 40, warm);
+    heave_moved_ = std::min(std::max(std::abs(z - before), tol), kWarmWidthMax);
+    return z;
+  }
+  // The heave at which the vehicle at pitch th, its axles as in y_, lowered from above, first
+  // meets the current profile: the least over the wheels of the heave that puts the rim's lowest
+  // point on the ground under its centre. The balance lies below it by the wheels' sinkage.
+  double touch_heave(double th) const {
+    const Vehicle& veh = model_.inputs().vehicle;
+    const BankModel& m = model_.bank();
+    const double sn = std::sin(th), cs = std::cos(th), x = y_[StateLayout::x];
+    double z = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < L_.n_axles; ++i) {
+      const double xi = veh.axles[i].x, zi = y_[L_.zi(i)];
+      const double xc = x + xi * cs + zi * sn, zc_rel = -xi * sn + zi * cs;  // wheel_centre
+      z = std::min(z, bank_.current_z(m, xc) - veh.axles[i].wheel.radius - zc_rel);
+    }
+    return z;
   }
   // Axles at their static spring deflection under an equal share of the sprung weight.
   void axles_at_static_deflection() {
@@ -144,9 +215,80 @@ class Settler {
   }
   // Pitch moment with heave and axles settled at pitch th (decreasing in th).
   double pitch_moment(double th, double tol) {
+    if (balance_at_pitch(th, tol)) return full_[1];
     const double z = heave_root(th, tol);
     body_heave(z, th, axle_tol(tol));
     return full_[1];
+  }
+
+  // The heave and the axles balanced at pitch th by Newton on (z, z_i) from the pose in y_
+  // (the balance at a neighbouring pitch, where the march and its root solve call it): a few
+  // iterations where the nested roots take a hundred single-axle evaluations. The same root:
+  // at a fixed pitch each axle's residual decreases with its z_i and the heave's (axles
+  // balanced) with z, so the balance is unique; Newton stops when its step is below `tol`, as
+  // the nested roots do at that bracket width. It gives up, restoring y_, where it does not
+  // converge in kIterations or a step does not lower the residual (a wheel's contact
+  // beginning or a jump of the soil force between the poses: the nested roots, bracketed,
+  // take over). Forward differences over 1e-7 m, far from both the pose's round-off and the
+  // millimetres over which the soil force's stiffness changes.
+  bool balance_at_pitch(double th, double tol) {
+    constexpr int kIterations = 8, kBacktracks = 4;
+    constexpr double kStepMax = 0.05;  // [m] per iteration: a neighbouring balance
+    const int n = 1 + L_.n_axles;
+    auto var = [&](int k) -> double& { return k == 0 ? y_[StateLayout::z] : y_[L_.zi(k - 1)]; };
+    auto sub = [&](Eigen::VectorXd& out) {
+      model_.static_residuals(bank_, start_, y_.data(), full_.data());
+      out[0] = full_[0] / weight_;
+      for (int i = 0; i < L_.n_axles; ++i) out[1 + i] = full_[2 + i] / weight_;
+    };
+    Eigen::VectorXd v(n), r(n), r2(n), dv(n);
+    Eigen::MatrixXd J(n, n);
+    for (int k = 0; k < n; ++k) v[k] = var(k);
+    const double th_before = y_[StateLayout::theta];
+    y_[StateLayout::theta] = th;
+    auto give_up = [&]() {
+      for (int k = 0; k < n; ++k) var(k) = v[k];
+      y_[StateLayout::theta] = th_before;
+      return false;
+    };
+    sub(r);
+    double nrm = r.norm();
+    Eigen::VectorXd v_it(n);
+    for (int it = 0; it < kIterations; ++it) {
+      for (int k = 0; k < n; ++k) v_it[k] = var(k);
+      for (int k = 0; k < n; ++k) {
+        constexpr double h = 1e-7;
+        const double vk = var(k);
+        var(k) = vk + h;
+        sub(r2);
+        J.col(k) = (r2 - r) / h;
+        var(k) = vk;
+      }
+      dv = J.partialPivLu().solve(-r);
+      if (!dv.allFinite()) return give_up();
+      const double big = dv.cwiseAbs().maxCoeff();
+      if (big > kStepMax) return give_up();
+      // Backtracked on the residual norm: far from the balance (the march's pitch steps move it
+      // by centimetres) the soil's stiffening overshoots a full step.
+      double n2 = nrm;
+      for (int ls = 0; ls < kBacktracks; ++ls) {
+        for (int k = 0; k < n; ++k) var(k) = v_it[k] + dv[k];
+        sub(r2);
+        n2 = r2.norm();
+        if (n2 < nrm || big <= tol) break;
+        dv *= 0.5;
+      }
+      if (!(n2 < nrm) && big > tol) return give_up();
+      r = r2;
+      nrm = n2;
+      if (big <= tol) {
+        heave_moved_ = std::min(std::max(std::abs(var(0) - v[0]), tol), kWarmWidthMax);
+        for (int i = 0; i < L_.n_axles; ++i)
+          axle_moved_[i] = std::min(std::max(std::abs(var(1 + i) - v[1 + i]), tol), kWarmWidthMax);
+        return true;
+      }
+    }
+    return give_up();
   }
 
   double norm() {
@@ -160,14 +302,21 @@ class Settler {
     return k == 0 ? StateLayout::z : k == 1 ? StateLayout::theta : L_.zi(k - 2);
   }
 
-  // Newton on (z, theta, z_i) from the pose in y_. Returns the final scaled norm.
+  // Newton on (z, theta, z_i) from the pose in y_. Returns the final scaled norm. It stops
+  // where it stalls: when kStallIterations iterations have not halved the norm (near a root the
+  // secant Jacobian halves it in one or two; a stall is a start without a smooth root on the
+  // wheels, which the march settles, and cost up to 100 iterations of line searches before).
   double newton(int& iterations, double tol) {
+    constexpr int kStallIterations = 5;
     const int n = 2 + L_.n_axles;
     Eigen::VectorXd r(n), r2(n), v(n), dv(n);
     Eigen::MatrixXd J(n, n);
     residuals(r.data());
     double nrm = r.norm();
+    double history[kStallIterations];  // the norm at the start of the last iterations
     for (int it = 0; it < 100 && nrm > tol; ++it) {
+      if (it >= kStallIterations && !(nrm <= 0.5 * history[it % kStallIterations])) break;
+      history[it % kStallIterations] = nrm;
       iterations = it + 1;
       for (int k = 0; k < n; ++k) v[k] = y_[unknown(k)];
       // Forward differences over 1 mm (or 1 mrad): a secant slope wide enough to see across the
@@ -316,8 +465,20 @@ class Settler {
       int box = 0;
       return body_penetration(veh, model_.bank(), bank_, y_.data(), at_x, box) >= 0.0;
     };
+    // The march's steps and the touch's bisection need only the moment's sign and whether the
+    // body reaches the bank: the heave to kCoarseTol (the axles to a tenth of it). A moment
+    // within kSignGuard of weight x span of zero, where that error could turn its sign (soil
+    // stiffness up to 1e8 N/m per axle, so a force error up to 10 N, times the span), is taken
+    // again to `tol`; the bracket found is then the one the full tolerance finds, and the root
+    // in it is solved to `tol`.
+    constexpr double kCoarseTol = 1e-7;  // [m]
+    constexpr double kSignGuard = 1e-2;
+    auto step_moment = [&](double t) {
+      const double mc = pitch_moment(t, std::max(tol, kCoarseTol));
+      return std::abs(mc) > kSignGuard * weight_ * span_ ? mc : pitch_moment(t, tol);
+    };
     double th = th0_;
-    double m = pitch_moment(th, tol);
+    double m = step_moment(th);
     if (touches()) return Flow::body_where_lowered;  // on its body at the bank's pitch
     const double dir = m >= 0.0 ? 1.0 : -1.0;
     // To the capsize limit (OutcomeRules::pitch_limit) the way it turns, at least kPitchRange.
@@ -327,12 +488,12 @@ class Settler {
     for (int k = 1; k <= steps; ++k) {
       const double prev = th;
       th = th0_ + dir * std::min(range, k * kMarchStep);
-      m = pitch_moment(th, tol);
+      m = step_moment(th);
       if (touches()) {  // the body reaches the bank between prev and th
         double clear = prev, touch = th;
         while (std::abs(touch - clear) > 1e-6) {
           const double mid = 0.5 * (clear + touch);
-          pitch_moment(mid, tol);
+          pitch_moment(mid, std::max(tol, kCoarseTol));
           (touches() ? touch : clear) = mid;
         }
         pitch_moment(touch, tol);  // the pose at the touch
@@ -369,6 +530,11 @@ class Settler {
   double span_ = 1.0, reach_ = 0.0, weight_ = 1.0;
   double z_clear_ = 0.0, z_deep_ = 0.0;
   double th0_ = 0.0;
+  // The warm starts of the nested roots: how far the last heave root and each axle's last
+  // root moved from their guesses (0: not solved yet, no guess), capped at kWarmWidthMax.
+  static constexpr double kWarmWidthMax = 0.05;  // [m]: the cold bracket's own first step
+  double heave_moved_ = 0.0;
+  std::vector<double> axle_moved_;
 };
 
 }  // namespace
@@ -390,7 +556,9 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
       xb > xa ? std::atan2(-(bank.current_z(m, xb) - bank.current_z(m, xa)), xb - xa) : 0.0;
   s.set_bank_pitch(th0);
   s.axles_at_static_deflection();
-  const double z0 = s.heave_root(th0, 1e-4);
+  // From the heave where a wheel first touches: the soil carries the vehicle a few centimetres
+  // below it (a start afloat or deep in soft soil grows the bracket from there).
+  const double z0 = s.heave_root(th0, 1e-4, {s.touch_heave(th0) + 0.02, 0.05});
   s.body_heave(z0, th0, 1e-7);
 
   constexpr double kNewtonTol = 1e-10;  // of the weight: about 1 mN for the M151

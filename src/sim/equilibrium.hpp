@@ -50,17 +50,27 @@ struct EquilibriumResult {
 /// the bed" (the soil carries more than the weight), the bracket grown geometrically, and solved
 /// by the Illinois method; (3) Newton on all 2 + n_A unknowns with a finite-difference Jacobian
 /// solved by Eigen (column-pivoting QR), steps limited to the bracket and backtracked on the
-/// residual norm; its root is the start if it is stable in pitch (the pitch moment, heave and
-/// axles re-balanced, falls as the pitch rises); (4) otherwise the march (MODEL-NOTES 2.24,
-/// 2.27): from the bank's pitch, in the direction the pitch moment turns the vehicle, with the
-/// heave and axles balanced at each pitch, to the first sign change of the moment (bracketed,
-/// solved as a 1-D root, then polished by Newton safeguarded by the bracket) or the first
-/// pitch where the body reaches the bank (EquilibriumResult::tipped); (5) where the bracketed
+/// residual norm, stopped where 5 iterations have not halved the norm (a start without a smooth
+/// root on the wheels, which (4) settles); its root is the start if it is stable in pitch (the
+/// pitch moment, heave and axles re-balanced, falls as the pitch rises); (4) otherwise the march
+/// (MODEL-NOTES 2.24, 2.27): from the bank's pitch, in the direction the pitch moment turns the
+/// vehicle, with the heave and axles balanced at each pitch, to the first sign change of the moment
+/// (bracketed, solved as a 1-D root, then polished by Newton safeguarded by the bracket) or the
+/// first pitch where the body reaches the bank (EquilibriumResult::tipped); (5) where the bracketed
 /// root leaves residuals, each across a jump of the soil force (EquilibriumResult::at_jump),
 /// the pose inside the jumps. Where the march reaches the edge of its search (the capsize pitch
 /// limit, OutcomeRules::pitch_limit, or 0.5 rad from the bank's pitch if farther) with the body
 /// clear, there is no equilibrium (Newton's unstable one aside,
 /// EquilibriumResult::unstable).
+///
+/// Cost (bench/bench_settle.cpp): the nested roots are warm-started (the heave at the bank's
+/// pitch from where a wheel first touches the ground, every later root from the last one within
+/// twice its last move), and at each pitch of (4) the heave and axles are balanced first by a
+/// Newton solve on (z, z_i) from the neighbouring pitch's balance, the bracketed roots only where
+/// that does not converge. The same roots to their tolerances: the starts agree with the
+/// unaccelerated solve's to 5e-11 (m, rad) on studies/scenario_sample.json, except inside a jump
+/// of the soil force (EquilibriumResult::at_jump), where the pose is any point of the jump the
+/// nested solve ends at.
 /// `y` (size layout().size()) holds x'_CG and the velocities on entry; on return also the pose:
 /// Newton's where it is stable, the march's balance (polished) or the pose inside a jump, the
 /// one where the body reaches the bank (EquilibriumResult::tipped), otherwise Newton's best.
