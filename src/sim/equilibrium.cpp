@@ -308,6 +308,7 @@ class Settler {
   // wheels, which the march settles, and cost up to 100 iterations of line searches before).
   double newton(int& iterations, double tol) {
     constexpr int kStallIterations = 5;
+    constexpr double kFineNorm = 1e-5;
     const int n = 2 + L_.n_axles;
     Eigen::VectorXd r(n), r2(n), v(n), dv(n);
     Eigen::MatrixXd J(n, n);
@@ -322,9 +323,11 @@ class Settler {
       // Forward differences over 1 mm (or 1 mrad): a secant slope wide enough to see across the
       // kink where a lightly loaded wheel's contact begins (the soil force starts from zero with
       // a finite stiffness); with 1e-7 steps Newton stalled at 1e-2 of the weight on the
-      // default run's start, whose rear wheels carry 1 % of the weight in the water.
+      // default run's start, whose rear wheels carry 1 % of the weight in the water. Near the
+      // root (norm below kFineNorm) over 1e-7: the secant over 1 mm converges only linearly
+      // (about one digit an iteration), the local slope quadratically.
+      const double h = nrm < kFineNorm ? 1e-7 : 1e-3;
       for (int k = 0; k < n; ++k) {
-        const double h = 1e-3;
         y_[unknown(k)] = v[k] + h;
         residuals(r2.data());
         J.col(k) = (r2 - r) / h;
@@ -558,8 +561,9 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
   s.axles_at_static_deflection();
   // From the heave where a wheel first touches: the soil carries the vehicle a few centimetres
   // below it (a start afloat or deep in soft soil grows the bracket from there).
-  const double z0 = s.heave_root(th0, 1e-4, {s.touch_heave(th0) + 0.02, 0.05});
+  const double z0 = s.heave_root(th0, 1e-3, {s.touch_heave(th0) + 0.02, 0.05});
   s.body_heave(z0, th0, 1e-7);
+  const std::vector<double> lowered_pose = s.pose();  // balanced at the bank's pitch
 
   constexpr double kNewtonTol = 1e-10;  // of the weight: about 1 mN for the M151
   constexpr double kAccept = 1e-6;      // accepted: 1e-6 of the weight (and of weight x span)
@@ -577,6 +581,8 @@ EquilibriumResult settle(const VehicleModel& model, const BankState& bank,
     const std::vector<double> newton_pose = s.pose();
     const double newton_residual = out.residual;
     double lo = 0.0, hi = 0.0;
+    s.set_pose(lowered_pose);  // the march starts where the vehicle was lowered, not where
+                               // Newton stopped: its first balance is then a step away
     switch (s.march(1e-10, lo, hi)) {
       case Settler::Flow::balanced: {
         const std::vector<double> nested_pose = s.pose();
