@@ -25,7 +25,7 @@ inline void print_design_warnings(const study::Design& design, const std::string
                                   std::ostream& log) {
   // The runs that will run: every run of the design, or a limit search's scan.
   std::vector<long> ids;
-  const bool limit = design.kind == study::DesignKind::limit;
+  const bool limit = study::is_limit_search(design);
   if (limit) {
     const long combos = study::combination_count(design);
     const long stride = long{1} << design.limit.bisections;

@@ -48,6 +48,60 @@ std::string num(double x) { return std::isnan(x) ? std::string() : io::format_do
 
 // ---------------------------------------------------------------- limit search
 
+/// One evaluated point of a combination's limit search: the limit factor's value (its
+/// summary.csv text) and the outcome.
+struct LimitPoint {
+  std::string value, outcome;
+};
+
+/// What a combination's points (ascending in the limit factor) say: every transition of class
+/// (index of the point below it) and the critical one, the first in the stated direction.
+struct LimitTransitions {
+  std::vector<std::size_t> all;
+  long critical = -1;  ///< index into the points of the point below the critical bracket
+};
+
+LimitTransitions limit_transitions(const std::vector<LimitPoint>& points,
+                                   const std::vector<std::string>& success,
+                                   bool success_to_failure) {
+  LimitTransitions t;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const bool from_success = is_success(success, points[i].outcome);
+    if (from_success == is_success(success, points[i + 1].outcome)) continue;
+    t.all.push_back(i);
+    if (t.critical < 0 && from_success == success_to_failure) t.critical = static_cast<long>(i);
+  }
+  return t;
+}
+
+/// The critical value a sensitivity design analyses (docs/study.md, "Designs"): the midpoint of
+/// the critical bracket; without one, censored at a range end: at the first point's value if
+/// that point is already on the far side of the transition (a failure, for success_to_failure),
+/// else at the last point's value.
+struct CriticalValue {
+  double value = std::nan("");
+  std::string censored;  ///< "", "from" or "to"
+};
+
+CriticalValue critical_value(const std::vector<LimitPoint>& points, const LimitTransitions& t,
+                             const std::vector<std::string>& success, bool success_to_failure) {
+  CriticalValue c;
+  if (points.empty()) return c;
+  double lo = std::nan(""), hi = std::nan("");
+  if (t.critical >= 0) {
+    const auto i = static_cast<std::size_t>(t.critical);
+    if (to_number(points[i].value, lo) && to_number(points[i + 1].value, hi)) {
+      c.value = 0.5 * (lo + hi);
+    }
+    return c;
+  }
+  const bool far_side = is_success(success, points.front().outcome) != success_to_failure;
+  c.censored = far_side ? "from" : "to";
+  double v = std::nan("");
+  if (to_number(far_side ? points.front().value : points.back().value, v)) c.value = v;
+  return c;
+}
+
 class LimitAnalysis final : public Analysis {
  public:
   LimitAnalysis(const ordered_json& spec, const std::vector<std::string>& header)
@@ -59,7 +113,8 @@ class LimitAnalysis final : public Analysis {
         success_(spec.at("success").get<std::vector<std::string>>()),
         success_to_failure_(spec.at("direction").get<std::string>() == "success_to_failure"),
         grid_points_(spec.at("grid_points").get<long>()),
-        tolerance_(spec.at("tolerance").get<double>()) {}
+        tolerance_(spec.at("tolerance").get<double>()),
+        saltelli_k_(spec.value("saltelli_k", 0L)) {}
 
   void add(const std::vector<std::string>& row) override {
     const long id = run_id_of(row);
@@ -78,7 +133,10 @@ class LimitAnalysis final : public Analysis {
 
   std::string csv() const override {
     std::string out;
-    std::vector<std::string> h = factor_names_;
+    // A sensitivity design's critical values: one row per Saltelli point, named first.
+    std::vector<std::string> h;
+    if (saltelli_k_ > 0) h = {"point", "base_sample", "matrix"};
+    h.insert(h.end(), factor_names_.begin(), factor_names_.end());
     for (const char* c : {"critical_lo", "critical_hi", "outcome_lo", "outcome_hi", "runs",
                           "monotone", "status", "transitions"}) {
       h.emplace_back(c);
@@ -87,12 +145,29 @@ class LimitAnalysis final : public Analysis {
     // (critical_slope_deg_lo): the columns above keep their names for existing readers.
     h.push_back("critical_" + column_ + "_lo");
     h.push_back("critical_" + column_ + "_hi");
+    if (saltelli_k_ > 0) {
+      h.push_back("critical_" + column_);  // what the indices analyse
+      h.emplace_back("censored");
+    }
     append_record(out, h);
     for (const Combo& k : combos_) {
       std::vector<std::string> f = combo_fields(k);
       const std::size_t lo = factor_names_.size();
       f.push_back(f[lo]);
       f.push_back(f[lo + 1]);
+      if (saltelli_k_ > 0) {
+        const CriticalValue v =
+            critical_value(k.points, limit_transitions(k.points, success_, success_to_failure_),
+                           success_, success_to_failure_);
+        f.push_back(num(v.value));
+        f.push_back(v.censored.empty() ? "no" : v.censored);
+        const long j = k.index / (saltelli_k_ + 2), m = k.index % (saltelli_k_ + 2);
+        const std::string matrix = m == 0 ? "A"
+                                   : m == 1
+                                       ? "B"
+                                       : "AB_" + factor_names_.at(static_cast<std::size_t>(m - 2));
+        f.insert(f.begin(), {std::to_string(k.index), std::to_string(j), matrix});
+      }
       append_record(out, f);
     }
     return out;
@@ -105,8 +180,10 @@ class LimitAnalysis final : public Analysis {
       non_monotone += s.transitions.size() > 1 ? 1 : 0;
       none += s.transitions.empty() ? 1 : 0;
     }
+    const std::string what =
+        saltelli_k_ > 0 ? " Saltelli points (one limit search each)" : " combinations";
     return "egress-study: limit search over " + column_ + ": " + std::to_string(combos_.size()) +
-           " combinations, " + std::to_string(runs_) + " runs (a plain scan at the tolerance " +
+           what + ", " + std::to_string(runs_) + " runs (a plain scan at the tolerance " +
            io::format_double(tolerance_) + " needs " + std::to_string(plain_runs()) + "); " +
            std::to_string(non_monotone) + " non-monotone, " + std::to_string(none) +
            " without a transition in range\n";
@@ -124,51 +201,39 @@ class LimitAnalysis final : public Analysis {
   }
 
  private:
-  struct Point {
-    std::string value, outcome;
-  };
   struct Combo {
     long index = 0;
     std::vector<std::string> levels;
-    std::vector<Point> points;  // ascending in the limit factor (run id order)
-  };
-  struct Transition {
-    std::size_t lo;  // index of the point below; the point above is lo + 1
+    std::vector<LimitPoint> points;  // ascending in the limit factor (run id order)
   };
   struct Summary {
-    std::vector<Transition> transitions;
+    std::vector<std::size_t> transitions;  // index of the point below; the one above is + 1
+    long critical = -1;
   };
 
   long plain_runs() const { return static_cast<long>(combos_.size()) * grid_points_; }
 
   Summary summarise(const Combo& k) const {
-    Summary s;
-    for (std::size_t i = 0; i + 1 < k.points.size(); ++i) {
-      if (is_success(success_, k.points[i].outcome) !=
-          is_success(success_, k.points[i + 1].outcome)) {
-        s.transitions.push_back({i});
-      }
-    }
-    return s;
+    const LimitTransitions t = limit_transitions(k.points, success_, success_to_failure_);
+    return Summary{t.all, t.critical};
   }
 
   std::vector<std::string> combo_fields(const Combo& k) const {
     const Summary s = summarise(k);
     std::vector<std::string> f = k.levels;
-    const Transition* critical = nullptr;
     std::string list;
-    for (const Transition& t : s.transitions) {
-      const bool from_success = is_success(success_, k.points[t.lo].outcome);
-      if (critical == nullptr && from_success == success_to_failure_) critical = &t;
+    for (const std::size_t lo : s.transitions) {
       if (!list.empty()) list += "; ";
-      list += k.points[t.lo].value + ".." + k.points[t.lo + 1].value + " " +
-              k.points[t.lo].outcome + ">" + k.points[t.lo + 1].outcome;
+      list += k.points[lo].value + ".." + k.points[lo + 1].value + " " + k.points[lo].outcome +
+              ">" + k.points[lo + 1].outcome;
     }
-    if (critical != nullptr) {
-      f.push_back(k.points[critical->lo].value);
-      f.push_back(k.points[critical->lo + 1].value);
-      f.push_back(k.points[critical->lo].outcome);
-      f.push_back(k.points[critical->lo + 1].outcome);
+    const bool has_critical = s.critical >= 0;
+    if (has_critical) {
+      const auto lo = static_cast<std::size_t>(s.critical);
+      f.push_back(k.points[lo].value);
+      f.push_back(k.points[lo + 1].value);
+      f.push_back(k.points[lo].outcome);
+      f.push_back(k.points[lo + 1].outcome);
     } else {
       f.emplace_back();
       f.emplace_back();
@@ -179,7 +244,7 @@ class LimitAnalysis final : public Analysis {
     f.emplace_back(s.transitions.size() <= 1 ? "true" : "false");
     f.emplace_back(s.transitions.empty()      ? "no transition in range"
                    : s.transitions.size() > 1 ? "non-monotone"
-                   : critical == nullptr      ? "opposite direction"
+                   : !has_critical            ? "opposite direction"
                                               : "ok");
     f.push_back(list);
     return f;
@@ -192,6 +257,7 @@ class LimitAnalysis final : public Analysis {
   bool success_to_failure_;
   long grid_points_;
   double tolerance_;
+  long saltelli_k_;  ///< > 0: the combinations are a sensitivity design's Saltelli points
   std::vector<Combo> combos_;
   long runs_ = 0;
 };
@@ -377,12 +443,31 @@ class SensitivityAnalysis final : public Analysis {
         confidence_(spec.at("confidence").get<double>()),
         seed_(spec.at("seed").get<std::uint64_t>()),
         outcome_(column_index(header, "outcome")),
-        value_(output_ == "egressed" ? outcome_ : column_index(header, output_)),
+        value_(output_ == "egressed" || output_ == "limit" ? outcome_
+                                                           : column_index(header, output_)),
         time_(column_index(header, "egress_time_s")),
-        values_(static_cast<std::size_t>(n_ * (k_ + 2)), std::nan("")) {}
+        values_(static_cast<std::size_t>(n_ * (k_ + 2)), std::nan("")) {
+    if (output_ == "limit") {
+      const ordered_json& l = spec.at("limit");
+      limit_column_ = l.at("column").get<std::string>();
+      limit_index_ = column_index(header, limit_column_);
+      grid_points_ = l.at("grid_points").get<long>();
+      success_ = l.at("success").get<std::vector<std::string>>();
+      success_to_failure_ = l.at("direction").get<std::string>() == "success_to_failure";
+      points_.resize(values_.size());
+    }
+  }
 
   void add(const std::vector<std::string>& row) override {
     const long id = run_id_of(row);
+    if (output_ == "limit") {
+      // A critical value: the point's limit search runs, ascending (rows in run id order).
+      const long point = id / grid_points_;
+      if (id < 0 || point >= n_ * (k_ + 2)) throw std::runtime_error("run id outside the design");
+      points_[static_cast<std::size_t>(point)].push_back({row.at(limit_index_), row.at(outcome_)});
+      critical_done_ = false;
+      return;
+    }
     if (id < 0 || id >= n_ * (k_ + 2)) throw std::runtime_error("run id outside the design");
     values_[static_cast<std::size_t>(id)] = output_value(row);
   }
@@ -412,7 +497,7 @@ class SensitivityAnalysis final : public Analysis {
 
   std::string log_text() const override {
     const SobolResult r = result();
-    std::string s = "egress-study: Sobol' indices of " + output_ +
+    std::string s = "egress-study: Sobol' indices of " + output_name() +
                     " (N = " + std::to_string(r.samples) + " of " + std::to_string(n_) +
                     " base samples):\n";
     char buf[200];
@@ -424,6 +509,14 @@ class SensitivityAnalysis final : public Analysis {
       s += buf;
     }
     s += resolution_text(r);
+    if (output_ == "limit") {
+      const CriticalCounts c = critical_counts();
+      s += "  critical " + limit_column_ + " of " + std::to_string(c.points) +
+           " Saltelli points (limits.csv): " + std::to_string(c.censored_from) +
+           " censored at the range's start (" + limit_column_ + " fails already there), " +
+           std::to_string(c.censored_to) + " at its end (no transition in range), " +
+           std::to_string(c.non_monotone) + " non-monotone (the first transition taken)\n";
+    }
     return s;
   }
   std::string manifest_key() const override { return "sensitivity"; }
@@ -440,10 +533,64 @@ class SensitivityAnalysis final : public Analysis {
     const Resolution z = resolution(r.indices);
     j["top_factor_resolved"] = z.top_resolved;
     j["ranking_resolved"] = z.ranking_resolved;
+    if (!r.indices.empty()) {
+      std::size_t top = 0;
+      for (std::size_t i = 0; i < z.rank.size(); ++i)
+        if (z.rank[i] == 1) top = i;
+      j["top_factor"] = factor_names_[top];
+    }
+    if (output_ == "limit") {
+      const CriticalCounts c = critical_counts();
+      ordered_json x;
+      x["column"] = limit_column_;
+      x["points"] = c.points;
+      x["runs"] = c.runs;
+      x["censored_at_from"] = c.censored_from;
+      x["censored_at_to"] = c.censored_to;
+      x["non_monotone"] = c.non_monotone;
+      x["opposite_direction"] = c.opposite;
+      j["critical_value"] = x;
+    }
     return j;
   }
 
  private:
+  struct CriticalCounts {
+    long points = 0, runs = 0, censored_from = 0, censored_to = 0, non_monotone = 0, opposite = 0;
+  };
+
+  std::string output_name() const {
+    return output_ == "limit" ? "critical " + limit_column_ : output_;
+  }
+
+  /// The critical value of every Saltelli point into values_ (once after the last add).
+  void compute_critical() const {
+    if (output_ != "limit" || critical_done_) return;
+    counts_ = CriticalCounts{};
+    for (std::size_t p = 0; p < points_.size(); ++p) {
+      const std::vector<LimitPoint>& pts = points_[p];
+      if (pts.empty()) {
+        values_[p] = std::nan("");
+        continue;
+      }
+      const LimitTransitions t = limit_transitions(pts, success_, success_to_failure_);
+      const CriticalValue v = critical_value(pts, t, success_, success_to_failure_);
+      values_[p] = v.value;
+      ++counts_.points;
+      counts_.runs += static_cast<long>(pts.size());
+      counts_.censored_from += v.censored == "from" ? 1 : 0;
+      counts_.censored_to += v.censored == "to" ? 1 : 0;
+      counts_.non_monotone += t.all.size() > 1 ? 1 : 0;
+      counts_.opposite += t.all.size() == 1 && t.critical < 0 ? 1 : 0;
+    }
+    critical_done_ = true;
+  }
+
+  CriticalCounts critical_counts() const {
+    compute_critical();
+    return counts_;
+  }
+
   /// The output of a row: egress indicator, egress time censored at the time limit, or a
   /// summary number (NaN if the run has none: its base sample is dropped).
   double output_value(const std::vector<std::string>& row) const {
@@ -480,6 +627,7 @@ class SensitivityAnalysis final : public Analysis {
   // The indices from the first N / fraction base samples (fraction 1: all), for the convergence
   // columns (point estimates: no bootstrap below the full N).
   SobolResult result(long fraction = 1) const {
+    compute_critical();
     std::vector<double> fa, fb;
     std::vector<std::vector<double>> fab(static_cast<std::size_t>(k_));
     const long n_used = fraction <= 1 ? n_ : n_ / fraction;
@@ -511,13 +659,42 @@ class SensitivityAnalysis final : public Analysis {
   double confidence_;
   std::uint64_t seed_;
   std::size_t outcome_, value_, time_;
-  std::vector<double> values_;
+  mutable std::vector<double> values_;  ///< per Saltelli run (a critical value: per point)
+  // A critical-value output (output_ "limit"): each point's limit search runs.
+  std::string limit_column_;
+  std::size_t limit_index_ = 0;
+  long grid_points_ = 1;
+  std::vector<std::string> success_;
+  bool success_to_failure_ = true;
+  std::vector<std::vector<LimitPoint>> points_;
+  mutable bool critical_done_ = false;
+  mutable CriticalCounts counts_;
 };
 
 }  // namespace
 
 bool is_success(const std::vector<std::string>& success, const std::string& outcome) {
   return std::find(success.begin(), success.end(), outcome) != success.end();
+}
+
+std::vector<std::unique_ptr<Analysis>> make_analyses(const ordered_json& spec,
+                                                     const std::vector<std::string>& header) {
+  std::vector<std::unique_ptr<Analysis>> out;
+  if (spec.is_null()) return out;
+  try {
+    if (spec.at("type").get<std::string>() == "sensitivity" && spec.contains("limit")) {
+      // The critical values per Saltelli point (limits.csv) and their indices.
+      ordered_json l = spec.at("limit");
+      l["type"] = "limit";
+      l["factor_columns"] = spec.at("factor_columns");
+      l["saltelli_k"] = spec.at("factor_columns").size();
+      out.push_back(std::make_unique<LimitAnalysis>(l, header));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("malformed analysis spec: ") + e.what());
+  }
+  out.push_back(make_analysis(spec, header));
+  return out;
 }
 
 std::unique_ptr<Analysis> make_analysis(const ordered_json& spec,

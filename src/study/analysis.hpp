@@ -34,6 +34,12 @@ class Analysis {
 std::unique_ptr<Analysis> make_analysis(const nlohmann::ordered_json& spec,
                                         const std::vector<std::string>& header);
 
+/// Every analysis a spec describes (none for a null spec): make_analysis's, preceded, for a
+/// sensitivity design whose output is a critical value, by the limit search's limits.csv (one
+/// row per Saltelli point).
+std::vector<std::unique_ptr<Analysis>> make_analyses(const nlohmann::ordered_json& spec,
+                                                     const std::vector<std::string>& header);
+
 /// The outcome classes of a limit search: 1 success, 0 failure.
 bool is_success(const std::vector<std::string>& success, const std::string& outcome);
 

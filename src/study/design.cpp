@@ -104,7 +104,19 @@ bool is_sampled(const Design& d, std::size_t j) {
   }
 }
 
+bool is_limit_search(const Design& d) {
+  return d.kind == DesignKind::limit ||
+         (d.kind == DesignKind::sensitivity && d.sensitivity.output == "limit");
+}
+
+int saltelli_factor_count(const Design& d) {
+  return static_cast<int>(d.factors.size()) - (is_limit_search(d) ? 1 : 0);
+}
+
 long combination_count(const Design& d) {
+  if (d.kind == DesignKind::sensitivity) {
+    return is_limit_search(d) ? d.samples * (saltelli_factor_count(d) + 2) : 1;
+  }
   long total = 1;
   for (const std::vector<int>& group : d.groups) {
     const auto size = static_cast<long>(d.factors[group[0]].levels.size());
@@ -126,8 +138,10 @@ long run_count(const Design& d) {
       return d.samples;
     case DesignKind::uncertain:
       return capped(combination_count(d), d.replicates);
-    case DesignKind::sensitivity:
-      return capped(d.samples, static_cast<long>(d.factors.size()) + 2);
+    case DesignKind::sensitivity: {
+      const long points = capped(d.samples, static_cast<long>(saltelli_factor_count(d)) + 2);
+      return is_limit_search(d) ? capped(points, d.limit.grid_points) : points;
+    }
     case DesignKind::limit:
       return capped(combination_count(d), d.limit.grid_points);
   }
@@ -178,10 +192,15 @@ std::vector<json> run_levels(const Design& d, long run_id) {
       break;
     }
     case DesignKind::sensitivity: {
-      const long k = static_cast<long>(n);
-      const std::vector<double> u = saltelli_point(d.seed, static_cast<int>(k), run_id / (k + 2),
-                                                   static_cast<int>(run_id % (k + 2)));
-      for (std::size_t j = 0; j < n; ++j) out[j] = sampled_value(d.factors[j], u[j]);
+      // A critical-value output: the Saltelli point is the limit search's combination.
+      const bool limit = is_limit_search(d);
+      const long k = saltelli_factor_count(d);
+      const long point = limit ? run_id / d.limit.grid_points : run_id;
+      const std::vector<double> u = saltelli_point(d.seed, static_cast<int>(k), point / (k + 2),
+                                                   static_cast<int>(point % (k + 2)));
+      for (std::size_t j = 0; j < static_cast<std::size_t>(k); ++j)
+        out[j] = sampled_value(d.factors[j], u[j]);
+      if (limit) out[n - 1] = limit_value(d.limit, run_id % d.limit.grid_points);
       break;
     }
     case DesignKind::limit:
@@ -217,14 +236,16 @@ nlohmann::ordered_json design_summary(const Design& d) {
   }
   if (d.kind == DesignKind::lhs || d.kind == DesignKind::sobol || d.kind == DesignKind::sensitivity)
     s["n"] = d.samples;
-  if (d.kind == DesignKind::sensitivity) s["output"] = d.sensitivity.output;
+  if (d.kind == DesignKind::sensitivity) {
+    s["output"] = is_limit_search(d) ? "critical " + d.factors.back().column : d.sensitivity.output;
+  }
   nlohmann::ordered_json factors = nlohmann::ordered_json::array();
   for (std::size_t j = 0; j < d.factors.size(); ++j) {
     const Factor& f = d.factors[j];
     nlohmann::ordered_json x;
     x["name"] = f.column;
     x["path"] = f.pointer;
-    const bool limit = d.kind == DesignKind::limit && j + 1 == d.factors.size();
+    const bool limit = is_limit_search(d) && j + 1 == d.factors.size();
     if (limit) {
       x["limit"] = {{"from", d.limit.from}, {"to", d.limit.to}, {"tolerance", d.limit.tolerance}};
     } else if (f.uncertain) {
@@ -333,19 +354,23 @@ ordered_json analysis_spec(const Design& d) {
       ordinary.push_back(d.factors[j].column);
     }
   }
+  const auto limit_keys = [&](ordered_json& x) {
+    x["column"] = d.factors.back().column;
+    x["grid_points"] = d.limit.grid_points;
+    x["bisections"] = d.limit.bisections;
+    x["from"] = d.limit.from;
+    x["to"] = d.limit.to;
+    x["scan_count"] = d.limit.scan_count;
+    x["tolerance"] = d.limit.tolerance;
+    x["success"] = d.limit.success;
+    x["direction"] = d.limit.success_to_failure ? "success_to_failure" : "failure_to_success";
+  };
   switch (d.kind) {
     case DesignKind::limit:
       s["type"] = "limit";
       s["column"] = d.factors.back().column;
       s["factor_columns"] = ordinary;
-      s["grid_points"] = d.limit.grid_points;
-      s["bisections"] = d.limit.bisections;
-      s["from"] = d.limit.from;
-      s["to"] = d.limit.to;
-      s["scan_count"] = d.limit.scan_count;
-      s["tolerance"] = d.limit.tolerance;
-      s["success"] = d.limit.success;
-      s["direction"] = d.limit.success_to_failure ? "success_to_failure" : "failure_to_success";
+      limit_keys(s);
       break;
     case DesignKind::uncertain:
       s["type"] = "probability";
@@ -359,10 +384,17 @@ ordered_json analysis_spec(const Design& d) {
     case DesignKind::sensitivity: {
       s["type"] = "sensitivity";
       std::vector<std::string> columns;
-      for (const Factor& f : d.factors) columns.push_back(f.column);
+      for (int j = 0; j < saltelli_factor_count(d); ++j)
+        columns.push_back(d.factors[static_cast<std::size_t>(j)].column);
       s["factor_columns"] = columns;
       s["n"] = d.samples;
       s["output"] = d.sensitivity.output;
+      if (is_limit_search(d)) {
+        // The critical value per Saltelli point (limits.csv, one row per point).
+        ordered_json l;
+        limit_keys(l);
+        s["limit"] = l;
+      }
       if (d.sensitivity.output == "egress_time_s") s["time_limit_s"] = d.sensitivity.time_limit_s;
       s["bootstrap"] = d.sensitivity.bootstrap;
       s["confidence"] = d.sensitivity.confidence;

@@ -224,7 +224,7 @@ void Loader::read_distribution(const json& v, const std::string& vp, Factor& f,
 void Loader::read_limit_factor(const json& node) {
   io::Problems local;
   Factor f;
-  io::ObjectReader r(node, "/design/factor", local);
+  io::ObjectReader r(node, limit_prefix_ + "/factor", local);
   if (r.is_object()) {
     std::string path_text;
     if (std::optional<std::string> path = r.string("path")) {
@@ -269,7 +269,8 @@ void Loader::read_limit_factor(const json& node) {
         l.bisections =
             std::max(0, static_cast<int>(std::ceil(std::log2(spacing / l.tolerance) - 1e-12)));
         if (l.bisections > 40) {
-          problems_.add("/design/tolerance", "", "is below 2^-40 of the scan spacing: too fine");
+          problems_.add(limit_prefix_ + "/tolerance", "",
+                        "is below 2^-40 of the scan spacing: too fine");
         } else {
           l.grid_points = static_cast<long>(l.scan_count - 1) * (long{1} << l.bisections) + 1;
         }

@@ -138,7 +138,7 @@ void Loader::read_top(io::ObjectReader& top) {
   if (const json* base = top.require("base")) read_base(*base);
   if (const json* kind = top.find("design")) read_kind(*kind);
   if (const json* factors = top.array("factors", 1)) read_factors(*factors);
-  if (design_.kind == DesignKind::limit && !limit_node_.is_null()) read_limit_factor(limit_node_);
+  if (limit_search_ && !limit_node_.is_null()) read_limit_factor(limit_node_);
   // Rows, zip groups and maps name factors: read them whenever there are factors, so that
   // their problems are reported with the factors' own.
   const bool have_factors = !design_.factors.empty();
@@ -278,10 +278,32 @@ void Loader::read_sensitivity_kind(io::ObjectReader& r) {
   static const std::vector<std::string> outputs = {"egressed", "egress_time_s", "final_x_m",
                                                    "max_slip"};
   SensitivitySpec& s = design_.sensitivity;
-  s.output = r.string_or("output", "egressed");
-  if (std::find(outputs.begin(), outputs.end(), s.output) == outputs.end()) {
-    r.problem("output", R"(must be one of "egressed", "egress_time_s", "final_x_m", "max_slip")" +
-                            io::did_you_mean(s.output, outputs));
+  const char* rule =
+      R"(must be one of "egressed", "egress_time_s", "final_x_m", "max_slip", or {"limit": {...}} (the critical value of a limit search per Saltelli point))";
+  if (const json* o = r.find("output"); o != nullptr && o->is_object()) {
+    // {"limit": {"factor", "scan_count", "tolerance", "success", "direction"}}: the critical
+    // value of a limit search per Saltelli point (docs/study.md).
+    s.output = "limit";
+    io::ObjectReader out(*o, "/design/output", problems_);
+    if (const json* l = out.require("limit")) {
+      io::ObjectReader lr(*l, "/design/output/limit", problems_);
+      if (lr.is_object()) {
+        limit_prefix_ = "/design/output/limit";
+        read_limit_params(lr);
+      } else {
+        kind_ok_ = false;
+      }
+    } else {
+      kind_ok_ = false;
+    }
+  } else if (o != nullptr && !o->is_string()) {
+    r.problem("output", rule);
+    kind_ok_ = false;
+  } else {
+    s.output = r.string_or("output", "egressed");
+    if (std::find(outputs.begin(), outputs.end(), s.output) == outputs.end()) {
+      r.problem("output", rule + io::did_you_mean(s.output, outputs));
+    }
   }
   s.bootstrap = static_cast<int>(r.integer_or("bootstrap", 1000, io::IntRange::closed(0, 100000)));
   s.confidence = r.number_or("confidence", 0.95, io::Range::open(0.0, 1.0));
@@ -289,6 +311,11 @@ void Loader::read_sensitivity_kind(io::ObjectReader& r) {
 
 void Loader::read_limit_kind(io::ObjectReader& r) {
   design_.kind = DesignKind::limit;
+  read_limit_params(r);
+}
+
+void Loader::read_limit_params(io::ObjectReader& r) {
+  limit_search_ = true;
   LimitSpec& l = design_.limit;
   if (const json* f = r.require("factor")) limit_node_ = *f;
   l.scan_count = static_cast<int>(r.integer_or("scan_count", 8, io::IntRange::closed(2, 10000)));
@@ -303,7 +330,7 @@ void Loader::read_limit_kind(io::ObjectReader& r) {
         const std::string name = o.is_string() ? o.get<std::string>() : "";
         const std::vector<std::string> all(outcome_names().begin(), outcome_names().end());
         if (outcome_index(name) < 0) {
-          problems_.add(io::child_pointer("/design/success", k), &o,
+          problems_.add(io::child_pointer(limit_prefix_ + "/success", k), &o,
                         "is not an outcome" + io::did_you_mean(name, all));
         } else {
           l.success.push_back(name);
@@ -391,7 +418,8 @@ void Loader::check_counts_new_kinds() {
 }
 
 void Loader::check_sensitivity() {
-  const int k = static_cast<int>(design_.factors.size());
+  // A critical-value output's limit factor is the last factor, not a Saltelli dimension.
+  const int k = static_cast<int>(design_.factors.size()) - (limit_search_ ? 1 : 0);
   if (k < 2) {
     problems_.add("/factors", "",
                   "a sensitivity design needs at least 2 uncertain factors (has " +
@@ -400,6 +428,16 @@ void Loader::check_sensitivity() {
     problems_.add("/factors", "",
                   "a sensitivity design takes at most " + std::to_string(kSobolDimensions / 2) +
                       " factors (has " + std::to_string(k) + ")");
+  }
+  if (limit_search_ && design_.limit.grid_points > 0 && k >= 2) {
+    // The run id space: N (k + 2) Saltelli points, each a limit search's combination.
+    const long points = design_.samples * (k + 2);
+    if (points > kMaxRuns / design_.limit.grid_points) {
+      problems_.add(limit_prefix_ + "/tolerance", "",
+                    "N (k + 2) Saltelli points x the limit grid of " +
+                        std::to_string(design_.limit.grid_points) +
+                        " points exceed 2^62 run ids: a coarser tolerance or a smaller N");
+    }
   }
   if (design_.sensitivity.output != "egress_time_s") return;
   for (const Factor& f : design_.factors) {
@@ -441,15 +479,14 @@ void Loader::check_missing_keys() {
       for (const io::InputProblem& p : e.problems()) {
         if (p.file == io::kOverrideOrigin && p.json_path == f.pointer &&
             p.rule.rfind("unknown key", 0) == 0) {
-          const bool limit = design_.kind == DesignKind::limit && j + 1 == design_.factors.size();
-          problems_.add(limit ? std::string("/design/factor/path")
-                              : io::child_pointer("/factors", j) + "/path",
-                        io::value_text(json(drafts_[j].path_text)),
-                        "factor " + std::to_string(j) + " (" + drafts_[j].path_text +
-                            "): " + f.pointer +
-                            " does not exist in the resolved base run and is not an "
-                            "optional key: " +
-                            p.rule);
+          const bool limit = limit_search_ && j + 1 == design_.factors.size();
+          problems_.add(
+              limit ? limit_prefix_ + "/factor/path" : io::child_pointer("/factors", j) + "/path",
+              io::value_text(json(drafts_[j].path_text)),
+              "factor " + std::to_string(j) + " (" + drafts_[j].path_text + "): " + f.pointer +
+                  " does not exist in the resolved base run and is not an "
+                  "optional key: " +
+                  p.rule);
         }
       }
     }

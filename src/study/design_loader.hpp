@@ -75,6 +75,9 @@ class Loader {
   void read_kind(const json& kind);
   void read_sensitivity_kind(io::ObjectReader& r);
   void read_limit_kind(io::ObjectReader& r);
+  /// A limit search's keys (factor, scan_count, tolerance, success, direction) at
+  /// limit_prefix_: a limit design's /design, or a sensitivity output's /design/output/limit.
+  void read_limit_params(io::ObjectReader& r);
   /// The limit factor (/design/factor): appended as the last factor.
   void read_limit_factor(const json& node);
   /// "distribution": {type, mean, sd | cv, lower, upper, truncate}.
@@ -166,7 +169,11 @@ class Loader {
   bool path_ok_ = false;  ///< the pointer of the factor being read (or of every factor) exists
   bool kind_ok_ = true;
   bool factors_ok_ = true;
-  json limit_node_;  ///< /design/factor of a limit search
+  json limit_node_;  ///< the limit factor's node (limit_prefix_/factor)
+  /// Where a limit search's keys are: "/design" (a limit design) or "/design/output/limit" (a
+  /// sensitivity design whose output is the critical value).
+  std::string limit_prefix_ = "/design";
+  bool limit_search_ = false;  ///< the design runs a limit search (is_limit_search)
 };
 
 }  // namespace egress::study::detail

@@ -68,6 +68,14 @@ ordered_json read_manifest(const fs::path& dir) {
   }
 }
 
+/// A limit search (a limit design, or a sensitivity design whose output is a critical value):
+/// sharded by combination, its run ids sparse.
+bool sharded_by_combination(const ordered_json& manifest) {
+  if (manifest.value("design_kind", "") == "limit") return true;
+  const ordered_json a = manifest.value("analysis", ordered_json());
+  return a.is_object() && a.contains("limit");
+}
+
 /// Same design, every shard complete; a limit search (sharded by combination) needs every
 /// shard K/N exactly once.
 void check_manifests(const std::vector<fs::path>& shards, const std::vector<ordered_json>& ms) {
@@ -85,7 +93,7 @@ void check_manifests(const std::vector<fs::path>& shards, const std::vector<orde
       throw Refused(shards[i].string() + " is an incomplete shard: finish it with --resume first");
     }
   }
-  if (first.value("design_kind", "") != "limit") return;
+  if (!sharded_by_combination(first)) return;
   const int count = first.at("shard").at("count").get<int>();
   std::set<int> seen;
   for (std::size_t i = 0; i < shards.size(); ++i) {
@@ -218,13 +226,11 @@ StudyStatus merge_shards(const std::vector<fs::path>& shards, const fs::path& ou
     for (const auto& mj : first.value("maps", ordered_json::array())) {
       specs.push_back(MapSpec::from_json(mj, header));
     }
-    std::vector<std::unique_ptr<Analysis>> analyses;
-    if (auto a = make_analysis(first.value("analysis", ordered_json()), header)) {
-      analyses.push_back(std::move(a));
-    }
+    std::vector<std::unique_ptr<Analysis>> analyses =
+        make_analyses(first.value("analysis", ordered_json()), header);
     fs::create_directories(out);
     RowSink sink(out, header, specs, true, std::move(analyses));
-    merge_rows(streams, sink, total, first.value("design_kind", "") == "limit");
+    merge_rows(streams, sink, total, sharded_by_combination(first));
     sink.commit();
     const std::vector<std::string> map_files = write_maps(out, sink.maps(), log);
     ordered_json m = merge_manifest(shards, manifests, sink.rows(), sink.counts(), map_files);

@@ -140,7 +140,7 @@ void StudyState::record(const std::vector<std::string>& fields) {
   const std::string& outcome = fields[outcome_column];
   const int k = outcome_index(outcome);
   if (k >= 0) ++counts[static_cast<std::size_t>(k)];
-  if (design.kind == DesignKind::limit) success[id] = is_success(design.limit.success, outcome);
+  if (is_limit_search(design)) success[id] = is_success(design.limit.success, outcome);
   const long pos = position(id);
   if (pos >= 0) done[static_cast<std::size_t>(pos)] = 1;
 }
@@ -181,7 +181,7 @@ std::vector<long> StudyState::pending_ids() const {
 }
 
 long StudyState::position(long run_id) const {
-  if (design.kind != DesignKind::limit) return slice.position(run_id);
+  if (!is_limit_search(design)) return slice.position(run_id);
   if (run_id < 0 || run_id >= total) return -1;
   const long c = run_id / design.limit.grid_points;
   return c % shard_count == shard_index - 1 ? run_id : -1;

@@ -120,9 +120,13 @@ void StudyState::prepare() {
   }
   total = run_count(design);
   slice = Slice(total, K, N);
-  const bool limit = design.kind == DesignKind::limit;
+  const bool limit = is_limit_search(design);
   info << "egress-study: design '" << design.name << "' (" << design.file.generic_string() << "): ";
-  if (limit) {
+  if (limit && design.kind == DesignKind::sensitivity) {
+    info << "sensitivity of the critical " << design.factors.back().column << ": "
+         << combination_count(design) << " Saltelli points (N = " << design.samples
+         << "), a limit search each, at most " << total << " runs (a plain scan at the tolerance)";
+  } else if (limit) {
     info << "limit search over " << design.factors.back().column << ", "
          << combination_count(design) << " combinations, at most " << total
          << " runs (a plain scan at the tolerance)";
@@ -269,7 +273,7 @@ std::vector<std::string> StudyState::write_outputs(bool complete,
   const bool final_outputs = complete && shard_count == 1;
   std::vector<std::unique_ptr<Analysis>> analyses;
   if (final_outputs) {
-    if (auto a = make_analysis(analysis_spec(design), header)) analyses.push_back(std::move(a));
+    analyses = make_analyses(analysis_spec(design), header);
   }
   std::vector<std::string> map_files;
   RowSink sink(dir, header, final_outputs ? specs : std::vector<MapSpec>{}, complete,
@@ -319,7 +323,7 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
   m["start_time_utc"] = start_time_;
   m["end_time_utc"] = utc_now();
   m["wall_time_s"] = std::round(seconds_since(t0_) * 1e3) / 1e3;
-  m["runs_total"] = design.kind == DesignKind::limit ? row_total : slice.size;
+  m["runs_total"] = is_limit_search(design) ? row_total : slice.size;
   m["runs_done"] = resumed + session_done;
   m["runs_resumed"] = resumed;
   m["complete"] = complete;
@@ -350,7 +354,7 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
 
 StudyStatus StudyState::run() {
   prepare();
-  const bool limit = design.kind == DesignKind::limit;
+  const bool limit = is_limit_search(design);
   // 1. Validate every run of the shard before running any (a limit search: its scan).
   if (!validate(limit ? limit_round(true) : pending_ids())) return StudyStatus::refused;
   if (stop_requested()) {
@@ -400,8 +404,8 @@ StudyStatus StudyState::finish(bool complete, const std::vector<std::string>& ma
   const long done_count = resumed + session_done;
   if (!complete) {
     log << "egress-study: interrupted: " << done_count << " runs done"
-        << (design.kind == DesignKind::limit ? "" : " of " + std::to_string(slice.size))
-        << " (kept in " << journal_path.generic_string() << "); continue with --resume\n";
+        << (is_limit_search(design) ? "" : " of " + std::to_string(slice.size)) << " (kept in "
+        << journal_path.generic_string() << "); continue with --resume\n";
     log << "egress-study: partial results in " << dir_text(dir) << "summary.partial.csv\n";
     return StudyStatus::interrupted;
   }

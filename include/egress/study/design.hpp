@@ -72,8 +72,13 @@ struct LimitSpec {
 
 /// A sensitivity design: N base samples, N (k + 2) runs, run id j (k + 2) + m (m = 0: A,
 /// 1: B, 2 + i: AB_i), every factor uncertain or bounded.
+///
+/// Output "limit": the critical value of a limit search (Design::limit) per Saltelli point. The
+/// limit factor is then the last of Design::factors (the k Saltelli factors before it), the N (k
+/// + 2) Saltelli points are the limit search's combinations, and run id = point x grid_points +
+/// grid index, point = j (k + 2) + m.
 struct SensitivitySpec {
-  std::string output = "egressed";  ///< egressed, egress_time_s, final_x_m, max_slip
+  std::string output = "egressed";  ///< egressed, egress_time_s, final_x_m, max_slip, limit
   int bootstrap = 1000;
   double confidence = 0.95;
   double time_limit_s = 0.0;  ///< censoring of egress_time_s (the base run's limit)
@@ -127,8 +132,19 @@ Design load_design(const nlohmann::json& doc, const std::filesystem::path& file,
 /// the tolerance would run).
 long run_count(const Design& d);
 
-/// Combinations of the ordinary (level) factors: uncertain and limit designs (else 1).
+/// Combinations of the ordinary (level) factors: uncertain and limit designs (else 1); of a
+/// sensitivity design whose output is a critical value: its N (k + 2) Saltelli points, each
+/// searched as a limit search's combination.
 long combination_count(const Design& d);
+
+/// Whether the study runs as a limit search (in rounds, run ids combination x grid_points +
+/// grid index, the limit factor last): a limit design, or a sensitivity design whose output is
+/// the critical value of a limit search.
+bool is_limit_search(const Design& d);
+
+/// The factors of a sensitivity design's Saltelli points (k): every factor but a critical-value
+/// output's limit factor.
+int saltelli_factor_count(const Design& d);
 
 /// Whether factor j is sampled (a coordinate of the unit cube) rather than given by levels.
 bool is_sampled(const Design& d, std::size_t j);
