@@ -266,7 +266,10 @@ Estimate estimate(const std::vector<double>& fa, const std::vector<double>& fb,
   for (const std::vector<double>& f : fab) {
     double s1 = 0.0, st = 0.0;
     for (long j : pick) {
-      s1 += fb[j] * (f[j] - fa[j]);
+      // f(B) centred on the mean of the 2N values: the same expectation (the mean of
+      // f(AB_i) - f(A) is zero), but no variance term of size mean^2 / N: an output whose mean
+      // is large against its spread (a critical slope of 25 +- 3 deg) needs it (docs/study.md).
+      s1 += (fb[j] - mean) * (f[j] - fa[j]);
       st += (fa[j] - f[j]) * (fa[j] - f[j]);
     }
     const bool flat = !(var > 0.0);

@@ -197,8 +197,8 @@ TEST(FloatingStart, NoEquilibriumIsANumericalFailureWithItsResidual) {
   EXPECT_EQ(r.end_time, 0.0);
 }
 
-// The M151 under 1.79 m of water on the flat bed (run 49 of studies/sensitivity.json: slope
-// 25.7 deg, a softer loam). Its boxes and tyres displace 74 % of its mass fully submerged
+// The M151 under 1.79 m of water on the flat bed (run 49 of studies/sensitivity_indicator.json:
+// slope 25.7 deg, a softer loam). Its boxes and tyres displace 74 % of its mass fully submerged
 // (studies/vehicles/m151.json), so it does not float: it rests on the bed on both axles with
 // the buoyancy carrying most of the weight. Newton found the other balance, 12 deg nose down on
 // the front wheels with the tail afloat, which is unstable (the tub's buoyancy turns it further
