@@ -590,9 +590,17 @@ TEST(BundledStudies, LimitProbabilityAndSensitivityStudiesLoad) {
             limit.limit.tolerance);
   const Design prob = load_design(studies / "probability.json");
   EXPECT_EQ(run_count(prob), 6 * prob.replicates);
+  const Design indicator = load_design(studies / "sensitivity_indicator.json");
+  EXPECT_EQ(run_count(indicator),
+            indicator.samples * static_cast<long>(indicator.factors.size() + 2));
+  // The critical slope per Saltelli point of the 4 soil values: N (4 + 2) limit searches.
   const Design sens = load_design(studies / "sensitivity.json");
-  EXPECT_EQ(run_count(sens), sens.samples * static_cast<long>(sens.factors.size() + 2));
-  for (const Design* d : {&limit, &prob, &sens}) {
+  ASSERT_TRUE(is_limit_search(sens));
+  EXPECT_EQ(saltelli_factor_count(sens), 4);
+  EXPECT_EQ(combination_count(sens), sens.samples * 6);
+  EXPECT_EQ(run_count(sens), sens.samples * 6 * sens.limit.grid_points);
+  EXPECT_LE(run_count(sens), 1000000);  // runs without --force
+  for (const Design* d : {&limit, &prob, &indicator, &sens}) {
     EXPECT_NO_THROW((void)egress::io::parse_run(expand_run(*d, 0))) << d->name;
     EXPECT_NO_THROW((void)egress::io::parse_run(expand_run(*d, run_count(*d) - 1))) << d->name;
   }
