@@ -93,7 +93,44 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
     }
     rows.push_back(row);
   }
-  return "<h2 id=\"probability\">Egress probability (probability.csv)</h2>\n" +
+  // The sample size per cell and the interval method, in words (point 4 of issue 24: a map of
+  // sampled scenario factors too says what each cell's estimate rests on).
+  std::string runs_text;
+  {
+    long lo = -1, hi = -1;
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      const auto n = static_cast<long>(t.num(r, c_runs));
+      lo = lo < 0 ? n : std::min(lo, n);
+      hi = std::max(hi, n);
+    }
+    runs_text = lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi);
+  }
+  std::string methods;
+  const int c_method = t.col("interval"), c_scr = t.col("scramblings");
+  if (c_method >= 0) {
+    std::vector<std::string> seen;
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      const std::string m = t.cell(r, c_method);
+      if (std::find(seen.begin(), seen.end(), m) != seen.end()) continue;
+      seen.push_back(m);
+      const std::string scr = c_scr >= 0 ? t.cell(r, c_scr) : "";
+      const std::string what =
+          m == "wilson"      ? "95 % Wilson score interval (independent draws)"
+          : m == "student_t" ? "95 % Student t interval over the " + scr + " scramblings (" + scr +
+                                   " - 1 degrees of freedom)"
+          : m == "wilson_pooled" ? "the pooled Wilson interval (every scrambling gave the same "
+                                   "fraction: no spread to measure)"
+          : m == "none"          ? "no interval (one scrambled set: its samples are not "
+                                   "independent; set \"scramblings\")"
+                                 : m;
+      methods += (methods.empty() ? "" : "; ") + what;
+    }
+  }
+  const std::string text = "<p>Each cell's estimate rests on " + runs_text +
+                           " sampled runs (the <code>runs</code> column); its interval: " +
+                           escape(methods.empty() ? std::string("not given") : methods) +
+                           " (docs/study.md, \"Estimators\").</p>\n";
+  return "<h2 id=\"probability\">Egress probability (probability.csv)</h2>\n" + text +
          figure_html(f, "fig-probability") + table_html(t.header, rows);
 }
 

@@ -11,7 +11,11 @@ namespace fs = std::filesystem;
 std::string analysis_sections(const fs::path& dir, const fs::path& figs,
                               std::vector<std::string>& notes) {
   std::string html;
-  if (fs::exists(dir / "limits.csv")) html += limit_section(dir, figs, notes);
+  // A sensitivity design's critical values (limits.csv by Saltelli point) are drawn in its
+  // section (their histogram), not as limit curves over thousands of points.
+  const bool by_point =
+      fs::exists(dir / "limits.csv") && read_table(dir / "limits.csv").col("matrix") >= 0;
+  if (fs::exists(dir / "limits.csv") && !by_point) html += limit_section(dir, figs, notes);
   if (fs::exists(dir / "probability.csv")) html += probability_section(dir, figs);
   if (fs::exists(dir / "sensitivity.csv")) html += sensitivity_section(dir, figs);
   html += conditioned_maps_section(dir, figs);

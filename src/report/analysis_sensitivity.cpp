@@ -2,6 +2,7 @@
 // and total indices per uncertain input with their bootstrap intervals.
 #include <plplot/plplot.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common.hpp"
@@ -9,6 +10,75 @@
 namespace egress::report {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+/// A sensitivity design whose output is a critical value: limits.csv has one row per Saltelli
+/// point with its `matrix` and `critical_<column>`. The histogram of the critical values of the
+/// A and B rows (2N independent draws of the inputs; the AB rows mix them) and the censoring
+/// counts. "" if limits.csv is not of that kind.
+std::string critical_histogram(const fs::path& dir, const fs::path& figs, std::string& column) {
+  if (!fs::exists(dir / "limits.csv")) return "";
+  const Table t = read_table(dir / "limits.csv");
+  const int c_m = t.col("matrix"), c_cens = t.col("censored");
+  int c_v = -1;
+  for (std::size_t c = 0; c < t.header.size(); ++c) {
+    const std::string& h = t.header[c];
+    if (h.rfind("critical_", 0) == 0 && h != "critical_lo" && h != "critical_hi" && h.size() > 3 &&
+        h.substr(h.size() - 3) != "_lo" && h.substr(h.size() - 3) != "_hi") {
+      c_v = static_cast<int>(c);
+      column = h.substr(9);
+    }
+  }
+  if (c_m < 0 || c_v < 0 || c_cens < 0) return "";
+  std::vector<double> v;
+  long from = 0, to = 0;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const std::string m = t.cell(r, c_m);
+    if (m != "A" && m != "B") continue;
+    if (!std::isfinite(t.num(r, c_v))) continue;
+    v.push_back(t.num(r, c_v));
+    from += t.cell(r, c_cens) == "from" ? 1 : 0;
+    to += t.cell(r, c_cens) == "to" ? 1 : 0;
+  }
+  if (v.size() < 2) return "";
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const auto q = [&](double p) {
+    return sorted[static_cast<std::size_t>(p * static_cast<double>(sorted.size() - 1) + 0.5)];
+  };
+  const auto rg = padded(range_of(v), 0.02);
+  const int nbins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(v.size()))), 5, 30);
+  std::vector<long> hist(static_cast<std::size_t>(nbins), 0);
+  const double bw = (rg.second - rg.first) / nbins;
+  for (double x : v)
+    ++hist[static_cast<std::size_t>(
+        std::clamp(static_cast<int>((x - rg.first) / bw), 0, nbins - 1))];
+  const long hmax = *std::max_element(hist.begin(), hist.end());
+  const std::string label = "critical " + human_label(column);
+  const FigureFiles f = render(
+      figs, "critical_values",
+      "Distribution of the " + label + " over the uncertain inputs: the " +
+          std::to_string(v.size()) +
+          " A and B points of the Saltelli design (independent draws of the inputs; limits.csv "
+          "lists every point). Median " +
+          fmt(q(0.5), 4) + ", 5 % and 95 % quantiles " + fmt(q(0.05), 4) + " and " +
+          fmt(q(0.95), 4) + "; " + std::to_string(from) + " censored at the range's start, " +
+          std::to_string(to) + " at its end.",
+      1000, 340, [&] {
+        panel(0.1, 0.98, 0.17, 0.92, rg.first, rg.second, 0, static_cast<double>(hmax) * 1.1, label,
+              "points", "");
+        for (int k = 0; k < nbins; ++k) {
+          const double x0 = rg.first + k * bw;
+          const double hh = static_cast<double>(hist[static_cast<std::size_t>(k)]);
+          fill_area({x0, x0 + bw, x0 + bw, x0}, {0, 0, hh, hh}, kBlue);
+          line({x0, x0 + bw, x0 + bw, x0, x0}, {0, 0, hh, hh, 0}, kWhite, 0.8);
+        }
+      });
+  return figure_html(f, "fig-critical-values");
+}
+
+}  // namespace
 
 std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
   const Table t = read_table(dir / "sensitivity.csv");
@@ -52,6 +122,8 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
         fill_area({0.0, 0.15, 0.15, 0.0}, {0.8, 0.8, 0.86, 0.86}, kOrange);
         text(0.2, 0.81, "ST total", 0.0, kBlack, Font::legend);
       });
+  std::string critical_column;
+  const std::string histogram = critical_histogram(dir, figs, critical_column);
   std::vector<std::vector<std::string>> rows;
   for (std::size_t r = 0; r < k; ++r) {
     std::vector<std::string> row{t.cell(r, c_f)};
@@ -75,8 +147,26 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
       if (t.cell(r, c_pos) == "1")
         top = t.cell(r, c_f) + (t.cell(r, c_rank) == "yes" ? "" : " (not resolved)");
     }
+    // The answer first: which input decides the output, resolved or not.
+    std::string lead;
+    for (std::size_t r = 0; r < k; ++r) {
+      if (t.cell(r, c_pos) != "1") continue;
+      const bool yes = t.cell(r, c_rank) == "yes";
+      lead =
+          "<p><b>" + escape(t.cell(r, c_f)) + " decides most</b>" +
+          (critical_column.empty() ? std::string()
+                                   : " of the critical " + escape(human_label(critical_column))) +
+          ": total effect ST " + fmt(t.num(r, st), 2) +
+          (stlo >= 0 && sthi >= 0
+               ? " [" + fmt(t.num(r, stlo), 2) + ", " + fmt(t.num(r, sthi), 2) + "]"
+               : std::string()) +
+          ", first order S1 " + fmt(t.num(r, s1), 2) + "; " +
+          (yes ? "resolved (its interval overlaps no other factor's)"
+               : "not resolved (its interval overlaps the next one's: a larger N)") +
+          ".</p>\n";
+    }
     resolved =
-        "<p>Largest total effect: " + escape(top) + ". " +
+        lead + "<p>Largest total effect: " + escape(top) + ". " +
         (unresolved.empty()
              ? std::string("The ranking by ST is resolved (no two intervals overlap).")
              : "Not resolved at this N (overlapping ST intervals): " + escape(unresolved) + ".") +
@@ -84,7 +174,7 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
         " Columns S1_n4 .. ST_n2: the estimates from the first N/4 and N/2 base samples.</p>\n";
   }
   return "<h2 id=\"sensitivity\">Global sensitivity (sensitivity.csv)</h2>\n" + resolved +
-         figure_html(f, "fig-sensitivity") + table_html(t.header, rows);
+         figure_html(f, "fig-sensitivity") + histogram + table_html(t.header, rows);
 }
 
 }  // namespace egress::report

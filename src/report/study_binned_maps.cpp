@@ -63,7 +63,10 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
       figs, "conditioned_map_" + std::to_string(k),
       "Go/no-go map " + stem + " (maps/" + fs::path(file).filename().string() +
           "): egress fraction per cell (colour, upper number, with its run count where it fits; "
-          "no interval per cell) and median egress time of the runs that egressed (lower "
+          "every cell's count in maps/" +
+          fs::path(runs_file).filename().string() +
+          "; no interval per cell: probability.csv has the intervals) and median egress time "
+          "of the runs that egressed (lower "
           "number); bins of a sampled factor are its quantile bins; black "
           "line: the 50 % edge, on cell boundaries along numeric or binned axes." +
           key,

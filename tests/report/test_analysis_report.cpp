@@ -49,6 +49,15 @@ std::string svg_text(const std::string& svg) {
   return out;
 }
 
+/// "lo,hi,egressed,stuck,5,true,ok,lo..hi egressed>stuck,lo,hi,mid,no": a bracketed point's
+/// limits.csv fields from critical_lo on.
+std::string fmt_pair(double lo, double hi) {
+  std::ostringstream o;
+  o << lo << "," << hi << ",egressed,stuck,5,true,ok," << lo << ".." << hi << " egressed>stuck,"
+    << lo << "," << hi << "," << 0.5 * (lo + hi) << ",no";
+  return o.str();
+}
+
 /// A soil name longer than a legend line (wrapped onto two).
 const std::string kLongSoil = "Sandy loam, 23 % moisture (Michigan)";
 
@@ -189,6 +198,67 @@ TEST(AnalysisReport, MapRowLabelsAreWholeSoilNames) {
   }
   EXPECT_NE(std::find(spans.begin(), spans.end(), "soil (category)"), spans.end());
   EXPECT_GT(expect_no_text_overlap(d / "figures", d / "measure"), 20u);
+  fs::remove_all(d);
+}
+
+}  // namespace
+
+namespace {
+
+// A sensitivity design whose output is the critical slope (docs/study.md): the section leads
+// with the answer (which factor decides it, resolved or not) and draws the critical values of
+// the A and B points as a histogram; limits.csv by Saltelli point gets no limit curves.
+TEST(AnalysisReport, CriticalValueSensitivityLeadsWithTheAnswerAndItsHistogram) {
+  const fs::path d = study_folder(R"(, "analysis": {"type": "sensitivity", "output": "limit"})");
+  std::string limits =
+      "point,base_sample,matrix,phi,c,critical_lo,critical_hi,outcome_lo,outcome_hi,runs,"
+      "monotone,status,transitions,critical_slope_deg_lo,critical_slope_deg_hi,"
+      "critical_slope_deg,censored\n";
+  const char* m[] = {"A", "B", "AB_phi", "AB_c"};
+  for (int p = 0; p < 16; ++p) {
+    const double lo = 20.0 + p, hi = lo + 0.25;
+    const bool censored = p == 15;
+    limits += std::to_string(p) + "," + std::to_string(p / 4) + "," + m[p % 4] + ",35,9000," +
+              (censored ? std::string(",,egressed,egressed,3,true,no transition in range,,,,40,to")
+                        : fmt_pair(lo, hi)) +
+              "\n";
+  }
+  write_text(d / "limits.csv", limits);
+  write_text(d / "sensitivity.csv",
+             "factor,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi,S1_excludes_0,ST_excludes_0,ST_rank,"
+             "ST_rank_resolved\nphi,0.65,0.56,0.75,0.67,0.59,0.76,yes,yes,1,yes\n"
+             "c,0.08,0.04,0.12,0.1,0.09,0.12,yes,yes,2,yes\n");
+  std::string log;
+  ASSERT_EQ(report(d, log), 0) << log;
+  const std::string html = read_text(d / "report.html");
+  const std::size_t lead = html.find("<b>phi decides most</b> of the critical bank slope [deg]");
+  ASSERT_NE(lead, std::string::npos) << html;
+  EXPECT_NE(html.find("ST 0.67 [0.59, 0.76]", lead), std::string::npos);
+  EXPECT_NE(html.find("resolved (its interval overlaps no other factor", lead), std::string::npos);
+  EXPECT_LT(lead, html.find("fig-sensitivity"));  // before the bars
+  EXPECT_TRUE(fs::exists(d / "figures" / "critical_values.svg"));
+  // 8 A and B points (rows 0, 1, 4, 5, ...), none censored among them (point 15 is AB_c).
+  EXPECT_NE(html.find("the 8 A and B points"), std::string::npos) << html;
+  EXPECT_NE(html.find("0 censored at the range's start, 0 at its end"), std::string::npos);
+  EXPECT_FALSE(fs::exists(d / "figures" / "limit_curves.svg"));
+  fs::remove_all(d);
+}
+
+// An uncertain design's probability section says the sample size per cell and the interval
+// method of its rows, in words.
+TEST(AnalysisReport, ProbabilitySectionStatesRunsPerCellAndTheIntervalMethod) {
+  const fs::path d = study_folder(R"(, "analysis": {"type": "probability"})");
+  write_text(d / "probability.csv",
+             "water_level_m,runs,egressed,p_egress,p_lo,p_hi,interval,p_se,scramblings\n"
+             "0,64,40,0.625,0.55,0.70,student_t,0.03,8\n0.5,64,64,1,0.94,1,wilson_pooled,0,8\n");
+  std::string log;
+  ASSERT_EQ(report(d, log), 0) << log;
+  const std::string html = read_text(d / "report.html");
+  EXPECT_NE(html.find("rests on 64 sampled runs"), std::string::npos) << html;
+  EXPECT_NE(html.find("95 % Student t interval over the 8 scramblings (8 - 1 degrees of freedom)"),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find("the pooled Wilson interval"), std::string::npos) << html;
   fs::remove_all(d);
 }
 

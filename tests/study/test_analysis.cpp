@@ -556,6 +556,49 @@ TEST_F(AnalysisStudy, ProbabilityIsARecountOfTheSummaryWithWilsonIntervals) {
   }
 }
 
+// A scenario factor (the slope) sampled from a distribution, not only soils (issue 24, point 4):
+// probability.csv per level combination with its sample size and interval method, and the
+// map over the slope's quantile bins holds every run once, its run counts beside it.
+TEST_F(AnalysisStudy, SampledSlopeGetsProbabilitiesAndABinnedMapWithItsRunCounts) {
+  const Design d = load_design(kData / "uncertain_slope.json");
+  ASSERT_EQ(run_count(d), 2 * 16);
+  ASSERT_EQ(run(d, tmp_ / "u", options(2)), StudyStatus::complete) << log_;
+  const auto rows = read_csv(tmp_ / "u" / "summary.csv");
+  const auto prob = read_csv(tmp_ / "u" / "probability.csv");
+  ASSERT_EQ(prob.size(), 3u);  // header + 2 speeds
+  const auto& h = prob[0];
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+  };
+  for (std::size_t c = 1; c < 3; ++c) {
+    EXPECT_EQ(prob[c][col("runs")], "16");
+    EXPECT_EQ(prob[c][col("scramblings")], "4");
+    const std::string m = prob[c][col("interval")];
+    EXPECT_TRUE(m == "student_t" || m == "wilson_pooled") << m;
+  }
+  // The slopes drawn lie in the truncation; each speed sees the same 16 (common random numbers).
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const double slope = std::stod(rows[r][2]);
+    EXPECT_GE(slope, 10.0);
+    EXPECT_LE(slope, 40.0);
+    if (r <= 16) {
+      EXPECT_EQ(rows[r][2], rows[r + 16][2]);
+    }
+  }
+  // 4 quantile bins of 32 runs x 2 speeds: 4 runs in every cell, every run counted once.
+  const auto counts = read_csv(tmp_ / "u" / "maps" / "slope_deg__speed_m_s.runs.csv");
+  ASSERT_EQ(counts.size(), 5u);
+  long total = 0;
+  for (std::size_t i = 1; i < counts.size(); ++i) {
+    ASSERT_EQ(counts[i].size(), 3u);
+    for (std::size_t j = 1; j < 3; ++j) {
+      EXPECT_EQ(counts[i][j], "4") << counts[i][0] << ", " << counts[0][j];
+      total += std::stol(counts[i][j]);
+    }
+  }
+  EXPECT_EQ(total, 32);
+}
+
 TEST_F(AnalysisStudy, SensitivityDesignRunsNTimesKPlusTwoAndWritesOneRowPerFactor) {
   const Design d = load_design(kData / "sensitivity.json");
   ASSERT_EQ(run_count(d), 4 * (2 + 2));

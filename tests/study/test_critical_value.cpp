@@ -101,8 +101,11 @@ TEST_F(CriticalValue, EqualsALimitDesignOverTheSameSoilSamplesAndFeedsTheEstimat
        {{{"name", "friction_angle_deg"},
          {"path", "/bank/soil_zones/0/soil/friction_angle_deg"},
          {"values", phi}},
-        {{"name", "cohesion_Pa"}, {"path", "/bank/soil_zones/0/soil/cohesion_Pa"}, {"values", coh}}}},
-      {"zip", nlohmann::json::array({nlohmann::json::array({"friction_angle_deg", "cohesion_Pa"})})},
+        {{"name", "cohesion_Pa"},
+         {"path", "/bank/soil_zones/0/soil/cohesion_Pa"},
+         {"values", coh}}}},
+      {"zip",
+       nlohmann::json::array({nlohmann::json::array({"friction_angle_deg", "cohesion_Pa"})})},
       {"design",
        {{"type", "limit"},
         {"factor",
@@ -242,7 +245,8 @@ std::string problems_of(const std::string& output, const std::string& factors = 
 }
 
 TEST(CriticalValueErrors, EveryProblemOfTheOutputNamedWithItsPathBeforeAnythingRuns) {
-  const std::string slope = R"("factor": {"path": "/bank/parametric/slope_deg", "from": 10, "to": 40})";
+  const std::string slope =
+      R"("factor": {"path": "/bank/parametric/slope_deg", "from": 10, "to": 40})";
   // A sound spec loads.
   EXPECT_EQ(problems_of(R"({"limit": {)" + slope + R"(, "tolerance": 1}})"), "");
   // A misspelt key, an unknown outcome and a reversed range: all at once.
@@ -264,8 +268,7 @@ TEST(CriticalValueErrors, EveryProblemOfTheOutputNamedWithItsPathBeforeAnythingR
   // The tolerance is required; the limit factor's path must exist.
   p = problems_of(
       R"({"limit": {"factor": {"path": "/bank/parametric/slop_deg", "from": 10, "to": 40}}})");
-  EXPECT_NE(p.find("/design/output/limit/tolerance: required key missing"), std::string::npos)
-      << p;
+  EXPECT_NE(p.find("/design/output/limit/tolerance: required key missing"), std::string::npos) << p;
   EXPECT_NE(p.find("/design/output/limit/factor/path"), std::string::npos) << p;
   // The limit factor cannot also be a Saltelli factor.
   p = problems_of(
