@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates every example output quoted in README.md and docs/*.md (the blocks between
 # "<!-- docs-figures:NAME -->" and "<!-- /docs-figures:NAME -->") and the report figures in
-# docs/img/ from runs of the bundled studies (a few seconds on 2 cores). With --check: regenerates
+# docs/img/ from runs of the bundled studies (about 3 minutes on 2 cores, most of it the critical-
+# slope sensitivity study). With --check: regenerates
 # into temporary copies and fails if anything differs (CI), printing the difference.
 # The blocks hold results only: no wall times, thread counts or paths. The figures are
 # egress-report's PNGs, byte-identical from run to run with the same build and the same
@@ -29,7 +30,7 @@ jobs=$(nproc)
 # The default run.
 quiet "$dir/egress-sim" studies/run.json --out "$out/run"
 # The bundled studies quoted in README.md.
-for s in grid limit_slope probability sensitivity; do
+for s in grid limit_slope probability sensitivity_indicator sensitivity; do
   quiet "$dir/egress-study" "studies/$s.json" --out "$out/$s" -j "$jobs" --quiet
 done
 # docs/own-vehicle.md: a copy of the M151 as "my_vehicle.json" and the small grid shown there
@@ -58,7 +59,7 @@ sed -e "s|\"studies/|\"$PWD/studies/|g" -e "s|\"my_vehicle.json\"|\"$tmp/my_vehi
 quiet "$dir/egress-sim" studies/run.json --set "/vehicle=$tmp/my_vehicle.json" --out "$out/my_run"
 quiet "$dir/egress-study" "$tmp/my_grid.json" --out "$out/my_grid" -j "$jobs" --quiet
 # The report figures of docs/img/.
-for d in run grid limit_slope probability sensitivity; do quiet "$dir/egress-report" "$out/$d"; done
+for d in run grid limit_slope probability sensitivity_indicator sensitivity; do quiet "$dir/egress-report" "$out/$d"; done
 
 mkdir -p "$tmp/new"
 python3 - "$out" "$tmp/new" "$check" <<'PY'
@@ -121,17 +122,35 @@ blocks["limit-runs"] = (f"{ran} runs for the {len(limits)} combinations; a plain
 
 prob = runs("probability")
 blocks["probability-runs"] = f"{len(prob)} runs: {counts('probability/manifest.json')}."
-sens = runs("sensitivity")
+def index_table(study):
+    with open(os.path.join(out, study, "sensitivity.csv"), encoding="utf-8") as f:
+        idx = list(csv.DictReader(f))
+    return table(
+        ["factor", "first order S1 [95 % interval]", "total ST [95 % interval]", "ST rank",
+         "rank resolved"],
+        [[i["factor"], f"{float(i['S1']):.2f} [{float(i['S1_lo']):.2f}, {float(i['S1_hi']):.2f}]",
+          f"{float(i['ST']):.2f} [{float(i['ST_lo']):.2f}, {float(i['ST_hi']):.2f}]",
+          i["ST_rank"], i["ST_rank_resolved"]] for i in idx])
+
+sens = runs("sensitivity_indicator")
 flooded0 = sum(1 for r in sens if r["outcome"] == "flooded" and float(r["end_time_s"]) == 0)
-blocks["sensitivity-runs"] = (f"{len(sens)} runs: {counts('sensitivity/manifest.json')}; "
-                              f"{flooded0} of the flooded runs end at t = 0 (the water at the start "
-                              f"is already past the M151's fording depth).")
-with open(os.path.join(out, "sensitivity", "sensitivity.csv"), encoding="utf-8") as f:
-    idx = list(csv.DictReader(f))
-blocks["sensitivity-indices"] = table(
-    ["factor", "first order S1 [95 % interval]", "total ST [95 % interval]"],
-    [[i["factor"], f"{float(i['S1']):.2f} [{float(i['S1_lo']):.2f}, {float(i['S1_hi']):.2f}]",
-      f"{float(i['ST']):.2f} [{float(i['ST_lo']):.2f}, {float(i['ST_hi']):.2f}]"] for i in idx])
+blocks["sensitivity-indicator-runs"] = (
+    f"{len(sens)} runs: {counts('sensitivity_indicator/manifest.json')}; "
+    f"{flooded0} of the flooded runs end at t = 0 (the water at the start "
+    f"is already past the M151's fording depth).")
+blocks["sensitivity-indicator-indices"] = index_table("sensitivity_indicator")
+crit = json.loads(read("sensitivity/manifest.json"))["sensitivity"]["critical_value"]
+with open(os.path.join(out, "sensitivity", "limits.csv"), encoding="utf-8") as f:
+    slopes = sorted(float(r[f"critical_{crit['column']}"]) for r in csv.DictReader(f)
+                    if r["matrix"] in ("A", "B"))
+q = lambda p: slopes[int(p * (len(slopes) - 1) + 0.5)]
+blocks["sensitivity-critical-runs"] = (
+    f"{crit['runs']} runs for {crit['points']} limit searches: "
+    f"{counts('sensitivity/manifest.json')}. Critical slope over the {len(slopes)} A and B soil "
+    f"samples: median {q(0.5):.2f} deg, 5 % and 95 % quantiles {q(0.05):.2f} and {q(0.95):.2f} "
+    f"deg; {crit['censored_at_from']} censored at 5 deg, {crit['censored_at_to']} at 40 deg, "
+    f"{crit['non_monotone']} non-monotone.")
+blocks["sensitivity-critical-indices"] = index_table("sensitivity")
 
 # egress-sim --check, trimmed to the parts docs/own-vehicle.md explains.
 def sections(text, keep):
@@ -199,7 +218,8 @@ figures = {"run/figures/vehicle_on_bank.png": "default_run_vehicle_on_bank.png",
            "grid/figures/map_1.png": "grid_map_slope_soil.png",
            "limit_slope/figures/limit_curves.png": "study_limit_curves.png",
            "probability/figures/probability_map.png": "study_probability_map.png",
-           "sensitivity/figures/sensitivity_bars.png": "study_sensitivity_bars.png"}
+           "sensitivity/figures/sensitivity_bars.png": "study_sensitivity_bars.png",
+           "sensitivity/figures/critical_values.png": "study_critical_slopes.png"}
 for src, dst in figures.items():
     target = os.path.join(new, "docs", "img", dst) if check else os.path.join("docs", "img", dst)
     os.makedirs(os.path.dirname(target), exist_ok=True)
