@@ -30,7 +30,9 @@ int main(int argc, char** argv) {
   app.add_option("-j,--threads", options.threads,
                  "threads (default: all cores, or OMP_NUM_THREADS)")
       ->check(egress::apps::thread_count());
-  app.add_flag("--quiet", options.quiet, "no progress on stderr");
+  app.add_flag(
+      "--quiet", options.quiet,
+      "print nothing but errors: no progress, results or warnings (implies --no-warnings)");
   bool no_warnings = false;
   app.add_flag("--no-warnings", no_warnings, "do not print plausibility warnings of the scenarios");
   app.add_option("--max-evaluations", options.max_evaluations,
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
   options.out = out;
   options.command_line = egress::apps::command_line(argc, argv);
   options.report_program = egress::apps::sibling_program(argv[0], "egress-report");
+  no_warnings = no_warnings || options.quiet;  // --quiet: nothing but errors
   if (!no_warnings) egress::apps::warn_threads("egress-optimize", options.threads, std::cerr);
   try {
     egress::apps::refuse_other_program(file, egress::apps::FileKind::driver_search, argv[0]);

@@ -112,7 +112,9 @@ int main(int argc, char** argv) {
       ->check(egress::apps::thread_count());
   app.add_flag("--resume", options.resume, "continue from DIR/journal.csv");
   app.add_flag("--force", options.force, "run more than 1000000 runs");
-  app.add_flag("--quiet", options.quiet, "no progress on stderr");
+  app.add_flag(
+      "--quiet", options.quiet,
+      "print nothing but errors: no progress, results or warnings (implies --no-warnings)");
   bool no_warnings = false;
   app.add_flag("--no-warnings", no_warnings, "do not print plausibility warnings of the runs");
   app.add_option("--histories", histories,
@@ -135,6 +137,7 @@ int main(int argc, char** argv) {
   options.out = out;
   options.command_line = egress::apps::command_line(argc, argv);
   options.report_program = egress::apps::sibling_program(argv[0], "egress-report");
+  no_warnings = no_warnings || options.quiet;  // --quiet: nothing but errors
   if (!no_warnings) egress::apps::warn_threads("egress-study", options.threads, std::cerr);
   try {
     egress::apps::refuse_other_program(design_file, egress::apps::FileKind::design, argv[0]);

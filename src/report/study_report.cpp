@@ -4,6 +4,7 @@
 // sensitivity analyses and binned maps (analysis_*.cpp, study_binned_maps.cpp), provenance.
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
 #include <stdexcept>
 
 #include "common.hpp"
@@ -27,7 +28,11 @@ Table read_summary(const fs::path& dir, std::vector<std::string>& notes) {
                     std::to_string(t.rows.size()) +
                     " finished runs (continue with egress-study DESIGN --resume)");
   } else if (fs::exists(dir / "journal.csv")) {
-    t = read_table(dir / "journal.csv", 1);
+    // A plain CSV file; one of the former layout starts with its key line ("# egress-study ...").
+    std::ifstream first_line(dir / "journal.csv");
+    std::string line;
+    std::getline(first_line, line);
+    t = read_table(dir / "journal.csv", line.rfind("# ", 0) == 0 ? 1 : 0);
     notes.push_back("the study is still running or was killed: journal.csv holds " +
                     std::to_string(t.rows.size()) + " finished runs, in completion order");
     // Journal rows are in completion order: sort by run id for the level order.

@@ -4,16 +4,23 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 namespace egress::study {
 
 namespace fs = std::filesystem;
 
+namespace {
+constexpr const char* kKeyMark = "egress-study journal v1";
+}
+
 std::string journal_key_line(const JournalKey& key) {
-  return "# egress-study journal v1 design_hash=" + key.design_hash +
+  return std::string(kKeyMark) + " design_hash=" + key.design_hash +
          " expanded_hash=" + key.expanded_hash + " shard=" + std::to_string(key.shard_index) + "/" +
          std::to_string(key.shard_count);
 }
+
+fs::path journal_key_path(const fs::path& journal) { return journal.parent_path() / "journal.key"; }
 
 std::string key_value(const std::string& key_line, const std::string& name) {
   const std::string tag = " " + name + "=";
@@ -27,11 +34,24 @@ std::string key_value(const std::string& key_line, const std::string& name) {
 JournalWriter::JournalWriter(const fs::path& path, const JournalKey& key,
                              const std::vector<std::string>& columns)
     : path_(path) {
+  {
+    const fs::path key_path = journal_key_path(path);
+    std::FILE* k = std::fopen(key_path.c_str(), "wb");
+    const std::string line = journal_key_line(key) + "\n";
+    const bool ok = k != nullptr && std::fwrite(line.data(), 1, line.size(), k) == line.size();
+    const int err = errno;
+    if (k != nullptr && std::fclose(k) != 0 && ok) {
+      throw std::runtime_error("cannot write " + key_path.string() + ": " + std::strerror(errno));
+    }
+    if (!ok) {
+      throw std::runtime_error("cannot write " + key_path.string() + ": " + std::strerror(err));
+    }
+  }
   file_ = std::fopen(path.c_str(), "wb");
   if (file_ == nullptr) {
     throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
   }
-  buffer_ = journal_key_line(key) + "\n";
+  buffer_.clear();
   append_record(buffer_, columns);
   put(buffer_);
 }
@@ -65,11 +85,21 @@ void JournalWriter::write(const std::vector<std::string>& fields) {
 JournalReader::JournalReader(const fs::path& path)
     : path_(path), in_(path, std::ios::binary), csv_(in_) {
   if (!in_) throw std::runtime_error("cannot open " + path.string());
-  std::vector<std::string> first;
-  if (!csv_.next(first) || first.size() != 1 || !csv_.next(columns_)) {
+  if (!csv_.next(columns_)) {
     throw std::runtime_error(path.string() + ": not an egress-study journal (no complete header)");
   }
-  key_line_ = first[0];
+  const std::string former = std::string("# ") + kKeyMark;
+  if (columns_.size() == 1 && columns_[0].rfind(former, 0) == 0) {  // the former layout
+    key_line_ = columns_[0].substr(2);
+    ++record_;
+    if (!csv_.next(columns_)) {
+      throw std::runtime_error(path.string() +
+                               ": not an egress-study journal (no complete header)");
+    }
+    return;
+  }
+  std::ifstream key(journal_key_path(path), std::ios::binary);
+  if (key) std::getline(key, key_line_);
 }
 
 bool JournalReader::next(std::vector<std::string>& fields) {

@@ -1,9 +1,12 @@
 // The study journal, DIR/journal.csv: every finished run appended and flushed as it completes.
 //
-// Line 1: "# egress-study journal v1 design_hash=H expanded_hash=H shard=K/N" (what --resume
-// checks); line 2: the summary.csv header plus wall_time_s; then one record per finished run, in
-// completion order, with the summary.csv fields of the run and its wall time. A kill -9 can leave
-// a torn last record (no final newline): readers ignore it and a resumed study truncates it.
+// A plain CSV file (pandas.read_csv reads it without options): the summary.csv header plus
+// wall_time_s, then one record per finished run, in completion order, with the summary.csv fields
+// of the run and its wall time. A kill -9 can leave a torn last record (no final newline):
+// readers ignore it and a resumed study truncates it. What --resume checks, the study's identity
+// "egress-study journal v1 design_hash=H expanded_hash=H shard=K/N", is in DIR/journal.key,
+// written before the journal. A journal of the former layout, that line as its first line after
+// "# ", is still read (and resumed).
 #pragma once
 
 #include <cstdint>
@@ -25,14 +28,18 @@ struct JournalKey {
   int shard_index = 1, shard_count = 1;
 };
 
-/// "# egress-study journal v1 design_hash=... expanded_hash=... shard=K/N".
+/// "egress-study journal v1 design_hash=... expanded_hash=... shard=K/N".
 std::string journal_key_line(const JournalKey& key);
+
+/// Where the key of the journal at `journal` is kept: journal.key beside it.
+std::filesystem::path journal_key_path(const std::filesystem::path& journal);
 
 /// Appends records to a journal; each write is flushed to the operating system before it
 /// returns (a kill -9 loses nothing written). Not thread-safe: the caller serialises writes.
 class JournalWriter {
  public:
-  /// Creates (or truncates) `path` and writes the key line and the column header.
+  /// Writes the key file (journal_key_path), then creates (or truncates) `path` with the column
+  /// header.
   JournalWriter(const std::filesystem::path& path, const JournalKey& key,
                 const std::vector<std::string>& columns);
   /// Opens an existing journal for appending, first truncating it to `size` bytes (drops a
@@ -55,8 +62,9 @@ class JournalWriter {
 /// Reads a journal record by record.
 class JournalReader {
  public:
-  /// Opens `path` and reads the key line and the column header; std::runtime_error if the
-  /// file cannot be opened or has no complete header.
+  /// Opens `path` and reads the column header, and the key from journal_key_path (or from the
+  /// first line of a journal of the former layout; empty if neither has one); std::runtime_error
+  /// if the file cannot be opened or has no complete header.
   explicit JournalReader(const std::filesystem::path& path);
 
   const std::string& key_line() const { return key_line_; }
@@ -75,7 +83,7 @@ class JournalReader {
   CsvReader csv_;
   std::string key_line_;
   std::vector<std::string> columns_;
-  long record_ = 2;
+  long record_ = 1;  // the line number of the last record read
 };
 
 /// The value of "name=" in a key line ("" if absent), for messages.

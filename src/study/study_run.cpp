@@ -161,6 +161,12 @@ void StudyState::resume_from(const fs::path& path) {
   {
     JournalReader reader(path);
     const std::string expected = journal_key_line(key);
+    if (reader.key_line().empty()) {
+      log << "egress-study: refusing to resume from " << path.string() << ": "
+          << journal_key_path(path).string()
+          << ", which says which study the journal belongs to, is missing\n";
+      throw StudyExit{StudyStatus::refused};
+    }
     if (reader.key_line() != expected) {
       log << "egress-study: refusing to resume from " << path.string()
           << ": it belongs to another study or shard\n";

@@ -120,7 +120,7 @@ TEST_F(EgressStudyCli, WarningsArePrintedOncePerPathWithTheirRunCountAndChangeNo
     "maps": []})";
   egress::test::write_text(tmp_ / "design.json", design);
   const std::string d = quote((tmp_ / "design.json").string());
-  ASSERT_EQ(run(d + " --quiet -j 1 --out " + quote((tmp_ / "a").string())), 0) << err_;
+  ASSERT_EQ(run(d + " -j 1 --out " + quote((tmp_ / "a").string())), 0) << err_;
   // (The nearly flat bank also puts the start past its toe: a second, separate warning.)
   std::size_t lines = 0;
   for (std::size_t p = err_.find("/slope_deg: value"); p != std::string::npos;
@@ -140,6 +140,9 @@ TEST_F(EgressStudyCli, WarningsArePrintedOncePerPathWithTheirRunCountAndChangeNo
   ASSERT_EQ(run(d + " --quiet -j 1 --no-warnings --out " + quote((tmp_ / "b").string())), 0)
       << err_;
   EXPECT_EQ(err_.find("warning:"), std::string::npos) << err_;
+  // --quiet alone prints nothing but errors: no warnings either.
+  ASSERT_EQ(run(d + " --quiet -j 1 --out " + quote((tmp_ / "c").string())), 0) << err_;
+  EXPECT_EQ(err_, "") << "--quiet printed on stderr";
   EXPECT_EQ(read_text(tmp_ / "a" / "summary.csv"), read_text(tmp_ / "b" / "summary.csv"));
 }
 
@@ -156,7 +159,7 @@ TEST_F(EgressStudyCli, LimitSearchWarningsCountTheScanRunsNotTheWholeGrid) {
                "path": "/bank/parametric/slope_deg", "from": 10, "to": 40},
                "scan_count": 3, "tolerance": 10}})";
   egress::test::write_text(tmp_ / "limit.json", design);
-  ASSERT_EQ(run(quote((tmp_ / "limit.json").string()) + " --quiet -j 2 --out " +
+  ASSERT_EQ(run(quote((tmp_ / "limit.json").string()) + " -j 2 --out " +
                 quote((tmp_ / "limit").string())),
             0)
       << err_;
@@ -277,9 +280,9 @@ TEST_F(EgressStudyCli, WarningsInsideAFactorsValueNameTheFactorAndThePathInIt) {
       {"name": "water", "path": "/bank/water_level_m", "values": [0, 3]},
       {"name": "time", "path": "/simulation/time_limit_s", "values": [0.2]}],
     "maps": []})");
-  ASSERT_EQ(run(quote((tmp_ / "design.json").string()) + " --quiet -j 1 --out " +
-                quote((tmp_ / "a").string())),
-            0)
+  ASSERT_EQ(
+      run(quote((tmp_ / "design.json").string()) + " -j 1 --out " + quote((tmp_ / "a").string())),
+      0)
       << err_;
   EXPECT_NE(err_.find("warning: " + (tmp_ / "design.json").generic_string() +
                       ": factor /bank/soil_zones/0/soil: /kphi_N_per_m_n2: value 1528.43"),
@@ -342,10 +345,10 @@ TEST_F(EgressStudyCli, SigintStopsWithExit130AndKeepsTheJournal) {
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Wait for a few finished runs in the journal (key line + header + 3 rows), then interrupt.
+  // Wait for a few finished runs in the journal (header + 3 rows), then interrupt.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (std::chrono::steady_clock::now() < deadline &&
-         (!fs::exists(journal) || count_lines(journal) < 5)) {
+         (!fs::exists(journal) || count_lines(journal) < 4)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   ASSERT_EQ(kill(pid, SIGINT), 0);
@@ -354,7 +357,7 @@ TEST_F(EgressStudyCli, SigintStopsWithExit130AndKeepsTheJournal) {
   err_ = read_text(tmp_ / "err.txt");
   ASSERT_TRUE(WIFEXITED(status)) << err_;
   EXPECT_EQ(WEXITSTATUS(status), 130) << err_;
-  const long rows = count_lines(journal) - 2;
+  const long rows = count_lines(journal) - 1;  // the header
   EXPECT_GE(rows, 3);
   EXPECT_LT(rows, 400);
   EXPECT_FALSE(fs::exists(out / "summary.csv"));

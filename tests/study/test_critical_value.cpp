@@ -195,7 +195,7 @@ TEST_F(CriticalValue, SameBitsOnOneOrTwoThreadsResumedAndSharded) {
   // Interrupted after 7 runs (inside the scan round), then resumed: the same rows.
   EXPECT_EQ(run(d, tmp_ / "resumed", 2, 7), StudyStatus::interrupted);
   clear_stop_request();
-  const long journalled = count_lines(tmp_ / "resumed" / "journal.csv") - 2;  // key, header
+  const long journalled = count_lines(tmp_ / "resumed" / "journal.csv") - 1;  // the header
   EXPECT_GE(journalled, 7);
   ASSERT_EQ(run(d, tmp_ / "resumed", 2, 0, true), StudyStatus::complete) << log_;
   for (const char* f : {"summary.csv", "limits.csv", "sensitivity.csv"}) {

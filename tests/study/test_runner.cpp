@@ -202,7 +202,7 @@ TEST_F(RunnerTest, InterruptedThenResumedEqualsUninterrupted) {
   ASSERT_EQ(run(small_design(), out, o), StudyStatus::interrupted) << log_;
   EXPECT_FALSE(fs::exists(out / "summary.csv"));
   const auto partial = read_csv(out / "summary.partial.csv");
-  const auto journal_rows = read_csv(out / "journal.csv").size() - 2;
+  const auto journal_rows = read_csv(out / "journal.csv").size() - 1;  // the header
   EXPECT_GE(journal_rows, 5u);
   EXPECT_LT(journal_rows, 16u);
   EXPECT_EQ(partial.size(), journal_rows + 1);
@@ -220,7 +220,7 @@ TEST_F(RunnerTest, InterruptedThenResumedEqualsUninterrupted) {
   EXPECT_NE(log_.find("torn"), std::string::npos) << log_;
   EXPECT_EQ(read_text(out / "summary.csv"), reference_summary());
   EXPECT_FALSE(fs::exists(out / "summary.partial.csv"));
-  EXPECT_EQ(read_csv(out / "journal.csv").size(), 18u);  // key line, header, 16 runs
+  EXPECT_EQ(read_csv(out / "journal.csv").size(), 17u);  // header, 16 runs
   EXPECT_EQ(read_csv(out / "timings.csv").size(), 17u);
   EXPECT_EQ(json::parse(read_text(out / "manifest.json"))["runs_resumed"].get<std::size_t>(),
             journal_rows);
@@ -228,7 +228,7 @@ TEST_F(RunnerTest, InterruptedThenResumedEqualsUninterrupted) {
   // Resuming a complete study runs nothing and rewrites the same summary.
   ASSERT_EQ(run(small_design(), out, o), StudyStatus::complete) << log_;
   EXPECT_EQ(read_text(out / "summary.csv"), reference_summary());
-  EXPECT_EQ(read_csv(out / "journal.csv").size(), 18u);
+  EXPECT_EQ(read_csv(out / "journal.csv").size(), 17u);
 }
 
 TEST_F(RunnerTest, ResumeRefusesAChangedDesignOrShard) {
@@ -266,6 +266,46 @@ TEST_F(RunnerTest, ResumeRefusesAChangedDesignOrShard) {
   o.shard_count = 1;
   ASSERT_EQ(run(a, out, o), StudyStatus::complete) << log_;
   EXPECT_EQ(read_csv(out / "summary.csv").size(), 4u);
+}
+
+// journal.csv is plain CSV (pandas.read_csv without options): its first line is the summary
+// header plus wall_time_s; the study's identity is in journal.key beside it. A journal of the
+// former layout (that identity as a "# " first line) still resumes; one without any key is
+// refused, since nothing then says which study it belongs to.
+TEST_F(RunnerTest, JournalIsPlainCsvWithItsKeyBeside) {
+  const fs::path out = tmp_ / "study";
+  StudyOptions o;
+  o.threads = 1;
+  o.stop_after = 3;
+  ASSERT_EQ(run(small_design(), out, o), StudyStatus::interrupted) << log_;
+  const std::string journal = read_text(out / "journal.csv");
+  const std::string header = journal.substr(0, journal.find('\n'));
+  const std::string summary_header =
+      read_text(out / "summary.partial.csv")
+          .substr(0, read_text(out / "summary.partial.csv").find('\n'));
+  EXPECT_EQ(header, summary_header + ",wall_time_s");
+  const std::string key = read_text(out / "journal.key");
+  EXPECT_EQ(key.rfind("egress-study journal v1 design_hash=", 0), 0u) << key;
+
+  // The former layout: the key as the journal's first line, no journal.key.
+  write_text(out / "journal.csv", "# " + key + journal);
+  fs::remove(out / "journal.key");
+  o.stop_after = 0;
+  o.resume = true;
+  ASSERT_EQ(run(small_design(), out, o), StudyStatus::complete) << log_;
+  EXPECT_EQ(read_text(out / "summary.csv"), reference_summary());
+
+  // No key anywhere: refused, the journal untouched.
+  o.resume = false;
+  o.stop_after = 2;
+  ASSERT_EQ(run(small_design(), out, o), StudyStatus::interrupted) << log_;
+  fs::remove(out / "journal.key");
+  const std::string keyless = read_text(out / "journal.csv");
+  o.resume = true;
+  o.stop_after = 0;
+  EXPECT_EQ(run(small_design(), out, o), StudyStatus::refused);
+  EXPECT_NE(log_.find("journal.key"), std::string::npos) << log_;
+  EXPECT_EQ(read_text(out / "journal.csv"), keyless);
 }
 
 TEST_F(RunnerTest, ShardsMergedEqualTheUnshardedRun) {

@@ -187,7 +187,12 @@ Balance balance(const RunInputs& in, const RunResult& r) {
 // and the stick sets the remaining velocities to zero without an impulse: it ends its step where
 // the surge speed passes through zero (or below rest_speed_m_s, 0.002 m/s), so that is only the
 // heave and pitch rates (measured: the whole run within 0.35 % of P0 on frictionless soil, 0.06 %
-// on firm ground; with a 0.02 m/s threshold and no cut, 0.7 % and 2.0 %).
+// on firm ground; with a 0.02 m/s threshold and no cut, 0.7 % and 2.0 %). These figures are not
+// stable to round-off: the force jumps where a wheel starts to stand (each zero of u) and where
+// the vehicle sticks fall anywhere inside a row interval, and the trapezoid's error there is of
+// the order of the jump times the row interval; where the rocking sticks depends on the start to
+// round-off (a start pose moved by 1e-10 m moved the first rest on firm ground from 4.62 s to
+// 5.77 s), and with it the figures: 0.88 % on frictionless soil and 0.09 % on firm ground.
 // The energy: nothing drives (zero engine torque); the soil dissipates (compaction, shear) and
 // at rest nothing moves. From row to row over the coast-down (from the start to the first u = 0)
 // and over the rests it never rises by more than 1e-4 of the vehicle's weight times 1 m (1 J:
