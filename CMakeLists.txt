@@ -12,6 +12,10 @@ option(EGRESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(EGRESS_WERROR "Treat compiler warnings as errors (on in CI: scripts/test.sh)" OFF)
 option(EGRESS_BUILD_TESTS "Build the tests" ON)
 option(EGRESS_BUILD_BENCH "Build the benchmarks" ON)
+# The programs link libstdc++ and libgcc statically: a process then spends ~0.6 ms less in the
+# dynamic loader (relocating libstdc++'s symbols; measured on egress-sim's default run, 9.4 ->
+# 8.8 ms wall), for ~1.5 MB more per program. The libraries and the Python module are unchanged.
+option(EGRESS_STATIC_CXX_RUNTIME "Link the programs' C++ runtime statically (GCC; not with sanitizers)" ON)
 option(EGRESS_BUILD_PYTHON "Build the Python module egress (python/; needs pybind11-dev, python3-dev)" ON)
 
 include(GNUInstallDirs)
@@ -179,6 +183,9 @@ target_link_libraries(egress-report PRIVATE egress_report CLI11::CLI11)
 set(EGRESS_PROGRAMS egress-sim egress-study egress-optimize egress-report)
 foreach(program IN LISTS EGRESS_PROGRAMS)
   target_include_directories(${program} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  if(EGRESS_STATIC_CXX_RUNTIME AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT EGRESS_SANITIZE)
+    target_link_options(${program} PRIVATE -static-libstdc++ -static-libgcc)
+  endif()
 endforeach()
 include(cmake/EgressInstall.cmake)
 
