@@ -191,7 +191,7 @@ std::string limit_section(const fs::path& dir, const fs::path& figs,
       kFigW, kFigH, [&] { draw_limits(p, xlabel, ylabel); });
   std::vector<std::vector<std::string>> rows = t.rows;
   return "<h2 id=\"limits\">Critical limits (limits.csv)</h2>\n" + figure_html(f, "fig-limits") +
-         table_html(t.header, rows);
+         table_html(column_headings(t.header), rows);
 }
 
 }  // namespace egress::report

@@ -127,11 +127,11 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
     }
   }
   const std::string text = "<p>Each cell's estimate rests on " + runs_text +
-                           " sampled runs (the <code>runs</code> column); its interval: " +
+                           " sampled runs (the column <i>runs</i>); its interval: " +
                            escape(methods.empty() ? std::string("not given") : methods) +
                            " (docs/study.md, \"Estimators\").</p>\n";
   return "<h2 id=\"probability\">Egress probability (probability.csv)</h2>\n" + text +
-         figure_html(f, "fig-probability") + table_html(t.header, rows);
+         figure_html(f, "fig-probability") + table_html(column_headings(t.header), rows);
 }
 
 }  // namespace egress::report

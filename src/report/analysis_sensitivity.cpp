@@ -171,10 +171,12 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
              ? std::string("The ranking by ST is resolved (no two intervals overlap).")
              : "Not resolved at this N (overlapping ST intervals): " + escape(unresolved) + ".") +
         (zero.empty() ? std::string() : " S1 interval includes 0: " + escape(zero) + ".") +
-        " Columns S1_n4 .. ST_n2: the estimates from the first N/4 and N/2 base samples.</p>\n";
+        " Columns <i>S1 at N/4</i> to <i>ST at N/2</i> (S1_n4 .. ST_n2 in sensitivity.csv): the "
+        "estimates from the first N/4 and N/2 base samples.</p>\n";
   }
   return "<h2 id=\"sensitivity\">Global sensitivity (sensitivity.csv)</h2>\n" + resolved +
-         figure_html(f, "fig-sensitivity") + histogram + table_html(t.header, rows);
+         figure_html(f, "fig-sensitivity") + histogram +
+         table_html(column_headings(t.header), rows);
 }
 
 }  // namespace egress::report

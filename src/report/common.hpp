@@ -201,6 +201,14 @@ std::pair<double, double> padded(std::pair<double, double> r, double frac = 0.05
 /// ("name": "Bank slope [deg]", or "... (category)"), which is used as it is.
 std::string human_label(const std::string& column);
 
+/// The heading of a column of the analyses' files (limits.csv, probability.csv, sensitivity.csv)
+/// in a report's table: their own columns by name ("p_egress" -> "egress probability [-]",
+/// "critical_slope_deg_lo" -> "critical bank slope, low end [deg]", "S1_n4" -> "S1 at N/4 [-]",
+/// "n_stuck" -> "stuck runs"), the factor columns through human_label.
+std::string column_heading(const std::string& column);
+/// column_heading of each column.
+std::vector<std::string> column_headings(const std::vector<std::string>& columns);
+
 /// True if every value is a number (a numeric axis); else the axis is categorical.
 bool all_numeric(const std::vector<std::string>& values);
 

@@ -90,6 +90,87 @@ std::string human_label(const std::string& column) {
   return key + " [-]";
 }
 
+namespace {
+
+// label [unit] -> label + `words` [unit] (the words before the unit).
+std::string with_words(const std::string& label, const std::string& words) {
+  const std::size_t open = label.rfind(" [");
+  return open == std::string::npos ? label + words
+                                   : label.substr(0, open) + words + label.substr(open);
+}
+
+}  // namespace
+
+std::string column_heading(const std::string& column) {
+  static const std::pair<const char*, const char*> kColumns[] = {
+      {"factor", "factor"},
+      {"S1", "first-order index S1 [-]"},
+      {"S1_lo", "S1, interval low [-]"},
+      {"S1_hi", "S1, interval high [-]"},
+      {"ST", "total-effect index ST [-]"},
+      {"ST_lo", "ST, interval low [-]"},
+      {"ST_hi", "ST, interval high [-]"},
+      {"S1_excludes_0", "S1 interval excludes 0"},
+      {"ST_excludes_0", "ST interval excludes 0"},
+      {"ST_rank", "rank by ST"},
+      {"ST_rank_resolved", "rank resolved"},
+      {"S1_n4", "S1 at N/4 [-]"},
+      {"ST_n4", "ST at N/4 [-]"},
+      {"S1_n2", "S1 at N/2 [-]"},
+      {"ST_n2", "ST at N/2 [-]"},
+      {"runs", "runs"},
+      {"egressed", "egressed runs"},
+      {"p_egress", "egress probability [-]"},
+      {"p_lo", "probability, interval low [-]"},
+      {"p_hi", "probability, interval high [-]"},
+      {"p_se", "probability, standard error [-]"},
+      {"interval", "interval method"},
+      {"scramblings", "scramblings"},
+      {"egress_time_s_q05", "egress time, 5 % quantile [s]"},
+      {"egress_time_s_q50", "egress time, median [s]"},
+      {"egress_time_s_q95", "egress time, 95 % quantile [s]"},
+      {"critical_lo", "critical value, low end"},
+      {"critical_hi", "critical value, high end"},
+      {"outcome_lo", "outcome at the low end"},
+      {"outcome_hi", "outcome at the high end"},
+      {"monotone", "monotone"},
+      {"status", "status"},
+      {"transitions", "transitions"},
+      {"point", "Saltelli point"},
+      {"base_sample", "base sample"},
+      {"matrix", "matrix"},
+      {"censored", "censored"},
+  };
+  for (const auto& [name, heading] : kColumns) {
+    if (column == name) return heading;
+  }
+  // n_<outcome>: the runs of that outcome.
+  if (column.rfind("n_", 0) == 0 && column.size() > 2) {
+    std::string outcome = column.substr(2);
+    std::replace(outcome.begin(), outcome.end(), '_', ' ');
+    return outcome + " runs";
+  }
+  // critical_<factor column>[_lo|_hi]: the limit factor's critical value, in its unit.
+  if (column.rfind("critical_", 0) == 0) {
+    std::string factor = column.substr(9), end;
+    if (ends_with(factor, "_lo")) {
+      end = ", low end";
+    } else if (ends_with(factor, "_hi")) {
+      end = ", high end";
+    }
+    if (!end.empty()) factor.resize(factor.size() - 3);
+    return with_words("critical " + human_label(factor), end);
+  }
+  return human_label(column);
+}
+
+std::vector<std::string> column_headings(const std::vector<std::string>& columns) {
+  std::vector<std::string> out;
+  out.reserve(columns.size());
+  for (const std::string& c : columns) out.push_back(column_heading(c));
+  return out;
+}
+
 bool all_numeric(const std::vector<std::string>& values) {
   for (const std::string& v : values) {
     char* end = nullptr;

@@ -122,6 +122,11 @@ TEST(AnalysisReport, LimitCurvesProbabilityMapAndSensitivityBars) {
     EXPECT_TRUE(whole) << "legend entry not whole: " << kLongSoil;
   }
   EXPECT_NE(html.find("1 flagged in the table"), std::string::npos);
+  // The tables head their columns in words with units (column_heading), not with CSV names.
+  EXPECT_NE(html.find("<th>critical value, low end</th>"), std::string::npos);
+  EXPECT_NE(html.find("<th>egress probability [-]</th>"), std::string::npos);
+  EXPECT_NE(html.find("<th>total-effect index ST [-]</th>"), std::string::npos);
+  EXPECT_EQ(html.find("<th>p_egress</th>"), std::string::npos);
   // The Wilson interval of a cell is printed with it (3 significant digits).
   EXPECT_NE(svg_text(read_text(d / "figures" / "probability_map.svg")).find("[0.18, 0.486]"),
             std::string::npos);

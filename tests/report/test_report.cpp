@@ -843,6 +843,49 @@ TEST(ReportRender, PlplotErrorsAreExceptionsNotAnExit) {
 
 namespace {
 
+// Rule: the reports' tables of the analyses' files head their columns in words with units, not
+// with the files' column names; the factor columns as the figures label them.
+TEST(ReportLabels, AnalysisColumnsAreHeadedInWordsWithUnits) {
+  namespace rep = egress::report;
+  EXPECT_EQ(rep::column_heading("critical_slope_deg_lo"), "critical bank slope, low end [deg]");
+  EXPECT_EQ(rep::column_heading("critical_slope_deg_hi"), "critical bank slope, high end [deg]");
+  EXPECT_EQ(rep::column_heading("critical_slope_deg"), "critical bank slope [deg]");
+  EXPECT_EQ(rep::column_heading("p_egress"), "egress probability [-]");
+  EXPECT_EQ(rep::column_heading("n_high_centred"), "high centred runs");
+  EXPECT_EQ(rep::column_heading("S1_n4"), "S1 at N/4 [-]");
+  EXPECT_EQ(rep::column_heading("egress_time_s_q50"), "egress time, median [s]");
+  EXPECT_EQ(rep::column_heading("water_level_m"), rep::human_label("water_level_m"));
+  // Every column the analyses write gets a heading that is not its own name.
+  for (const char* c : {"critical_lo",
+                        "critical_hi",
+                        "outcome_lo",
+                        "outcome_hi",
+                        "S1",
+                        "S1_lo",
+                        "S1_hi",
+                        "ST",
+                        "ST_lo",
+                        "ST_hi",
+                        "S1_excludes_0",
+                        "ST_excludes_0",
+                        "ST_rank",
+                        "ST_rank_resolved",
+                        "S1_n2",
+                        "ST_n2",
+                        "ST_n4",
+                        "p_lo",
+                        "p_hi",
+                        "p_se",
+                        "interval",
+                        "egressed",
+                        "egress_time_s_q05",
+                        "egress_time_s_q95",
+                        "base_sample",
+                        "point"}) {
+    EXPECT_NE(rep::column_heading(c), c) << c;
+  }
+}
+
 // Rule: every axis label of a factor has a unit or says it is a category; one table gives
 // them, and a design's own "Label [unit]" name overrides it.
 TEST(ReportLabels, EveryFactorOfTheBundledDesignsHasAUnitOrIsACategory) {
