@@ -6,6 +6,7 @@
 // and shards; every number compared is computed by the test from the study's own rows.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -616,6 +617,77 @@ TEST_F(AnalysisStudy, SensitivityDesignRunsNTimesKPlusTwoAndWritesOneRowPerFacto
   const auto m = nlohmann::json::parse(read_text(tmp_ / "s" / "manifest.json"));
   EXPECT_EQ(m["sensitivity"]["output"], "egress_time_s");
   EXPECT_EQ(m["analysis"]["time_limit_s"], 2.5);  // censored at the base run's time limit
+}
+
+// Every output kind of a sensitivity design is the estimators applied to its column of the
+// summary, run by run in the design's matrix order: egressed (1 if the outcome is egressed),
+// egress_time_s censored at the base run's time limit (2.5 s here), final_x_m and max_slip as
+// they are. The same 16 runs for each (the output does not change the runs), the indices equal
+// to the last bit (sensitivity.csv's numbers read back exactly).
+TEST_F(AnalysisStudy, EachOutputKindIsTheEstimatorsOnItsSummaryColumn) {
+  const nlohmann::json base = nlohmann::json::parse(read_text(kData / "sensitivity.json"));
+  std::string runs;  // summary.csv of the first output, for the same-runs check
+  int compared = 0;  // indices compared (a constant output has none)
+  for (const char* output : {"egressed", "egress_time_s", "final_x_m", "max_slip"}) {
+    nlohmann::json doc = base;
+    doc["design"]["output"] = output;
+    doc["base"] = (kData / "../runner_data/run_short.json").lexically_normal().generic_string();
+    const fs::path file = tmp_ / (std::string(output) + ".json");
+    write_text(file, doc.dump(2));
+    const fs::path out = tmp_ / output;
+    ASSERT_EQ(run(load_design(file), out, options(2)), StudyStatus::complete) << log_;
+    const auto summary = read_csv(out / "summary.csv");
+    if (runs.empty()) runs = read_text(out / "summary.csv");
+    EXPECT_EQ(read_text(out / "summary.csv"), runs) << output;
+    const auto& h = summary[0];
+    const auto at = [&](const std::string& name) {
+      return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+    };
+    const std::size_t c_outcome = at("outcome"), c_time = at("egress_time_s");
+    const std::size_t c_value = at(output);
+    ASSERT_LT(c_outcome, h.size());
+    std::vector<double> value;
+    for (std::size_t r = 1; r < summary.size(); ++r) {
+      const bool egressed = summary[r][c_outcome] == "egressed";
+      const std::string name = output;
+      if (name == "egressed") {
+        value.push_back(egressed ? 1.0 : 0.0);
+      } else if (name == "egress_time_s") {
+        value.push_back(egressed ? std::stod(summary[r][c_time]) : 2.5);
+      } else {
+        ASSERT_LT(c_value, h.size()) << output;
+        value.push_back(std::stod(summary[r][c_value]));
+      }
+    }
+    ASSERT_EQ(value.size(), 16u);
+    std::vector<double> fa, fb;
+    std::vector<std::vector<double>> fab(2);
+    for (int j = 0; j < 4; ++j) {
+      fa.push_back(value[j * 4]);
+      fb.push_back(value[j * 4 + 1]);
+      for (int i = 0; i < 2; ++i) fab[i].push_back(value[j * 4 + 2 + i]);
+    }
+    const SobolResult r = sobol_indices(fa, fb, fab, 50, 0.95, 3);
+    const auto s = read_csv(out / "sensitivity.csv");
+    ASSERT_EQ(s.size(), 3u) << output;
+    const auto sc = [&](const char* name) {
+      return static_cast<std::size_t>(std::find(s[0].begin(), s[0].end(), name) - s[0].begin());
+    };
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (std::isnan(r.indices[i].first)) {  // a constant output (no variance): no index
+        EXPECT_EQ(s[i + 1][sc("S1")], "nan") << output;
+        continue;
+      }
+      EXPECT_EQ(std::stod(s[i + 1][sc("S1")]), r.indices[i].first) << output;
+      EXPECT_EQ(std::stod(s[i + 1][sc("ST")]), r.indices[i].total) << output;
+      EXPECT_EQ(std::stod(s[i + 1][sc("ST_lo")]), r.indices[i].total_lo) << output;
+      EXPECT_EQ(std::stod(s[i + 1][sc("S1_hi")]), r.indices[i].first_hi) << output;
+      ++compared;
+    }
+    const auto m = nlohmann::json::parse(read_text(out / "manifest.json"));
+    EXPECT_EQ(m["sensitivity"]["output"], output);
+  }
+  EXPECT_GE(compared, 6);  // final_x_m, max_slip and egress_time_s vary over these runs
 }
 
 }  // namespace
