@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "egress/io/errors.hpp"
+
 namespace egress::study {
 
 namespace fs = std::filesystem;
@@ -41,15 +43,16 @@ JournalWriter::JournalWriter(const fs::path& path, const JournalKey& key,
     const bool ok = k != nullptr && std::fwrite(line.data(), 1, line.size(), k) == line.size();
     const int err = errno;
     if (k != nullptr && std::fclose(k) != 0 && ok) {
-      throw std::runtime_error("cannot write " + key_path.string() + ": " + std::strerror(errno));
+      throw io::OutputError(key_path.string(),
+                            std::string("cannot write: ") + std::strerror(errno));
     }
     if (!ok) {
-      throw std::runtime_error("cannot write " + key_path.string() + ": " + std::strerror(err));
+      throw io::OutputError(key_path.string(), std::string("cannot write: ") + std::strerror(err));
     }
   }
   file_ = std::fopen(path.c_str(), "wb");
   if (file_ == nullptr) {
-    throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
+    throw io::OutputError(path.string(), std::string("cannot create: ") + std::strerror(errno));
   }
   buffer_.clear();
   append_record(buffer_, columns);
@@ -72,7 +75,7 @@ JournalWriter::~JournalWriter() {
 
 void JournalWriter::put(const std::string& text) {
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0) {
-    throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(errno));
+    throw io::OutputError(path_.string(), std::string("cannot write: ") + std::strerror(errno));
   }
 }
 

@@ -9,6 +9,7 @@
 #include <system_error>
 #include <utility>
 
+#include "egress/io/errors.hpp"
 #include "io/number.hpp"
 #include "study/csv.hpp"
 #include "study/support.hpp"
@@ -50,7 +51,7 @@ ordered_json counts_json(const OutcomeCounts& counts) {
 
 AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)), tmp_(path_.string() + ".tmp") {
   out_.open(tmp_, std::ios::binary);
-  if (!out_) throw std::runtime_error("cannot open " + tmp_.string() + " for writing");
+  if (!out_) throw io::OutputError(tmp_.string(), "cannot open for writing");
 }
 
 AtomicFile::~AtomicFile() {
@@ -63,8 +64,10 @@ AtomicFile::~AtomicFile() {
 
 void AtomicFile::commit() {
   out_.close();
-  if (!out_) throw std::runtime_error("cannot write " + tmp_.string());
-  fs::rename(tmp_, path_);
+  if (!out_) throw io::OutputError(tmp_.string(), "cannot write (disk full?)");
+  std::error_code ec;
+  fs::rename(tmp_, path_, ec);  // the destructor removes the temporary file if this fails
+  if (ec) throw io::OutputError(path_.string(), "cannot rename the finished file into place");
   committed_ = true;
 }
 

@@ -10,6 +10,7 @@
 #include <system_error>
 #include <vector>
 
+#include "egress/io/errors.hpp"
 #include "egress/study/batch.hpp"
 #include "egress/version.hpp"
 #include "study/support.hpp"
@@ -216,10 +217,7 @@ void StudyState::resume_from(const fs::path& path) {
 void StudyState::open_journal() {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) {
-    log << "egress-study: cannot create " << dir.string() << ": " << ec.message() << "\n";
-    throw StudyExit{StudyStatus::failed};
-  }
+  if (ec) throw io::OutputError(dir.string(), "cannot create the folder: " + ec.message());
   journal_path = dir / "journal.csv";
   try {
     if (options.resume && fs::exists(journal_path)) {
@@ -240,6 +238,8 @@ void StudyState::open_journal() {
     journal = std::make_unique<JournalWriter>(journal_path, key, columns);
   } catch (const StudyExit&) {
     throw;
+  } catch (const io::OutputError&) {
+    throw;  // the folder cannot be written: main's exit 3
   } catch (const std::exception& e) {
     log << "egress-study: " << e.what() << "\n";
     throw StudyExit{options.resume ? StudyStatus::refused : StudyStatus::failed};
@@ -395,6 +395,8 @@ StudyStatus StudyState::run() {
   try {
     map_files = write_outputs(complete, analysis_files, figures);
     write_manifest(complete, map_files, analysis_files, figures);
+  } catch (const io::OutputError&) {
+    throw;  // an output file cannot be written: main's exit 3
   } catch (const std::exception& e) {
     log << "egress-study: " << e.what() << "\n";
     return StudyStatus::failed;
@@ -403,10 +405,9 @@ StudyStatus StudyState::run() {
 }
 
 StudyStatus StudyState::finish(bool complete, const std::vector<std::string>& map_files) {
-  if (!journal_error.empty()) {
-    log << "egress-study: the journal could not be written: " << journal_error << "\n";
-    return StudyStatus::failed;
-  }
+  if (!journal_error.empty())  // the journal cannot be written: main's exit 3
+    throw io::OutputError(journal_path.string(),
+                          "the journal could not be written: " + journal_error);
   const long done_count = resumed + session_done;
   if (!complete) {
     log << "egress-study: interrupted: " << done_count << " runs done"

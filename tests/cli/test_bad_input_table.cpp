@@ -588,6 +588,14 @@ std::vector<Case> catalogue() {
                "",
                2,
                {"/base", "1e400", "out of the range"}});
+  c.push_back({"study output folder under a file",
+               Program::study,
+               {},
+               "",
+               "{SRC}/studies/grid.json --out {DIR}/a_file/out",
+               3,
+               {"cannot write", "a_file", "--out"},
+               true});
   c.push_back({"optimize -j -1",
                Program::optimize,
                {},
