@@ -10,6 +10,7 @@
 #include <string>
 
 #include "egress/io/errors.hpp"
+#include "io/atomic_file.hpp"
 #include "io/number.hpp"
 #include "io/units.hpp"
 
@@ -49,34 +50,12 @@ std::string pretty(const Json& j) {
   return j.dump(2, ' ', false, Json::error_handler_t::replace);
 }
 
-/// Writes `write(stream)` to dir/name, throwing if anything fails.
+/// Writes `write(stream)` to `path` whole or not at all (io::AtomicFile).
 template <typename Write>
 void write_file(const fs::path& path, Write write) {
-  // Through path.tmp, renamed when complete: a full disk leaves no truncated file behind.
-  const fs::path tmp = path.string() + ".tmp";
-  std::ofstream out(tmp, std::ios::binary);
-  if (!out)
-    throw OutputError(path.string(),
-                      std::string("cannot create the file: ") + std::strerror(errno));
-  write(out);
-  out.close();
-  std::error_code ec;
-  if (!out) {
-    fs::remove(tmp, ec);
-    throw OutputError(path.string(), "write failed (disk full?)");
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw OutputError(path.string(), "cannot rename the finished file into place");
-  }
-}
-
-void make_folder(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw OutputError(dir.string(), "cannot create the folder: " + ec.message());
-  if (!fs::is_directory(dir, ec)) throw OutputError(dir.string(), "exists and is not a folder");
+  AtomicFile f(path);
+  write(f.stream());
+  f.commit();
 }
 
 }  // namespace

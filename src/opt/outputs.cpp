@@ -12,6 +12,7 @@
 
 #include "egress/io/errors.hpp"
 #include "egress/version.hpp"
+#include "io/atomic_file.hpp"
 #include "io/number.hpp"
 #include "space.hpp"
 #include "study/csv.hpp"
@@ -426,11 +427,11 @@ void prepare_folder(const fs::path& dir, bool resume) {
 
 void write_outputs(const fs::path& dir, const Problem& p, const SearchSummary& s) {
   if (s.best != nullptr && s.baseline != nullptr) {
-    study::write_atomically(dir / "best.json", best_json(p, s).dump(2) + "\n");
-    study::write_atomically(dir / "best_driver.json", s.best_block.dump(2) + "\n");
+    io::write_atomically(dir / "best.json", best_json(p, s).dump(2) + "\n");
+    io::write_atomically(dir / "best_driver.json", s.best_block.dump(2) + "\n");
   }
-  study::write_atomically(dir / "comparison.csv", comparison_csv(p, s.baseline, s.best));
-  study::write_atomically(dir / "manifest.json", manifest_json(p, s).dump(2) + "\n");
+  io::write_atomically(dir / "comparison.csv", comparison_csv(p, s.baseline, s.best));
+  io::write_atomically(dir / "manifest.json", manifest_json(p, s).dump(2) + "\n");
 }
 
 void log_summary(std::ostream& log, std::ostream& info, const fs::path& dir, const Problem& p,

@@ -14,6 +14,7 @@
 #include <limits>
 
 #include "common.hpp"
+#include "io/atomic_file.hpp"
 
 namespace egress::report {
 
@@ -178,9 +179,7 @@ FigureFiles render(const fs::path& figures_dir, const std::string& name, const s
       fs::remove(tmp, ec);
       throw FigureWriteError(file.generic_string(), "the figure file is empty (disk full?)");
     }
-    fs::rename(tmp, file, ec);
-    if (ec)
-      throw FigureWriteError(file.generic_string(), "cannot rename into place: " + ec.message());
+    io::rename_into_place(tmp, file);  // OutputError (exit 3) if it cannot
     if (svg) {
       std::ifstream in(file, std::ios::binary);
       out.svg.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "common.hpp"
+#include "io/atomic_file.hpp"
 #include "study/support.hpp"
 
 namespace egress::report {
@@ -58,16 +59,12 @@ void make_report(const fs::path& dir, const fs::path& out_dir, std::ostream& log
                                        : optimisation_report(dir, figs, notes);
   } catch (const FigureWriteError& e) {
     throw io::OutputError(e.path, e.what());
+  } catch (const io::OutputError&) {
+    throw;  // a figure could not be put in place: exit 3, not a bad folder
   } catch (const std::exception& e) {
     bad_folder(dir, std::string("(") + what + " folder) " + e.what());
   }
-  try {
-    study::write_atomically(out / "report.html", html);
-  } catch (const std::exception& e) {
-    std::error_code ec;
-    fs::remove(out / "report.html.tmp", ec);
-    throw io::OutputError((out / "report.html").generic_string(), e.what());
-  }
+  io::write_atomically(out / "report.html", html);  // OutputError (exit 3) if it cannot
   for (const std::string& n : notes) log << "egress-report: note: " << n << "\n";
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   log << "egress-report: " << what << " report in " << fmt(s, 3) << " s\n";

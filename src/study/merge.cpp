@@ -12,6 +12,7 @@
 
 #include "egress/study/runner.hpp"
 #include "egress/version.hpp"
+#include "io/atomic_file.hpp"
 #include "rows.hpp"
 #include "study/csv.hpp"
 #include "study/support.hpp"
@@ -241,7 +242,7 @@ StudyStatus merge_shards(const std::vector<fs::path>& shards, const fs::path& ou
     m["start_time_utc"] = start_time;
     m["end_time_utc"] = utc_now();
     m["wall_time_s"] = std::round(seconds_since(t0) * 1e3) / 1e3;
-    write_atomically(out / "manifest.json", m.dump(2) + "\n");
+    io::write_atomically(out / "manifest.json", m.dump(2) + "\n");
     log << "egress-study merge: " << shards.size() << " shards, " << sink.rows()
         << " runs: " << format_counts(sink.counts()) << "\n";
     log << "Results: " << dir_text(out) << " (summary.csv, manifest.json"

@@ -49,28 +49,6 @@ ordered_json counts_json(const OutcomeCounts& counts) {
   return j;
 }
 
-AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)), tmp_(path_.string() + ".tmp") {
-  out_.open(tmp_, std::ios::binary);
-  if (!out_) throw io::OutputError(tmp_.string(), "cannot open for writing");
-}
-
-AtomicFile::~AtomicFile() {
-  if (!committed_) {
-    out_.close();
-    std::error_code ec;
-    fs::remove(tmp_, ec);
-  }
-}
-
-void AtomicFile::commit() {
-  out_.close();
-  if (!out_) throw io::OutputError(tmp_.string(), "cannot write (disk full?)");
-  std::error_code ec;
-  fs::rename(tmp_, path_, ec);  // the destructor removes the temporary file if this fails
-  if (ec) throw io::OutputError(path_.string(), "cannot rename the finished file into place");
-  committed_ = true;
-}
-
 RowSink::RowSink(const fs::path& dir, const std::vector<std::string>& header,
                  const std::vector<MapSpec>& maps, bool complete,
                  std::vector<std::unique_ptr<Analysis>> analyses)
@@ -124,10 +102,10 @@ std::vector<std::string> write_maps(const fs::path& dir, MapSet& maps, std::ostr
   for (const GoNoGoMap* m : maps.maps()) {
     const std::string f1 = "maps/" + m->file_stem() + ".csv";
     const std::string f2 = "maps/" + m->file_stem() + ".median_egress_time_s.csv";
-    write_atomically(dir / f1, m->fraction_csv());
-    write_atomically(dir / f2, m->median_time_csv());
+    io::write_atomically(dir / f1, m->fraction_csv());
+    io::write_atomically(dir / f2, m->median_time_csv());
     // The run count of every cell (not in the manifest's map_files, which lists the maps).
-    write_atomically(dir / ("maps/" + m->file_stem() + ".runs.csv"), m->runs_csv());
+    io::write_atomically(dir / ("maps/" + m->file_stem() + ".runs.csv"), m->runs_csv());
     files.push_back(f1);
     files.push_back(f2);
     log << "\n" << m->text_table();
@@ -141,7 +119,7 @@ std::vector<std::string> write_analyses(const fs::path& dir,
                                         ordered_json& manifest, std::ostream& log) {
   std::vector<std::string> files;
   for (auto& a : analyses) {
-    write_atomically(dir / a->file_name(), a->csv());
+    io::write_atomically(dir / a->file_name(), a->csv());
     files.push_back(a->file_name());
     manifest[a->manifest_key()] = a->manifest_figures();
     log << a->log_text();

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.hpp"
 #include "study/analysis.hpp"
 #include "study/maps.hpp"
 #include "study/progress.hpp"
@@ -28,22 +29,6 @@ void remove_quietly(const fs::path& p);
 std::string dir_text(const fs::path& dir);
 nlohmann::ordered_json counts_json(const OutcomeCounts& counts);
 
-/// A file written through path.tmp and renamed on commit (removed if never committed).
-class AtomicFile {
- public:
-  explicit AtomicFile(fs::path path);
-  ~AtomicFile();
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
-  void write(const std::string& text) { out_ << text; }
-  void commit();
-
- private:
-  fs::path path_, tmp_;
-  std::ofstream out_;
-  bool committed_ = false;
-};
-
 /// Takes rows in run_id order: writes summary(.partial).csv and timings(.partial).csv, counts
 /// outcomes, fills the go/no-go maps and the analyses (limits, probability, sensitivity).
 class RowSink {
@@ -59,7 +44,7 @@ class RowSink {
   std::vector<std::unique_ptr<Analysis>>& analyses() { return analyses_; }
 
  private:
-  AtomicFile summary_, timings_;
+  io::AtomicFile summary_, timings_;
   std::size_t width_, outcome_ = 0, egress_time_ = 0;
   std::string text_;
   OutcomeCounts counts_{};

@@ -13,6 +13,7 @@
 #include "egress/io/errors.hpp"
 #include "egress/study/batch.hpp"
 #include "egress/version.hpp"
+#include "io/atomic_file.hpp"
 #include "study/support.hpp"
 #include "study_state.hpp"
 
@@ -355,7 +356,7 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
   double cost = 0.0;
   for (const auto& i : inv) cost += i.value("wall_time_s", 0.0);
   m["wall_time_s_all_invocations"] = std::round(cost * 1e3) / 1e3;
-  write_atomically(dir / "manifest.json", m.dump(2) + "\n");
+  io::write_atomically(dir / "manifest.json", m.dump(2) + "\n");
 }
 
 StudyStatus StudyState::run() {

@@ -70,31 +70,6 @@ bool stop_requested() { return g_stop.load(std::memory_order_relaxed); }
 void request_stop() { g_stop.store(true); }
 void clear_stop_request() { g_stop.store(false); }
 
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-  // Through path.tmp, renamed when complete; on any failure the temporary file is removed (a
-  // full disk leaves neither a truncated file nor an empty .tmp) and the error names the path
-  // (io::OutputError: the programs exit with kExitCannotWrite and suggest --out).
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  std::error_code ec;
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out)
-      throw io::OutputError(path.string(),
-                            std::string("cannot create the file: ") + std::strerror(errno));
-    out << text;
-    out.close();
-    if (!out) {
-      std::filesystem::remove(tmp, ec);
-      throw io::OutputError(path.string(), "write failed (disk full?)");
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw io::OutputError(path.string(), "cannot rename the finished file into place");
-  }
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

@@ -15,9 +15,6 @@ namespace egress::study {
 
 // StopSignalGuard, stop_requested, request_stop, clear_stop_request: egress/study/stop.hpp.
 
-/// Writes `text` to path atomically (path.tmp, then rename); std::runtime_error on failure.
-void write_atomically(const std::filesystem::path& path, const std::string& text);
-
 /// Wall time since t0 [s].
 double seconds_since(std::chrono::steady_clock::time_point t0);
 
