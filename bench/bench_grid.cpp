@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "egress/io/load.hpp"
 #include "egress/sim/simulate.hpp"
 #include "egress/study/design.hpp"
@@ -34,13 +35,7 @@ struct Totals {
 };
 
 void cost_by_outcome(benchmark::State& state, const char* design_file) {
-  const egress::study::Design design =
-      egress::study::load_design(std::filesystem::path(EGRESS_SOURCE_DIR) / design_file);
-  const long n = egress::study::run_count(design);
-  std::vector<egress::RunInputs> runs;
-  runs.reserve(static_cast<std::size_t>(n));
-  for (long id = 0; id < n; ++id)
-    runs.push_back(egress::io::parse_run(egress::study::expand_run(design, id)));
+  const std::vector<egress::RunInputs> runs = egress::bench::design_runs(design_file);
   egress::SimulateOptions options;
   options.record_history = false;  // as the study runs a run whose history is not kept
   options.record_bank = false;

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "egress/io/load.hpp"
 #include "egress/sim/simulate.hpp"
 #include "egress/study/design.hpp"
@@ -57,13 +58,8 @@ double settle_once(const egress::RunInputs& in) {
 }
 
 void BM_SettleBySoil(benchmark::State& state) {
-  const egress::study::Design design = egress::study::load_design(
-      std::filesystem::path(EGRESS_SOURCE_DIR) / "studies/scenario_sample.json");
-  const long n = egress::study::run_count(design);
-  std::vector<egress::RunInputs> runs;
-  runs.reserve(static_cast<std::size_t>(n));
-  for (long id = 0; id < n; ++id)
-    runs.push_back(egress::io::parse_run(egress::study::expand_run(design, id)));
+  const std::vector<egress::RunInputs> runs =
+      egress::bench::design_runs("studies/scenario_sample.json");
   egress::SimulateOptions options;
   options.record_history = false;
   options.record_bank = false;
