@@ -119,6 +119,7 @@ void ProfileBlocks::update(const std::vector<double>& z, int block) {
     max.assign(blocks, 0.0);
     dev.assign(blocks, 0.0);
     linear.assign(blocks, 0);
+    linear_end.assign(blocks, -1);
     block = -1;
   }
   const int first = block < 0 ? 0 : block, last = block < 0 ? blocks - 1 : block;
@@ -153,6 +154,18 @@ void ProfileBlocks::update(const std::vector<double>& z, int block) {
     }
     linear[b] = straight ? 1 : 0;
   }
+  if (block < 0) {
+    for (int b = blocks - 1; b >= 0; --b)
+      linear_end[b] = !linear[b] ? -1 : (b + 1 < blocks && linear[b + 1] ? linear_end[b + 1] : b);
+    return;
+  }
+  // One block changed: the runs it joins or splits. Its right neighbours keep their end; a linear
+  // block extends to theirs, and the run on its left ends at it, or before it.
+  int end = -1;
+  if (linear[block]) end = block + 1 < blocks && linear[block + 1] ? linear_end[block + 1] : block;
+  linear_end[block] = end;
+  const int left_end = linear[block] ? end : block - 1;
+  for (int b = block - 1; b >= 0 && linear[b]; --b) linear_end[b] = left_end;
 }
 
 double BankModel::profile_z(const double* z, double x, double* slope) const {

@@ -32,6 +32,10 @@ struct ProfileBlocks {
   /// search meets the rim in closed form (contact.cpp). Blocks within two points of the grid's
   /// ends are not marked.
   std::vector<unsigned char> linear;
+  /// Per block: the last block of the run of consecutive linear blocks holding it (-1 where the
+  /// block is not linear). Two linear neighbours share four points, so a run is one line: a
+  /// window whose cells all lie in one run meets the rim in closed form (contact_runs).
+  std::vector<int> linear_end;
   /// Departure from the line [m] below which points count as on it: round-off of a plane bank
   /// (~1e-16 m), far below the crossings' own 1e-12 m.
   static constexpr double kLinearTol = 1e-13;
@@ -48,6 +52,7 @@ struct ProfileRef {
   const double* block_max;            ///< ProfileBlocks::max
   const double* block_dev;            ///< ProfileBlocks::dev
   const unsigned char* block_linear;  ///< ProfileBlocks::linear
+  const int* block_linear_end;        ///< ProfileBlocks::linear_end
   int size;                           ///< grid points
   ProfileRef(const std::vector<double>& z_, const ProfileBlocks& b)
       : z(z_.data()),
@@ -55,6 +60,7 @@ struct ProfileRef {
         block_max(b.max.data()),
         block_dev(b.dev.data()),
         block_linear(b.linear.data()),
+        block_linear_end(b.linear_end.data()),
         size(static_cast<int>(z_.size())) {}
 };
 

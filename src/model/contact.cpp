@@ -340,6 +340,22 @@ int contact_runs(const BankModel& model, const ProfileRef& p, double xc, double 
   int lo = 0, hi = -1;
   model.index_range(xc + wa, xc + wb, lo, hi);
   constexpr int B = ProfileRef::kBlock;
+  if (lo >= 1 && hi + 1 < p.size) {
+    // The window's cells, (lo - 1, lo) to (hi, hi + 1), all in one run of straight blocks: the
+    // profile there is the line through its outer points, met by the rim in closed form (no
+    // scan; the scan's straight pieces do the same from sample to sample).
+    const int b_lo = (lo - 1) / B, b_hi = (hi + 1) / B;
+    if (p.block_linear_end[b_lo] >= b_hi) {
+      double in_lo, in_hi;
+      rim_line_interval(r, model.x_at(lo - 1) - xc, z[lo - 1] - zc, model.x_at(hi + 1) - xc,
+                        z[hi + 1] - zc, in_lo, in_hi);
+      const double a = std::max(in_lo, wa), b = std::min(in_hi, wb);
+      if (!(b > a)) return 0;
+      run_lo[0] = a;
+      run_hi[0] = b;
+      return 1;
+    }
+  }
   {
     // The whole window below the rim's lowest point (a wheel clear of the ground): no run.
     // The blocks of lo - 1 and hi + 1 hold the cells of the window's ends.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "egress/model/params.hpp"
@@ -308,6 +309,42 @@ TEST(BankGrid, CrestIsTheFirstHighestPoint) {
     b.zones.resize(1);
     const BankModel p(b, 0.01);
     EXPECT_NEAR(p.crest_x(), 0.0, 1e-9);  // grid point 300 is x = 0 up to round-off
+  }
+}
+
+// ProfileBlocks::linear_end after single-block updates (as rut_bank makes them) equals a full
+// recompute, and marks runs of linear blocks: on a straight bank with dents cut and filled one
+// block at a time, every block's run end is the same as the whole profile's fresh bounds give.
+TEST(ProfileBlocks, LinearRunEndsFollowSingleBlockUpdates) {
+  constexpr int B = ProfileRef::kBlock;
+  std::vector<double> z(40 * B);
+  for (std::size_t k = 0; k < z.size(); ++k) z[k] = 1.0 - 0.25 * 0.01 * static_cast<double>(k);
+  ProfileBlocks inc;
+  inc.update(z);
+  int linear = 0;
+  for (unsigned char f : inc.linear) linear += f;
+  ASSERT_GT(linear, 30);  // a straight bank: all but the end blocks are linear
+  // Dents (one point lowered) at blocks 5, 6, 20 and 33, then 6 and 20 filled again; after each
+  // change the blocks of k - 2 .. k + 2 are recomputed one at a time.
+  const std::vector<std::pair<int, double>> changes = {{5 * B + 3, 0.01},   {6 * B + 1, 0.02},
+                                                       {20 * B + 7, 0.005}, {33 * B, 0.01},
+                                                       {6 * B + 1, -0.02},  {20 * B + 7, -0.005}};
+  for (const auto& [k, dz] : changes) {
+    z[k] += dz;
+    for (int b = std::max(0, k - 2) / B; b <= (k + 2) / B; ++b) inc.update(z, b);
+    ProfileBlocks fresh;
+    fresh.update(z);
+    ASSERT_EQ(inc.linear, fresh.linear) << "after the change at " << k;
+    ASSERT_EQ(inc.linear_end, fresh.linear_end) << "after the change at " << k;
+    for (std::size_t b = 0; b < fresh.linear.size(); ++b) {
+      if (!fresh.linear[b]) {
+        EXPECT_EQ(fresh.linear_end[b], -1);
+        continue;
+      }
+      const int end = fresh.linear_end[b];
+      for (int q = static_cast<int>(b); q <= end; ++q) EXPECT_TRUE(fresh.linear[q]) << b;
+      EXPECT_TRUE(end + 1 == static_cast<int>(fresh.linear.size()) || !fresh.linear[end + 1]);
+    }
   }
 }
 

@@ -250,14 +250,15 @@ TEST(SoilWheel, RimLineIntervalIsTheInsideSetOfTheLine) {
   EXPECT_GT(partial, 50);  // ends inside |X| < r, not only all-or-nothing lines
 }
 
-// On straight blocks (ProfileBlocks::linear) the scan meets the rim in closed form; with the
-// flags cleared the same profile is scanned point by point (crossings by Newton on each cell's
-// cubic, which is the same line). Both give the same runs: same count, ends within 1e-9 m
-// (the Newton crossings stop within ~1e-12 m; 1e-9 leaves room for the ill-conditioning of a
-// crossing at a shallow angle, ~ sqrt(2 r eps)). Cases: the 20 deg ramp with its toe (a curved
-// cell between straight stretches), a level bed, rims from 1 mm clear to 30 mm deep and one
-// sunk 1e-7 m (its run hides between two grid points), windows of the whole lower rim and of
-// part of it (a loading arc), at 61 positions over a few grid cells.
+// On straight blocks (ProfileBlocks::linear) the scan meets the rim in closed form, and a window
+// inside one straight run is one closed form without a scan; with the flags cleared the same
+// profile is scanned point by point (crossings by Newton on each cell's cubic, which is the same
+// line). Both give the same runs: same count, ends within 1e-9 m (the Newton crossings stop within
+// ~1e-12 m; 1e-9 leaves room for the ill-conditioning of a crossing at a shallow angle, ~ sqrt(2 r
+// eps)). Cases: the 20 deg ramp with its toe (a curved cell between straight stretches), a level
+// bed, rims from 1 mm clear to 30 mm deep and one sunk 1e-7 m (its run hides between two grid
+// points), windows of the whole lower rim and of part of it (a loading arc), at 61 positions over a
+// few grid cells.
 TEST(SoilWheel, StraightBlocksInClosedFormMatchThePointByPointScan) {
   const Bank b = level_loam();
   const double dx = 0.01, r = tyre().radius, slope = std::tan(20.0 * M_PI / 180.0);
@@ -270,6 +271,7 @@ TEST(SoilWheel, StraightBlocksInClosedFormMatchThePointByPointScan) {
     ProfileBlocks scalar = bank.state.current_blocks;
     for (unsigned char f : scalar.linear) straight_blocks += f;
     std::fill(scalar.linear.begin(), scalar.linear.end(), 0);
+    std::fill(scalar.linear_end.begin(), scalar.linear_end.end(), -1);
     const ProfileRef fast = bank.state.current_ref();
     const ProfileRef slow(bank.state.current, scalar);
     for (int i = 0; i <= 60; ++i) {
