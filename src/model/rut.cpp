@@ -7,30 +7,37 @@
 
 namespace egress {
 
+namespace {
+
+// The rim of the sample at (xc, zc) into the envelope over grid points [k, k_end]. The rim (depth
+// zc + sqrt(r^2 - x^2)) is below the bank iff the bank point is above the centre or inside the
+// circle. Branch-free, so that the loop vectorises.
+inline void sweep_points(const BankModel& model, BankState& state, double r2, double xc, double zc,
+                         int k, int k_end) {
+  double* env = state.envelope.data();
+  const double* cur = state.current.data();
+  const double x0 = model.x0(), dx = model.dx();  // locals: the stores to env alias no member
+  for (int j = k; j <= k_end; ++j) {
+    const double x = (x0 + dx * j) - xc, t = r2 - x * x;  // x_at(j) - xc
+    const double above = cur[j] - zc;  // current bank below the centre by this much
+    const bool in_soil = (above < 0.0) | (above * above < t);
+    const double rim = zc + std::sqrt(std::max(0.0, t));
+    env[j] = in_soil & (rim > env[j]) ? rim : env[j];
+  }
+}
+
+}  // namespace
+
 void sweep_rim(const BankModel& model, BankState& state, double r, double xc, double zc, double wa,
                double wb) {
   int lo = 0, hi = -1;
   model.index_range(xc + std::max(-r, wa), xc + std::min(r, wb), lo, hi);
   const double r2 = r * r;
-  double* env = state.envelope.data();
-  const double* cur = state.current.data();
-  const double x0 = model.x0(), dx = model.dx();  // locals: the stores to env alias no member
   constexpr int B = ProfileRef::kBlock;
-  // The rim (depth zc + sqrt(r^2 - x^2)) is below the bank iff the bank point is above the
-  // centre or inside the circle. Branch-free, so that the loop vectorises.
-  auto sweep = [&](int k, int k_end) {
-    for (int j = k; j <= k_end; ++j) {
-      const double x = (x0 + dx * j) - xc, t = r2 - x * x;  // x_at(j) - xc
-      const double above = cur[j] - zc;  // current bank below the centre by this much
-      const bool in_soil = (above < 0.0) | (above * above < t);
-      const double rim = zc + std::sqrt(std::max(0.0, t));
-      env[j] = in_soil & (rim > env[j]) ? rim : env[j];
-    }
-  };
   // A short window (most of a step's inner path samples: a few points each) is swept at once:
   // there the block tests below cost more than the points they could pass over.
   if (hi - lo < 2 * B) {
-    sweep(lo, hi);
+    sweep_points(model, state, r2, xc, zc, lo, hi);
     return;
   }
   for (int k = lo; k <= hi;) {
@@ -40,9 +47,29 @@ void sweep_rim(const BankModel& model, BankState& state, double r, double xc, do
     const double xa = model.x_at(k) - xc, xb = model.x_at(k_end) - xc;
     const double near2 = (xa <= 0.0 && xb >= 0.0) ? 0.0 : std::min(xa * xa, xb * xb);
     const double zlo = state.current_blocks.min[b] - zc;
-    if (!(zlo >= 0.0 && zlo * zlo >= r2 - near2)) sweep(k, k_end);
+    if (!(zlo >= 0.0 && zlo * zlo >= r2 - near2)) sweep_points(model, state, r2, xc, zc, k, k_end);
     k = k_end + 1;
   }
+}
+
+void sweep_path(const BankModel& model, BankState& state, double r, const double* xs,
+                const double* zs, int m, double wa, double wb) {
+  const double x1 = xs[m - 1], z1 = zs[m - 1], r2 = r * r;
+  constexpr int B = ProfileRef::kBlock;
+  for (int j = 0; j + 1 < m; ++j) {
+    // Only where the end's rim, swept last, is not as deep (intermediate_window; margin a grid
+    // spacing for round-off).
+    double lo, hi;
+    intermediate_window(r, xs[j], zs[j], x1, z1, wa, wb, model.dx(), lo, hi);
+    int k_lo = 0, k_hi = -1;
+    model.index_range(xs[j] + std::max(-r, lo), xs[j] + std::min(r, hi), k_lo, k_hi);
+    if (k_hi - k_lo < 2 * B) {
+      sweep_points(model, state, r2, xs[j], zs[j], k_lo, k_hi);
+    } else {
+      sweep_rim(model, state, r, xs[j], zs[j], lo, hi);
+    }
+  }
+  sweep_rim(model, state, r, x1, z1, wa, wb);
 }
 
 void cutting_window(double r, double psi, double grid_spacing, double& wa, double& wb) {

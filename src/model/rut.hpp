@@ -27,6 +27,12 @@ namespace egress {
 void sweep_rim(const BankModel& model, BankState& state, double r, double xc, double zc,
                double wa = -1e300, double wb = 1e300);
 
+/// Records a step's path of m rim centres (xs[j], zs[j]), the last the step's end: each
+/// intermediate sample over its intermediate_window (margin one grid spacing), then the end over
+/// the sweep window [wa, wb] (x - xc): the envelope sweeping every sample over [wa, wb] leaves.
+void sweep_path(const BankModel& model, BankState& state, double r, const double* xs,
+                const double* zs, int m, double wa, double wb);
+
 /// The window [wa, wb] of x - xc in which a wheel rolling with loading direction psi
 /// (soil_wheel.hpp) can cut the soil: its loading arc, widened by the rut guard band (the rim
 /// moves into the soil only there; behind it the rim leaves its rut).

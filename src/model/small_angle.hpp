@@ -27,4 +27,16 @@ inline void sincos_small(double x, double& s, double& c) {
                   x2 * (c3 + x2 * (c4 + x2 * (c5 + x2 * (c6 + x2 * (c7 + x2 * (c8 + x2 * c9))))))));
 }
 
+/// The largest |x| sincos_tiny serves.
+inline constexpr double kTinyAngle = 0.05;
+
+// sin and cos of |x| <= kTinyAngle by their Taylor series to degree 7 and 8 (truncation below
+// 0.05^9 / 9! = 5.4e-18 and 0.05^10 / 10! = 2.7e-20, under the round-off of the results): the
+// pitch's change along one step's path, which the rut sampling takes at every sample.
+inline void sincos_tiny(double x, double& s, double& c) {
+  const double x2 = x * x;
+  s = x * (1 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040))));
+  c = 1 + x2 * (-1.0 / 2 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320))));
+}
+
 }  // namespace egress

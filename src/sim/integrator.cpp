@@ -206,16 +206,26 @@ double ExplicitRk::interpolate_component(double h, double theta, int i) const {
   return y0 + theta * (r2 + u * (r3 + theta * (r4 + u * r5)));
 }
 
-void ExplicitRk::interpolate_components(double h, double theta, const int* idx, int m,
-                                        double* out) const {
+void ExplicitRk::interpolate_path(double h, const double* theta, int m, const int* idx, int n,
+                                  double* out) const {
   if (ctl_.method != RkMethod::bs3) {
-    for (int j = 0; j < m; ++j) out[idx[j]] = interpolate_component(h, theta, idx[j]);
+    for (int j = 0; j < m; ++j)
+      for (int c = 0; c < n; ++c) out[j * n + c] = interpolate_component(h, theta[j], idx[c]);
     return;
   }
-  const HermiteWeights w = hermite_weights(h, theta);  // once for the m components
-  for (int j = 0; j < m; ++j) {
-    const int i = idx[j];
-    out[i] = hermite(w, y_prev_[i], y_[i], k1_prev_[i], k1_[i]);
+  // Fractions in chunks: the weights of a chunk first, then each component over it (its four
+  // values loaded once; the same sums as hermite(), so the same bits).
+  constexpr int kChunk = 64;
+  HermiteWeights w[kChunk];
+  for (int j0 = 0; j0 < m; j0 += kChunk) {
+    const int len = std::min(kChunk, m - j0);
+    for (int j = 0; j < len; ++j) w[j] = hermite_weights(h, theta[j0 + j]);
+    for (int c = 0; c < n; ++c) {
+      const int i = idx[c];
+      const double y0 = y_prev_[i], y1 = y_[i], f0 = k1_prev_[i], f1 = k1_[i];
+      double* o = out + j0 * n + c;
+      for (int j = 0; j < len; ++j) o[j * n] = hermite(w[j], y0, y1, f0, f1);
+    }
   }
 }
 

@@ -87,9 +87,10 @@ class ExplicitRk {
   void interpolate(double h, double theta, double* out) const;
   /// Component i of the dense output only (for event location: egress instant, rut path).
   double interpolate_component(double h, double theta, int i) const;
-  /// The same for the m components idx[0..m) into out[idx[j]], the polynomial's weights taken
-  /// once (the rut path's four components per sample).
-  void interpolate_components(double h, double theta, const int* idx, int m, double* out) const;
+  /// The n components idx[0..n) at the m fractions theta[0..m) into out[j n + c] (component
+  /// idx[c] at theta[j]), all at once: a rut path's samples (bs3: the weights once per fraction).
+  void interpolate_path(double h, const double* theta, int m, const int* idx, int n,
+                        double* out) const;
 
   long evaluations() const { return evaluations_; }
   RkMethod method() const { return ctl_.method; }

@@ -80,13 +80,17 @@ std::vector<double> abs_scale(const StateLayout& L, double heave_factor = 1.0) {
   return s;
 }
 
-// Wheel centre of axle i in the bank frame for state y (eq. 29), given s, c = sin, cos of the
-// pitch; the overload below takes them from y.
+// Wheel centre in the bank frame (eq. 29) of the axle at x_i with offset z_i, for the CG at
+// (cg_x, cg_z) and s, c = sin, cos of the pitch.
+void wheel_centre(double cg_x, double cg_z, double s, double c, double xi, double zi, double& x,
+                  double& z) {
+  x = cg_x + xi * c + zi * s;
+  z = cg_z - xi * s + zi * c;
+}
+// The same for axle i of state y; the overload below takes s, c from y.
 void wheel_centre(const Vehicle& v, const StateLayout& L, const double* y, int i, double s,
                   double c, double& x, double& z) {
-  const double xi = v.axles[i].x, zi = y[L.zi(i)];
-  x = y[StateLayout::x] + xi * c + zi * s;
-  z = y[StateLayout::z] - xi * s + zi * c;
+  wheel_centre(y[StateLayout::x], y[StateLayout::z], s, c, v.axles[i].x, y[L.zi(i)], x, z);
 }
 void wheel_centre(const Vehicle& v, const StateLayout& L, const double* y, int i, double& x,
                   double& z) {
@@ -612,21 +616,28 @@ class Run {
       wheel_centre(veh, L_, y0, i, x0, z0);
       wheel_centre(veh, L_, y1, i, x1, z1);
       const int m = path_samples(x1 - x0, z1 - z0, bank_.dx());
+      // The path's m - 1 inner samples at once from the dense output, then the step's end.
+      constexpr int kParts = 4;  // x', z', theta, z_i
+      const int parts[kParts] = {StateLayout::x, StateLayout::z, StateLayout::theta, L_.zi(i)};
+      for (int j = 1; j < m; ++j) path_t_[j - 1] = theta_end_ * j / m;
+      ode_.interpolate_path(h, path_t_.data(), m - 1, parts, kParts, path_y_.data());
+      for (int j = 0; j + 1 < m; ++j) {
+        const double* p = &path_y_[kParts * j];
+        const double d = p[2] - th0;
+        double sd, cd;
+        if (std::abs(d) <= kTinyAngle) {
+          sincos_tiny(d, sd, cd);
+        } else {
+          sincos_small(d, sd, cd);
+        }
+        wheel_centre(p[0], p[1], s0 * cd + c0 * sd, c0 * cd - s0 * sd, veh.axles[i].x, p[3],
+                     path_x_[j], path_z_[j]);
+      }
+      path_x_[m - 1] = x1;
+      path_z_[m - 1] = z1;
       double wa, wb;
       cutting_window(r, diag_.axles[i].direction, bank_.dx(), wa, wb);
-      for (int j = 1; j < m; ++j) {
-        const double th = theta_end_ * j / m;
-        const int path[4] = {StateLayout::x, StateLayout::z, StateLayout::theta, L_.zi(i)};
-        ode_.interpolate_components(h, th, path, 4, scratch_.data());
-        double sd, cd, xc, zc;
-        sincos_small(scratch_[StateLayout::theta] - th0, sd, cd);
-        wheel_centre(veh, L_, scratch_.data(), i, s0 * cd + c0 * sd, c0 * cd - s0 * sd, xc, zc);
-        // Only where the step end's rim (swept below) is not as deep (rut.hpp).
-        double lo, hi;
-        intermediate_window(r, xc, zc, x1, z1, wa, wb, bank_.dx(), lo, hi);
-        sweep_rim(bank_, bank_state_, r, xc, zc, lo, hi);
-      }
-      sweep_rim(bank_, bank_state_, r, x1, z1, wa, wb);
+      sweep_path(bank_, bank_state_, r, path_x_.data(), path_z_.data(), m, wa, wb);
       rut_bank(bank_, bank_state_, r, x1, diag_.axles[i].direction, in_.numerics.rut_recovery);
     }
   }
@@ -701,6 +712,10 @@ class Run {
     return static_cast<double>(sample_ + 1) * in_.driver.slip_limit.interval;
   }
   std::vector<double> y_end_;  ///< state at the effective end of the last step
+  /// A rut path's fractions, dense-output values (4 per sample) and rim centres (path_samples'
+  /// most, 256).
+  std::array<double, 256> path_t_{}, path_x_{}, path_z_{};
+  std::array<double, 4 * 256> path_y_{};
 };
 
 }  // namespace

@@ -61,5 +61,21 @@ TEST(CoreMath, SincosSmallMatchesTheLibraryOverItsRange) {
   EXPECT_LE(worst_half, 4.37e-14 + 1e-15);
 }
 
+// sincos_tiny against std::sin and std::cos over |x| <= kTinyAngle: its truncation (5.4e-18) is
+// below one ulp of the results, so both are within two ulps of the library's: 2 ulp(0.05) =
+// 1.4e-17 for the sine, 2 ulp(1) = 2.2e-16 for the cosine.
+TEST(CoreMath, SincosTinyMatchesTheLibraryOverItsRange) {
+  double worst_s = 0.0, worst_c = 0.0;
+  for (int i = -100000; i <= 100000; ++i) {
+    const double x = kTinyAngle * i / 100000.0;
+    double s, c;
+    sincos_tiny(x, s, c);
+    worst_s = std::max(worst_s, std::abs(s - std::sin(x)));
+    worst_c = std::max(worst_c, std::abs(c - std::cos(x)));
+  }
+  EXPECT_LE(worst_s, 1.4e-17);
+  EXPECT_LE(worst_c, 2.3e-16);
+}
+
 }  // namespace
 }  // namespace egress

@@ -264,15 +264,20 @@ TEST(ExplicitRk, InterpolantReproducesACubic) {
       ode.interpolate(h, th, out);
       EXPECT_NEAR(out[0], t0 + th * h, 1e-13) << th;
       EXPECT_NEAR(out[1], exact(t0 + th * h), 1e-13) << th;
-      // The same from interpolate_components (one component, then both, in either order).
+      // The same from interpolate_path: one component, then both in reverse order, at this
+      // fraction and the next, laid out by fraction then component.
       const int one[1] = {1}, both[2] = {1, 0};
-      double part[2] = {NAN, NAN};
-      ode.interpolate_components(h, th, one, 1, part);
-      EXPECT_NEAR(part[1], exact(t0 + th * h), 1e-13) << th;
-      EXPECT_TRUE(std::isnan(part[0]));  // only the components asked for are written
-      ode.interpolate_components(h, th, both, 2, part);
-      EXPECT_NEAR(part[0], t0 + th * h, 1e-13) << th;
-      EXPECT_NEAR(part[1], out[1], 1e-14) << th;
+      const double fractions[2] = {th, std::min(1.0, th + 0.05)};
+      double part[4] = {NAN, NAN, NAN, NAN};
+      ode.interpolate_path(h, fractions, 1, one, 1, part);
+      EXPECT_NEAR(part[0], exact(t0 + th * h), 1e-13) << th;
+      EXPECT_TRUE(std::isnan(part[1]));  // only the values asked for are written
+      ode.interpolate_path(h, fractions, 2, both, 2, part);
+      EXPECT_EQ(part[0], ode.interpolate_component(h, th, 1)) << th;
+      EXPECT_EQ(part[1], ode.interpolate_component(h, th, 0)) << th;
+      EXPECT_EQ(part[2], ode.interpolate_component(h, fractions[1], 1)) << th;
+      EXPECT_EQ(part[3], ode.interpolate_component(h, fractions[1], 0)) << th;
+      EXPECT_NEAR(part[1], t0 + th * h, 1e-13) << th;
     }
   }
 }
