@@ -241,6 +241,7 @@ Chord make_chord(const BankModel& bank, double xc, double zc, double r, const Ar
 /// -beta): patch [p_lo, p_hi], stress shape [s_lo, s_hi] with sinkage z_m at its middle.
 struct Patch {
   double dir, p_lo, p_hi, s_lo, s_hi, z_m, slip;
+  double sin_m, cos_m;  // of the stress shape's middle in the mirror frame, dir beta_m
   double cos_g, sin_g;  // cosine and sine of dir theta_G
   double sin_entry;     // sin(p_hi - dir theta_G), for eq. 6
 };
@@ -277,7 +278,11 @@ void integrate_patch(const BankModel& bank, double xc, double r, double bw, cons
   for (int part = 0; part + 1 < n_cuts; ++part) {
     const double lo = cuts[part], hi = cuts[part + 1];
     const double half = 0.5 * (hi - lo), mid = 0.5 * (lo + hi);
-    const double sm = std::sin(mid), cm = std::cos(mid);
+    // A part that is the whole stress shape (one soil, an untouched bank) has its middle's sine
+    // and cosine from make_patch.
+    const bool shape_middle = mid == 0.5 * (s_lo + s_hi);
+    const double sm = shape_middle ? pt.sin_m : std::sin(mid);
+    const double cm = shape_middle ? pt.cos_m : std::cos(mid);
     const ZoneSoil& zs = bank.zone_soil(bank.zone_at(xc + dir * r * sm));
     const Soil& soil = zs.soil;
     const double sigma_max = (soil.kc / bw + soil.kphi) * std::pow(pt.z_m, soil.n);  // eq. 3
@@ -336,8 +341,8 @@ Patch make_patch(const Chord& ch, double p_lo0, double p_hi0, double sin_lo0, do
   // Sinkage at the middle of the stress shape, normal to the chord (eq. 4).
   const double beta_m = 0.5 * (sh_lo + sh_hi);
   Patch pt;
-  pt.z_m = std::max(
-      0.0, (xc + r * std::sin(beta_m) - ch.px) * ngx + (zc + r * std::cos(beta_m) - ch.pz) * ngz);
+  const double sin_m = std::sin(beta_m), cos_m = std::cos(beta_m);
+  pt.z_m = std::max(0.0, (xc + r * sin_m - ch.px) * ngx + (zc + r * cos_m - ch.pz) * ngz);
   // Rolling direction: reverse rolling is the mirror image (x' -> -x', beta -> -beta).
   const double u_g = vx * tgx + vz * tgz;
   const double dir = (q_w > 0.0 || (q_w == 0.0 && u_g >= 0.0)) ? 1.0 : -1.0;
@@ -349,6 +354,8 @@ Patch make_patch(const Chord& ch, double p_lo0, double p_hi0, double sin_lo0, do
   pt.s_hi = dir > 0 ? sh_hi : -sh_lo;
   pt.p_lo = dir > 0 ? p_lo0 : -p_hi0;
   pt.p_hi = dir > 0 ? p_hi0 : -p_lo0;
+  pt.sin_m = dir * sin_m;  // sin is odd: sin(-beta_m) = -sin(beta_m) exactly
+  pt.cos_m = cos_m;
   pt.cos_g = ngz;  // cos, sin of dir theta_G
   pt.sin_g = dir * ngx;
   // sin(entry - dir theta_G) from the entry's sine (given: the patch ends are run ends or arc
