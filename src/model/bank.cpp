@@ -131,26 +131,33 @@ void ProfileBlocks::update(const std::vector<double>& z, int block) {
       lo = std::min(lo, z[k]);
       hi = std::max(hi, z[k]);
       off = std::max(off, std::abs(z[k] - (z0 + rise * (k - k0))));
-      // The C1 cubic between grid points departs from its chord by at most
-      // max(|z[k+1] - 2 z[k] + z[k-1]|) / 8 over the cell's two nodes (profile_z's central-
-      // difference slopes; one-sided at the grid ends, where the departure is 0): the block's
-      // range covers the curve, not only its grid points, so a block test that passes over
-      // the block also passes over a bulge of the curve between two of its points.
-      if (k > 0 && k + 1 < n) d2 = std::max(d2, std::abs(z[k + 1] - 2.0 * z[k] + z[k - 1]));
     }
+    // The C1 cubic between grid points departs from its chord by at most
+    // max(|z[k+1] - 2 z[k] + z[k-1]|) / 8 over the cell's two nodes (profile_z's central-
+    // difference slopes; one-sided at the grid ends, where the departure is 0): the block's
+    // range covers the curve, not only its grid points, so a block test that passes over
+    // the block also passes over a bulge of the curve between two of its points.
+    auto second = [&](int k) { return std::abs(z[k + 1] - 2.0 * z[k] + z[k - 1]); };
+    for (int k = std::max(k0, 1); k < std::min(k1, n - 1); ++k) d2 = std::max(d2, second(k));
     min[b] = lo - 0.125 * d2;
     max[b] = hi + 0.125 * d2;
     // The points lie within `off` of the block's chord, the polyline through them too, and the
     // cubic within d2 / 8 of the polyline.
     dev[b] = off + 0.125 * d2;
     // Straight: points k0 - 2 .. k1 + 1 (k1 exclusive here) on the line through z[k0 - 2] and
-    // z[k1 + 1].
+    // z[k1 + 1]. Points whose second differences are all at most s lie within L^2 s / 8 of the
+    // chord over L intervals: where that is within half the tolerance (a plane bank's round-off)
+    // they are on the line without the test point by point.
     const int ka = k0 - 2, kb = k1 + 1;
     bool straight = ka >= 0 && kb < n;
     if (straight) {
-      const double za = z[ka], step = (z[kb] - za) / (kb - ka);
-      for (int k = ka + 1; straight && k < kb; ++k)
-        straight = std::abs(z[k] - (za + step * (k - ka))) <= kLinearTol;
+      const double window_d2 = std::max({d2, second(k0 - 1), second(k1)});
+      const double span = kb - ka;
+      if (!(0.125 * span * span * window_d2 <= 0.5 * kLinearTol)) {
+        const double za = z[ka], step = (z[kb] - za) / (kb - ka);
+        for (int k = ka + 1; straight && k < kb; ++k)
+          straight = std::abs(z[k] - (za + step * (k - ka))) <= kLinearTol;
+      }
     }
     linear[b] = straight ? 1 : 0;
   }
