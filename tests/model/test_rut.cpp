@@ -27,7 +27,8 @@ Bank level_bank() {
 // 2.5 cm twice over) on the level and up the ramp, each as 40 steps of 12 samples. The
 // envelope with the intermediate samples swept only over intermediate_window, the step ends
 // over the whole window, equals bit for bit the envelope of every sample over the whole window
-// (the windows: the loading arc of forward or backward rolling with the guard band). And the
+// (the windows: the loading arc of forward or backward rolling with the guard band), and so does
+// sweep_path given each step's samples at once. And the
 // shortcut is one: on the level, forward, the intermediate sweeps cover less than a fifth of
 // the window.
 TEST(Rut, IntermediateSamplesSweepOnlyWhereTheStepEndDoesNotReach) {
@@ -46,8 +47,8 @@ TEST(Rut, IntermediateSamplesSweepOnlyWhereTheStepEndDoesNotReach) {
   for (std::size_t p = 0; p < paths.size(); ++p) {
     SCOPED_TRACE(p);
     const Path& path = paths[p];
-    BankFixture a(level_bank(), dx), b(level_bank(), dx);
-    for (BankFixture* f : {&a, &b}) {
+    BankFixture a(level_bank(), dx), b(level_bank(), dx), c(level_bank(), dx);
+    for (BankFixture* f : {&a, &b, &c}) {
       for (int k = 0; k < f->model.size(); ++k)
         f->state.current[k] = 1.0 - 0.364 * std::max(0.0, f->model.x_at(k));
       f->state.current_blocks.update(f->state.current);
@@ -63,6 +64,9 @@ TEST(Rut, IntermediateSamplesSweepOnlyWhereTheStepEndDoesNotReach) {
     for (int step = 0; step < kSteps; ++step) {
       double x1, z1;
       centre((step + 1) * kSamples, x1, z1);
+      double xs[kSamples], zs[kSamples];  // the step's path for sweep_path: samples 1..12
+      for (int j = 1; j <= kSamples; ++j) centre(step * kSamples + j, xs[j - 1], zs[j - 1]);
+      sweep_path(c.model, c.state, r, xs, zs, kSamples, wa, wb);
       for (int j = 1; j < kSamples; ++j) {
         double xc, zc, lo, hi;
         centre(step * kSamples + j, xc, zc);
@@ -78,6 +82,7 @@ TEST(Rut, IntermediateSamplesSweepOnlyWhereTheStepEndDoesNotReach) {
     int swept = 0;
     for (int k = 0; k < a.model.size(); ++k) {
       ASSERT_EQ(a.state.envelope[k], b.state.envelope[k]) << "x " << a.model.x_at(k);
+      ASSERT_EQ(c.state.envelope[k], b.state.envelope[k]) << "sweep_path, x " << a.model.x_at(k);
       swept += std::isfinite(a.state.envelope[k]);
     }
     EXPECT_GT(swept, 20);  // the rims cut the bank along the path
