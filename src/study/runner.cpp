@@ -4,8 +4,8 @@
 // runs go through the one batch runner (batch.hpp), whose serialised `done` is the only place
 // that touches the journal, the done flags and the counters. summary.csv is always written
 // from the journal, reordered to run_id order, so that an uninterrupted, a resumed and a
-// sharded-then-merged study write the same bytes. A limit search (limit.cpp) runs in rounds
-// through the same path; its next round is a function of the outcomes so far only.
+// sharded-then-merged study write the same bytes. A limit search (limit_schedule.cpp) runs in
+// rounds through the same path; its next round is a function of the outcomes so far only.
 #include "egress/study/runner.hpp"
 
 #include <unistd.h>
@@ -14,7 +14,6 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <ostream>
 #include <stdexcept>
 #include <system_error>
@@ -140,9 +139,7 @@ void StudyState::record(const std::vector<std::string>& fields) {
   const std::string& outcome = fields[outcome_column];
   const int k = outcome_index(outcome);
   if (k >= 0) ++counts[static_cast<std::size_t>(k)];
-  if (is_limit_search(design)) success[id] = is_success(design.limit.success, outcome);
-  const long pos = position(id);
-  if (pos >= 0) done[static_cast<std::size_t>(pos)] = 1;
+  schedule->record(id, outcome);
 }
 
 void StudyState::run_ids(const std::vector<long>& ids) {
@@ -170,21 +167,6 @@ void StudyState::run_ids(const std::vector<long>& ids) {
           log << "\negress-study: run " << row.fields[0] << ": " << row.history_error << "\n";
         }
       });
-}
-
-std::vector<long> StudyState::pending_ids() const {
-  std::vector<long> ids;
-  for (long i = 0; i < slice.size; ++i) {
-    if (done[static_cast<std::size_t>(i)] == 0) ids.push_back(slice.id(i));
-  }
-  return ids;
-}
-
-long StudyState::position(long run_id) const {
-  if (!is_limit_search(design)) return slice.position(run_id);
-  if (run_id < 0 || run_id >= total) return -1;
-  const long c = run_id / design.limit.grid_points;
-  return c % shard_count == shard_index - 1 ? run_id : -1;
 }
 
 }  // namespace detail

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -33,6 +34,12 @@ const char* histories_name(Histories h) {
       return "all";
   }
   return "?";
+}
+
+/// Whether a design of this kind draws its runs from a seed (the manifest records it).
+bool draws_samples(DesignKind kind) {
+  return kind != DesignKind::full_factorial && kind != DesignKind::list &&
+         kind != DesignKind::limit;
 }
 
 /// Counts the entries of a folder (0 if it cannot be read).
@@ -121,24 +128,9 @@ void StudyState::prepare() {
     throw StudyExit{StudyStatus::refused};
   }
   total = run_count(design);
-  slice = Slice(total, K, N);
-  const bool limit = is_limit_search(design);
+  schedule = make_schedule(design, total, K, N);
   info << "egress-study: design '" << design.name << "' (" << design.file.generic_string() << "): ";
-  if (limit && design.kind == DesignKind::sensitivity) {
-    info << "sensitivity of the critical " << design.factors.back().column << ": "
-         << combination_count(design) << " Saltelli points (N = " << design.samples
-         << "), a limit search each, at most " << total << " runs (a plain scan at the tolerance)";
-  } else if (limit) {
-    info << "limit search over " << design.factors.back().column << ", "
-         << combination_count(design) << " combinations, at most " << total
-         << " runs (a plain scan at the tolerance)";
-  } else {
-    info << total << " runs (" << kind_name(design.kind) << ")";
-  }
-  if (N > 1) {
-    info << "; shard " << K << "/" << N;
-    if (!limit) info << ": " << slice.size << " runs";
-  }
+  schedule->describe(info);
   info << "\n";
   if (total > options.max_runs && !options.force) {
     log << "egress-study: refusing " << total << " runs, more than the limit of "
@@ -155,7 +147,6 @@ void StudyState::prepare() {
   columns = header;
   columns.emplace_back("wall_time_s");
   outcome_column = 1 + design.factors.size();
-  done.assign(static_cast<std::size_t>(limit ? total : slice.size), 0);
 }
 
 void StudyState::resume_from(const fs::path& path) {
@@ -187,13 +178,12 @@ void StudyState::resume_from(const fs::path& path) {
     std::vector<std::string> f;
     while (reader.next(f)) {
       long id = -1;
-      const long pos = parse_long(f[0], id) ? position(id) : -1;
-      if (pos < 0) {
+      if (!parse_long(f[0], id) || schedule->position(id) < 0) {
         log << "egress-study: refusing to resume: " << path.string() << " has run id '" << f[0]
             << "', not one of this shard\n";
         throw StudyExit{StudyStatus::refused};
       }
-      if (done[static_cast<std::size_t>(pos)]) continue;
+      if (schedule->is_done(id)) continue;
       f.pop_back();  // wall time
       record(f);
       ++resumed;
@@ -259,7 +249,7 @@ void StudyState::rows_from_journal(RowSink& sink) {
   std::vector<std::string> f;
   while (reader.next(f)) {
     long id = -1;
-    const long pos = parse_long(f[0], id) ? position(id) : -1;
+    const long pos = parse_long(f[0], id) ? schedule->position(id) : -1;
     if (pos < 0) throw std::runtime_error("journal run id '" + f[0] + "' not in this shard");
     if (pos < next || pending.count(pos) > 0) continue;  // a run journalled twice
     pending.emplace(pos, std::move(f));
@@ -318,10 +308,7 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
   m["design_kind"] = kind_name(design.kind);
   m["design_hash"] = key.design_hash;
   m["expanded_hash"] = key.expanded_hash;
-  if (design.kind != DesignKind::full_factorial && design.kind != DesignKind::list &&
-      design.kind != DesignKind::limit) {
-    m["seed"] = design.seed;
-  }
+  if (draws_samples(design.kind)) m["seed"] = design.seed;
   m["design_runs"] = total;
   m["design"] = design_summary(design);  // what was studied, for the report's design table
   m["shard"] = {{"index", shard_index}, {"count", shard_count}};
@@ -330,7 +317,7 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
   m["start_time_utc"] = start_time_;
   m["end_time_utc"] = utc_now();
   m["wall_time_s"] = std::round(seconds_since(t0_) * 1e3) / 1e3;
-  m["runs_total"] = is_limit_search(design) ? row_total : slice.size;
+  m["runs_total"] = schedule->runs_total(row_total);
   m["runs_done"] = resumed + session_done;
   m["runs_resumed"] = resumed;
   m["complete"] = complete;
@@ -361,9 +348,8 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
 
 StudyStatus StudyState::run() {
   prepare();
-  const bool limit = is_limit_search(design);
   // 1. Validate every run of the shard before running any (a limit search: its scan).
-  if (!validate(limit ? limit_round(true) : pending_ids())) return StudyStatus::refused;
+  if (!validate(schedule->validation_ids())) return StudyStatus::refused;
   if (stop_requested()) {
     log << "egress-study: interrupted before the first run\n";
     return StudyStatus::interrupted;
@@ -374,20 +360,12 @@ StudyStatus StudyState::run() {
   const Progress::Mode mode = options.quiet                            ? Progress::Mode::quiet
                               : (&log == &std::cerr && isatty(2) == 1) ? Progress::Mode::live
                                                                        : Progress::Mode::periodic;
-  bool complete = false;
-  if (limit) {
-    info << "egress-study: running the limit search on " << threads
-         << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
-    progress = std::make_unique<Progress>(log, mode, resumed, resumed);
-    complete = run_limit_search();
-  } else {
-    const std::vector<long> ids = pending_ids();
-    info << "egress-study: running " << ids.size() << " runs on " << threads
-         << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
-    progress = std::make_unique<Progress>(log, mode, slice.size, resumed);
-    run_ids(ids);
-    complete = resumed + session_done == slice.size;
-  }
+  info << "egress-study: " << schedule->plan_text() << " on " << threads
+       << (threads == 1 ? " thread" : " threads") << "; outputs in " << dir_text(dir) << "\n";
+  // The total is the schedule's to set: a limit search learns it round by round.
+  progress = std::make_unique<Progress>(log, mode, resumed, resumed);
+  const bool complete =
+      schedule->run([this](const std::vector<long>& ids) { run_ids(ids); }, *progress);
   journal.reset();
   progress->finish(counts);
   // 4. summary.csv (or summary.partial.csv), maps and analyses from the journal.
@@ -409,10 +387,8 @@ StudyStatus StudyState::finish(bool complete, const std::vector<std::string>& ma
   if (!journal_error.empty())  // the journal cannot be written: main's exit 3
     throw io::OutputError(journal_path.string(),
                           "the journal could not be written: " + journal_error);
-  const long done_count = resumed + session_done;
   if (!complete) {
-    log << "egress-study: interrupted: " << done_count << " runs done"
-        << (is_limit_search(design) ? "" : " of " + std::to_string(slice.size)) << " (kept in "
+    log << "egress-study: interrupted: " << schedule->done_text() << " (kept in "
         << journal_path.generic_string() << "); continue with --resume\n";
     log << "egress-study: partial results in " << dir_text(dir) << "summary.partial.csv\n";
     return StudyStatus::interrupted;

@@ -1,10 +1,9 @@
 // Internal to the study library: the state of one egress-study invocation, shared by the study
-// loop (runner.cpp, study_run.cpp) and the limit search's rounds (limit.cpp).
+// loop (runner.cpp, study_run.cpp); which runs it runs is its schedule's (run_schedule.hpp).
 #pragma once
 
 #include <chrono>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -14,6 +13,7 @@
 #include "egress/study/design.hpp"
 #include "egress/study/runner.hpp"
 #include "rows.hpp"
+#include "run_schedule.hpp"
 #include "study/journal.hpp"
 #include "study/progress.hpp"
 
@@ -52,40 +52,31 @@ class StudyState {
 
   StudyStatus run();
 
-  // Used by the limit search.
+ private:
   bool validate(const std::vector<long>& ids);
   void run_ids(const std::vector<long>& ids);
-  /// Runs the rounds of a limit search over the shard's combinations; true if it finished.
-  bool run_limit_search();
-
- private:
   void prepare();
   void open_journal();
   void resume_from(const fs::path& journal_path);
   void record(const std::vector<std::string>& fields);
-  std::vector<long> pending_ids() const;
-  long position(long run_id) const;
   void rows_from_journal(RowSink& sink);
   std::vector<std::string> write_outputs(bool complete, std::vector<std::string>& analysis_files,
                                          nlohmann::ordered_json& figures);
   void write_manifest(bool complete, const std::vector<std::string>& map_files,
                       const std::vector<std::string>& analysis_files,
                       const nlohmann::ordered_json& figures);
-  std::vector<long> limit_round(bool first) const;
   StudyStatus finish(bool complete, const std::vector<std::string>& map_files);
 
   std::chrono::steady_clock::time_point t0_;
   std::string start_time_;
   int shard_index = 1, shard_count = 1;
   long total = 0;
-  Slice slice{0, 1, 1};
   int threads = 1;
   fs::path dir, journal_path;
   JournalKey key;
   std::vector<std::string> header, columns;
   std::size_t outcome_column = 0;
-  std::vector<char> done;        ///< by position (a limit search: by run id)
-  std::map<long, bool> success;  ///< a limit search: run id -> success
+  std::unique_ptr<RunSchedule> schedule;  ///< which runs, their order, when complete
   long resumed = 0, session_done = 0, history_failures = 0;
   OutcomeCounts counts{}, row_counts{};
   std::unique_ptr<JournalWriter> journal;
