@@ -176,8 +176,8 @@ ordered_json combinations_json(const SearchSummary& s) {
     j["gears"] = gears_text(c.gears);
     j["budget_share"] = c.share;
     j["evaluations"] = c.simulated;
-    j["global"] = c.global;
-    j["local"] = c.local;
+    j["global"] = c.global.text();
+    j["local"] = c.local.text();
     if (c.best != nullptr) {
       j["best_eval_id"] = c.best_id;
       j["best_successes"] = c.best->successes;
@@ -210,8 +210,8 @@ ordered_json manifest_json(const Problem& p, const SearchSummary& s) {
                        {"candidates", p.validation.candidates}};
   }
   m["baseline"] = p.baseline_label;
-  m["algorithm"] = {{"global", s.scan ? "scan" : p.algorithm.global},
-                    {"local", s.scan ? "none" : p.algorithm.local},
+  m["algorithm"] = {{"global", s.scan ? "scan" : to_string(p.algorithm.global)},
+                    {"local", to_string(s.scan ? LocalMethod::none : p.algorithm.local)},
                     {"max_evaluations", s.budget},
                     {"global_fraction", p.algorithm.global_fraction},
                     {"xtol_rel", p.algorithm.xtol_rel},
@@ -273,20 +273,16 @@ EvaluationsCsv::EvaluationsCsv(fs::path file, const Problem& p)
 
 void EvaluationsCsv::write(const EvalRecord& rec, const Evaluation* best) {
   const GearCombination& g = rec.strategy.gears;
-  std::vector<std::string> f = {std::to_string(rec.id),
-                                rec.phase,
-                                rec.status,
-                                rec.sample,
-                                std::to_string(g.lowest_gear),
-                                std::to_string(g.highest_gear),
-                                std::to_string(g.start_gear),
-                                std::to_string(g.hold_gear)};
+  std::vector<std::string> f = {std::to_string(rec.id),        to_string(rec.phase),
+                                to_string(rec.status),         to_string(rec.sample),
+                                std::to_string(g.lowest_gear), std::to_string(g.highest_gear),
+                                std::to_string(g.start_gear),  std::to_string(g.hold_gear)};
   for (const std::string& c : value_cells(p_, rec.strategy)) f.push_back(c);
-  const bool has = rec.status != "interrupted";
+  const bool has = rec.status != EvalStatus::interrupted;
   f.push_back(has ? io::format_double(rec.objective) : "");
   if (rec.eval != nullptr) {
     const std::vector<Scenario>& set =
-        rec.sample == "validation" ? p_.validation_scenarios : p_.scenarios;
+        rec.sample == Sample::validation ? p_.validation_scenarios : p_.scenarios;
     const Estimate e = estimate(set, *rec.eval, !p_.validation.enabled);
     f.push_back(io::format_double(rec.eval->success_fraction));
     f.push_back(std::to_string(rec.eval->successes));

@@ -14,15 +14,16 @@
 #include <vector>
 
 #include "egress/opt/search.hpp"
+#include "names.hpp"
 
 namespace egress::opt::detail {
 
 /// One row of evaluations.csv.
 struct EvalRecord {
   long id = 0;
-  std::string phase;                ///< baseline, single, global, local, scan, validation, probe
-  std::string status;               ///< simulated, cached, infeasible, interrupted
-  std::string sample = "training";  ///< training or validation
+  Phase phase = Phase::baseline;
+  EvalStatus status = EvalStatus::interrupted;  ///< every call sets it
+  Sample sample = Sample::training;
   Strategy strategy;
   double objective = 0.0;  ///< the value NLopt saw (a penalty below 0 when infeasible)
   const Evaluation* eval = nullptr;
@@ -88,9 +89,9 @@ struct Validated {
 /// Per gear combination: its share, NLopt's results, and its best training evaluation.
 struct ComboReport {
   GearCombination gears;
-  long share = 0;      ///< its budget
-  long simulated = 0;  ///< the simulated evaluations it used
-  std::string global = "none", local = "none";
+  long share = 0;             ///< its budget
+  long simulated = 0;         ///< the simulated evaluations it used
+  PhaseResult global, local;  ///< how its global and local phases ended
   const Evaluation* best = nullptr;
   long best_id = -1;
   nlohmann::ordered_json best_block;

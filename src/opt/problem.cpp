@@ -13,6 +13,7 @@
 #include "io/readers.hpp"
 #include "io/units.hpp"
 #include "io/validate.hpp"
+#include "names.hpp"
 #include "study/support.hpp"
 
 namespace egress::opt {
@@ -22,10 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const std::vector<std::string> kGlobalMethods = {"GN_DIRECT_L", "GN_DIRECT", "GN_DIRECT_L_RAND",
-                                                 "GN_CRS2_LM",  "GN_ESCH",   "GN_ISRES"};
-const std::vector<std::string> kLocalMethods = {"LN_SBPLX", "LN_NELDERMEAD", "LN_BOBYQA",
-                                                "LN_COBYLA", "none"};
 /// More scenarios than this are refused: every evaluation runs them all.
 constexpr long kMaxScenarios = 100000;
 
@@ -501,8 +498,11 @@ class Loader {
     if (node == nullptr) return;
     io::ObjectReader r(*node, "/algorithm", problems_);
     Algorithm& a = problem_.algorithm;
-    a.global = r.choice_or("global", a.global, kGlobalMethods);
-    a.local = r.choice_or("local", a.local, kLocalMethods);
+    // choice_or reports any other name, so from_string only sees the table's own.
+    a.global = detail::from_string<GlobalMethod>(
+        r.choice_or("global", to_string(a.global), detail::names_of<GlobalMethod>()));
+    a.local = detail::from_string<LocalMethod>(
+        r.choice_or("local", to_string(a.local), detail::names_of<LocalMethod>()));
     a.max_evaluations =
         r.integer_or("max_evaluations", a.max_evaluations, io::IntRange::closed(1, 1000000));
     a.global_fraction =

@@ -47,9 +47,14 @@ using Clock = std::chrono::steady_clock;
 using detail::ComboReport;
 using detail::ComboSpace;
 using detail::EvalRecord;
+using detail::EvalStatus;
 using detail::EvaluationsCsv;
 using detail::gears_text;
 using detail::Journal;
+using detail::Phase;
+using detail::PhaseResult;
+using detail::Sample;
+using detail::SearchEnd;
 using detail::SearchSummary;
 using study::seconds_since;
 
@@ -64,16 +69,19 @@ std::string duration_text(double s) {
   return buf;
 }
 
-std::string result_name(nlopt::result r) {
+/// NLopt's result as an ending, read by NLopt's own name (names.cpp's table holds them all).
+PhaseResult result_of(nlopt::result r) {
   const char* s = nlopt_result_to_string(static_cast<nlopt_result>(r));
-  return s != nullptr ? s : std::to_string(static_cast<int>(r));
+  if (s == nullptr)
+    return {SearchEnd::failure, "NLopt result " + std::to_string(static_cast<int>(r))};
+  return {detail::from_string<SearchEnd>(s), {}};
 }
 
 /// The initial population NLopt's population methods use by default (NLopt's documentation:
 /// CRS 10 (n + 1), ISRES 20 (n + 1)); 0 for the other methods.
-long default_population(const std::string& method, unsigned n) {
-  if (method == "GN_CRS2_LM") return 10L * (n + 1);
-  if (method == "GN_ISRES") return 20L * (n + 1);
+long default_population(GlobalMethod method, unsigned n) {
+  if (method == GlobalMethod::crs2_lm) return 10L * (n + 1);
+  if (method == GlobalMethod::isres) return 20L * (n + 1);
   return 0;
 }
 
@@ -91,10 +99,10 @@ bool same_outcomes(const Evaluation& a, const Evaluation& b) {
 struct Stored {
   std::shared_ptr<const Evaluation> eval;  ///< shared by the strategies a range replay answers
   Strategy strategy;
-  long id = 0;            ///< eval_id of its first call
-  std::string sample;     ///< training or validation
-  bool searched = false;  ///< a search point (not a probe or validation)
-  std::vector<double> x;  ///< its box coordinates (search points)
+  long id = 0;                       ///< eval_id of its first call
+  Sample sample = Sample::training;  ///< the sample it ran on
+  bool searched = false;             ///< a search point (not a probe or validation)
+  std::vector<double> x;             ///< its box coordinates (search points)
 };
 
 /// The search state shared by every objective call.
@@ -114,18 +122,18 @@ class Search {
 
   /// The evaluation of strategy `s` on `sample` (training or validation), from the cache, the
   /// journal (resume) or by running it; null if interrupted. `rec` gets the status.
-  const Evaluation* evaluation(const Strategy& s, const ordered_json& block,
-                               const std::string& sample, EvalRecord& rec, bool searched) {
-    const std::string key = sample + "|" + detail::strategy_key(p_, s);
+  const Evaluation* evaluation(const Strategy& s, const ordered_json& block, Sample sample,
+                               EvalRecord& rec, bool searched) {
+    const std::string key = std::string(to_string(sample)) + "|" + detail::strategy_key(p_, s);
     if (const auto it = cache_.find(key); it != cache_.end()) {
-      rec.status = "cached";
+      rec.status = EvalStatus::cached;
       ++cached_;
       return it->second;
     }
-    if (sample == "training") {
+    if (sample == Sample::training) {
       if (std::shared_ptr<const Evaluation> e = collapsed(s)) {
         // The runs of another range, but a point of its own: a candidate like the others.
-        rec.status = "cached";
+        rec.status = EvalStatus::cached;
         ++cached_;
         ++collapsed_;
         stored_.push_back(Stored{e, s, rec.id, sample, searched, current_x_});
@@ -135,17 +143,17 @@ class Search {
     }
     const std::shared_ptr<Evaluation> e = replay_or_run(block, sample, key);
     if (e == nullptr) return nullptr;
-    rec.status = "simulated";
+    rec.status = EvalStatus::simulated;
     stored_.push_back(Stored{e, s, rec.id, sample, searched, current_x_});
     cache_.emplace(key, e.get());
-    if (sample == "training") remember_gears(s, e);
+    if (sample == Sample::training) remember_gears(s, e);
     return e.get();
   }
 
   /// One call: checks the constraints, evaluates, records the row. Returns the NLopt value
   /// (a penalty below every feasible one when infeasible); throws nlopt::forced_stop when
   /// interrupted. `eval_out` gets the evaluation (null when infeasible).
-  double call(const Strategy& s, const char* phase, const std::string& sample,
+  double call(const Strategy& s, Phase phase, Sample sample,
               const Evaluation** eval_out = nullptr) {
     EvalRecord rec;
     rec.id = ++calls_;
@@ -160,27 +168,26 @@ class Search {
       // falls with the violation, normalised by the upshift range (or 1000 rpm).
       const ContinuousVariable& up = p_.variables.continuous[kUpshift];
       const double scale = up.hi > up.lo ? up.hi - up.lo : 1000.0;
-      rec.status = "infeasible";
+      rec.status = EvalStatus::infeasible;
       rec.rule = rule;
       rec.objective = -1.0 - v / scale;
       ++infeasible_;
       csv_.write(rec, best_);
       return rec.objective;
     }
-    const bool searched = std::string(phase) != "probe" && std::string(phase) != "validation";
+    const bool searched = phase != Phase::probe && phase != Phase::validation;
     const ordered_json block = driver_block(p_, s);
     const Evaluation* e = evaluation(s, block, sample, rec, searched);
     if (e == nullptr) {
-      rec.status = "interrupted";
+      rec.status = EvalStatus::interrupted;
       csv_.write(rec, best_);
       throw nlopt::forced_stop();
     }
-    if (rec.status == "simulated") {
+    if (rec.status == EvalStatus::simulated) {
       ++simulated_;
-      const std::string ph = phase;
-      if (ph == "validation") {
+      if (phase == Phase::validation) {
         ++validation_simulated_;
-      } else if (ph == "probe") {
+      } else if (phase == Phase::probe) {
         ++probe_simulated_;
       } else {
         ++search_simulated_;
@@ -188,7 +195,7 @@ class Search {
     }
     rec.eval = e;
     rec.objective = e->objective;
-    if (sample == "training" && searched) consider(rec, block, e);
+    if (sample == Sample::training && searched) consider(rec, block, e);
     if (eval_out != nullptr) *eval_out = e;
     csv_.write(rec, best_);
     if (searched) progress(s.gears, phase);
@@ -199,13 +206,12 @@ class Search {
     const Strategy s = strategy_of(p_, p_.baseline);
     EvalRecord rec;
     rec.id = 0;
-    rec.phase = "baseline";
+    rec.phase = Phase::baseline;
     rec.strategy = s;
-    const std::string key = "baseline";
-    const Evaluation* e = evaluation_of_block(s, ordered_json(p_.baseline), "training", rec);
+    const Evaluation* e = evaluation_of_block(s, ordered_json(p_.baseline), Sample::training, rec);
     baseline_ = e;
     rec.eval = e;
-    rec.status = e != nullptr ? "simulated" : "interrupted";
+    rec.status = e != nullptr ? EvalStatus::simulated : EvalStatus::interrupted;
     if (e != nullptr) {
       rec.objective = e->objective;
       ++simulated_;
@@ -218,13 +224,13 @@ class Search {
   const Evaluation* baseline_validation_eval() {
     EvalRecord rec;
     rec.id = ++calls_;
-    rec.phase = "validation";
-    rec.sample = "validation";
+    rec.phase = Phase::validation;
+    rec.sample = Sample::validation;
     rec.strategy = strategy_of(p_, p_.baseline);
     const Evaluation* e =
-        evaluation_of_block(rec.strategy, ordered_json(p_.baseline), "validation", rec);
+        evaluation_of_block(rec.strategy, ordered_json(p_.baseline), Sample::validation, rec);
     rec.eval = e;
-    rec.status = e != nullptr ? "simulated" : "interrupted";
+    rec.status = e != nullptr ? EvalStatus::simulated : EvalStatus::interrupted;
     if (e != nullptr) {
       rec.objective = e->objective;
       ++simulated_;
@@ -261,10 +267,10 @@ class Search {
     if (space.coords.empty()) {
       // Nothing to search in this combination (one gear and no other variable): one point.
       try {
-        objective(space, detail::feasible_corner(space), "single");
-        report.global = "single";
+        objective(space, detail::feasible_corner(space), Phase::single);
+        report.global = {SearchEnd::single, {}};
       } catch (const nlopt::forced_stop&) {
-        report.global = "FORCED_STOP";
+        report.global = {SearchEnd::forced_stop, {}};
       }
       return;
     }
@@ -287,7 +293,7 @@ class Search {
   std::vector<const Stored*> top_candidates(std::size_t k) const {
     std::vector<const Stored*> pool, out;
     for (const Stored& s : stored_)
-      if (s.sample == "training" && (s.searched || s.id == 0)) pool.push_back(&s);
+      if (s.sample == Sample::training && (s.searched || s.id == 0)) pool.push_back(&s);
     while (out.size() < k && !pool.empty()) {
       std::vector<const Evaluation*> evals;
       for (const Stored* s : pool) evals.push_back(s->eval.get());
@@ -306,7 +312,7 @@ class Search {
   std::vector<const Stored*> tied_with(const Evaluation& best) const {
     std::vector<const Stored*> out;
     for (const Stored& s : stored_) {
-      if (s.sample != "training" || !(s.searched || s.id == 0)) continue;
+      if (s.sample != Sample::training || !(s.searched || s.id == 0)) continue;
       if (std::abs(s.eval->success_fraction - best.success_fraction) <= p_.ranking.tie_tolerance)
         out.push_back(&s);
     }
@@ -314,8 +320,7 @@ class Search {
   }
 
   /// Evaluates `s` (training or validation) as a call of `phase`; null when infeasible.
-  const Evaluation* evaluate_point(const Strategy& s, const char* phase,
-                                   const std::string& sample) {
+  const Evaluation* evaluate_point(const Strategy& s, Phase phase, Sample sample) {
     const Evaluation* e = nullptr;
     call(s, phase, sample, &e);
     return e;
@@ -346,7 +351,7 @@ class Search {
   struct Callback {
     Search* self;
     const ComboSpace* space;
-    const char* phase;
+    Phase phase;
     static double call(const std::vector<double>& x, std::vector<double>& grad, void* data) {
       (void)grad;  // derivative-free methods only
       auto* c = static_cast<Callback*>(data);
@@ -355,7 +360,7 @@ class Search {
   };
 
   /// The NLopt objective over a combination's box.
-  double objective(const ComboSpace& space, const std::vector<double>& x, const char* phase) {
+  double objective(const ComboSpace& space, const std::vector<double>& x, Phase phase) {
     if (study::stop_requested()) throw nlopt::forced_stop();
     // Simulated evaluations are the budget; cached and infeasible calls cost none, but a
     // method answered only from the cache must end: at most 20 calls per budgeted one.
@@ -366,7 +371,7 @@ class Search {
     const long before = simulated_;
     const Evaluation* e = nullptr;
     current_x_ = x;
-    const double value = call(s, phase, "training", &e);
+    const double value = call(s, phase, Sample::training, &e);
     current_x_.clear();
     if (simulated_ > before) ++combo_simulated_;
     if (e != nullptr) combo_points_.push_back({e, calls_, s});
@@ -386,7 +391,7 @@ class Search {
       hi.push_back(c.hi);
     }
     std::vector<double> x = detail::box_center(space);
-    const bool local = p_.algorithm.local != "none";
+    const bool local = p_.algorithm.local != LocalMethod::none;
     const long global_budget =
         local
             ? std::max(1L, std::lround(static_cast<double>(budget) * p_.algorithm.global_fraction))
@@ -395,14 +400,14 @@ class Search {
     combo_best_x_.clear();
     if (const long pop = default_population(p_.algorithm.global, n); pop > global_budget) {
       summary_.warnings.push_back(
-          "gears " + gears_text(report.gears) + ": " + p_.algorithm.global + " got " +
+          "gears " + gears_text(report.gears) + ": " + to_string(p_.algorithm.global) + " got " +
           std::to_string(global_budget) + " evaluations, fewer than its initial population (" +
           std::to_string(pop) + "): it returns a point of its random start, not a search");
     }
-    Callback cb{this, &space, "global"};
+    Callback cb{this, &space, Phase::global};
     nlopt::srand(p_.algorithm.seed);
     {
-      nlopt::opt g(p_.algorithm.global.c_str(), n);
+      nlopt::opt g(to_string(p_.algorithm.global), n);
       g.set_lower_bounds(lo);
       g.set_upper_bounds(hi);
       g.set_max_objective(&Callback::call, &cb);
@@ -413,8 +418,8 @@ class Search {
     if (!local || budget - combo_simulated_ <= 0 || study::stop_requested()) return;
     std::vector<double> start =
         combo_best_x_.empty() ? detail::feasible_corner(space) : combo_best_x_;
-    cb.phase = "local";
-    nlopt::opt l(p_.algorithm.local.c_str(), n);
+    cb.phase = Phase::local;
+    nlopt::opt l(to_string(p_.algorithm.local), n);
     l.set_lower_bounds(lo);
     l.set_upper_bounds(hi);
     l.set_max_objective(&Callback::call, &cb);
@@ -441,37 +446,37 @@ class Search {
           const detail::Coord& c = space.coords[i];
           x[i] = k == 1 ? 0.5 * (c.lo + c.hi) : c.lo + (c.hi - c.lo) * idx[i] / (k - 1);
         }
-        objective(space, x, "scan");
+        objective(space, x, Phase::scan);
         std::size_t i = 0;
         while (i < n && ++idx[i] == k) idx[i++] = 0;
         if (i == n) break;
       }
-      report.global = "scan";
+      report.global = {SearchEnd::scan, {}};
     } catch (const nlopt::forced_stop&) {
-      report.global = "FORCED_STOP";
+      report.global = {SearchEnd::forced_stop, {}};
     }
   }
 
-  std::string optimise(nlopt::opt& o, std::vector<double>& x) {
+  PhaseResult optimise(nlopt::opt& o, std::vector<double>& x) {
     double f = 0.0;
     try {
-      return result_name(o.optimize(x, f));
+      return result_of(o.optimize(x, f));
     } catch (const nlopt::forced_stop&) {
       // Stopped by a signal, or by the cap on this phase's share of the budget.
-      return study::stop_requested() ? "FORCED_STOP" : "MAXEVAL_REACHED";
+      return {study::stop_requested() ? SearchEnd::forced_stop : SearchEnd::maxeval_reached, {}};
     } catch (const nlopt::roundoff_limited&) {
-      return "ROUNDOFF_LIMITED";
+      return {SearchEnd::roundoff_limited, {}};
     } catch (const std::exception& e) {
-      return std::string("FAILURE: ") + e.what();
+      return {SearchEnd::failure, e.what()};
     }
   }
 
   /// The runs of `block` on `sample` (training or validation) under cache key `key`: replayed
   /// from the journal (resume) or run and journaled; null if interrupted.
-  std::shared_ptr<Evaluation> replay_or_run(const ordered_json& block, const std::string& sample,
+  std::shared_ptr<Evaluation> replay_or_run(const ordered_json& block, Sample sample,
                                             const std::string& key) {
     const std::vector<Scenario>& set =
-        sample == "training" ? p_.scenarios : p_.validation_scenarios;
+        sample == Sample::training ? p_.scenarios : p_.validation_scenarios;
     auto e = std::make_shared<Evaluation>();
     const long seq = journal_seq_++;
     const std::string jkey = p_.file_hash + "|" + key;
@@ -491,10 +496,10 @@ class Search {
     return e;
   }
 
-  const Evaluation* evaluation_of_block(const Strategy& s, const ordered_json& block,
-                                        const std::string& sample, EvalRecord& rec) {
+  const Evaluation* evaluation_of_block(const Strategy& s, const ordered_json& block, Sample sample,
+                                        EvalRecord& rec) {
     // The baseline's runs: keyed by its block, not by the space (it may lie outside it).
-    const std::string key = sample + "|baseline|" + block.dump();
+    const std::string key = std::string(to_string(sample)) + "|baseline|" + block.dump();
     if (const auto it = cache_.find(key); it != cache_.end()) return it->second;
     const std::shared_ptr<Evaluation> e = replay_or_run(block, sample, key);
     if (e == nullptr) return nullptr;
@@ -555,7 +560,7 @@ class Search {
     }
   }
 
-  void progress(const GearCombination& gears, const char* phase) {
+  void progress(const GearCombination& gears, Phase phase) {
     if (o_.quiet) return;
     const double elapsed = seconds_since(start_);
     if (!live_ && seconds_since(last_print_) < 5.0) return;
@@ -565,8 +570,8 @@ class Search {
     char buf[320];
     std::snprintf(
         buf, sizeof buf, "eval %ld/%ld  gears %s, %s  best %ld/%zu egress  %.2f eval/s  ETA %s",
-        simulated_, budget_, gears_text(gears).c_str(), phase, best_ ? best_->successes : 0L,
-        p_.scenarios.size(), rate, duration_text(eta).c_str());
+        simulated_, budget_, gears_text(gears).c_str(), to_string(phase),
+        best_ ? best_->successes : 0L, p_.scenarios.size(), rate, duration_text(eta).c_str());
     if (live_) {
       log_ << "\r" << buf << "\033[K" << std::flush;
     } else {
@@ -738,7 +743,8 @@ std::vector<double> carry_over(const ComboSpace& from, const std::vector<double>
 std::string coord_name(const detail::Coord& c) {
   std::string n = c.var == kHoldFrom ? "hold_gear_on_bank.from_toe_m"
                                      : kContinuousNames[static_cast<std::size_t>(c.var)];
-  if (c.gear > 0) n += "_" + std::to_string(c.gear);
+  // Appended in two steps: GCC 12 warns (-Wrestrict, a false positive) on "_" + to_string here.
+  if (c.gear > 0) n.append("_").append(std::to_string(c.gear));
   return n;
 }
 
@@ -776,7 +782,7 @@ void probe(const Problem& p, Search& search, const Stored& best, SearchSummary& 
     int informative = 0;
     for (const Strategy& st : probes) {
       if (detail::strategy_key(p, st) == ref_key) continue;
-      const Evaluation* e = search.evaluate_point(st, "probe", "training");
+      const Evaluation* e = search.evaluate_point(st, Phase::probe, Sample::training);
       if (e == nullptr) continue;  // infeasible: says nothing
       ++informative;
       if (!same_outcomes(*e, ref)) effect = true;
@@ -839,8 +845,9 @@ void recommend(const Problem& p, Search& search, SearchSummary& s, std::ostream&
       s.baseline_validation = search.baseline_validation_eval();
       for (const Stored* c : top) {
         detail::Validated v{c->id, c->strategy, block_of(p, *c), c->eval.get(), nullptr};
-        v.validation = c->id == 0 ? s.baseline_validation
-                                  : search.evaluate_point(c->strategy, "validation", "validation");
+        v.validation =
+            c->id == 0 ? s.baseline_validation
+                       : search.evaluate_point(c->strategy, Phase::validation, Sample::validation);
         s.validated.push_back(v);
       }
       // The recommendation is the best on the validation sample (by best_of; the earliest in
@@ -896,8 +903,8 @@ OptimizeStatus optimize(const Problem& p, const OptimizeOptions& options, std::o
   info << ", " << plan.combos.size() << " gear combinations, "
        << (options.scan_levels > 0
                ? "scan of " + std::to_string(options.scan_levels) + " levels per variable"
-               : "budget " + std::to_string(plan.budget) + " evaluations, " + p.algorithm.global +
-                     " + " + p.algorithm.local)
+               : "budget " + std::to_string(plan.budget) + " evaluations, " +
+                     to_string(p.algorithm.global) + " + " + to_string(p.algorithm.local))
        << ", " << study::batch_threads(options.threads) << " threads; outputs in "
        << dir.generic_string() << "/\n";
   if (options.resume) info << "resuming: " << journal.recorded() << " evaluations in the journal\n";

@@ -92,13 +92,22 @@ struct Validation {
   int candidates = 5;  ///< how many of the best training candidates are validated
 };
 
+/// The NLopt global methods a driver search may use.
+enum class GlobalMethod { direct_l, direct, direct_l_rand, crs2_lm, esch, isres };
+/// The NLopt local methods, or none (no local polish).
+enum class LocalMethod { sbplx, neldermead, bobyqa, cobyla, none };
+/// NLopt's name of the method ("GN_DIRECT_L"), as the driver-search file and manifest write it.
+const char* to_string(GlobalMethod m);
+/// NLopt's name of the method ("LN_SBPLX"), or "none".
+const char* to_string(LocalMethod m);
+
 struct Algorithm {
-  std::string global = "GN_DIRECT_L";  ///< NLopt global method (GN_*)
-  std::string local = "LN_SBPLX";      ///< NLopt local method (LN_*) or "none"
-  long max_evaluations = 200;          ///< simulated evaluations over all gear combinations
-  double global_fraction = 0.6;        ///< share of a combination's budget for the global phase
-  double xtol_rel = 1e-3;              ///< local phase stops when steps are this small (relative)
-  unsigned seed = 1;                   ///< for stochastic methods (nlopt srand per combination)
+  GlobalMethod global = GlobalMethod::direct_l;
+  LocalMethod local = LocalMethod::sbplx;
+  long max_evaluations = 200;    ///< simulated evaluations over all gear combinations
+  double global_fraction = 0.6;  ///< share of a combination's budget for the global phase
+  double xtol_rel = 1e-3;        ///< local phase stops when steps are this small (relative)
+  unsigned seed = 1;             ///< for stochastic methods (nlopt srand per combination)
 };
 
 /// One scenario: a run of the scenario design, parsed once.
