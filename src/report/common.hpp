@@ -261,6 +261,10 @@ double first_contact(const nlohmann::ordered_json& summary);
 int axle_count(const Table& history);
 /// The goal line x [m] of summary.json (NaN if absent).
 double goal_of(const nlohmann::ordered_json& summary);
+/// The polyline `pts` (x increasing, any spacing) over [a, b]: its points there and, where a
+/// segment crosses a or b, the point on it there. bank.csv is thinned where the bank is straight
+/// (docs/formats.md, "bank.csv"): its rows need not reach a window's edges.
+std::vector<Point> clip_polyline(const std::vector<Point>& pts, double a, double b);
 /// The vehicle-on-bank scene from the run's files, read once by the caller. t_contact: first
 /// bank contact (-1: none); outcome: the label of the last snapshot.
 Scene build_scene(const Table& bank, const Table& hist, const nlohmann::ordered_json& inputs,

@@ -27,8 +27,7 @@ void draw_ground(const Scene& s) {
   cuts.push_back(s.x1);
   for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
     std::vector<double> fx, fy;
-    for (const Point& q : s.current) {
-      if (q.x < cuts[k] || q.x > cuts[k + 1]) continue;
+    for (const Point& q : clip_polyline(s.current, cuts[k], cuts[k + 1])) {
       fx.push_back(q.x);
       fy.push_back(q.y);
     }
@@ -117,24 +116,27 @@ void draw_scene(const Scene& s) {
 }
 
 std::string rut_depth(const Table& bank, const Scene& s, const fs::path& figs) {
-  std::vector<double> bx, depth;
+  std::vector<Point> rut;
   for (std::size_t r = 0; r < bank.rows.size(); ++r) {
-    const double x = bank.num(r, bank.col("x_m"));
-    if (x < s.x0 || x > s.x1) continue;
-    bx.push_back(x);
-    depth.push_back(1000.0 * (bank.num(r, bank.col("original_elevation_m")) -
-                              bank.num(r, bank.col("current_elevation_m"))));
+    rut.push_back(
+        {bank.num(r, bank.col("x_m")), 1000.0 * (bank.num(r, bank.col("original_elevation_m")) -
+                                                 bank.num(r, bank.col("current_elevation_m")))});
+  }
+  std::vector<double> bx, depth;
+  for (const Point& q : clip_polyline(rut, s.x0, s.x1)) {  // rows at any spacing
+    bx.push_back(q.x);
+    depth.push_back(q.y);
   }
   auto dr = range_of(depth);
   dr.first = 0.0;
   dr = padded(dr, 0.1);
-  const FigureFiles rut =
+  const FigureFiles figure =
       render(figs, "rut_depth", "Rut depth: original minus rutted bank elevation.", 1000, 260, [&] {
         panel(0.1, 0.98, 0.22, 0.88, s.x0, s.x1, dr.first, dr.second, "x [m] (bank coordinate)",
               "rut depth [mm]", "");
         line(bx, depth, kRut, 1.6);
       });
-  return figure_html(rut, "fig-rut-depth");
+  return figure_html(figure, "fig-rut-depth");
 }
 
 }  // namespace

@@ -23,6 +23,21 @@ std::vector<double> column(const Table& t, const std::string& name) {
   return v;
 }
 
+std::vector<Point> clip_polyline(const std::vector<Point>& pts, double a, double b) {
+  std::vector<Point> out;
+  const auto at = [](const Point& p, const Point& q, double x) {
+    return Point{x, p.y + (q.y - p.y) * ((x - p.x) / (q.x - p.x))};
+  };
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Point& q = pts[i];
+    const Point* p = i > 0 ? &pts[i - 1] : nullptr;
+    if (p != nullptr && p->x < a && q.x > a) out.push_back(at(*p, q, a));
+    if (q.x >= a && q.x <= b) out.push_back(q);
+    if (p != nullptr && p->x < b && q.x > b) out.push_back(at(*p, q, b));
+  }
+  return out;
+}
+
 double first_contact(const json& summary) {
   if (!summary.is_object() || !summary.contains("first_contact_time_s")) return -1.0;
   const json& v = summary["first_contact_time_s"];
@@ -209,10 +224,15 @@ void fit_window(Scene& s, const Table& bank) {
   // The whole climb: up to past the goal line (the crest by default), also for a run that
   // stopped short of it.
   if (std::isfinite(s.goal_x)) s.x1 = std::max(s.x1, s.goal_x + 2.0);
+  std::vector<Point> original, current;
   for (std::size_t i = 0; i < bx.size(); ++i) {
-    if (bx[i] < s.x0 || bx[i] > s.x1) continue;
-    ymin = std::min({ymin, bo[i], bc[i]});
-    ymax = std::max(ymax, bo[i]);
+    original.push_back({bx[i], bo[i]});
+    current.push_back({bx[i], bc[i]});
+  }
+  // The profiles' extremes over the window: at their rows or at the window's edges.
+  for (const Point& q : clip_polyline(original, s.x0, s.x1)) ymax = std::max(ymax, q.y);
+  for (const std::vector<Point>* profile : {&original, &current}) {
+    for (const Point& q : clip_polyline(*profile, s.x0, s.x1)) ymin = std::min(ymin, q.y);
   }
   s.y0 = ymin - 0.4;
   s.y1 = ymax + 1.2;
@@ -235,11 +255,8 @@ void fit_window(Scene& s, const Table& bank) {
   }
   s.page_h = std::round(h);
   // The profile over the final window.
-  for (std::size_t i = 0; i < bx.size(); ++i) {
-    if (bx[i] < s.x0 || bx[i] > s.x1) continue;
-    s.original.push_back({bx[i], bo[i]});
-    s.current.push_back({bx[i], bc[i]});
-  }
+  s.original = clip_polyline(original, s.x0, s.x1);
+  s.current = clip_polyline(current, s.x0, s.x1);
   // The rounding of the page height changes the scale slightly: recompute y1 so the aspect
   // is exact.
   s.y1 = s.y0 + (s.x1 - s.x0) * s.page_h * (s.vy1 - s.vy0) / (s.page_w * (s.vx1 - s.vx0));
