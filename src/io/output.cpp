@@ -1,13 +1,16 @@
 // summary.json, timing.json, history.csv, bank.csv, inputs.json (see egress/io/output.hpp).
 #include "egress/io/output.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "egress/io/errors.hpp"
 #include "io/atomic_file.hpp"
@@ -146,46 +149,111 @@ void write_history_csv(std::ostream& out, const RunResult& result, const RunInpu
   }
 }
 
-void write_bank_csv(std::ostream& out, const RunResult& result, const RunInputs& inputs) {
+std::optional<BankGrid> bank_grid_from(std::string_view name) {
+  if (name == "thinned") return BankGrid::thinned;
+  if (name == "full") return BankGrid::full;
+  return std::nullopt;
+}
+
+namespace {
+
+/// The grid points a thinned bank.csv keeps (write_bank_csv), given both profiles' elevations.
+/// One pass (a "swinging door"): from the last row kept, a, the slopes (per grid step) of the
+/// lines through a that pass within h of every straight point since a form an interval per
+/// profile; the chord from a to a later point fits while its slope lies in both intervals.
+/// When the chord to k no longer fits, k - 1 is kept and becomes a; a point that is not
+/// straight is kept.
+std::vector<unsigned char> thinned_rows(const std::vector<double>& original,
+                                        const std::vector<double>& current) {
+  const std::size_t n = original.size();
+  std::vector<unsigned char> keep(n, 0);
+  if (n == 0) return keep;
+  keep.front() = keep.back() = 1;
+  const double h = 0.5 * kBankCsvTolerance;
+  const auto straight = [&](std::size_t k) {
+    return k > 0 && k + 1 < n && original[k] == current[k] &&
+           std::abs(original[k] - 0.5 * (original[k - 1] + original[k + 1])) <= h &&
+           std::abs(current[k] - 0.5 * (current[k - 1] + current[k + 1])) <= h;
+  };
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::size_t a = 0;
+  double lo_o = -kInf, hi_o = kInf, lo_c = -kInf, hi_c = kInf;
+  const auto restart = [&](std::size_t k) {
+    keep[k] = 1;
+    a = k;
+    lo_o = lo_c = -kInf;
+    hi_o = hi_c = kInf;
+  };
+  for (std::size_t k = 1; k < n; ++k) {
+    double step = 1.0 / static_cast<double>(k - a);
+    const double so = (original[k] - original[a]) * step, sc = (current[k] - current[a]) * step;
+    if (!(so >= lo_o && so <= hi_o && sc >= lo_c && sc <= hi_c)) {
+      restart(k - 1);  // the chord from a to k - 1 fitted (k - 1 > a: the chord to a + 1 fits)
+      step = 1.0;
+    }
+    if (!straight(k)) {
+      restart(k);
+      continue;
+    }
+    lo_o = std::max(lo_o, (original[k] - h - original[a]) * step);
+    hi_o = std::min(hi_o, (original[k] + h - original[a]) * step);
+    lo_c = std::max(lo_c, (current[k] - h - current[a]) * step);
+    hi_c = std::min(hi_c, (current[k] + h - current[a]) * step);
+  }
+  return keep;
+}
+
+}  // namespace
+
+void write_bank_csv(std::ostream& out, const RunResult& result, const RunInputs& inputs,
+                    BankGrid grid) {
   const BankSnapshot& b = result.bank;
   const double water = inputs.bank.water_level;
+  const std::size_t n = b.original.size();
+  std::vector<double> original(n), current(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    original[k] = water - b.original[k];
+    current[k] = water - (k < b.current.size() ? b.current[k] : b.original[k]);
+  }
+  const std::vector<unsigned char> keep =
+      grid == BankGrid::thinned ? thinned_rows(original, current) : std::vector<unsigned char>();
   out << "x_m,original_elevation_m,current_elevation_m\n";
   // One buffer for the whole file, and an unrutted point's elevation formatted once for both
-  // columns (more than half the grid on a run that stops on the bank): the shortest-form
-  // formatting is most of egress-sim's output cost.
+  // columns: the shortest-form formatting is most of egress-sim's output cost.
   std::string text;
-  text.reserve(64 * b.original.size());
-  for (std::size_t k = 0; k < b.original.size(); ++k) {
+  text.reserve(64 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!keep.empty() && !keep[k]) continue;
     append_double(text, b.x0 + b.dx * static_cast<double>(k));
     text += ',';
     const std::size_t from = text.size();
-    const double original = water - b.original[k];
-    append_double(text, original);
-    const double current = water - (k < b.current.size() ? b.current[k] : b.original[k]);
+    append_double(text, original[k]);
     text += ',';
-    if (current == original && std::signbit(current) == std::signbit(original)) {  // same text
-      text.append(text, from, text.size() - 1 - from);
+    if (current[k] == original[k] && std::signbit(current[k]) == std::signbit(original[k])) {
+      text.append(text, from, text.size() - 1 - from);  // the same text
     } else {
-      append_double(text, current);
+      append_double(text, current[k]);
     }
     text += '\n';
   }
   out << text;
 }
 
-void write_run_outputs(const fs::path& dir, const RunResult& result, const RunInputs& inputs) {
+void write_run_outputs(const fs::path& dir, const RunResult& result, const RunInputs& inputs,
+                       const OutputOptions& options) {
   make_folder(dir);
   write_file(dir / "summary.json",
              [&](std::ostream& o) { o << pretty(summary_json(result, inputs)) << '\n'; });
   write_file(dir / "timing.json",
              [&](std::ostream& o) { o << pretty(timing_json(result)) << '\n'; });
   write_file(dir / "history.csv", [&](std::ostream& o) { write_history_csv(o, result, inputs); });
-  write_file(dir / "bank.csv", [&](std::ostream& o) { write_bank_csv(o, result, inputs); });
+  write_file(dir / "bank.csv",
+             [&](std::ostream& o) { write_bank_csv(o, result, inputs, options.bank_grid); });
 }
 
 void write_run_outputs(const fs::path& dir, const RunResult& result, const RunInputs& inputs,
-                       const nlohmann::json& resolved_doc) {
-  write_run_outputs(dir, result, inputs);
+                       const nlohmann::json& resolved_doc, const OutputOptions& options) {
+  write_run_outputs(dir, result, inputs, options);
   write_file(dir / "inputs.json", [&](std::ostream& o) { o << pretty(resolved_doc) << '\n'; });
 }
 

@@ -1,6 +1,7 @@
 // Output files: number text, summary.json, history.csv, bank.csv, the output folder.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bank_csv.hpp"
 #include "egress/io/output.hpp"
 #include "io/number.hpp"
 
@@ -234,6 +236,104 @@ TEST(BankCsv, ElevationsOfTheFinalBank) {
             "-2,-1,-1\n"
             "-1.5,-0.5,-0.6000000000000001\n"
             "-1,0,0\n");
+}
+
+/// A 40 m bank on a 1 cm grid with every kind of stretch bank.csv thins or keeps: a level bed,
+/// a 20 deg ramp with kinks at its toe and crest, a circular hump, a level top, a rut across the
+/// toe, and a bend so gentle (second difference 1e-11 m per grid step, below the straightness
+/// test's 0.5e-9) that only the chord test keeps the file within its tolerance (dropping it
+/// whole would miss by 1e-11 * 1000^2 / 8 = 1.25e-5 m).
+RunResult every_kind_of_bank() {
+  RunResult r;
+  r.bank.x0 = -10.0;
+  r.bank.dx = 0.01;
+  const double water = two_axle_inputs().bank.water_level;
+  const double slope = std::tan(20.0 * std::numbers::pi / 180.0);
+  for (int k = 0; k <= 4000; ++k) {
+    const double x = r.bank.x0 + r.bank.dx * k;
+    double e = -1.0 + slope * std::clamp(x, 0.0, 5.0);
+    if (x > 8.0 && x < 9.0) e += 0.1 * std::sqrt(0.25 - (x - 8.5) * (x - 8.5));
+    if (x > 20.0) e += 0.5e-11 * std::pow((x - 20.0) / r.bank.dx, 2);
+    r.bank.original.push_back(water - e);
+    const double rut = x > -2.0 && x < 1.0 ? 0.03 * std::sin((x + 2.0) * std::numbers::pi / 3) : 0;
+    r.bank.current.push_back(water - e + rut);
+  }
+  return r;
+}
+
+std::string bank_text(const RunResult& r, BankGrid grid) {
+  std::ostringstream out;
+  write_bank_csv(out, r, two_axle_inputs(), grid);
+  return out.str();
+}
+
+TEST(BankCsv, FullGridWritesEveryGridPoint) {
+  const RunResult r = every_kind_of_bank();
+  const test::BankRows full = test::parse_bank_csv(bank_text(r, BankGrid::full));
+  ASSERT_EQ(full.x.size(), r.bank.original.size());
+  const double water = two_axle_inputs().bank.water_level;
+  for (std::size_t k = 0; k < full.x.size(); ++k) {
+    EXPECT_EQ(full.x[k], r.bank.x0 + r.bank.dx * static_cast<double>(k)) << k;
+    EXPECT_EQ(full.original[k], water - r.bank.original[k]) << k;
+    EXPECT_EQ(full.current[k], water - r.bank.current[k]) << k;
+  }
+}
+
+// The thinned file's promise (docs/formats.md, "bank.csv"): interpolating it linearly gives
+// every grid point's original and current elevation to kBankCsvTolerance; its rows are grid
+// points as the full file writes them; the ends and every rutted point are there; and it is
+// thinner: straight stretches shrink to their ends.
+TEST(BankCsv, ThinnedFileInterpolatesToEveryGridPoint) {
+  const RunResult r = every_kind_of_bank();
+  const test::BankRows full = test::parse_bank_csv(bank_text(r, BankGrid::full));
+  const std::string text = bank_text(r, BankGrid::thinned);
+  EXPECT_EQ(text, bank_text(r, BankGrid{})) << "thinned is the default";
+  const test::BankRows thin = test::parse_bank_csv(text);
+  EXPECT_LE(test::bank_interpolation_error(thin, full), kBankCsvTolerance);
+  EXPECT_TRUE(test::rows_are_a_subset(thin, full));
+  ASSERT_FALSE(thin.lines.empty());
+  EXPECT_EQ(thin.lines.front(), full.lines.front());
+  EXPECT_EQ(thin.lines.back(), full.lines.back());
+  std::size_t rutted = 0;
+  for (std::size_t k = 0; k < full.x.size(); ++k) {
+    if (full.original[k] == full.current[k]) continue;
+    ++rutted;
+    EXPECT_TRUE(std::find(thin.lines.begin(), thin.lines.end(), full.lines[k]) != thin.lines.end())
+        << "rutted row " << full.lines[k];
+  }
+  EXPECT_GT(rutted, 290u);  // x in (-2, 1), 1 cm apart: the rut stretch is kept whole
+  const auto rows_in = [&](double a, double b) {
+    return std::count_if(thin.x.begin(), thin.x.end(), [&](double x) { return x > a && x < b; });
+  };
+  // Level bed and top, the ramp: their ends only (the rut's and kinks' neighbours).
+  EXPECT_LE(rows_in(-9.995, -2.005), 1);
+  EXPECT_LE(rows_in(1.005, 4.995), 1);
+  EXPECT_LE(rows_in(9.005, 19.995), 1);
+  // The hump: curved, kept in full (its 99 interior points, the two ends and their neighbours).
+  EXPECT_GE(rows_in(7.995, 9.005), 99);
+  // The gentle bend: more than its ends (the chord test), far fewer than its 1000 points.
+  EXPECT_GT(rows_in(20.0, 30.0), 2);
+  EXPECT_LT(rows_in(20.0, 30.0), 200);
+}
+
+TEST(BankCsv, ShortAndEmptyBanks) {
+  RunResult r;
+  r.bank.dx = 1.0;
+  EXPECT_EQ(bank_text(r, BankGrid::thinned), "x_m,original_elevation_m,current_elevation_m\n");
+  r.bank.original = {0.5};
+  r.bank.current = {0.5};
+  EXPECT_EQ(bank_text(r, BankGrid::thinned), bank_text(r, BankGrid::full));
+  r.bank.original = {0.5, 0.5, 0.5};
+  r.bank.current = {0.5, 0.5, 0.5};
+  EXPECT_EQ(bank_text(r, BankGrid::thinned),
+            "x_m,original_elevation_m,current_elevation_m\n0,0,0\n2,0,0\n");
+}
+
+TEST(BankCsv, GridNames) {
+  EXPECT_EQ(bank_grid_from("thinned"), BankGrid::thinned);
+  EXPECT_EQ(bank_grid_from("full"), BankGrid::full);
+  EXPECT_FALSE(bank_grid_from("Full").has_value());
+  EXPECT_FALSE(bank_grid_from("").has_value());
 }
 
 TEST(RunOutputs, WritesTheFourFiles) {
