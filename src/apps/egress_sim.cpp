@@ -1,4 +1,5 @@
-// egress-sim RUN [--out DIR] [--set PATH=VALUE]... [--check] [--no-warnings]: one egress run.
+// egress-sim RUN [--out DIR] [--set PATH=VALUE]... [--check] [--no-warnings]
+//            [--bank-grid thinned|full]: one egress run.
 // Exit codes: 0 run completed (any outcome) or sheet printed, 2 invalid input or arguments,
 // 3 an output file cannot be written, 1 internal error.
 #include <exception>
@@ -64,6 +65,11 @@ int main(int argc, char** argv) {
       "print the vehicle and scenario sheet (axle loads, angles, buoyancy, tractive effort) "
       "and the warnings; simulate nothing, write nothing");
   app.add_flag("--no-warnings", no_warnings, "do not print plausibility warnings");
+  std::string bank_grid = "thinned";
+  app.add_option("--bank-grid", bank_grid,
+                 "rows of bank.csv: thinned (default; the rows linear interpolation needs to give "
+                 "every grid point back to 1e-9 m) or full (a row per grid point)")
+      ->check(CLI::IsMember({"thinned", "full"}));
   app.add_flag("--force", force,
                "replace the run in the default folder results/<name>/ even when it was made "
                "from other inputs");
@@ -117,7 +123,9 @@ int main(int argc, char** argv) {
                               {"run_file", run_file},
                               {"overrides", overrides},
                               {"date_utc", egress::io::utc_now()}};
-    io::write_run_outputs(dir, result, inputs, recorded);
+    io::OutputOptions output;
+    output.bank_grid = *io::bank_grid_from(bank_grid);  // checked by the parser
+    io::write_run_outputs(dir, result, inputs, recorded, output);
     std::cout << io::summary_json(result, inputs).dump(2) << "\n";
     std::cerr << "egress-sim: " << egress::to_string(result.outcome) << "; outputs in "
               << dir.string() << "/\n";

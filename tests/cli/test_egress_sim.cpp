@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -25,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include "bank_csv.hpp"
+#include "egress/io/output.hpp"
 #include "egress/version.hpp"
 #include "test_support.hpp"
 
@@ -543,6 +546,44 @@ TEST_F(CliBadInput, DownshiftNotBelowUpshift) {
 
 TEST_F(CliBadInput, UnknownKeyNamesItAndSuggestsTheNearest) {
   refused("mass_typo.json", {"/vehicle/body/mass_kgg", "unknown key", "did you mean \"mass_kg\""});
+}
+
+// ---------------------------------------------------------------------------------------------
+// bank.csv's rows (--bank-grid; docs/formats.md, "bank.csv"), on the default run's rutted bank.
+
+TEST_F(Cli, BankGridFullHasEveryPointAndThinnedInterpolatesToIt) {
+  const fs::path full_dir = dir_ / "full", thin_dir = dir_ / "thin", plain_dir = dir_ / "plain";
+  run_ok(quote(kDefaultRun) + " --bank-grid full --out " + quote(full_dir), full_dir);
+  run_ok(quote(kDefaultRun) + " --bank-grid thinned --out " + quote(thin_dir), thin_dir);
+  run_ok(quote(kDefaultRun) + " --out " + quote(plain_dir), plain_dir);
+  EXPECT_TRUE(read_text(plain_dir / "bank.csv") == read_text(thin_dir / "bank.csv"))
+      << "thinned is the default";
+  const BankRows full = parse_bank_csv(read_text(full_dir / "bank.csv"));
+  const BankRows thin = parse_bank_csv(read_text(thin_dir / "bank.csv"));
+  // Full: a row per grid point of the run's spacing, from the bank's first point to its last.
+  const double dx =
+      read_json(full_dir / "inputs.json")["simulation"].value("bank_grid_spacing_m", 0.01);
+  ASSERT_GT(full.x.size(), 1000u);
+  for (std::size_t k = 0; k < full.x.size(); ++k)
+    ASSERT_NEAR(full.x[k], full.x[0] + dx * static_cast<double>(k), 1e-9) << "row " << k + 1;
+  // Thinned: every grid point back to the tolerance, from rows of the full file, the rut whole.
+  EXPECT_LE(bank_interpolation_error(thin, full), egress::io::kBankCsvTolerance);
+  EXPECT_TRUE(rows_are_a_subset(thin, full));
+  std::size_t rutted = 0, rutted_kept = 0;
+  for (std::size_t k = 0; k < full.x.size(); ++k) {
+    if (full.original[k] == full.current[k]) continue;
+    ++rutted;
+    rutted_kept += std::count(thin.lines.begin(), thin.lines.end(), full.lines[k]);
+  }
+  EXPECT_GT(rutted, 100u) << "the default run ruts the bank";
+  EXPECT_EQ(rutted_kept, rutted);
+  EXPECT_LT(thin.x.size(), full.x.size() - 1000) << "the straight stretches are thinned";
+}
+
+TEST_F(Cli, BankGridUnknownValueExits2) {
+  const Exit e = run_invalid(quote(kData / "run_short.json") + " --bank-grid all");
+  EXPECT_NE(e.err.find("--bank-grid"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("thinned"), std::string::npos) << e.err;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -23,6 +23,8 @@
 #include <vector>
 
 #include "../../src/report/common.hpp"  // render(), FigureWriteError, PlotError
+#include "bank_csv.hpp"
+#include "egress/io/output.hpp"
 #include "egress/report/report.hpp"
 #include "svg_checks.hpp"
 #include "test_support.hpp"
@@ -389,6 +391,43 @@ TEST_F(ReportTest, VehicleDrawingGeometryMatchesHistoryAndBank) {
       best = std::min(best, std::hypot(q.first - expect.first, q.second - expect.second));
   }
   EXPECT_LT(best, 1.5);
+}
+
+// bank.csv thinned (the default) or full (--bank-grid full; docs/formats.md, "bank.csv"): the
+// same scene. Same window; both profiles reach the window's edges (a thinned file has no row
+// near them on a straight stretch) and agree to the file's tolerance at every point drawn.
+TEST_F(ReportTest, ThinnedAndFullBankGiveTheSameScene) {
+  const fs::path thin = default_run(), full = dir_ / "full";
+  ASSERT_EQ(sh(quote(EGRESS_SIM_EXE) + " " + quote((kSource / "studies/run.json").string()) +
+               " --bank-grid full --out " + quote(full.string()) + " >/dev/null 2>&1"),
+            0);
+  ASSERT_LT(read_text(thin / "bank.csv").size(), read_text(full / "bank.csv").size());
+  const egress::report::Scene a = egress::report::vehicle_scene(thin);
+  const egress::report::Scene b = egress::report::vehicle_scene(full);
+  constexpr double kTol = egress::io::kBankCsvTolerance;
+  EXPECT_NEAR(a.x0, b.x0, kTol);
+  EXPECT_NEAR(a.x1, b.x1, kTol);
+  EXPECT_NEAR(a.y0, b.y0, kTol);
+  EXPECT_NEAR(a.y1, b.y1, kTol);
+  EXPECT_EQ(a.page_h, b.page_h);
+  const auto rows = [](const egress::report::Scene& s) {
+    BankRows r;
+    for (std::size_t i = 0; i < s.original.size(); ++i) {
+      r.x.push_back(s.original[i].x);
+      r.original.push_back(s.original[i].y);
+      r.current.push_back(s.current.at(i).y);
+      EXPECT_EQ(s.current[i].x, s.original[i].x);
+    }
+    return r;
+  };
+  const BankRows ra = rows(a), rb = rows(b);
+  ASSERT_GE(ra.x.size(), 2u);
+  ASSERT_LT(ra.x.size(), rb.x.size());
+  EXPECT_EQ(ra.x.front(), a.x0);
+  EXPECT_EQ(ra.x.back(), a.x1);
+  EXPECT_EQ(rb.x.front(), b.x0);
+  EXPECT_EQ(rb.x.back(), b.x1);
+  EXPECT_LE(bank_interpolation_error(ra, rb), kTol);
 }
 
 TEST_F(ReportTest, SameInputSameSvgBytes) {
