@@ -178,18 +178,23 @@ def _run_of(run) -> Run:
     return run if isinstance(run, Run) else load_run(run)
 
 
-def simulate(run, history: bool = True) -> Result:
+def simulate(run, history: bool = True, bank_grid: str = "thinned") -> Result:
     """One run (a Run, a file path or a dict), as egress-sim runs it. history=False skips the
-    time histories (faster, as a study runs)."""
-    return Result(_core.simulate(_run_of(run)._core, history))
+    time histories (faster, as a study runs). bank_grid: the rows of .bank, as egress-sim's
+    --bank-grid: "thinned" (straight unrutted stretches to their ends; x not evenly spaced) or
+    "full" (every grid point); ValueError otherwise."""
+    return Result(_core.simulate(_run_of(run)._core, history, bank_grid))
 
 
-def simulate_many(runs: Sequence, jobs: int = 0, history: bool = False) -> list[Result]:
+def simulate_many(runs: Sequence, jobs: int = 0, history: bool = False,
+                  bank_grid: str = "thinned") -> list[Result]:
     """Many runs on the study runner's OpenMP batch (jobs threads, 0 = all cores), the GIL
     released while they run; the results in input order and the same for any jobs. A run that
-    fails gives a Result whose .error says why and whose .outcome is "error"."""
+    fails gives a Result whose .error says why and whose .outcome is "error". bank_grid: as
+    simulate's."""
     loaded = [_run_of(r) for r in runs]
-    return [Result(r, e) for r, e in _core.simulate_many([r._core for r in loaded], jobs, history)]
+    return [Result(r, e) for r, e in
+            _core.simulate_many([r._core for r in loaded], jobs, history, bank_grid)]
 
 
 def check(run) -> dict:

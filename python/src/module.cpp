@@ -48,12 +48,13 @@ struct Result {
   std::string summary, history, bank;
 };
 
-Result result_of(const egress::RunResult& r, const egress::RunInputs& in) {
+Result result_of(const egress::RunResult& r, const egress::RunInputs& in,
+                 egress::io::BankGrid grid) {
   Result out;
   out.summary = egress::io::summary_json(r, in).dump();
   std::ostringstream h, b;
   if (!r.history.empty()) egress::io::write_history_csv(h, r, in);
-  egress::io::write_bank_csv(b, r, in);
+  egress::io::write_bank_csv(b, r, in, grid);
   out.history = h.str();
   out.bank = b.str();
   return out;
@@ -127,7 +128,14 @@ Run load_run(const std::string& path, const std::string& doc_text,
   });
 }
 
-Result simulate_one(const Run& run, bool history) {
+/// egress-sim's --bank-grid: "thinned" or "full" (ValueError otherwise).
+egress::io::BankGrid bank_grid(const std::string& name) {
+  if (const auto grid = egress::io::bank_grid_from(name)) return *grid;
+  throw py::value_error("bank_grid: \"" + name + "\" is not one of \"thinned\", \"full\"");
+}
+
+Result simulate_one(const Run& run, bool history, const std::string& grid_name) {
+  const egress::io::BankGrid grid = bank_grid(grid_name);
   egress::RunResult r;
   {
     py::gil_scoped_release release;
@@ -135,13 +143,15 @@ Result simulate_one(const Run& run, bool history) {
     o.record_history = history;
     r = egress::simulate(run.inputs, o);
   }
-  return result_of(r, run.inputs);
+  return result_of(r, run.inputs, grid);
 }
 
 /// Every run on the batch runner (OpenMP, dynamic schedule), results in input order; a run that
 /// throws gives an empty summary and its error.
 std::vector<std::pair<Result, std::string>> simulate_many(const std::vector<const Run*>& runs,
-                                                          int jobs, bool history) {
+                                                          int jobs, bool history,
+                                                          const std::string& grid_name) {
+  const egress::io::BankGrid grid = bank_grid(grid_name);
   std::vector<std::pair<Result, std::string>> out(runs.size());
   {
     py::gil_scoped_release release;
@@ -154,7 +164,7 @@ std::vector<std::pair<Result, std::string>> simulate_many(const std::vector<cons
         egress::study::BatchOptions{egress::study::batch_threads(jobs), 1, nullptr},
         [&](long i) {
           const Run& run = *runs[static_cast<std::size_t>(i)];
-          return result_of(egress::simulate(run.inputs, o), run.inputs);
+          return result_of(egress::simulate(run.inputs, o), run.inputs, grid);
         },
         [&](long i, Result* r, const std::string* error) {
           auto& slot = out[static_cast<std::size_t>(i)];
@@ -259,8 +269,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("bank", &Result::bank);
 
   m.def("load_run", &load_run, py::arg("path"), py::arg("doc_text"), py::arg("overrides"));
-  m.def("simulate", &simulate_one, py::arg("run"), py::arg("history"));
-  m.def("simulate_many", &simulate_many, py::arg("runs"), py::arg("jobs"), py::arg("history"));
+  m.def("simulate", &simulate_one, py::arg("run"), py::arg("history"), py::arg("bank_grid"));
+  m.def("simulate_many", &simulate_many, py::arg("runs"), py::arg("jobs"), py::arg("history"),
+        py::arg("bank_grid"));
   m.def("check", &check, py::arg("run"));
   m.def("study", &run_study, py::arg("path"), py::arg("doc_text"), py::arg("out"), py::arg("jobs"),
         py::arg("resume"));

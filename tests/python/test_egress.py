@@ -44,6 +44,20 @@ def test_simulate_is_egress_sim_bit_for_bit(tmp_path):
     pd.testing.assert_frame_equal(result.history, program_history, check_exact=True)
     assert result.outcome == "egressed"
     assert list(result.bank.columns)[:2] == list(pd.read_csv(tmp_path / "sim/bank.csv").columns)[:2]
+    # The bank as the program writes it: thinned by default, every grid point with "full".
+    assert result._bank == (tmp_path / "sim/bank.csv").read_text()
+    subprocess.run([program("sim"), str(RUN), "--bank-grid", "full", "--out",
+                    str(tmp_path / "full")], check=True, capture_output=True)
+    full = egress.simulate(egress.load_run(RUN), history=False, bank_grid="full")
+    assert full._bank == (tmp_path / "full/bank.csv").read_text()
+    assert len(full.bank) > len(result.bank)
+
+
+def test_bank_grid_unknown_value_is_a_value_error():
+    with pytest.raises(ValueError, match="bank_grid"):
+        egress.simulate(RUN, bank_grid="all")
+    with pytest.raises(ValueError, match="bank_grid"):
+        egress.simulate_many([RUN], jobs=1, bank_grid="all")
 
 
 def test_overrides_and_dicts_resolve_as_egress_sim(tmp_path):
