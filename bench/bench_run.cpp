@@ -14,15 +14,21 @@
 //
 // DefaultRun: the inputs as loaded. Tolerance/6 and Tolerance/8: rel_tol = 1e-6 or 1e-8 with
 // abs_tol = rel_tol / 100 (the default ratio, 1e-6 and 1e-8); Tolerance/6 is the default run.
+//
+// BankCsv/0 and BankCsv/1: the default run's bank.csv text as egress-sim writes it, thinned
+// (the default) and full (--bank-grid full); counter rows = rows written, bytes = the text's.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "egress/io/load.hpp"
+#include "egress/io/output.hpp"
 #include "egress/sim/simulate.hpp"
 
 namespace {
@@ -76,8 +82,26 @@ void BM_Tolerance(benchmark::State& state) {
   time_runs(state, inputs);
 }
 
+/// state.range(0): 0 thinned, 1 full.
+void BM_BankCsv(benchmark::State& state) {
+  const egress::RunInputs inputs = default_inputs();
+  const egress::RunResult result = egress::simulate(inputs);
+  const auto grid =
+      state.range(0) == 0 ? egress::io::BankGrid::thinned : egress::io::BankGrid::full;
+  std::string text;
+  for (auto _ : state) {
+    std::ostringstream out;
+    egress::io::write_bank_csv(out, result, inputs, grid);
+    text = std::move(out).str();
+    benchmark::DoNotOptimize(text);
+  }
+  state.counters["rows"] = static_cast<double>(std::count(text.begin(), text.end(), '\n') - 1);
+  state.counters["bytes"] = static_cast<double>(text.size());
+}
+
 }  // namespace
 
+BENCHMARK(BM_BankCsv)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DefaultRun)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(BM_Tolerance)
     ->Arg(6)
