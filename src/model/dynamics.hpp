@@ -51,6 +51,23 @@ struct StateLayout {
   int zdi(int i) const { return 7 + n_axles + i; }
 };
 
+/// The body's pose in the bank frame: the CG's position and the pitch's sine and cosine, with
+/// the frame transform of eq. 29 (vehicle-frame points and vectors into the bank frame).
+struct BodyPose {
+  double x = 0.0;  ///< x'_CG [m]
+  double z = 0.0;  ///< z'_CG [m]
+  double s = 0.0;  ///< sin(theta)
+  double c = 1.0;  ///< cos(theta)
+  /// The pose of state y.
+  static BodyPose of(const double* y);
+  /// Bank-frame position of the vehicle-frame point (px, pz) (eq. 29).
+  double bank_x(double px, double pz) const { return x + px * c + pz * s; }
+  double bank_z(double px, double pz) const { return z - px * s + pz * c; }
+  /// Bank-frame components of the vehicle-frame vector (vx, vz) (eqs. 49-50).
+  double along_x(double vx, double vz) const { return vx * c + vz * s; }
+  double along_z(double vx, double vz) const { return -vx * s + vz * c; }
+};
+
 /// What changes only between accepted steps (MODEL-NOTES 2.10, 2.12).
 struct DiscreteState {
   int gear = 1;
@@ -87,6 +104,29 @@ struct AxleForces {
   double buoyancy = 0.0;      ///< all wheels of the axle [N]
   double spin_drag = 0.0;     ///< all wheels of the axle, signed with q_w [N m]
   double suspension = 0.0;    ///< D_i (eq. 27) [N]
+  /// External force on the axle (soil, wheel buoyancy, its weight), vehicle frame [N]
+  double fx = 0.0, fz = 0.0;
+};
+
+/// The forces of one evaluation, gathered once (VehicleModel::gather, the first stage: MuJoCo's
+/// position and velocity stages): the sums over the axles that the equations of motion and the
+/// static balance read. Each axle's heave balance F_zi + D_i goes to the caller's array.
+struct Loads {
+  double wheel_torque = 0.0;   ///< T_w (none in the static balance) [N m]
+  double surge = 0.0;          ///< external x forces on body and axles, vehicle frame [N]
+  double heave = 0.0;          ///< the body's z force less sum D_i (eq. 44's right side) [N]
+  double pitch = 0.0;          ///< applied pitch moment (eq. 45's right side) [N m]
+  double spin_resist = 0.0;    ///< sum over the wheels of T_tau + D_w [N m]
+  double body_buoyancy = 0.0;  ///< [N]
+  double sum_mz = 0.0;         ///< Mbar_u = sum M_ui z_i [kg m]
+  double sum_mzz = 0.0;        ///< sum M_ui z_i^2 [kg m^2]
+  double inert_x = 0.0;        ///< sum M_ui (w Q + 2 Q zdot_i - x_i Q^2) [N]
+  double inert_q = 0.0;        ///< sum M_ui z_i (w Q + 2 Q zdot_i - x_i Q^2) [N m]
+};
+
+/// The body's accelerations from the loads (eqs. 58-62) and the wheel spin's (eq. 47).
+struct Accelerations {
+  double udot = 0.0, wdot = 0.0, qdot = 0.0, qw_dot = 0.0;
 };
 
 struct Diagnostics {
@@ -109,10 +149,25 @@ class VehicleModel {
   const RunInputs& inputs() const { return in_; }
   const BankModel& bank() const { return bank_; }
 
-  /// dy/dt at (y, bank state, discrete). Pure: allocates nothing, changes nothing.
-  /// `diag` may be null; when given it must have one entry per axle.
+  /// dy/dt at (y, bank state, discrete): gather, accelerations, the state rates. Pure:
+  /// allocates nothing, changes nothing. `diag` may be null; when given it must have one entry
+  /// per axle.
   void derivatives(const BankState& bank, const DiscreteState& discrete, const double* y,
                    double* dy, Diagnostics* diag) const;
+
+  /// The diagnostics of derivatives() at (y, bank state, discrete) without the state rates
+  /// (`diag` with one entry per axle).
+  void diagnostics(const BankState& bank, const DiscreteState& discrete, const double* y,
+                   Diagnostics& diag) const;
+
+  /// Stage 1: the forces at (y, bank state, discrete), with the drive torque or without it (the
+  /// static balance). Each axle's heave balance F_zi + D_i into axle_net[i] (may be null); each
+  /// axle's forces into axles[i] (may be null).
+  Loads gather(const BankState& bank, const DiscreteState& discrete, const double* y, bool drive,
+               double* axle_net, AxleForces* axles) const;
+  /// Stage 2: the accelerations the loads give at y (the surge-pitch 2x2 system, eqs. 58-62;
+  /// the wheel spin, eq. 47, in gear `gear`).
+  Accelerations accelerations(const Loads& loads, const double* y, int gear) const;
 
   /// Residuals of the vertical balance for the equilibrium search: body heave, pitch, each
   /// axle's heave [N, N m] at the pose (z'_CG, theta, z_i) in y, with y's velocities and the
@@ -141,14 +196,15 @@ class VehicleModel {
   BodyForces body_forces(double zcg, double s, double c, double u) const;
 
  private:
-  /// The state rates from the accelerations (eqs. 47, 49-50, 63-64); dy[zdi] holds each axle's
-  /// net vertical force on entry.
-  void write_rates(const double* y, double s, double c, double udot, double wdot, double qdot,
-                   double qw_dot, double* dy) const;
+  /// Stage 3: the state rates from the accelerations (eqs. 47, 49-50, 63-64); dy[zdi] holds
+  /// each axle's net vertical force on entry.
+  void write_rates(const double* y, const BodyPose& pose, const Accelerations& a, double* dy) const;
+  /// gather() at the body pose of y, `pose`.
+  Loads gather(const BankState& bank, const DiscreteState& discrete, const double* y,
+               const BodyPose& pose, bool drive, double* axle_net, AxleForces* axles) const;
+  /// The forces on axle i at (y, bank state, discrete) for the body pose `pose`.
   AxleForces axle_forces(const BankState& bank, const DiscreteState& discrete, int i,
-                         const double* y, double s, double c, double& fxi, double& fzi) const;
-  void evaluate(const BankState& bank, const DiscreteState& discrete, const double* y, double* dy,
-                double* residual, Diagnostics* diag) const;
+                         const double* y, const BodyPose& pose) const;
 
   const RunInputs& in_;
   BankModel bank_;

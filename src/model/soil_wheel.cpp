@@ -161,34 +161,42 @@ namespace {
 
 constexpr int kMaxRuns = 8;
 
-/// The wheel's contact runs on the original profile (the whole lower rim) and on the current
-/// one inside the loading arc's x range; returns the number of current runs.
-int wheel_runs(const BankModel& bank, const BankState& state, double xc, double zc, double r,
-               const ArcSet& arc, double* org_lo, double* org_hi, int& n_org, double* cur_lo,
-               double* cur_hi) {
+/// A wheel's contact runs (contact_runs): on the original profile over the whole lower rim, and
+/// on the current one inside the loading arc's x range (X relative to the centre).
+struct WheelRuns {
+  int n_org = 0, n_cur = 0;
+  double org_lo[kMaxRuns], org_hi[kMaxRuns];
+  double cur_lo[kMaxRuns], cur_hi[kMaxRuns];
+};
+
+WheelRuns wheel_runs(const BankModel& bank, const BankState& state, double xc, double zc, double r,
+                     const ArcSet& arc) {
+  WheelRuns w;
   // Where the bank under the wheel is untouched, the current runs are the original runs.
   // (margin: the C1 profile between two grid points reads the two points on either side)
   const double margin = 2.0 * bank.dx();
-  n_org = contact_runs(bank, bank.original_ref(), xc, zc, r, -r, r, org_lo, org_hi, kMaxRuns);
+  w.n_org = contact_runs(bank, bank.original_ref(), xc, zc, r, -r, r, w.org_lo, w.org_hi, kMaxRuns);
   // The current runs are used clipped to the loading arc only: its x range [wa, wb] is all
   // that is needed of them (behind a rolling wheel the current bank is its own rut, tangent to
   // the rim, whose scan was the costliest part of the search and whose runs the arc clips away).
   double wa, wb;
   loading_window(arc, r, wa, wb);
-  if (!(xc + wb + margin < state.rut_lo || xc + wa - margin > state.rut_hi))
-    return contact_runs(bank, state.current_ref(), xc, zc, r, wa, wb, cur_lo, cur_hi, kMaxRuns);
+  if (!(xc + wb + margin < state.rut_lo || xc + wa - margin > state.rut_hi)) {
+    w.n_cur =
+        contact_runs(bank, state.current_ref(), xc, zc, r, wa, wb, w.cur_lo, w.cur_hi, kMaxRuns);
+    return w;
+  }
   // The bank in [wa, wb] is untouched (a leading wheel ahead of its own rut, or no rut): the
   // original runs clipped to it, the same runs a scan of the current profile finds there (ends
   // to the crossings' 1e-12 m).
-  int n_cur = 0;
-  for (int m = 0; m < n_org; ++m) {
-    const double lo = std::max(org_lo[m], wa), hi = std::min(org_hi[m], wb);
+  for (int m = 0; m < w.n_org; ++m) {
+    const double lo = std::max(w.org_lo[m], wa), hi = std::min(w.org_hi[m], wb);
     if (hi > lo) {
-      cur_lo[n_cur] = lo;
-      cur_hi[n_cur++] = hi;
+      w.cur_lo[w.n_cur] = lo;
+      w.cur_hi[w.n_cur++] = hi;
     }
   }
-  return n_cur;
+  return w;
 }
 
 double to_beta(double x, double r) { return std::asin(std::clamp(x / r, -1.0, 1.0)); }
@@ -327,9 +335,15 @@ void integrate_patch(const BankModel& bank, double xc, double r, double bw, cons
 /// The patch [p_lo0, p_hi0] of a current run inside the loading arc, on the original run
 /// `ch` holding it: stress shape from the patch exit to the original entry inside the arc
 /// (fig. 6), sinkage at its middle normal to the chord (eq. 4), rolling direction and slip.
-Patch make_patch(const Chord& ch, double p_lo0, double p_hi0, double sin_lo0, double sin_hi0,
-                 double xc, double zc, double r, double vx, double vz, double q_w,
+/// A patch's ends on the rim (beta) with their sines.
+struct PatchEnds {
+  double lo, hi, sin_lo, sin_hi;
+};
+
+Patch make_patch(const Chord& ch, const PatchEnds& ends, const RimMotion& rim, double r,
                  const SoilWheelSettings& settings) {
+  const double p_lo0 = ends.lo, p_hi0 = ends.hi, sin_lo0 = ends.sin_lo, sin_hi0 = ends.sin_hi;
+  const double xc = rim.x, zc = rim.z, vx = rim.vx, vz = rim.vz, q_w = rim.spin;
   // Stress shape: from the patch exit to the original entry inside the arc (fig. 6).
   double sh_lo = p_lo0, sh_hi = p_hi0;
   if (ch.arc_hi > ch.arc_lo) {
@@ -368,24 +382,23 @@ Patch make_patch(const Chord& ch, double p_lo0, double p_hi0, double sin_lo0, do
 
 }  // namespace
 
-WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel, double xc,
-                     double zc, double vx, double vz, double q_w, double psi, const GaussRule& rule,
+WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel,
+                     const RimMotion& rim, const GaussRule& rule,
                      const SoilWheelSettings& settings) {
-  return soil_wheel(bank, state, wheel, xc, zc, vx, vz, q_w, psi, loading_arc(psi), rule, settings);
+  return soil_wheel(bank, state, wheel, rim, loading_arc(rim.direction), rule, settings);
 }
 
-WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel, double xc,
-                     double zc, double vx, double vz, double q_w, double psi, const ArcSet& arc,
-                     const GaussRule& rule, const SoilWheelSettings& settings,
-                     double shear_weight) {
+WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel,
+                     const RimMotion& rim, const ArcSet& arc, const GaussRule& rule,
+                     const SoilWheelSettings& settings, double shear_weight) {
   WheelSoil out;
-  const double r = wheel.radius;
-  double cur_lo[kMaxRuns], cur_hi[kMaxRuns];
-  double org_lo[kMaxRuns], org_hi[kMaxRuns];
-  int n_org = 0;
-  const int n_cur = wheel_runs(bank, state, xc, zc, r, arc, org_lo, org_hi, n_org, cur_lo, cur_hi);
+  const double r = wheel.radius, xc = rim.x, zc = rim.z;
+  const WheelRuns runs = wheel_runs(bank, state, xc, zc, r, arc);
+  const int n_org = runs.n_org, n_cur = runs.n_cur;
+  const double *org_lo = runs.org_lo, *org_hi = runs.org_hi;
+  const double *cur_lo = runs.cur_lo, *cur_hi = runs.cur_hi;
   if (n_cur == 0 || n_org == 0) return out;
-  const double shear_on = std::isnan(psi) ? 0.0 : shear_weight;
+  const double shear_on = std::isnan(rim.direction) ? 0.0 : shear_weight;
   Chord chords[kMaxRuns];
   for (int m = 0; m < n_org; ++m)
     chords[m] = make_chord(bank, xc, zc, r, arc, org_lo[m], org_hi[m]);
@@ -424,8 +437,7 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
         if (dist < best) m = q;
       }
       const Chord& ch = chords[m];
-      const Patch pt =
-          make_patch(ch, p_lo0, p_hi0, sin_lo0, sin_hi0, xc, zc, r, vx, vz, q_w, settings);
+      const Patch pt = make_patch(ch, {p_lo0, p_hi0, sin_lo0, sin_hi0}, rim, r, settings);
       const double ngx = ch.ngx, ngz = ch.ngz;  // ground normal, into soil
       const double dir = pt.dir;
       double fx, fz, moment;

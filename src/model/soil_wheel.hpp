@@ -133,21 +133,28 @@ int contact_runs(const BankModel& model, const ProfileRef& profile, double xc, d
 void rim_line_interval(double r, double xa, double za, double xb, double zb, double& lo,
                        double& hi);
 
-/// Soil forces on one wheel whose centre is at (xc, zc) moving with (vx, vz), spinning at
-/// q_w (positive forward), loading direction psi (see loading_direction). Pure: reads the
-/// bank as it stands.
-WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel, double xc,
-                     double zc, double vx, double vz, double q_w, double psi, const GaussRule& rule,
+/// How a wheel's rim moves: its centre, the centre's velocity, its spin and its loading
+/// direction.
+struct RimMotion {
+  double x = 0.0, z = 0.0;    ///< wheel centre, bank frame [m]
+  double vx = 0.0, vz = 0.0;  ///< its velocity, bank frame [m/s]
+  double spin = 0.0;          ///< q_w, forward rolling positive [rad/s]
+  /// Loading direction psi (loading_direction; kRestDirection: at rest, the whole rim) [rad]
+  double direction = 0.0;
+};
+
+/// Soil forces on one wheel moving as `rim`. Pure: reads the bank as it stands.
+WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel,
+                     const RimMotion& rim, const GaussRule& rule,
                      const SoilWheelSettings& settings);
 /// The same with the contact arc given (loading_arc(psi, sin psi): the derivative has the
 /// direction's sine without a library call; or a standing_arc) and the shear scaled by
 /// `shear_weight` (1: the rolling law, eqs. 5-6; a standing wheel that has not yet turned or
-/// moved has sheared nothing: 1 - standing_weight of its rim and centre speeds). NaN psi (at
-/// rest, the static equilibrium) gives no shear whatever `shear_weight` is.
-WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel, double xc,
-                     double zc, double vx, double vz, double q_w, double psi, const ArcSet& arc,
-                     const GaussRule& rule, const SoilWheelSettings& settings,
-                     double shear_weight = 1.0);
+/// moved has sheared nothing: 1 - standing_weight of its rim and centre speeds). A NaN
+/// direction (at rest, the static equilibrium) gives no shear whatever `shear_weight` is.
+WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel,
+                     const RimMotion& rim, const ArcSet& arc, const GaussRule& rule,
+                     const SoilWheelSettings& settings, double shear_weight = 1.0);
 
 /// Regularised longitudinal slip (eq. 7 and MODEL-NOTES 2.4) for rim speed v_rim = r q_w and
 /// ground-parallel centre speed u_g, both for forward rolling: driving (v_rim >= u_g)

@@ -194,11 +194,12 @@ class Settler {
   double touch_heave(double th) const {
     const Vehicle& veh = model_.inputs().vehicle;
     const BankModel& m = model_.bank();
-    const double sn = std::sin(th), cs = std::cos(th), x = y_[StateLayout::x];
+    // The pose with the CG at depth 0: bank_z is then the wheel centre's depth below the CG.
+    const BodyPose pose{y_[StateLayout::x], 0.0, std::sin(th), std::cos(th)};
     double z = std::numeric_limits<double>::infinity();
     for (int i = 0; i < L_.n_axles; ++i) {
       const double xi = veh.axles[i].x, zi = y_[L_.zi(i)];
-      const double xc = x + xi * cs + zi * sn, zc_rel = -xi * sn + zi * cs;  // wheel_centre
+      const double xc = pose.bank_x(xi, zi), zc_rel = pose.bank_z(xi, zi);
       z = std::min(z, bank_.current_z(m, xc) - veh.axles[i].wheel.radius - zc_rel);
     }
     return z;

@@ -12,14 +12,13 @@ namespace {
 constexpr double kRadToDeg = 57.29577951308232;
 constexpr int kStuckSamples = 32;  // stuck test resolution: window / 32
 
-// Bank-frame corners of a body box (eq. 29); s, c = sin, cos of the pitch.
-void box_corners(const BodyBox& b, double xcg, double zcg, double s, double c, double* cx,
-                 double* cz) {
+// Bank-frame corners of a body box (eq. 29).
+void box_corners(const BodyBox& b, const BodyPose& pose, double* cx, double* cz) {
   const double px[4] = {b.x_front, b.x_rear, b.x_rear, b.x_front};
   const double pz[4] = {b.z_bottom, b.z_bottom, b.z_top, b.z_top};
   for (int j = 0; j < 4; ++j) {
-    cx[j] = xcg + px[j] * c + pz[j] * s;
-    cz[j] = zcg - px[j] * s + pz[j] * c;
+    cx[j] = pose.bank_x(px[j], pz[j]);
+    cz[j] = pose.bank_z(px[j], pz[j]);
   }
 }
 
@@ -31,17 +30,15 @@ std::string flooded_reason(double fording_depth, double water, int axle, double 
 }
 
 double rearmost_x(const Vehicle& v, const StateLayout& L, const double* y) {
-  const double th = y[StateLayout::theta];
-  const double s = std::sin(th), c = std::cos(th);
+  const BodyPose pose = BodyPose::of(y);
   double x = 1e300;
   for (std::size_t i = 0; i < v.axles.size(); ++i) {
-    const double xc =
-        y[StateLayout::x] + v.axles[i].x * c + y[L.zi(static_cast<int>(i))] * s;  // eq. 29
+    const double xc = pose.bank_x(v.axles[i].x, y[L.zi(static_cast<int>(i))]);
     x = std::min(x, xc - v.axles[i].wheel.radius);
   }
   for (const BodyBox& b : v.boxes) {
     double cx[4], cz[4];
-    box_corners(b, y[StateLayout::x], y[StateLayout::z], s, c, cx, cz);
+    box_corners(b, pose, cx, cz);
     x = std::min(x, *std::min_element(cx, cx + 4));
   }
   return x;
@@ -49,12 +46,10 @@ double rearmost_x(const Vehicle& v, const StateLayout& L, const double* y) {
 
 double water_under_wheels(const Vehicle& v, const StateLayout& L, const BankModel& model,
                           const double* y, int& axle, double& at_x) {
-  const double th = y[StateLayout::theta];
-  const double s = std::sin(th), c = std::cos(th);
+  const BodyPose pose = BodyPose::of(y);
   double deepest = -1e300;
   for (std::size_t i = 0; i < v.axles.size(); ++i) {
-    const double xc =
-        y[StateLayout::x] + v.axles[i].x * c + y[L.zi(static_cast<int>(i))] * s;  // eq. 29
+    const double xc = pose.bank_x(v.axles[i].x, y[L.zi(static_cast<int>(i))]);
     const double depth = model.original_z(xc);
     if (depth > deepest) {
       deepest = depth;
@@ -70,11 +65,11 @@ double body_penetration(const Vehicle& v, const BankModel& model, const BankStat
   constexpr int B = ProfileRef::kBlock;
   double worst = -1e300;
   const int stride = std::max(1, static_cast<int>(std::lround(0.05 / model.dx())));
-  const double s = std::sin(y[StateLayout::theta]), c = std::cos(y[StateLayout::theta]);
+  const BodyPose pose = BodyPose::of(y);
   const int last = model.size() - 1;
   for (std::size_t b = 0; b < v.boxes.size(); ++b) {
     double cx[4], cz[4];
-    box_corners(v.boxes[b], y[StateLayout::x], y[StateLayout::z], s, c, cx, cz);
+    box_corners(v.boxes[b], pose, cx, cz);
     // The box's lowest point on the vertical through x (largest z'), from its edges: x ranges
     // and slopes taken once.
     double ex0[4], ex1[4], ez0[4], eslope[4];
@@ -159,10 +154,10 @@ double body_penetration_bound(const Vehicle& v, const BankModel& model, const Ba
                               const double* y) {
   constexpr int B = ProfileRef::kBlock;
   double worst = -1e300;
-  const double s = std::sin(y[StateLayout::theta]), c = std::cos(y[StateLayout::theta]);
+  const BodyPose pose = BodyPose::of(y);
   for (const BodyBox& box : v.boxes) {
     double cx[4], cz[4];
-    box_corners(box, y[StateLayout::x], y[StateLayout::z], s, c, cx, cz);
+    box_corners(box, pose, cx, cz);
     const double xa = *std::min_element(cx, cx + 4), xb = *std::max_element(cx, cx + 4);
     const double low = *std::max_element(cz, cz + 4);  // the lowest box point, z' down
     int lo = 0, hi = -1;

@@ -80,22 +80,12 @@ std::vector<double> abs_scale(const StateLayout& L, double heave_factor = 1.0) {
   return s;
 }
 
-// Wheel centre in the bank frame (eq. 29) of the axle at x_i with offset z_i, for the CG at
-// (cg_x, cg_z) and s, c = sin, cos of the pitch.
-void wheel_centre(double cg_x, double cg_z, double s, double c, double xi, double zi, double& x,
-                  double& z) {
-  x = cg_x + xi * c + zi * s;
-  z = cg_z - xi * s + zi * c;
-}
-// The same for axle i of state y; the overload below takes s, c from y.
-void wheel_centre(const Vehicle& v, const StateLayout& L, const double* y, int i, double s,
-                  double c, double& x, double& z) {
-  wheel_centre(y[StateLayout::x], y[StateLayout::z], s, c, v.axles[i].x, y[L.zi(i)], x, z);
-}
+// Wheel centre of axle i of state y in the bank frame (eq. 29).
 void wheel_centre(const Vehicle& v, const StateLayout& L, const double* y, int i, double& x,
                   double& z) {
-  const double th = y[StateLayout::theta];
-  wheel_centre(v, L, y, i, std::sin(th), std::cos(th), x, z);
+  const BodyPose pose = BodyPose::of(y);
+  x = pose.bank_x(v.axles[i].x, y[L.zi(i)]);
+  z = pose.bank_z(v.axles[i].x, y[L.zi(i)]);
 }
 
 class Run {
@@ -141,12 +131,12 @@ class Run {
       model_.derivatives(bank_state_, disc_, yy, dy, last ? &diag_ : nullptr);
     };
     probe_ = [this](const double* yy, Diagnostics& d) {
-      model_.derivatives(bank_state_, disc_, yy, nullptr, &d);
+      model_.diagnostics(bank_state_, disc_, yy, d);
     };
     // The rows' diagnostics: at rest, the soil forces are the reaction that holds the vehicle
     // (rest.hpp, MODEL-NOTES 2.26), not the rolling law's at zero speed.
     row_probe_ = [this](const double* yy, Diagnostics& d) {
-      model_.derivatives(bank_state_, disc_, yy, nullptr, &d);
+      model_.diagnostics(bank_state_, disc_, yy, d);
       if (disc_.resting) hold_reaction(model_, yy, d);
     };
     res_.goal_x = monitor_.goal_x();
@@ -630,8 +620,9 @@ class Run {
         } else {
           sincos_small(d, sd, cd);
         }
-        wheel_centre(p[0], p[1], s0 * cd + c0 * sd, c0 * cd - s0 * sd, veh.axles[i].x, p[3],
-                     path_x_[j], path_z_[j]);
+        const BodyPose pose{p[0], p[1], s0 * cd + c0 * sd, c0 * cd - s0 * sd};
+        path_x_[j] = pose.bank_x(veh.axles[i].x, p[3]);
+        path_z_[j] = pose.bank_z(veh.axles[i].x, p[3]);
       }
       path_x_[m - 1] = x1;
       path_z_[m - 1] = z1;
@@ -651,7 +642,7 @@ class Run {
     rolling_.resting = false;
     // At rest every wheel stands on its whole interference arc (MODEL-NOTES 2.25).
     std::fill(rolling_.standing.begin(), rolling_.standing.end(), 1);
-    model_.derivatives(bank_state_, rolling_, scratch_.data(), nullptr, &probe_rest_);
+    model_.diagnostics(bank_state_, rolling_, scratch_.data(), probe_rest_);
   }
 
   // The body's velocities and the axles' heave rates set to zero (at rest only the wheels spin).

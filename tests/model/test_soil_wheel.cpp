@@ -50,8 +50,8 @@ WheelSoil driven(const BankFixture& bank, double xc, int points) {
   const Wheel w = tyre();
   const double zc = 1.0 - w.radius + 0.04;
   const double q = 1.0 / (0.7 * w.radius);
-  return soil_wheel(bank.model, bank.state, w, xc, zc, 1.0, 0.0, q, 0.0, GaussRule(points),
-                    SoilWheelSettings{});
+  return soil_wheel(bank.model, bank.state, w, {.x = xc, .z = zc, .vx = 1.0, .spin = q},
+                    GaussRule(points), SoilWheelSettings{});
 }
 
 TEST(SoilWheel, QuadratureConvergesAsPointsAreAdded) {
@@ -93,7 +93,8 @@ TEST(SoilWheel, ContactBetweenGridPointsStartsAtZeroForce) {
   const Wheel w = tyre();
   const double xc = 0.005;  // mid-cell: grid points at -5 + 0.01 k
   auto force = [&](double sinkage) {
-    return soil_wheel(bank.model, bank.state, w, xc, 1.0 - w.radius + sinkage, 0.0, 0.0, 0.0, NAN,
+    return soil_wheel(bank.model, bank.state, w,
+                      {.x = xc, .z = 1.0 - w.radius + sinkage, .direction = kRestDirection},
                       GaussRule(8), SoilWheelSettings{});
   };
   const WheelSoil first = force(1e-6);

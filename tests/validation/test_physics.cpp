@@ -126,7 +126,7 @@ double static_sinkage(const Soil& soil, double load, double r, double b) {
   for (int it = 0; it < 100; ++it) {
     const double zc = 0.5 * (lo + hi);
     const WheelSoil s =
-        soil_wheel(profile, state, wheel, 0.0, zc, 0.0, 0.0, 0.0, kRestDirection, rule, settings);
+        soil_wheel(profile, state, wheel, {.z = zc, .direction = kRestDirection}, rule, settings);
     if (-s.fz < load)
       lo = zc;
     else

@@ -152,7 +152,7 @@ TEST(Standing, StandingForceIsContinuousInSpeedAndEqualsTheRollingForceFromTheBl
   auto force = [&](double u) {
     const double qw = u / r;  // rolling without slip
     const ArcSet arc = standing_arc(loading_arc(0.0), standing_weight(u, v0));
-    return soil_wheel(bank, state, w, x, zc, u, 0.0, qw, 0.0, arc, rule, settings,
+    return soil_wheel(bank, state, w, {.x = x, .z = zc, .vx = u, .spin = qw}, arc, rule, settings,
                       1.0 - standing_weight(std::hypot(u, r * qw), v0));
   };
   const WheelSoil at_rest = force(0.0);
@@ -167,8 +167,8 @@ TEST(Standing, StandingForceIsContinuousInSpeedAndEqualsTheRollingForceFromTheBl
   }
   EXPECT_LT(worst, 1e-3);
   // At v0 the rolling wheel's force, bit for bit.
-  const WheelSoil rolling =
-      soil_wheel(bank, state, w, x, zc, v0, 0.0, v0 / r, 0.0, loading_arc(0.0), rule, settings);
+  const WheelSoil rolling = soil_wheel(bank, state, w, {.x = x, .z = zc, .vx = v0, .spin = v0 / r},
+                                       loading_arc(0.0), rule, settings);
   const WheelSoil at_v0 = force(v0);
   EXPECT_EQ(at_v0.fx, rolling.fx);
   EXPECT_EQ(at_v0.fz, rolling.fz);
