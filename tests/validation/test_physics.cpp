@@ -232,6 +232,61 @@ TEST(Physics, DrivingOffSquatsNoseUpWithPositiveBoundedSlip) {
   for (int i = 0; i < 2; ++i) EXPECT_GT(diag.axles[i].soil.shear_moment, 0.0);
 }
 
+// The stages of an evaluation agree with each other on a driven state on loam (mid-run of the
+// driving-off case): derivatives' diagnostics are diagnostics(), bit for bit; its surge, pitch
+// and spin rates are accelerations(gather(...)) of the same loads; static_residuals are the loads
+// without the drive torque; and the drive torque enters the pitch balance once, nose up (eq. 46's
+// +T_w), and nothing else (the same soil forces: the axles' net forces and the surge are
+// unchanged, to round-off of the sums: 1e-9 of the weight).
+TEST(Physics, EvaluationStagesAgree) {
+  std::vector<std::string> o = flat_dry("sandy_loam_michigan_23");
+  o.insert(o.end(),
+           {"/initial/speed_m_s=0", "/simulation/time_limit_s=1.5", "/driver/highest_gear=1"});
+  const RunInputs in = load(o);
+  const RunResult res = simulate(in);
+  ASSERT_GE(res.history.size(), 20u);
+  VehicleModel model(in);
+  const BankState bank(model.bank());
+  const StateLayout& L = model.layout();
+  const std::vector<double> y = state_from_row(res.history[res.history.size() / 2], L);
+  DiscreteState d;
+  d.gear = 1;
+  d.held_direction.assign(L.n_axles, 0.0);
+  Diagnostics from_rates, alone;
+  from_rates.axles.resize(L.n_axles);
+  alone.axles.resize(L.n_axles);
+  std::vector<double> dy(y.size());
+  model.derivatives(bank, d, y.data(), dy.data(), &from_rates);
+  model.diagnostics(bank, d, y.data(), alone);
+  EXPECT_EQ(from_rates.free_surge_acceleration, alone.free_surge_acceleration);
+  EXPECT_EQ(from_rates.wheel_torque, alone.wheel_torque);
+  for (int i = 0; i < L.n_axles; ++i) {
+    EXPECT_EQ(from_rates.axles[i].soil.fx, alone.axles[i].soil.fx);
+    EXPECT_EQ(from_rates.axles[i].soil.fz, alone.axles[i].soil.fz);
+  }
+  std::vector<double> net_drive(L.n_axles), net_static(L.n_axles);
+  const Loads drive = model.gather(bank, d, y.data(), true, net_drive.data(), nullptr);
+  const Loads still = model.gather(bank, d, y.data(), false, net_static.data(), nullptr);
+  const Accelerations a = model.accelerations(drive, y.data(), d.gear);
+  EXPECT_EQ(dy[StateLayout::u], a.udot);
+  EXPECT_EQ(dy[StateLayout::q], a.qdot);
+  EXPECT_EQ(dy[StateLayout::qw], a.qw_dot);
+  std::vector<double> residual(2 + L.n_axles);
+  model.static_residuals(bank, d, y.data(), residual.data());
+  EXPECT_EQ(residual[0], still.heave);
+  EXPECT_EQ(residual[1], still.pitch);
+  for (int i = 0; i < L.n_axles; ++i) EXPECT_EQ(residual[2 + i], net_static[i]);
+  ASSERT_GT(drive.wheel_torque, 100.0);  // first gear, driving off: a real torque
+  EXPECT_EQ(still.wheel_torque, 0.0);
+  const double weight = (in.vehicle.body_mass + in.vehicle.axles[0].unsprung_mass +
+                         in.vehicle.axles[1].unsprung_mass) *
+                        in.numerics.gravity;
+  EXPECT_NEAR(drive.pitch - still.pitch, drive.wheel_torque, 1e-9 * weight);
+  EXPECT_EQ(drive.surge, still.surge);
+  EXPECT_EQ(drive.heave, still.heave);
+  for (int i = 0; i < L.n_axles; ++i) EXPECT_EQ(net_drive[i], net_static[i]);
+}
+
 // ---- Test 7: frictional soil, c = 0: no ramp steeper than phi --------------------------------
 // Energy: starting at 0.3 m/s the vehicle's kinetic energy lifts it by v^2 / 2g = 5 mm, far
 // below the 1.5 m bank: momentum cannot carry it up; only traction can, and with c = 0 the
