@@ -64,7 +64,7 @@ AxleForces VehicleModel::axle_forces(const BankState& bank, const DiscreteState&
   double sin_direction = 0.0;
   af.direction = loading_direction(af.vx, af.vz, zdi * s, zdi * c, in_.numerics.loading_arc_speed,
                                    discrete.held_direction[i], &sin_direction);
-  const ArcSet arc = loading_arc(af.direction, sin_direction);
+  const ContactArc arc = loading_arc(af.direction, sin_direction);
   const RimMotion rim{af.x, af.z, af.vx, af.vz, qw, af.direction};
   if (!discrete.standing.empty() && discrete.standing[i]) {
     // A standing wheel (MODEL-NOTES 2.25): the whole interference arc at rest, the loading arc

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "model/soil_wheel.hpp"
 
@@ -99,17 +100,15 @@ int path_samples(double dx, double dz, double grid_spacing) {
 
 bool rut_bank(const BankModel& model, BankState& state, double r, double xc, double psi,
               double recovery) {
-  const ArcSet arc = loading_arc(psi);
+  const ContactArc arc = loading_arc(psi);
   int lo = 0, hi = -1;
   model.index_range(xc - r, xc + r, lo, hi);
-  // On the lower half of the rim x = xc + r sin(beta) is monotone: the arc pieces, widened by
-  // the guard, are x intervals.
+  // On the lower half of the rim x = xc + r sin(beta) is monotone: the arc, widened by the guard,
+  // is an x interval.
   const double guard = 2.5 * model.dx();
-  double keep_lo[2], keep_hi[2];
-  for (int a = 0; a < arc.count; ++a) {
-    keep_lo[a] = xc + r * arc.sin_lo[a] - guard;
-    keep_hi[a] = xc + r * arc.sin_hi[a] + guard;
-  }
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double keep_lo = arc ? xc + r * arc->sin_lo - guard : kInf;  // no arc: nothing kept
+  const double keep_hi = arc ? xc + r * arc->sin_hi + guard : -kInf;
   std::vector<double>& cur = state.current;
   const std::vector<double>& org = model.original();
   const std::vector<double>& env = state.envelope;
@@ -118,9 +117,8 @@ bool rut_bank(const BankModel& model, BankState& state, double r, double xc, dou
   for (int k = lo; k <= hi; ++k) {
     if (!(env[k] > cur[k])) continue;  // bank already at or below every rim that passed
     const double xk = model.x_at(k);
-    bool keep = false;
-    for (int a = 0; a < arc.count; ++a) keep |= xk >= keep_lo[a] && xk <= keep_hi[a];
-    if (keep) continue;  // soil under load, or next to it: rutting it would move the force
+    if (xk >= keep_lo && xk <= keep_hi)
+      continue;  // soil under load, or next to it: rutting it would move the force
     const double target = env[k] - recovery * (env[k] - org[k]);
     if (target > cur[k]) {
       cur[k] = target;

@@ -85,18 +85,10 @@ double loading_direction(double vx, double vz, double hx, double hz, double phas
   return std::atan2(dz, dx);
 }
 
-ArcSet loading_arc(double psi) { return loading_arc(psi, std::sin(psi)); }
+ContactArc loading_arc(double psi) { return loading_arc(psi, std::sin(psi)); }
 
-ArcSet loading_arc(double psi, double sin_psi) {
-  ArcSet set;
-  if (std::isnan(psi)) {
-    set.count = 1;
-    set.lo[0] = -kHalfPi;
-    set.hi[0] = kHalfPi;
-    set.sin_lo[0] = -1.0;
-    set.sin_hi[0] = 1.0;
-    return set;
-  }
+ContactArc loading_arc(double psi, double sin_psi) {
+  if (std::isnan(psi)) return Arc{-kHalfPi, kHalfPi, -1.0, 1.0};
   // Rim angle whose outward normal n(beta) = (sin beta, cos beta) points along psi; the arc
   // is the half circle around it, cut to the lower half of the rim. Its ends beta_v -+ pi/2
   // (+ 2 pi k) have the sines -sin(psi) and sin(psi); a cut end, -+1.
@@ -111,14 +103,8 @@ ArcSet loading_arc(double psi, double sin_psi) {
   const double sp = sin_psi;
   const double lo_v = beta_v - kHalfPi, hi_v = beta_v + kHalfPi;
   const double lo = std::max(lo_v, -kHalfPi), hi = std::min(hi_v, kHalfPi);
-  if (hi > lo) {
-    set.count = 1;
-    set.lo[0] = lo;
-    set.hi[0] = hi;
-    set.sin_lo[0] = lo_v > -kHalfPi ? -sp : -1.0;
-    set.sin_hi[0] = hi_v < kHalfPi ? sp : 1.0;
-  }
-  return set;
+  if (!(hi > lo)) return std::nullopt;
+  return Arc{lo, hi, lo_v > -kHalfPi ? -sp : -1.0, hi_v < kHalfPi ? sp : 1.0};
 }
 
 double standing_weight(double speed, double blend_speed) {
@@ -126,27 +112,26 @@ double standing_weight(double speed, double blend_speed) {
   return x < 1.0 ? (1.0 - x) * (1.0 - x) : 0.0;
 }
 
-ArcSet standing_arc(const ArcSet& loading, double weight) {
+ContactArc standing_arc(const ContactArc& loading, double weight) {
   if (!(weight > 0.0)) return loading;
   // The loading arc is one piece (loading_arc); empty only for a wheel moving straight up,
   // taken as the point at the rim's bottom.
-  const double lo0 = loading.count > 0 ? loading.lo[0] : 0.0;
-  const double hi0 = loading.count > 0 ? loading.hi[0] : 0.0;
-  ArcSet set;
-  set.count = 1;
-  set.lo[0] = lo0 + weight * (-kHalfPi - lo0);
-  set.hi[0] = hi0 + weight * (kHalfPi - hi0);
-  set.sin_lo[0] = std::sin(set.lo[0]);
-  set.sin_hi[0] = std::sin(set.hi[0]);
+  const double lo0 = loading ? loading->lo : 0.0;
+  const double hi0 = loading ? loading->hi : 0.0;
+  Arc set;
+  set.lo = lo0 + weight * (-kHalfPi - lo0);
+  set.hi = hi0 + weight * (kHalfPi - hi0);
+  set.sin_lo = std::sin(set.lo);
+  set.sin_hi = std::sin(set.hi);
   return set;
 }
 
-void loading_window(const ArcSet& arc, double r, double& wa, double& wb) {
+void loading_window(const ContactArc& arc, double r, double& wa, double& wb) {
   wa = r;
   wb = -r;
-  for (int a = 0; a < arc.count; ++a) {
-    wa = std::min(wa, r * arc.sin_lo[a]);
-    wb = std::max(wb, r * arc.sin_hi[a]);
+  if (arc) {
+    wa = std::min(wa, r * arc->sin_lo);
+    wb = std::max(wb, r * arc->sin_hi);
   }
 }
 
@@ -170,7 +155,7 @@ struct WheelRuns {
 };
 
 WheelRuns wheel_runs(const BankModel& bank, const BankState& state, double xc, double zc, double r,
-                     const ArcSet& arc) {
+                     const ContactArc& arc) {
   WheelRuns w;
   // Where the bank under the wheel is untouched, the current runs are the original runs.
   // (margin: the C1 profile between two grid points reads the two points on either side)
@@ -210,22 +195,19 @@ struct Chord {
   double ngx, ngz;  // sin and cos of the chord slope theta_G: the ground normal, into the soil
 };
 
-Chord make_chord(const BankModel& bank, double xc, double zc, double r, const ArcSet& arc,
+Chord make_chord(const BankModel& bank, double xc, double zc, double r, const ContactArc& arc,
                  double x_lo, double x_hi) {
   Chord ch;
   ch.lo = to_beta(x_lo, r);
   ch.hi = to_beta(x_hi, r);
   ch.arc_lo = 1.0;  // none (arc_hi < arc_lo) until a part is found
   ch.arc_hi = -1.0;
-  bool any = false;
-  for (int a = 0; a < arc.count; ++a) {
-    const double lo = std::max(ch.lo, arc.lo[a]), hi = std::min(ch.hi, arc.hi[a]);
-    if (!(hi > lo)) continue;
-    // (The sentinel -1 is not a bound: a part can end below beta = -1 rad, behind the rim's
-    // bottom.)
-    ch.arc_lo = any ? std::min(ch.arc_lo, lo) : lo;
-    ch.arc_hi = any ? std::max(ch.arc_hi, hi) : hi;
-    any = true;
+  if (arc) {
+    const double lo = std::max(ch.lo, arc->lo), hi = std::min(ch.hi, arc->hi);
+    if (hi > lo) {
+      ch.arc_lo = lo;
+      ch.arc_hi = hi;
+    }
   }
   // The run ends on the rim: sin(beta) = X / r, cos(beta) >= 0 on the lower half.
   const double s_lo = std::clamp(x_lo / r, -1.0, 1.0);
@@ -389,10 +371,12 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
 }
 
 WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel& wheel,
-                     const RimMotion& rim, const ArcSet& arc, const GaussRule& rule,
+                     const RimMotion& rim, const ContactArc& arc, const GaussRule& rule,
                      const SoilWheelSettings& settings, double shear_weight) {
   WheelSoil out;
   const double r = wheel.radius, xc = rim.x, zc = rim.z;
+  if (!arc) return out;  // moving straight up: no rim point loads the soil
+  const Arc& a = *arc;
   const WheelRuns runs = wheel_runs(bank, state, xc, zc, r, arc);
   const int n_org = runs.n_org, n_cur = runs.n_cur;
   const double *org_lo = runs.org_lo, *org_hi = runs.org_hi;
@@ -421,13 +405,11 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
   };
   for (int k = 0; k < n_cur; ++k) {
     const double c_lo = run_beta(cur_lo[k]), c_hi = run_beta(cur_hi[k]);
-    for (int a = 0; a < arc.count; ++a) {
-      const double p_lo0 = std::max(c_lo, arc.lo[a]), p_hi0 = std::min(c_hi, arc.hi[a]);
+    {
+      const double p_lo0 = std::max(c_lo, a.lo), p_hi0 = std::min(c_hi, a.hi);
       if (!(p_hi0 > p_lo0)) continue;
-      const double sin_lo0 =
-          c_lo >= arc.lo[a] ? std::clamp(cur_lo[k] / r, -1.0, 1.0) : arc.sin_lo[a];
-      const double sin_hi0 =
-          c_hi <= arc.hi[a] ? std::clamp(cur_hi[k] / r, -1.0, 1.0) : arc.sin_hi[a];
+      const double sin_lo0 = c_lo >= a.lo ? std::clamp(cur_lo[k] / r, -1.0, 1.0) : a.sin_lo;
+      const double sin_hi0 = c_hi <= a.hi ? std::clamp(cur_hi[k] / r, -1.0, 1.0) : a.sin_hi;
       // The original run holding this patch (the current bank lies below the original).
       const double mid0 = 0.5 * (p_lo0 + p_hi0);
       int m = 0;

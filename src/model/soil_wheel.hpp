@@ -23,6 +23,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "egress/model/params.hpp"
@@ -38,14 +39,13 @@ struct GaussRule {
   std::vector<double> weights;
 };
 
-/// Up to two beta-intervals inside the lower half [-pi/2, pi/2] of the rim.
-struct ArcSet {
-  int count = 0;
-  double lo[2] = {0.0, 0.0};
-  double hi[2] = {0.0, 0.0};
-  double sin_lo[2] = {0.0, 0.0};  ///< sin(lo[a]), sin(hi[a]): the pieces' x extents / r
-  double sin_hi[2] = {0.0, 0.0};
+/// A beta-interval [lo, hi] inside the lower half [-pi/2, pi/2] of the rim.
+struct Arc {
+  double lo = 0.0, hi = 0.0;
+  double sin_lo = 0.0, sin_hi = 0.0;  ///< sin(lo), sin(hi): the arc's x extent / r
 };
+/// A contact arc: one piece of the lower rim, or none (a wheel moving straight up).
+using ContactArc = std::optional<Arc>;
 
 /// The band of speeds over which the axle's own heave rate phases into the loading direction,
 /// as a multiple of the phase speed v0: below kHeavePhaseBand v0 (loading_direction).
@@ -69,13 +69,14 @@ double loading_direction(double vx, double vz, double hx, double hz, double phas
 /// The loading arc for a loading direction psi (angle of v in the bank frame, atan2(vz, vx)),
 /// intersected with the lower half of the rim: the half of the rim facing the direction.
 /// NaN psi: the whole lower half (a wheel at rest, for the static equilibrium).
-ArcSet loading_arc(double psi);
+ContactArc loading_arc(double psi);
 /// The same given sin(psi) (loading_direction's).
-ArcSet loading_arc(double psi, double sin_psi);
+ContactArc loading_arc(double psi, double sin_psi);
 
 /// The x range [wa, wb] (relative to the wheel centre) of a loading arc on a rim of radius r:
-/// on the lower half x = r sin(beta) is monotone, so the arc's pieces span r sin(lo)..r sin(hi).
-void loading_window(const ArcSet& arc, double r, double& wa, double& wb);
+/// on the lower half x = r sin(beta) is monotone, so the arc spans r sin(lo)..r sin(hi) (no
+/// arc: an empty range, wa > wb).
+void loading_window(const ContactArc& arc, double r, double& wa, double& wb);
 
 /// Loading direction of a wheel at rest: every rim point may be loaded.
 inline constexpr double kRestDirection = std::numeric_limits<double>::quiet_NaN();
@@ -92,7 +93,7 @@ double standing_weight(double speed, double blend_speed);
 /// whole interference arc (eqs. 1-4) for a wheel that has not moved; weight 0: `loading`
 /// unchanged, bit for bit. An empty loading arc (moving straight up) widens about the rim's
 /// bottom.
-ArcSet standing_arc(const ArcSet& loading, double weight);
+ContactArc standing_arc(const ContactArc& loading, double weight);
 
 /// Result for ONE wheel.
 struct WheelSoil {
@@ -153,7 +154,7 @@ WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel
 /// moved has sheared nothing: 1 - standing_weight of its rim and centre speeds). A NaN
 /// direction (at rest, the static equilibrium) gives no shear whatever `shear_weight` is.
 WheelSoil soil_wheel(const BankModel& model, const BankState& state, const Wheel& wheel,
-                     const RimMotion& rim, const ArcSet& arc, const GaussRule& rule,
+                     const RimMotion& rim, const ContactArc& arc, const GaussRule& rule,
                      const SoilWheelSettings& settings, double shear_weight = 1.0);
 
 /// Regularised longitudinal slip (eq. 7 and MODEL-NOTES 2.4) for rim speed v_rim = r q_w and

@@ -338,15 +338,15 @@ TEST(SoilWheel, ShearResistsADrivenWheelAndThrustsForward) {
 TEST(SoilWheel, LoadingArcSinesAreThoseOfItsEnds) {
   for (int i = -64; i <= 64; ++i) {
     const double psi = M_PI * i / 64.0;
-    const ArcSet arc = loading_arc(psi);  // (empty for psi = -pi/2: moving straight up)
-    for (int a = 0; a < arc.count; ++a) {
-      EXPECT_NEAR(arc.sin_lo[a], std::sin(arc.lo[a]), 1e-15) << psi;
-      EXPECT_NEAR(arc.sin_hi[a], std::sin(arc.hi[a]), 1e-15) << psi;
-    }
+    const ContactArc arc = loading_arc(psi);  // (none for psi = -pi/2: moving straight up)
+    if (!arc) continue;
+    EXPECT_NEAR(arc->sin_lo, std::sin(arc->lo), 1e-15) << psi;
+    EXPECT_NEAR(arc->sin_hi, std::sin(arc->hi), 1e-15) << psi;
   }
-  const ArcSet rest = loading_arc(kRestDirection);
-  EXPECT_EQ(rest.sin_lo[0], -1.0);
-  EXPECT_EQ(rest.sin_hi[0], 1.0);
+  const ContactArc rest = loading_arc(kRestDirection);
+  ASSERT_TRUE(rest);
+  EXPECT_EQ(rest->sin_lo, -1.0);
+  EXPECT_EQ(rest->sin_hi, 1.0);
 }
 
 // loading_direction's sine (from the direction's vector, no library sine) is the sine of the
@@ -378,7 +378,7 @@ TEST(SoilWheel, LoadingArcIsWhereTheNormalFacesTheMotion) {
   constexpr double h = 1e-4;
   for (int i = -300; i <= 300; ++i) {
     const double psi = 3.0 * M_PI * i / 300.0 + 1e-3;
-    const ArcSet arc = loading_arc(psi);
+    const ContactArc arc = loading_arc(psi);
     double first = NAN, last = NAN;
     int pieces = 0;
     bool prev = false;
@@ -388,28 +388,32 @@ TEST(SoilWheel, LoadingArcIsWhereTheNormalFacesTheMotion) {
       if (in) last = b;
       prev = in;
     }
-    ASSERT_EQ(arc.count, pieces) << psi;
-    if (pieces == 1) {
-      EXPECT_NEAR(arc.lo[0], first, 1.01 * h) << psi;
-      EXPECT_NEAR(arc.hi[0], last, 1.01 * h) << psi;
+    ASSERT_LE(pieces, 1) << psi;  // the lower half of the rim meets a half circle once
+    ASSERT_EQ(arc.has_value(), pieces == 1) << psi;
+    if (arc) {
+      EXPECT_NEAR(arc->lo, first, 1.01 * h) << psi;
+      EXPECT_NEAR(arc->hi, last, 1.01 * h) << psi;
     }
   }
 }
 
 TEST(SoilWheel, LoadingArcIsTheHalfFacingTheMotion) {
-  const ArcSet fwd = loading_arc(0.0);  // moving along +x'
-  ASSERT_EQ(fwd.count, 1);
-  EXPECT_NEAR(fwd.lo[0], 0.0, 1e-15);
-  EXPECT_NEAR(fwd.hi[0], M_PI / 2, 1e-15);
-  const ArcSet back = loading_arc(M_PI);
-  ASSERT_EQ(back.count, 1);
-  EXPECT_NEAR(back.lo[0], -M_PI / 2, 1e-15);
-  EXPECT_NEAR(back.hi[0], 0.0, 1e-15);
-  const ArcSet climb = loading_arc(-0.3);  // climbing at 0.3 rad: exit at beta = 0.3
-  EXPECT_NEAR(climb.lo[0], 0.3, 1e-15);
-  const ArcSet rest = loading_arc(kRestDirection);
-  EXPECT_NEAR(rest.lo[0], -M_PI / 2, 1e-15);
-  EXPECT_NEAR(rest.hi[0], M_PI / 2, 1e-15);
+  const ContactArc fwd = loading_arc(0.0);  // moving along +x'
+  ASSERT_TRUE(fwd);
+  EXPECT_NEAR(fwd->lo, 0.0, 1e-15);
+  EXPECT_NEAR(fwd->hi, M_PI / 2, 1e-15);
+  const ContactArc back = loading_arc(M_PI);
+  ASSERT_TRUE(back);
+  EXPECT_NEAR(back->lo, -M_PI / 2, 1e-15);
+  EXPECT_NEAR(back->hi, 0.0, 1e-15);
+  const ContactArc climb = loading_arc(-0.3);  // climbing at 0.3 rad: exit at beta = 0.3
+  ASSERT_TRUE(climb);
+  EXPECT_NEAR(climb->lo, 0.3, 1e-15);
+  const ContactArc rest = loading_arc(kRestDirection);
+  ASSERT_TRUE(rest);
+  EXPECT_NEAR(rest->lo, -M_PI / 2, 1e-15);
+  EXPECT_NEAR(rest->hi, M_PI / 2, 1e-15);
+  EXPECT_FALSE(loading_arc(-M_PI / 2));  // moving straight up: no rim point moves into the soil
   // Below the phase speed the direction blends continuously into the held one.
   EXPECT_DOUBLE_EQ(loading_direction(0.0, 0.0, 0.0, 0.0, 0.2, 0.7), 0.7);
   EXPECT_NEAR(loading_direction(0.2, 0.0, 0.0, 0.0, 0.2, 1.0), 0.0, 1e-15);

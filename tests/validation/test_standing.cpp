@@ -116,20 +116,20 @@ TEST(Standing, StandingArcIsTheWholeRimAtRestAndTheLoadingArcFromTheBlendSpeed) 
   const double h = 1e-6 * v0;
   EXPECT_LT((standing_weight(v0 - h, v0) - standing_weight(v0, v0)) / h * v0, 1e-4);
   for (double psi : {0.0, 0.3, -0.4, 3.0, -2.0}) {
-    const ArcSet load = loading_arc(psi);
-    const ArcSet same = standing_arc(load, 0.0);
-    ASSERT_EQ(same.count, load.count);
-    for (int a = 0; a < load.count; ++a) {
-      EXPECT_EQ(same.lo[a], load.lo[a]);
-      EXPECT_EQ(same.hi[a], load.hi[a]);
-      EXPECT_EQ(same.sin_lo[a], load.sin_lo[a]);
-      EXPECT_EQ(same.sin_hi[a], load.sin_hi[a]);
+    const ContactArc load = loading_arc(psi);
+    const ContactArc same = standing_arc(load, 0.0);
+    ASSERT_EQ(same.has_value(), load.has_value());
+    if (load) {
+      EXPECT_EQ(same->lo, load->lo);
+      EXPECT_EQ(same->hi, load->hi);
+      EXPECT_EQ(same->sin_lo, load->sin_lo);
+      EXPECT_EQ(same->sin_hi, load->sin_hi);
     }
-    const ArcSet whole = standing_arc(load, 1.0);
-    ASSERT_EQ(whole.count, 1);
+    const ContactArc whole = standing_arc(load, 1.0);
+    ASSERT_TRUE(whole);
     // 1e-15 rad: the ends' round-off (lo + 1 x (-pi/2 - lo)).
-    EXPECT_NEAR(whole.lo[0], -0.5 * std::numbers::pi, 1e-15);
-    EXPECT_NEAR(whole.hi[0], 0.5 * std::numbers::pi, 1e-15);
+    EXPECT_NEAR(whole->lo, -0.5 * std::numbers::pi, 1e-15);
+    EXPECT_NEAR(whole->hi, 0.5 * std::numbers::pi, 1e-15);
   }
 }
 
@@ -151,7 +151,7 @@ TEST(Standing, StandingForceIsContinuousInSpeedAndEqualsTheRollingForceFromTheBl
   const double zc = bank.original_z(x) - r + 0.03;
   auto force = [&](double u) {
     const double qw = u / r;  // rolling without slip
-    const ArcSet arc = standing_arc(loading_arc(0.0), standing_weight(u, v0));
+    const ContactArc arc = standing_arc(loading_arc(0.0), standing_weight(u, v0));
     return soil_wheel(bank, state, w, {.x = x, .z = zc, .vx = u, .spin = qw}, arc, rule, settings,
                       1.0 - standing_weight(std::hypot(u, r * qw), v0));
   };
