@@ -203,13 +203,13 @@ struct Numerics {
   Integrator integrator = Integrator::bs3;
   double time_limit = 60.0;       ///< [s]
   double output_interval = 0.05;  ///< history row spacing [s]
-  double rel_tol = 1e-4;          // converged: 100x tighter moves the default egress time 4e-4 %
+  double rel_tol = 1e-4;          // converged (docs/model.md, "Integrator")
   double abs_tol = 1e-6;          // state units (m, rad, m/s, rad/s)
   double min_step = 1e-9;         ///< [s]
-  double max_step = 0.02;         ///< [s] (grid study: same outcomes as 0.005 s, 100x tighter)
+  double max_step = 0.02;         ///< [s] (converged: docs/model.md, "Integrator")
   long max_steps = 2000000;
   double bank_grid_spacing = 0.01;  ///< [m]
-  int soil_quadrature_points = 6;   ///< Gauss-Legendre points per patch part (6: forces to 1e-10)
+  int soil_quadrature_points = 6;   ///< Gauss-Legendre points per patch part (docs/model.md)
   double slip_speed_floor = 0.05;   ///< denominator floor of the regularised slip [m/s]
   double loading_arc_speed = 0.2;   ///< below this wheel speed the loading direction is held [m/s]
   double rut_recovery = 0.0;        ///< elastic recovery, fraction of rut depth [-]
