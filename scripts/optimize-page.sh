@@ -32,9 +32,8 @@ if [ $scan = 1 ]; then
   optimize studies/driver_robust.json --scan 4 --out "$tmp/scan"
   args+=(--scan "$tmp/scan")
 fi
-if "$dir/optimize-page" "${check[@]}" "${args[@]}" README.md docs/optimize.md; then
-  [ ${#check[@]} -gt 0 ] && echo "the optimiser figures in README.md and docs/optimize.md are current"
-else
-  [ ${#check[@]} -gt 0 ] && echo "not current: run bash scripts/optimize-page.sh and commit" >&2
+if ! "$dir/optimize-page" "${check[@]}" "${args[@]}" README.md docs/optimize.md; then
+  if [ ${#check[@]} -gt 0 ]; then echo "not current: run bash scripts/optimize-page.sh and commit" >&2; fi
   exit 1
 fi
+if [ ${#check[@]} -gt 0 ]; then echo "the optimiser figures in README.md and docs/optimize.md are current"; fi
