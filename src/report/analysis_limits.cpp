@@ -67,7 +67,8 @@ std::string failure_mode(const LimitPlot& p, std::size_t r) {
 }
 
 /// Panel geometry of the figure (1000 x 420 page points; the viewport draw_limits sets).
-constexpr double kFigW = 1000.0, kFigH = 420.0, kVx0 = 0.1, kVx1 = 0.72, kVy0 = 0.15, kVy1 = 0.92;
+constexpr double kFigW = 1000.0, kFigH = 420.0;
+constexpr Viewport kView{.x0 = 0.1, .x1 = 0.72, .y0 = 0.15, .y1 = 0.92};
 
 /// A label's box in page points, for placing the failure modes apart.
 struct Box {
@@ -82,7 +83,8 @@ void draw_points(const LimitPlot& p) {
   const Table& t = p.t;
   const double ns = static_cast<double>(p.sl.size());
   const double xspan = p.xr.second - p.xr.first, yspan = p.yr.second - p.yr.first;
-  const double pt_x = kFigW * (kVx1 - kVx0) / xspan, pt_y = kFigH * (kVy1 - kVy0) / yspan;
+  const double pt_x = kFigW * (kView.x1 - kView.x0) / xspan,
+               pt_y = kFigH * (kView.y1 - kView.y0) / yspan;
   const double label_h = 1.2 * font_size(Font::annotation);
   std::vector<Box> placed;
   for (std::size_t s = 0; s < p.sl.size(); ++s) {
@@ -119,8 +121,8 @@ void draw_points(const LimitPlot& p) {
 }
 
 void draw_limits(const LimitPlot& p, const std::string& xlabel, const std::string& ylabel) {
-  panel(kVx0, kVx1, kVy0, kVy1, p.xr.first, p.xr.second, p.yr.first, p.yr.second, xlabel, ylabel,
-        "", p.numeric_x);
+  panel(kView, {.x0 = p.xr.first, .x1 = p.xr.second, .y0 = p.yr.first, .y1 = p.yr.second}, xlabel,
+        ylabel, "", p.numeric_x);
   draw_points(p);
   if (!p.numeric_x) {
     use_font(Font::tick_label);
@@ -131,12 +133,12 @@ void draw_limits(const LimitPlot& p, const std::string& xlabel, const std::strin
     use_font(Font::axis_label);
   }
   // Legend outside the data, right of the panel; a long name (a soil) whole on two lines.
-  plvpor(0.74, 0.99, kVy0, kVy1);
+  plvpor(0.74, 0.99, kView.y0, kView.y1);
   plwind(0, 1, 0, 1);
   const double line_h = 1.25 * font_size(Font::legend) / (420.0 * (0.92 - 0.15));
   double y = 0.95;
   for (std::size_t s = 0; s < p.sl.size() && p.cs >= 0; ++s) {
-    const double dx = 5.0 / (kFigW * 0.25), dy = 5.0 / (kFigH * (kVy1 - kVy0));
+    const double dx = 5.0 / (kFigW * 0.25), dy = 5.0 / (kFigH * (kView.y1 - kView.y0));
     fill_area({0.06 - dx, 0.06, 0.06 + dx, 0.06}, {y, y - dy, y, y + dy}, series_colour(s));
     const auto [first, second] = wrap_label(p.sl[s]);
     text(0.15, y - 0.015, first, 0.0, kBlack, Font::legend);

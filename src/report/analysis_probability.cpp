@@ -53,8 +53,8 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
           "set); uncertain inputs sampled per combination." +
           key,
       1000, prob_h, [&] {
-        const double cell_w = 1000.0 * (kRight - margin.vx0) / static_cast<double>(nb),
-                     cell_h = prob_h * (0.93 - 0.2) / static_cast<double>(na);
+        const CellSize cell{.w = 1000.0 * (kRight - margin.vx0) / static_cast<double>(nb),
+                            .h = prob_h * (0.93 - 0.2) / static_cast<double>(na)};
         plvpor(margin.vx0, kRight, 0.2, 0.93);
         plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
         for (const auto& [ij, r] : row_of) {
@@ -70,14 +70,13 @@ std::string probability_section(const fs::path& dir, const fs::path& figs) {
             interval += fmt(t.num(r, c_hi), 3);
             interval += ']';
           }
-          annotate_cell(x, y, cell_w, cell_h, fmt(p, 3) + " (" + t.cell(r, c_runs) + " runs)",
-                        interval, tc);
+          annotate_cell(x, y, cell, fmt(p, 3) + " (" + t.cell(r, c_runs) + " runs)", interval, tc);
         }
         plscol0(kYellow, 240, 228, 66);
         plcol0(kBlack);
         plbox("bc", 0, 0, "bc", 0, 0);
         category_axis_labels(cols_shown, false);
-        map_row_labels(la, cell_h * static_cast<double>(na));
+        map_row_labels(la, cell.h * static_cast<double>(na));
         if (!bn.empty()) plmtex("b", 3.0, 0.5, 0.5, bn.c_str());
         if (!an.empty()) plmtex("l", margin.label_disp, 0.5, 0.5, an.c_str());
         draw_fraction_colour_bar(0.2, 0.93);

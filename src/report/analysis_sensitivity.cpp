@@ -66,8 +66,9 @@ std::string critical_histogram(const fs::path& dir, const fs::path& figs, std::s
           fmt(q(0.95), 4) + "; " + std::to_string(from) + " censored at the range's start, " +
           std::to_string(to) + " at its end.",
       1000, 340, [&] {
-        panel(0.1, 0.98, 0.17, 0.92, rg.first, rg.second, 0, static_cast<double>(hmax) * 1.1, label,
-              "points", "");
+        panel({.x0 = 0.1, .x1 = 0.98, .y0 = 0.17, .y1 = 0.92},
+              {.x0 = rg.first, .x1 = rg.second, .y0 = 0, .y1 = static_cast<double>(hmax) * 1.1},
+              label, "points", "");
         for (int k = 0; k < nbins; ++k) {
           const double x0 = rg.first + k * bw;
           const double hh = static_cast<double>(hist[static_cast<std::size_t>(k)]);
@@ -97,7 +98,8 @@ std::string sensitivity_section(const fs::path& dir, const fs::path& figs) {
       "Sobol' indices of the study's output per uncertain input: first order S1 (Saltelli 2010, "
       "blue) and total ST (Jansen 1999, orange), with their bootstrap confidence intervals.",
       1000, 380, [&] {
-        panel(0.1, 0.8, 0.2, 0.92, -0.5, static_cast<double>(k) - 0.5, yr.first, yr.second, "",
+        panel({.x0 = 0.1, .x1 = 0.8, .y0 = 0.2, .y1 = 0.92},
+              {.x0 = -0.5, .x1 = static_cast<double>(k) - 0.5, .y0 = yr.first, .y1 = yr.second}, "",
               "Sobol' index", "", false);
         for (std::size_t r = 0; r < k; ++r) {
           const double x = static_cast<double>(r);

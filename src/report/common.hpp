@@ -132,7 +132,11 @@ void draw_fraction_colour_bar(double vy0, double vy1);
 /// A map cell's upper line: the fraction with the cell's run count, "0.5 (4 runs)", shortened
 /// to "0.5 (4)" or "0.5" where the cell is too narrow; "no runs" for NaN.
 std::string fraction_label(double f, long runs, double cell_w);
-void annotate_cell(double x, double y, double cell_w, double cell_h, const std::string& upper,
+/// The size of a map cell on the page [points] (its text is fitted to it).
+struct CellSize {
+  double w, h;
+};
+void annotate_cell(double x, double y, const CellSize& cell, const std::string& upper,
                    const std::string& lower, int colour);
 
 /// The labels category_axis_labels is to draw for categories `names` on an axis `pitch` page
@@ -158,19 +162,28 @@ MapMargin map_margin(const std::vector<std::string>& rows, double w, double min_
 /// lines either side of the row's middle; `plot_h` the viewport's height [page points].
 void map_row_labels(const std::vector<std::string>& rows, double plot_h);
 /// The frame of a horizontal bar chart with one labelled row per category (the optimisation
-/// report's figures): viewport from mm.vx0 to 0.76 and vy0 to vy1, x from 0 to xmax, a light
-/// grid, the axes, the x label and "`category` (category)" on the left, the row labels.
-void category_bar_frame(const MapMargin& mm, double vy0, double vy1, double xmax,
-                        const std::vector<std::string>& rows, double plot_h,
+/// report's figures): viewport from mm.vx0 to 0.76 and from 70 points above the page's bottom to
+/// 40 below its top, x from 0 to xmax, a light grid, the axes, the x label and "`category`
+/// (category)" on the left, the row labels.
+void category_bar_frame(const MapMargin& mm, double xmax, const std::vector<std::string>& rows,
                         const std::string& x_label, const std::string& category);
 /// Category labels under a map or bar chart, whole: wrapped onto two lines when one is long, else
 /// staggered on two lines when `stagger` (many short labels).
 void category_axis_labels(const std::vector<std::string>& cols, bool stagger);
 
-/// A panel: viewport (page fractions) and world window, box with ticks and labels.
-void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1, double y0,
-           double y1, const std::string& xlabel, const std::string& ylabel,
-           const std::string& title, bool x_numbers = true);
+/// A panel's place on the page (plvpor): left, right, bottom and top edges as fractions of the
+/// page's width and height. A struct, not four doubles, so that a call names each edge.
+struct Viewport {
+  double x0, x1, y0, y1;
+};
+/// The data a panel shows (plwind): its x and y ranges in the axes' units. Its own type, not
+/// another Viewport, so that the two cannot be passed in each other's place.
+struct Window {
+  double x0, x1, y0, y1;
+};
+/// A panel: `window` drawn in `viewport`, a box with ticks and labels.
+void panel(const Viewport& viewport, const Window& window, const std::string& xlabel,
+           const std::string& ylabel, const std::string& title, bool x_numbers = true);
 void line(const std::vector<double>& x, const std::vector<double>& y, int colour,
           double width = 1.5, int style = 1);
 void fill_area(const std::vector<double>& x, const std::vector<double>& y, int colour);

@@ -131,7 +131,6 @@ std::string opt_scenarios_section(const fs::path& dir, const fs::path& figs,
   constexpr double kRow = 40.0, kW = 1000.0;
   const double h = kRow * static_cast<double>(std::max<std::size_t>(m, 1)) + 110.0;
   const MapMargin mm = map_margin(labels, kW, 0.12);
-  const double vy0 = 70.0 / h, vy1 = 1.0 - 40.0 / h;
   const std::string more =
       m < n ? " The first " + std::to_string(m) + " of " + std::to_string(n) + " are shown." : "";
   const FigureFiles f = render(
@@ -140,8 +139,7 @@ std::string opt_scenarios_section(const fs::path& dir, const fs::path& figs,
       "egress time; a cross = did not egress." +
           more + key,
       kW, h, [&] {
-        category_bar_frame(mm, vy0, vy1, tmax, labels, (vy1 - vy0) * h, "egress time [s]",
-                           "scenario");
+        category_bar_frame(mm, tmax, labels, "egress time [s]", "scenario");
         std::vector<PLFLT> fx, fy;
         for (std::size_t r = 0; r < m; ++r) {
           const double y = static_cast<double>(m - 1 - r);

@@ -107,15 +107,13 @@ FigureFiles combinations_figure(const std::vector<Combo>& cs, double baseline,
   std::vector<std::string> rows;  // bottom to top: the first combination at the top
   for (std::size_t i = n; i-- > 0;) rows.push_back(cs[i].gears);
   const MapMargin mm = map_margin(rows, kW, 0.14);
-  const double vy0 = 70.0 / h, vy1 = 1.0 - 40.0 / h;
   return render(
       figs, "combinations",
       "The best success fraction found in every gear combination (lowest-highest gear, start "
       "gear), over the training scenarios; the number at the bar's end: its successes; dashed: "
       "the baseline's success fraction.",
       kW, h, [&] {
-        category_bar_frame(mm, vy0, vy1, 1.12, rows, (vy1 - vy0) * h, "best success fraction [-]",
-                           "gear combination");
+        category_bar_frame(mm, 1.12, rows, "best success fraction [-]", "gear combination");
         for (std::size_t i = 0; i < n; ++i) {
           const double y = static_cast<double>(n - 1 - i);
           const double f = cs[i].fraction;
@@ -240,8 +238,9 @@ std::string opt_search_section(const fs::path& dir, const fs::path& figs,
                  ". Black: the best so far on the training scenarios; dashed: the baseline. "
                  "Infeasible points were never simulated and are not shown.",
              1000, 380, [&] {
-               panel(0.1, 0.76, 0.15, 0.92, xr.first, xr.second, yr.first, yr.second, "evaluation",
-                     "objective J [-]", "");
+               panel({.x0 = 0.1, .x1 = 0.76, .y0 = 0.15, .y1 = 0.92},
+                     {.x0 = xr.first, .x1 = xr.second, .y0 = yr.first, .y1 = yr.second},
+                     "evaluation", "objective J [-]", "");
                for (const Series& s : series) {
                  if (s.x.empty()) continue;
                  std::vector<PLFLT> px(s.x.begin(), s.x.end()), py(s.y.begin(), s.y.end());

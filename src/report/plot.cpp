@@ -188,11 +188,10 @@ FigureFiles render(const fs::path& figures_dir, const std::string& name, const s
   return out;
 }
 
-void panel(double vx0, double vx1, double vy0, double vy1, double x0, double x1, double y0,
-           double y1, const std::string& xlabel, const std::string& ylabel,
-           const std::string& title, bool x_numbers) {
-  plvpor(vx0, vx1, vy0, vy1);
-  plwind(x0, x1, y0, y1);
+void panel(const Viewport& viewport, const Window& window, const std::string& xlabel,
+           const std::string& ylabel, const std::string& title, bool x_numbers) {
+  plvpor(viewport.x0, viewport.x1, viewport.y0, viewport.y1);
+  plwind(window.x0, window.x1, window.y0, window.y1);
   plcol0(kLightGrey);
   plwidth(0.5);
   plbox("g", 0, 0, "g", 0, 0);

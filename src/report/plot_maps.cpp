@@ -60,9 +60,11 @@ void map_row_labels(const std::vector<std::string>& rows, double plot_h) {
   use_font(Font::axis_label);
 }
 
-void category_bar_frame(const MapMargin& mm, double vy0, double vy1, double xmax,
-                        const std::vector<std::string>& rows, double plot_h,
+void category_bar_frame(const MapMargin& mm, double xmax, const std::vector<std::string>& rows,
                         const std::string& x_label, const std::string& category) {
+  // Margins in points, whatever the number of rows: the x axis's labels below, the legend above.
+  const double h = plgpage_height();
+  const double vy0 = 70.0 / h, vy1 = 1.0 - 40.0 / h;
   plvpor(mm.vx0, 0.76, vy0, vy1);
   plwind(0, xmax, -0.5, static_cast<double>(std::max<std::size_t>(rows.size(), 1)) - 0.5);
   plcol0(kLightGrey);
@@ -75,7 +77,7 @@ void category_bar_frame(const MapMargin& mm, double vy0, double vy1, double xmax
   use_font(Font::axis_label);
   plmtex("b", 3.1, 0.5, 0.5, x_label.c_str());
   plmtex("l", mm.label_disp, 0.5, 0.5, (category + " (category)").c_str());
-  map_row_labels(rows, plot_h);
+  map_row_labels(rows, (vy1 - vy0) * h);
 }
 
 std::vector<std::string> category_labels(const std::vector<std::string>& names, double pitch,
@@ -128,18 +130,18 @@ void category_axis_labels(const std::vector<std::string>& cols, bool stagger) {
   use_font(Font::axis_label);
 }
 
-void annotate_cell(double x, double y, double cell_w, double cell_h, const std::string& upper,
+void annotate_cell(double x, double y, const CellSize& cell, const std::string& upper,
                    const std::string& lower, int colour) {
   // Lines 1.25 em apart: a line's box (the font's ascent and descent) is 1.16 em high.
   const double line = 1.25 * font_size(Font::annotation);
   const auto fits = [&](const std::string& s, double lines) {
-    return text_width_bound(Font::annotation, s.size()) <= 0.95 * cell_w && lines * line <= cell_h;
+    return text_width_bound(Font::annotation, s.size()) <= 0.95 * cell.w && lines * line <= cell.h;
   };
   if (!fits(upper, 1.0)) return;
   const bool two = !lower.empty() && fits(lower, 2.0);
   // Two lines: either side of the middle (world units: the cell is 1 high). One line: where
   // the upper line of a neighbour is, so a row reads on one level.
-  const double half = std::max(0.5 * line / cell_h, 0.165);
+  const double half = std::max(0.5 * line / cell.h, 0.165);
   text(x, y + half - 0.085, upper, 0.5, colour, Font::annotation);
   if (two) text(x, y - half - 0.085, lower, 0.5, colour, Font::annotation);
 }

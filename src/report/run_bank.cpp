@@ -108,7 +108,8 @@ void draw_key(const Scene& s) {
 }
 
 void draw_scene(const Scene& s) {
-  panel(s.vx0, s.vx1, s.vy0, s.vy1, s.x0, s.x1, s.y0, s.y1, "x [m] (bank coordinate)",
+  panel({.x0 = s.vx0, .x1 = s.vx1, .y0 = s.vy0, .y1 = s.vy1},
+        {.x0 = s.x0, .x1 = s.x1, .y0 = s.y0, .y1 = s.y1}, "x [m] (bank coordinate)",
         "elevation [m]", "");
   draw_ground(s);
   for (const VehicleSnapshot& v : s.snapshots) draw_snapshot(v);
@@ -132,7 +133,8 @@ std::string rut_depth(const Table& bank, const Scene& s, const fs::path& figs) {
   dr = padded(dr, 0.1);
   const FigureFiles figure =
       render(figs, "rut_depth", "Rut depth: original minus rutted bank elevation.", 1000, 260, [&] {
-        panel(0.1, 0.98, 0.22, 0.88, s.x0, s.x1, dr.first, dr.second, "x [m] (bank coordinate)",
+        panel({.x0 = 0.1, .x1 = 0.98, .y0 = 0.22, .y1 = 0.88},
+              {.x0 = s.x0, .x1 = s.x1, .y0 = dr.first, .y1 = dr.second}, "x [m] (bank coordinate)",
               "rut depth [mm]", "");
         line(bx, depth, kRut, 1.6);
       });

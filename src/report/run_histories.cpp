@@ -107,7 +107,8 @@ std::string time_histories(const Table& h, const json& summary, const fs::path& 
           for (const Series& s : panels[k].series) all.insert(all.end(), s.v.begin(), s.v.end());
           const auto yr = padded(range_of(all), 0.08);
           const bool last = k + 1 == panels.size();
-          panel(0.12, 0.68, y0, y1, tr.first, tr.second, yr.first, yr.second,
+          panel({.x0 = 0.12, .x1 = 0.68, .y0 = y0, .y1 = y1},
+                {.x0 = tr.first, .x1 = tr.second, .y0 = yr.first, .y1 = yr.second},
                 last ? "time t [s]" : "", panels[k].ylabel, "", last);
           if (t_contact >= 0) line({t_contact, t_contact}, {yr.first, yr.second}, kGrey, 0.8, 2);
           for (std::size_t j = 0; j < panels[k].series.size(); ++j) {

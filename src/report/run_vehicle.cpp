@@ -55,7 +55,8 @@ std::string side_view(const RunInputs& in, const VehicleSheet& sh, const fs::pat
       "static positions, "
       "axle positions (dashed) and the CG.",
       w, h, [&] {
-        panel(vx0, vx1, vy0, vy1, x0, x1, y0, y1, "x forward of the CG [m]",
+        panel({.x0 = vx0, .x1 = vx1, .y0 = vy0, .y1 = vy1},
+              {.x0 = x0, .x1 = x1, .y0 = y0, .y1 = y1}, "x forward of the CG [m]",
               "height above ground [m]", "");
         fill_area({x0, x1, x1, x0}, {y0, y0, 0, 0}, kSoil1);
         line({x0, x1}, {0, 0}, kDarkGrey, 1.0);

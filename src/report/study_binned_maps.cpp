@@ -54,11 +54,11 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
   const double h = std::max(300.0, 90.0 + 46.0 * static_cast<double>(na));
   const MapMargin margin = map_margin(rows_l, 1000, 0.16);
   constexpr double kRight = 0.86;  // room for the colour bar
-  const double cell_w = 1000.0 * (kRight - margin.vx0) / static_cast<double>(nb),
-               cell_h = h * (0.93 - 0.2) / static_cast<double>(na);
+  const CellSize cell{.w = 1000.0 * (kRight - margin.vx0) / static_cast<double>(nb),
+                      .h = h * (0.93 - 0.2) / static_cast<double>(na)};
   std::string key;
   const std::vector<std::string> cols_shown =
-      category_labels(cols_l, cell_w, true, human_label(bn), "column", key);
+      category_labels(cols_l, cell.w, true, human_label(bn), "column", key);
   return render(
       figs, "conditioned_map_" + std::to_string(k),
       "Go/no-go map " + stem + " (maps/" + fs::path(file).filename().string() +
@@ -81,8 +81,8 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
             const double med = i < m.rows.size() ? m.num(i, static_cast<int>(j + 1)) : kNaN;
             const double runs = i < n.rows.size() ? n.num(i, static_cast<int>(j + 1)) : kNaN;
             annotate_cell(
-                x, y, cell_w, cell_h,
-                fraction_label(f, std::isfinite(runs) ? static_cast<long>(runs) : 0, cell_w),
+                x, y, cell,
+                fraction_label(f, std::isfinite(runs) ? static_cast<long>(runs) : 0, cell.w),
                 std::isfinite(med) ? fmt(med, 3) + " s" : "", tc);
           }
         }
@@ -94,7 +94,7 @@ FigureFiles pivot_figure(const fs::path& dir, const fs::path& figs, const std::s
         plcol0(kBlack);
         plbox("bc", 0, 0, "bc", 0, 0);
         category_axis_labels(cols_shown, true);
-        map_row_labels(rows_l, cell_h * static_cast<double>(na));
+        map_row_labels(rows_l, cell.h * static_cast<double>(na));
         if (!bn.empty()) plmtex("b", 3.6, 0.5, 0.5, human_label(bn).c_str());
         if (!an.empty()) plmtex("l", margin.label_disp, 0.5, 0.5, human_label(an).c_str());
         draw_fraction_colour_bar(0.2, 0.93);

@@ -55,13 +55,13 @@ MapCells count_cells(const StudyRows& s, int ca, int cb, std::vector<std::string
   return m;
 }
 
-void draw_cells(const MapCells& m, double cell_w, double cell_h) {
+void draw_cells(const MapCells& m, const CellSize& cell) {
   for (std::size_t i = 0; i < m.la.size(); ++i) {
     for (std::size_t j = 0; j < m.lb.size(); ++j) {
       const double x = static_cast<double>(j), y = static_cast<double>(i);
       const double f = m.frac[i][j];
       const int tc = fill_fraction_cell(x, y, f);
-      annotate_cell(x, y, cell_w, cell_h, fraction_label(f, m.runs[i][j], cell_w),
+      annotate_cell(x, y, cell, fraction_label(f, m.runs[i][j], cell.w),
                     std::isfinite(m.med[i][j]) ? fmt(m.med[i][j], 3) + " s" : "", tc);
     }
   }
@@ -90,8 +90,8 @@ FigureFiles map_figure(const MapCells& m, const std::string& a, const std::strin
       w, h, [&] {
         plvpor(vx0, vx1, vy0, vy1);
         plwind(-0.5, static_cast<double>(nb) - 0.5, -0.5, static_cast<double>(na) - 0.5);
-        draw_cells(m, w * (vx1 - vx0) / static_cast<double>(nb),
-                   h * (vy1 - vy0) / static_cast<double>(na));
+        draw_cells(m, {.w = w * (vx1 - vx0) / static_cast<double>(nb),
+                       .h = h * (vy1 - vy0) / static_cast<double>(na)});
         draw_fraction_edge(m.la, m.lb, m.frac);
         plbox("bc", 0, 0, "bc", 0, 0);
         // Labels whole: wrapped onto two lines at a space when long (soil names), columns

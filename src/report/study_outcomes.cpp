@@ -106,9 +106,12 @@ void level_panel(const StudyRows& s, std::size_t k, const LevelBins& b, double t
     for (long x : row) sum += x;
     maxn = std::max(maxn, sum);
   }
-  panel(kPanelX0, kPanelX1, top - hgt + 0.35 * hgt, top - 0.08 * hgt, -0.5,
-        static_cast<double>(names.size()) - 0.5, 0, static_cast<double>(maxn) * 1.1, "", "runs [-]",
-        human_label(s.factors[k]), false);
+  panel({.x0 = kPanelX0, .x1 = kPanelX1, .y0 = top - hgt + 0.35 * hgt, .y1 = top - 0.08 * hgt},
+        {.x0 = -0.5,
+         .x1 = static_cast<double>(names.size()) - 0.5,
+         .y0 = 0,
+         .y1 = static_cast<double>(maxn) * 1.1},
+        "", "runs [-]", human_label(s.factors[k]), false);
   for (std::size_t i = 0; i < names.size(); ++i) {
     double y = 0;
     const double x = static_cast<double>(i);
@@ -216,20 +219,21 @@ std::string egress_times(const StudyRows& s, const fs::path& figs) {
     ++hist[static_cast<std::size_t>(
         std::clamp(static_cast<int>((v - rg.first) / bw), 0, nbins - 1))];
   const long hmax = *std::max_element(hist.begin(), hist.end());
-  const FigureFiles f =
-      render(figs, "egress_times",
-             "Distribution of egress times of the runs that egressed (" +
-                 std::to_string(et.size()) + " runs; median " + fmt(median(et), 4) + " s).",
-             1000, 340, [&] {
-               panel(0.1, 0.98, 0.17, 0.92, rg.first, rg.second, 0, static_cast<double>(hmax) * 1.1,
-                     "egress time [s]", "runs", "");
-               for (int k = 0; k < nbins; ++k) {
-                 const double x0 = rg.first + k * bw;
-                 const double hh = static_cast<double>(hist[static_cast<std::size_t>(k)]);
-                 fill_area({x0, x0 + bw, x0 + bw, x0}, {0, 0, hh, hh}, kBlue);
-                 line({x0, x0 + bw, x0 + bw, x0, x0}, {0, 0, hh, hh, 0}, kWhite, 0.8);
-               }
-             });
+  const FigureFiles f = render(
+      figs, "egress_times",
+      "Distribution of egress times of the runs that egressed (" + std::to_string(et.size()) +
+          " runs; median " + fmt(median(et), 4) + " s).",
+      1000, 340, [&] {
+        panel({.x0 = 0.1, .x1 = 0.98, .y0 = 0.17, .y1 = 0.92},
+              {.x0 = rg.first, .x1 = rg.second, .y0 = 0, .y1 = static_cast<double>(hmax) * 1.1},
+              "egress time [s]", "runs", "");
+        for (int k = 0; k < nbins; ++k) {
+          const double x0 = rg.first + k * bw;
+          const double hh = static_cast<double>(hist[static_cast<std::size_t>(k)]);
+          fill_area({x0, x0 + bw, x0 + bw, x0}, {0, 0, hh, hh}, kBlue);
+          line({x0, x0 + bw, x0 + bw, x0, x0}, {0, 0, hh, hh, 0}, kWhite, 0.8);
+        }
+      });
   return figure_html(f, "fig-egress-times");
 }
 

@@ -862,7 +862,8 @@ TEST(ReportRender, PlplotErrorsAreExceptionsNotAnExit) {
   EXPECT_FALSE(fs::exists(dir / "broken.svg.tmp"));
   EXPECT_FALSE(fs::exists(dir / "broken.svg"));
   const rep::FigureFiles ok = rep::render(dir, "fine", "t", 300, 200, [] {
-    rep::panel(0.1, 0.9, 0.1, 0.9, 0, 1, 0, 1, "x [m]", "y [m]", "");
+    rep::panel({.x0 = 0.1, .x1 = 0.9, .y0 = 0.1, .y1 = 0.9}, {.x0 = 0, .x1 = 1, .y0 = 0, .y1 = 1},
+               "x [m]", "y [m]", "");
   });
   EXPECT_NE(ok.svg.find("<svg"), std::string::npos);
   // A non-fatal PLplot error (plabort: invalid window limits) fails the figure too, with its
