@@ -179,9 +179,8 @@ OutcomeMonitor::OutcomeMonitor(const RunInputs& inputs, const StateLayout& layou
       layout_(layout),
       goal_x_(goal_x),
       max_x_(x0),
-      sample_dt_(inputs.outcome.stuck_window / kStuckSamples) {
-  x_samples_.reserve(static_cast<std::size_t>(inputs.numerics.time_limit / sample_dt_) + 2);
-  x_samples_.push_back(x0);
+      stuck_(kStuckSamples, inputs.outcome.stuck_window / kStuckSamples) {
+  stuck_.record(0.0, x0);  // the start's position at instant 0
 }
 
 OutcomeMonitor::Verdict OutcomeMonitor::check(double t, const double* y, const BankModel& model,
@@ -225,10 +224,9 @@ OutcomeMonitor::Verdict OutcomeMonitor::check(double t, const double* y, const B
     finish(Outcome::slid_back, fmt("slid back %.2f m from the farthest x = %.2f m at t = %.2f s",
                                    max_x_ - x, max_x_, t));
   } else {
-    while (static_cast<double>(x_samples_.size()) * sample_dt_ <= t) x_samples_.push_back(x);
-    const std::size_t k = x_samples_.size();
-    if (k > static_cast<std::size_t>(kStuckSamples)) {
-      const double progress = x_samples_[k - 1] - x_samples_[k - 1 - kStuckSamples];
+    stuck_.record(t, x);
+    if (stuck_.full()) {
+      const double progress = stuck_.progress();
       if (progress < rules.stuck_speed * rules.stuck_window)
         finish(Outcome::stuck, fmt("moved %.3f m in the last %.1f s (stuck below %.3f m/s)",
                                    progress, rules.stuck_window, rules.stuck_speed) +

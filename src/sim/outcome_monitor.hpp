@@ -8,6 +8,7 @@
 #include "egress/sim/result.hpp"
 #include "model/bank.hpp"
 #include "model/dynamics.hpp"
+#include "sim/position_window.hpp"
 
 namespace egress {
 
@@ -59,8 +60,7 @@ class OutcomeMonitor {
   const StateLayout& layout_;
   double goal_x_;
   double max_x_;
-  double sample_dt_;
-  std::vector<double> x_samples_;  ///< x' every stuck_window / kStuckSamples
+  PositionWindow stuck_;  ///< x' every stuck_window / 32, for the stuck rule
 };
 
 }  // namespace egress

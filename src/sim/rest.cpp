@@ -18,6 +18,36 @@ bool stays_at_rest(const Diagnostics& at_rest, double a_stuck) {
   return may_stick(at_rest) && a >= a_stuck - RestRules::kReleaseAcceleration;
 }
 
+RestSwitch::RestSwitch(const RunInputs& inputs)
+    : in_(inputs), stall_(10, RestRules::kStallWindow / 10) {}
+
+bool RestSwitch::stalled() const {
+  return stall_.full() &&
+         std::abs(stall_.progress()) < 0.5 * in_.outcome.stuck_speed * RestRules::kStallWindow;
+}
+
+RestSwitch::Change RestSwitch::decide(double t, double x, double u, bool resting, bool all_standing,
+                                      const std::function<const Diagnostics&()>& at_rest) {
+  stall_.record(t, x);
+  if (resting) {
+    if (stays_at_rest(at_rest(), a_stuck_)) return Change::none;
+    released_at_ = t;  // rolls for a stall window before it may stick again
+    return Change::release;
+  }
+  // A stalled vehicle's speed mostly passes through zero (it rocks), and the step that reaches
+  // zero ends there (simulate.cpp, stop_fraction); the rest_speed threshold catches a speed that
+  // decays without crossing zero.
+  if (!(t - released_at_ >= RestRules::kStallWindow && stalled() &&
+        std::abs(u) < in_.numerics.rest_speed))
+    return Change::none;
+  const Diagnostics& d = at_rest();
+  if (may_stick(d)) {
+    a_stuck_ = d.free_surge_acceleration;
+    return Change::stick;
+  }
+  return all_standing ? Change::none : Change::stand;
+}
+
 void hold_reaction(const VehicleModel& model, const double* y, Diagnostics& diag) {
   const Vehicle& veh = model.inputs().vehicle;
   const BankModel& bank = model.bank();

@@ -20,7 +20,11 @@
 // The switch restarts the integrator at the step's end: no discontinuity enters the derivative.
 #pragma once
 
+#include <functional>
+
+#include "egress/model/params.hpp"
 #include "model/dynamics.hpp"
+#include "sim/position_window.hpp"
 
 namespace egress {
 
@@ -36,6 +40,34 @@ bool stays_at_rest(const Diagnostics& at_rest, double a_stuck);
 /// Whether a stalled vehicle (slow, and in place over the stall window) may stick: it touches
 /// the ground and the forces at rest do not drive it away.
 bool may_stick(const Diagnostics& at_rest);
+
+/// The stick/slip switch between accepted steps: the stall window, the latch (when the vehicle
+/// last broke away, the surge acceleration it stuck against) and the rules above, in one place.
+/// The run applies what it decides (simulate.cpp).
+class RestSwitch {
+ public:
+  explicit RestSwitch(const RunInputs& inputs);
+  enum class Change {
+    none,
+    release,  ///< the resting vehicle breaks away: it rolls on
+    stick,    ///< the stalled vehicle sticks: its body's velocities vanish, its wheels stand
+    stand,    ///< stalled but driven away at rest: it rolls on, its wheels standing
+  };
+  /// At the end of an accepted step at time t, with the CG at x' and the surge speed u; `resting`
+  /// and `all_standing` as the run stands; `at_rest` the diagnostics at the step end's pose with
+  /// zero body velocities (computed only when a rule needs them).
+  Change decide(double t, double x, double u, bool resting, bool all_standing,
+                const std::function<const Diagnostics&()>& at_rest);
+
+ private:
+  /// The CG has moved on average slower than half the stuck speed over the last stall window.
+  bool stalled() const;
+
+  const RunInputs& in_;
+  PositionWindow stall_;  ///< CG x' every kStallWindow / 10
+  double released_at_ = -1e300;
+  double a_stuck_ = 0.0;  ///< the surge acceleration at rest when the vehicle stuck [m/s^2]
+};
 
 /// The reaction that holds a resting vehicle (MODEL-NOTES 2.26), for its history rows: `diag`
 /// holds the diagnostics of the resting state y (zero body and axle velocities) as the model

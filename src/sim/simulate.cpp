@@ -376,12 +376,6 @@ class Run {
     return hi;
   }
 
-  // Whether the surge speed at the step's end lets a stalled vehicle stick: below
-  // rest_speed_m_s. A stalled vehicle's speed mostly passes through zero (it rocks), and the step
-  // that reaches zero ends there (stop_fraction); the threshold catches a speed that decays
-  // without crossing zero.
-  bool slow_enough() const { return std::abs(y_end_[StateLayout::u]) < in_.numerics.rest_speed; }
-
   // Fraction of the accepted step h, within its first `upto`, at which the rolling vehicle's
   // surge speed passes through zero, by bisection on the dense output to 1e-12; 1 if it does not
   // (and stopped_ says whether it does). There the wheels stand (between_steps), and a stalled
@@ -519,29 +513,32 @@ class Run {
       std::fill(disc_.standing.begin(), disc_.standing.end(), 1);
       restart = true;
     }
-    track_stall();
-    if (disc_.resting) {
-      rest_forces();
-      if (!stays_at_rest(probe_rest_, a_stuck_)) {  // breaks away: rolls on from rest
+    const bool all_standing =
+        std::count(disc_.standing.begin(), disc_.standing.end(), 1) == L_.n_axles;
+    switch (rest_.decide(t_, y_end_[StateLayout::x], y_end_[StateLayout::u], disc_.resting,
+                         all_standing, [this]() -> const Diagnostics& {
+                           rest_forces();
+                           return probe_rest_;
+                         })) {
+      case RestSwitch::Change::release:  // breaks away: rolls on from rest
         disc_.resting = false;
         ode_.set_max_step(in_.numerics.max_step);
-        released_at_ = t_;
         restart = true;
-      }
-    } else if (t_ - released_at_ >= RestRules::kStallWindow && stalled() && slow_enough()) {
-      rest_forces();
-      if (may_stick(probe_rest_)) {
+        break;
+      case RestSwitch::Change::stick:
         disc_.resting = true;  // sticks: the body's velocities vanish, the wheels spin on
         std::fill(disc_.standing.begin(), disc_.standing.end(), 1);  // on their whole rims
-        a_stuck_ = probe_rest_.free_surge_acceleration;
         zero_body_velocities(y_end_.data());
         ode_.set_max_step(in_.numerics.rest_max_step);
         ++res_.rests;
         restart = true;
-      } else if (std::count(disc_.standing.begin(), disc_.standing.end(), 1) != L_.n_axles) {
+        break;
+      case RestSwitch::Change::stand:
         std::fill(disc_.standing.begin(), disc_.standing.end(), 1);
         restart = true;
-      }
+        break;
+      case RestSwitch::Change::none:
+        break;
     }
     if (cut_ended) {  // the clutch closes: the drive torque is back
       disc_.torque_cut = false;
@@ -651,22 +648,6 @@ class Run {
     for (int i = 0; i < L_.n_axles; ++i) y[L_.zdi(i)] = 0.0;
   }
 
-  // CG x' every kStallWindow / 10, for the stall test.
-  void track_stall() {
-    constexpr int kSamples = 10;
-    const double dt = RestRules::kStallWindow / kSamples;
-    while (stall_next_ * dt <= t_) {
-      stall_x_[stall_next_ % (kSamples + 1)] = y_end_[StateLayout::x];
-      ++stall_next_;
-    }
-  }
-  bool stalled() const {
-    const long n = static_cast<long>(stall_x_.size());
-    if (stall_next_ < n) return false;
-    const double newest = stall_x_[(stall_next_ - 1) % n], oldest = stall_x_[stall_next_ % n];
-    return std::abs(newest - oldest) < 0.5 * in_.outcome.stuck_speed * RestRules::kStallWindow;
-  }
-
   const RunInputs& in_;
   const SimulateOptions& opt_;
   RunResult& res_;
@@ -689,11 +670,8 @@ class Run {
   HistoryRecorder recorder_;
   std::optional<RunMetrics> metrics_;
   double t_ = 0.0;
-  double released_at_ = -1e300;
-  std::string start_note_;            ///< appended to the reason: a start settled at a jump
-  double a_stuck_ = 0.0;              ///< surge acceleration at rest when the vehicle stuck
-  std::array<double, 11> stall_x_{};  ///< CG x' over the last stall window (ring)
-  long stall_next_ = 0;
+  std::string start_note_;      ///< appended to the reason: a start settled at a jump
+  RestSwitch rest_{in_};        ///< the stick/slip switch (rest.hpp)
   double theta_end_ = 1.0;      ///< fraction of the last accepted step actually taken
   double hold_from_x_ = 1e300;  ///< CG x' from which the hold-gear-on-bank rule applies [m]
   bool slip_limit_on_ = false;  ///< Driver::slip_limit enabled

@@ -66,9 +66,9 @@ TEST(SoilWheel, QuadratureConvergesAsPointsAreAdded) {
     EXPECT_LT(err, previous) << n;  // monotone convergence of Gauss-Legendre on smooth integrands
     previous = err;
   }
-  // The default rule (Numerics::soil_quadrature_points): within 1e-6 of the 64-point value, relative to the vertical force
-  // (Gauss on an analytic integrand converges geometrically; 1e-6 is far below any input's
-  // accuracy).
+  // The default rule (Numerics::soil_quadrature_points): within 1e-6 of the 64-point value,
+  // relative to the vertical force (Gauss on an analytic integrand converges geometrically; 1e-6 is
+  // far below any input's accuracy).
   const WheelSoil d = driven(bank, 0.0, Numerics{}.soil_quadrature_points);
   EXPECT_NEAR(d.fz, ref.fz, 1e-6 * std::abs(ref.fz));
   EXPECT_NEAR(d.fx, ref.fx, 1e-6 * std::abs(ref.fz));
