@@ -236,12 +236,16 @@ struct Patch {
   double sin_entry;     // sin(p_hi - dir theta_G), for eq. 6
 };
 
-/// The integrals of eqs. 8-12 over a patch, split at soil-zone boundaries (MODEL-NOTES 2.7:
-/// each part with its own soil, so the forces stay continuous as a boundary passes): sums of
-/// weight x (stress components) and of weight x shear, before the factors b r (and b r^2).
-void integrate_patch(const BankModel& bank, double xc, double r, double bw, const Patch& pt,
-                     double shear_on, const GaussRule& rule, double& fx, double& fz,
-                     double& moment) {
+/// The integrals of eqs. 8-12 over a patch (in its mirror frame), before the factors b r (and
+/// b r^2): sums of weight x (stress components) and of weight x shear.
+struct PatchForces {
+  double fx = 0.0, fz = 0.0, moment = 0.0;
+};
+
+/// PatchForces of a patch, split at soil-zone boundaries (MODEL-NOTES 2.7: each part with its
+/// own soil, so the forces stay continuous as a boundary passes).
+PatchForces integrate_patch(const BankModel& bank, double xc, double r, double bw, const Patch& pt,
+                            double shear_on, const GaussRule& rule) {
   const auto& zones = bank.zones();
   const double dir = pt.dir, p_lo = pt.p_lo, p_hi = pt.p_hi, s_lo = pt.s_lo, s_hi = pt.s_hi;
   const double entry = p_hi;  // points enter the patch at its leading end (eq. 6: gamma_1)
@@ -264,7 +268,7 @@ void integrate_patch(const BankModel& bank, double xc, double r, double bw, cons
   cuts[n_cuts++] = p_hi;
 
   const int npts = static_cast<int>(rule.nodes.size());
-  fx = fz = moment = 0.0;
+  PatchForces f;
   for (int part = 0; part + 1 < n_cuts; ++part) {
     const double lo = cuts[part], hi = cuts[part + 1];
     const double half = 0.5 * (hi - lo), mid = 0.5 * (lo + hi);
@@ -307,11 +311,12 @@ void integrate_patch(const BankModel& bank, double xc, double r, double bw, cons
       tm[q] = w * tau;                       // eq. 12
     }
     for (int q = 0; q < npts; ++q) {
-      fx += tx[q];
-      fz += tz[q];
-      moment += tm[q];
+      f.fx += tx[q];
+      f.fz += tz[q];
+      f.moment += tm[q];
     }
   }
+  return f;
 }
 
 /// The patch [p_lo0, p_hi0] of a current run inside the loading arc, on the original run
@@ -422,13 +427,11 @@ WheelSoil soil_wheel(const BankModel& bank, const BankState& state, const Wheel&
       const Patch pt = make_patch(ch, {p_lo0, p_hi0, sin_lo0, sin_hi0}, rim, r, settings);
       const double ngx = ch.ngx, ngz = ch.ngz;  // ground normal, into soil
       const double dir = pt.dir;
-      double fx, fz, moment;
-      integrate_patch(bank, xc, r, bw, pt, shear_on, rule, fx, fz, moment);
-      fx *= dir * bw * r;
-      fz *= bw * r;
+      const PatchForces pf = integrate_patch(bank, xc, r, bw, pt, shear_on, rule);
+      const double fx = pf.fx * (dir * bw * r), fz = pf.fz * (bw * r);
       fx_sum += fx;
       fz_sum += fz;
-      moment_sum += dir * bw * r * r * moment;
+      moment_sum += dir * bw * r * r * pf.moment;
       // Outputs describe the patch carrying the largest normal force.
       const double normal = -(fx * ngx + fz * ngz);
       if (normal > best_normal) {
