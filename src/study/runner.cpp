@@ -196,11 +196,7 @@ bool parse_shard(const std::string& text, int& index, int& count) {
 StudyStatus run_study(const Design& design, const StudyOptions& options, std::ostream& log) {
   StopSignalGuard signals;
   detail::StudyState s(design, options, log);
-  try {
-    return s.run();
-  } catch (const detail::StudyExit& e) {
-    return e.status;
-  }
+  return s.run();
 }
 
 }  // namespace egress::study

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -119,13 +120,13 @@ StudyState::StudyState(const Design& d, const StudyOptions& o, std::ostream& l)
       t0_(std::chrono::steady_clock::now()),
       start_time_(utc_now()) {}
 
-void StudyState::prepare() {
+std::optional<StudyStatus> StudyState::prepare() {
   shard_index = options.shard_index;
   shard_count = options.shard_count;
   const int K = shard_index, N = shard_count;
   if (N < 1 || K < 1 || K > N) {
     log << "egress-study: invalid shard " << K << "/" << N << ": need 1 <= K <= N\n";
-    throw StudyExit{StudyStatus::refused};
+    return StudyStatus::refused;
   }
   total = run_count(design);
   schedule = make_schedule(design, total, K, N);
@@ -135,7 +136,7 @@ void StudyState::prepare() {
   if (total > options.max_runs && !options.force) {
     log << "egress-study: refusing " << total << " runs, more than the limit of "
         << options.max_runs << "; add --force to run them\n";
-    throw StudyExit{StudyStatus::refused};
+    return StudyStatus::refused;
   }
   threads = batch_threads(options.threads);
   dir = !options.out.empty() ? options.out
@@ -147,9 +148,10 @@ void StudyState::prepare() {
   columns = header;
   columns.emplace_back("wall_time_s");
   outcome_column = 1 + design.factors.size();
+  return std::nullopt;
 }
 
-void StudyState::resume_from(const fs::path& path) {
+bool StudyState::resume_from(const fs::path& path) {
   std::uint64_t keep = 0;
   {
     JournalReader reader(path);
@@ -158,7 +160,7 @@ void StudyState::resume_from(const fs::path& path) {
       log << "egress-study: refusing to resume from " << path.string() << ": "
           << journal_key_path(path).string()
           << ", which says which study the journal belongs to, is missing\n";
-      throw StudyExit{StudyStatus::refused};
+      return false;
     }
     if (reader.key_line() != expected) {
       log << "egress-study: refusing to resume from " << path.string()
@@ -168,12 +170,12 @@ void StudyState::resume_from(const fs::path& path) {
         const std::string now = key_value(expected, name);
         if (was != now) log << "  " << name << ": journal " << was << ", now " << now << "\n";
       }
-      throw StudyExit{StudyStatus::refused};
+      return false;
     }
     if (reader.columns() != columns) {
       log << "egress-study: refusing to resume from " << path.string()
           << ": its columns differ from this design's\n";
-      throw StudyExit{StudyStatus::refused};
+      return false;
     }
     std::vector<std::string> f;
     while (reader.next(f)) {
@@ -181,7 +183,7 @@ void StudyState::resume_from(const fs::path& path) {
       if (!parse_long(f[0], id) || schedule->position(id) < 0) {
         log << "egress-study: refusing to resume: " << path.string() << " has run id '" << f[0]
             << "', not one of this shard\n";
-        throw StudyExit{StudyStatus::refused};
+        return false;
       }
       if (schedule->is_done(id)) continue;
       f.pop_back();  // wall time
@@ -203,17 +205,18 @@ void StudyState::resume_from(const fs::path& path) {
       log << "egress-study: the previous manifest.json is unreadable; its invocations are lost\n";
     }
   }
+  return true;
 }
 
-void StudyState::open_journal() {
+std::optional<StudyStatus> StudyState::open_journal() {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw io::OutputError(dir.string(), "cannot create the folder: " + ec.message());
   journal_path = dir / "journal.csv";
   try {
     if (options.resume && fs::exists(journal_path)) {
-      resume_from(journal_path);
-      return;
+      if (!resume_from(journal_path)) return StudyStatus::refused;
+      return std::nullopt;
     }
     if (options.resume) {
       info << "egress-study: no journal in " << dir_text(dir) << ": starting from the first run\n";
@@ -227,14 +230,13 @@ void StudyState::open_journal() {
       info << "\n";
     }
     journal = std::make_unique<JournalWriter>(journal_path, key, columns);
-  } catch (const StudyExit&) {
-    throw;
   } catch (const io::OutputError&) {
     throw;  // the folder cannot be written: main's exit 3
   } catch (const std::exception& e) {
     log << "egress-study: " << e.what() << "\n";
-    throw StudyExit{options.resume ? StudyStatus::refused : StudyStatus::failed};
+    return options.resume ? StudyStatus::refused : StudyStatus::failed;
   }
+  return std::nullopt;
 }
 
 void StudyState::rows_from_journal(RowSink& sink) {
@@ -347,7 +349,7 @@ void StudyState::write_manifest(bool complete, const std::vector<std::string>& m
 }
 
 StudyStatus StudyState::run() {
-  prepare();
+  if (const std::optional<StudyStatus> end = prepare()) return *end;
   // 1. Validate every run of the shard before running any (a limit search: its scan).
   if (!validate(schedule->validation_ids())) return StudyStatus::refused;
   if (stop_requested()) {
@@ -355,7 +357,7 @@ StudyStatus StudyState::run() {
     return StudyStatus::interrupted;
   }
   // 2. The journal: continue it (--resume) or start a new one.
-  open_journal();
+  if (const std::optional<StudyStatus> end = open_journal()) return *end;
   // 3. Run the remaining runs of the shard.
   const Progress::Mode mode = options.quiet                            ? Progress::Mode::quiet
                               : (&log == &std::cerr && isatty(2) == 1) ? Progress::Mode::live

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -36,11 +37,6 @@ Row error_row(const Design& design, long run_id, const std::string& message);
 /// axes of continuous sampled factors).
 std::vector<MapSpec> map_specs(const Design& design);
 
-/// run_study's early return with its status (after its message is logged).
-struct StudyExit {
-  StudyStatus status;
-};
-
 class StudyState {
  public:
   StudyState(const Design& d, const StudyOptions& o, std::ostream& l);
@@ -55,9 +51,14 @@ class StudyState {
  private:
   bool validate(const std::vector<long>& ids);
   void run_ids(const std::vector<long>& ids);
-  void prepare();
-  void open_journal();
-  void resume_from(const fs::path& journal_path);
+  /// The shard, the run count and the output folder; the status of a refusal (logged), or
+  /// nothing to go on.
+  std::optional<StudyStatus> prepare();
+  /// Opens the journal, continued (--resume) or new; the status of a refusal or failure
+  /// (logged), or nothing to go on.
+  std::optional<StudyStatus> open_journal();
+  /// Continues the journal at journal_path; false, logged, where it is refused.
+  bool resume_from(const fs::path& journal_path);
   void record(const std::vector<std::string>& fields);
   void rows_from_journal(RowSink& sink);
   std::vector<std::string> write_outputs(bool complete, std::vector<std::string>& analysis_files,
