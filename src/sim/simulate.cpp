@@ -515,31 +515,11 @@ class Run {
     }
     const bool all_standing =
         std::count(disc_.standing.begin(), disc_.standing.end(), 1) == L_.n_axles;
-    switch (rest_.decide(t_, y_end_[StateLayout::x], y_end_[StateLayout::u], disc_.resting,
-                         all_standing, [this]() -> const Diagnostics& {
-                           rest_forces();
-                           return probe_rest_;
-                         })) {
-      case RestSwitch::Change::release:  // breaks away: rolls on from rest
-        disc_.resting = false;
-        ode_.set_max_step(in_.numerics.max_step);
-        restart = true;
-        break;
-      case RestSwitch::Change::stick:
-        disc_.resting = true;  // sticks: the body's velocities vanish, the wheels spin on
-        std::fill(disc_.standing.begin(), disc_.standing.end(), 1);  // on their whole rims
-        zero_body_velocities(y_end_.data());
-        ode_.set_max_step(in_.numerics.rest_max_step);
-        ++res_.rests;
-        restart = true;
-        break;
-      case RestSwitch::Change::stand:
-        std::fill(disc_.standing.begin(), disc_.standing.end(), 1);
-        restart = true;
-        break;
-      case RestSwitch::Change::none:
-        break;
-    }
+    restart |= apply(rest_.decide(t_, y_end_[StateLayout::x], y_end_[StateLayout::u], disc_.resting,
+                                  all_standing, [this]() -> const Diagnostics& {
+                                    rest_forces();
+                                    return probe_rest_;
+                                  }));
     if (cut_ended) {  // the clutch closes: the drive torque is back
       disc_.torque_cut = false;
       restart = true;
@@ -587,6 +567,29 @@ class Run {
     // The derivative jumps (or the step was cut at a shift, or the state changed): restart
     // the integrator at the step's effective end.
     if (truncated || restart) ode_.reset(rhs_, y_end_.data());
+  }
+
+  // What the rest switch decided, applied to the run; true where the integrator must restart.
+  bool apply(RestSwitch::Change change) {
+    switch (change) {
+      case RestSwitch::Change::release:  // breaks away: rolls on from rest
+        disc_.resting = false;
+        ode_.set_max_step(in_.numerics.max_step);
+        return true;
+      case RestSwitch::Change::stick:
+        disc_.resting = true;  // sticks: the body's velocities vanish, the wheels spin on
+        std::fill(disc_.standing.begin(), disc_.standing.end(), 1);  // on their whole rims
+        zero_body_velocities(y_end_.data());
+        ode_.set_max_step(in_.numerics.rest_max_step);
+        ++res_.rests;
+        return true;
+      case RestSwitch::Change::stand:
+        std::fill(disc_.standing.begin(), disc_.standing.end(), 1);
+        return true;
+      case RestSwitch::Change::none:
+        break;
+    }
+    return false;
   }
 
   // Ruts: each wheel's path over the step sampled from the dense output (rut.hpp), then the
