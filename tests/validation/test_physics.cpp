@@ -197,11 +197,16 @@ TEST(Physics, SubmergedWheelSpeedBalancesEngineTorqueAgainstSpinDrag) {
 }
 
 // ---- Test 6: driving off on flat soil ------------------------------------------------------
-TEST(Physics, DrivingOffSquatsNoseUpWithPositiveBoundedSlip) {
+// The M151 driving off from rest in first gear on flat Michigan sandy loam, for 1.5 s.
+RunInputs driving_off_inputs() {
   std::vector<std::string> o = flat_dry("sandy_loam_michigan_23");
   o.insert(o.end(),
            {"/initial/speed_m_s=0", "/simulation/time_limit_s=1.5", "/driver/highest_gear=1"});
-  const RunInputs in = load(o);
+  return load(o);
+}
+
+TEST(Physics, DrivingOffSquatsNoseUpWithPositiveBoundedSlip) {
+  const RunInputs in = driving_off_inputs();
   const RunResult res = simulate(in);
   ASSERT_GE(res.history.size(), 20u);
   const HistoryRow& first = res.history.front();
@@ -239,10 +244,7 @@ TEST(Physics, DrivingOffSquatsNoseUpWithPositiveBoundedSlip) {
 // +T_w), and nothing else (the same soil forces: the axles' net forces and the surge are
 // unchanged, to round-off of the sums: 1e-9 of the weight).
 TEST(Physics, EvaluationStagesAgree) {
-  std::vector<std::string> o = flat_dry("sandy_loam_michigan_23");
-  o.insert(o.end(),
-           {"/initial/speed_m_s=0", "/simulation/time_limit_s=1.5", "/driver/highest_gear=1"});
-  const RunInputs in = load(o);
+  const RunInputs in = driving_off_inputs();
   const RunResult res = simulate(in);
   ASSERT_GE(res.history.size(), 20u);
   VehicleModel model(in);
